@@ -1,0 +1,44 @@
+# The workbench's commands.  Each target sets up .venv from the lock file first, so a
+# fresh clone needs only python3 and make.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+OUT    := out
+
+.PHONY: setup test test-fast reproduce bench notebooks lock clean
+
+$(STAMP): requirements.lock pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.lock
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+## make test: the verification suite (hypothesis profile "ci" when CI is set)
+test: setup
+	$(PY) -m pytest
+
+## make test-fast: skip the slow markers
+test-fast: setup
+	$(PY) -m pytest -m "not slow"
+
+## make reproduce: run the claims ledger and write out/report.md and out/claims.json
+reproduce: setup
+	$(VENV)/bin/workbench verify --report $(OUT)/ --json $(OUT)/claims.json
+
+## make bench: benchmarks as ratios against a baseline of the same run -> out/bench.json
+bench: setup
+	$(PY) -m analysis.bench --out $(OUT)/bench.json
+
+## make notebooks: regenerate notebooks/*.ipynb (executed) from their jupytext twins
+notebooks: setup
+	$(PY) -m analysis.notebooks
+
+## make lock: re-pin requirements.lock from the current .venv
+lock:
+	$(PY) -m pip freeze --all --exclude-editable | grep -v -E '^(vehicle-sdre-workbench|pip)==' > requirements.lock
+
+clean:
+	rm -rf $(OUT) .pytest_cache .hypothesis

@@ -1,0 +1,1 @@
+"""Benchmark modules for ``make bench`` (each registers with ``analysis.bench.benchmark``)."""

@@ -1,0 +1,144 @@
+"""The claims of the seed: ids, sources, statements and printed values.
+
+Fixed by ``shared/spec/claims.md`` (outside tools read the ids and the ``thesis``
+values): add entries freely, never rename one.  ``printed`` keeps the seed's digits as
+text, because the tolerance of "reproduced" is half a unit of the last printed digit.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Any, Mapping
+
+__all__ = ["Claim", "CLAIMS"]
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One checkable statement of the seed.
+
+    Attributes
+    ----------
+    id :
+        Stable id (``C3.*`` chapter 3, ``C4.*`` chapter 4).
+    chapter, source :
+        Where the seed states it (section, equation, figure).
+    statement :
+        What the seed says, in words.
+    printed :
+        The seed's printed value(s) as text (``None`` where it prints none): a string,
+        or a mapping of named strings.
+    """
+
+    id: str
+    chapter: int
+    source: str
+    statement: str
+    printed: Any = None
+
+    @property
+    def thesis(self) -> Any:
+        """The printed value as JSON (numbers where the text is a number)."""
+        return _as_json(self.printed)
+
+
+def _as_json(printed: Any) -> Any:
+    if printed is None:
+        return None
+    if isinstance(printed, Mapping):
+        return {k: _as_json(v) for k, v in printed.items()}
+    if isinstance(printed, (list, tuple)):
+        return [_as_json(v) for v in printed]
+    try:
+        return float(printed)
+    except (TypeError, ValueError):
+        return printed
+
+
+_TABLE = [
+    # Chapter 3: braking, SDRE + ISMC
+    Claim("C3.identity", 3, "§3.3.2, eq. (3.4)",
+          "A1(e1) e1 + b(e1) = f1(e1) for the SDC factorisation", "0"),
+    Claim("C3.M.zero_block", 3, "§3.3.2, Assumption 3.4",
+          "the top-left 3x4 block of M is zero", "0"),
+    Claim("C3.M21", 3, "§3.3.2, Assumption 3.4",
+          "M21 = diag[1/tau, Rw/(Jw e1), Rw/(Jw e1), Rw/(Jw e1)]",
+          "diag(1/tau, R_w/(J_w*V_x), R_w/(J_w*V_x), R_w/(J_w*V_x))"),
+    Claim("C3.detM12", 3, "§3.3.2, Assumption 3.4",
+          "det(M12) = -2 E1 E2 E3 Rw^3 l3 sin(delta) / (Jw^3 Jv m^2 e1^3)",
+          "-2*E1*E2*E3*R_w**3*l_3*sin(delta)/(J_w**3*J_v*m**2*V_x**3)"),
+    Claim("C3.detM12.delta0", 3, "§3.3.2, Assumption 3.4",
+          "for delta = 0 (5th column <- first column of A1^2 G1) det(M12) is a bracket "
+          "(1-lf)(...)E1^2 + (1-lrr)E1E2 + (1-lrl)E1E3, nonzero unless all wheels lock"),
+    Claim("C3.E_nonzero", 3, "§3.3.2, Appendix 3.A",
+          "E1, E2, E3 are nonzero scalars (so controllable iff delta != 0)"),
+    Claim("C3.controllable", 3, "§3.3.2, Assumption 3.4",
+          "(A1, G1) is controllable before the vehicle is fully stopped"),
+    Claim("C3.stabilizable", 3, "§3.3.2, Assumption 3.4",
+          "(A, B) stabilizable if (A1, G1) controllable; (A, Q^1/2) observable as Q > 0"),
+    Claim("C3.reaching", 3, "§3.2, eq. (3.12)",
+          "ISMC reaching condition sigma' sigma_dot <= -rho_g ||(Ds G1)' sigma||"),
+    Claim("C3.sim.vx_to_zero", 3, "§3.3.3, Fig. 3.2(a)",
+          "Vx converges to zero in all three cases"),
+    Claim("C3.sim.sdre1_lateral", 3, "§3.3.3, Figs. 3.2(b)-(d)",
+          "SDRE1's Vy, gamma, delta are much larger than the other two cases'"),
+    Claim("C3.sim.sdre1_lambda_rl", 3, "§3.3.3, Fig. 3.3(c)",
+          "lambda_rl -> lambda* is not achieved for SDRE1"),
+    Claim("C3.sim.in_layer", 3, "§3.3.3, Fig. 3.4",
+          "all sliding variables stay within the boundary layer"),
+    Claim("C3.sim.eps_trend", 3, "§3.3.3",
+          "the smaller epsilon, the closer SDRE+ISMC is to SDRE0"),
+    Claim("C3.sim.trl_actual", 3, "§3.3.3, Fig. 3.5(d)",
+          "the actual Trl of SDRE+ISMC approximates SDRE0's"),
+    Claim("C3.sim.deltaS", 3, "§3.3.3, Fig. 3.5(a)",
+          "delta_S of SDRE+ISMC is much smaller than SDRE1's"),
+    Claim("C3.J", 3, "§3.3.3",
+          "J_SDRE1 = 9.2539e5, J_SDRE0 = 9.2265e5, J_SDRE+ISMC = 9.0261e5",
+          {"SDRE1": "9.2539e5", "SDRE0": "9.2265e5", "SDRE+ISMC": "9.0261e5"}),
+    Claim("C3.J.order", 3, "§3.3.3",
+          "J_SDRE1 < J_SDRE0 < J_SDRE+ISMC, as printed",
+          "J_SDRE1 < J_SDRE0 < J_SDRE+ISMC"),
+    Claim("C3.coupled", 3, "§3.3.3, Figs. 3.6-3.9",
+          "with coupled Ds, Tf and Trr help compensate Trl's degradation"),
+    # Chapter 4: yaw, reliable SMC
+    Claim("C4.reldeg", 4, "§4.2.1, eq. (4.10)",
+          "y = gamma has relative degree 2", "0"),
+    Claim("C4.pinv", 4, "§4.2.1, eq. (4.24)",
+          "G_H G_H^+ = 1 when rank G_H = 1", "0"),
+    Claim("C4.sliding", 4, "§4.2.1, eq. (4.25)",
+          "sigma sigma_dot <= -eta |sigma| under Assumption 4.1"),
+    Claim("C4.fdd", 4, "§4.2.3, eqs. (4.27)-(4.28)",
+          "the residual's diagnosis error converges to zero exponentially at rate a_i"),
+    Claim("C4.gamma_ss", 4, "§4.1, eq. (4.9)",
+          "steady-state yaw-rate gain gamma_ss at V = 30 (not printed; implied by "
+          "max l_t gamma_d/V = 0.016)"),
+    Claim("C4.lt_ratio", 4, "§4.3.1",
+          "max{l_t gamma_d / V} at V = 30 is 0.016", "0.016"),
+    Claim("C4.beta_coeffs", 4, "§4.3.1, eq. (4.26)",
+          "(4.26) at V = 30 is beta_dot = -0.90 beta - gamma_d + 0.90 delta",
+          {"beta_coeff": "0.90", "delta_coeff": "0.90"}),
+    Claim("C4.beta_bound", 4, "§4.3.1, eq. (4.26)",
+          "max_t |beta| = 0.3678 at around t = 2.60",
+          {"max_abs_beta": "0.3678", "t_peak": "2.60"}),
+    Claim("C4.sim.beta_within", 4, "§4.3.1, Fig. 4.2(b)",
+          "the simulated RSMC beta stays within the bound 0.3678", "0.3678"),
+    Claim("C4.sim.detect", 4, "§4.3.1, Fig. 4.4(a)",
+          "the fault is detected at about t = 2.506", "2.506"),
+    Claim("C4.sim.speed", 4, "§4.3.1, Fig. 4.2(a)",
+          "V falls from 30 to 24.48 (RSMC) and to 16.3 (SMC)",
+          {"RSMC": "24.48", "SMC": "16.3"}),
+    Claim("C4.sim.sigma", 4, "§4.3.1, Fig. 4.5",
+          "RSMC's sigma returns to the boundary layer after the fault; SMC's does not, "
+          "even for t >= 5"),
+    Claim("C4.sim.residual", 4, "§4.3.1, Fig. 4.4(a)",
+          "r4 quickly decreases to zero after the switch"),
+    Claim("C4.sim.controls_after_5", 4, "§4.3.1, Fig. 4.4(c)",
+          "RSMC's controls stay near zero for t >= 5"),
+    Claim("C4.sim.multi_fault", 4, "§4.3",
+          "RSMC still tracks with two and three actuator faults"),
+    Claim("C4.tyre_consistency", 4, "§4.3",
+          "Cf = Cr = 8741 N/rad is consistent with the Magic Formula data", "8741"),
+]
+
+CLAIMS: Mapping[str, Claim] = MappingProxyType({c.id: c for c in _TABLE})
+assert len(CLAIMS) == len(_TABLE), "duplicate claim id"

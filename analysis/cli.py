@@ -1,0 +1,115 @@
+"""The ``workbench`` command.
+
+``workbench verify`` runs the claims ledger.  Exit codes: 0 every check ran (whatever
+the statuses), 1 a check raised (status ``error``), 2 bad usage (unknown option or
+``--set`` key/value, an ``--only`` that matches nothing).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+__all__ = ["main"]
+
+EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a usage error in one line (exit code 2)."""
+
+    def error(self, message: str):  # noqa: D401 - argparse API
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="workbench", description=(
+        "Verification workbench for the SDRE+ISMC braking and reliable yaw SMC "
+        "controllers: re-derives, re-checks and re-simulates the seed's claims."))
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    verify = sub.add_parser("verify", help="run the claims ledger", description=(
+        "Run every claim's check and print the ledger. Exit 0 when every check ran, 1 "
+        "when a check raised (status error), 2 on bad usage."))
+    verify.add_argument("--only", action="append", metavar="GLOB",
+                        help="run only the claims whose id matches GLOB (repeatable), "
+                             "e.g. 'C4.beta*'")
+    verify.add_argument("--set", action="append", default=[], metavar="SECTION.OPTION=VALUE",
+                        dest="settings", help="switch an interpretation option, e.g. "
+                                              "yaw.rho=2 (repeatable)")
+    verify.add_argument("--json", type=Path, metavar="FILE",
+                        help="write the ledger in the JSON form of claims.md")
+    verify.add_argument("--report", type=Path, metavar="DIR",
+                        help="write DIR/report.md with figures in DIR/figures")
+    verify.add_argument("--list-options", action="store_true",
+                        help="print the interpretation options and exit")
+    return parser
+
+
+def _list_options() -> str:
+    from proofs.options import OPTIONS
+
+    lines = []
+    for section, options in OPTIONS.items():
+        for name, opt in options.items():
+            lines.append(f"{section}.{name} = {opt.default!s:<15} ({opt.rule}) {opt.doc}")
+    return "\n".join(lines)
+
+
+def _verify(args) -> int:
+    from analysis.ledger import CheckContext, LedgerError, run_claims, select
+    from analysis.report import summary, table, write_json, write_markdown
+    from proofs.options import OptionError, default_interpretation
+
+    if args.list_options:
+        print(_list_options())
+        return EXIT_OK
+    try:
+        interp = default_interpretation()
+        for setting in args.settings:
+            interp = interp.with_setting(setting)
+        claims = select(args.only)
+    except (OptionError, LedgerError) as exc:
+        print(f"workbench: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    ctx = CheckContext(interp, args.report)
+    done = []
+    progress = None
+    if sys.stderr.isatty():
+        from tqdm import tqdm
+        progress = tqdm(total=len(claims), desc="claims", unit="claim", leave=False)
+
+    def on_result(result):
+        done.append(result)
+        if progress is not None:
+            progress.set_postfix_str(result.claim.id)
+            progress.update()
+        if args.report is not None:
+            write_markdown(args.report, done, interp, total=len(claims))
+
+    results = run_claims(claims, ctx, on_result)
+    if progress is not None:
+        progress.close()
+    print(table(results))
+    print()
+    print(summary(results))
+    if args.json is not None:
+        write_json(args.json, results, interp)
+        print(f"JSON written to {args.json}")
+    if args.report is not None:
+        path = write_markdown(args.report, results, interp)
+        print(f"report written to {path}")
+    errors = [r for r in results if r.status == "error"]
+    for r in errors:
+        print(f"error in {r.claim.id}: {r.detail}", file=sys.stderr)
+    return EXIT_ERROR if errors else EXIT_OK
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    if args.command == "verify":
+        return _verify(args)
+    raise AssertionError(args.command)  # argparse enforces the choices
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
