@@ -138,6 +138,11 @@ _TABLE = [
           "RSMC still tracks with two and three actuator faults"),
     Claim("C4.tyre_consistency", 4, "§4.3",
           "Cf = Cr = 8741 N/rad is consistent with the Magic Formula data", "8741"),
+    # Added by the workbench (new ids, claims.md allows them)
+    Claim("C4.lmi.beta_peak", 4, "§4.3.1, eq. (4.26)",
+          "the bound max|beta| = 0.3678 read as a bound for every steering input with "
+          "|delta| <= 0.05 (gamma_d = gamma_ss delta): the invariant-ellipsoid LMI bound",
+          "0.3678"),
 ]
 
 CLAIMS: Mapping[str, Claim] = MappingProxyType({c.id: c for c in _TABLE})

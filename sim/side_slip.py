@@ -22,7 +22,8 @@ from scipy.integrate import solve_ivp
 
 from proofs.beta_bound import side_slip_system, steering_response, steering_signal, t
 
-__all__ = ["SideSlipRun", "simulate_side_slip", "beta_closed_form", "BREAKS"]
+__all__ = ["SideSlipRun", "simulate_side_slip", "simulate_constant_steering", "beta_closed_form",
+           "BREAKS"]
 
 #: corners of the steering signal, where the integrator is restarted
 BREAKS = (0.0, 1.0, 5.0)
@@ -98,3 +99,21 @@ def beta_closed_form(which: str = "printed", speed=30) -> Callable[[np.ndarray],
         out[late] = tail(times[late])
         return out
     return beta
+
+
+def simulate_constant_steering(which: str, delta: float, t_end: float = 10.0,
+                               speed=30, n: int = 2001) -> SideSlipRun:
+    """Response of the same cascade to a constant steering angle applied at t = 0.
+
+    Used to replay the worst case of the peak bound (a constant input of the full
+    amplitude drives β towards |a_δ + a_γ γss| δ / |a_β|).
+    """
+    A, Bv, _ = side_slip_system(which, speed)
+    A = np.array(A, dtype=float)
+    Bv = np.array(Bv, dtype=float).ravel() * delta
+    times = np.linspace(0.0, t_end, n)
+    sol = solve_ivp(lambda _t, z: A @ z + Bv, (0.0, t_end), np.zeros(2), method="Radau",
+                    jac=lambda *_: A, t_eval=times, rtol=1e-10, atol=1e-13)
+    if not sol.success:
+        raise RuntimeError(f"constant-steering integration failed: {sol.message}")
+    return SideSlipRun(times, sol.y[0], sol.y[1], np.full_like(times, delta))
