@@ -1,0 +1,33 @@
+"""LMI certificates: a common Lyapunov solve over 200 random Hurwitz 7x7 matrices."""
+from __future__ import annotations
+
+import numpy as np
+
+from analysis.bench import benchmark, timed
+
+
+def _family(count: int = 200, n: int = 7, seed: int = 0) -> list[np.ndarray]:
+    # a nominal Hurwitz matrix and small perturbations of it: a family that does
+    # share a quadratic Lyapunov function, like frozen SDRE loops near one state
+    rng = np.random.default_rng(seed)
+    base = -np.eye(n) * 2 + rng.normal(scale=0.5, size=(n, n))
+    base -= np.eye(n) * max(0.0, np.linalg.eigvals(base).real.max() + 1.0)
+    return [base + rng.normal(scale=0.05, size=(n, n)) for _ in range(count)]
+
+
+@benchmark("lmi.common_lyapunov_200x7")
+def common_lyapunov_200():
+    from analysis import lmi
+
+    mats = _family()
+    measured, res = timed(lambda: lmi.common_lyapunov(mats, iters=20), repeat=1)
+    old = lmi._SOLVERS
+    try:
+        lmi._SOLVERS = ("SCS",)
+        baseline, base_res = timed(lambda: lmi.common_lyapunov(mats, iters=20), repeat=1)
+    finally:
+        lmi._SOLVERS = old
+    return {"seconds": measured, "baseline_seconds": baseline, "ratio": baseline / measured,
+            "baseline": "the same bisection with SCS instead of Clarabel",
+            "status": res.status, "alpha": res.alpha, "alpha_scs": base_res.alpha,
+            "condition_P": res.condition}
