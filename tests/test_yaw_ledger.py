@@ -1,0 +1,58 @@
+"""The chapter-4 proof checks of the ledger: statuses follow the computation."""
+from __future__ import annotations
+
+import pytest
+
+from analysis.checks import c4_proofs
+from analysis.ledger import CheckContext
+from proofs.options import default_interpretation
+
+
+def _finding(name, report_dir=None, **opts):
+    interp = default_interpretation()
+    for k, v in opts.items():
+        interp = interp.with_setting(f"yaw.{k}={v}")
+    return getattr(c4_proofs, name)(CheckContext(interp, report_dir))
+
+
+def test_reldeg_is_a_gap_under_percent_units_and_reproduced_under_ratio_units():
+    default = _finding("reldeg")
+    assert default.value == "0" and default.status == "gap"
+    assert "0.1198849726" in default.detail  # the peak slip where G vanishes
+    ratio = _finding("reldeg", tyre_units="ratio_radian", mz_form="printed")
+    assert ratio.value == "0" and ratio.status == "reproduced"
+
+
+def test_pinv_is_proved():
+    found = _finding("pinv")
+    assert (found.value, found.status) == ("0", "reproduced")
+    assert "k = 1" in found.detail
+
+
+@pytest.mark.parametrize("rho", ["7", "2"])
+def test_sliding_gap_inside_the_layer_with_a_nonnegative_sampled_margin(rho):
+    found = _finding("sliding", rho=rho)
+    assert found.status == "gap"
+    assert found.value["worst_margin"] >= 0
+    assert "sampled" in found.method
+    # the in-layer minimum -eps (rho + eta) / 4 is reported and replayed
+    assert f"{-0.1 * (float(rho) + 1) / 4:.4g}" in found.detail
+
+
+def test_fdd_is_a_gap_for_time_varying_faults():
+    found = _finding("fdd")
+    assert found.status == "gap"
+    assert found.value == "Eq(Derivative(r(t), t), -a*r(t) + (-T_act(t) + T_cmd(t))/J_w)"
+
+
+@pytest.mark.parametrize("units, ratio", [("percent_degree", 6.1847), ("ratio_radian", 0.1079)])
+def test_tyre_consistency_differs_under_both_units(units, ratio):
+    found = _finding("tyre_consistency", tyre_units=units)
+    assert found.status == "differs"
+    assert found.value["ratio_to_seed"] == pytest.approx(ratio, abs=1e-4)
+
+
+def test_report_figures_are_written(tmp_path):
+    for name in ("reldeg", "sliding"):
+        found = _finding(name, report_dir=tmp_path)
+        assert found.figures and (tmp_path / found.figures[0]).stat().st_size > 10_000
