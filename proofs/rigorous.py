@@ -179,6 +179,10 @@ def _compile(expr: sp.Expr, index: dict[sp.Symbol, int]) -> Callable[[Sequence[A
         inner = _compile(expr.args[0], index)
         op = _UNARY[func]
         return lambda xs: op(inner(xs))
+    rule = getattr(func, "arb_enclosure", None)
+    if rule is not None:  # a sympy Function that brings its own rigorous rule
+        args = [_compile(a, index) for a in expr.args]
+        return lambda xs: rule(*(a(xs) for a in args))
     raise NotImplementedError(f"no rigorous interval rule for {func.__name__}")
 
 
@@ -190,7 +194,8 @@ class ArbFunction:
     ----------
     expr :
         A real sympy expression built from + - * / ** and sin cos tan exp log atan
-        tanh sinc Abs sign.
+        tanh sinc Abs sign, and any ``sympy.Function`` subclass that defines a
+        static ``arb_enclosure(*balls)`` returning a ball that contains its range.
     symbols :
         The argument order.
 
