@@ -28,7 +28,7 @@ import numpy as np
 import sympy as sp
 from IPython.display import Math, display
 
-from analysis.checks.c3_proofs import envelope_figure, nominal_margins
+from analysis.braking_figures import envelope_figure, nominal_margins
 from proofs.braking_controllability import chapter3_symbolic, seed_bracket_delta0
 from proofs.braking_envelope import envelope_certificate, replay_counterexample
 from proofs.braking_model import braking_model

@@ -182,22 +182,37 @@ class EnvelopeCertificate:
 
 def _requirements(friction: str, sdc_force: str, factors: dict) -> dict:
     """Per M-construction: the slope indices its determinant needs nonzero, or None
-    when one of its δ-factors is not proved nonzero a.e. (checked from the factors)."""
+    when one of its δ-factors is not proved nonzero a.e. (read off ``factor_list``).
+
+    Also checks what the combination rests on: every other factor is a power of
+    :math:`V_x > 0` or a nonzero constant, and each model slope is exactly
+    :math:`F_{z\alpha}` times the certified slope function.
+    """
     sym = chapter3_symbolic(friction, sdc_force)
     model = braking_model(friction, sdc_force)
     delta, Vx = model.states[3], model.states[0]
+    params = braking_parameters()
+    ls = braking_symbols()["lambda_star"]
+    for a, E in enumerate(model.E):
+        load = braking_symbols()[f"F_z{WHEELS[a]}"]
+        per_load = (model.slope_values[E] / load).xreplace({model.states[4 + a]: LAMBDA - ls})
+        if sp.simplify(per_load.xreplace(params) - slope_function(friction, sdc_force)) != 0:
+            raise ArithmeticError(f"E{a + 1} is not F_z times the certified slope")
     out = {}
     for name, det in sym.determinants.items():
-        num, den = sp.fraction(det.xreplace(braking_parameters()))
+        num, den = sp.fraction(det.xreplace(params))
         needs, ok = set(), True
-        for f, _ in sp.factor_list(num)[1] + sp.factor_list(den)[1]:
+        (c_num, f_num), (c_den, f_den) = sp.factor_list(num), sp.factor_list(den)
+        if c_num == 0 or c_den == 0:
+            raise ArithmeticError(f"det M12 ({name}) has a zero constant factor")
+        for f, _ in f_num + f_den:
             if f in model.E:
                 needs.add(model.E.index(f))
             elif f == sp.sin(delta):
                 ok &= factors["sinc(delta)"].proved_nonzero  # sin = delta sinc: 0 only at 0
             elif f == sp.cos(delta):
                 ok &= factors["cos(delta)"].proved_nonzero
-            elif f != Vx and f.free_symbols:
+            elif f != Vx:
                 raise ArithmeticError(f"unexpected factor {f} of det M12 ({name})")
         out[name] = frozenset(needs) if ok else None
     return out

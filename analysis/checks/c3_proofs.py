@@ -3,16 +3,17 @@
 stabilizability (seed §3.3.2, Assumption 3.4)."""
 from __future__ import annotations
 
-import numpy as np
 import sympy as sp
 
+from analysis.braking_figures import envelope_figure
 from analysis.claims_table import CLAIMS
 from analysis.ledger import CheckContext, Finding, check
 from proofs.braking_controllability import chapter3_symbolic, seed_bracket_delta0
 from proofs.braking_envelope import envelope_certificate
 from proofs.braking_model import WHEELS, braking_model
-from proofs.braking_parameters import braking_parameters, braking_symbols
+from proofs.braking_parameters import braking_parameters, braking_symbols, initial_state
 from proofs.chord_slope import zero_set
+from proofs.friction import lambda_peak_v
 
 OTHER_FORCE = {"chord": "secant", "secant": "chord"}
 OTHER_FRICTION = {"lambda_v": "v", "v": "lambda_v"}
@@ -151,7 +152,7 @@ def e_nonzero(ctx: CheckContext) -> Finding:
     z = zero_set(friction, force)
     other = zero_set(OTHER_FRICTION[friction], force)
     alt = zero_set(friction, OTHER_FORCE[force])
-    peak = sp.log(sp.Rational("1.2801") * sp.Rational("23.99") / sp.Rational("0.52")) / sp.Rational("23.99")
+    peak = lambda_peak_v().xreplace(braking_parameters())
     if not z.has_zeros:
         value = {"lambda_zero": None}
         status = "reproduced"
@@ -194,43 +195,6 @@ def e_nonzero(ctx: CheckContext) -> Finding:
         f"{alt_text}.")
 
 
-def envelope_figure(chord, secant):
-    """The (lambda, V_x) picture of the slope certificates: where the factors are proved
-    nonzero (green: > 0, blue: < 0), undecided boxes (red), the counterexample speeds."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.collections import PatchCollection
-    from matplotlib.patches import Rectangle
-
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
-    for ax, cert in zip(axes, (chord, secant)):
-        sc = cert.slope.certificate
-        colours = {1: "#9fd49f", -1: "#9fb8e0"}
-        for sign in (1, -1):
-            rects = [Rectangle((b.lows[0], b.lows[1]), b.highs[0] - b.lows[0],
-                               b.highs[1] - b.lows[1]) for b, s in sc.proved_boxes if s == sign]
-            ax.add_collection(PatchCollection(rects, facecolor=colours[sign],
-                                              edgecolor="none"))
-        rects = [Rectangle((b.lows[0], b.lows[1]), b.highs[0] - b.lows[0],
-                           b.highs[1] - b.lows[1]) for b in sc.undecided]
-        ax.add_collection(PatchCollection(rects, facecolor="red", edgecolor="red", lw=0.6))
-        for r in cert.slope.roots:
-            ax.plot(r.mid, r.speed, "k.", ms=5)
-        for c in cert.counterexamples:
-            ax.plot(c.roots[0].mid, float(c.state["V_x"]), "kx", ms=8)
-        ax.axvline(0.15, color="k", lw=0.6, ls=":")
-        ax.set_xlim(0, 1)
-        ax.set_ylim(0.5, 35)
-        ax.set_xlabel("lambda")
-        ax.set_title(f"{cert.sdc_force}: certified share {cert.fraction:.7f}, "
-                     f"{len(cert.counterexamples)} counterexamples", fontsize=9)
-    axes[0].set_ylabel("V_x [m/s]")
-    fig.suptitle(f"slope sign certificate ({chord.friction}); green > 0, blue < 0, red "
-                 f"undecided, x = uncontrollable states", fontsize=10)
-    return fig
-
-
 def _cex_text(cert) -> str:
     out = []
     for c in cert.counterexamples:
@@ -262,9 +226,22 @@ def controllable(ctx: CheckContext) -> Finding:
                     for k, v in cert.requirements.items() if v is not None)
     figures = []
     if ctx.report_dir is not None:
+        import matplotlib
+        matplotlib.use("Agg")
         path = ctx.save_figure(envelope_figure(by["chord"], by["secant"]), "c3_envelope")
         figures = [path] if path else []
     sec, cho = by["secant"], by["chord"]
+    e0 = initial_state()
+    lam_star = float(braking_parameters()[braking_symbols()["lambda_star"]])
+    lam0 = [lam_star + float(e) for e in e0[4:]]
+    start = next((r for r in cert.slope.roots if r.speed == float(e0[0])), None)
+    transient = ""
+    if start is not None and all(min(l0, lam_star) < start.mid < max(l0, lam_star) for l0 in lam0):
+        transient = (f" The seed's own run starts at V_x = {float(e0[0]):g} with every slip at "
+                     f"{lam0[0]:g} and drives it to lambda* = {lam_star:g}: on the way each "
+                     f"slip crosses the slope zero lambda_0(V_x) ({start.mid:.6f} at "
+                     f"{float(e0[0]):g} m/s), and the three start equal, so the transient "
+                     f"passes near the E1=E2=E3=0 family.")
     verdict = (
         f"Deploy the secant factorisation: its slope S/F_z = mu/lambda is proved in "
         f"[{sec.slope_range[0]:.4g}, {sec.slope_range[1]:.4g}] > 0 on the whole envelope, so "
@@ -290,7 +267,7 @@ def controllable(ctx: CheckContext) -> Finding:
         f"{cert.slope.certificate.boxes} boxes; total {cert.boxes} boxes in "
         f"{cert.seconds:.1f} s. States where the seed's det(M12) = 0 but another M proves "
         f"controllability: {[{k: round(v, 9) if isinstance(v, float) else v for k, v in s.items()} for s in cert.det_zero_states]}. "
-        f"Certified counterexamples ({n}): {_cex_text(cert) or 'none'}. {verdict}",
+        f"Certified counterexamples ({n}): {_cex_text(cert) or 'none'}.{transient} {verdict}",
         figures)
 
 
@@ -345,17 +322,3 @@ def stabilizable(ctx: CheckContext) -> Finding:
         f"{len(stable_cex)} of them have a stable uncontrollable mode (still stabilizable), "
         f"{len(failing)} have the eigenvalue 0 (not stabilizable, under either bias option: "
         f"the e8 row cannot move it). Factorisation {force}, friction {friction}.")
-
-
-def nominal_margins(friction: str, speeds=None) -> dict[str, np.ndarray]:
-    """Sampled evidence for the notebook: the smallest singular value of A1[0:3, 3:7]
-    along straight braking at lambda* (delta = gamma = 0), for both factorisations."""
-    from sim.braking_functions import braking_functions
-
-    speeds = np.linspace(0.5, 35, 300) if speeds is None else np.asarray(speeds, float)
-    out = {"V_x": speeds}
-    for force in ("chord", "secant"):
-        fn = braking_functions(friction, force)
-        out[force] = np.array([np.linalg.svd(fn.A1([v, 0, 0, 0, 0, 0, 0])[0:3, 3:7],
-                                             compute_uv=False)[-1] for v in speeds])
-    return out
