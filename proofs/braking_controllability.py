@@ -37,6 +37,7 @@ import sympy as sp
 
 from proofs.braking_model import IdentityProof, braking_model, sdc_identity
 from proofs.braking_parameters import braking_parameters, braking_symbols, seed_weights
+from proofs.rigorous import ArbFunction
 from proofs.symbolic_cache import disk_cache
 
 __all__ = ["MStructure", "m_structure", "Delta0Construction", "delta0_construction",
@@ -179,8 +180,11 @@ class UncontrollableFamily:
         return "=".join(f"E{k + 1}" for k in self.zero_slopes) + "=0"
 
 
-def _positive_at_seed(expr) -> bool | None:
-    return sp.nsimplify(expr).xreplace(braking_parameters()).is_positive
+def _positive_at_seed(expr) -> bool:
+    """``expr > 0`` with the seed's parameters, decided by an arb enclosure (a constant
+    whose enclosure straddles 0 counts as not positive)."""
+    value = sp.sympify(expr).xreplace(braking_parameters())
+    return bool(ArbFunction(value, ())([]) > 0)
 
 
 @cache
@@ -230,8 +234,7 @@ def _family(model, zero, w, sol, s) -> UncontrollableFamily:
     # exact at the seed's parameters (the radicals of the conditions simplify there)
     residual = (w7 * pencil).xreplace(sub).xreplace(braking_parameters()).applyfunc(
         lambda x: sp.radsimp(sp.cancel(x)))
-    neg = _positive_at_seed(-eig)
-    return UncontrollableFamily(zero, w7, eig, cond, residual, bool(neg))
+    return UncontrollableFamily(zero, w7, eig, cond, residual, _positive_at_seed(-eig))
 
 
 @dataclass(frozen=True)

@@ -219,15 +219,31 @@ def _requirements(friction: str, sdc_force: str, factors: dict) -> dict:
 
 
 def replay_counterexample(friction: str, sdc_force: str, family_name: str,
-                          state: dict, dps: int = 50) -> float:
-    r"""Upper bound of :math:`\max_j |(w^T[A_1 - sI, G_1])_j|` at ``state``, in arb at
-    ``dps`` digits, with the family's :math:`w, s` and the explicit model."""
+                          state: dict, dps: int = 50, bias: str = "cancel") -> float:
+    r"""Upper bound of the largest entry of the PBH residual at ``state``, in arb at
+    ``dps`` digits, with the family's :math:`w, s` and the explicit model.
+
+    ``cancel``: :math:`w^T[A_1 - sI, G_1]`.  ``augment``: the pair
+    :math:`(A, B)` of the extra state :math:`e_8` (at :math:`e_8 = 1`), with the left
+    vector :math:`[w, w_8]`, :math:`w_8 = w^Tb/(e_8(k_1 + s))`: the mode stays
+    uncontrollable in the augmented pair.
+    """
     model = braking_model(friction, sdc_force)
     fam = next(f for f in uncontrollable_families(friction, sdc_force) if f.name == family_name)
     sub = {s: sp.nsimplify(state[str(s)]) if isinstance(state[str(s)], float)
            else state[str(s)] for s in model.states}
-    pencil = sp.Matrix.hstack(model.A1 - fam.eigenvalue * sp.eye(7), model.G1)
-    row = (fam.w * pencil).xreplace(braking_parameters())
+    s = fam.eigenvalue
+    if bias == "cancel":
+        row = fam.w * sp.Matrix.hstack(model.A1 - s * sp.eye(7), model.G1)
+    elif bias == "augment":
+        k1 = braking_symbols()["k_1"]
+        w8 = (fam.w * model.b)[0, 0] / (model.e8 * (k1 + s))
+        row = sp.Matrix.hstack(fam.w, sp.Matrix([[w8]])) * sp.Matrix.hstack(
+            model.A_aug - s * sp.eye(8), model.B_aug)
+        sub[model.e8] = sp.Integer(1)
+    else:
+        raise ValueError(f"unknown bias option {bias!r}")
+    row = row.xreplace(braking_parameters())
     worst = 0.0
     with flint.ctx.workdps(dps + 10):
         for entry in row:

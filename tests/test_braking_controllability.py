@@ -140,9 +140,13 @@ def _scaled_ctrb(A, B):
                       for k in range(0, C.shape[1], m)])
 
 
-def ctrb_rank(fn, x, rtol=1e-8) -> int:
-    s = np.linalg.svd(_scaled_ctrb(*fn.pair(x)), compute_uv=False)
+def ctrb_rank_of(A, B, rtol=1e-8) -> int:
+    s = np.linalg.svd(_scaled_ctrb(A, B), compute_uv=False)
     return int((s > rtol * s[0]).sum())
+
+
+def ctrb_rank(fn, x, rtol=1e-8) -> int:
+    return ctrb_rank_of(*fn.pair(x), rtol=rtol)
 
 
 @pytest.fixture(scope="module")
@@ -197,6 +201,9 @@ def test_uncontrollable_at_the_target_slip_at_v_critical():
     fn = braking_functions("lambda_v", "chord")
     x = np.array([vc, 0, 0, 0, 0, 0, 0.0])
     assert ctrb_rank(fn, x) == 6
+    # bias = augment: e8 is never controllable (its B row is 0, its mode -k1 is stable);
+    # here the V_x mode is lost as well
+    assert ctrb_rank_of(*fn.pair(np.r_[x, 1.0], "augment")) == 6
     A, B = fn.pair(x)
     assert np.abs(A[0]).max() < 1e-12 * np.abs(A).max()  # the V_x row vanishes
     Q, R = (np.array(m, dtype=float) for m in seed_weights())
@@ -204,5 +211,6 @@ def test_uncontrollable_at_the_target_slip_at_v_critical():
     assert max(poles.real) > -1e-12 and np.linalg.eigvalsh(P).max() > 1e12  # blows up
     secant = braking_functions("lambda_v", "secant")
     assert ctrb_rank(secant, x) == 7
+    assert ctrb_rank_of(*secant.pair(np.r_[x, 1.0], "augment")) == 7
     P, poles, _ = control.care(*secant.pair(x), Q, R)
     assert max(poles.real) < -1e-5 and 0 < np.linalg.eigvalsh((P + P.T) / 2).min()

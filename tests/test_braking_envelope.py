@@ -108,6 +108,8 @@ def test_counterexamples_are_replayed(chord):
     for c in chord.counterexamples:
         # 50 digits: the PBH witness annihilates [A1 - sI, G1] at the state
         assert replay_counterexample("lambda_v", "chord", c.family, c.state) < 1e-45
+        assert replay_counterexample("lambda_v", "chord", c.family, c.state,
+                                     bias="augment") < 1e-45
         x = np.array([float(v) for v in c.state.values()])
         assert 0.5 <= x[0] <= 35 and abs(x[3]) <= 0.2
         assert all(0 <= LAM_STAR + e <= 1 for e in x[4:])

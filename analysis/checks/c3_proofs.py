@@ -9,7 +9,7 @@ from analysis.braking_figures import envelope_figure
 from analysis.claims_table import CLAIMS
 from analysis.ledger import CheckContext, Finding, check
 from proofs.braking_controllability import chapter3_symbolic, seed_bracket_delta0
-from proofs.braking_envelope import envelope_certificate
+from proofs.braking_envelope import envelope_certificate, replay_counterexample
 from proofs.braking_model import WHEELS, braking_model
 from proofs.braking_parameters import braking_parameters, braking_symbols, initial_state
 from proofs.chord_slope import zero_set
@@ -167,7 +167,8 @@ def e_nonzero(ctx: CheckContext) -> Finding:
             value["v_critical"] = sum(z.v_critical) / 2
         status = "gap"
         cert = z.certificate
-        what = (f"E_alpha = F_z,alpha D(lambda_alpha, V_x) and D vanishes: sign certificate over "
+        what = (f"(lambda_zero is the zero at V_x = 30 m/s, the seed's initial speed.) "
+                f"E_alpha = F_z,alpha D(lambda_alpha, V_x) and D vanishes: sign certificate over "
                 f"[0, 1] x [0.5, 35] proves D > 0 / < 0 on {cert.certified_fraction:.6f} of the "
                 f"box ({cert.boxes} boxes), D(0, V) > 0 > D(1, V) for every speed, and "
                 f"dD/dlambda < 0 on every undecided box ({'proved' if z.decreasing else 'NOT proved'}), "
@@ -308,6 +309,13 @@ def stabilizable(ctx: CheckContext) -> Finding:
            f"candidate unobservable mode is e8, observable iff b != 0, and b_1 (V_x row) "
            f"< 0 is {'proved' if b_ok else 'NOT proved'} on the envelope")
     stable_cex = [c for c in cert.counterexamples if c.stabilizable]
+    augmented = ""
+    if failing:
+        worst = max(replay_counterexample(friction, force, c.family, c.state, bias="augment")
+                    for c in failing)
+        augmented = (f"The augmented pair (bias = augment) keeps these modes: the left vector "
+                     f"[w, w b/(e8 (k1 + s))] annihilates [A - sI, B] (replay <= {worst:.1e} "
+                     f"at 50 digits).")
     return Finding(
         value, status,
         "symbolic block structure (PBH) + arb sign certificate of b_1; stabilizability at the "
@@ -320,5 +328,5 @@ def stabilizable(ctx: CheckContext) -> Finding:
         + f"{obs}. The implication holds, but its premise fails on the envelope "
         f"({len(cert.counterexamples)} uncontrollable states, C3.controllable): "
         f"{len(stable_cex)} of them have a stable uncontrollable mode (still stabilizable), "
-        f"{len(failing)} have the eigenvalue 0 (not stabilizable, under either bias option: "
-        f"the e8 row cannot move it). Factorisation {force}, friction {friction}.")
+        f"{len(failing)} have the eigenvalue 0 (not stabilizable). {augmented} Factorisation "
+        f"{force}, friction {friction}.")
