@@ -11,11 +11,9 @@ process).
 
 Examples
 --------
->>> @disk_cache("proofs.options")
-... def square(x):
-...     return x * x
->>> square(3)
-9
+>>> key = cache_key("proofs.example", ("proofs.options",), (3,))
+>>> len(key), key == cache_key("proofs.example", ("proofs.options",), (4,))
+(64, False)
 """
 from __future__ import annotations
 
