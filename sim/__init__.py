@@ -9,5 +9,10 @@ from __future__ import annotations
 from sim.side_slip import SideSlipRun as SideSlipRun
 from sim.side_slip import beta_closed_form as beta_closed_form
 from sim.side_slip import simulate_side_slip as simulate_side_slip
+from sim.yaw_closed_loop import ClosedLoopConfig as ClosedLoopConfig
+from sim.yaw_closed_loop import simulate as simulate
+from sim.yaw_faults import Fault as Fault
+from sim.yaw_scenarios import SCENARIOS as SCENARIOS
 
-__all__ = ["SideSlipRun", "beta_closed_form", "simulate_side_slip"]
+__all__ = ["SideSlipRun", "beta_closed_form", "simulate_side_slip", "ClosedLoopConfig",
+           "simulate", "Fault", "SCENARIOS"]

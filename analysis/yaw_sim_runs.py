@@ -1,0 +1,69 @@
+"""Cached chapter-4 closed-loop runs, keyed by scenario, scheme and the yaw options.
+
+Every C4.sim.* check, the calibration study and the notebook ask for runs here, so a
+process integrates each (scenario, scheme, tyre_units, mz_form, rho) once.
+
+Examples
+--------
+>>> from proofs.options import default_interpretation
+>>> key = RunKey.of(default_interpretation(), "one_fault", "RSMC")
+>>> key.rho, key.tyre_units
+(7.0, 'percent_degree')
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from functools import cache
+
+from proofs.options import Interpretation
+from sim.yaw_closed_loop import ClosedLoopConfig, simulate
+from sim.yaw_run import ClosedLoopRun
+from sim.yaw_scenarios import SCENARIOS
+
+__all__ = ["RunKey", "closed_loop_run", "run_for", "REFINEMENT"]
+
+#: tolerance divisor of the convergence runs (rtol 1e-8 -> 1e-10)
+REFINEMENT = 100.0
+
+
+@dataclass(frozen=True)
+class RunKey:
+    """What determines a run: the scenario's name, the scheme and the yaw options."""
+
+    scenario: str
+    scheme: str
+    tyre_units: str
+    mz_form: str
+    rho: float
+
+    @classmethod
+    def of(cls, interpretation: Interpretation, scenario: str, scheme: str) -> "RunKey":
+        yaw = interpretation["yaw"]
+        return cls(scenario, scheme, yaw["tyre_units"], yaw["mz_form"], float(yaw["rho"]))
+
+    def with_rho(self, rho: float) -> "RunKey":
+        return replace(self, rho=float(rho))
+
+    def config(self, refine: float = 1.0, record: bool = True) -> ClosedLoopConfig:
+        base = ClosedLoopConfig(scheme=self.scheme, rho=self.rho, tyre_units=self.tyre_units,
+                                mz_form=self.mz_form)
+        if not record:  # only the segment ends: final values and events
+            base = replace(base, dt_record=base.t_end)
+        return base.refined(refine) if refine != 1.0 else base
+
+
+@cache
+def closed_loop_run(key: RunKey, refine: float = 1.0, record: bool = True) -> ClosedLoopRun:
+    """The run of ``key`` (tolerances divided by ``refine``), cached for the process."""
+    return simulate(SCENARIOS[key.scenario].faults, key.config(refine, record))
+
+
+def run_for(interpretation: Interpretation, scenario: str, scheme: str,
+            refine: float = 1.0) -> ClosedLoopRun:
+    """The run of a scenario and scheme under an interpretation.
+
+    Recorded on the full grid at the default tolerances; a refined run (``refine`` > 1,
+    for convergence checks) records only its segment ends, final values and events.
+    """
+    return closed_loop_run(RunKey.of(interpretation, scenario, scheme), refine,
+                           record=refine == 1.0)

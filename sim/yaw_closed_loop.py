@@ -1,0 +1,303 @@
+r"""The chapter-4 closed loop: 7-DOF vehicle, reference filter, SMC or RSMC, observer, alarms.
+
+State :math:`z = [V, \beta, \gamma, \omega_{1..4}, \gamma_d, \zeta_{1..4}]` (12): the model
+of :mod:`proofs.yaw_model`, the filter (4.8) and the observer (4.27).  At every instant
+
+* :math:`e = \gamma - \gamma_d`, :math:`\dot e = \dot\gamma - \dot\gamma_d`,
+  :math:`\sigma = \dot e + k_2e` (4.21)-(4.22), with the measured γ̇ (it contains the
+  disturbance integral D: all states are measured, §4.2.3);
+* the law (4.24) with sat(σ/ε) (:func:`sim.rsmc_control.rsmc_control`) commands the
+  healthy set H; before any alarm H = {1, 2, 3, 4} for both schemes; the SMC keeps it;
+  the RSMC moves a wheel to F at its alarm, stops commanding it (T_cmd = 0) and uses
+  the diagnosis :math:`\hat u_F = T_{F,cmd} - aJ_wr_F` (§4.2.3);
+* the actuators deliver :math:`T_{act} = \kappa T_{cmd}` (:mod:`sim.yaw_faults`); the
+  vehicle gets :math:`T_{act}` and γ̇ + D(t) (:func:`sim.yaw_functions.YawFunctions.dynamics`);
+* the observer uses the commanded torque,
+  :math:`\dot\zeta_i = (R_wf_{xi} - T_{i,cmd})/J_w + a(\omega_i - \zeta_i)`, where
+  :math:`R_wf_{xi}/J_w = \dot\omega_i + T_{i,act}/J_w` is (4.2) itself; :math:`r = \omega - \zeta`.
+
+Integration: LSODA (stiff/non-stiff switching; the filter pole is −1/τ = −1000 and the
+wheels' about −500) with rtol = atol = 1e-8, restarted at the corners of the right-hand side
+(t = 1, 5 of δ, every fault onset) and at each alarm, which is an integration event
+(|r_i| = 1).  A run stops early, with a recorded :class:`Stop`, when the state or its
+derivative is not finite, when V falls to :data:`V_MIN`, when
+:math:`\|G_H\| \le` :data:`G_H_MIN_RATIO` :math:`\cdot\|G(x_0)\|/2`, x0 the seed's (the
+pseudo-inverse is numerically singular: the law's gain :math:`1/\|G_H\|` is 10³ times
+its value at the start), when no healthy actuator is left, or when the integrator fails.
+
+Examples
+--------
+>>> from sim.yaw_faults import Fault
+>>> run = simulate((Fault(4, 2.5),), ClosedLoopConfig(scheme="RSMC", t_end=3.0))
+>>> run.stop.kind, sorted(run.alarms)
+('completed', [4])
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Sequence
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from proofs.yaw_parameters import yaw_parameters, yaw_symbols
+from proofs.yaw_reldeg import REFERENCE_STATE
+from sim.rsmc_control import rsmc_control, seed_gains
+from sim.yaw_faults import Fault, fault_gains, fault_times, validate_faults
+from sim.yaw_functions import yaw_functions
+from sim.yaw_loop_functions import loop_functions
+from sim.yaw_reference import reference_signals
+from sim.yaw_run import SIGNALS, ClosedLoopRun, Stop
+
+__all__ = ["ClosedLoopConfig", "simulate", "initial_state", "singular_threshold", "V_MIN",
+           "G_H_MIN_RATIO",
+           "STEERING_CORNERS", "ALARM_THRESHOLD"]
+
+#: corners of δ(t) (§4.3): the right-hand side is not smooth there
+STEERING_CORNERS = (1.0, 5.0)
+#: the alarm fires when |r_i| exceeds this (§4.3)
+ALARM_THRESHOLD = 1.0
+#: V (m/s) at which a run is stopped: (4.6) and the β equation divide by V
+V_MIN = 1.0
+#: ‖G_H‖ below this share of ‖G(x0)‖/2 (one wheel's |g| at x0) stops a run as singular
+G_H_MIN_RATIO = 1e-3
+SCHEMES = ("RSMC", "SMC")
+WHEELS = (1, 2, 3, 4)
+
+
+@dataclass(frozen=True)
+class ClosedLoopConfig:
+    """Everything but the faults that defines a run (hashable: a cache key).
+
+    ``scheme`` ``RSMC`` or ``SMC``; ``rho`` the switching gain of (4.24) (option
+    ``yaw.rho``); ``tyre_units``, ``mz_form`` the model options; ``disturbance`` whether
+    d of §4.3 acts; ``dt_record`` the recording grid (s, plus every segment's ends).
+    """
+
+    scheme: str = "RSMC"
+    rho: float = 7.0
+    tyre_units: str = "percent_degree"
+    mz_form: str = "physical"
+    disturbance: bool = True
+    t_end: float = 10.0
+    rtol: float = 1e-8
+    atol: float = 1e-8
+    method: str = "LSODA"
+    dt_record: float = 5e-3
+
+    def __post_init__(self):
+        if self.scheme not in SCHEMES:
+            raise ValueError(f"scheme must be one of {SCHEMES}, got {self.scheme!r}")
+
+    def refined(self, factor: float = 100.0) -> "ClosedLoopConfig":
+        """The same run with both tolerances divided by ``factor`` (convergence checks)."""
+        return replace(self, rtol=self.rtol / factor, atol=self.atol / factor)
+
+
+def initial_state() -> tuple[float, ...]:
+    """z(0): x(0) of §4.3, γd(0) = 0 (δ = 0 before t = 1), ζ(0) = ω(0)."""
+    x0 = [float(v) for v in REFERENCE_STATE]
+    return tuple(x0 + [0.0] + x0[3:])
+
+
+class _Diverged(Exception):
+    """Raised inside the integration; becomes the run's :class:`Stop` at time ``t``."""
+
+    def __init__(self, kind: str, t: float, message: str):
+        super().__init__(message)
+        self.kind, self.t = kind, float(t)
+
+
+class _Loop:
+    """The closed loop in one mode (healthy set), as right-hand side and recorder."""
+
+    def __init__(self, config: ClosedLoopConfig, faults: tuple[Fault, ...],
+                 healthy: tuple[int, ...], segment: tuple[float, float]):
+        p, s = yaw_parameters(), yaw_symbols()
+        self.loop = loop_functions(config.tyre_units, config.mz_form)
+        self.sig = reference_signals()
+        self.law = rsmc_control(healthy)
+        self.healthy = healthy
+        self.faulty = tuple(i for i in WHEELS if i not in healthy)
+        self.config = config
+        # segments run between corners: on each, δ is one smooth piece and the fault
+        # gains are constant (their values inside the segment also hold at its ends)
+        inside = (segment[0] + segment[1]) / 2
+        self.delta, self.delta_dot = self.sig.steering_piece(inside)
+        self.gains = fault_gains(faults, inside)
+        gains = seed_gains()
+        self.k_2, self.eta, self.epsilon = gains["k_2"], gains["eta"], gains["epsilon"]
+        self.J_w, self.a = float(p[s["J_w"]]), float(p[s["a_obs"]])
+        self.dist = 1.0 if config.disturbance else 0.0
+
+    def evaluate(self, t: float, z: Sequence[float], record: bool = False):
+        sig = self.sig
+        z = z.tolist() if isinstance(z, np.ndarray) else list(z)  # floats index faster
+        x = z[:7]
+        delta, delta_dot = self.delta(t), self.delta_dot(t)
+        d, D = self.dist * sig.d(t), self.dist * sig.D(t)
+        free, phi, G, damping = self.loop.evaluate(x, delta, delta_dot)
+        free[2] += D  # γ̇ = F_γ + D; V̇, β̇, γ̇ have no u
+        gd_dot, gd_ddot = sig.filter_rates(V=x[0], V_dot=free[0], delta=delta,
+                                           delta_dot=delta_dot, gamma_d=z[7])
+        e = x[2] - z[7]
+        e_dot = free[2] - gd_dot
+        sigma = e_dot + self.k_2 * e
+        r = [x[3 + k] - z[8 + k] for k in range(4)]
+        u_hat = [0.0] * 4
+        for i in self.faulty:  # no longer commanded: T_cmd = 0, diagnosis (4.27)
+            u_hat[i - 1] = -self.a * self.J_w * r[i - 1]
+        u_H = self.law(phi=phi, G=G, u_hat=u_hat, gamma_dd_d=gd_ddot, e_dot=e_dot,
+                       sigma=sigma, rho=self.config.rho)
+        T_cmd = [0.0] * 4
+        for i, value in zip(self.healthy, u_H):
+            T_cmd[i - 1] = float(value)
+        T_act = [k * T for k, T in zip(self.gains, T_cmd)]
+        x_dot = self.loop.with_torques(free, T_act)
+        zeta_dot = [x_dot[3 + k] + (T_act[k] - T_cmd[k]) / self.J_w + self.a * r[k]
+                    for k in range(4)]
+        out = x_dot + [gd_dot] + zeta_dot
+        if not math.isfinite(sum(out)):  # NaN or inf anywhere makes the sum non-finite
+            raise _Diverged("non_finite", t,
+                            f"non-finite right-hand side at t = {t:.6g} "
+                            f"(state {np.array2string(np.asarray(z), precision=4)})")
+        if not record:
+            return out
+        gamma_ddot = phi + sum(g * T for g, T in zip(G, T_act)) + d + damping * D
+        sigma_dot = gamma_ddot - gd_ddot + self.k_2 * e_dot
+        sat = max(-1.0, min(1.0, sigma / self.epsilon))
+        G_H = [G[i - 1] for i in self.healthy]
+        row = [x_dot[0], delta, d, D, gd_dot, gd_ddot, e, e_dot, sigma, sigma_dot,
+               sigma_dot + (self.config.rho + self.eta) * sat, phi, damping,
+               math.sqrt(sum(g * g for g in G_H)), *G, *T_cmd, *T_act, *r, *u_hat]
+        return out, row
+
+    def rhs(self, t, z):
+        try:
+            return self.evaluate(t, z)
+        except (ZeroDivisionError, OverflowError, ValueError) as exc:  # math-module errors
+            raise _Diverged("non_finite", t, f"{type(exc).__name__} ({exc}) in the "
+                                             f"right-hand side at t = {t:.6g}") from exc
+
+
+@dataclass
+class _Recorder:
+    t: list = field(default_factory=list)
+    z: list = field(default_factory=list)
+    rows: list = field(default_factory=list)
+    healthy: list = field(default_factory=list)
+
+    def add(self, loop: _Loop, times, states):
+        for k, tk in enumerate(times):
+            _, row = loop.evaluate(tk, states[:, k], record=True)
+            self.t.append(tk)
+            self.z.append(states[:, k])
+            self.rows.append(row)
+            self.healthy.append([i in loop.healthy for i in WHEELS])
+
+
+def _events(loop: _Loop, alarmed: set[int], g_min: float):
+    out, names = [], []
+    for i in WHEELS:
+        if i in alarmed:
+            continue
+        ev = (lambda i: lambda t, z: abs(z[2 + i] - z[7 + i]) - ALARM_THRESHOLD)(i)
+        ev.terminal, ev.direction = True, 1
+        out.append(ev)
+        names.append(("alarm", i))
+    speed = lambda t, z: z[0] - V_MIN  # noqa: E731
+    speed.terminal, speed.direction = True, -1
+    G_of, healthy = loop.loop.G, loop.healthy
+
+    def singular(t, z):
+        try:
+            G = G_of(z[:7].tolist(), loop.delta(t))
+        except (ZeroDivisionError, OverflowError, ValueError) as exc:
+            raise _Diverged("non_finite", t,
+                            f"{type(exc).__name__} ({exc}) in G at t = {t:.6g}") from exc
+        return math.sqrt(sum(G[i - 1] ** 2 for i in healthy)) - g_min
+    singular.terminal, singular.direction = True, -1
+    return out + [speed, singular], names + [("V_to_zero", 0), ("singular_G_H", 0)]
+
+
+def singular_threshold(tyre_units: str, mz_form: str) -> float:
+    """‖G_H‖ at which a run stops: :data:`G_H_MIN_RATIO` ‖G(x0)‖/2 at the seed's x(0)."""
+    G = loop_functions(tyre_units, mz_form).G(list(initial_state()[:7]), 0.0)
+    return G_H_MIN_RATIO * math.hypot(*G) / 2
+
+
+def simulate(faults: Sequence[Fault], config: ClosedLoopConfig = ClosedLoopConfig(),
+             z0: Sequence[float] | None = None) -> ClosedLoopRun:
+    """Integrate the closed loop from z0 (default :func:`initial_state`) to ``t_end``.
+
+    Returns a :class:`sim.yaw_run.ClosedLoopRun` with the states and every signal on the
+    recording grid, the alarm times and why the run stopped.
+    """
+    faults = validate_faults(faults)
+    z = np.array(initial_state() if z0 is None else z0, dtype=float)
+    t_end = config.t_end
+    corners = sorted({*STEERING_CORNERS, *fault_times(faults), t_end})
+    corners = [c for c in corners if 0 < c <= t_end]
+    grid = np.linspace(0.0, t_end, int(round(t_end / config.dt_record)) + 1)
+    g_min = singular_threshold(config.tyre_units, config.mz_form)
+    healthy, alarms, switches = WHEELS, {}, []
+    rec, nfev, t = _Recorder(), 0, 0.0
+    stop = Stop("completed", t_end, "reached t_end")
+    while t < t_end:
+        if not np.all(np.isfinite(z)):
+            stop = Stop("non_finite", t, f"non-finite state at t = {t:.6g}: {z}")
+            break
+        hi = next(c for c in corners if c > t)
+        loop = _Loop(config, faults, healthy, (t, hi))
+        events, names = _events(loop, set(alarms), g_min)
+        times = np.concatenate([[t], grid[(grid > t) & (grid < hi)], [hi]])
+        try:
+            sol = solve_ivp(loop.rhs, (t, hi), z, method=config.method, t_eval=times,
+                            events=events, rtol=config.rtol, atol=config.atol)
+        except _Diverged as exc:
+            stop = Stop(exc.kind, exc.t, str(exc))  # the segment's samples are lost
+            break
+        nfev += sol.nfev
+        seg_t, seg_z = sol.t, sol.y
+        fired = [(float(te[0]), names[k], ye[0]) for k, (te, ye)
+                 in enumerate(zip(sol.t_events, sol.y_events)) if len(te)]
+        if fired:
+            te, _, ze = min(fired, key=lambda f: f[0])
+            seg_t, seg_z = np.append(seg_t, te), np.column_stack([seg_z, ze])
+        rec.add(loop, seg_t, seg_z)
+        if sol.status == -1:
+            stop = Stop("integrator", float(seg_t[-1]), f"integrator failed: {sol.message}")
+            break
+        if not fired:
+            t, z = hi, sol.y[:, -1]
+            continue
+        t = min(f[0] for f in fired)
+        z = next(f[2] for f in fired if f[0] == t)
+        ends = [f for f in fired if f[0] == t and f[1][0] != "alarm"]
+        for f in fired:
+            if f[0] == t and f[1][0] == "alarm":
+                alarms[f[1][1]] = t
+        if ends:
+            kind = ends[0][1][0]
+            stop = Stop(kind, t, _stop_message(kind, t, z, healthy, config))
+            break
+        if config.scheme == "RSMC":
+            new = tuple(i for i in healthy if i not in alarms)
+            if not new:
+                stop = Stop("no_healthy", t, f"every actuator alarmed by t = {t:.6g} s (k = 0)")
+                break
+            if new != healthy:
+                switches.append((t, new))
+            healthy = new
+    return ClosedLoopRun.from_records(rec.t, rec.z, rec.rows, rec.healthy, SIGNALS, config,
+                                      faults, dict(alarms), tuple(switches), stop, nfev)
+
+
+def _stop_message(kind: str, t: float, z, healthy, config: ClosedLoopConfig) -> str:
+    if kind == "V_to_zero":
+        return f"V fell to {V_MIN:g} m/s at t = {t:.6g} s"
+    slips = ", ".join(f"{lam:.4f}" for lam in yaw_functions(config.tyre_units, config.mz_form)
+                      .slip(z[:7]))
+    return (f"G_H of H = {set(healthy)} numerically singular (||G_H|| <= {G_H_MIN_RATIO:g} "
+            f"x |g(x0)|) at t = {t:.6g} s; wheel slips {slips}")
