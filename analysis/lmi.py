@@ -19,12 +19,13 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Sequence
 
 import numpy as np
 
-__all__ = ["LMIResult", "common_lyapunov", "stabilizability_margin", "PeakBound",
-           "peak_bound"]
+__all__ = ["LMIResult", "common_lyapunov", "convex_combination_witness",
+           "stabilizability_margin", "PeakBound", "peak_bound"]
 
 _SOLVERS = ("CLARABEL", "SCS")
 
@@ -102,6 +103,15 @@ def _bisect(feasible, lo: float, hi: float, iters: int) -> tuple[float | None, o
     return best_alpha, best
 
 
+def _accept(status: str, failures: list[str]) -> bool:
+    import cvxpy as cp
+
+    if status.startswith("failed"):
+        failures.append(status)
+        return False
+    return status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE)
+
+
 def common_lyapunov(matrices: Sequence[np.ndarray], iters: int = 30,
                     tol: float = 1e-7) -> LMIResult:
     r"""Common quadratic Lyapunov function with the largest common decay rate.
@@ -109,7 +119,8 @@ def common_lyapunov(matrices: Sequence[np.ndarray], iters: int = 30,
     Finds :math:`P \succeq I` with :math:`A_i^T P + P A_i \preceq -2\alpha P` for every
     :math:`A_i`, maximising α by bisection (for fixed α the constraints are LMIs in P;
     :math:`P \succeq I` fixes the scale).  Then :math:`V = x^T P x` decays at least at
-    rate α along every :math:`\dot x = A_i x` and every switching among them.
+    rate α along every :math:`\dot x = A_i x` and every switching among them.  The
+    problem is compiled once with α as a cvxpy parameter (DPP) and re-solved.
     """
     import cvxpy as cp
 
@@ -120,18 +131,16 @@ def common_lyapunov(matrices: Sequence[np.ndarray], iters: int = 30,
         return LMIResult("infeasible", None, None, None, None,
                          "a matrix of the family is not Hurwitz: no common decay")
     lo, hi = 0.0, spectral  # alpha = 0 with the strict tolerance: V merely decreases
-    failures = []
+    failures: list[str] = []
+    P = cp.Variable((n, n), symmetric=True)
+    alpha_p = cp.Parameter()
+    cons = [P >> np.eye(n)]
+    cons += [_sym(A.T @ P + P @ A + 2 * alpha_p * P) << -tol * np.eye(n) for A in mats]
+    prob = cp.Problem(cp.Minimize(0), cons)
 
     def feasible(alpha):
-        P = cp.Variable((n, n), symmetric=True)
-        cons = [P >> np.eye(n)]
-        cons += [_sym(A.T @ P + P @ A + 2 * alpha * P) << -tol * np.eye(n) for A in mats]
-        prob = cp.Problem(cp.Minimize(cp.trace(P) * 0), cons)
-        status = _solve(prob)
-        if status.startswith("failed"):
-            failures.append(status)
-            return None
-        if status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
+        alpha_p.value = alpha
+        if not _accept(_solve(prob), failures):
             return None
         Pv = _sym(P.value)
         margin = max(np.linalg.eigvalsh(_sym(A.T @ Pv + Pv @ A + 2 * alpha * Pv)).max()
@@ -151,6 +160,41 @@ def common_lyapunov(matrices: Sequence[np.ndarray], iters: int = 30,
                      f"[{lo:.3g}, {hi:.3g}]")
 
 
+def convex_combination_witness(matrices: Sequence[np.ndarray], thetas: int = 19
+                               ) -> tuple[float, int, int, float]:
+    r"""Search for an unstable convex combination :math:`\theta A_i + (1-\theta)A_j`.
+
+    If a common P exists, :math:`A_i^TP + PA_i \prec 0` for all i makes every convex
+    combination Hurwitz; one unstable combination therefore *proves* that no common
+    quadratic Lyapunov function exists (up to the floating-point eigenvalue, whose
+    value is returned so its margin can be judged).  Returns the largest real part
+    found and ``(i, j, theta)``.
+    """
+    mats = np.asarray(matrices, dtype=float)
+    i, j = np.triu_indices(len(mats), k=1)
+    best = (-np.inf, -1, -1, 0.0)
+    for theta in np.linspace(0, 1, thetas + 2)[1:-1]:
+        combo = theta * mats[i] + (1 - theta) * mats[j]
+        worst = np.linalg.eigvals(combo).real.max(axis=1)
+        k = int(np.argmax(worst))
+        if worst[k] > best[0]:
+            best = (float(worst[k]), int(i[k]), int(j[k]), float(theta))
+    return best
+
+
+@lru_cache(maxsize=8)
+def _margin_problem(n: int, tol: float):
+    """The margin LMI compiled once per size, with A, BB^T and α as parameters."""
+    import cvxpy as cp
+
+    P = cp.Variable((n, n), symmetric=True)
+    A = cp.Parameter((n, n))
+    BBt = cp.Parameter((n, n), symmetric=True)
+    alpha = cp.Parameter()
+    cons = [P >> np.eye(n), _sym(A @ P + P @ A.T - BBt + 2 * alpha * P) << -tol * np.eye(n)]
+    return cp.Problem(cp.Minimize(0), cons), P, A, BBt, alpha
+
+
 def stabilizability_margin(A: np.ndarray, B: np.ndarray, iters: int = 30,
                            tol: float = 1e-7) -> LMIResult:
     r"""Stabilizability margin of (A, B).
@@ -160,29 +204,25 @@ def stabilizability_margin(A: np.ndarray, B: np.ndarray, iters: int = 30,
 
     With :math:`K = -\tfrac12 B^T P^{-1}`, :math:`A + BK` then has every eigenvalue with
     real part ≤ −α, so α* > 0 certifies stabilizability.  The normalisation
-    :math:`P \succeq I` (the input matrix is not rescaled) makes α* finite and
-    continuous in (A, B): near an uncontrollable point it tends to the decay rate of
-    the uncontrollable mode instead of jumping like a rank test.
+    :math:`P \succeq I` bounds the gain (:math:`\|K\| \le \|B\|/2`), which makes α*
+    finite and continuous in (A, B): near an uncontrollable point it tends to the decay
+    rate of the uncontrollable mode instead of jumping like a rank test.  It is not
+    scale-invariant: pass the pair in meaningful units.
     """
-    import cvxpy as cp
-
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
     n = A.shape[0]
-    BBt = B @ B.T
+    prob, P, A_p, BBt_p, alpha_p = _margin_problem(n, tol)
+    A_p.value = A
+    BBt = _sym(B @ B.T)
+    BBt_p.value = BBt
     lo = -np.linalg.eigvals(A).real.max() - 1.0
     hi = lo + 2.0
-    failures = []
+    failures: list[str] = []
 
     def feasible(alpha):
-        P = cp.Variable((n, n), symmetric=True)
-        cons = [P >> np.eye(n),
-                _sym(A @ P + P @ A.T - BBt + 2 * alpha * P) << -tol * np.eye(n)]
-        status = _solve(cp.Problem(cp.Minimize(0), cons))
-        if status.startswith("failed"):
-            failures.append(status)
-            return None
-        if status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
+        alpha_p.value = alpha
+        if not _accept(_solve(prob), failures):
             return None
         Pv = _sym(P.value)
         margin = np.linalg.eigvalsh(_sym(A @ Pv + Pv @ A.T - BBt + 2 * alpha * Pv)).max()

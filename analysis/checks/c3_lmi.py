@@ -1,0 +1,91 @@
+"""C3.lmi.common_lyapunov: do the frozen SDRE loops of the braking model share a
+quadratic Lyapunov function over the envelope?  (LMI with cvxpy; sampled envelope.)"""
+from __future__ import annotations
+
+from functools import cache
+
+import numpy as np
+
+from analysis.ledger import CheckContext, Finding, check
+from analysis.lmi import common_lyapunov, convex_combination_witness
+from proofs.braking_parameters import ENVELOPE, braking_parameters, braking_symbols, seed_weights
+from sim.braking_functions import braking_functions
+
+#: Sobol sample of (Vx, delta, lambda_f, lambda_rr, lambda_rl), 2**7 - 1 points
+SAMPLE_LOG2 = 7
+
+
+def envelope_sample(log2: int = SAMPLE_LOG2) -> np.ndarray:
+    """Deterministic (unscrambled Sobol) states e1 over the envelope, Vy = gamma = 0."""
+    from scipy.stats import qmc
+
+    lam_star = float(braking_parameters()[braking_symbols()["lambda_star"]])
+    (v_lo, v_hi), (d_lo, d_hi), (l_lo, l_hi) = (ENVELOPE[k] for k in ("V_x", "delta", "lambda"))
+    unit = qmc.Sobol(5, scramble=False).random_base2(log2)[1:]  # drop the corner point
+    lo = np.array([v_lo, d_lo, l_lo, l_lo, l_lo])
+    hi = np.array([v_hi, d_hi, l_hi, l_hi, l_hi])
+    pts = lo + unit * (hi - lo)
+    zeros = np.zeros(len(pts))
+    return np.column_stack([pts[:, 0], zeros, zeros, pts[:, 1], pts[:, 2:] - lam_star])
+
+
+@cache
+def frozen_loops(friction_velocity: str, sdc_force: str, bias: str
+                 ) -> tuple[list[np.ndarray], list[str]]:
+    """Closed-loop matrices A - B R^-1 B' P at the sample (python-control ``care``)."""
+    import control
+
+    fn = braking_functions(friction_velocity, sdc_force)
+    Q, R = (np.array(M, dtype=float) for M in seed_weights())
+    if bias == "augment":
+        Q = np.diag(np.append(np.diag(Q), 0.0))
+    loops, failures = [], []
+    for x in envelope_sample():
+        state = np.append(x, 1.0) if bias == "augment" else x
+        A, B = fn.pair(state, bias)
+        try:
+            P, _, K = control.care(A, B, Q, R)
+        except Exception as exc:  # a failed solve is a finding at that state, not a crash
+            failures.append(f"Vx={x[0]:.3g}, delta={x[3]:.3g}: {type(exc).__name__}")
+            continue
+        acl = A - B @ np.asarray(K)
+        if np.linalg.eigvals(acl).real.max() >= 0:
+            failures.append(f"Vx={x[0]:.3g}, delta={x[3]:.3g}: closed loop not Hurwitz")
+            continue
+        loops.append(acl)
+    return loops, failures
+
+
+@check("C3.lmi.common_lyapunov")
+def common_lyapunov_claim(ctx: CheckContext) -> Finding:
+    b = ctx.interpretation["braking"]
+    loops, failures = frozen_loops(b["friction_velocity"], b["sdc_force"], b["bias"])
+    res = common_lyapunov(loops, iters=20)
+    value = {"feasible": res.status == "feasible", "alpha": res.alpha,
+             "samples": len(loops) + len(failures), "care_failures": len(failures)}
+    where = ""
+    if res.status == "feasible":
+        status = "reproduced"
+        where = (f"a common P >= I exists with decay alpha = {res.alpha:.3g} "
+                 f"(cond P = {res.condition:.3g}, re-check margin {res.check_margin:.2g})")
+    else:
+        worst, i, j, theta = convex_combination_witness(loops)
+        value["witness_max_real_eig"] = worst
+        status = "gap" if res.status == "infeasible" else "not-checkable"
+        xs = envelope_sample()
+        where = (f"the LMI solver finds no common P ({res.status}: {res.detail})")
+        if worst > 0:
+            where += (f"; none can exist, since {theta:.2f} A_cl(x_{i}) + {1 - theta:.2f} "
+                      f"A_cl(x_{j}) has an eigenvalue with real part {worst:.3g} > 0, with "
+                      f"x_{i} = (Vx {xs[i][0]:.3g}, delta {xs[i][3]:.3g}) and x_{j} = "
+                      f"(Vx {xs[j][0]:.3g}, delta {xs[j][3]:.3g}) (a float eigenvalue, far above "
+                      f"rounding; a common P would make every convex combination Hurwitz)")
+    return Finding(
+        value, status,
+        f"sampled: {value['samples']} Sobol states of the envelope; CARE (python-control) "
+        "at each, then a common-Lyapunov LMI (cvxpy/Clarabel, numerical)",
+        f"{b['sdc_force']} factorisation, bias {b['bias']}: {where}. Pointwise "
+        "stabilizability, which the seed verifies, makes each frozen loop Hurwitz but "
+        "does not give one Lyapunov function for the family"
+        + (f"; CARE failed at {len(failures)} states: {'; '.join(failures[:3])}"
+           if failures else "") + ".")

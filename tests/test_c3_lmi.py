@@ -1,0 +1,32 @@
+"""C3.lmi.common_lyapunov: the frozen SDRE loops and the replayed witness."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from analysis.checks.c3_lmi import common_lyapunov_claim, envelope_sample, frozen_loops
+from analysis.ledger import CheckContext
+from analysis.lmi import convex_combination_witness
+from proofs.braking_parameters import ENVELOPE
+from proofs.options import default_interpretation
+
+
+def test_sample_is_deterministic_and_inside_the_envelope():
+    xs = envelope_sample()
+    assert np.array_equal(xs, envelope_sample())
+    lo, hi = ENVELOPE["V_x"]
+    assert xs[:, 0].min() >= lo and xs[:, 0].max() <= hi
+    assert np.abs(xs[:, 3]).max() <= ENVELOPE["delta"][1]
+
+
+def test_every_frozen_loop_is_hurwitz_yet_no_common_p():
+    loops, failures = frozen_loops("lambda_v", "chord", "cancel")
+    assert not failures and len(loops) == len(envelope_sample())
+    assert max(np.linalg.eigvals(A).real.max() for A in loops) < 0
+    found = common_lyapunov_claim(CheckContext(default_interpretation()))
+    assert found.status == "gap" and found.value["feasible"] is False
+    # replay the witness: an unstable convex combination of two Hurwitz loops
+    worst, i, j, theta = convex_combination_witness(loops)
+    combo = theta * loops[i] + (1 - theta) * loops[j]
+    assert np.linalg.eigvals(combo).real.max() == pytest.approx(worst)
+    assert worst > 1e-4 * max(np.abs(combo).max(), 1.0)  # far above rounding
