@@ -9,6 +9,7 @@ from analysis.ledger import CheckContext
 from analysis.lmi import convex_combination_witness
 from proofs.braking_parameters import ENVELOPE
 from proofs.options import default_interpretation
+from proofs.routh import is_hurwitz
 
 
 def test_sample_is_deterministic_and_inside_the_envelope():
@@ -29,4 +30,14 @@ def test_every_frozen_loop_is_hurwitz_yet_no_common_p():
     worst, i, j, theta = convex_combination_witness(loops)
     combo = theta * loops[i] + (1 - theta) * loops[j]
     assert np.linalg.eigvals(combo).real.max() == pytest.approx(worst)
-    assert worst > 1e-4 * max(np.abs(combo).max(), 1.0)  # far above rounding
+    # exact: both loops Hurwitz, their combination not (Routh-Hurwitz on rationals)
+    assert is_hurwitz(loops[i]) and is_hurwitz(loops[j]) and not is_hurwitz(combo)
+    assert found.value["witness_proved_exactly"] is True
+
+
+def test_routh_hurwitz_agrees_with_eigenvalues():
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        M = rng.normal(size=(4, 4))
+        stable = np.linalg.eigvals(M).real.max() < 0
+        assert is_hurwitz(M) == stable

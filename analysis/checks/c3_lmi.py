@@ -8,6 +8,7 @@ import numpy as np
 
 from analysis.ledger import CheckContext, Finding, check
 from analysis.lmi import common_lyapunov, convex_combination_witness
+from proofs.routh import is_hurwitz
 from proofs.braking_parameters import ENVELOPE, braking_parameters, braking_symbols, seed_weights
 from sim.braking_functions import braking_functions
 
@@ -74,12 +75,17 @@ def common_lyapunov_claim(ctx: CheckContext) -> Finding:
         status = "gap" if res.status == "infeasible" else "not-checkable"
         xs = envelope_sample()
         where = (f"the LMI solver finds no common P ({res.status}: {res.detail})")
+        combo = theta * loops[i] + (1 - theta) * loops[j]
+        proved = worst > 0 and not is_hurwitz(combo) and is_hurwitz(loops[i]) \
+            and is_hurwitz(loops[j])
+        value["witness_proved_exactly"] = proved
         if worst > 0:
             where += (f"; none can exist, since {theta:.2f} A_cl(x_{i}) + {1 - theta:.2f} "
                       f"A_cl(x_{j}) has an eigenvalue with real part {worst:.3g} > 0, with "
                       f"x_{i} = (Vx {xs[i][0]:.3g}, delta {xs[i][3]:.3g}) and x_{j} = "
-                      f"(Vx {xs[j][0]:.3g}, delta {xs[j][3]:.3g}) (a float eigenvalue, far above "
-                      f"rounding; a common P would make every convex combination Hurwitz)")
+                      f"(Vx {xs[j][0]:.3g}, delta {xs[j][3]:.3g}), while both loops are Hurwitz "
+                      f"({'proved by exact Routh-Hurwitz minors' if proved else 'float only'}"
+                      f"); a common P would make every convex combination Hurwitz")
     return Finding(
         value, status,
         f"sampled: {value['samples']} Sobol states of the envelope; CARE (python-control) "
