@@ -37,7 +37,10 @@ def test_every_frozen_loop_is_hurwitz_yet_no_common_p():
 
 def test_routh_hurwitz_agrees_with_eigenvalues():
     rng = np.random.default_rng(3)
-    for _ in range(20):
-        M = rng.normal(size=(4, 4))
-        stable = np.linalg.eigvals(M).real.max() < 0
+    outcomes = set()
+    for _ in range(30):
+        M = rng.normal(size=(4, 4)) - rng.uniform(0, 3) * np.eye(4)
+        stable = bool(np.linalg.eigvals(M).real.max() < 0)
         assert is_hurwitz(M) == stable
+        outcomes.add(stable)
+    assert outcomes == {True, False}  # both cases were exercised
