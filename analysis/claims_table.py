@@ -100,6 +100,11 @@ _TABLE = [
           "J_SDRE1 < J_SDRE0 < J_SDRE+ISMC"),
     Claim("C3.coupled", 3, "§3.3.3, Figs. 3.6-3.9",
           "with coupled Ds, Tf and Trr help compensate Trl's degradation"),
+    # added by the workbench (a new id, claims.md allows them)
+    Claim("C3.lmi.common_lyapunov", 3, "§3.3.2, Assumption 3.4",
+          "pointwise stabilizability (Assumption 3.4) is what the seed relies on for the "
+          "SDRE loop; a common quadratic Lyapunov function of the frozen closed loops "
+          "A1 - G1 R^-1 G1' P over the envelope would back that between samples"),
     # Chapter 4: yaw, reliable SMC
     Claim("C4.reldeg", 4, "§4.2.1, eq. (4.10)",
           "y = gamma has relative degree 2", "0"),
@@ -139,10 +144,6 @@ _TABLE = [
     Claim("C4.tyre_consistency", 4, "§4.3",
           "Cf = Cr = 8741 N/rad is consistent with the Magic Formula data", "8741"),
     # Added by the workbench (new ids, claims.md allows them)
-    Claim("C3.lmi.common_lyapunov", 3, "§3.3.2, Assumption 3.4",
-          "pointwise stabilizability (Assumption 3.4) is what the seed relies on for the "
-          "SDRE loop; a common quadratic Lyapunov function of the frozen closed loops "
-          "A1 - G1 R^-1 G1' P over the envelope would back that between samples"),
     Claim("C4.lmi.beta_peak", 4, "§4.3.1, eq. (4.26)",
           "the bound max|beta| = 0.3678 read as a bound for every steering input with "
           "|delta| <= 0.05 (gamma_d = gamma_ss delta): the invariant-ellipsoid LMI bound",

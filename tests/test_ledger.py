@@ -107,6 +107,7 @@ def test_json_matches_schema_and_report(tmp_path, capsys):
     doc = json.loads(out.read_text())
     jsonschema.validate(doc, SCHEMA)
     ids = [c["id"] for c in doc["claims"]]
+    assert ids == [c.id for c in select(["C4.gamma_ss", "C3.*"])]
     assert ids[-1] == "C4.gamma_ss" and all(i.startswith("C3.") for i in ids[:-1])
     gamma = doc["claims"][-1]
     assert gamma["status"] == "reproduced" and gamma["value"] == 12.0
