@@ -3,6 +3,9 @@
 ``workbench verify`` runs the claims ledger.  Exit codes: 0 every check ran (whatever
 the statuses), 1 a check raised (status ``error``), 2 bad usage (unknown option or
 ``--set`` key/value, an ``--only`` that matches nothing).
+
+``workbench check-sdc FILE`` checks an SDC factorisation file
+(:mod:`analysis.sdc_command`).  Exit codes: 0 pass, 1 fail, 2 bad input, 3 unknown.
 """
 from __future__ import annotations
 
@@ -42,6 +45,9 @@ def _parser() -> argparse.ArgumentParser:
                         help="write DIR/report.md with figures in DIR/figures")
     verify.add_argument("--list-options", action="store_true",
                         help="print the interpretation options and exit")
+    from analysis.sdc_command import add_parser as add_check_sdc
+
+    add_check_sdc(sub)
     return parser
 
 
@@ -108,6 +114,10 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "verify":
         return _verify(args)
+    if args.command == "check-sdc":
+        from analysis.sdc_command import run
+
+        return run(args)
     raise AssertionError(args.command)  # argparse enforces the choices
 
 

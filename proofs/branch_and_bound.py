@@ -39,7 +39,7 @@ import sympy as sp
 
 from proofs.rigorous import ArbFunction, bounds, interval
 
-__all__ = ["Box", "Zero", "SignCertificate", "certify_sign"]
+__all__ = ["Box", "Zero", "SignCertificate", "Enclosure", "certify_sign"]
 
 
 @dataclass(frozen=True)
@@ -157,6 +157,10 @@ class _Enclosure:
             if math.isfinite(mlo) and math.isfinite(mhi):
                 lo, hi = max(lo, mlo), min(hi, mhi)
         return lo, hi
+
+
+#: Public name of the enclosure (``proofs.rank_certificate`` evaluates factors with it).
+Enclosure = _Enclosure
 
 
 def _sign_at(enc: _Enclosure, pt) -> int | None:

@@ -174,6 +174,9 @@ def _compile(expr: sp.Expr, index: dict[sp.Symbol, int]) -> Callable[[Sequence[A
             return lambda xs: base(xs).rsqrt()
         exponent = _compile(e, index)
         return lambda xs: (exponent(xs) * base(xs).log()).exp()
+    rule = getattr(expr, "_arb_compile", None)
+    if rule is not None:  # a class bringing its own rigorous rule (proofs.removable)
+        return rule(_compile, index)
     func = type(expr)
     if func in _UNARY and len(expr.args) == 1:
         inner = _compile(expr.args[0], index)

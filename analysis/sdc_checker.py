@@ -1,0 +1,124 @@
+r"""``check_sdc``: run the six properties on a factorisation and decide the verdict.
+
+Verdict (``shared/spec/sdc-checker.md``): ``fail`` if identity, stabilizability,
+detectability or riccati is refuted; ``pass`` if identity, stabilizability and
+detectability are proved and riccati is ``sampled``; ``unknown`` otherwise.  A refuted
+controllability with a proved stabilizability is reported, not a failure; the
+equilibrium property is information only.  Exit codes of the CLI: 0 pass, 1 fail,
+2 bad input, 3 unknown (:data:`EXIT_CODES`).
+
+Python API: :func:`check_sdc` takes an :class:`~analysis.sdc_model.SDCModel`, built
+from sympy objects with :func:`~analysis.sdc_model.sdc_model` or from a file with
+:func:`~analysis.sdc_loader.load_sdc`.
+
+Examples
+--------
+>>> import sympy as sp
+>>> from analysis.sdc_model import sdc_model
+>>> x1, x2, u = sp.symbols("x1 x2 u", real=True)
+>>> model = sdc_model("pendulum", [x1, x2], [u], f=[x2, -sp.sin(x1)], B=[[0], [1]],
+...                   A=[[0, 1], [-sp.sin(x1) / x1, 0]], domain={x1: (-3, 3), x2: (-5, 5)})
+>>> report = check_sdc(model, samples=8)
+>>> report.verdict, [p.status for p in report.properties]
+('pass', ['proved', 'proved', 'proved', 'proved', 'proved', 'sampled'])
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+from analysis.sdc_model import SDCModel
+from analysis.sdc_properties import (PROPERTIES, PropertyResult, controllability,
+                                     detectability, equilibrium, identity, riccati,
+                                     stabilizability)
+
+__all__ = ["SDCReport", "check_sdc", "verdict", "EXIT_CODES"]
+
+#: CLI exit code per verdict (2 is a bad input file, before any verdict).
+EXIT_CODES = {"pass": 0, "fail": 1, "unknown": 3}
+_DECISIVE = ("identity", "stabilizability", "detectability", "riccati")
+
+
+def verdict(results: dict[str, str]) -> str:
+    """The contract's verdict from ``{property: status}``."""
+    if any(results.get(k) == "refuted" for k in _DECISIVE):
+        return "fail"
+    if all(results.get(k) == "proved" for k in ("identity", "stabilizability",
+                                                  "detectability")) \
+            and results.get("riccati") == "sampled":
+        return "pass"
+    return "unknown"
+
+
+@dataclass(frozen=True)
+class SDCReport:
+    """The model checked, one :class:`PropertyResult` per property, and the verdict."""
+
+    model: SDCModel
+    properties: tuple[PropertyResult, ...]
+    verdict: str
+    seconds: float
+    time_limit: float | None
+
+    @property
+    def exit_code(self) -> int:
+        return EXIT_CODES[self.verdict]
+
+    def __getitem__(self, name: str) -> PropertyResult:
+        for p in self.properties:
+            if p.name == name:
+                return p
+        raise KeyError(name)
+
+
+class _Clock:
+    def __init__(self, limit: float | None):
+        self.start = time.perf_counter()
+        self.limit = limit
+
+    def share(self, fraction: float) -> float | None:
+        """Seconds for the next step: ``fraction`` of what is left (None: no limit)."""
+        if self.limit is None:
+            return None
+        left = self.limit - (time.perf_counter() - self.start)
+        return max(left * fraction, 0.05)
+
+
+def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int = 64,
+              max_boxes: int = 20_000,
+              on_progress: Callable[[str, int, float], None] | None = None) -> SDCReport:
+    r"""Check a factorisation :math:`f = A(x)x + b(x)` of :math:`\dot x = f + B(x)u` on its domain.
+
+    Parameters
+    ----------
+    model :
+        From :func:`~analysis.sdc_model.sdc_model` or :func:`~analysis.sdc_loader.load_sdc`.
+    time_limit :
+        Seconds for the whole check (branch and bound and searches share it); a property
+        whose budget runs out is ``unknown`` with that reason.
+    samples :
+        Sobol states for the Riccati property (and the identity's fallback).
+    max_boxes :
+        Box budget of each branch and bound.
+    on_progress :
+        ``(property, boxes, certified_fraction)`` during long branch-and-bound runs.
+    """
+    clock = _Clock(time_limit)
+
+    def progress(name):
+        if on_progress is None:
+            return None
+        return lambda boxes, fraction: on_progress(name, boxes, fraction)
+    results = [identity(model, samples=samples), equilibrium(model)]
+    ctrl = controllability(model, max_boxes=max_boxes, time_limit=clock.share(0.6),
+                           on_progress=progress("controllability"))
+    results.append(ctrl)
+    results.append(stabilizability(model, ctrl, time_limit=clock.share(0.3)))
+    results.append(detectability(model, max_boxes=max_boxes, time_limit=clock.share(0.7),
+                                 on_progress=progress("detectability")))
+    results.append(riccati(model, samples=samples))
+    assert tuple(r.name for r in results) == PROPERTIES
+    decided = verdict({r.name: r.status for r in results})
+    return SDCReport(model, tuple(results), decided, time.perf_counter() - clock.start,
+                     time_limit)

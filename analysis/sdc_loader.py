@@ -1,0 +1,381 @@
+r"""The safe TOML loader of ``workbench check-sdc`` (file format: ``shared/spec/sdc-checker.md``).
+
+A file is parsed with :mod:`tomllib` (numbers as :class:`decimal.Decimal`, so ``9.81``
+means 981/100 exactly) and every expression string is parsed by :func:`ast.parse`
+into a syntax tree that is **walked**, never run: only numbers, the declared names,
+``+ - * / **``, unary ``±`` and calls of the whitelisted functions (``sin cos tan exp
+log sqrt atan sinc abs sign tanh``) are turned into sympy objects, node by node.
+Nothing from a file reaches ``eval``, ``exec``, ``compile``, ``sympify`` or
+``parse_expr``.  Anything else -- attribute access, subscripts, lambdas,
+comprehensions, f-strings, keywords, starred arguments, ``__import__`` or any other
+name -- is rejected, as are exponents larger than :data:`~analysis.sdc_model.MAX_EXPONENT`,
+numbers larger than 2**4096, deep nesting and over-long text.  Every problem is one
+:class:`~analysis.sdc_model.SDCFileError` naming the field.
+
+Examples
+--------
+>>> import sympy as sp
+>>> x = sp.Symbol("x", real=True)
+>>> parse_expression("-g*sin(x)/2", {"x": x, "g": sp.Rational(981, 100)}, "model.f[1]")
+-981*sin(x)/200
+>>> parse_expression("__import__('os')", {"x": x}, "model.f[0]")
+Traceback (most recent call last):
+...
+analysis.sdc_model.SDCFileError: model.f[0]: calls __import__, which is not one of sin cos tan exp log sqrt atan sinc abs sign tanh
+"""
+from __future__ import annotations
+
+import ast
+import tomllib
+from decimal import Decimal
+from pathlib import Path
+from typing import Any, Mapping
+
+import sympy as sp
+
+from analysis.sdc_model import (FUNCTIONS, MAX_BITS, MAX_EXPONENT, SDCFileError, SDCModel,
+                                sdc_model, to_rational)
+
+__all__ = ["load_sdc", "loads_sdc", "parse_expression", "MAX_TEXT", "MAX_NODES", "MAX_DEPTH"]
+
+#: Longest expression text (characters), syntax-tree size and nesting depth accepted.
+MAX_TEXT = 20_000
+MAX_NODES = 4_000
+MAX_DEPTH = 60
+_MAX_FILE = 2_000_000
+
+_BINARY = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**"}
+_UNARY = {ast.USub: "-", ast.UAdd: "+"}
+_HINTS = {ast.BitXor: " (use ** for powers)", ast.FloorDiv: "", ast.Mod: "",
+          ast.MatMult: ""}
+_CONSTANTS = {"pi": sp.pi}
+_TOP_KEYS = {"name", "states", "inputs", "parameters", "model", "domain", "weights"}
+_MODEL_KEYS = {"f", "B", "A", "b"}
+
+
+def _describe(node: ast.AST) -> str:
+    return {ast.Attribute: "attribute access", ast.Subscript: "subscripts",
+            ast.Lambda: "lambdas", ast.ListComp: "comprehensions",
+            ast.SetComp: "comprehensions", ast.DictComp: "comprehensions",
+            ast.GeneratorExp: "comprehensions", ast.JoinedStr: "f-strings",
+            ast.Starred: "starred arguments", ast.Compare: "comparisons",
+            ast.BoolOp: "and/or", ast.IfExp: "conditional expressions",
+            ast.NamedExpr: "assignments", ast.Await: "await", ast.Yield: "yield",
+            ast.Tuple: "tuples", ast.List: "lists", ast.Dict: "dicts", ast.Set: "sets",
+            ast.Slice: "slices"}.get(type(node), type(node).__name__)
+
+
+def _syntax_tree(text: str, field: str) -> ast.Expression:
+    if not isinstance(text, str):
+        raise SDCFileError(field, f"expected an expression string or a number, got "
+                                  f"{type(text).__name__}")
+    if len(text) > MAX_TEXT:
+        raise SDCFileError(field, f"expression longer than {MAX_TEXT} characters")
+    if "\x00" in text:
+        raise SDCFileError(field, "NUL character in expression")
+    if "#" in text:  # with newlines made spaces, a comment would swallow the rest
+        raise SDCFileError(field, "'#' inside an expression; put TOML comments outside "
+                                  "the string")
+    flat = " ".join(text.split())  # TOML multi-line strings: newlines are spaces
+    if not flat:
+        raise SDCFileError(field, "empty expression")
+    try:
+        tree = ast.parse(flat, mode="eval")
+    except SyntaxError as exc:
+        raise SDCFileError(field, f"not a valid expression ({exc.msg})") from None
+    except (ValueError, RecursionError, MemoryError, OverflowError) as exc:
+        raise SDCFileError(field, f"not a valid expression ({type(exc).__name__}: "
+                                  f"{str(exc)[:80]})") from None
+    # size and depth, iteratively (a recursive walk could itself overflow);
+    # a chain a + b + c ... counts as one level
+    stack: list[tuple[ast.AST, int]] = [(tree.body, 1)]
+    count = 0
+    while stack:
+        node, depth = stack.pop()
+        count += 1
+        if count > MAX_NODES:
+            raise SDCFileError(field, f"expression has more than {MAX_NODES} parts")
+        if depth > MAX_DEPTH:
+            raise SDCFileError(field, f"expression nested deeper than {MAX_DEPTH} levels")
+        for child in ast.iter_child_nodes(node):
+            same_chain = (isinstance(node, ast.BinOp) and isinstance(child, ast.BinOp)
+                          and child is node.left and type(node.op) in (ast.Add, ast.Sub,
+                                                                        ast.Mult, ast.Div)
+                          and type(child.op) in (ast.Add, ast.Sub, ast.Mult, ast.Div))
+            stack.append((child, depth if same_chain else depth + 1))
+    return tree
+
+
+def _number(value: Any, field: str) -> sp.Expr:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SDCFileError(field, f"constant {value!r} is not allowed (numbers only)")
+    if isinstance(value, int) and value.bit_length() > MAX_BITS:
+        raise SDCFileError(field, "number too large")
+    return to_rational(value, field)
+
+
+def _guard(value: sp.Expr, field: str) -> sp.Expr:
+    if value.is_Number:
+        if not value.is_finite or value is sp.nan:
+            raise SDCFileError(field, "division by zero or a non-finite number")
+        if value.is_Rational and max(int(value.p).bit_length(),
+                                     int(value.q).bit_length()) > MAX_BITS:
+            raise SDCFileError(field, "number too large")
+    elif value.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+        raise SDCFileError(field, "division by zero or a non-finite number")
+    if value.has(sp.I):
+        raise SDCFileError(field, "the expression is not real (e.g. sqrt or log of a "
+                                  "negative number)")
+    return value
+
+
+def _power(base: sp.Expr, exponent: sp.Expr, field: str) -> sp.Expr:
+    if exponent.is_Number:
+        if abs(exponent) > MAX_EXPONENT:
+            raise SDCFileError(field, f"exponent {exponent} is larger than {MAX_EXPONENT}")
+        if exponent.is_Rational and exponent.q > MAX_EXPONENT:
+            raise SDCFileError(field, f"exponent {exponent} has a denominator larger than "
+                                      f"{MAX_EXPONENT}")
+    elif exponent.free_symbols and base.is_Rational and base <= 0:
+        raise SDCFileError(field, "a variable power of a non-positive number is not real")
+    if base.is_Pow and base.exp.is_Number and exponent.is_Number \
+            and abs(base.exp * exponent) > MAX_EXPONENT:
+        raise SDCFileError(field, f"exponent {base.exp * exponent} is larger than "
+                                  f"{MAX_EXPONENT}")
+    return sp.Pow(base, exponent)
+
+
+def parse_expression(text: str | int | Decimal, names: Mapping[str, sp.Expr],
+                     field: str) -> sp.Expr:
+    """Build a sympy expression from a file's text by walking its syntax tree.
+
+    Parameters
+    ----------
+    text :
+        The expression (or a TOML number).
+    names :
+        What each allowed name means (a state symbol or a parameter's rational value).
+    field :
+        Where the text comes from, for the error message.
+    """
+    if isinstance(text, Decimal) or (isinstance(text, int) and not isinstance(text, bool)):
+        return to_rational(text, field)
+    tree = _syntax_tree(text, field)
+    # post-order walk with an explicit stack: no recursion on user input
+    results: dict[int, sp.Expr] = {}
+    stack: list[tuple[ast.AST, bool]] = [(tree.body, False)]
+    while stack:
+        node, ready = stack.pop()
+        if not ready:
+            children = _children(node, field)
+            stack.append((node, True))
+            stack.extend((c, False) for c in reversed(children))
+            continue
+        results[id(node)] = _guard(_build(node, results, names, field), field)
+    return results[id(tree.body)]
+
+
+def _children(node: ast.AST, field: str) -> list[ast.AST]:
+    if isinstance(node, ast.BinOp):
+        if type(node.op) not in _BINARY:
+            raise SDCFileError(field, f"operator {type(node.op).__name__} is not allowed"
+                                      + _HINTS.get(type(node.op), "")
+                                      + "; use + - * / **")
+        return [node.left, node.right]
+    if isinstance(node, ast.UnaryOp):
+        if type(node.op) not in _UNARY:
+            raise SDCFileError(field, f"operator {type(node.op).__name__} is not allowed")
+        return [node.operand]
+    if isinstance(node, ast.Call):
+        if not isinstance(node.func, ast.Name):
+            raise SDCFileError(field, f"calls {_describe(node.func)}; only the functions "
+                                      + " ".join(FUNCTIONS) + " may be called")
+        if node.func.id not in FUNCTIONS:
+            raise SDCFileError(field, f"calls {node.func.id}, which is not one of "
+                                      + " ".join(FUNCTIONS))
+        if node.keywords or len(node.args) != 1 or isinstance(node.args[0], ast.Starred):
+            raise SDCFileError(field, f"{node.func.id} takes exactly one plain argument")
+        return [node.args[0]]
+    if isinstance(node, (ast.Constant, ast.Name)):
+        return []
+    raise SDCFileError(field, f"{_describe(node)}: not allowed in an expression (numbers, "
+                              "declared names, + - * / ** and calls of "
+                              + " ".join(FUNCTIONS) + " only)")
+
+
+def _build(node: ast.AST, results: dict[int, sp.Expr], names: Mapping[str, sp.Expr],
+           field: str) -> sp.Expr:
+    if isinstance(node, ast.Constant):
+        return _number(node.value, field)
+    if isinstance(node, ast.Name):
+        if node.id in names:
+            return names[node.id]
+        if node.id in _CONSTANTS:
+            return _CONSTANTS[node.id]
+        if node.id in FUNCTIONS:
+            raise SDCFileError(field, f"function {node.id} used without an argument")
+        raise SDCFileError(field, f"undeclared name {node.id!r} (declare it in states, "
+                                  "inputs or parameters)")
+    if isinstance(node, ast.UnaryOp):
+        operand = results[id(node.operand)]
+        return -operand if isinstance(node.op, ast.USub) else operand
+    if isinstance(node, ast.BinOp):
+        left, right = results[id(node.left)], results[id(node.right)]
+        op = type(node.op)
+        if op is ast.Add:
+            return left + right
+        if op is ast.Sub:
+            return left - right
+        if op is ast.Mult:
+            return left * right
+        if op is ast.Div:
+            if right == 0:
+                raise SDCFileError(field, "division by zero")
+            return left / right
+        return _power(left, right, field)
+    assert isinstance(node, ast.Call)
+    return FUNCTIONS[node.func.id](results[id(node.args[0])])
+
+
+def _get(table: Mapping, key: str, field: str, kind: type, required: bool = True):
+    if key not in table:
+        if required:
+            raise SDCFileError(field, "missing")
+        return None
+    value = table[key]
+    if not isinstance(value, kind):
+        raise SDCFileError(field, f"expected a {'table' if kind is dict else kind.__name__}, "
+                                  f"got {type(value).__name__}")
+    return value
+
+
+def _names(value, field: str) -> list[str]:
+    if not isinstance(value, list):
+        raise SDCFileError(field, "expected a list of names")
+    out = []
+    for i, name in enumerate(value):
+        if not isinstance(name, str) or not name.isidentifier() or name.startswith("_"):
+            raise SDCFileError(f"{field}[{i}]", f"{name!r} is not a valid name")
+        if name in FUNCTIONS or name in _CONSTANTS or name in _KEYWORDS:
+            raise SDCFileError(f"{field}[{i}]", f"{name!r} is reserved")
+        out.append(name)
+    return out
+
+
+_KEYWORDS = frozenset(__import__("keyword").kwlist + ["True", "False", "None"])
+
+
+def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
+    """Parse the text of a check-sdc TOML file into an :class:`SDCModel`.
+
+    Raises :class:`SDCFileError` (naming the field) for anything that is not a valid
+    model; never another exception for any text.
+    """
+    if not isinstance(text, str):
+        raise SDCFileError("file", "expected text")
+    if len(text) > _MAX_FILE:
+        raise SDCFileError("file", f"larger than {_MAX_FILE} characters")
+    try:
+        doc = tomllib.loads(text, parse_float=Decimal)
+    except tomllib.TOMLDecodeError as exc:
+        raise SDCFileError("file", f"not valid TOML ({exc})") from None
+    except (ValueError, RecursionError, MemoryError, OverflowError) as exc:
+        raise SDCFileError("file", f"not valid TOML ({type(exc).__name__}: "
+                                   f"{str(exc)[:80]})") from None
+    extra = set(doc) - _TOP_KEYS
+    if extra:
+        raise SDCFileError(sorted(extra)[0], "unknown key (expected "
+                           + ", ".join(sorted(_TOP_KEYS)) + ")")
+    name = _get(doc, "name", "name", str, required=False) or default_name
+    states = _names(_get(doc, "states", "states", list), "states")
+    inputs = _names(_get(doc, "inputs", "inputs", list), "inputs")
+    params = _get(doc, "parameters", "parameters", dict, required=False) or {}
+    for key in params:
+        _names([key], "parameters")
+        if key in states or key in inputs:
+            raise SDCFileError(f"parameters.{key}", "is also a state or an input")
+    if len(set(states)) != len(states):
+        raise SDCFileError("states", "names must be distinct")
+    if len(set(inputs)) != len(inputs):
+        raise SDCFileError("inputs", "names must be distinct")
+    values = {k: _param(v, f"parameters.{k}") for k, v in params.items()}
+    symbols = {s: sp.Symbol(s, real=True) for s in (*states, *inputs)}
+    scope: dict[str, sp.Expr] = {**symbols, **values}
+    model = _get(doc, "model", "model", dict)
+    extra = set(model) - _MODEL_KEYS
+    if extra:
+        raise SDCFileError(f"model.{sorted(extra)[0]}", "unknown key (expected f, B, A, b)")
+
+    def parse_vector(key: str, required: bool = True):
+        value = _get(model, key, f"model.{key}", list, required)
+        if value is None:
+            return None
+        return [parse_expression(v, scope, f"model.{key}[{i}]")
+                if not isinstance(v, list) else _nested(f"model.{key}[{i}]")
+                for i, v in enumerate(value)]
+
+    def parse_matrix(key: str):
+        value = _get(model, key, f"model.{key}", list)
+        rows = []
+        for i, row in enumerate(value):
+            if not isinstance(row, list):
+                raise SDCFileError(f"model.{key}[{i}]", "expected a row (a list)")
+            rows.append([parse_expression(v, scope, f"model.{key}[{i}][{j}]")
+                         for j, v in enumerate(row)])
+        return rows
+
+    f = parse_vector("f")
+    b = parse_vector("b", required=False)
+    A = parse_matrix("A")
+    B = parse_matrix("B")
+    domain = _get(doc, "domain", "domain", dict)
+    weights = _get(doc, "weights", "weights", dict, required=False) or {}
+    extra = set(weights) - {"Q", "R"}
+    if extra:
+        raise SDCFileError(f"weights.{sorted(extra)[0]}", "unknown key (expected Q, R)")
+    st = [symbols[s] for s in states]
+    return sdc_model(name, st, [symbols[u] for u in inputs], f=f, B=B, A=A, b=b,
+                     domain={k: _pair(v, f"domain.{k}") for k, v in domain.items()},
+                     Q=_numbers(weights.get("Q"), "weights.Q"),
+                     R=_numbers(weights.get("R"), "weights.R"), parameters=values)
+
+
+def _nested(field: str):
+    raise SDCFileError(field, "expected an expression, got a list")
+
+
+def _param(value, field: str) -> sp.Rational:
+    if isinstance(value, str):
+        raise SDCFileError(field, "parameters are numbers only")
+    return to_rational(value, field)
+
+
+def _pair(value, field: str):
+    if not isinstance(value, list) or len(value) != 2:
+        raise SDCFileError(field, "expected [low, high]")
+    return [to_rational(v, field) for v in value]
+
+
+def _numbers(value, field: str):
+    if value is None:
+        return None
+    if not isinstance(value, list) or not all(isinstance(r, list) for r in value):
+        raise SDCFileError(field, "expected a matrix (a list of rows of numbers)")
+    return [[to_rational(v, f"{field}[{i}][{j}]") for j, v in enumerate(row)]
+            for i, row in enumerate(value)]
+
+
+def load_sdc(path: str | Path) -> SDCModel:
+    """Read and parse a check-sdc TOML file (see :func:`loads_sdc`)."""
+    path = Path(path)
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise SDCFileError("file", f"cannot read {path}: {exc.strerror or exc}") from None
+    if len(raw) > _MAX_FILE:
+        raise SDCFileError("file", f"larger than {_MAX_FILE} bytes")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise SDCFileError("file", "not UTF-8 text") from None
+    return loads_sdc(text, default_name=path.stem)

@@ -1,0 +1,119 @@
+"""Text, JSON and Markdown forms of a ``check-sdc`` report (``shared/spec/sdc-checker.md``).
+
+JSON, exactly as the contract gives it::
+
+    {"name", "verdict": "pass"|"fail"|"unknown",
+     "properties": [{"name", "status": "proved"|"refuted"|"unknown"|"sampled", "detail",
+                     "counterexample": {state: value} | null, "certified_fraction": 0..1,
+                     "seconds"}]}
+
+``certified_fraction`` is the share of the domain's volume on which the property is
+proved (1 for a symbolic proof, 0 for the sampled Riccati property; for the
+equilibrium, a claim about one point, 1 when it is proved).
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from analysis.sdc_checker import SDCReport
+
+__all__ = ["as_json", "text", "markdown", "write_json", "write_markdown"]
+
+
+def _number(value: float) -> float:
+    return value if math.isfinite(value) else 0.0
+
+
+def as_json(report: SDCReport) -> dict[str, Any]:
+    """The contract's JSON document of a report."""
+    return {"name": report.model.name, "verdict": report.verdict,
+            "properties": [{"name": p.name, "status": p.status, "detail": p.detail,
+                            "counterexample": None if p.counterexample is None
+                            else {k: float(v) for k, v in p.counterexample.items()},
+                            "certified_fraction": round(_number(p.certified_fraction), 6),
+                            "seconds": round(p.seconds, 3)}
+                           for p in report.properties]}
+
+
+def _domain(report: SDCReport) -> str:
+    return ", ".join(f"{name} ∈ [{float(lo):g}, {float(hi):g}]"
+                     for name, (lo, hi) in zip(report.model.names, report.model.domain))
+
+
+def _why(report: SDCReport) -> str:
+    decisive = ("identity", "stabilizability", "detectability", "riccati")
+    if report.verdict == "fail":
+        return "refuted: " + ", ".join(p.name for p in report.properties
+                                       if p.name in decisive and p.status == "refuted")
+    if report.verdict == "pass":
+        return "identity, stabilizability and detectability proved, riccati sampled"
+    return "not proved: " + ", ".join(p.name for p in report.properties
+                                      if p.name in decisive
+                                      and p.status not in ("proved", "sampled"))
+
+
+def text(report: SDCReport) -> str:
+    """One line per property (status, share certified, detail), counterexamples, verdict."""
+    model = report.model
+    lines = [f"check-sdc {model.name}: {model.n} states, {model.m} inputs, domain "
+             + _domain(report)]
+    for p in report.properties:
+        share = f"{100 * p.certified_fraction:6.2f}% certified"
+        lines.append(f"  {p.name:<16} {p.status:<8} {share}  {p.seconds:6.2f} s  {p.detail}")
+        if p.counterexample is not None:
+            lines.append("      counterexample: " + ", ".join(
+                f"{k} = {v!r}" for k, v in p.counterexample.items()))
+            if p.exact_counterexample is not None:
+                lines.append("      tested at (50 digits): " + ", ".join(
+                    f"{k} = {v}" for k, v in p.exact_counterexample.items()))
+    limit = "" if report.time_limit is None else f", time limit {report.time_limit:g} s"
+    lines.append(f"verdict: {report.verdict} ({_why(report)}); exit code {report.exit_code}; "
+                 f"{report.seconds:.1f} s{limit}")
+    return "\n".join(lines)
+
+
+def markdown(report: SDCReport) -> str:
+    """A Markdown report: verdict, a table of the properties, then each one in detail."""
+    model = report.model
+    out = [f"# check-sdc: {model.name}", "",
+           f"**Verdict: {report.verdict}** ({_why(report)}); exit code {report.exit_code}; "
+           f"{report.seconds:.1f} s.", "",
+           f"Plant ẋ = f(x) + B(x)u with {model.n} states ({', '.join(model.names)}) and "
+           f"{model.m} inputs ({', '.join(map(str, model.inputs))}); domain {_domain(report)}.",
+           "", "| property | status | certified | seconds | method |",
+           "|---|---|---|---|---|"]
+    for p in report.properties:
+        out.append(f"| {p.name} | **{p.status}** | {100 * p.certified_fraction:.4g}% | "
+                   f"{p.seconds:.2f} | {p.method} |")
+    for p in report.properties:
+        out += ["", f"## {p.name}: {p.status}", "", p.detail]
+        if p.counterexample is not None:
+            out += ["", "Counterexample (a state you can plug in):", "",
+                    "| state | value | tested at |", "|---|---|---|"]
+            exact = p.exact_counterexample or {}
+            out += [f"| {k} | {v!r} | {exact.get(k, repr(v))} |"
+                    for k, v in p.counterexample.items()]
+    if model.parameters:
+        out += ["", "## Parameters", "", ", ".join(f"{k} = {v}"
+                                                  for k, v in model.parameters.items())]
+    out += ["", "Statuses: proved = symbolic or rigorous interval arithmetic (arb) over the "
+            "whole domain; refuted = a concrete counterexample; sampled = held at every "
+            "sample (evidence, not a proof); unknown = neither (the detail says why).", ""]
+    return "\n".join(out)
+
+
+def write_json(path: Path, report: SDCReport) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(as_json(report), indent=1, ensure_ascii=False) + "\n")
+    return path
+
+
+def write_markdown(path: Path, report: SDCReport) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(markdown(report))
+    return path

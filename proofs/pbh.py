@@ -1,0 +1,322 @@
+r"""Pointwise rank tests at high precision: Kalman rank and Popov-Belevitch-Hautus (PBH).
+
+At a concrete state :math:`x^*` the pair :math:`(A(x^*), B(x^*))` is a constant linear
+system.  It is controllable iff the Kalman matrix :math:`K = [B, AB, \dots, A^{n-1}B]`
+has rank :math:`n`, and stabilizable iff every eigenvalue :math:`\lambda` of :math:`A`
+with :math:`\operatorname{Re}\lambda \ge 0` is controllable, i.e.
+:math:`\operatorname{rank}[A - \lambda I,\ B] = n` (PBH test).
+
+Everything here evaluates the matrices with arb at ``dps`` digits
+(:class:`MatrixAtPoint`, through :mod:`proofs.rigorous`, so removable quotients are
+fine) and decides ranks with singular values of *scaled* matrices in mpmath: the rank
+of :math:`K` is unchanged by :math:`D^{-1} K`, by scaling each input column and by
+:math:`A \to A/\rho`, which keeps the Krylov columns of one size (:class:`Scaling`:
+constants of the box, never of the state).  A relative singular value :math:`\sigma_n/\sigma_1` below
+:data:`RANK_TOL` at 50 digits is reported as rank deficiency *confirmed at high
+precision*; it is numerical evidence at a point that is itself a 50-digit number,
+not an interval proof (rank deficiency is not an open condition).  Where the entries
+at the point are exact rationals, :func:`exact_rank` decides it exactly.
+
+Examples
+--------
+>>> import sympy as sp
+>>> x = sp.Symbol("x", real=True)
+>>> A = sp.Matrix([[0, 1], [-sp.sin(x)/x, 0]]); B = sp.Matrix([[0], [x]])
+>>> at = MatrixAtPoint(A, (x,)), MatrixAtPoint(B, (x,))
+>>> float(kalman_gap(at[0]([0]), at[1]([0]))) < 1e-40     # B(0) = 0
+True
+>>> float(kalman_gap(at[0](["1/2"]), at[1](["1/2"]))) > 0.1
+True
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Sequence
+
+import flint
+import mpmath
+import sympy as sp
+
+from proofs.removable import regularize
+from proofs.rigorous import ArbFunction
+
+__all__ = ["RANK_TOL", "MatrixAtPoint", "Scaling", "exact", "to_mpf", "kalman_gap",
+           "scaled_krylov",
+           "Mode", "uncontrollable_modes", "exact_rank", "DPS", "routh_hurwitz",
+           "exact_stabilizability"]
+
+#: Digits used for the pointwise tests.
+DPS = 50
+#: Relative singular value below which a matrix is called rank deficient at DPS digits.
+RANK_TOL = mpmath.mpf("1e-30")
+
+
+def exact(value) -> flint.arb:
+    """An exact arb ball from a float, int, Fraction, decimal string or sympy Rational."""
+    if isinstance(value, flint.arb):
+        return value
+    if isinstance(value, mpmath.mpf):
+        if not mpmath.isfinite(value):
+            raise ValueError(f"not a finite number: {value}")
+        sign, man, exp, _ = value._mpf_  # value = (-1)**sign * man * 2**exp
+        man = -int(man) if sign else int(man)
+        return flint.arb(flint.fmpq(man * 2 ** max(int(exp), 0), 2 ** max(-int(exp), 0)))
+    if isinstance(value, sp.Basic):
+        value = sp.Rational(value)
+        return flint.arb(flint.fmpq(int(value.p), int(value.q)))
+    frac = Fraction(value) if not isinstance(value, str) else Fraction(sp.Rational(value))
+    return flint.arb(flint.fmpq(frac.numerator, frac.denominator))
+
+
+def to_mpf(ball: flint.arb) -> mpmath.mpf:
+    """The midpoint of a ball as an mpmath number (exactly)."""
+    man, exp = ball.mid().man_exp()
+    return mpmath.mpf((int(man), int(exp)))
+
+
+class MatrixAtPoint:
+    """A sympy matrix of expressions in ``symbols``, evaluated at points with arb.
+
+    Calling it on a point returns an ``mpmath.matrix`` of midpoints, or ``None`` when
+    an entry is not finite there (a pole of the model).  Removable quotients are
+    handled (:func:`proofs.removable.regularize` is applied to every entry).
+    """
+
+    def __init__(self, M: sp.MatrixBase, symbols: Sequence[sp.Symbol]):
+        self.shape = M.shape
+        self.symbols = tuple(symbols)
+        self._exprs = [[regularize(M[i, j]) for j in range(M.shape[1])]
+                       for i in range(M.shape[0])]
+        self._compiled: dict[int, list] = {}
+
+    def _entries(self, dps: int) -> list:
+        # the constants of an ArbFunction are rounded at the precision it is built with
+        if dps not in self._compiled:
+            with flint.ctx.workdps(dps):
+                self._compiled[dps] = [[ArbFunction(e, self.symbols) for e in row]
+                                       for row in self._exprs]
+        return self._compiled[dps]
+
+    def balls(self, point: Sequence, dps: int = DPS) -> list[list[flint.arb]]:
+        entries = self._entries(dps)
+        with flint.ctx.workdps(dps):
+            xs = [exact(v) for v in point]
+            return [[f(xs) for f in row] for row in entries]
+
+    def __call__(self, point: Sequence, dps: int = DPS) -> mpmath.matrix | None:
+        balls = self.balls(point, dps)
+        if not all(b.is_finite() for row in balls for b in row):
+            return None
+        with mpmath.workdps(dps):
+            return mpmath.matrix([[to_mpf(b) for b in row] for row in balls])
+
+
+@dataclass(frozen=True)
+class Scaling:
+    r"""Fixed scales for rank tests on one box: :math:`\hat A = D^{-1}AD/\rho`,
+    :math:`\hat B = D^{-1}B\,\mathrm{diag}(1/\beta_j)`.
+
+    They are constants of the *box* (:class:`proofs.mode_search.PairEvaluator` takes
+    them from sample states), never of the state tested: normalising a column of B by
+    its own norm at a state where it vanishes would turn rounding noise into a unit
+    vector and hide the rank deficiency.
+    """
+
+    rows: tuple[float, ...]
+    inputs: tuple[float, ...]
+    rate: float
+
+    @staticmethod
+    def unit(n: int, m: int) -> "Scaling":
+        return Scaling((1.0,) * n, (1.0,) * m, 1.0)
+
+
+def scaled_krylov(A: mpmath.matrix, B: mpmath.matrix,
+                  scaling: Scaling | None = None) -> mpmath.matrix:
+    r""":math:`[\hat B, \hat A \hat B, \dots, \hat A^{n-1}\hat B]`: the same rank as K."""
+    n, m = B.rows, B.cols
+    scaling = scaling or Scaling.unit(n, m)
+    D = [mpmath.mpf(v) for v in scaling.rows]
+    beta = [mpmath.mpf(v) for v in scaling.inputs]
+    rate = mpmath.mpf(scaling.rate)
+    Ah = mpmath.matrix(n, n)
+    Bh = mpmath.matrix(n, m)
+    for i in range(n):
+        for j in range(n):
+            Ah[i, j] = A[i, j] * D[j] / D[i] / rate
+        for j in range(m):
+            Bh[i, j] = B[i, j] / D[i] / beta[j]
+    cols = [Bh]
+    for _ in range(n - 1):
+        cols.append(Ah * cols[-1])
+    K = mpmath.matrix(n, n * m)
+    for k, C in enumerate(cols):
+        for i in range(n):
+            for j in range(m):
+                K[i, k * m + j] = C[i, j]
+    return K
+
+
+def _gap(M: mpmath.matrix) -> mpmath.mpf:
+    """sigma_n / max(sigma_1, 1) of a scaled n x k matrix (0 when k < n).
+
+    The scale is the box's (:class:`Scaling`), so a matrix that shrinks to 0 as a whole
+    at a state -- B(x) = 0, say -- has a small gap there, as it should.
+    """
+    if M.cols < M.rows:
+        return mpmath.mpf(0)
+    values = [v for row in M.tolist() for v in row]
+    complex_ = any(isinstance(v, mpmath.mpc) for v in values)
+    s = (mpmath.svd_c if complex_ else mpmath.svd_r)(M, compute_uv=False)
+    s = sorted((abs(s[i]) for i in range(len(s))), reverse=True)
+    return s[M.rows - 1] / max(s[0], mpmath.mpf(1))
+
+
+def kalman_gap(A: mpmath.matrix, B: mpmath.matrix, scaling: Scaling | None = None,
+               dps: int = DPS) -> mpmath.mpf:
+    r"""Relative distance to rank deficiency, :math:`\sigma_n/\sigma_1` of the scaled Kalman matrix."""
+    with mpmath.workdps(dps):
+        return _gap(scaled_krylov(A, B, scaling))
+
+
+@dataclass(frozen=True)
+class Mode:
+    """An eigenvalue of A at a point and the PBH gap of ``[A - lambda I, B]``."""
+
+    eigenvalue: complex
+    gap: float
+    controllable: bool
+    unstable: bool  # Re(lambda) >= 0 (to the precision of the test)
+
+    def describe(self) -> str:
+        ev = self.eigenvalue
+        if abs(ev) < 1e-30:
+            text, kind = f"0 to {DPS} digits (computed {abs(ev):.1e})", "marginal, Re λ ≥ 0"
+        else:
+            text = f"{ev.real:.6g}" if abs(ev.imag) < 1e-300 else \
+                f"{ev.real:.6g}{ev.imag:+.6g}j"
+            kind = "unstable" if self.unstable else "stable"
+        return (f"lambda = {text} ({kind}, "
+                f"{'controllable' if self.controllable else 'uncontrollable'}: PBH gap "
+                f"{self.gap:.2g})")
+
+
+def uncontrollable_modes(A: mpmath.matrix, B: mpmath.matrix, dps: int = DPS,
+                         scaling: Scaling | None = None) -> list[Mode]:
+    r"""Every eigenvalue of ``A`` with its PBH test :math:`\operatorname{rank}[A - \lambda I, B]`.
+
+    The gap is that of :math:`[D^{-1}(A - \lambda I)D/\rho,\ D^{-1}B/\beta]` (box
+    scaling, :class:`Scaling`).  A mode is *unstable* when
+    :math:`\operatorname{Re}\lambda \ge -10^{-(dps/2)}\max(|\lambda|, 1)` (an
+    eigenvalue on the imaginary axis to the working precision counts: PBH
+    stabilizability needs every mode with :math:`\operatorname{Re}\lambda \ge 0`
+    controllable), *uncontrollable* when the gap is below :data:`RANK_TOL`.
+    """
+    with mpmath.workdps(dps):
+        n, m = A.rows, B.cols
+        scaling = scaling or Scaling.unit(n, m)
+        D = [mpmath.mpf(v) for v in scaling.rows]
+        beta = [mpmath.mpf(v) for v in scaling.inputs]
+        rate = mpmath.mpf(scaling.rate)
+        eig = mpmath.eig(A, left=False, right=False)
+        size = max([abs(e) for e in eig] + [mpmath.mpf(1)])
+        tol = mpmath.mpf(10) ** (-(dps // 2)) * size
+        # a Jordan block of size k splits a multiple eigenvalue by ~eps^(1/k): test the
+        # mean of each cluster (accurate to eps), not its scattered members
+        near = mpmath.mpf(10) ** (-(dps // 5)) * size
+        clusters: list[list] = []
+        for ev in sorted(eig, key=lambda z: (mpmath.re(z), mpmath.im(z))):
+            for cluster in clusters:
+                if abs(ev - cluster[0]) <= near:
+                    cluster.append(ev)
+                    break
+            else:
+                clusters.append([ev])
+        modes = []
+        for ev in (sum(c) / len(c) for c in clusters):
+            M = mpmath.matrix(n, n + m)
+            for i in range(n):
+                for j in range(n):
+                    M[i, j] = (A[i, j] - (ev if i == j else 0)) * D[j] / D[i] / rate
+                for j in range(m):
+                    M[i, n + j] = B[i, j] / D[i] / beta[j]
+            gap = _gap(M)
+            modes.append(Mode(complex(ev), float(gap), gap >= RANK_TOL,
+                              mpmath.re(ev) >= -tol))
+        return modes
+
+
+def exact_rank(A: sp.MatrixBase, B: sp.MatrixBase, symbols: Sequence[sp.Symbol],
+               point: Sequence) -> int | None:
+    """Exact rank of the Kalman matrix at a rational point (None unless A, B are rational there)."""
+    subs = dict(zip(symbols, (sp.Rational(p) for p in point)))
+    values = []
+    for M in (A, B):
+        V = sp.Matrix(M.shape[0], M.shape[1], lambda i, j: regularize(M[i, j]).subs(subs))
+        if not all(v.is_Rational for v in V):
+            return None
+        values.append(V)
+    Av, Bv = values
+    cols = [Bv]
+    for _ in range(Av.shape[0] - 1):
+        cols.append(Av * cols[-1])
+    return sp.Matrix.hstack(*cols).rank()
+
+
+def _is_rational_matrix(M: sp.MatrixBase) -> bool:
+    return all(sp.sympify(v).is_Rational for v in M)
+
+
+def routh_hurwitz(poly: sp.Poly) -> bool:
+    """Whether every root of a real polynomial has Re < 0 (Routh array, exact arithmetic).
+
+    A zero or sign change in the first column means a root with Re >= 0.
+    """
+    coeffs = [sp.Rational(c) for c in poly.all_coeffs()]
+    if coeffs[0] < 0:
+        coeffs = [-c for c in coeffs]
+    if len(coeffs) == 1:
+        return True
+    rows = [coeffs[0::2], coeffs[1::2]]
+    while len(rows[-1]) < len(rows[-2]):
+        rows[-1].append(sp.Integer(0))
+    for _ in range(len(coeffs) - 2):
+        above, row = rows[-2], rows[-1]
+        if row[0] <= 0:
+            return False
+        new = [(row[0] * above[k + 1] - above[0] * row[k + 1]) / row[0]
+               for k in range(len(row) - 1)] + [sp.Integer(0)]
+        rows.append(new)
+    return all(r[0] > 0 for r in rows)
+
+
+def exact_stabilizability(A: sp.MatrixBase, B: sp.MatrixBase) -> tuple[bool, sp.Poly] | None:
+    r"""For constant rational (A, B): whether the pair is stabilizable, exactly.
+
+    Kalman decomposition over the rationals: with :math:`T = [\text{basis of }
+    \operatorname{range} K,\ \text{completion}]`, the uncontrollable block of
+    :math:`T^{-1}AT` has characteristic polynomial ``p``; the pair is stabilizable iff
+    ``p`` is Hurwitz (:func:`routh_hurwitz`).  Returns ``(stabilizable, p)``, or None
+    when an entry is not rational.
+    """
+    A, B = sp.Matrix(A), sp.Matrix(B)
+    if not (_is_rational_matrix(A) and _is_rational_matrix(B)):
+        return None
+    n = A.shape[0]
+    cols = [B]
+    for _ in range(n - 1):
+        cols.append(A * cols[-1])
+    basis = sp.Matrix.hstack(*cols).columnspace()
+    s = sp.Symbol("s")
+    if len(basis) == n:
+        return True, sp.Poly(1, s)
+    T = sp.Matrix.hstack(*basis) if basis else sp.zeros(n, 0)
+    for k in range(n):
+        trial = sp.Matrix.hstack(T, sp.eye(n)[:, k])
+        if trial.rank() > T.shape[1]:
+            T = trial
+    r = len(basis)
+    block = (T.inv() * A * T)[r:, r:]
+    p = block.charpoly(s)
+    return routh_hurwitz(p), p

@@ -1,0 +1,297 @@
+r"""Removable singularities, kept removable: ``N(s)/(s - r)**k`` where ``N`` vanishes to order k.
+
+A factorisation is full of quotients that are finite although their denominator
+vanishes: the pendulum's :math:`\sin x_1 / x_1` at :math:`x_1 = 0`, the braking chord
+slope :math:`E_\alpha = F_{z\alpha}[\mu(\lambda^* + e_\alpha) - \mu(\lambda^*)]/e_\alpha`
+at :math:`e_\alpha = 0` (``shared/spec/braking-model.md``), the secant
+:math:`\mu(\lambda)/\lambda` at :math:`\lambda = 0`.  A plain interval evaluation of such
+a quotient on a box that contains the singular point divides by a ball containing 0 and
+returns an infinite ball, so nothing could be proved there and a naive checker would call
+it a failure.
+
+:class:`RemovableQuotient` ``(N, s, r, k)`` is the function
+:math:`q = N/(s-r)^k`, continuously extended.  It requires (and :func:`regularize`
+proves symbolically before creating one) that :math:`\partial_s^j N|_{s=r} \equiv 0` for
+:math:`j < k` as a function of the other variables.  Taylor's theorem with the Lagrange
+remainder then gives, for every :math:`x` in a box :math:`X`,
+
+.. math:: q(x) = \frac{1}{k!}\,\partial_s^k N(\xi, y), \qquad
+          \xi \in \operatorname{hull}(X_s \cup \{r\}),
+
+so the rigorous enclosure of :math:`q` on :math:`X` is :math:`\tfrac{1}{k!}\partial_s^kN`
+evaluated on :math:`X` with its :math:`s`-interval widened to contain :math:`r`
+(intersected with the plain quotient when :math:`r \notin X_s`).  Derivatives stay in
+the family: :math:`\partial_s q = \mathrm{RQ}((s-r)\partial_sN - kN,\ s, r, k+1)`,
+:math:`\partial_y q = \mathrm{RQ}(\partial_y N, s, r, k)`, so mean-value forms work
+too.  :func:`regularize` finds these quotients in a user's expression.
+
+Examples
+--------
+>>> import sympy as sp
+>>> from proofs.rigorous import ArbFunction, interval, bounds
+>>> x = sp.Symbol("x", real=True)
+>>> q = regularize(sp.sin(x) / x)
+>>> q
+RemovableQuotient(sin(x), x, 0, 1)
+>>> lo, hi = bounds(ArbFunction(q, (x,))([interval(-0.1, 0.1)]))
+>>> 0.99 < lo < hi <= 1.0000001
+True
+>>> q.subs(x, 0)
+1
+"""
+from __future__ import annotations
+
+import math
+
+import sympy as sp
+
+__all__ = ["RemovableQuotient", "removable_quotient", "regularize", "is_identically_zero"]
+
+
+def is_identically_zero(expr: sp.Expr) -> bool:
+    """Whether ``expr`` is symbolically 0 (expand; one denominator; small simplify).
+
+    ``False`` means *not proved* zero, not proved nonzero.  A value clearly away from 0
+    at a rational point returns False early.
+    """
+    if expr.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+        return False
+    expr = sp.expand(expr)
+    if expr == 0:
+        return True
+    free = sorted(expr.free_symbols, key=str)
+    for k in (1, 2):  # a value far from 0 at a rational point settles it quickly
+        point = {s: sp.Rational(7 * k + i, 13 + 2 * i) for i, s in enumerate(free)}
+        value = expr.xreplace(point).evalf(30)
+        if value.is_number and value.is_finite and abs(value) > 1e-20:
+            return False
+    try:
+        if sp.expand(sp.numer(sp.together(expr))) == 0:
+            return True
+        return sp.count_ops(expr) <= 60 and sp.simplify(expr) == 0  # small: cannot hang
+    except (sp.PolynomialError, RecursionError, ValueError, TypeError):  # pragma: no cover
+        return False
+
+
+class RemovableQuotient(sp.Function):
+    r"""``RemovableQuotient(N, s, r, k)`` = :math:`N/(s-r)^k`, continuously extended at s = r.
+
+    ``s`` is a Symbol, ``r`` a Rational, ``k >= 1``; :math:`N` must vanish to order
+    ``k`` at ``s = r`` identically in the other variables (use :func:`regularize`,
+    which proves it, rather than building one by hand).  Substitute with ``subs``
+    (not ``xreplace``) so that ``s = r`` gives the Taylor coefficient.
+    """
+
+    nargs = 4
+    is_real = True
+
+    @classmethod
+    def eval(cls, N, s, r, k):
+        if N == 0:
+            return sp.S.Zero
+        if s.is_Number:  # reached only through xreplace; subs goes through _eval_subs
+            if s != r:
+                return N / (s - r) ** k
+        return None
+
+    @property
+    def numerator(self) -> sp.Expr:
+        return self.args[0]
+
+    @property
+    def variable(self) -> sp.Symbol:
+        return self.args[1]
+
+    @property
+    def root(self) -> sp.Rational:
+        return self.args[2]
+
+    @property
+    def order(self) -> int:
+        return int(self.args[3])
+
+    def taylor_coefficient(self) -> sp.Expr:
+        r""":math:`\partial_s^k N / k!` as an expression (the value of q, at some ξ)."""
+        N, s, r, k = self.args
+        return sp.diff(N, s, int(k)) / math.factorial(int(k))
+
+    def _eval_subs(self, old, new):
+        N, s, r, k = self.args
+        if old == s:
+            if new == r:
+                return self.taylor_coefficient().subs(s, r)
+            if new.is_Symbol:
+                return RemovableQuotient(N.subs(s, new), new, r, k)
+            return N.subs(s, new) / (new - r) ** k
+        if s in getattr(old, "free_symbols", ()):
+            return None
+        return RemovableQuotient(N.subs(old, new), s, r, k)
+
+    def _eval_derivative(self, x):
+        N, s, r, k = self.args
+        if x == s:
+            return RemovableQuotient(sp.expand((s - r) * sp.diff(N, s) - k * N), s, r, k + 1)
+        return RemovableQuotient(sp.diff(N, x), s, r, k)
+
+    def _eval_evalf(self, prec):
+        return None
+
+    def _eval_is_finite(self):
+        return True
+
+    def _sympystr(self, printer):
+        N, s, r, k = self.args
+        return f"RemovableQuotient({printer._print(N)}, {s}, {r}, {k})"
+
+    def _latex(self, printer):
+        N, s, r, k = self.args
+        den = printer._print(s - r if r != 0 else s)
+        den = den if k == 1 else f"\\left({den}\\right)^{{{k}}}"
+        return f"\\left[\\frac{{{printer._print(N)}}}{{{den}}}\\right]_{{\\mathrm{{rem}}}}"
+
+    def _pythoncode(self, printer):
+        """Float code for ``lambdify(..., modules="math")``: the quotient away from the
+        root, its Taylor polynomial (degree 2) within 1e-5 of it.  Floats are for
+        sampling and searching; proofs use :meth:`_arb_compile`."""
+        N, s, r, k = self.args
+        var, root = printer._print(s), printer._print(sp.Float(r, 17))
+        k = int(k)
+        # near the root: the Taylor polynomial of q to second order, accurate to O(h^3)
+        taylor = sum(sp.diff(N, s, k + j).subs(s, r) / math.factorial(k + j) * (s - r) ** j
+                     for j in range(3))
+        return (f"(({printer._print(N)})/(({var}) - ({root}))**{k} "
+                f"if abs(({var}) - ({root})) > 1e-5*(1 + abs({root})) "
+                f"else ({printer._print(taylor)}))")
+
+    def _arb_compile(self, compile_, index):
+        """The rigorous rule :mod:`proofs.rigorous` uses (Taylor form, see the module)."""
+        from proofs.rigorous import hull, interval
+
+        N, s, r, k = self.args
+        if s not in index:
+            raise ValueError(f"free symbol {s} is not an argument")
+        pos = index[s]
+        num = compile_(N, index)
+        coef = compile_(self.taylor_coefficient(), index)
+        root = interval(r, r)
+        k = int(k)
+
+        def quotient(xs):
+            ball = xs[pos]
+            shifted = ball - root
+            plain = None
+            if not shifted.contains(0):
+                plain = num(xs) / shifted ** k
+                if plain.is_finite() and plain.rad() <= 1e-3 * abs(plain.mid()):
+                    return plain  # tight already (away from the root): skip the Taylor form
+            widened = list(xs)
+            widened[pos] = hull(ball, root)
+            taylor = coef(widened)
+            if plain is None:
+                return taylor
+            if not (plain.is_finite() and taylor.is_finite()):
+                return taylor if taylor.is_finite() else plain
+            if not plain.overlaps(taylor):  # cannot happen for a true enclosure
+                raise ArithmeticError("inconsistent enclosures of a removable quotient")
+            return plain.intersection(taylor)
+        return quotient
+
+
+def removable_quotient(N: sp.Expr, s: sp.Symbol, r, k: int) -> sp.Expr:
+    """``c * RemovableQuotient(N', s, r, k)`` with the rational content ``c`` of ``N``
+    taken out and the sign normalised, so the same quotient written twice (as
+    ``-2*(g(e) - g(0))`` and ``g(0) - g(e)``, say) is one sympy atom."""
+    coeff, rest = sp.factor_terms(N).as_coeff_Mul()
+    if rest.could_extract_minus_sign():
+        coeff, rest = -coeff, -rest
+    return coeff * RemovableQuotient(rest, s, sp.Rational(r), sp.Integer(k))
+
+
+def _linear_root(base: sp.Expr) -> tuple[sp.Symbol, sp.Rational, sp.Rational] | None:
+    """``(s, r, a)`` when ``base = a (s - r)`` with rational a != 0, r; else None."""
+    free = base.free_symbols
+    if len(free) != 1:
+        return None
+    (s,) = free
+    poly = sp.Poly(base, s) if base.is_polynomial(s) else None
+    if poly is None or poly.degree() != 1:
+        return None
+    a, c = poly.all_coeffs()
+    if not (a.is_Rational and c.is_Rational):
+        return None
+    return s, -c / a, a
+
+
+def _vanishing_order(N: sp.Expr, s: sp.Symbol, r: sp.Rational, k: int) -> int:
+    """Largest j <= k with d^i N/ds^i (s=r) == 0 identically for i < j (proved)."""
+    if N.has(sp.Abs, sp.sign):
+        return 0  # Taylor's theorem needs N smooth in s
+    j, current = 0, N
+    while j < k and is_identically_zero(current.subs(s, r)):
+        j += 1
+        current = sp.diff(current, s)
+    return j
+
+
+def _regularize_mul(expr: sp.Expr) -> sp.Expr:
+    num_factors, den = [], []
+    for factor in expr.args:
+        base, exp = factor.as_base_exp()
+        if exp.is_Integer and exp < 0:
+            den.append([base, int(-exp)])
+        else:
+            num_factors.append(factor)
+    changed = False
+    for entry in den:
+        base, k = entry
+        info = _linear_root(base)
+        if info is None:
+            continue
+        s, r, a = info
+        for i, f in enumerate(num_factors):
+            if s not in f.free_symbols or isinstance(f, RemovableQuotient):
+                continue
+            j = _vanishing_order(f, s, r, k)
+            if j:
+                num_factors[i] = removable_quotient(f, s, r, j) / a ** j
+                entry[1] = k - j
+                changed = True
+                break
+    if not changed:
+        return expr
+    return sp.Mul(*num_factors) / sp.Mul(*(b ** k for b, k in den))
+
+
+def regularize(expr: sp.Expr) -> sp.Expr:
+    r"""Rewrite every removable quotient :math:`N/(a(s-r))^k` of ``expr`` as a
+    :class:`RemovableQuotient` (value unchanged wherever the original is defined).
+
+    A quotient is recognised in a product whose denominator has a factor linear in one
+    symbol, ``a (s - r)``, and whose numerator has a factor that provably vanishes at
+    ``s = r`` (with its s-derivatives, to the order of the pole).  Sums whose terms have
+    such a denominator are brought over one denominator first (``(g(a+e) - g(a))/e``
+    written as two fractions).
+    """
+    expr = sp.sympify(expr)
+    if expr.is_Atom or isinstance(expr, RemovableQuotient):
+        return expr
+    args = [regularize(a) for a in expr.args]
+    if any(a is not b for a, b in zip(args, expr.args)):
+        expr = expr.func(*args)
+    if expr.is_Mul:
+        return _regularize_mul(expr)
+    if expr.is_Add and any(_has_linear_pole(t) for t in expr.args):
+        together = sp.together(expr)
+        if together.is_Mul:
+            done = _regularize_mul(together)
+            if done is not together:
+                return done
+    return expr
+
+
+def _has_linear_pole(term: sp.Expr) -> bool:
+    for factor in sp.Mul.make_args(term):
+        base, exp = factor.as_base_exp()
+        if exp.is_Integer and exp < 0 and _linear_root(base) is not None:
+            return True
+    return False
