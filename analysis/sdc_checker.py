@@ -2,7 +2,10 @@ r"""``check_sdc``: run the six properties on a factorisation and decide the verd
 
 Verdict (``shared/spec/sdc-checker.md``): ``fail`` if identity, stabilizability,
 detectability or riccati is refuted; ``pass`` if identity, stabilizability and
-detectability are proved and riccati is ``sampled``; ``unknown`` otherwise.  A refuted
+detectability are proved and riccati is ``sampled``; ``unknown`` otherwise.  Where
+A(x) or B(x) is not defined on the whole domain (a pole, ``sqrt``/``log`` of a
+possibly negative argument; :mod:`proofs.definedness`) the pair's four properties are
+``unknown`` with that reason.  A refuted
 controllability with a proved stabilizability is reported, not a failure; the
 equilibrium property is information only.  Exit codes of the CLI: 0 pass, 1 fail,
 2 bad input, 3 unknown (:data:`EXIT_CODES`).
@@ -32,6 +35,7 @@ from analysis.sdc_model import SDCModel
 from analysis.sdc_properties import (PROPERTIES, PropertyResult, controllability,
                                      detectability, equilibrium, identity, riccati,
                                      stabilizability)
+from proofs.definedness import undefined_conditions
 
 __all__ = ["SDCReport", "check_sdc", "verdict", "EXIT_CODES"]
 
@@ -111,13 +115,21 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
             return None
         return lambda boxes, fraction: on_progress(name, boxes, fraction)
     results = [identity(model, samples=samples), equilibrium(model)]
-    ctrl = controllability(model, max_boxes=max_boxes, time_limit=clock.share(0.6),
-                           on_progress=progress("controllability"))
-    results.append(ctrl)
-    results.append(stabilizability(model, ctrl, time_limit=clock.share(0.3)))
-    results.append(detectability(model, max_boxes=max_boxes, time_limit=clock.share(0.7),
-                                 on_progress=progress("detectability")))
-    results.append(riccati(model, samples=samples))
+    undefined = undefined_conditions(list(model.A) + list(model.B), model.states,
+                                     model.float_domain())
+    if undefined:  # the pair does not exist at some states: nothing about it is proved
+        why = ("A(x) or B(x) is not real and finite on the whole domain: "
+               + "; ".join(c.describe() for c in undefined[:3]))
+        results += [PropertyResult(name, "unknown", why, "arb branch and bound on the "
+                                   "definedness conditions") for name in PROPERTIES[2:]]
+    else:
+        ctrl = controllability(model, max_boxes=max_boxes, time_limit=clock.share(0.6),
+                               on_progress=progress("controllability"))
+        results.append(ctrl)
+        results.append(stabilizability(model, ctrl, time_limit=clock.share(0.3)))
+        results.append(detectability(model, max_boxes=max_boxes, time_limit=clock.share(0.7),
+                                     on_progress=progress("detectability")))
+        results.append(riccati(model, samples=samples))
     assert tuple(r.name for r in results) == PROPERTIES
     decided = verdict({r.name: r.status for r in results})
     return SDCReport(model, tuple(results), decided, time.perf_counter() - clock.start,

@@ -35,6 +35,8 @@ expressions: numbers, declared names, pi, + - * / **, and the functions
   sin cos tan exp log sqrt atan sinc abs sign tanh (sinc(x) = sin(x)/x).
   They are parsed by walking Python's ast over this whitelist and building sympy
   objects; nothing is ever evaluated.  Anything else is rejected (exit code 2).
+  Removable quotients such as sin(x)/x are fine; a true pole of A or B inside the
+  domain (or sqrt/log of an argument not proved positive) leaves the pair unknown.
 
 properties: identity, equilibrium (information), controllability, stabilizability,
   detectability, riccati; statuses proved / refuted (with a state) / unknown (why) /

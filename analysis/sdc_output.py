@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from analysis.sdc_checker import SDCReport
+from analysis.sdc_properties import percent
 
 __all__ = ["as_json", "text", "markdown", "write_json", "write_markdown"]
 
@@ -61,7 +62,7 @@ def text(report: SDCReport) -> str:
     lines = [f"check-sdc {model.name}: {model.n} states, {model.m} inputs, domain "
              + _domain(report)]
     for p in report.properties:
-        share = f"{100 * p.certified_fraction:6.2f}% certified"
+        share = f"{percent(p.certified_fraction):>9} certified"
         lines.append(f"  {p.name:<16} {p.status:<8} {share}  {p.seconds:6.2f} s  {p.detail}")
         if p.counterexample is not None:
             lines.append("      counterexample: " + ", ".join(
@@ -86,7 +87,7 @@ def markdown(report: SDCReport) -> str:
            "", "| property | status | certified | seconds | method |",
            "|---|---|---|---|---|"]
     for p in report.properties:
-        out.append(f"| {p.name} | **{p.status}** | {100 * p.certified_fraction:.4g}% | "
+        out.append(f"| {p.name} | **{p.status}** | {percent(p.certified_fraction)} | "
                    f"{p.seconds:.2f} | {p.method} |")
     for p in report.properties:
         out += ["", f"## {p.name}: {p.status}", "", p.detail]

@@ -41,7 +41,7 @@ from proofs.rank_certificate import RankCertificate, certify_controllable
 from proofs.removable import is_identically_zero, regularize
 
 __all__ = ["PropertyResult", "STATUSES", "PROPERTIES", "identity", "equilibrium",
-           "controllability", "stabilizability", "detectability", "riccati"]
+           "controllability", "stabilizability", "detectability", "riccati", "percent"]
 
 #: The statuses of the contract.
 STATUSES = ("proved", "refuted", "unknown", "sampled")
@@ -89,6 +89,16 @@ def _timed(fn):
     return run
 
 
+def percent(fraction: float) -> str:
+    """A certified share for a report: never "100%" unless all of it is certified."""
+    if fraction >= 1.0:
+        return "100%"
+    if fraction <= 0.0:
+        return "0%"
+    text = f"{100 * fraction:.4f}"
+    return (text if float(text) < 100 else "99.9999") + "%"
+
+
 def _fmt_state(point: dict[str, float]) -> str:
     return ", ".join(f"{k}={v:.10g}" for k, v in point.items())
 
@@ -124,8 +134,8 @@ def identity(model: SDCModel, samples: int = 64) -> PropertyResult:
         point = dict(zip(model.names, map(float, x)))
         return PropertyResult(
             "identity", "refuted",
-            f"row {row} ({model.names[row]}): A x + b - f = {ball.str(12, radius=True)} "
-            f"(50-digit arb, excludes 0) at {_fmt_state(point)}",
+            f"row {row} ({model.names[row]}): A x + b - f = {ball.mid().str(15, radius=False)}"
+            f" ± {float(ball.rad()):.1e} (50-digit arb, excludes 0) at {_fmt_state(point)}",
             "symbolic test inconclusive; 50-digit arb at Sobol states", point, 0.0,
             extra={"row": row, "residual": float(ball.mid())})
     return PropertyResult(
@@ -190,7 +200,7 @@ def controllability(model: SDCModel, *, max_boxes: int = 20_000,
 
 def _from_certificate(name: str, cert: RankCertificate) -> PropertyResult:
     rate = f" ({cert.boxes} boxes, {cert.boxes_per_second:.0f} boxes/s)" if cert.boxes else ""
-    detail = f"{cert.reason}; certified on {100 * cert.certified_fraction:.4g}%{rate}"
+    detail = f"{cert.reason}; certified on {percent(cert.certified_fraction)}{rate}"
     if cert.minors and cert.status != "proved":
         detail += f"; minors used: {len(cert.minors)}"
     extra = {"boxes": cert.boxes, "boxes_per_second": cert.boxes_per_second,
@@ -250,8 +260,9 @@ def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bo
                 exact_counterexample=rank.exact_counterexample,
                 extra={"eigenvalue": bad[0].eigenvalue})
         lost = [md.describe() for md in modes if not md.controllable]
-        notes.append(f"where {word} fails ({_fmt_state(rank.counterexample)}) the "
-                     f"{mode_word} modes are stable: {'; '.join(lost) or 'none found'}")
+        notes.append(f"where {word} fails ({_fmt_state(rank.counterexample)}) "
+                     + (f"the {mode_word} modes are stable: {'; '.join(lost)}" if lost else
+                        f"PBH at {DPS} digits finds no {mode_word} mode"))
         starts.append(point)
     if cert is not None:
         starts += [[s[n] for n in pair.names] for s in cert.hard_states]
@@ -263,7 +274,7 @@ def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bo
             f"PBH at {DPS} digits (search from the undecided pieces)", mode.point,
             rank.certified_fraction, exact_counterexample=mode.exact,
             extra={"eigenvalue": mode.eigenvalue})
-    notes.append(f"{word} is certified on {100 * rank.certified_fraction:.4g}% of the "
+    notes.append(f"{word} is certified on {percent(rank.certified_fraction)} of the "
                  "domain (which implies it there); no state with an unstable "
                  f"{mode_word} mode was found elsewhere")
     return PropertyResult(name, "unknown", "; ".join(notes),
@@ -371,7 +382,8 @@ def riccati(model: SDCModel, samples: int = 64) -> PropertyResult:
         for point, why in failures:
             exact = [repr(point[k]) for k in model.names]
             A, B = pair.A_at(exact), pair.B_at(exact)
-            modes = [] if A is None else uncontrollable_modes(A, B, scaling=pair.scaling)
+            modes = ([] if A is None or B is None
+                     else uncontrollable_modes(A, B, scaling=pair.scaling))
             bad = [md for md in modes if md.unstable and not md.controllable]
             if bad:
                 return PropertyResult(

@@ -94,22 +94,6 @@ class RemovableQuotient(sp.Function):
                 return N / (s - r) ** k
         return None
 
-    @property
-    def numerator(self) -> sp.Expr:
-        return self.args[0]
-
-    @property
-    def variable(self) -> sp.Symbol:
-        return self.args[1]
-
-    @property
-    def root(self) -> sp.Rational:
-        return self.args[2]
-
-    @property
-    def order(self) -> int:
-        return int(self.args[3])
-
     def taylor_coefficient(self) -> sp.Expr:
         r""":math:`\partial_s^k N / k!` as an expression (the value of q, at some ξ)."""
         N, s, r, k = self.args

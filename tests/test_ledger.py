@@ -113,7 +113,9 @@ def test_json_matches_schema_and_report(tmp_path, capsys):
     assert gamma["status"] == "reproduced" and gamma["value"] == 12.0
     assert doc["interpretation"]["yaw"]["rho"] == 7.0
     text = capsys.readouterr().out
-    assert "pending" in text and "C4.gamma_ss" in text
+    # a claim without a check shows as pending (none left in C3 once its simulator exists)
+    has_pending = any(c["status"] == "pending" for c in doc["claims"])
+    assert ("pending" in text) == has_pending and "C4.gamma_ss" in text
     assert (tmp_path / "rep" / "report.md").read_text().count("## C") == len(ids)
 
 

@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from analysis.sdc_loader import load_sdc, loads_sdc, parse_expression
-from analysis.sdc_model import MAX_EXPONENT, SDCFileError, SDCModel
+from analysis.sdc_model import SDCFileError, SDCModel
 
 X1, X2 = sp.symbols("x1 x2", real=True)
 G = sp.Rational(981, 100)

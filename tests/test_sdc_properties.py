@@ -44,6 +44,10 @@ def replay(model, result):
         return
     A, B = MatrixAtPoint(model.A, model.states)(coords), MatrixAtPoint(
         model.B, model.states)(coords)
+    if result.name == "detectability":  # the dual pair (A^T, C^T), ker C = ker Q
+        C = sp.Matrix.vstack(*sp.Matrix(model.Q).rowspace())
+        A, B = MatrixAtPoint(model.A.T, model.states)(coords), MatrixAtPoint(
+            C.T, model.states)(coords)
     if result.name == "controllability":
         assert kalman_gap(A, B) < 1e-12
         return
@@ -229,6 +233,7 @@ def test_detectability_with_a_singular_Q():
     hidden = _model([x1, x2], [u], [[1, 0], [0, -1]], [[1], [1]], Q=[[0, 0], [0, 1]])
     report = check_sdc(hidden, samples=4)
     assert report["detectability"].status == "refuted" and report.verdict == "fail"
+    assert "detectability" in {p.name for p in replay_all(hidden, report)}
 
 
 # -- riccati and the verdict -----------------------------------------------------------
@@ -267,3 +272,24 @@ def test_time_limit_makes_unproved_unknown_not_proved():
     assert ctrl.status in ("unknown", "refuted") and ctrl.certified_fraction < 1
     if ctrl.status == "refuted":
         replay(model, ctrl)
+
+
+# -- where the pair is not defined ----------------------------------------------------
+@pytest.mark.parametrize("entry, low, defined", [
+    (1 / x1, -1, False),          # a true pole inside the domain
+    (1 / x1, sp.Rational(1, 2), True),  # the pole is outside
+    (sp.sqrt(x1), -1, False),     # complex on part of the domain
+    (sp.log(x1 + 2), -1, True),
+    (sp.sin(x1) / x1, -1, True),  # removable: regularised, not a pole
+])
+def test_a_pair_undefined_somewhere_is_unknown_with_the_reason(entry, low, defined):
+    model = sdc_model("d", [x1, x2], [u], f=[x2, entry * x1], A=[[0, 1], [entry, 0]],
+                      B=[[0], [1]], domain={x1: (low, 2), x2: (-1, 1)})
+    report = check_sdc(model, samples=4)
+    pair = [report[name].status for name in ("controllability", "stabilizability",
+                                              "detectability", "riccati")]
+    if defined:
+        assert pair == ["proved", "proved", "proved", "sampled"]
+    else:
+        assert pair == ["unknown"] * 4 and "not real and finite" in report["riccati"].detail
+        assert report.verdict == "unknown"

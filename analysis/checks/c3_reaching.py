@@ -1,0 +1,117 @@
+"""Ledger check of the ISMC reaching condition (C3.reaching, seed §3.2, eq. (3.12)).
+
+The proof is :func:`proofs.ismc_reaching.reaching_proof` (symbolic steps + textbook
+inequalities); the premises are checked exactly for the seed's ΔG and d under the
+interpretation's Ds; and, as sampled evidence, the margin
+:math:`-\\rho_g\\|w\\| - \\sigma^T\\dot\\sigma` is evaluated with the generated model at
+states of the envelope, with u0 from the SDRE there and ΔG, d drawn inside the premises
+(a third of the draws at their worst case, :func:`sim.ismc.worst_case_uncertainty`).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from analysis.ledger import CheckContext, Finding, check
+from proofs.braking_parameters import ENVELOPE
+from proofs.ismc_reaching import reaching_proof, seed_premises
+from sim.braking_closed_loop import BrakingConfig, sdre_u0
+from sim.braking_functions import braking_functions
+from sim.ismc import ismc_law, reaching_margin, worst_case_uncertainty
+from sim.sdre import RiccatiFailure
+
+SAMPLES = 150
+SEED = 20240
+
+
+def draw_state(rng: np.random.Generator) -> np.ndarray:
+    """A state of the envelope (ENVELOPE; |V_y| <= 2 m/s, |gamma| <= 1 rad/s)."""
+    lam = rng.uniform(*ENVELOPE["lambda"], size=3)
+    return np.r_[rng.uniform(*ENVELOPE["V_x"]), rng.uniform(-2, 2), rng.uniform(-1, 1),
+                 rng.uniform(*ENVELOPE["delta"]), lam - 0.15]
+
+
+def draw_uncertainty(rng, law, w, u0, G1s, worst: bool):
+    """ΔG with ||ΔG||_2 <= kappa and d with ||Ds d|| <= rho_d (uniform radius), or the
+    worst case for this w."""
+    if worst:
+        return worst_case_uncertainty(w, u0, G1s, law)
+    M = rng.standard_normal((4, 4))
+    dG = law.kappa * rng.uniform() * M / np.linalg.norm(M, 2)
+    d = rng.standard_normal(7)
+    d *= law.rho_d * rng.uniform() / max(np.linalg.norm(law.Ds @ d), 1e-300)
+    return dG, d
+
+
+def sampled_margins(config: BrakingConfig, n: int = SAMPLES, seed: int = SEED,
+                    rho_offset: float = 0.0) -> dict:
+    """Margins at ``n`` drawn points (worst = the minimum; relative = margin/(rho ||w||)).
+
+    ``rho_offset`` is subtracted from the gain formula (to show a smaller gain fails).
+    """
+    rng = np.random.default_rng(seed)
+    fn = braking_functions(config.friction_velocity, config.sdc_force)
+    law = ismc_law(config.ds_coupling)
+    margins, relative, skipped, worst_state = [], [], 0, None
+    for i in range(n):
+        x = draw_state(rng)
+        try:
+            u0 = sdre_u0(x, config)
+        except RiccatiFailure:
+            skipped += 1
+            continue
+        G1s = fn.G1(x)[3:7]
+        M = law.DsG1(G1s)
+        aligned = i % 3 == 0
+        w = -u0 if aligned else rng.standard_normal(4)
+        w = w / np.linalg.norm(w) * config.eps * rng.uniform(1.01, 100)
+        sigma = np.linalg.solve(M.T, w)
+        dG, d = draw_uncertainty(rng, law, w, u0, G1s, aligned)
+        rho = law.gain(u0, G1s) - rho_offset
+        margin, nw = reaching_margin(fn, x, sigma, u0, dG, d, law, rho=rho)
+        if not margins or margin < min(margins):
+            worst_state = x
+        margins.append(margin)
+        relative.append(margin / (rho * nw))
+    return {"worst": min(margins), "worst_relative": min(relative), "n": len(margins),
+            "skipped": skipped, "negative": int(np.sum(np.array(margins) < 0)),
+            "worst_state": worst_state}
+
+
+@check("C3.reaching")
+def reaching(ctx: CheckContext) -> Finding:
+    b = ctx.interpretation["braking"]
+    config = BrakingConfig.from_interpretation(ctx.interpretation)
+    proof = reaching_proof(b["friction_velocity"])
+    prem = seed_premises(b["ds_coupling"])
+    s = sampled_margins(config)
+    law = ismc_law(config.ds_coupling)
+    low = sampled_margins(config, rho_offset=law.rho_g / (1 - law.kappa))
+    tol = 1e-9
+    holds_sampled = s["worst_relative"] >= -tol
+    if not proof.proved or not holds_sampled:
+        status = "differs"
+    elif not prem.holds:
+        status = "gap"
+    else:
+        status = "reproduced"
+    return Finding(
+        {"worst_margin": s["worst"], "worst_relative_margin": s["worst_relative"]}, status,
+        "symbolic (sympy): sigma_dot of the uncertain plant, the split of sigma' sigma_dot, "
+        "det(Ds G1) and the gain identity, with Cauchy-Schwarz / induced-norm bounds; "
+        f"premises exact (sympy); sampled: {s['n']} envelope states (numpy seed {SEED}), "
+        "u0 from the SDRE, generated f1, G1",
+        f"proof {'complete' if proof.proved else 'INCOMPLETE'}: sigma_dot = Ds G1 [dG u0 + "
+        f"(I + dG) u1] + Ds d (residual {list(proof.sigma_dot_residual)}), det(Ds G1) = "
+        f"{proof.det_DsG1} (zeros of det D in c in [0, 1): {proof.det_D_zeros}), split "
+        f"residual {proof.split_residual}, gain residual {proof.gain_residual}. (P2) "
+        f"follows from (P1). Seed's data with c = {prem.c}: ||dG|| = {prem.norm_dG} <= "
+        f"kappa = {prem.kappa} ({prem.p1}); lambda_min(I + dG) = {prem.min_eig} >= "
+        f"{prem.one_minus_kappa} ({prem.p2}); max||Ds d|| = {prem.max_Ds_d} <= rho_d = "
+        f"{prem.rho_d} ({prem.p3})"
+        + ("" if prem.p3 else ": the seed's own disturbance violates (P3) for this Ds, so "
+           "the reaching condition is not guaranteed for its coupled simulation")
+        + f". Sampled: worst margin {s['worst']:.4g} (relative to rho ||w|| "
+        f"{s['worst_relative']:.3g}; a third of the draws at the worst-case dG, d with u0 || "
+        f"-w, where the bound is tight), {s['skipped']} states skipped (no verified CARE). "
+        f"With rho lowered by rho_g/(1 - kappa) (the formula without its reaching term): "
+        f"{low['negative']} of {low['n']} margins negative, worst {low['worst']:.4g}.")

@@ -1,0 +1,72 @@
+"""Ledger checks of the chapter-3 simulation (seed §3.3.3): C3.sim.*, C3.J, C3.J.order,
+C3.coupled, with figures like the seed's Figs. 3.2-3.9.
+
+The claims themselves are :mod:`analysis.braking_sim_claims`; here each is registered,
+run under the interpretation's configuration, and given its figures when a report is
+being written.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Callable
+
+from analysis.braking_sim_claims import SIM_CLAIMS
+from analysis.braking_sim_figures import (controls_figure, sliding_figure, slips_figure,
+                                          states_figure)
+from analysis.braking_sim_runs import braking_run, config_for, three_runs
+from analysis.ledger import CheckContext, Finding, check
+from proofs.ismc_reaching import COUPLING
+
+
+def _decoupled(config):
+    return three_runs(config)
+
+
+def _coupled(config):
+    runs = dict(three_runs(config))
+    c = config.ds_coupling or float(COUPLING)
+    runs["SDRE+ISMC"] = braking_run("SDRE+ISMC", config.with_(ds_coupling=c))
+    return runs
+
+
+#: claim id -> [(figure name, figure function of the configuration)]
+FIGURES: dict[str, list[tuple[str, Callable]]] = {
+    "C3.sim.vx_to_zero": [("c3_fig32_states", lambda c: states_figure(_decoupled(c)))],
+    "C3.sim.sdre1_lambda_rl": [("c3_fig33_slips", lambda c: slips_figure(_decoupled(c)))],
+    "C3.sim.in_layer": [("c3_fig34_sliding",
+                         lambda c: sliding_figure(_decoupled(c)["SDRE+ISMC"]))],
+    "C3.sim.trl_actual": [("c3_fig35_controls", lambda c: controls_figure(_decoupled(c)))],
+    "C3.coupled": [
+        ("c3_fig36_states_coupled",
+         lambda c: states_figure(_coupled(c), "Fig. 3.6: first four states, coupled Ds")),
+        ("c3_fig37_slips_coupled",
+         lambda c: slips_figure(_coupled(c), "Fig. 3.7: slip errors, coupled Ds")),
+        ("c3_fig38_sliding_coupled",
+         lambda c: sliding_figure(_coupled(c)["SDRE+ISMC"],
+                                  "Fig. 3.8: sliding variables, coupled Ds")),
+        ("c3_fig39_controls_coupled",
+         lambda c: controls_figure(_coupled(c), "Fig. 3.9: controls, coupled Ds")),
+    ],
+}
+
+
+def _register(claim_id: str) -> None:
+    evaluate = SIM_CLAIMS[claim_id]
+
+    def run(ctx: CheckContext) -> Finding:
+        config = config_for(ctx.interpretation)
+        finding = evaluate(config)
+        if ctx.report_dir is None or claim_id not in FIGURES:
+            return finding
+        import matplotlib
+        matplotlib.use("Agg")
+        paths = [ctx.save_figure(make(config), name) for name, make in FIGURES[claim_id]]
+        return replace(finding, figures=[p for p in paths if p])
+
+    run.__name__ = run.__qualname__ = "check_" + claim_id.replace(".", "_")
+    run.__doc__ = evaluate.__doc__
+    check(claim_id)(run)
+
+
+for _id in SIM_CLAIMS:
+    _register(_id)

@@ -1,0 +1,143 @@
+r"""Maximal minors of the Kalman matrix :math:`[B, AB, \dots, A^{n-1}B]`, exactly.
+
+Transcendental atoms of :math:`A(x), B(x)` (``sin δ``, ``exp``, a removable quotient such
+as a chord slope, ...) become symbols, so every Kalman column is a vector of rational
+functions computed in a polynomial fraction field (``DomainMatrix``); a chosen set of
+``n`` columns gives a determinant that is factored there and mapped back.  The factors
+are what :mod:`proofs.rank_certificate` proves nonzero by branch and bound.
+
+Examples
+--------
+>>> import sympy as sp
+>>> x = sp.Symbol("x", real=True)
+>>> minors = KalmanMinors(sp.Matrix([[0, 1], [-1, 0]]), sp.Matrix([[0], [sp.cos(x)]]),
+...                       (x,), [(-1, 1)])
+>>> minors.minor((0, 1)).numerator_factors
+(cos(x),)
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+import sympy as sp
+from sympy.polys.matrices import DomainMatrix
+
+from proofs.mode_search import PairEvaluator, float_kalman_gap
+
+__all__ = ["Minor", "KalmanMinors", "subsets_at"]
+
+
+@dataclass(frozen=True)
+class Minor:
+    """A maximal minor of the Kalman matrix: its columns, value and distinct factors."""
+
+    columns: tuple[str, ...]
+    expression: sp.Expr
+    numerator_factors: tuple[sp.Expr, ...]
+    denominator_factors: tuple[sp.Expr, ...]
+
+    @property
+    def factors(self) -> tuple[sp.Expr, ...]:
+        return self.numerator_factors + self.denominator_factors
+
+    def __str__(self) -> str:
+        if not self.factors:
+            return f"det[{', '.join(self.columns)}] = {self.expression} (a nonzero constant)"
+        factors = " · ".join(f"({_short(f)})" for f in self.numerator_factors) or "const"
+        den = " · ".join(f"({_short(f)})" for f in self.denominator_factors)
+        return f"det[{', '.join(self.columns)}] = const · {factors}" + (
+            f" / ({den})" if den else "")
+
+
+def _short(expr: sp.Expr, width: int = 120) -> str:
+    text = str(expr)
+    return text if len(text) <= width else text[:width - 3] + "..."
+
+
+class KalmanMinors(PairEvaluator):
+    """The pair on its box (:class:`~proofs.mode_search.PairEvaluator`), plus its Kalman
+    columns computed exactly, lazily, and the minors of any ``n`` of them."""
+
+    def __init__(self, A, B, symbols, domain):
+        super().__init__(A, B, symbols, domain)
+        # transcendental atoms -> symbols, so minors are rational functions
+        atoms: dict[sp.Expr, sp.Dummy] = {}
+        for expr in list(self.A) + list(self.B):
+            for node in sp.preorder_traversal(expr):
+                if (isinstance(node, sp.Function) or (node.is_Pow and not node.exp.is_Integer)) \
+                        and node not in atoms:
+                    atoms[node] = sp.Dummy(f"g{len(atoms)}")
+        self.atoms = atoms
+        self.back = {d: a for a, d in atoms.items()}
+        joint = DomainMatrix.from_Matrix(self.A.row_join(self.B).xreplace(atoms)).to_field()
+        rows = list(range(self.n))
+        self.dA = joint.extract(rows, list(range(self.n)))
+        self.dB = joint.extract(rows, list(range(self.n, self.n + self.m)))
+        self.levels = [self.dB]
+        self.labels = [f"B[:,{j}]" for j in range(self.m)]
+
+    # -- the Kalman matrix -------------------------------------------------
+    def column(self, index: int) -> DomainMatrix:
+        level, j = divmod(index, self.m)
+        while len(self.levels) <= level:
+            self.levels.append(self.dA.matmul(self.levels[-1]))
+        return self.levels[level].extract(list(range(self.n)), [j])
+
+    def label(self, index: int) -> str:
+        level, j = divmod(index, self.m)
+        power = "" if level == 0 else ("A " if level == 1 else f"A^{level} ")
+        return f"{power}B[:,{j}]"
+
+    def minor(self, columns: Sequence[int]) -> Minor | None:
+        M = DomainMatrix.hstack(*[self.column(c) for c in columns])
+        det = M.det()
+        if det == M.domain.zero:
+            return None
+        expr = sp.cancel(M.domain.to_sympy(det))
+        num, den = sp.fraction(expr)
+        parts = []
+        for part in (num, den):
+            _, pieces = sp.factor_list(part)
+            kept = []
+            for piece, _mult in pieces:
+                piece = _tidy(piece.xreplace(self.back))
+                if not piece.is_number:
+                    kept.append(piece)
+            parts.append(tuple(kept))
+        return Minor(tuple(self.label(c) for c in columns),
+                     (num / den).xreplace(self.back), *parts)
+
+    @property
+    def n_symbols(self) -> int:
+        return len(self.symbols)
+
+
+def _tidy(factor: sp.Expr) -> sp.Expr:
+    """sin^2 + cos^2 -> 1 and the like, for small trigonometric factors."""
+    if factor.has(sp.sin, sp.cos) and sp.count_ops(factor) <= 40:
+        return sp.trigsimp(factor)
+    return factor
+
+
+def subsets_at(problem: KalmanMinors, x, columns: int | None) -> tuple[int, ...] | None:
+    """The n most independent of the first ``columns`` Kalman columns at x (pivoted QR);
+    ``None`` columns: the shortest prefix of full rank there."""
+    from scipy.linalg import qr
+
+    K = problem.float_kalman(x)
+    if not np.all(np.isfinite(K)):
+        return None
+    if columns is None:
+        columns = K.shape[1]
+        for level in range(problem.n):
+            cols = problem.m * (level + 1)
+            if cols >= problem.n and float_kalman_gap(K[:, :cols]) > 1e-9:
+                columns = cols
+                break
+    K = K[:, :columns]
+    _, R, piv = qr(K, pivoting=True, mode="economic")
+    if abs(R[problem.n - 1, problem.n - 1]) <= 1e-10 * abs(R[0, 0]):
+        return None
+    return tuple(sorted(int(p) for p in piv[:problem.n]))

@@ -1,0 +1,294 @@
+r"""The chapter-3 closed loop (§3.3.3): SDRE0, SDRE1 and SDRE+ISMC with a 1 kHz held controller.
+
+Plant (``spec/braking-model.md``): :math:`\dot e_1 = f_1 + G_1(I + \Delta G)u + d` with
+:math:`\Delta G = \mathrm{diag}(0,0,0,-0.4)`, :math:`d = 0.5\sin(20t)` on the λrl row for
+the uncertain plant (SDRE1, SDRE+ISMC) and :math:`\Delta G = 0, d = 0` for SDRE0.
+
+Controller, at every tick :math:`t_k = kh` (h = 1 ms), from the measured state:
+
+* SDC pair of option ``bias``: ``cancel``: :math:`(A_1, G_1)`,
+  :math:`u_0 = -R^{-1}G_1^TPe_1 - (G_1[3{:}7,:])^{-1}b[3{:}7]`; ``augment``:
+  :math:`A = [[A_1, b/e_8], [0, -k_1]]`, :math:`B = [G_1; 0]`, :math:`e_8 = e^{-k_1t}`,
+  :math:`Q_{aug} = \mathrm{blkdiag}(Q, 0)`, :math:`u_0 = -R^{-1}B^TP[e_1; e_8]`; P from
+  the warm-started Newton–Kleinman solver of :mod:`sim.sdre` (verified, fallbacks counted);
+* SDRE+ISMC adds :math:`u_1` of :mod:`sim.ismc`, with
+  :math:`\sigma_k = D_s[e_1(t_k) - e_1(0) - z(t_k)]`, :math:`\dot z = f_1(e_1) + G_1(e_1)u_0`
+  integrated with the plant (the integral of (3.12));
+* the control is held on :math:`[t_k, t_k + h)` and the plant (with z and the state cost)
+  integrated inside the hold by Dormand–Prince 5(4) with error control
+  (:mod:`sim.dopri5`; ``rtol``, steps at most ``max_step``).
+
+A run ends at ``t_end`` (3 s), when :math:`V_x < ` ``v_stop`` (0.5 m/s: the model is
+singular at :math:`V_x = 0`), or with a recorded failure (:class:`sim.braking_run.Stop`).
+
+Examples
+--------
+>>> run = simulate("SDRE0", BrakingConfig(t_end=0.01))
+>>> run.stop.kind, run.x.shape, run.care.fallbacks
+('horizon', (10, 7), 0)
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, replace
+from functools import cache
+
+import numpy as np
+
+from proofs.braking_parameters import (braking_parameters, braking_symbols, initial_state,
+                                       seed_weights)
+from proofs.options import Interpretation
+from sim.braking_loop_functions import loop_functions
+from sim.braking_run import BLOW_UP, BrakingRun, Stop
+from sim.dopri5 import Counter, IntegrationFailure, hold
+from sim.ismc import disturbance_spec, ismc_law, seed_delta_G
+from sim.sdre import NewtonKleinmanCare, RiccatiFailure, full_care
+
+__all__ = ["CASES", "BrakingConfig", "simulate", "sdc_pair", "sdre_law", "sdre_u0", "x0",
+           "weights"]
+
+#: the three cases of §3.3.3: (uncertain plant, ISMC on)
+CASES = {"SDRE0": (False, False), "SDRE1": (True, False), "SDRE+ISMC": (True, True)}
+
+
+@dataclass(frozen=True)
+class BrakingConfig:
+    """Everything a run depends on (hashable: the cache key of the analysis layer).
+
+    The first five fields are the interpretation options ``braking.*``
+    (:mod:`proofs.options`); the rest is the simulation set-up of §3.3.3: horizon, hold,
+    the integrator's tolerance and largest step, the stop speed, the Riccati solver
+    (``nk``: warm-started Newton–Kleinman; ``full``: a full verified solve every tick, the
+    benchmark's baseline) and an initial state other than the seed's (``e1_0``).
+    """
+
+    friction_velocity: str = "lambda_v"
+    sdc_force: str = "chord"
+    bias: str = "cancel"
+    ds_coupling: float = 0.0
+    eps: float = 5e-3
+    t_end: float = 3.0
+    hold: float = 1e-3
+    rtol: float = 1e-8
+    max_step: float = 1e-3
+    v_stop: float = 0.5
+    riccati: str = "nk"
+    e1_0: tuple[float, ...] | None = None
+
+    @classmethod
+    def from_interpretation(cls, interp: Interpretation, **setup) -> "BrakingConfig":
+        """The options of ``interp['braking']`` plus any set-up fields."""
+        b = interp["braking"]
+        return cls(friction_velocity=b["friction_velocity"], sdc_force=b["sdc_force"],
+                   bias=b["bias"], ds_coupling=float(b["ds_coupling"]), eps=float(b["eps"]),
+                   **setup)
+
+    def with_(self, **changes) -> "BrakingConfig":
+        return replace(self, **changes)
+
+
+def x0() -> np.ndarray:
+    """e1(0) = [30, 0, 0, 1e-4, -0.1, -0.1, -0.1] (§3.3.2)."""
+    return np.array([float(v) for v in initial_state()])
+
+
+def weights() -> tuple[np.ndarray, np.ndarray]:
+    """Q and R of §3.3.2 as float arrays."""
+    Q, R = seed_weights()
+    return np.array(Q.tolist(), dtype=float), np.array(R.tolist(), dtype=float)
+
+
+@cache
+def _k1() -> float:
+    return float(braking_parameters()[braking_symbols()["k_1"]])
+
+
+_ROWS, _COLS = np.arange(3, 7), np.arange(4)
+_LIMITS = np.array(list(BLOW_UP.values()))
+
+
+def sdc_pair(lf, x, t: float, bias: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The SDRE pair of option ``bias`` at state ``x`` and time ``t`` (``e8 = exp(-k1 t)``),
+    with the bias b and the G1 entries g: ``(A, B, b, g)``."""
+    A1, b, g = lf.pair(x)
+    n = 8 if bias == "augment" else 7
+    A, B = np.zeros((n, n)), np.zeros((n, 4))
+    A[:7, :7] = A1
+    B[_ROWS, _COLS] = g
+    if bias == "augment":
+        k1 = _k1()
+        A[:7, 7] = b / math.exp(-k1 * t)
+        A[7, 7] = -k1
+    elif bias != "cancel":
+        raise ValueError(f"unknown bias option {bias!r}")
+    return A, B, b, g
+
+
+def sdre_law(P, B, x, b, g, t: float, bias: str, Rinv) -> np.ndarray:
+    r""":math:`u_0`: ``cancel``: :math:`-R^{-1}G_1^TPe_1 - (G_1[3{:}7,:])^{-1}b[3{:}7]`
+    (:math:`G_1[3{:}7,:] = \mathrm{diag}(g)`); ``augment``: :math:`-R^{-1}B^TP[e_1; e_8]`."""
+    K = Rinv @ B.T @ P
+    if bias == "augment":
+        return -K @ np.r_[x, math.exp(-_k1() * t)]
+    return -K @ x - b[3:7] / g
+
+
+def sdre_u0(x, config: BrakingConfig = BrakingConfig(), t: float = 0.0) -> np.ndarray:
+    """The SDRE control at one state from a full (verified) CARE solve, no warm start.
+
+    Raises
+    ------
+    RiccatiFailure
+        Where no verified stabilizing solution exists (e.g. an unstabilizable state).
+    """
+    lf = loop_functions(config.friction_velocity, config.sdc_force)
+    A, B, b, g = sdc_pair(lf, np.asarray(x, dtype=float), t, config.bias)
+    Q, R = weights()
+    Qc = np.zeros(A.shape)
+    Qc[:7, :7] = Q
+    P = full_care(A, B, Qc, R)[0]
+    return sdre_law(P, B, x, b, g, t, config.bias, np.linalg.inv(R))
+
+
+def _stop(kind: str, t: float, state, what: str) -> Stop:
+    return Stop(kind, float(t), tuple(np.asarray(state, dtype=float).tolist()), what)
+
+
+def _plant_rhs(lf, uncertain: bool):
+    r"""The right-hand side inside a hold, ``f(t, y, ua, u0)``, of
+    :math:`y = [e_1, z, q]`: :math:`\dot e_1 = f_1 + G_1u_a + d`, :math:`\dot z = (f_1 +
+    G_1u_0)[3{:}7]`, :math:`\dot q = e_1^TQe_1` (scalar code: the hot path)."""
+    plant, p = lf.plant_list, lf.default
+    amp, omega, row = disturbance_spec() if uncertain else (0.0, 0.0, 6)
+    q0, q1, q2, q3, q4, q5, q6 = np.diag(weights()[0]).tolist()
+
+    def rhs(t, yy, ua, u0):
+        xl = yy[:7].tolist()
+        f0, f1, f2, f3, f4, f5, f6, g0, g1, g2, g3 = plant(xl, p)   # f1 and the G1 entries
+        a, b, c, d = ua
+        z0, z1, z2, z3 = u0
+        xd = [f0, f1, f2, f3 + g0 * a, f4 + g1 * b, f5 + g2 * c, f6 + g3 * d]
+        xd[row] += amp * math.sin(omega * t)
+        v, vy, r, de, e5, e6, e7 = xl
+        q = (q0 * v * v + q1 * vy * vy + q2 * r * r + q3 * de * de + q4 * e5 * e5
+             + q5 * e6 * e6 + q6 * e7 * e7)
+        return np.array(xd + [f3 + g0 * z0, f4 + g1 * z1, f5 + g2 * z2, f6 + g3 * z3, q])
+    return rhs
+
+
+def _after_hold(x, y, t: float, config: BrakingConfig) -> Stop | None:
+    """The checks at the end of a hold: finite, inside BLOW_UP, V_x above v_stop."""
+    h = config.hold
+    if not np.all(np.isfinite(y)):
+        return _stop("non_finite", t + h, y[:7], "non-finite state after the hold")
+    out = np.abs(y[:7]) > _LIMITS
+    if out.any():
+        names = ", ".join(np.array(list(BLOW_UP))[out])
+        return _stop("blown_up", t + h, y[:7], f"|{names}| beyond BLOW_UP")
+    if y[0] < config.v_stop:
+        frac = float((x[0] - config.v_stop) / (x[0] - y[0]))
+        return _stop("v_stop", t + frac * h, y[:7], f"V_x < {config.v_stop:g} m/s")
+    return None
+
+
+def simulate(case: str, config: BrakingConfig = BrakingConfig()) -> BrakingRun:
+    """Run one case (``SDRE0``, ``SDRE1``, ``SDRE+ISMC``) under ``config``.
+
+    Returns
+    -------
+    BrakingRun
+        Sampled signals, the costs, the Riccati statistics and the :class:`Stop`.
+    """
+    uncertain, use_ismc = CASES[case]
+    if config.riccati not in ("nk", "full"):
+        raise ValueError(f"unknown riccati solver {config.riccati!r}")
+    start = time.perf_counter()
+    lf = loop_functions(config.friction_velocity, config.sdc_force)
+    law = ismc_law(config.ds_coupling)
+    Q, R = weights()
+    Rinv = np.linalg.inv(R)
+    n = 8 if config.bias == "augment" else 7
+    Qc = np.zeros((n, n))
+    Qc[:7, :7] = Q
+    solver = NewtonKleinmanCare(Qc, R)
+    gain_actual = np.eye(4) + (seed_delta_G() if uncertain else 0.0)
+    Dinv = np.linalg.inv(law.D)
+    rhs = _plant_rhs(lf, uncertain)
+    h, dt, steps_taken = config.hold, config.max_step, Counter()
+    atol = np.r_[np.full(11, 1e-10), 1e-6]    # states and z; the cost integral (J ~ 1e6)
+    steps = int(round(config.t_end / h))
+    e_init = x0() if config.e1_0 is None else np.array(config.e1_0, dtype=float)
+    names = ("u", "u_actual", "u0", "u1", "sigma", "w")
+    rec = {key: np.full((steps, 4), np.nan) for key in names}
+    xs, rhos = np.full((steps, 7), np.nan), np.full(steps, np.nan)
+    diag = np.full((steps, 2), np.nan)      # closed-loop abscissa, ||P||_F
+    y = np.zeros(12)            # [e1 (7), z = integral of (f1 + G1 u0)[3:7] (4), e1'Qe1 (1)]
+    y[:7] = e_init
+    J_u_cmd = J_u_act = 0.0
+    stop, done = None, 0
+    for k in range(steps):
+        t = k * h
+        x = y[:7].copy()
+        if not np.all(np.isfinite(x)):
+            stop = _stop("non_finite", t, x, "non-finite state")
+            break
+        try:
+            A, B, b, g = sdc_pair(lf, x, t, config.bias)
+            if config.riccati == "full":
+                solver.reset()          # no warm start: a full solve every tick
+            P = solver.solve(A, B)
+        except ArithmeticError as exc:
+            stop = _stop("non_finite", t, x, f"SDC pair: {type(exc).__name__}: {exc}")
+            break
+        except (RiccatiFailure, np.linalg.LinAlgError) as exc:
+            stop = _stop("riccati", t, x, f"no verified CARE solution: {exc}")
+            break
+        u0 = sdre_law(P, B, x, b, g, t, config.bias, Rinv)
+        sigma = law.D @ (x[3:7] - e_init[3:7] - y[7:11])
+        w = g * (law.D.T @ sigma)
+        u1 = np.zeros(4)
+        if use_ismc:
+            # ||(D diag g)^-1||_2 = ||diag(1/g) D^-1||_2 (max 1/|g| when D = I)
+            N = (float(np.max(1 / np.abs(g))) if law.c == 0 else
+                 math.sqrt(np.linalg.eigvalsh(Dinv.T @ (Dinv / (g * g)[:, None]))[-1]))
+            rhos[k] = law.gain(u0, None, N)
+            u1 = law.u1(w, rhos[k], config.eps)
+        u = u0 + u1
+        ua = gain_actual @ u
+        if not np.all(np.isfinite(u)):
+            stop = _stop("non_finite", t, x, f"non-finite control u = {u}")
+            break
+        xs[k] = x
+        diag[k] = solver.abscissa, math.sqrt(float(P.ravel() @ P.ravel()))
+        for key, val in zip(names, (u, ua, u0, u1, sigma, w)):
+            rec[key][k] = val
+        done = k + 1
+        J_u_cmd += h * float(u @ R @ u)
+        J_u_act += h * float(ua @ R @ ua)
+        ual, u0l = ua.tolist(), u0.tolist()
+        try:
+            y, dt = hold(lambda ts, yy: rhs(ts, yy, ual, u0l), t, h, y, dt, config.rtol,
+                         atol, counter=steps_taken)
+        except IntegrationFailure as exc:
+            stop = _stop("integrator", t, x, f"inside the hold: {exc}")
+            break
+        except ArithmeticError as exc:   # math overflow / division by zero in the plant
+            stop = _stop("non_finite", t, x, f"plant: {type(exc).__name__}: {exc}")
+            break
+        dt = min(dt, config.max_step)
+        stop = _after_hold(x, y, t, config)
+        if stop is not None:
+            break
+    else:
+        stop = _stop("horizon", steps * h, y[:7], f"t_end = {config.t_end:g} s reached")
+    J_x = float(y[11])
+    sl = slice(0, done)
+    return BrakingRun(
+        case=case, config=config, t=np.arange(done) * h, x=xs[sl].copy(),
+        **{key: rec[key][sl].copy() for key in names}, rho=rhos[sl].copy(),
+        abscissa=diag[sl, 0].copy(), P_norm=diag[sl, 1].copy(),
+        x_end=np.array(stop.state), t_stop=stop.time, J_cmd=J_x + J_u_cmd,
+        J_act=J_x + J_u_act, stop=stop, care=solver.stats,
+        fallback_times=tuple(s * h for s, _ in solver.stats.fallback_log),
+        steps=(steps_taken.accepted, steps_taken.rejected), seconds=time.perf_counter() - start)

@@ -1,0 +1,120 @@
+"""The record of one chapter-3 closed-loop run: sampled signals, cost, why it stopped.
+
+A run never ends in an exception or in silent garbage: it ends with a :class:`Stop`
+naming what happened (``v_stop``: V_x fell below the threshold, the normal end;
+``horizon``: t_end reached; ``non_finite``: NaN/inf in the state or the control;
+``riccati``: no verified CARE solution; ``integrator``: the error control needed a step
+below its minimum; ``blown_up``: the state left :data:`BLOW_UP`), when, and in which
+state.
+
+Examples
+--------
+>>> Stop("v_stop", 2.91, (0.49,) + (0.0,) * 6, "V_x < 0.5").ok
+True
+>>> Stop("riccati", 1.2, (13.7,) + (0.0,) * 6, "scipy: residual 1e-3").ok
+False
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Any, Mapping
+
+import numpy as np
+
+from sim.sdre import CareStats
+
+__all__ = ["Stop", "BrakingRun", "BLOW_UP", "STATE_NAMES", "INPUT_NAMES"]
+
+STATE_NAMES = ("V_x", "V_y", "gamma", "delta", "e5", "e6", "e7")
+INPUT_NAMES = ("delta_S", "T_f", "T_rr", "T_rl")
+
+#: a state outside these magnitudes is "blown up" (far outside any braking manoeuvre:
+#: 100 m/s, 50 m/s sideways, 20 rad/s yaw, 1.5 rad steering, slip ratio beyond +-10)
+BLOW_UP: Mapping[str, float] = MappingProxyType({
+    "V_x": 100.0, "V_y": 50.0, "gamma": 20.0, "delta": 1.5, "e5": 10.0, "e6": 10.0,
+    "e7": 10.0})
+
+
+@dataclass(frozen=True)
+class Stop:
+    """Why and when a run ended (see the module docstring)."""
+
+    kind: str
+    time: float
+    state: tuple[float, ...]
+    what: str
+
+    @property
+    def ok(self) -> bool:
+        """True for the normal ends (``v_stop``, ``horizon``)."""
+        return self.kind in ("v_stop", "horizon")
+
+    def describe(self) -> str:
+        st = ", ".join(f"{n}={v:.6g}" for n, v in zip(STATE_NAMES, self.state))
+        return f"{self.kind} at t = {self.time:.4f} s ({self.what}); state [{st}]"
+
+
+@dataclass(frozen=True)
+class BrakingRun:
+    """One closed-loop run, sampled at the controller ticks ``t_k = k h``.
+
+    Attributes
+    ----------
+    case, config :
+        ``SDRE0`` / ``SDRE1`` / ``SDRE+ISMC`` and the
+        :class:`sim.braking_closed_loop.BrakingConfig`.
+    t, x :
+        Tick times (N,) and the state e1 at each tick (N, 7).
+    u, u_actual, u0, u1 :
+        The commanded control held on [t_k, t_k + h), the torque the plant received
+        ((I + ΔG)u for the uncertain plant), its SDRE and ISMC parts (N, 4).
+    sigma, w, rho :
+        The sliding variable σ, w = (Ds G1)ᵀσ (both computed in every case, applied in
+        SDRE+ISMC only) and the gain ρ (NaN outside SDRE+ISMC) (N, 4), (N, 4), (N,).
+    abscissa, P_norm :
+        The largest real part of eig(A - BK) and the Frobenius norm of P at each tick (N,).
+    x_end, t_stop :
+        The state when the run ended and the stop time (for ``v_stop`` interpolated
+        linearly to V_x = v_stop between the last two ticks).
+    J_cmd, J_act :
+        :math:`\\int_0^{t_{end}} e_1^TQe_1 + u^TRu\\,dt` with the commanded and with the
+        actual torque, up to the last completed hold.
+    stop, care, fallback_times, steps, seconds :
+        Why it ended, the Riccati solver's statistics, the times of its fallbacks, the
+        integrator's (accepted, rejected) steps and the wall time of the run.
+    """
+
+    case: str
+    config: Any
+    t: np.ndarray
+    x: np.ndarray
+    u: np.ndarray
+    u_actual: np.ndarray
+    u0: np.ndarray
+    u1: np.ndarray
+    sigma: np.ndarray
+    w: np.ndarray
+    rho: np.ndarray
+    abscissa: np.ndarray
+    P_norm: np.ndarray
+    x_end: np.ndarray
+    t_stop: float
+    J_cmd: float
+    J_act: float
+    stop: Stop
+    care: CareStats
+    fallback_times: tuple[float, ...]
+    steps: tuple[int, int]
+    seconds: float
+
+    def __post_init__(self):
+        for name in ("t", "x", "u", "u_actual", "u0", "u1", "sigma", "w", "rho", "abscissa",
+                     "P_norm", "x_end"):
+            getattr(self, name).setflags(write=False)
+
+    def signal(self, name: str) -> np.ndarray:
+        """A state (``V_x`` ... ``e7``) or input (``delta_S`` ... ``T_rl``, commanded) by name."""
+        if name in STATE_NAMES:
+            return self.x[:, STATE_NAMES.index(name)]
+        return self.u[:, INPUT_NAMES.index(name)]

@@ -1,0 +1,299 @@
+r"""The per-step Riccati solve of the SDRE, fast: Newton–Kleinman warm started.
+
+At every controller tick the SDRE needs the stabilizing solution :math:`P \succeq 0` of
+
+.. math:: A^TP + PA - PBR^{-1}B^TP + Q = 0 \qquad (A = A(e), B = B(e)),
+
+and the gain :math:`K = R^{-1}B^TP`.  Between two 1 ms ticks :math:`A, B` move little,
+so the previous :math:`P` is an excellent guess.  Newton–Kleinman (Kleinman 1968)
+iterates, from a gain :math:`K_k`,
+
+.. math:: (A - BK_k)^TP_{k+1} + P_{k+1}(A - BK_k) = -(Q + K_k^TRK_k), \qquad
+          K_{k+1} = R^{-1}B^TP_{k+1},
+
+one Lyapunov solve per iteration (:func:`lyap`), quadratically convergent when
+:math:`A - BK_0` is Hurwitz.  :class:`NewtonKleinmanCare` starts from the linear
+extrapolation :math:`2P_{k-1} - P_{k-2}` of the last two solutions (then, if needed,
+from :math:`P_{k-1}`), stops when the Riccati residual (:func:`care_residual`) is below
+``rtol`` and then *verifies* the answer: residual small and :math:`A - BK` Hurwitz.
+Whenever that fails (no convergence, a non-finite iterate, a non-stabilizing gain) it
+falls back to a full CARE solve (:func:`full_care`: python-control's ``care`` with
+slycot and, if that is not verified either, ``scipy.linalg.solve_continuous_are``, a
+different algorithm); each fallback is counted and recorded.  If no solver gives a
+verified solution, :class:`RiccatiFailure` is raised: the simulator stops with that
+reason, it never continues on an unverified gain.
+
+Examples
+--------
+>>> import numpy as np
+>>> A = np.array([[0.0, 1.0], [0.0, 0.0]]); B = np.array([[0.0], [1.0]])
+>>> care = NewtonKleinmanCare(np.eye(2), np.eye(1))
+>>> P = care.solve(A, B)                      # first call: a full solve
+>>> P2 = care.solve(A + 1e-3, B)              # warm started
+>>> care.stats.full_solves, care.stats.fallbacks, care.stats.nk_solves
+(1, 0, 1)
+>>> bool(care_residual(A + 1e-3, B, np.eye(2), np.eye(1), P2) <= care.rtol)
+True
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import cache
+
+import numpy as np
+import scipy.linalg
+from scipy.linalg import lapack
+
+__all__ = ["lyap", "care_residual", "is_hurwitz", "newton_kleinman", "full_care",
+           "RiccatiFailure",
+           "CareStats", "NewtonKleinmanCare"]
+
+
+@cache
+def _lyap_operator(n: int) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray]]:
+    r"""The symmetric Lyapunov operator as a linear function of :math:`A`.
+
+    With the unknowns :math:`x_k = X_{i_kj_k}` (:math:`i_k \le j_k`), the upper triangle of
+    :math:`A^TX + XA` is :math:`M(A)x`, and :math:`M` is linear in :math:`A`:
+    ``M = (T @ A.ravel()).reshape(m, m)``.  T is built once per n from the unit matrices.
+    """
+    iu = np.triu_indices(n)
+    m = len(iu[0])
+    T = np.zeros((m, m, n * n))
+    for r in range(n):
+        for s in range(n):
+            A = np.zeros((n, n))
+            A[r, s] = 1.0
+            for k, (i, j) in enumerate(zip(*iu)):
+                E = np.zeros((n, n))
+                E[i, j] = E[j, i] = 1.0
+                T[:, k, r * n + s] = (A.T @ E + E @ A)[iu]
+    return T.reshape(m * m, n * n), iu
+
+
+def lyap(Ac: np.ndarray, C: np.ndarray) -> np.ndarray:
+    r"""Solve :math:`A_c^TX + XA_c + C = 0` for symmetric :math:`X` (C symmetric).
+
+    The :math:`n(n+1)/2` unknowns of the upper triangle solve one dense linear system
+    (LU with partial pivoting); fast for the n = 7, 8 of the SDRE.  The solution is
+    unique iff no two eigenvalues of :math:`A_c` sum to zero.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> X = lyap(np.array([[-1.0, 2.0], [0.0, -3.0]]), np.eye(2))
+    >>> bool(np.allclose(np.array([[-1.0, 0], [2, -3]]) @ X + X @ [[-1, 2], [0, -3]], -np.eye(2)))
+    True
+    """
+    n = Ac.shape[0]
+    T, iu = _lyap_operator(n)
+    m = len(iu[0])
+    M = (T @ Ac.ravel()).reshape(m, m)
+    _, _, x, info = lapack.dgesv(M, -C[iu])
+    if info != 0:
+        raise np.linalg.LinAlgError(f"singular Lyapunov operator (dgesv info {info})")
+    X = np.empty((n, n))
+    X[iu] = x
+    X.T[iu] = x
+    return X
+
+
+def care_residual(A, B, Q, R, P, Rinv=None) -> float:
+    r"""Relative Riccati residual :math:`\|A^TP + PA - PBR^{-1}B^TP + Q\|_F` divided by
+    :math:`2\|A^TP\|_F + \|PBR^{-1}B^TP\|_F + \|Q\|_F` (a backward-error measure; ``inf``
+    for a non-finite P)."""
+    if not np.all(np.isfinite(P)):
+        return float("inf")
+    Rinv = np.linalg.inv(R) if Rinv is None else Rinv
+    AtP = A.T @ P
+    PB = P @ B
+    quad = PB @ Rinv @ PB.T
+    res = AtP + AtP.T - quad + Q
+    scale = 2 * _fro(AtP) + _fro(quad) + _fro(Q)
+    return float(_fro(res) / scale)
+
+
+def _fro(M: np.ndarray) -> float:
+    v = M.ravel()
+    return math.sqrt(v @ v)
+
+
+def is_hurwitz(M: np.ndarray) -> tuple[bool, float]:
+    """Whether every eigenvalue of M has a negative real part, and the largest real part
+    (LAPACK ``dgeev``, eigenvalues only)."""
+    wr, _, _, _, info = lapack.dgeev(M, compute_vl=0, compute_vr=0)
+    if info != 0:
+        return False, float("nan")
+    top = float(np.max(wr))
+    return top < 0, top
+
+
+class RiccatiFailure(RuntimeError):
+    """No solver gave a verified stabilizing CARE solution (the message says why)."""
+
+
+def newton_kleinman(A, B, Q, R, P0, rtol: float = 1e-10, max_iter: int = 8, Rinv=None
+                    ) -> tuple[np.ndarray | None, str, int, float]:
+    """Newton–Kleinman from ``P0`` (its gain :math:`K_0 = R^{-1}B^TP_0`).
+
+    Returns ``(P, "", iterations, abscissa)`` once :func:`care_residual` is at most
+    ``rtol`` *and* :math:`A - BK` is Hurwitz (verified; ``abscissa`` = its largest real
+    eigenvalue part), else ``(None, reason, iterations, nan)``.
+    """
+    Rinv = np.linalg.inv(R) if Rinv is None else Rinv
+    K = Rinv @ B.T @ P0
+    res = float("inf")
+    for it in range(1, max_iter + 1):
+        try:
+            P = lyap(A - B @ K, Q + K.T @ R @ K)
+        except np.linalg.LinAlgError as exc:
+            return None, f"Lyapunov solve failed at iteration {it}: {exc}", it, math.nan
+        res = care_residual(A, B, Q, R, P, Rinv)
+        K = Rinv @ B.T @ P
+        if res <= rtol:
+            ok, top = is_hurwitz(A - B @ K)
+            if not ok:
+                return (None, f"converged in {it} but A - BK not Hurwitz (max Re {top:.3g})",
+                        it, math.nan)
+            return P, "", it, top
+        if not np.isfinite(res):
+            return None, f"non-finite iterate at iteration {it}", it, math.nan
+    return (None, f"no convergence in {max_iter} iterations (residual {res:.3g})", max_iter,
+            math.nan)
+
+
+def full_care(A, B, Q, R, rtol: float = 1e-10) -> tuple[np.ndarray, str, float]:
+    """A verified full CARE solve, polished by Newton: python-control's ``care`` (slycot
+    ``sb02md``, Laub's Schur method), then ``scipy.linalg.solve_continuous_are``
+    (balanced QZ) if slycot's answer cannot be verified.  Returns ``(P, solver name,
+    closed-loop abscissa)``.
+
+    Each solver's P is refined by at most 4 Newton–Kleinman iterations (a Schur-method
+    solution of this badly scaled Q, 1e-5 ... 1e6, has a residual near 1e-8) and accepted
+    only when verified (:func:`newton_kleinman`).
+
+    Raises
+    ------
+    RiccatiFailure
+        Naming what each solver gave.
+    """
+    reasons = []
+    for name in ("slycot", "scipy"):
+        try:
+            if name == "scipy":
+                P0 = scipy.linalg.solve_continuous_are(A, B, Q, R)
+            else:
+                import control
+                P0 = np.asarray(control.care(A, B, Q, R)[0])
+        except Exception as exc:  # any solver error is a reason to try the next one
+            reasons.append(f"{name}: {type(exc).__name__}: {exc}")
+            continue
+        P, why, _, top = newton_kleinman(A, B, Q, R, (P0 + P0.T) / 2, rtol, max_iter=4)
+        if P is not None:
+            return P, name, top
+        reasons.append(f"{name} (residual {care_residual(A, B, Q, R, P0):.3g}), polished: {why}")
+    raise RiccatiFailure("; ".join(reasons))
+
+
+@dataclass
+class CareStats:
+    """What the solver did over a run.
+
+    Attributes
+    ----------
+    full_solves :
+        Full CARE solves (the first step, and every fallback).
+    nk_solves :
+        Steps answered by warm-started Newton–Kleinman.
+    iterations :
+        Lyapunov solves spent by Newton (verified or not).
+    max_iterations :
+        The most any one NK step needed.
+    fallbacks :
+        Steps where NK was not verified and a full solve answered instead.
+    fallback_log :
+        ``(step, reason)`` of each fallback (the simulator adds the time).
+    solvers :
+        How often each full solver answered (``scipy``, ``slycot``).
+    """
+
+    full_solves: int = 0
+    nk_solves: int = 0
+    iterations: int = 0
+    max_iterations: int = 0
+    fallbacks: int = 0
+    fallback_log: list[tuple[int, str]] = field(default_factory=list)
+    solvers: dict[str, int] = field(default_factory=dict)
+
+
+class NewtonKleinmanCare:
+    r"""Warm-started Newton–Kleinman CARE solver with a verified fallback.
+
+    Parameters
+    ----------
+    Q, R :
+        The weights (Q symmetric positive semidefinite, R positive definite).
+    rtol :
+        Accept a P when :func:`care_residual` is at most ``rtol`` and A - BK is Hurwitz.
+    max_iter :
+        Newton iterations before falling back to a full solve.
+
+    Notes
+    -----
+    ``solve`` is stateful: it starts from the P of the previous call (``reset`` forgets
+    it).  The answer of every call is verified the same way, whichever solver gave it.
+    """
+
+    def __init__(self, Q, R, rtol: float = 1e-10, max_iter: int = 8):
+        self.Q = np.asarray(Q, dtype=float)
+        self.R = np.asarray(R, dtype=float)
+        self.Rinv = np.linalg.inv(self.R)
+        self.rtol = rtol
+        self.max_iter = max_iter
+        self.P: np.ndarray | None = None
+        self._P_before: np.ndarray | None = None
+        #: largest real part of the eigenvalues of A - BK at the last solution
+        self.abscissa = math.nan
+        self.stats = CareStats()
+        self._step = 0
+
+    def reset(self) -> None:
+        """Forget the warm start (the next call is a full solve)."""
+        self.P = None
+        self._P_before = None
+
+    def solve(self, A, B) -> np.ndarray:
+        """The verified stabilizing solution at ``(A, B)``; see the class docstring.
+
+        Newton starts from the linear extrapolation :math:`2P_{k-1} - P_{k-2}` of the last
+        two solutions (one iteration usually suffices at 1 kHz), and from
+        :math:`P_{k-1}` itself if that is not verified, before a full solve.
+
+        Raises
+        ------
+        RiccatiFailure
+            When neither NK nor a full solve is verified.
+        """
+        self._step += 1
+        if self.P is not None:
+            starts = [self.P] if self._P_before is None else [2 * self.P - self._P_before, self.P]
+            why = []
+            for P0 in starts:
+                P, reason, it, top = newton_kleinman(A, B, self.Q, self.R, P0, self.rtol,
+                                                     self.max_iter, self.Rinv)
+                self.stats.iterations += it
+                if P is not None:
+                    self.stats.max_iterations = max(self.stats.max_iterations, it)
+                    self.stats.nk_solves += 1
+                    self._P_before, self.P = self.P, P
+                    self.abscissa = top
+                    return P
+                why.append(reason)
+            self.stats.fallbacks += 1
+            self.stats.fallback_log.append((self._step - 1, "; ".join(why)))
+        P, name, self.abscissa = full_care(A, B, self.Q, self.R, rtol=self.rtol)
+        self.stats.full_solves += 1
+        self.stats.solvers[name] = self.stats.solvers.get(name, 0) + 1
+        self._P_before, self.P = None, P
+        return P

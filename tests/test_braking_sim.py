@@ -1,0 +1,137 @@
+"""The chapter-3 closed loop: generated loop functions, the integrator, the held
+controller, stop reasons, the cost, and convergence in the integration step."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from proofs.braking_model import braking_model
+from proofs.braking_parameters import braking_parameters
+from sim.braking_closed_loop import BrakingConfig, simulate, weights, x0
+from sim.braking_functions import braking_functions
+from sim.braking_loop_functions import G1_ENTRIES, loop_functions
+from sim.dopri5 import IntegrationFailure, hold
+
+OPTIONS = [(f, s) for f in ("lambda_v", "v") for s in ("chord", "secant")]
+
+
+@st.composite
+def states(draw):
+    """Envelope states, including slips within 1e-9 of lambda* (chord's removable point)."""
+    slips = [draw(st.floats(0, 1)) - 0.15 for _ in range(3)]
+    if draw(st.booleans()):
+        slips[draw(st.integers(0, 2))] = draw(st.floats(-1e-9, 1e-9))
+    return np.array([draw(st.floats(0.5, 35)), draw(st.floats(-2, 2)), draw(st.floats(-1, 1)),
+                     draw(st.floats(-0.2, 0.2)), *slips])
+
+
+@pytest.mark.parametrize("friction, force", OPTIONS)
+@settings(max_examples=25)
+@given(x=states())
+def test_loop_functions_match_the_generated_model(friction, force, x):
+    lf, fn = loop_functions(friction, force), braking_functions(friction, force)
+    f1, g = lf.plant(x)
+    A1, b, g2 = lf.pair(x)
+    G1 = np.zeros((7, 4))
+    for (r, c), v in zip(G1_ENTRIES, g):
+        G1[r, c] = v
+    assert np.allclose(f1, fn.f1(x), rtol=1e-12, atol=1e-12)
+    assert np.allclose(G1, fn.G1(x), rtol=1e-14, atol=0) and np.array_equal(g, g2)
+    assert np.allclose(A1, fn.A1(x), rtol=1e-11, atol=1e-9)
+    assert np.allclose(b, fn.b(x), rtol=1e-12, atol=1e-9)
+
+
+@settings(max_examples=5)
+@given(x=states())
+def test_loop_functions_match_sympy(x):
+    lf, model = loop_functions(), braking_model()
+    sub = {**braking_parameters(), **dict(zip(model.states, (sp.Float(v, 30) for v in x)))}
+    f1 = np.array(model.f1.xreplace(sub).evalf(20).tolist(), dtype=float).ravel()
+    assert np.allclose(lf.plant(x)[0], f1, rtol=1e-11, atol=1e-10)
+
+
+def test_dopri5_is_accurate_and_fails_loudly_when_too_stiff():
+    f = lambda t, y: np.array([y[1], -y[0]])          # noqa: E731  (harmonic oscillator)
+    y, _ = hold(f, 0.0, 2.0, np.array([1.0, 0.0]), 0.5, rtol=1e-11, atol=1e-13)
+    assert np.allclose(y, [math.cos(2.0), -math.sin(2.0)], atol=1e-9)
+    with pytest.raises(IntegrationFailure):
+        hold(lambda t, y: -1e15 * (y - math.cos(t)), 0.0, 1e-3, np.array([2.0]), 1e-3,
+             min_step=1e-12)
+
+
+def test_nominal_sliding_variable_stays_zero_and_costs_agree():
+    """On the nominal plant e1_dot = f1 + G1 u0, so sigma = Ds[e1 - e1(0) - int(f1 + G1
+    u0)] is identically 0: a check of the integral and of the plant integration."""
+    run = simulate("SDRE0", BrakingConfig(t_end=0.5))
+    assert np.abs(run.sigma).max() < 1e-9
+    assert run.J_cmd == run.J_act
+    Q, R = weights()
+    xq = np.einsum("ij,jk,ik->i", run.x, Q, run.x)
+    uq = np.einsum("ij,jk,ik->i", run.u, R, run.u)
+    approx = 1e-3 * (xq[:-1] + xq[1:]).sum() / 2 + 1e-3 * uq.sum()
+    assert run.J_cmd == pytest.approx(approx, rel=2e-3)      # the last hold is not in approx
+
+
+def test_uncertain_plant_receives_the_degraded_torque():
+    run = simulate("SDRE1", BrakingConfig(t_end=0.05))
+    assert np.allclose(run.u_actual[:, :3], run.u[:, :3])
+    assert np.allclose(run.u_actual[:, 3], 0.6 * run.u[:, 3])
+    assert np.isnan(run.rho).all() and not run.u1.any()
+
+
+@pytest.mark.parametrize("e1_0, kind", [
+    ((30, float("nan"), 0, 0, 0, 0, 0), "non_finite"),
+    ((30, 60.0, 0, 0, 0, 0, 0), "blown_up"),
+])
+def test_a_failing_run_stops_with_its_reason(e1_0, kind):
+    run = simulate("SDRE+ISMC", BrakingConfig(e1_0=e1_0, t_end=0.05))
+    assert run.stop.kind == kind and not run.stop.ok
+    assert run.stop.time <= 1e-3 and len(run.stop.state) == 7
+    assert kind in run.stop.describe()
+
+
+def test_default_run_ends_below_the_stop_speed():
+    run = simulate("SDRE0", BrakingConfig())
+    assert run.stop.kind == "v_stop" and run.stop.ok
+    assert run.x[-1, 0] >= 0.5 > run.x_end[0]
+    assert run.t[-1] <= run.t_stop <= run.t[-1] + 1e-3
+    assert run.care.full_solves == 1 and run.care.fallbacks == 0
+    assert np.all(run.abscissa < 0)
+
+
+@pytest.mark.slow
+def test_halving_the_integration_step_changes_no_ledger_status():
+    """Convergence in the integration inside the hold (rtol / 100, max step / 2): every
+    claim keeps its status; SDRE0 and SDRE1 values agree to 1e-6; SDRE+ISMC agrees to 1e-6
+    until its held boundary-layer map turns unstable (radius > 1, C3.sim.in_layer): from
+    there on the 1 kHz loop amplifies any difference, so the chattering tail is only
+    reproducible statistically (its numbers move by a few %, its statuses do not)."""
+    from analysis.braking_sim_claims import SIM_CLAIMS
+    from analysis.braking_sim_runs import braking_run, first_exit, layer_radius, refined
+
+    base = BrakingConfig()
+    fine = refined(base)
+    for claim_id, claim in SIM_CLAIMS.items():
+        assert claim(base).status == claim(fine).status, claim_id
+    for case in ("SDRE0", "SDRE1"):
+        a, b = braking_run(case, base), braking_run(case, fine)
+        assert len(a.t) == len(b.t)
+        assert a.J_cmd == pytest.approx(b.J_cmd, rel=1e-6)
+        assert a.t_stop == pytest.approx(b.t_stop, rel=1e-6)
+        assert np.abs(a.x - b.x).max() <= 1e-6 * np.abs(a.x).max()
+    a, b = braking_run("SDRE+ISMC", base), braking_run("SDRE+ISMC", fine)
+    assert abs(first_exit(a) - first_exit(b)) <= 1           # the same tick, +- 1
+    k = int(np.argmax(layer_radius(a) > 1))
+    assert 0 < k < first_exit(a)
+    scale = np.abs(a.x[:k]).max(axis=0)
+    assert (np.abs(a.x[:k] - b.x[:k]).max(axis=0) <= 1e-6 * scale).all()
+    assert np.abs(a.u[:k] - b.u[:k]).max() <= 1e-6 * np.abs(a.u[:k]).max()
+
+
+def test_x0_is_the_seeds():
+    assert x0().tolist() == [30, 0, 0, 1e-4, -0.1, -0.1, -0.1]

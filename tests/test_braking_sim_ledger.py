@@ -1,0 +1,87 @@
+"""The chapter-3 simulation claims in the ledger: what the workbench finds under the
+default interpretation, and that the statuses are computed (they move with the data)."""
+from __future__ import annotations
+
+import json
+from dataclasses import replace
+
+import pytest
+
+from analysis import braking_sim_claims as bsc
+from analysis.claims_table import CLAIMS
+from analysis.ledger import CheckContext, run_claims, select
+from proofs.options import default_interpretation
+from sim.braking_closed_loop import BrakingConfig
+
+IDS = ["C3.reaching", "C3.sim.*", "C3.J", "C3.J.order", "C3.coupled"]
+
+
+@pytest.fixture(scope="module")
+def rows():
+    results = run_claims(select(IDS), CheckContext(default_interpretation()))
+    return {r.claim.id: r for r in results}
+
+
+def test_every_claim_has_a_computed_status_and_json_value(rows):
+    assert set(rows) == {c.id for c in select(IDS)}
+    for claim_id, row in rows.items():
+        assert row.status not in ("error", "pending"), (claim_id, row.detail)
+        json.dumps(row.as_json(), allow_nan=True)
+        assert row.method and row.detail
+
+
+def test_what_the_workbench_finds_by_default(rows):
+    status = {k: r.status for k, r in rows.items()}
+    assert status["C3.reaching"] == "reproduced"
+    for claim_id in ("C3.sim.vx_to_zero", "C3.sim.sdre1_lateral", "C3.sim.sdre1_lambda_rl",
+                     "C3.sim.deltaS"):
+        assert status[claim_id] == "reproduced", rows[claim_id].detail
+    # the 1 kHz held boundary layer is lost at low speed
+    layer = rows["C3.sim.in_layer"]
+    assert layer.status == "differs" and 2.0 < layer.value["first_exit_s"] < 2.7
+    assert "radius" in layer.detail
+    assert status["C3.J"] == "differs"
+    assert rows["C3.J"].value["SDRE0"] == pytest.approx(9.2265e5, rel=2e-3)
+    assert status["C3.J.order"] == "contradicted"
+    assert rows["C3.J.order"].value["printed_order_holds_for_printed_numbers"] is False
+    assert "FAILS" in rows["C3.coupled"].detail          # (P3) fails for the coupled Ds
+
+
+def test_J_order_is_computed_from_the_printed_numbers(monkeypatch):
+    claim = CLAIMS["C3.J"]
+    fixed = replace(claim, printed={"SDRE1": "9.0e5", "SDRE0": "9.1e5", "SDRE+ISMC": "9.2e5"})
+    monkeypatch.setattr(bsc, "CLAIMS", {**CLAIMS, "C3.J": fixed})
+    finding = bsc.claim_J_order(BrakingConfig())
+    assert finding.status == "reproduced"
+    assert finding.value["printed_order_holds_for_printed_numbers"] is True
+
+
+def test_J_reproduces_when_the_printed_values_are_the_simulated_ones(monkeypatch):
+    found = bsc.claim_J(BrakingConfig()).value
+    fixed = replace(CLAIMS["C3.J"], printed={k: f"{v:.6e}" for k, v in found.items()})
+    monkeypatch.setattr(bsc, "CLAIMS", {**CLAIMS, "C3.J": fixed})
+    assert bsc.claim_J(BrakingConfig()).status == "reproduced"
+
+
+def test_criteria_decide_the_status(monkeypatch):
+    """With a stricter 'much larger' the same runs fail the lateral claim: the status is
+    the criterion applied to the numbers, not a constant."""
+    ratio = min(_lateral_ratios().values())
+    strict = dict(bsc.CRITERIA, much_larger=ratio * 1.01)
+    monkeypatch.setattr(bsc, "CRITERIA", strict)
+    assert bsc.claim_sdre1_lateral(BrakingConfig()).status == "differs"
+    strict["much_larger"] = ratio * 0.99
+    assert bsc.claim_sdre1_lateral(BrakingConfig()).status == "reproduced"
+
+
+def _lateral_ratios() -> dict[str, float]:
+    v = bsc.claim_sdre1_lateral(BrakingConfig()).value
+    return {f"{q}/{o}": v[f"max_{q}_SDRE1"] / v[f"max_{q}_{o}"]
+            for q in ("vy", "gamma", "delta") for o in ("SDRE0", "ISMC")}
+
+
+def test_a_failed_run_makes_its_claims_differ():
+    config = BrakingConfig(e1_0=(30, 60.0, 0, 0, -0.1, -0.1, -0.1))
+    finding = bsc.claim_vx_to_zero(config)
+    assert finding.status == "differs" and "FAILED RUNS" in finding.detail
+    assert "blown_up" in finding.detail
