@@ -24,8 +24,11 @@ from analysis.sdc_properties import percent
 __all__ = ["as_json", "text", "markdown", "write_json", "write_markdown"]
 
 
-def _number(value: float) -> float:
-    return value if math.isfinite(value) else 0.0
+def _share(value: float) -> float:
+    """Rounded *down* to 6 digits: an incomplete certificate never reads 1."""
+    if not math.isfinite(value) or value <= 0:
+        return 0.0
+    return 1.0 if value >= 1.0 else math.floor(value * 1e6) / 1e6
 
 
 def as_json(report: SDCReport) -> dict[str, Any]:
@@ -34,7 +37,7 @@ def as_json(report: SDCReport) -> dict[str, Any]:
             "properties": [{"name": p.name, "status": p.status, "detail": p.detail,
                             "counterexample": None if p.counterexample is None
                             else {k: float(v) for k, v in p.counterexample.items()},
-                            "certified_fraction": round(_number(p.certified_fraction), 6),
+                            "certified_fraction": _share(p.certified_fraction),
                             "seconds": round(p.seconds, 3)}
                            for p in report.properties]}
 
