@@ -152,7 +152,10 @@ class exp_moment(sp.Function):
             val = _mp_exp_moment(int(n), mpmath.mpf(xv._to_mpmath(prec + 20)))
         return sp.Float._new(val._mpf_, prec)
 
-    arb_enclosure = staticmethod(_arb_exp_moment)
+    def _arb_compile(self, compile_, index):
+        """The rigorous rule of :mod:`proofs.rigorous`: enclose φ_n over the argument's ball."""
+        args = [compile_(a, index) for a in self.args]
+        return lambda xs: _arb_exp_moment(*(a(xs) for a in args))
 
 
 def _np_exp_moment(n, x):

@@ -175,17 +175,13 @@ def _compile(expr: sp.Expr, index: dict[sp.Symbol, int]) -> Callable[[Sequence[A
         exponent = _compile(e, index)
         return lambda xs: (exponent(xs) * base(xs).log()).exp()
     rule = getattr(expr, "_arb_compile", None)
-    if rule is not None:  # a class bringing its own rigorous rule (proofs.removable)
+    if rule is not None:  # an expression class bringing its own rigorous rule
         return rule(_compile, index)
     func = type(expr)
     if func in _UNARY and len(expr.args) == 1:
         inner = _compile(expr.args[0], index)
         op = _UNARY[func]
         return lambda xs: op(inner(xs))
-    rule = getattr(func, "arb_enclosure", None)
-    if rule is not None:  # a sympy Function that brings its own rigorous rule
-        args = [_compile(a, index) for a in expr.args]
-        return lambda xs: rule(*(a(xs) for a in args))
     raise NotImplementedError(f"no rigorous interval rule for {func.__name__}")
 
 
@@ -197,8 +193,10 @@ class ArbFunction:
     ----------
     expr :
         A real sympy expression built from + - * / ** and sin cos tan exp log atan
-        tanh sinc Abs sign, and any ``sympy.Function`` subclass that defines a
-        static ``arb_enclosure(*balls)`` returning a ball that contains its range.
+        tanh sinc Abs sign, and any expression class with a method
+        ``_arb_compile(compile_, index)`` returning a closure ``balls -> ball`` that
+        encloses its range (the one extension protocol: :class:`proofs.friction.exp_moment`,
+        :class:`proofs.removable.RemovableQuotient`).
     symbols :
         The argument order.
 
