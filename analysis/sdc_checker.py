@@ -90,7 +90,7 @@ class _Clock:
 
 
 def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int = 64,
-              max_boxes: int = 20_000,
+              max_boxes: int = 20_000, lmi: bool = False,
               on_progress: Callable[[str, int, float], None] | None = None) -> SDCReport:
     r"""Check a factorisation :math:`f = A(x)x + b(x)` of :math:`\dot x = f + B(x)u` on its domain.
 
@@ -107,6 +107,9 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
         Box budget of each branch and bound.
     on_progress :
         ``(property, boxes, certified_fraction)`` during long branch-and-bound runs.
+    lmi :
+        Also report the ``lmi`` evidence of :mod:`analysis.sdc_lmi` (sampled; it does
+        not enter the verdict).
     """
     clock = _Clock(time_limit)
 
@@ -132,5 +135,9 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
         results.append(riccati(model, samples=samples))
     assert tuple(r.name for r in results) == PROPERTIES
     decided = verdict({r.name: r.status for r in results})
+    if lmi:
+        from analysis.sdc_lmi import lmi_evidence
+
+        results.append(lmi_evidence(model, samples=samples))
     return SDCReport(model, tuple(results), decided, time.perf_counter() - clock.start,
                      time_limit)

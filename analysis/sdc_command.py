@@ -77,6 +77,10 @@ def add_parser(sub) -> argparse.ArgumentParser:
                              "budget bounds it)")
     parser.add_argument("--samples", type=_positive(int), default=64, metavar="N",
                         help="Sobol states for the Riccati property (default 64)")
+    parser.add_argument("--lmi", action="store_true",
+                        help="also report LMI evidence at the Riccati sample: the "
+                             "stabilizability margin and a common Lyapunov function of the "
+                             "sampled closed loops (sampled; not part of the verdict)")
     parser.add_argument("--max-boxes", type=_positive(int), default=20_000, metavar="N",
                         help="box budget of each branch and bound (default 20000)")
     return parser
@@ -108,7 +112,8 @@ def run(args) -> int:
             bar.refresh()
     try:
         report = check_sdc(model, time_limit=args.time_limit, samples=args.samples,
-                           max_boxes=args.max_boxes, on_progress=on_progress)
+                           max_boxes=args.max_boxes, lmi=args.lmi,
+                           on_progress=on_progress)
     finally:
         for bar in bars.values():
             bar.close()
