@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from analysis.braking_sim_runs import (CRITERIA, braking_run, common, first_exit,
-                                       layer_radius, q_distance, rms, settle_index,
+                                       layer_radius, q_distance, refined, rms, settle_index,
                                        three_runs, window_note)
 from analysis.claims_table import CLAIMS
 from analysis.ledger import Finding
@@ -21,7 +21,7 @@ from analysis.tolerance import agrees, deviation
 from proofs.braking_parameters import braking_parameters
 from proofs.friction import v_critical
 from proofs.ismc_reaching import COUPLING, seed_premises
-from sim.braking_closed_loop import BrakingConfig, weights
+from sim.braking_closed_loop import CASES, BrakingConfig, weights
 
 __all__ = ["SIM_CLAIMS", "claim_vx_to_zero", "claim_sdre1_lateral", "claim_sdre1_lambda_rl",
            "claim_in_layer", "claim_eps_trend", "claim_trl_actual", "claim_deltaS", "claim_J",
@@ -54,9 +54,11 @@ def _ratio(a: float, b: float) -> float:
     return a / b if b else float("inf")
 
 
-def claim_vx_to_zero(config: BrakingConfig) -> Finding:
+def claim_vx_to_zero(config: BrakingConfig, convergence: bool = True) -> Finding:
     """Vx converges to zero in all three cases: every run reaches V_x < v_stop within
-    the seed's 3 s horizon (Fig. 3.2(a) spans 0-3 s)."""
+    the seed's 3 s horizon (Fig. 3.2(a) spans 0-3 s).  ``convergence`` adds the
+    integration check of the three runs to the detail (three more runs; no effect on the
+    status)."""
     runs = three_runs(config)
     value = {c: (r.t_stop if r.stop.kind == "v_stop" else None) for c, r in runs.items()}
     status, failed = _status(all(v is not None for v in value.values()), runs.values())
@@ -67,7 +69,26 @@ def claim_vx_to_zero(config: BrakingConfig) -> Finding:
              + f", closed-loop abscissa max {np.nanmax(r.abscissa):.3g}"
              for c, r in runs.items()]
     return Finding(value, status, _method(config),
-                   "; ".join(parts) + "." + failed + " " + _factorisation_note(config))
+                   "; ".join(parts) + "." + failed + " " + _factorisation_note(config)
+                   + (" " + _convergence_note(config) if convergence else ""))
+
+
+def _convergence_note(config: BrakingConfig) -> str:
+    """The three runs again with the maximal step inside the hold halved and rtol / 100."""
+    out = []
+    for case, a in three_runs(config).items():
+        b = braking_run(case, refined(config))
+        n = common(a, b)
+        dx = np.abs(a.x[:n] - b.x[:n]).max(axis=1) if n else np.zeros(1)
+        text = (f"{case}: J {a.J_cmd:.9g} vs {b.J_cmd:.9g}, stop {a.t_stop:.6f} vs "
+                f"{b.t_stop:.6f} s, max |de1| {dx.max():.2g}")
+        radius = layer_radius(a) if CASES[case][1] else np.zeros(0)
+        if radius.size and (radius > 1).any():
+            k = int(np.argmax(radius > 1))
+            text += (f" (before its held-layer radius exceeds 1 at t = {a.t[k]:.3f} s: "
+                     f"{dx[:k].max():.2g}; after it the 1 kHz loop amplifies any difference)")
+        out.append(text)
+    return ("Integration check (max step halved, rtol / 100): " + "; ".join(out) + ".")
 
 
 def _factorisation_note(config: BrakingConfig) -> str:

@@ -71,7 +71,10 @@ def sliding_figure(run: BrakingRun, title: str = "Fig. 3.4: sliding variables (S
     axes[4].semilogy(run.t, np.maximum(np.linalg.norm(run.w, axis=1) / eps, 1e-12), "k", lw=0.8)
     axes[4].axhline(1, color="grey", ls=":")
     axes[4].set_ylabel("||w|| / eps", fontsize=8)
-    axes[4].set_xlabel("t [s]")
+    for ax in axes[2:5]:
+        ax.tick_params(labelbottom=True)
+        ax.set_xlabel("t [s]")
+    fig.tight_layout()
     return fig
 
 

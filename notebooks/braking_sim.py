@@ -165,7 +165,8 @@ kr = int(np.argmax(radius > 1))
 print(f"SDRE+ISMC until its layer map turns unstable (t < {ismc.t[kr]:.3f} s): max |dx| "
       f"{np.abs(ismc.x[:kr] - fine['SDRE+ISMC'].x[:kr]).max():.2e}")
 for cid in rows:
-    assert SIM_CLAIMS[cid](refined(CONFIG)).status == rows[cid].status
+    kwargs = {"convergence": False} if cid == "C3.sim.vx_to_zero" else {}
+    assert SIM_CLAIMS[cid](refined(CONFIG), **kwargs).status == rows[cid].status
 
 # %% [markdown]
 # ## Interpretations table: each claim's status under `friction_velocity` × `bias`
@@ -179,7 +180,10 @@ for f, b in combos:
     interp = default_interpretation().with_setting(f"braking.friction_velocity={f}")
     interp = interp.with_setting(f"braking.bias={b}")
     config = BrakingConfig.from_interpretation(interp)
-    status[(f, b)] = {cid: claim(config).status for cid, claim in SIM_CLAIMS.items()}
+    status[(f, b)] = {cid: claim(config).status for cid, claim in SIM_CLAIMS.items()
+                      if cid != "C3.sim.vx_to_zero"}
+    status[(f, b)]["C3.sim.vx_to_zero"] = SIM_CLAIMS["C3.sim.vx_to_zero"](
+        config, convergence=False).status
     status[(f, b)]["C3.reaching"] = reaching(CheckContext(interp)).status
 ids = ["C3.reaching", *SIM_CLAIMS]
 head = "| claim | " + " | ".join(f"{f}, {b}" for f, b in combos) + " |"

@@ -117,7 +117,8 @@ def test_halving_the_integration_step_changes_no_ledger_status():
     base = BrakingConfig()
     fine = refined(base)
     for claim_id, claim in SIM_CLAIMS.items():
-        assert claim(base).status == claim(fine).status, claim_id
+        kwargs = {"convergence": False} if claim_id == "C3.sim.vx_to_zero" else {}
+        assert claim(base, **kwargs).status == claim(fine, **kwargs).status, claim_id
     for case in ("SDRE0", "SDRE1"):
         a, b = braking_run(case, base), braking_run(case, fine)
         assert len(a.t) == len(b.t)
