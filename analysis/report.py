@@ -23,8 +23,10 @@ def format_value(value: Any, width: int | None = None) -> str:
         text = "-"
     elif isinstance(value, bool):
         text = str(value).lower()
-    elif isinstance(value, (int, float)):
-        text = "nan" if isinstance(value, float) and math.isnan(value) else f"{value:.6g}"
+    elif isinstance(value, int):
+        text = str(value)
+    elif isinstance(value, float):
+        text = _short_float(value)
     elif isinstance(value, dict):
         text = ", ".join(f"{k}={format_value(v)}" for k, v in value.items())
     elif isinstance(value, (list, tuple)):
@@ -34,6 +36,19 @@ def format_value(value: Any, width: int | None = None) -> str:
     if width is not None and len(text) > width:
         text = text[: width - 1] + "…"
     return text
+
+
+def _short_float(value: float) -> str:
+    """6 significant digits, more where rounding would print a non-integer as an
+    integer (0.99999981 must not read ``1``: it is a certified fraction below 1)."""
+    if not math.isfinite(value):
+        return str(value)
+    for digits in (6, 9, 12, 17):
+        text = f"{value:.{digits}g}"
+        shown = float(text)
+        if shown == value or shown != int(shown):
+            return text
+    return repr(value)
 
 
 def _seed_says(result: Result) -> str:

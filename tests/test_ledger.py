@@ -136,3 +136,11 @@ def test_half_unit(printed, unit):
 
 def test_agrees_is_a_closed_band():
     assert agrees(0.36785, "0.3678") and not agrees(0.367851, "0.3678")
+
+
+def test_values_never_round_to_a_misleading_integer():
+    from analysis.report import format_value
+
+    assert format_value(0.99999981) == "0.99999981"  # a certified fraction below 1
+    assert format_value(1.0) == "1" and format_value(0.367821) == "0.367821"
+    assert format_value({"x": 2.0, "y": None}) == "x=2, y=-"
