@@ -33,6 +33,8 @@ def test_every_frozen_loop_is_hurwitz_yet_no_common_p():
     # exact: both loops Hurwitz, their combination not (Routh-Hurwitz on rationals)
     assert is_hurwitz(loops[i]) and is_hurwitz(loops[j]) and not is_hurwitz(combo)
     assert found.value["witness_proved_exactly"] is True
+    assert isinstance(found.value["trajectory_feasible"], bool)
+    assert "SDRE0 run (100 frozen loops" in found.detail
 
 
 def test_routh_hurwitz_agrees_with_eigenvalues():

@@ -30,18 +30,15 @@ def envelope_sample(log2: int = SAMPLE_LOG2) -> np.ndarray:
     return np.column_stack([pts[:, 0], zeros, zeros, pts[:, 1], pts[:, 2:] - lam_star])
 
 
-@cache
-def frozen_loops(friction_velocity: str, sdc_force: str, bias: str
-                 ) -> tuple[list[np.ndarray], list[str]]:
-    """Closed-loop matrices A - B R^-1 B' P at the sample (python-control ``care``)."""
+def _closed_loops(fn, states: np.ndarray, bias: str) -> tuple[list[np.ndarray], list[str]]:
+    """A - B R^-1 B' P at each state (python-control ``care``); failures are findings."""
     import control
 
-    fn = braking_functions(friction_velocity, sdc_force)
     Q, R = (np.array(M, dtype=float) for M in seed_weights())
     if bias == "augment":
         Q = np.diag(np.append(np.diag(Q), 0.0))
     loops, failures = [], []
-    for x in envelope_sample():
+    for x in states:
         state = np.append(x, 1.0) if bias == "augment" else x
         A, B = fn.pair(state, bias)
         try:
@@ -55,6 +52,25 @@ def frozen_loops(friction_velocity: str, sdc_force: str, bias: str
             continue
         loops.append(acl)
     return loops, failures
+
+
+@cache
+def frozen_loops(friction_velocity: str, sdc_force: str, bias: str
+                 ) -> tuple[list[np.ndarray], list[str]]:
+    """Closed-loop matrices A - B R^-1 B' P at the envelope sample."""
+    return _closed_loops(braking_functions(friction_velocity, sdc_force), envelope_sample(),
+                         bias)
+
+
+def trajectory_loops(interp, count: int = 100) -> tuple[list[np.ndarray], list[str]]:
+    """The frozen loops at ``count`` states of the simulated SDRE0 run (nominal plant)."""
+    from analysis.braking_sim_runs import braking_run, config_for
+
+    b = interp["braking"]
+    run = braking_run("SDRE0", config_for(interp))
+    idx = np.unique(np.linspace(0, len(run.t) - 1, count).astype(int))
+    return _closed_loops(braking_functions(b["friction_velocity"], b["sdc_force"]),
+                         np.asarray(run.x)[idx, :7], b["bias"])
 
 
 @check("C3.lmi.common_lyapunov")
@@ -86,10 +102,20 @@ def common_lyapunov_claim(ctx: CheckContext) -> Finding:
                       f"(Vx {xs[j][0]:.3g}, delta {xs[j][3]:.3g}), while both loops are Hurwitz "
                       f"({'proved by exact Routh-Hurwitz minors' if proved else 'float only'}"
                       f"); a common P would make every convex combination Hurwitz")
+    along, along_fail = trajectory_loops(ctx.interpretation)
+    on_run = common_lyapunov(along, iters=20) if along else None
+    value["trajectory_feasible"] = on_run is not None and on_run.status == "feasible"
+    value["trajectory_alpha"] = None if on_run is None else on_run.alpha
+    where += (f". Along the simulated SDRE0 run ({len(along)} frozen loops"
+              f"{f', {len(along_fail)} CARE failures' if along_fail else ''}): "
+              + ("no loops" if on_run is None else
+                 f"a common P exists, decay {on_run.alpha:.3g}" if on_run.status == "feasible"
+                 else f"no common P ({on_run.status})"))
     return Finding(
         value, status,
-        f"sampled: {value['samples']} Sobol states of the envelope; CARE (python-control) "
-        "at each, then a common-Lyapunov LMI (cvxpy/Clarabel, numerical)",
+        f"sampled: {value['samples']} Sobol states of the envelope and 100 states of the "
+        "SDRE0 run; CARE (python-control) at each, then a common-Lyapunov LMI "
+        "(cvxpy/Clarabel, numerical)",
         f"{b['sdc_force']} factorisation, bias {b['bias']}: {where}. Pointwise "
         "stabilizability, which the seed verifies, makes each frozen loop Hurwitz but "
         "does not give one Lyapunov function for the family"
