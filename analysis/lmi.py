@@ -25,7 +25,8 @@ from typing import Sequence
 import numpy as np
 
 __all__ = ["LMIResult", "common_lyapunov", "convex_combination_witness",
-           "stabilizability_margin", "PeakBound", "peak_bound"]
+           "stabilizability_margin", "riccati_margin", "certify_margin", "PeakBound",
+           "peak_bound"]
 
 _SOLVERS = ("CLARABEL", "SCS")
 
@@ -69,7 +70,7 @@ def _solve(problem) -> str:
             with warnings.catch_warnings():
                 # "solution may be inaccurate": the answer is re-checked by the caller
                 warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-                problem.solve(solver=solver)
+                problem.solve(solver=solver, warm_start=False)
         except cp.error.SolverError as exc:
             last = f"{solver}: {exc}"
             continue
@@ -183,20 +184,147 @@ def convex_combination_witness(matrices: Sequence[np.ndarray], thetas: int = 19
 
 
 @lru_cache(maxsize=8)
-def _margin_problem(n: int, tol: float):
-    """The margin LMI compiled once per size, with A, BB^T and α as parameters."""
+def _margin_problem(n: int):
+    r"""The margin LMI at fixed α as a slack maximisation, compiled once per size.
+
+    maximise t subject to :math:`P \succeq I`, :math:`A_\alpha P + PA_\alpha^T - BB^T
+    \preceq -tI`, t ≤ 1.  It is always strictly feasible (t free below), which suits an
+    interior-point solver far better than the bare feasibility problem near the
+    boundary; the LMI at α holds iff t* ≥ 0.  A, BBᵀ and α are cvxpy parameters (DPP).
+    """
     import cvxpy as cp
 
     P = cp.Variable((n, n), symmetric=True)
+    t = cp.Variable()
     A = cp.Parameter((n, n))
     BBt = cp.Parameter((n, n), symmetric=True)
     alpha = cp.Parameter()
-    cons = [P >> np.eye(n), _sym(A @ P + P @ A.T - BBt + 2 * alpha * P) << -tol * np.eye(n)]
-    return cp.Problem(cp.Minimize(0), cons), P, A, BBt, alpha
+    cons = [P >> np.eye(n), _sym(A @ P + P @ A.T - BBt + 2 * alpha * P) << -t * np.eye(n),
+            t <= 1]
+    return cp.Problem(cp.Maximize(t), cons), P, A, BBt, alpha
 
 
-def stabilizability_margin(A: np.ndarray, B: np.ndarray, iters: int = 30,
-                           tol: float = 1e-7) -> LMIResult:
+def _certified(A: np.ndarray, BBt: np.ndarray, alpha: float, P: np.ndarray
+               ) -> tuple[float, np.ndarray, float] | None:
+    r"""Re-check a margin certificate in floating point and return the α it proves.
+
+    :math:`P_c = P/\lambda_{min}(P) \succeq I` and :math:`v = \lambda_{max}(A_\alpha P_c
+    + P_cA_\alpha^T - BB^T)`.  Changing α by ε adds :math:`2\varepsilon P_c`, with
+    :math:`I \preceq P_c \preceq \lambda_{max}(P_c) I`, so the certified value is
+    :math:`\alpha - v/2` when v > 0 (solver slack absorbed) and
+    :math:`\alpha + |v|/(2\lambda_{max}(P_c))` when v ≤ 0.
+    Returns ``(certified alpha, P_c, v)``, or ``None`` if P is not positive definite.
+    """
+    eig = np.linalg.eigvalsh(P)
+    if not np.all(np.isfinite(eig)) or eig[0] <= 0:
+        return None
+    Pc = P / eig[0]
+    Aa = A + alpha * np.eye(A.shape[0])
+    v = float(np.linalg.eigvalsh(_sym(Aa @ Pc + Pc @ Aa.T - BBt)).max())
+    certified = alpha - v / 2 if v > 0 else alpha - v / (2 * eig[-1] / eig[0])
+    return certified, Pc, v
+
+
+def _margin_at(A: np.ndarray, BBt: np.ndarray, alpha: float, failures: list[str]
+               ) -> tuple[float, np.ndarray, float] | None:
+    """Solve the slack LMI at α and re-check it; ``None`` if no usable certificate."""
+    prob, P, A_p, BBt_p, alpha_p = _margin_problem(A.shape[0])
+    A_p.value, BBt_p.value, alpha_p.value = A, BBt, alpha
+    if not _accept(_solve(prob), failures) or P.value is None:
+        return None
+    return _certified(A, BBt, alpha, _sym(P.value))
+
+
+def riccati_margin(A: np.ndarray, B: np.ndarray, xtol: float = 1e-12,
+                   hint: float | None = None) -> float:
+    r"""The margin α* of :func:`stabilizability_margin` through a Riccati equation.
+
+    With :math:`Y = P^{-1}` the LMI :math:`A_\alpha P + PA_\alpha^T \preceq BB^T`,
+    :math:`A_\alpha = A + \alpha I`, becomes :math:`A_\alpha^TY + YA_\alpha \preceq
+    YBB^TY`.  Its smallest solution is the stabilizing solution :math:`Y_0(\alpha)
+    \succeq 0` of :math:`A_\alpha^TY + YA_\alpha - YBB^TY = 0` (on the antistable part of
+    :math:`A_\alpha` every feasible P lies below the Lyapunov solution
+    :math:`Y_0^{-1}`, on the stable part P is free), so :math:`P \succeq I` is
+    attainable iff :math:`\lambda_{max}(Y_0(\alpha)) \le 1`, and
+
+    .. math:: \alpha^* = \sup\{\alpha : \lambda_{max}(Y_0(\alpha)) \le 1\},
+
+    found by Brent's method on the nondecreasing :math:`\lambda_{max}(Y_0) - 1` (scipy's
+    CARE with Q = 0).  Scalar check: :math:`\alpha^* = b^2/2 - a` for
+    :math:`\dot x = ax + bu`.  A numerical value (about 1 ms per CARE), not a
+    certificate: :func:`certify_margin` turns it into one with a single LMI solve, and
+    the tests compare the two.  ``hint`` (e.g. the value at a neighbouring grid point)
+    is tried first as a ±5 % bracket, which saves most of the bracketing solves.
+    """
+    from scipy.linalg import solve_continuous_are
+    from scipy.optimize import brentq
+
+    A = np.asarray(A, dtype=float)
+    B = np.asarray(B, dtype=float)
+    n, m = A.shape[0], B.shape[1]
+    big = 1e12  # stands for "no stabilizing solution": an uncontrollable mode is unstable
+
+    eig_re = np.linalg.eigvals(A).real
+    scale = max(1.0, float(np.abs(eig_re).max()))
+
+    def care(alpha):
+        Aa = A + alpha * np.eye(n)
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                Y = _sym(solve_continuous_are(Aa, B, np.zeros((n, n)), np.eye(m)))
+        except (np.linalg.LinAlgError, ValueError):
+            return None
+        if not np.all(np.isfinite(Y)) or \
+                np.linalg.eigvals(Aa - B @ B.T @ Y).real.max() >= 0:
+            return None
+        return float(np.linalg.eigvalsh(Y).max() - 1.0)
+
+    def excess(alpha):
+        # the CARE has no solution when A + alpha I has an imaginary-axis eigenvalue;
+        # Y0 is continuous there, so step off it (a failure further out means an
+        # unstable uncontrollable mode: no P at all)
+        if np.min(np.abs(eig_re + alpha)) < 1e-9 * scale:
+            alpha += 1e-8 * scale
+        value = care(alpha)
+        return big if value is None else value
+
+    if hint is not None and np.isfinite(hint):
+        width = 0.05 * max(abs(hint), 1e-3)
+        a, b = hint - width, hint + width
+        fa, fb = excess(a), excess(b)
+        if fa < 0 < fb:
+            return float(brentq(excess, a, b, xtol=xtol * max(1.0, abs(a)), rtol=1e-12))
+    lo = -eig_re.max() - 0.5 * scale  # A_alpha Hurwitz: Y0 = 0, excess -1
+    step = 0.5 * scale
+    hi = lo + 1.4142 * step  # an irrational-ish step keeps clear of the eigenvalues
+    while excess(hi) < 0:
+        lo, hi, step = hi, hi + 2.17 * step, 2.17 * step
+        if hi > 1e9:
+            raise ValueError("margin above 1e9: is B scaled sensibly?")
+    return float(brentq(excess, lo, hi, xtol=xtol * max(1.0, abs(lo)), rtol=1e-12))
+
+
+def certify_margin(A: np.ndarray, B: np.ndarray, alpha: float) -> LMIResult:
+    """One LMI solve at α: a float-checked certificate that the margin is at least the
+    returned ``alpha`` (α itself up to the solver's slack, see :func:`_certified`), or
+    ``infeasible`` / ``solver_failed``."""
+    A = np.asarray(A, dtype=float)
+    B = np.asarray(B, dtype=float)
+    failures: list[str] = []
+    cert = _margin_at(A, _sym(B @ B.T), alpha, failures)
+    if cert is None:
+        status = "solver_failed" if failures else "infeasible"
+        return LMIResult(status, None, None, None, None, "; ".join(failures) or status)
+    a, Pc, v = cert
+    if a < alpha - 1e-6 * max(1.0, abs(alpha)):
+        return LMIResult("infeasible", a, Pc, float(np.linalg.cond(Pc)), v,
+                         f"the LMI at alpha = {alpha:.6g} fails (certified only {a:.6g})")
+    return LMIResult("feasible", a, Pc, float(np.linalg.cond(Pc)), v,
+                     f"one LMI solve at alpha = {alpha:.6g}")
+
+
+def stabilizability_margin(A: np.ndarray, B: np.ndarray, iters: int = 12) -> LMIResult:
     r"""Stabilizability margin of (A, B).
 
     .. math:: \alpha^*(A, B) = \sup\{\alpha : \exists P \succeq I,\;
@@ -207,39 +335,51 @@ def stabilizability_margin(A: np.ndarray, B: np.ndarray, iters: int = 30,
     :math:`P \succeq I` bounds the gain (:math:`\|K\| \le \|B\|/2`), which makes α*
     finite and continuous in (A, B): near an uncontrollable point it tends to the decay
     rate of the uncontrollable mode instead of jumping like a rank test.  It is not
-    scale-invariant: pass the pair in meaningful units.
+    scale-invariant: pass the pair in meaningful units (scaled states, inputs in units
+    of their budget).
+
+    The bisection runs on the LMI (cvxpy, :func:`_margin_problem`), in a narrow bracket
+    around the Riccati value of :func:`riccati_margin` (widened if the LMI disagrees).
+    The reported α is the largest whose certificate survives the float re-check of
+    :func:`_certified`; ``detail`` gives the Riccati value beside it.
     """
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
-    n = A.shape[0]
-    prob, P, A_p, BBt_p, alpha_p = _margin_problem(n, tol)
-    A_p.value = A
     BBt = _sym(B @ B.T)
-    BBt_p.value = BBt
-    lo = -np.linalg.eigvals(A).real.max() - 1.0
-    hi = lo + 2.0
     failures: list[str] = []
+    best: list = [None]  # (certified alpha, P, v) with the largest certified alpha
 
     def feasible(alpha):
-        alpha_p.value = alpha
-        if not _accept(_solve(prob), failures):
+        cert = _margin_at(A, BBt, alpha, failures)
+        if cert is None:
             return None
-        Pv = _sym(P.value)
-        margin = np.linalg.eigvalsh(_sym(A @ Pv + Pv @ A.T - BBt + 2 * alpha * Pv)).max()
-        if np.linalg.eigvalsh(Pv).min() <= 0 or margin > 1e-6 * max(1.0, np.abs(Pv).max()):
-            return None
-        return Pv, margin
+        if best[0] is None or cert[0] > best[0][0]:
+            best[0] = cert
+        return cert if cert[0] >= alpha - 1e-9 * max(1.0, abs(alpha)) else None
 
-    # grow the upper end until infeasible (alpha* is finite under P >= I)
+    try:
+        estimate = riccati_margin(A, B)
+    except ValueError:
+        estimate = None
+    wide = -np.linalg.eigvals(A).real.max() - 1.0
+    if estimate is not None:
+        width = 0.02 * max(abs(estimate), 1e-3)
+        lo, hi = estimate - width, estimate + width
+    else:
+        lo, hi = wide, wide + 2.0
+    if feasible(lo) is None:  # the LMI disagrees with the Riccati bracket: go wide
+        lo = wide
+    step = max(hi - lo, 1.0)
     while feasible(hi) is not None and hi < 1e6:
-        lo, hi = hi, 2 * hi + 1
-    alpha, cert = _bisect(feasible, lo, hi, iters)
-    if alpha is None:
+        lo, hi, step = hi, hi + step, 2 * step
+    _bisect(feasible, lo, hi, iters)
+    if best[0] is None:
         status = "solver_failed" if failures else "infeasible"
         return LMIResult(status, None, None, None, None, "; ".join(failures) or "infeasible")
-    Pv, margin = cert
-    return LMIResult("feasible", alpha, Pv, float(np.linalg.cond(Pv)), float(margin),
-                     f"bisection on alpha in [{lo:.3g}, {hi:.3g}]")
+    alpha, Pv, v = best[0]
+    ric = "none" if estimate is None else f"{estimate:.6g}"
+    return LMIResult("feasible", alpha, Pv, float(np.linalg.cond(Pv)), v,
+                     f"LMI bisection on alpha in [{lo:.6g}, {hi:.6g}]; Riccati value {ric}")
 
 
 @dataclass(frozen=True)

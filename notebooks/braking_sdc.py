@@ -258,3 +258,88 @@ print("min over the sample: chord", margins["chord"].min(), " secant", margins["
 st = sym.stabilizability
 print("last row of A:", st.last_row_A.tolist(), " last row of B:", st.last_row_B.tolist())
 print("b_1 < 0 on the envelope:", chord.bias_first_row.certificate.sign == -1)
+
+# %% [markdown]
+# ## The stabilizability margin over $(\lambda, V_x)$ (LMI, issue 8)
+#
+# A rank test says "controllable" or not; the LMI margin
+#
+# $$\alpha^*(A, B) = \sup\{\alpha : \exists P \succeq I,\ AP + PA^T - BB^T \preceq -2\alpha P\}$$
+#
+# says *how much*: $K = -\tfrac12 B^TP^{-1}$ then places every closed-loop eigenvalue left
+# of $-\alpha$ with a bounded gain, and $\alpha^*$ falls continuously to the decay rate of
+# a mode as that mode loses its input.  It is computed for $(D^{-1}A_1D,\ D^{-1}G_1U)$ at
+# straight braking, every wheel at slip $\lambda$: states in units of their envelope
+# range, inputs in units of a budget ($|\delta_S| \le 0.2$ rad, $|T| \le c_1F_zR_w$, the
+# most torque the road can react).  Each point: the Riccati form of the same $\alpha^*$
+# (`analysis.lmi.riccati_margin`), and on every 4th point of each axis one cvxpy/Clarabel
+# LMI solve at $0.99\,\alpha^*$ whose certificate is re-checked in floating point.
+# Numerical evidence, not an interval proof.  Nothing about the slopes is given to it.
+
+# %%
+from analysis.braking_margin_map import margin_map
+from proofs.oversteer import characteristic_speed
+
+mm = margin_map(FRICTION, "chord")
+print(f"{mm.alpha.size} grid points; LMI certificates: {int(mm.attempted.sum())} attempted, "
+      f"{mm.certified_fraction():.1%} certified within {mm.slack:.0%} of the Riccati value")
+fig, ax = plt.subplots(figsize=(8, 4))
+im = ax.pcolormesh(mm.speeds, mm.slips, mm.alpha, shading="nearest", cmap="RdBu",
+                   vmin=-0.02, vmax=0.02)
+fig.colorbar(im, ax=ax, label=r"$\alpha^*$ [1/s] (clipped at $\pm 0.02$)")
+ax.set_xlabel("V_x [m/s]")
+ax.set_ylabel(r"slip $\lambda$ (all wheels)")
+ax.set_title("stabilizability margin of the chord SDC pair, straight braking")
+plt.show()
+
+# %% [markdown]
+# Two features appear that the computation was not told about: a thin pale line across
+# the map, and a cliff near 26 m/s.  Now compare them with what the proofs know: the
+# zero set $\lambda_0(V)$ of the chord slope (50-digit enclosures, `proofs.chord_slope`)
+# and the characteristic speed of the model's lateral block (`proofs.oversteer`).
+
+# %%
+from proofs.chord_slope import enclose_root
+
+roots = np.array([(r.lo + r.hi) / 2 for r in (enclose_root(FRICTION, v) for v in mm.speeds)])
+v_ch = float(characteristic_speed().value)
+fig, ax = plt.subplots(figsize=(8, 4))
+im = ax.pcolormesh(mm.speeds, mm.slips, mm.alpha, shading="nearest", cmap="RdBu",
+                   vmin=-0.02, vmax=0.02)
+fig.colorbar(im, ax=ax, label=r"$\alpha^*$ [1/s]")
+ax.plot(mm.speeds, roots, "k--", lw=0.8, label=r"$E = 0$: $\lambda_0(V)$ (proofs)")
+ax.axvline(v_ch, color="k", lw=0.8, ls=":", label=f"V_ch = {v_ch:.2f} m/s (proofs)")
+ax.set_xlabel("V_x [m/s]")
+ax.set_ylabel(r"slip $\lambda$")
+ax.legend(loc="upper right", fontsize=8)
+plt.show()
+step = mm.slips[1] - mm.slips[0]
+valley = mm.valley()
+print("grid minimum of each column vs lambda0(V):")
+for v, found, root in list(zip(mm.speeds, valley, roots))[::5]:
+    print(f"  V = {v:4.1f}: minimum at {found:.4f}, lambda0 = {root:.4f}")
+print("every column's minimum within one grid step of lambda0:",
+      bool(np.all(np.abs(valley - roots) <= step + 1e-12)))
+
+# %% [markdown]
+# * **The E = 0 curve.**  Every column's minimum sits within one grid step
+#   (0.0025) of $\lambda_0(V)$.  On the curve all three chord slopes vanish, the $V_x$ row
+#   of $A_1$ is zero, and $V_x$ is an uncontrollable mode at $s = 0$: the margin is
+#   exactly 0 there (`tests/test_margin_map.py` solves the LMI at $\lambda_0$ for three
+#   speeds and finds $|\alpha^*| < 10^{-6}$, and 0.0025 either side $\alpha^* > 0.01$).
+#   The dip is narrow because elsewhere the margin is set by the slow steering chain
+#   ($\tau = 30$ s), about 0.016–0.018 1/s.
+# * **The characteristic speed.**  The seed's vehicle oversteers ($C_fl_1 > C_rl_2$), so
+#   straight running is unstable above $V_{ch} = 26.05$ m/s, and with $|\delta_S| \le 0.2$
+#   through a 30 s actuator the margin under $P \succeq I$ turns negative
+#   (gain-limited: the pair is still stabilizable with larger gains).  The seed's runs
+#   start at 30 m/s, above $V_{ch}$.
+# * The secant factorisation has no $E = 0$ curve (its slope is proved positive), so its
+#   map shows the cliff but no line:
+
+# %%
+sec = margin_map(FRICTION, "secant", speeds=mm.speeds[::2], slips=mm.slips[::2],
+                 certify_every=0)
+print("secant: smallest margin below V_ch:",
+      f"{sec.alpha[:, sec.speeds < v_ch].min():.4f} 1/s;",
+      "chord: ", f"{mm.alpha[:, mm.speeds < v_ch].min():.4f} 1/s")

@@ -72,3 +72,46 @@ def test_beta_peak_claim_is_differs_with_a_replayed_input():
     assert v["constant_input_reaches"] > 0.3678  # a concrete input beats the seed's number
     assert v["constant_input_reaches"] <= v["lmi_bound"] + 1e-9  # and never the LMI bound
     assert v["lmi_bound_filtered"] >= v["lmi_bound"] - 1e-6
+
+
+@given(st.floats(-5, 5), st.floats(-5, 5).filter(lambda b: abs(b) > 1e-2))
+@settings(max_examples=10)
+def test_scalar_margin_is_the_closed_form(a, b):
+    # xdot = a x + b u with p >= 1: 2 (a + alpha) p <= b^2  =>  alpha* = b^2 / 2 - a
+    A, B = np.array([[a]]), np.array([[b]])
+    assert lmi.riccati_margin(A, B) == pytest.approx(b * b / 2 - a, rel=1e-8, abs=1e-8)
+    assert lmi.stabilizability_margin(A, B).alpha == pytest.approx(b * b / 2 - a,
+                                                                   rel=1e-4, abs=1e-6)
+
+
+@st.composite
+def _pairs(draw):
+    n = draw(st.integers(1, 4))
+    m = draw(st.integers(1, 2))
+    seed = draw(st.integers(0, 2**32 - 1))
+    rng = np.random.default_rng(seed)
+    return rng.normal(size=(n, n)), rng.normal(size=(n, m))
+
+
+@given(_pairs())
+@settings(max_examples=15, deadline=None)
+def test_riccati_margin_agrees_with_the_lmi(pair):
+    # two formulations of the same alpha*: the LMI's certified value never exceeds the
+    # Riccati value, and falls short of it by a fraction of a percent at most
+    A, B = pair
+    ric = lmi.riccati_margin(A, B)
+    res = lmi.stabilizability_margin(A, B)
+    assert res.status == "feasible"
+    assert res.alpha <= ric + 1e-7 * max(1.0, abs(ric))
+    assert res.alpha == pytest.approx(ric, rel=5e-3, abs=1e-5)
+    # the certificate itself holds at the reported alpha, with P >= I
+    P, Aa = res.P, A + res.alpha * np.eye(len(A))
+    assert np.linalg.eigvalsh(P).min() >= 1 - 1e-9
+    assert np.linalg.eigvalsh(Aa @ P + P @ Aa.T - B @ B.T).max() <= 1e-9 * np.abs(P).max()
+
+
+def test_certify_margin_refuses_a_margin_above_the_true_one():
+    A, B = np.array([[1.0, 0.0], [0.0, -1.0]]), np.array([[1.0], [1.0]])
+    true = lmi.riccati_margin(A, B)
+    assert lmi.certify_margin(A, B, true - 1e-3).status == "feasible"
+    assert lmi.certify_margin(A, B, true + 1e-2).status == "infeasible"

@@ -31,3 +31,27 @@ def common_lyapunov_200():
             "baseline": "the same bisection with SCS instead of Clarabel",
             "status": res.status, "alpha": res.alpha, "alpha_scs": base_res.alpha,
             "condition_P": res.condition}
+
+
+@benchmark("lmi.margin_map")
+def margin_map_default():
+    """The notebook's (lambda, V_x) margin map against pointwise LMI bisection.
+
+    Baseline: :func:`analysis.lmi.stabilizability_margin` (LMI bisection, 12 steps in a
+    Riccati bracket) at every 8th slip of one speed column, extrapolated per point to
+    the whole grid (running it on all 4235 points would take minutes).
+    """
+    from analysis import lmi
+    from analysis.braking_margin_map import DEFAULT_SLIPS, margin_map, scaled_pair
+    from sim.braking_functions import braking_functions
+
+    measured, m = timed(lambda: margin_map(), repeat=1)
+    fn = braking_functions("lambda_v", "chord")
+    pairs = [scaled_pair(fn, 20.0, lam) for lam in DEFAULT_SLIPS[::8]]
+    per_point, _ = timed(lambda: [lmi.stabilizability_margin(A, B) for A, B in pairs],
+                         repeat=1)
+    baseline = per_point / len(pairs) * m.alpha.size
+    return {"seconds": measured, "baseline_seconds": baseline, "ratio": baseline / measured,
+            "baseline": "LMI bisection per point, measured on 16 points, times the grid",
+            "points": int(m.alpha.size), "lmi_certified_fraction": m.certified_fraction(),
+            "target_seconds": 60.0}

@@ -7,7 +7,9 @@ from functools import cache
 import numpy as np
 
 from analysis.ledger import CheckContext, Finding, check
-from analysis.lmi import common_lyapunov, convex_combination_witness
+from analysis.braking_margin_map import scaled_pair
+from analysis.lmi import common_lyapunov, convex_combination_witness, stabilizability_margin
+from proofs.friction import v_critical
 from proofs.routh import is_hurwitz
 from proofs.braking_parameters import ENVELOPE, braking_parameters, braking_symbols, seed_weights
 from sim.braking_functions import braking_functions
@@ -111,6 +113,17 @@ def common_lyapunov_claim(ctx: CheckContext) -> Finding:
               + ("no loops" if on_run is None else
                  f"a common P exists, decay {on_run.alpha:.3g}" if on_run.status == "feasible"
                  else f"no common P ({on_run.status})"))
+    # the margin map's finding at the SDRE's own target: every wheel at lambda*, V_c
+    v_c = float(v_critical().xreplace(braking_parameters()))
+    lam_star = float(braking_parameters()[braking_symbols()["lambda_star"]])
+    fn = braking_functions(b["friction_velocity"], b["sdc_force"])
+    at_target = stabilizability_margin(*scaled_pair(fn, v_c, lam_star))
+    value["margin_at_target_Vc"] = at_target.alpha
+    where += (f". The stabilizability margin (LMI, P >= I, scaled pair as in "
+              f"notebooks/braking_sdc) at the target state at V_c = {v_c:.5g} m/s is "
+              f"{at_target.alpha:.3g} 1/s"
+              + (" (the uncontrollable V_x mode at s = 0)" if at_target.alpha is not None
+                 and abs(at_target.alpha) < 1e-6 else ""))
     return Finding(
         value, status,
         f"sampled: {value['samples']} Sobol states of the envelope and 100 states of the "
