@@ -33,7 +33,7 @@ from proofs.braking_controllability import chapter3_symbolic, seed_bracket_delta
 from proofs.braking_envelope import envelope_certificate, replay_counterexample
 from proofs.braking_model import braking_model
 from proofs.braking_parameters import SEED_VALUES, braking_parameters, braking_symbols
-from proofs.chord_slope import LAMBDA, slope_function, zero_set
+from proofs.chord_slope import slip_symbol, slope_function, zero_set
 from proofs.friction import NUMPY_FUNCTIONS, lambda_peak_v, mu, v_critical
 
 FRICTION = "lambda_v"
@@ -143,8 +143,9 @@ print("V_c (peak = lambda* under lambda_v):", sp.N(v_critical().xreplace(P), 15)
 lam = np.linspace(0, 1, 801)
 fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 3.6))
 V = model.states[0]
-mu_num = sp.lambdify((LAMBDA, V), mu(LAMBDA, V, FRICTION).xreplace(P), "numpy")
-chord_num = sp.lambdify((LAMBDA, V), slope_function(FRICTION, "chord"),
+LAM = slip_symbol()
+mu_num = sp.lambdify((LAM, V), mu(LAM, V, FRICTION).xreplace(P), "numpy")
+chord_num = sp.lambdify((LAM, V), slope_function(FRICTION, "chord"),
                         [NUMPY_FUNCTIONS, "numpy"])
 for speed in (0.5, 13.725, 30):
     ax1.plot(lam, mu_num(lam, speed), label=f"V = {speed} m/s")

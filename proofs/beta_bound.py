@@ -45,6 +45,7 @@ from proofs.rigorous import ArbFunction, MaxEnclosure, bounds, enclose_max_1d
 from proofs.yaw_parameters import yaw_parameters, yaw_symbols
 
 __all__ = [
+    "time_speed_symbols",
     "gamma_ss_expr",
     "gamma_ss_at",
     "beta_equation_physical",
@@ -61,7 +62,10 @@ __all__ = [
 
 Coefficients = Literal["printed", "physical"]
 
-t, V = sp.symbols("t V", real=True)
+@cache
+def time_speed_symbols() -> tuple[sp.Symbol, sp.Symbol]:
+    """The real symbols ``(t, V)``: time (s) and speed (m/s) of this module's expressions."""
+    return sp.symbols("t V", real=True)
 
 
 @cache
@@ -71,6 +75,7 @@ def gamma_ss_expr() -> sp.Expr:
     .. math:: \gamma_{ss} = \frac{2 V C_f C_r (l_f + l_r)}
               {2 C_f C_r (l_f + l_r)^2 - m V^2 (l_f C_f - l_r C_r)}
     """
+    V = time_speed_symbols()[1]
     s = yaw_symbols()
     Cf, Cr, lf, lr, m = s["C_f"], s["C_r"], s["l_f"], s["l_r"], s["m"]
     return 2 * V * Cf * Cr * (lf + lr) / (2 * Cf * Cr * (lf + lr) ** 2
@@ -79,6 +84,7 @@ def gamma_ss_expr() -> sp.Expr:
 
 def gamma_ss_at(speed) -> sp.Rational:
     """γss of (4.9) at a speed, with the seed's parameters, exactly."""
+    V = time_speed_symbols()[1]
     return sp.nsimplify(gamma_ss_expr().subs(yaw_parameters()).subs(V, sp.Rational(speed)))
 
 
@@ -90,6 +96,7 @@ def beta_equation_physical() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     linear tyres on the slip angles (4.7) is differentiated at the straight-running
     point :math:`\beta = \gamma = \delta = 0`.
     """
+    V = time_speed_symbols()[1]
     s = yaw_symbols()
     m, Cf, Cr, lf, lr = s["m"], s["C_f"], s["C_r"], s["l_f"], s["l_r"]
     beta, gamma, delta = sp.symbols("beta gamma delta", real=True)
@@ -116,6 +123,7 @@ class BetaCoefficients:
 
 def beta_coefficients(which: Coefficients, speed=30) -> BetaCoefficients:
     """The printed coefficients (−0.90, −1, 0.90) or the physically derived ones."""
+    V = time_speed_symbols()[1]
     if which == "printed":
         return BetaCoefficients(sp.Rational("-0.90"), sp.Integer(-1), sp.Rational("0.90"),
                                 "printed in §4.3.1")
@@ -149,6 +157,7 @@ def side_slip_system(which: Coefficients = "printed", speed=30
 @cache
 def steering_signal() -> sp.Piecewise:
     """The lane-change steering δ(t) of §4.3 (rad)."""
+    t = time_speed_symbols()[0]
     p = yaw_parameters()
     s = yaw_symbols()
     delta0, omega = p[s["delta_amp"]], p[s["omega_steer"]]
@@ -190,6 +199,7 @@ def steering_response(which: Coefficients = "printed", speed=30) -> SteeringResp
     particular sinusoid plus :math:`e^{A(t-1)}` times the initial mismatch; for
     :math:`t > 5` it is :math:`e^{A(t-5)} z(5)`.  Every constant is an exact rational.
     """
+    t = time_speed_symbols()[0]
     A, Bv, coeffs = side_slip_system(which, speed)
     p = yaw_parameters()
     s = yaw_symbols()
@@ -249,6 +259,7 @@ class BetaBound:
 
 
 def _max_abs_on(beta_expr: sp.Expr, lo, hi, tol) -> tuple[MaxEnclosure, int]:
+    t = time_speed_symbols()[0]
     best = None
     for sign in (1, -1):
         f = ArbFunction(sign * beta_expr, (t,))
@@ -290,6 +301,7 @@ def lt_ratio_max(speed=30, tol: float = 1e-13) -> tuple[float, float]:
     γd is the closed-form output of the filter (4.8); it does not depend on which
     (4.26) coefficients are used.  Its maximum lies on [1, 5] (γd decays after 5 s).
     """
+    t = time_speed_symbols()[0]
     resp = steering_response("printed", speed)
     s = yaw_symbols()
     lt = yaw_parameters()[s["l_t"]]

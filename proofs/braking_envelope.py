@@ -47,8 +47,8 @@ from proofs.braking_controllability import chapter3_symbolic, uncontrollable_fam
 from proofs.braking_model import WHEELS, braking_model
 from proofs.braking_parameters import ENVELOPE, braking_parameters, braking_symbols
 from proofs.branch_and_bound import SignCertificate, certify_sign
-from proofs.chord_slope import (LAMBDA, RootEnclosure, ZeroSet, enclose_root, slope_function,
-                                zero_set)
+from proofs.chord_slope import (RootEnclosure, ZeroSet, enclose_root, slope_function,
+                                zero_set, slip_symbol)
 from proofs.friction import v_critical
 from proofs.rigorous import ArbFunction, bounds
 
@@ -188,6 +188,7 @@ def _requirements(friction: str, sdc_force: str, factors: dict) -> dict:
     :math:`V_x > 0` or a nonzero constant, and each model slope is exactly
     :math:`F_{z\alpha}` times the certified slope function.
     """
+    slip = slip_symbol()
     sym = chapter3_symbolic(friction, sdc_force)
     model = braking_model(friction, sdc_force)
     delta, Vx = model.states[3], model.states[0]
@@ -195,7 +196,7 @@ def _requirements(friction: str, sdc_force: str, factors: dict) -> dict:
     ls = braking_symbols()["lambda_star"]
     for a, E in enumerate(model.E):
         load = braking_symbols()[f"F_z{WHEELS[a]}"]
-        per_load = (model.slope_values[E] / load).xreplace({model.states[4 + a]: LAMBDA - ls})
+        per_load = (model.slope_values[E] / load).xreplace({model.states[4 + a]: slip - ls})
         if sp.simplify(per_load.xreplace(params) - slope_function(friction, sdc_force)) != 0:
             raise ArithmeticError(f"E{a + 1} is not F_z times the certified slope")
     out = {}
@@ -269,6 +270,7 @@ def _speeds(friction: str, fam, slope: ZeroSet) -> list[tuple[sp.Expr, str, bool
 
 
 def _counterexamples(friction: str, sdc_force: str, slope: ZeroSet) -> tuple:
+    slip = slip_symbol()
     if not slope.has_zeros:
         return ()
     model = braking_model(friction, sdc_force)
@@ -286,7 +288,7 @@ def _counterexamples(friction: str, sdc_force: str, slope: ZeroSet) -> tuple:
                 continue
             if at_target:  # exact: D(lambda*, V_c) = d mu/d lambda (lambda*, V_c) = 0
                 exact = slope_function(friction, sdc_force).xreplace(
-                    {LAMBDA: ls, model.states[0]: speed})
+                    {slip: ls, model.states[0]: speed})
                 if sp.simplify(exact) != 0 or not root.lo <= ls <= root.hi:
                     raise ArithmeticError("the slope does not vanish at (lambda*, V_c)")
                 e_zero = sp.Integer(0)
@@ -349,8 +351,9 @@ def _envelope_certificate(friction: str, sdc_force: str, max_boxes: int
 
 
 def _slope_range(friction: str, sdc_force: str, slope: ZeroSet) -> tuple[float, float]:
+    slip = slip_symbol()
     f = ArbFunction(slope_function(friction, sdc_force),
-                    (LAMBDA, braking_model().states[0]))
+                    (slip, braking_model().states[0]))
     lo, hi = float("inf"), -float("inf")
     boxes = [b for b, _ in slope.certificate.proved_boxes] + list(slope.certificate.undecided)
     for box in boxes:

@@ -47,11 +47,15 @@ from proofs.branch_and_bound import SignCertificate, certify_sign
 from proofs.friction import NUMPY_FUNCTIONS, force_slope, v_critical
 from proofs.rigorous import ArbFunction, bounds, interval
 
-__all__ = ["LAMBDA", "slope_function", "RootEnclosure", "enclose_root", "ZeroSet",
+__all__ = ["slip_symbol", "slope_function", "RootEnclosure", "enclose_root", "ZeroSet",
            "zero_set", "REFERENCE_SPEEDS"]
 
-#: the slip ratio as a variable of the slope functions
-LAMBDA = sp.Symbol("lambda", real=True)
+@cache
+def slip_symbol() -> sp.Symbol:
+    """The real symbol λ (slip ratio) of :func:`slope_function`."""
+    return sp.Symbol("lambda", real=True)
+
+
 #: speeds at which the roots are enclosed for the report (m/s)
 REFERENCE_SPEEDS = (sp.Rational(1, 2), sp.Integer(30), sp.Integer(35))
 
@@ -60,18 +64,20 @@ REFERENCE_SPEEDS = (sp.Rational(1, 2), sp.Integer(30), sp.Integer(35))
 def slope_function(friction: str, sdc_force: str = "chord") -> sp.Expr:
     r"""Slope per unit load :math:`E_\alpha/F_{z\alpha}` as a function of
     :math:`(\lambda, V_x)`, with the seed's parameter values (exact)."""
+    slip = slip_symbol()
     ls = braking_symbols()["lambda_star"]
     Vx = state_symbols()[0]
-    expr = force_slope(LAMBDA - ls, Vx, friction, sdc_force)
+    expr = force_slope(slip - ls, Vx, friction, sdc_force)
     return expr.xreplace(braking_parameters())
 
 
 @cache
 def _arb(friction: str, sdc_force: str) -> tuple[ArbFunction, ArbFunction]:
+    slip = slip_symbol()
     expr = slope_function(friction, sdc_force)
     Vx = state_symbols()[0]
-    return (ArbFunction(expr, (LAMBDA, Vx)),
-            ArbFunction(sp.diff(expr, LAMBDA), (LAMBDA, Vx)))
+    return (ArbFunction(expr, (slip, Vx)),
+            ArbFunction(sp.diff(expr, slip), (slip, Vx)))
 
 
 @dataclass(frozen=True)
@@ -136,10 +142,11 @@ def enclose_root(friction: str, speed, sdc_force: str = "chord", dps: int = 50
     proved nonzero on the rest of [0, 1] by :func:`proofs.branch_and_bound.certify_sign`.
     Returns ``None`` when the slope has no sign change on [0, 1].
     """
+    slip = slip_symbol()
     speed = sp.nsimplify(speed) if not isinstance(speed, sp.Basic) else speed
     expr = slope_function(friction, sdc_force)
     Vx = state_symbols()[0]
-    num = sp.lambdify((LAMBDA, Vx), expr, modules=[NUMPY_FUNCTIONS, "numpy"])
+    num = sp.lambdify((slip, Vx), expr, modules=[NUMPY_FUNCTIONS, "numpy"])
     v_float = float(speed)
     lo_val, hi_val = float(num(0.0, v_float)), float(num(1.0, v_float))
     if np.sign(lo_val) == np.sign(hi_val):
@@ -147,8 +154,8 @@ def enclose_root(friction: str, speed, sdc_force: str = "chord", dps: int = 50
     guess = brentq(lambda x: float(num(x, v_float)), 0.0, 1.0, xtol=1e-15)
     with flint.ctx.workdps(dps + 10):
         # compiled inside the context, so that the constants carry dps digits
-        f = ArbFunction(expr, (LAMBDA, Vx))
-        df = ArbFunction(sp.diff(expr, LAMBDA), (LAMBDA, Vx))
+        f = ArbFunction(expr, (slip, Vx))
+        df = ArbFunction(sp.diff(expr, slip), (slip, Vx))
         V = ArbFunction(speed, ())([])
         width = 1e-6
         found = _newton(f, df, interval(max(guess - width, 0.0), min(guess + width, 1.0)), V)
@@ -159,7 +166,7 @@ def enclose_root(friction: str, speed, sdc_force: str = "chord", dps: int = 50
         digits = ball.str(dps, radius=True)
         dom_lo, dom_hi = bounds(domain)
     at_speed = expr.xreplace({Vx: speed})
-    rest = [certify_sign(at_speed, (LAMBDA,), [dom], max_boxes=4000)
+    rest = [certify_sign(at_speed, (slip,), [dom], max_boxes=4000)
             for dom in ((0.0, max(dom_lo, 0.0)), (min(dom_hi, 1.0), 1.0))]
     isolated = all(c.sign is not None for c in rest)
     return RootEnclosure(v_float, speed, lo, hi, digits, isolated)
@@ -211,13 +218,14 @@ class ZeroSet:
 
 def _decreasing_on(leaves, friction: str, sdc_force: str) -> bool:
     """∂D/∂λ < 0 on every leaf (natural enclosure, refined by branch and bound)."""
+    slip = slip_symbol()
     _, df = _arb(friction, sdc_force)
-    dexpr = sp.diff(slope_function(friction, sdc_force), LAMBDA)
+    dexpr = sp.diff(slope_function(friction, sdc_force), slip)
     Vx = state_symbols()[0]
     for box in leaves:
         if bounds(df(box.balls()))[1] < 0:
             continue
-        sub = certify_sign(dexpr, (LAMBDA, Vx), list(zip(box.lows, box.highs)),
+        sub = certify_sign(dexpr, (slip, Vx), list(zip(box.lows, box.highs)),
                            max_boxes=400)
         if sub.sign != -1:
             return False
@@ -235,11 +243,12 @@ def zero_set(friction: str, sdc_force: str = "chord", max_boxes: int = 20_000) -
 
 @cache
 def _zero_set(friction: str, sdc_force: str, max_boxes: int) -> ZeroSet:
+    slip = slip_symbol()
     expr = slope_function(friction, sdc_force)
     Vx = state_symbols()[0]
     lam_dom, v_dom = ENVELOPE["lambda"], ENVELOPE["V_x"]
-    cert = certify_sign(expr, (LAMBDA, Vx), [lam_dom, v_dom], max_boxes=max_boxes)
-    edges = tuple(certify_sign(expr.xreplace({LAMBDA: sp.Rational(lam)}), (Vx,), [v_dom],
+    cert = certify_sign(expr, (slip, Vx), [lam_dom, v_dom], max_boxes=max_boxes)
+    edges = tuple(certify_sign(expr.xreplace({slip: sp.Rational(lam)}), (Vx,), [v_dom],
                                max_boxes=2000) for lam in lam_dom)
     c4 = braking_symbols()["c_4"]
     scaled = sp.expand(sp.powsimp(expr * sp.exp(braking_parameters()[c4] * Vx)))

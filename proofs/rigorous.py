@@ -91,6 +91,17 @@ def _even_power(x: Arb, n: int) -> Arb:
     return hull(x.abs_lower() ** n, x.abs_upper() ** n)
 
 
+def _odd_power(x: Arb, n: int) -> Arb:
+    # x -> x^n is increasing for odd n, so the range is the hull of the endpoint powers;
+    # products, not arb's ``**``, which returns NaN for a ball centred exactly at 0
+    def power(p: Arb) -> Arb:
+        out = p
+        for _ in range(n - 1):
+            out = out * p
+        return out
+    return hull(power(x.lower()), power(x.upper()))
+
+
 def _abs(x: Arb) -> Arb:
     return hull(x.abs_lower(), x.abs_upper())
 
@@ -164,10 +175,10 @@ def _compile(expr: sp.Expr, index: dict[sp.Symbol, int]) -> Callable[[Sequence[A
             if n > 0 and n % 2 == 0:
                 return lambda xs: _even_power(base(xs), n)
             if n > 0:
-                return lambda xs: base(xs) ** n
+                return lambda xs: _odd_power(base(xs), n)
             if n % 2 == 0:
                 return lambda xs: 1 / _even_power(base(xs), -n)
-            return lambda xs: 1 / (base(xs) ** (-n))
+            return lambda xs: 1 / _odd_power(base(xs), -n)
         if e == sp.Rational(1, 2):
             return lambda xs: base(xs).sqrt()
         if e == sp.Rational(-1, 2):

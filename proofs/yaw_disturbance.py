@@ -32,25 +32,30 @@ import sympy as sp
 
 from proofs.rigorous import ArbFunction, enclose_max_1d
 
-__all__ = ["DISTURBANCE_TERMS", "disturbance", "disturbance_integral", "DisturbanceProof",
+__all__ = ["DISTURBANCE_TERMS", "time_symbol", "disturbance", "disturbance_integral", "DisturbanceProof",
            "disturbance_proof"]
 
 #: (amplitude, frequency in rad/s) of each term of d (§4.3, printed)
 DISTURBANCE_TERMS = ((sp.Integer(1), sp.Integer(20)), (sp.Rational("0.5"), sp.Integer(30)),
                      (sp.Rational("0.1"), sp.Integer(50)))
 
-t = sp.Symbol("t", real=True)
+@cache
+def time_symbol() -> sp.Symbol:
+    """The real symbol ``t`` (s) of d(t) and D(t)."""
+    return sp.Symbol("t", real=True)
 
 
 @cache
 def disturbance() -> sp.Expr:
     """d(t) of §4.3 (1/s²)."""
+    t = time_symbol()
     return sum(a * sp.sin(w * t) for a, w in DISTURBANCE_TERMS)
 
 
 @cache
 def disturbance_integral() -> sp.Expr:
     """D(t), the zero-mean antiderivative of d (1/s): what γ̇ receives."""
+    t = time_symbol()
     return sum(-a / w * sp.cos(w * t) for a, w in DISTURBANCE_TERMS)
 
 
@@ -80,6 +85,7 @@ class DisturbanceProof:
 
 
 def _sup_abs(expr: sp.Expr, hi: float, tol: float) -> tuple[float, float]:
+    t = time_symbol()
     best = (-float("inf"), -float("inf"))
     for sign in (1, -1):
         f = ArbFunction(sign * expr, (t,))
@@ -93,6 +99,7 @@ def _sup_abs(expr: sp.Expr, hi: float, tol: float) -> tuple[float, float]:
 @cache
 def disturbance_proof(tol: float = 1e-10) -> DisturbanceProof:
     """Prove Ḋ = d and the zero mean, and enclose sup|d| and sup|D| (cached)."""
+    t = time_symbol()
     d, D = disturbance(), disturbance_integral()
     period = 2 * sp.pi / 10
     res_derivative = sp.simplify(sp.diff(D, t) - d)

@@ -20,7 +20,8 @@ import numpy as np
 import sympy as sp
 from scipy.integrate import solve_ivp
 
-from proofs.beta_bound import side_slip_system, steering_response, steering_signal, t
+from proofs.beta_bound import (side_slip_system, steering_response, steering_signal,
+                                time_speed_symbols)
 
 __all__ = ["SideSlipRun", "simulate_side_slip", "simulate_constant_steering", "beta_closed_form",
            "BREAKS"]
@@ -44,6 +45,7 @@ def _rhs(which: str, speed) -> Callable[[float, np.ndarray], np.ndarray]:
     A, Bv, _ = side_slip_system(which, speed)
     z = sp.symbols("z0 z1", real=True)
     rhs = A * sp.Matrix(z) + Bv * steering_signal()
+    t = time_speed_symbols()[0]
     fn = sp.lambdify((t, z), list(rhs), modules="numpy", cse=True)
     return lambda time, state: np.asarray(fn(time, state), dtype=float)
 
@@ -76,7 +78,7 @@ def simulate_side_slip(which: str = "printed", speed=30, t_end: float = 10.0,
             raise RuntimeError(f"side-slip integration failed on [{lo}, {hi}]: {sol.message}")
         out[:, mask] = sol.y[:, :mask.sum()]
         state = sol.y[:, -1]
-    delta = sp.lambdify(t, steering_signal(), modules="numpy")
+    delta = sp.lambdify(time_speed_symbols()[0], steering_signal(), modules="numpy")
     return SideSlipRun(t_eval, out[0], out[1], np.asarray(delta(t_eval), dtype=float)
                        * np.ones_like(t_eval))
 
@@ -85,6 +87,7 @@ def simulate_side_slip(which: str = "printed", speed=30, t_end: float = 10.0,
 def beta_closed_form(which: str = "printed", speed=30) -> Callable[[np.ndarray], np.ndarray]:
     """The proved closed form β(t) of :func:`proofs.beta_bound.steering_response`."""
     resp = steering_response(which, speed)
+    t = time_speed_symbols()[0]
     on = sp.lambdify(t, resp.beta_on, modules="numpy", cse=True)
     tail = sp.lambdify(t, resp.beta_tail, modules="numpy", cse=True)
 

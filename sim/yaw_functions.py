@@ -29,7 +29,7 @@ from typing import Callable, Sequence
 import numpy as np
 import sympy as sp
 
-from proofs.beta_bound import steering_signal, t as time_symbol
+from proofs.beta_bound import steering_signal, time_speed_symbols
 from proofs.yaw_reldeg import relative_degree
 
 __all__ = ["YawInputs", "YawFunctions", "yaw_functions", "lane_change_inputs"]
@@ -57,6 +57,7 @@ def lane_change_inputs() -> YawInputs:
     Generated from :func:`proofs.beta_bound.steering_signal` and its derivative.
     """
     delta = steering_signal()
+    time_symbol = time_speed_symbols()[0]
     f = sp.lambdify(time_symbol, delta, modules="math")
     df = sp.lambdify(time_symbol, sp.diff(delta, time_symbol), modules="math")
     return YawInputs(lambda s: float(f(s)), lambda s: float(df(s)))

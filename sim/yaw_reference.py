@@ -33,8 +33,8 @@ from typing import Callable
 
 import sympy as sp
 
-from proofs.beta_bound import V as speed_symbol, gamma_ss_expr, steering_signal
-from proofs.yaw_disturbance import disturbance, disturbance_integral, t as time_symbol
+from proofs.beta_bound import gamma_ss_expr, steering_signal, time_speed_symbols
+from proofs.yaw_disturbance import disturbance, disturbance_integral
 from proofs.yaw_parameters import yaw_parameters, yaw_symbols
 from sim.yaw_functions import lane_change_inputs
 
@@ -77,6 +77,7 @@ class ReferenceSignals:
 def reference_signals() -> ReferenceSignals:
     """Generate (and cache) the signal functions (``math`` module, floats)."""
     p, s = yaw_parameters(), yaw_symbols()
+    time_symbol, speed_symbol = time_speed_symbols()  # the t of d(t) is the same symbol
     gss = gamma_ss_expr().subs(p)
     steer = lane_change_inputs()
 

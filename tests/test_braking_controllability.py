@@ -17,7 +17,7 @@ from proofs.braking_controllability import (chapter3_symbolic, m_structure,
                                             seed_bracket_delta0, uncontrollable_families)
 from proofs.braking_model import braking_model
 from proofs.braking_parameters import braking_parameters, braking_symbols
-from proofs.chord_slope import LAMBDA, slope_function
+from proofs.chord_slope import slip_symbol, slope_function
 from proofs.friction import NUMPY_FUNCTIONS
 from sim.braking_functions import braking_functions
 
@@ -27,7 +27,7 @@ LAM_STAR = 0.15
 
 @functools.cache
 def _slope(friction: str):
-    return sp.lambdify((LAMBDA, braking_model().states[0]), slope_function(friction),
+    return sp.lambdify((slip_symbol(), braking_model().states[0]), slope_function(friction),
                        [NUMPY_FUNCTIONS, "numpy"])
 
 

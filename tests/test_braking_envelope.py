@@ -14,7 +14,7 @@ from proofs.braking_envelope import (envelope_certificate, replay_counterexample
 from proofs.braking_model import braking_model
 from proofs.braking_parameters import braking_parameters, braking_symbols
 from proofs.branch_and_bound import certify_sign
-from proofs.chord_slope import LAMBDA, enclose_root, slope_function, zero_set
+from proofs.chord_slope import enclose_root, slip_symbol, slope_function, zero_set
 from proofs.friction import v_critical
 from proofs.options import default_interpretation
 from proofs.rigorous import high_precision_value
@@ -40,10 +40,10 @@ def test_one_zero_per_speed_and_the_roots_are_replayed(friction):
         assert z.lambda_hull[0] <= root.lo <= root.hi <= z.lambda_hull[1]
         # replay: the slope changes sign across the enclosure, at 50 digits
         at = {Vx: root.speed_expr}
-        below = high_precision_value(expr.xreplace(at), {LAMBDA: sp.Rational(root.lo)})
-        above = high_precision_value(expr.xreplace(at), {LAMBDA: sp.Rational(root.hi)})
+        below = high_precision_value(expr.xreplace(at), {slip_symbol(): sp.Rational(root.lo)})
+        above = high_precision_value(expr.xreplace(at), {slip_symbol(): sp.Rational(root.hi)})
         assert below > 0 > above
-        centre = high_precision_value(expr.xreplace(at), {LAMBDA: root.value})
+        centre = high_precision_value(expr.xreplace(at), {slip_symbol(): root.value})
         assert abs(float(centre.mid())) < 1e-45
 
 
@@ -52,7 +52,7 @@ def test_the_zero_reaches_lambda_star_at_v_critical():
     root = enclose_root("lambda_v", vc)
     assert root.lo <= LAM_STAR <= root.hi
     Vx = braking_model().states[0]
-    exact = slope_function("lambda_v").xreplace({LAMBDA: LAM_STAR, Vx: vc})
+    exact = slope_function("lambda_v").xreplace({slip_symbol(): LAM_STAR, Vx: vc})
     assert sp.simplify(exact) == 0
     assert enclose_root("v", vc).mid > 0.19  # no such crossing under option v
 

@@ -60,3 +60,11 @@ def test_high_precision_value():
     val = high_precision_value(sp.exp(x) - 1, {x: sp.Rational(1, 10**20)}, dps=50)
     assert abs(float(val) - 1e-20) < 1e-35
     assert val.rad() < flint.arb("1e-45")  # ~30 digits survive the cancellation
+
+
+def test_odd_power_of_a_ball_centred_at_zero_is_a_real_enclosure():
+    # python-flint's ``**`` gives NaN for arb(0, r)**3; found by the property test above
+    lo, hi = bounds(ArbFunction(y**3 * sp.sinc(x), (x, y))([interval(0, 0), interval(-0.5, 0.5)]))
+    assert -0.125 - 1e-6 <= lo <= -0.125 and 0.125 <= hi <= 0.125 + 1e-6  # 30-bit radii
+    lo, hi = bounds(ArbFunction(x**-3, (x,))([interval(1, 2)]))
+    assert 0.125 - 1e-6 <= lo <= 0.125 and 1 <= hi <= 1 + 1e-6

@@ -12,10 +12,10 @@ from hypothesis import strategies as st
 
 from analysis.yaw_sim_beta import drive_linear
 from analysis.yaw_sim_runs import REFINEMENT, RunKey, closed_loop_run
-from proofs.beta_bound import V as V_sym, gamma_ss_expr
+from proofs.beta_bound import gamma_ss_expr, time_speed_symbols
 from proofs.fdd_observer import alarm_delay
 from proofs.options import default_interpretation
-from proofs.yaw_disturbance import disturbance, disturbance_integral, disturbance_proof, t
+from proofs.yaw_disturbance import disturbance, disturbance_integral, disturbance_proof, time_symbol
 from proofs.yaw_model import ENVELOPE, wheel_speed
 from proofs.yaw_parameters import yaw_parameters, yaw_symbols
 from proofs.yaw_reldeg import relative_degree
@@ -67,6 +67,7 @@ def test_scenarios_are_the_specs():
 def test_disturbance_proof_and_bounds():
     proof = disturbance_proof()
     assert proof.residuals == (0, 0)
+    t = time_symbol()
     times = np.linspace(0, float(proof.period), 20001)
     d = sp.lambdify(t, disturbance(), "numpy")(times)
     D = sp.lambdify(t, disturbance_integral(), "numpy")(times)
@@ -84,6 +85,7 @@ def test_disturbance_proof_and_bounds():
 @given(V=st.floats(5, 40), V_dot=st.floats(-10, 10), delta=st.floats(-0.05, 0.05),
        delta_dot=st.floats(-0.08, 0.08), gamma_d=st.floats(-1, 1))
 def test_filter_rates_are_the_derivatives_of_4_8(V, V_dot, delta, delta_dot, gamma_d):
+    V_sym = time_speed_symbols()[1]
     gss = gamma_ss_expr().subs(P)
     rate = (gss * delta - gamma_d) / P[S["tau"]]
     # d/dt of the rate along V(t), delta(t), gamma_d(t), evaluated by sympy

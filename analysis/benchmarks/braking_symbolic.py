@@ -88,7 +88,7 @@ def envelope():
     chord = be.envelope_certificate("lambda_v", "chord")
     secant = be.envelope_certificate("lambda_v", "secant")
     seconds = time.perf_counter() - start
-    slope = sp.lambdify((cs.LAMBDA, sp.Symbol("V_x", positive=True)),
+    slope = sp.lambdify((cs.slip_symbol(), sp.Symbol("V_x", positive=True)),
                         cs.slope_function("lambda_v", "chord"), [NUMPY_FUNCTIONS, "numpy"])
     side = int(np.sqrt(chord.boxes))
 
