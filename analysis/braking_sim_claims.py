@@ -14,7 +14,7 @@ import numpy as np
 
 from analysis.braking_sim_runs import (CRITERIA, braking_run, common, first_exit,
                                        layer_radius, q_distance, refined, rms, settle_index,
-                                       three_runs, window_note)
+                                       three_runs, window_note, hold_study)
 from analysis.claims_table import CLAIMS
 from analysis.ledger import Finding
 from analysis.tolerance import agrees, deviation
@@ -191,8 +191,18 @@ def claim_in_layer(config: BrakingConfig) -> Finding:
         why += (f"; max ||w||/eps before the exit {ratio[:k].max():.3g}, after it "
                 f"{ratio[k:].max():.3g}. Inside the layer u1 = -rho w/eps is a gain rho/eps "
                 f"on w, and with G1 ~ 1/V_x the 1 ms hold makes the discrete layer loop "
-                f"unstable at low speed (continuous time has no such limit); the seed does "
-                f"not say how it sampled the controller." if unstable.size else ".")
+                f"unstable at low speed; the seed does not say how it sampled the "
+                f"controller." if unstable.size else ".")
+        study = hold_study(config)
+        value["hold_study"] = {"holds_s": list(study.holds),
+                               "exit_speed": list(study.exit_speed),
+                               "exponent": study.exponent}
+        why += (" Hold study (the same run with shorter holds): the layer is left at V_x = "
+                + ", ".join(f"{v:.3g} m/s (h = {h * 1e3:g} ms)"
+                            for h, v in zip(study.holds, study.exit_speed))
+                + f", an exit speed proportional to h^{study.exponent:.2f} (the held-layer "
+                  "map predicts h^0.5): the loss shrinks with the hold, so it is the "
+                  "sampling's, not the continuous-time law's.")
     return Finding(value, status, _method(config),
                    f"criterion: ||(Ds G1)' sigma|| <= eps = {config.eps:g} at every tick "
                    f"({len(ratio)} ticks, sigma(0) = 0 so there is no reaching phase)." + why

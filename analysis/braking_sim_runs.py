@@ -17,6 +17,7 @@ Examples
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 from functools import cache
 from types import MappingProxyType
 
@@ -29,7 +30,8 @@ from sim.braking_run import BrakingRun
 from sim.ismc import ismc_law, seed_delta_G
 
 __all__ = ["CRITERIA", "braking_run", "three_runs", "config_for", "refined", "first_exit",
-           "common", "rms", "q_distance", "layer_radius", "settle_index", "window_note"]
+           "common", "rms", "q_distance", "layer_radius", "settle_index", "window_note",
+           "HOLDS", "HoldStudy", "hold_study"]
 
 #: the criteria of the qualitative words, fixed before the simulations were run
 CRITERIA = MappingProxyType({
@@ -137,3 +139,39 @@ def window_note(run: BrakingRun) -> str:
     return (f"{run.case} leaves its boundary layer at t = {run.t[k]:.3f} s (V_x = "
             f"{run.x[k, 0]:.3f} m/s) and the held-layer radius there is "
             f"{layer_radius(run)[k]:.3g}")
+
+
+#: the controller holds of the hold study (s): the seed's 1 kHz and two shorter ones
+HOLDS = (1e-3, 5e-4, 2.5e-4)
+
+
+@dataclass(frozen=True)
+class HoldStudy:
+    r"""Where SDRE+ISMC leaves its boundary layer, per controller hold h.
+
+    The held layer map :math:`I - \frac{h\rho}{\varepsilon}D_sG_1(D_sG_1)^T`
+    (:func:`layer_radius`) loses stability when :math:`h\rho\lambda_{max}/\varepsilon
+    > 2` with :math:`\lambda_{max} \propto 1/V_x^2`, which predicts an exit speed
+    :math:`\propto h^{1/2}`, going to 0 with h, if the loss is the hold's doing.
+    ``exponent`` is the least-squares slope of log(exit speed) against log(h);
+    ``exit_speed`` is NaN for a run that never leaves the layer.
+    """
+
+    holds: tuple[float, ...]
+    exit_time: tuple[float, ...]
+    exit_speed: tuple[float, ...]
+    exponent: float
+
+
+def hold_study(config: BrakingConfig, holds: tuple[float, ...] = HOLDS) -> HoldStudy:
+    """Run SDRE+ISMC at each hold (largest integrator step at most the hold)."""
+    times, speeds = [], []
+    for h in holds:
+        run = braking_run("SDRE+ISMC", config.with_(hold=h, max_step=min(config.max_step, h)))
+        k = first_exit(run)
+        times.append(float("nan") if k is None else float(run.t[k]))
+        speeds.append(float("nan") if k is None else float(run.x[k, 0]))
+    ok = np.isfinite(speeds)
+    exponent = (float(np.polyfit(np.log(np.asarray(holds)[ok]), np.log(np.asarray(speeds)[ok]),
+                                 1)[0]) if ok.sum() >= 2 else float("nan"))
+    return HoldStudy(tuple(holds), tuple(times), tuple(speeds), exponent)

@@ -31,8 +31,8 @@ from IPython.display import Markdown, display
 from analysis.braking_sim_claims import SIM_CLAIMS
 from analysis.braking_sim_figures import (controls_figure, sliding_figure, slips_figure,
                                           states_figure)
-from analysis.braking_sim_runs import (CRITERIA, braking_run, first_exit, layer_radius,
-                                       three_runs)
+from analysis.braking_sim_runs import (CRITERIA, braking_run, first_exit, hold_study,
+                                       layer_radius, three_runs)
 from analysis.checks.c3_reaching import reaching
 from analysis.ledger import CheckContext
 from proofs.ismc_reaching import reaching_proof, seed_premises
@@ -106,6 +106,26 @@ plt.show()
 print(f"radius > 1 from t = {ismc.t[np.argmax(radius > 1)]:.3f} s, first exit at "
       f"t = {ismc.t[k]:.3f} s, V_x = {ismc.x[k, 0]:.3f} m/s")
 assert ismc.t[np.argmax(radius > 1)] <= ismc.t[k]
+
+# %% [markdown]
+# Is the exit the sampling's doing or the law's?  The radius crosses 1 where
+# $h\rho\lambda_{max}(D_sG_1(D_sG_1)^T)/\varepsilon = 2$, and $\lambda_{max} \propto
+# 1/V_x^2$, so if the hold is to blame the exit speed should scale like $h^{1/2}$ and go
+# to 0 with h.  The same SDRE+ISMC run with shorter holds:
+
+# %%
+study = hold_study(CONFIG)
+for h, t_exit, v_exit in zip(study.holds, study.exit_time, study.exit_speed):
+    print(f"hold {h * 1e3:5.2f} ms: leaves the layer at t = {t_exit:.3f} s, V_x = {v_exit:.3f} m/s")
+print(f"exit speed ~ h^{study.exponent:.2f}")
+
+# %% [markdown]
+# It does: the exit speed falls roughly as $h^{1/2}$.  The layer loss belongs to
+# the 1 kHz sampling, not to the continuous-time ISMC, which is why the ledger's
+# `C3.sim.in_layer` says *differs* (for the 1 kHz reproduction) rather than
+# *contradicted*.
+
+# %%
 sliding_figure(ismc)
 plt.show()
 controls_figure(runs)

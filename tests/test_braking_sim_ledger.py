@@ -40,6 +40,12 @@ def test_what_the_workbench_finds_by_default(rows):
     layer = rows["C3.sim.in_layer"]
     assert layer.status == "differs" and 2.0 < layer.value["first_exit_s"] < 2.7
     assert "radius" in layer.detail
+    # and the loss is the hold's: the exit speed falls with the hold, about as h^(1/2)
+    study = layer.value["hold_study"]
+    assert study["holds_s"] == sorted(study["holds_s"], reverse=True)
+    speeds = study["exit_speed"]
+    assert all(a > b for a, b in zip(speeds, speeds[1:])), speeds
+    assert 0.3 < study["exponent"] < 0.7
     assert status["C3.J"] == "differs"
     assert rows["C3.J"].value["SDRE0"] == pytest.approx(9.2265e5, rel=2e-3)
     assert status["C3.J.order"] == "contradicted"
