@@ -62,6 +62,7 @@ __all__ = [
 
 Coefficients = Literal["printed", "physical"]
 
+
 @cache
 def time_speed_symbols() -> tuple[sp.Symbol, sp.Symbol]:
     """The real symbols ``(t, V)``: time (s) and speed (m/s) of this module's expressions."""

@@ -57,7 +57,7 @@ def slip_symbol() -> sp.Symbol:
 
 
 #: speeds at which the roots are enclosed for the report (m/s)
-REFERENCE_SPEEDS = (sp.Rational(1, 2), sp.Integer(30), sp.Integer(35))
+REFERENCE_SPEEDS = ("1/2", "30", "35")
 
 
 @cache
@@ -259,7 +259,7 @@ def _zero_set(friction: str, sdc_force: str, max_boxes: int) -> ZeroSet:
     decreasing = _decreasing_on(cert.undecided, friction, sdc_force)
     one_root = decreasing and edges[0].sign == 1 and edges[1].sign == -1
     hull = (min(b.lows[0] for b in cert.undecided), max(b.highs[0] for b in cert.undecided))
-    speeds = list(REFERENCE_SPEEDS)
+    speeds = [sp.Rational(v) for v in REFERENCE_SPEEDS]
     vc = None
     if friction == "lambda_v" and sdc_force == "chord":
         vc_expr = v_critical().xreplace(braking_parameters())

@@ -61,7 +61,7 @@ __all__ = ["ismc_symbols", "ismc_parameters", "seed_uncertainty", "sliding_D", "
            "COUPLING"]
 
 #: the coupled variant's off-diagonal (spec: c = 0.5; option ``braking.ds_coupling``)
-COUPLING = sp.Rational(1, 2)
+COUPLING = 0.5
 
 
 @cache

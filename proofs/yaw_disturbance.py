@@ -32,12 +32,17 @@ import sympy as sp
 
 from proofs.rigorous import ArbFunction, enclose_max_1d
 
-__all__ = ["DISTURBANCE_TERMS", "time_symbol", "disturbance", "disturbance_integral", "DisturbanceProof",
-           "disturbance_proof"]
+__all__ = ["DISTURBANCE_TERMS", "time_symbol", "disturbance", "disturbance_integral",
+           "DisturbanceProof", "disturbance_proof"]
 
 #: (amplitude, frequency in rad/s) of each term of d (§4.3, printed)
-DISTURBANCE_TERMS = ((sp.Integer(1), sp.Integer(20)), (sp.Rational("0.5"), sp.Integer(30)),
-                     (sp.Rational("0.1"), sp.Integer(50)))
+DISTURBANCE_TERMS = (("1", "20"), ("0.5", "30"), ("0.1", "50"))
+
+
+def _terms() -> tuple[tuple[sp.Rational, sp.Rational], ...]:
+    """:data:`DISTURBANCE_TERMS` as exact rationals."""
+    return tuple((sp.Rational(a), sp.Rational(w)) for a, w in DISTURBANCE_TERMS)
+
 
 @cache
 def time_symbol() -> sp.Symbol:
@@ -49,14 +54,14 @@ def time_symbol() -> sp.Symbol:
 def disturbance() -> sp.Expr:
     """d(t) of §4.3 (1/s²)."""
     t = time_symbol()
-    return sum(a * sp.sin(w * t) for a, w in DISTURBANCE_TERMS)
+    return sum(a * sp.sin(w * t) for a, w in _terms())
 
 
 @cache
 def disturbance_integral() -> sp.Expr:
     """D(t), the zero-mean antiderivative of d (1/s): what γ̇ receives."""
     t = time_symbol()
-    return sum(-a / w * sp.cos(w * t) for a, w in DISTURBANCE_TERMS)
+    return sum(-a / w * sp.cos(w * t) for a, w in _terms())
 
 
 @dataclass(frozen=True)
@@ -109,7 +114,7 @@ def disturbance_proof(tol: float = 1e-10) -> DisturbanceProof:
     hi = 0.63
     if not sp.N(period) < hi:
         raise ArithmeticError("search interval does not cover a period")
-    triangle_d = sum(abs(a) for a, _ in DISTURBANCE_TERMS)
-    triangle_D = sum(abs(a) / w for a, w in DISTURBANCE_TERMS)
+    triangle_d = sum(abs(a) for a, _ in _terms())
+    triangle_D = sum(abs(a) / w for a, w in _terms())
     return DisturbanceProof((res_derivative, res_mean), period, _sup_abs(d, hi, tol),
                             _sup_abs(D, hi, tol), triangle_d, triangle_D)
