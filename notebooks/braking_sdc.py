@@ -328,15 +328,35 @@ print("every column's minimum within one grid step of lambda0:",
 #   of $A_1$ is zero, and $V_x$ is an uncontrollable mode at $s = 0$: the margin is
 #   exactly 0 there (`tests/test_margin_map.py` solves the LMI at $\lambda_0$ for three
 #   speeds and finds $|\alpha^*| < 10^{-6}$, and 0.0025 either side $\alpha^* > 0.01$).
-#   The dip is narrow because elsewhere the margin is set by the slow steering chain
-#   ($\tau = 30$ s), about 0.016–0.018 1/s.
+#   The dip is narrow: away from the curve the slope is large enough that the margin is
+#   set by the torque budget instead (the $V_x$ mode, at $s = 0$, is reached only
+#   through the slips), as the budget test below shows.
 # * **The characteristic speed.**  The seed's vehicle oversteers ($C_fl_1 > C_rl_2$), so
-#   straight running is unstable above $V_{ch} = 26.05$ m/s, and with $|\delta_S| \le 0.2$
-#   through a 30 s actuator the margin under $P \succeq I$ turns negative
-#   (gain-limited: the pair is still stabilizable with larger gains).  The seed's runs
-#   start at 30 m/s, above $V_{ch}$.
-# * The secant factorisation has no $E = 0$ curve (its slope is proved positive), so its
-#   map shows the cliff but no line:
+#   straight running is unstable above $V_{ch} = 26.05$ m/s.  Within the budgets
+#   (steering through the 30 s actuator, differential braking through the rear
+#   torques) the margin under $P \succeq I$ is then negative: gain-limited, not
+#   unstabilizable, since a larger torque budget brings it back.  The seed's runs start
+#   at 30 m/s, above $V_{ch}$.
+#
+# Which budget sets the margin: $\alpha^*$ with the steering or the torque budget doubled.
+
+# %%
+from analysis.braking_margin_map import scaled_pair
+from analysis.lmi import riccati_margin
+from sim.braking_functions import braking_functions
+
+fn = braking_functions(FRICTION, "chord")
+for speed in (15.0, 30.0):
+    A_s, B_s = scaled_pair(fn, speed, 0.05)
+    base = riccati_margin(A_s, B_s)
+    steer = riccati_margin(A_s, B_s @ np.diag([2.0, 1, 1, 1]))
+    torque = riccati_margin(A_s, B_s @ np.diag([1.0, 2, 2, 2]))
+    print(f"V = {speed:4.1f} m/s, lambda = 0.05: alpha* = {base:+.4f}; steering x2 "
+          f"{steer:+.4f}; torques x2 {torque:+.4f}")
+
+# %% [markdown]
+# The secant factorisation has no $E = 0$ curve (its slope is proved positive), so its
+# map shows the cliff but no line:
 
 # %%
 sec = margin_map(FRICTION, "secant", speeds=mm.speeds[::2], slips=mm.slips[::2],
