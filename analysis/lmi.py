@@ -6,7 +6,14 @@ only installed one that handles semidefinite cones to high accuracy (SCS, also
 installed, is a first-order method whose ~1e-4 residuals are too loose to bisect a
 decay rate on); SCS is the fallback when Clarabel fails.  A solver verdict is *numerical
 evidence*, not a proof: every feasible answer is re-checked here with numpy eigenvalues
-of the returned matrices, and the margin of that check is reported.
+of the returned matrices, and the margin of that check is reported.  Warm starts are
+off: cvxpy's default warm start of a re-solved DPP problem made Clarabel's answers
+depend on the order of the solves (a feasible margin LMI came back "infeasible" after
+a few hundred earlier solves).
+
+The stabilizability margin has a second, Riccati form (:func:`riccati_margin`, about
+10 ms a point) used to bracket the LMI bisection and to draw dense maps, each value
+then certified by one LMI solve (:func:`certify_margin`).
 
 Examples
 --------
