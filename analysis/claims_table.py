@@ -28,6 +28,9 @@ class Claim:
     printed :
         The seed's printed value(s) as text (``None`` where it prints none): a string,
         or a mapping of named strings.
+    added :
+        ``True`` for a finding the workbench adds beyond the seed's own statements;
+        such claims form a section of their own, after the two chapters.
     """
 
     id: str
@@ -35,6 +38,7 @@ class Claim:
     source: str
     statement: str
     printed: Any = None
+    added: bool = False
 
     @property
     def thesis(self) -> Any:
@@ -100,11 +104,6 @@ _TABLE = [
           "J_SDRE1 < J_SDRE0 < J_SDRE+ISMC"),
     Claim("C3.coupled", 3, "§3.3.3, Figs. 3.6-3.9",
           "with coupled Ds, Tf and Trr help compensate Trl's degradation"),
-    # added by the workbench (a new id, claims.md allows them)
-    Claim("C3.lmi.common_lyapunov", 3, "§3.3.2, Assumption 3.4",
-          "pointwise stabilizability (Assumption 3.4) is what the seed relies on for the "
-          "SDRE loop; a common quadratic Lyapunov function of the frozen closed loops "
-          "A1 - G1 R^-1 G1' P over the envelope would back that between samples"),
     # Chapter 4: yaw, reliable SMC
     Claim("C4.reldeg", 4, "§4.2.1, eq. (4.10)",
           "y = gamma has relative degree 2", "0"),
@@ -143,11 +142,33 @@ _TABLE = [
           "RSMC still tracks with two and three actuator faults"),
     Claim("C4.tyre_consistency", 4, "§4.3",
           "Cf = Cr = 8741 N/rad is consistent with the Magic Formula data", "8741"),
-    # Added by the workbench (new ids, claims.md allows them)
+    # Added by the workbench: findings beyond the seed's own statements, in a section
+    # of their own; each statement says what the workbench tested.
+    Claim("C3.lmi.common_lyapunov", 3, "§3.3.2, Assumption 3.4",
+          "pointwise stabilizability (Assumption 3.4) is what the seed relies on for the "
+          "SDRE loop; a common quadratic Lyapunov function of the frozen closed loops "
+          "A1 - G1 R^-1 G1' P over the envelope would back that between samples",
+          added=True),
     Claim("C4.lmi.beta_peak", 4, "§4.3.1, eq. (4.26)",
           "the bound max|beta| = 0.3678 read as a bound for every steering input with "
           "|delta| <= 0.05 (gamma_d = gamma_ss delta): the invariant-ellipsoid LMI bound",
-          "0.3678"),
+          "0.3678", added=True),
+    Claim("C3.critical_speed", 3, "§3.3.2, bicycle part of the braking model",
+          "the seed's vehicle oversteers (Cf l1 > Cr l2): straight running is unstable "
+          "above the critical speed, and the seed's runs start above it", added=True),
+    Claim("C3.sim.actuators", 3, "§3.3.3, Figs. 3.5",
+          "the three chapter-3 runs use only physical actuation: braking torques of one "
+          "sign (no drive) and commanded steering within the steering envelope",
+          added=True),
+    Claim("C3.sim.saturated", 3, "§3.3.3",
+          "the C3.sim claims re-run with saturated actuators "
+          "(braking.actuators=saturated): which still hold", added=True),
+    Claim("C4.scenario.adhesion", 4, "§4.3.1",
+          "the demanded lane change is within the tyre-road adhesion limit: "
+          "max V |gamma_d| <= mu_peak g", added=True),
+    Claim("C4.beta_bound.assumptions", 4, "§4.3.1, eq. (4.26)",
+          "along the simulated RSMC run the assumptions of (4.26) hold: small beta, "
+          "slip angles inside the tyres' linear range", added=True),
 ]
 
 CLAIMS: Mapping[str, Claim] = MappingProxyType({c.id: c for c in _TABLE})

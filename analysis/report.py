@@ -70,10 +70,15 @@ def table(results: Iterable[Result]) -> str:
            f"{'status':<13} {'s':>6}"
     lines = [head, "-" * len(head)]
     for r in results:
+        if r.claim.added and _ADDED_TITLE not in lines:
+            lines.append(_ADDED_TITLE)
         lines.append(f"{r.claim.id:<24} {format_value(_seed_says(r), seed_w):<{seed_w}} "
                      f"{format_value(r.value, find_w):<{find_w}} {r.status:<13} "
                      f"{r.seconds:6.2f}")
     return "\n".join(lines)
+
+
+_ADDED_TITLE = "-- added by the workbench: findings beyond the seed's own statements --"
 
 
 def summary(results: list[Result]) -> str:
@@ -122,16 +127,26 @@ def write_markdown(report_dir: Path, results: list[Result], interpretation: Inte
     out = ["# Claims ledger report", ""]
     if total is not None and len(results) < total:
         out += [f"*In progress: {len(results)} of {total} claims done.*", ""]
+    added_started = False
     out += ["Interpretation: " + "; ".join(
         f"{sec}: " + ", ".join(f"{k}={v}" for k, v in opts.items())
         for sec, opts in interpretation.as_dict().items()), "", summary(results), "",
         "| id | the seed says | the workbench finds | status | s |",
         "|---|---|---|---|---|"]
     for r in results:
+        if r.claim.added and not added_started:
+            added_started = True
+            out.append("| *added by the workbench* | | | | |")
         out.append(f"| {r.claim.id} | {_md(format_value(_seed_says(r)))} | "
                    f"{_md(format_value(r.value))} | **{r.status}** | {r.seconds:.2f} |")
     out.append("")
+    added_started = False
     for r in results:
+        if r.claim.added and not added_started:
+            added_started = True
+            out += ["# Added by the workbench", "",
+                    "Findings beyond the seed's own statements: each statement says what "
+                    "the workbench tested.", ""]
         out += [f"## {r.claim.id}: {r.status}", "",
                 f"*{r.claim.source}.* The seed: {r.claim.statement}.", ""]
         if r.method:

@@ -32,6 +32,12 @@ def test_every_spec_id_is_in_the_ledger():
     assert set(ids) <= set(CLAIMS), sorted(set(ids) - set(CLAIMS))
 
 
+def test_added_claims_form_a_section_of_their_own():
+    order = [CLAIMS[c].added for c in CLAIMS]
+    assert order == sorted(order), "claims added by the workbench come after both chapters"
+    assert sum(order) >= 7
+
+
 def test_spec_order_is_kept():
     ids = _spec_ids()
     assert [c for c in CLAIMS if c in ids] == ids
@@ -65,7 +71,8 @@ def test_error_makes_exit_code_1(monkeypatch, capsys):
 
 
 def test_select_globs():
-    assert [c.id for c in select(["C4.beta_*"])] == ["C4.beta_coeffs", "C4.beta_bound"]
+    assert [c.id for c in select(["C4.beta_*"])] == ["C4.beta_coeffs", "C4.beta_bound",
+                                                     "C4.beta_bound.assumptions"]
     with pytest.raises(ledger.LedgerError, match="valid ids"):
         select(["nothing*"])
 
@@ -108,8 +115,10 @@ def test_json_matches_schema_and_report(tmp_path, capsys):
     jsonschema.validate(doc, SCHEMA)
     ids = [c["id"] for c in doc["claims"]]
     assert ids == [c.id for c in select(["C4.gamma_ss", "C3.*"])]
-    assert ids[-1] == "C4.gamma_ss" and all(i.startswith("C3.") for i in ids[:-1])
-    gamma = doc["claims"][-1]
+    seed_ids = [i for i in ids if not CLAIMS[i].added]
+    assert seed_ids[-1] == "C4.gamma_ss" and all(i.startswith("C3.") for i in ids if i != "C4.gamma_ss")
+    assert ids.index("C4.gamma_ss") < min(ids.index(i) for i in ids if CLAIMS[i].added)
+    gamma = doc["claims"][ids.index("C4.gamma_ss")]
     assert gamma["status"] == "reproduced" and gamma["value"] == 12.0
     assert doc["interpretation"]["yaw"]["rho"] == 7.0
     text = capsys.readouterr().out
