@@ -6,7 +6,10 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 OUT    := out
 
-.PHONY: setup test test-fast reproduce bench notebooks lock clean
+.PHONY: setup test test-fast lint reproduce bench notebooks lock clean
+
+# pytest-xdist workers: one per core (2 on the CI machine)
+WORKERS ?= auto
 
 $(STAMP): requirements.lock pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -18,11 +21,15 @@ setup: $(STAMP)
 
 ## make test: the verification suite (hypothesis profile "ci" when CI is set)
 test: setup
-	$(PY) -m pytest
+	$(PY) -m pytest -n $(WORKERS)
 
 ## make test-fast: skip the slow markers
 test-fast: setup
-	$(PY) -m pytest -m "not slow"
+	$(PY) -m pytest -n $(WORKERS) -m "not slow"
+
+## make lint: ruff, configured in pyproject.toml
+lint: setup
+	$(VENV)/bin/ruff check .
 
 ## make reproduce: run the claims ledger and write out/report.md and out/claims.json
 reproduce: setup
@@ -30,11 +37,11 @@ reproduce: setup
 
 ## make bench: benchmarks as ratios against a baseline of the same run -> out/bench.json
 bench: setup
-	$(PY) -m analysis.bench --out $(OUT)/bench.json
+	$(PY) -m vehicle_workbench.analysis.bench --out $(OUT)/bench.json
 
 ## make notebooks: regenerate notebooks/*.ipynb (executed) from their jupytext twins
 notebooks: setup
-	$(PY) -m analysis.notebooks
+	$(PY) -m vehicle_workbench.analysis.notebooks
 
 ## make lock: re-pin requirements.lock from the current .venv
 lock:

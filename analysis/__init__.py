@@ -1,12 +1,7 @@
-"""Checks, the claims ledger, reports and the ``workbench`` command.
+"""Checks, the claims ledger, the SDC checker, reports and the ``workbench`` command.
 
-``analysis`` is the top layer: it imports ``proofs`` and ``sim``, never the reverse.
+``analysis`` is the top layer: it imports ``proofs`` and ``sim``, never
+the reverse.  The SDC checker is :mod:`~analysis.sdc`, the ledger
+:mod:`~analysis.ledger`, the LMI certificates
+:mod:`~analysis.lmi`.  This package imports nothing.
 """
-from __future__ import annotations
-
-from analysis.claims_table import CLAIMS as CLAIMS
-from analysis.ledger import Finding as Finding
-from analysis.ledger import check as check
-from analysis.ledger import run_claims as run_claims
-
-__all__ = ["CLAIMS", "Finding", "check", "run_claims"]

@@ -13,8 +13,9 @@ import json
 import pkgutil
 import platform
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 __all__ = ["benchmark", "timed", "run", "main"]
 
@@ -40,13 +41,13 @@ def timed(fn: Callable[[], Any], repeat: int = 3) -> tuple[float, Any]:
 
 
 def run(only: list[str] | None = None) -> dict[str, Any]:
-    import analysis.benchmarks as pkg
+    import vehicle_workbench.analysis.benchmarks as pkg
 
     for info in pkgutil.iter_modules(pkg.__path__):
         importlib.import_module(f"{pkg.__name__}.{info.name}")
     # under ``python -m`` this module is ``__main__``; the benchmarks registered into
     # the importable ``analysis.bench``
-    registry = importlib.import_module("analysis.bench")._BENCHMARKS
+    registry = importlib.import_module("vehicle_workbench.analysis.bench")._BENCHMARKS
     results = {}
     for name, fn in sorted(registry.items()):
         if only and not any(name.startswith(o) for o in only):
@@ -60,7 +61,7 @@ def run(only: list[str] | None = None) -> dict[str, Any]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m analysis.bench")
+    parser = argparse.ArgumentParser(prog="python -m vehicle_workbench.analysis.bench")
     parser.add_argument("--out", type=Path, default=Path("out/bench.json"))
     parser.add_argument("--only", action="append", help="benchmark name prefix")
     args = parser.parse_args(argv)

@@ -5,7 +5,7 @@ the statuses), 1 a check raised (status ``error``), 2 bad usage (unknown option 
 ``--set`` key/value, an ``--only`` that matches nothing).
 
 ``workbench check-sdc FILE`` checks an SDC factorisation file
-(:mod:`analysis.sdc_command`).  Exit codes: 0 pass, 1 fail, 2 bad input, 3 unknown.
+(:mod:`analysis.sdc._command`).  Exit codes: 0 pass, 1 fail, 2 bad input, 3 unknown.
 """
 from __future__ import annotations
 
@@ -45,14 +45,14 @@ def _parser() -> argparse.ArgumentParser:
                         help="write DIR/report.md with figures in DIR/figures")
     verify.add_argument("--list-options", action="store_true",
                         help="print the interpretation options and exit")
-    from analysis.sdc_command import add_parser as add_check_sdc
+    from vehicle_workbench.analysis.sdc._command import add_parser as add_check_sdc
 
     add_check_sdc(sub)
     return parser
 
 
 def _list_options() -> str:
-    from proofs.options import OPTIONS
+    from vehicle_workbench.proofs.options import OPTIONS
 
     lines = []
     for section, options in OPTIONS.items():
@@ -62,9 +62,14 @@ def _list_options() -> str:
 
 
 def _verify(args) -> int:
-    from analysis.ledger import CheckContext, LedgerError, run_claims, select
-    from analysis.report import summary, table, write_json, write_markdown
-    from proofs.options import OptionError, default_interpretation
+    from vehicle_workbench.analysis.ledger._registry import (
+        CheckContext,
+        LedgerError,
+        run_claims,
+        select,
+    )
+    from vehicle_workbench.analysis.ledger._report import summary, table, write_json, write_markdown
+    from vehicle_workbench.proofs.options import OptionError, default_interpretation
 
     if args.list_options:
         print(_list_options())
@@ -115,7 +120,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "verify":
         return _verify(args)
     if args.command == "check-sdc":
-        from analysis.sdc_command import run
+        from vehicle_workbench.analysis.sdc._command import run
 
         return run(args)
     raise AssertionError(args.command)  # argparse enforces the choices

@@ -2,7 +2,7 @@
 
 ``notebooks/NAME.py`` (jupytext percent format) is the reviewed source;
 ``notebooks/NAME.ipynb`` is generated from it with outputs, for reading.  ``python -m
-analysis.notebooks`` regenerates every ``.ipynb``; the tests execute every twin and check
+vehicle_workbench.analysis.notebooks`` regenerates every ``.ipynb``; the tests execute every twin and check
 that the pair is in sync.
 """
 from __future__ import annotations
@@ -54,7 +54,7 @@ def in_sync(source: Path) -> bool:
 def main(argv: list[str] | None = None) -> int:
     import nbformat
 
-    parser = argparse.ArgumentParser(prog="python -m analysis.notebooks")
+    parser = argparse.ArgumentParser(prog="python -m vehicle_workbench.analysis.notebooks")
     parser.add_argument("names", nargs="*", help="notebook names (default: all)")
     args = parser.parse_args(argv)
     for source in twins():

@@ -29,10 +29,17 @@ import numpy as np
 import sympy as sp
 from IPython.display import Math, display
 
-from proofs.beta_bound import (beta_bound, beta_coefficients, beta_equation_physical,
-                               gamma_ss_at, gamma_ss_expr, lt_ratio_max, steering_response)
-from proofs.yaw_parameters import SEED_VALUES
-from sim.side_slip import beta_closed_form, simulate_side_slip
+from vehicle_workbench.proofs.yaw.beta_bound import (
+    beta_bound,
+    beta_coefficients,
+    beta_equation_physical,
+    gamma_ss_at,
+    gamma_ss_expr,
+    lt_ratio_max,
+    steering_response,
+)
+from vehicle_workbench.proofs.yaw.parameters import SEED_VALUES
+from vehicle_workbench.sim.yaw.side_slip import beta_closed_form, simulate_side_slip
 
 # %% [markdown]
 # ## Parameters (seed §4.3)

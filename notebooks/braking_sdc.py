@@ -28,13 +28,17 @@ import numpy as np
 import sympy as sp
 from IPython.display import Math, display
 
-from analysis.braking_figures import envelope_figure, nominal_margins
-from proofs.braking_controllability import chapter3_symbolic, seed_bracket_delta0
-from proofs.braking_envelope import envelope_certificate, replay_counterexample
-from proofs.braking_model import braking_model
-from proofs.braking_parameters import SEED_VALUES, braking_parameters, braking_symbols
-from proofs.chord_slope import slip_symbol, slope_function, zero_set
-from proofs.friction import NUMPY_FUNCTIONS, lambda_peak_v, mu, v_critical
+from vehicle_workbench.analysis.braking.figures import envelope_figure, nominal_margins
+from vehicle_workbench.proofs.braking.chord_slope import slip_symbol, slope_function, zero_set
+from vehicle_workbench.proofs.braking.controllability import chapter3_symbolic, seed_bracket_delta0
+from vehicle_workbench.proofs.braking.envelope import envelope_certificate, replay_counterexample
+from vehicle_workbench.proofs.braking.friction import NUMPY_FUNCTIONS, lambda_peak_v, mu, v_critical
+from vehicle_workbench.proofs.braking.model import braking_model
+from vehicle_workbench.proofs.braking.parameters import (
+    SEED_VALUES,
+    braking_parameters,
+    braking_symbols,
+)
 
 FRICTION = "lambda_v"
 P = braking_parameters()
@@ -273,13 +277,13 @@ print("b_1 < 0 on the envelope:", chord.bias_first_row.certificate.sign == -1)
 # straight braking, every wheel at slip $\lambda$: states in units of their envelope
 # range, inputs in units of a budget ($|\delta_S| \le 0.2$ rad, $|T| \le c_1F_zR_w$, the
 # most torque the road can react).  Each point: the Riccati form of the same $\alpha^*$
-# (`analysis.lmi.riccati_margin`), and on every 4th point of each axis one cvxpy/Clarabel
+# (`analysis.lmi._certificates.riccati_margin`), and on every 4th point of each axis one cvxpy/Clarabel
 # LMI solve at $0.99\,\alpha^*$ whose certificate is re-checked in floating point.
 # Numerical evidence, not an interval proof.  Nothing about the slopes is given to it.
 
 # %%
-from analysis.braking_margin_map import margin_map
-from proofs.oversteer import characteristic_speed
+from vehicle_workbench.analysis.braking.margin_map import margin_map
+from vehicle_workbench.proofs.braking.oversteer import characteristic_speed
 
 mm = margin_map(FRICTION, "chord")
 print(f"{mm.alpha.size} grid points; LMI certificates: {int(mm.attempted.sum())} attempted, "
@@ -296,11 +300,11 @@ plt.show()
 # %% [markdown]
 # Two features appear that the computation was not told about: a thin pale line across
 # the map, and a cliff near 26 m/s.  Now compare them with what the proofs know: the
-# zero set $\lambda_0(V)$ of the chord slope (50-digit enclosures, `proofs.chord_slope`)
-# and the characteristic speed of the model's lateral block (`proofs.oversteer`).
+# zero set $\lambda_0(V)$ of the chord slope (50-digit enclosures, `proofs.braking.chord_slope`)
+# and the characteristic speed of the model's lateral block (`proofs.braking.oversteer`).
 
 # %%
-from proofs.chord_slope import enclose_root
+from vehicle_workbench.proofs.braking.chord_slope import enclose_root
 
 roots = np.array([(r.lo + r.hi) / 2 for r in (enclose_root(FRICTION, v) for v in mm.speeds)])
 v_ch = float(characteristic_speed().value)
@@ -341,9 +345,9 @@ print("every column's minimum within one grid step of lambda0:",
 # Which budget sets the margin: $\alpha^*$ with the steering or the torque budget doubled.
 
 # %%
-from analysis.braking_margin_map import scaled_pair
-from analysis.lmi import riccati_margin
-from sim.braking_functions import braking_functions
+from vehicle_workbench.analysis.braking.margin_map import scaled_pair
+from vehicle_workbench.analysis.lmi._certificates import riccati_margin
+from vehicle_workbench.sim.braking.functions import braking_functions
 
 fn = braking_functions(FRICTION, "chord")
 for speed in (15.0, 30.0):

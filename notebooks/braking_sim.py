@@ -21,23 +21,33 @@
 # spec's set-up: a 1 kHz held controller, the plant integrated inside each hold
 # (Dormand–Prince 5(4) with error control), stop at $V_x < 0.5$ m/s.  Every function
 # called here is the one the ledger (`workbench verify --only 'C3.*'`) runs; the
-# criteria of the seed's qualitative words are fixed in `analysis.braking_sim_runs.CRITERIA`.
+# criteria of the seed's qualitative words are fixed in `analysis.braking.sim_runs.CRITERIA`.
 
 # %%
 import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from analysis.braking_sim_claims import SIM_CLAIMS
-from analysis.braking_sim_figures import (controls_figure, sliding_figure, slips_figure,
-                                          states_figure)
-from analysis.braking_sim_runs import (CRITERIA, braking_run, first_exit, hold_study,
-                                       layer_radius, three_runs)
-from analysis.checks.c3_reaching import reaching
-from analysis.ledger import CheckContext
-from proofs.ismc_reaching import reaching_proof, seed_premises
-from proofs.options import default_interpretation
-from sim.braking_closed_loop import BrakingConfig
+from vehicle_workbench.analysis.braking.sim_claims import SIM_CLAIMS
+from vehicle_workbench.analysis.braking.sim_figures import (
+    controls_figure,
+    sliding_figure,
+    slips_figure,
+    states_figure,
+)
+from vehicle_workbench.analysis.braking.sim_runs import (
+    CRITERIA,
+    braking_run,
+    first_exit,
+    hold_study,
+    layer_radius,
+    three_runs,
+)
+from vehicle_workbench.analysis.checks.c3_reaching import reaching
+from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.proofs.braking.ismc_reaching import reaching_proof, seed_premises
+from vehicle_workbench.proofs.options import default_interpretation
+from vehicle_workbench.sim.braking.closed_loop import BrakingConfig
 
 CONFIG = BrakingConfig()
 runs = three_runs(CONFIG)
@@ -173,7 +183,7 @@ plt.show()
 # asserts the statuses and these agreements):
 
 # %%
-from analysis.braking_sim_runs import refined  # noqa: E402
+from vehicle_workbench.analysis.braking.sim_runs import refined  # noqa: E402
 
 fine = three_runs(refined(CONFIG))
 for case in runs:

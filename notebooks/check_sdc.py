@@ -27,12 +27,15 @@
 
 # %%
 import numpy as np
-import sympy as sp
 
-from analysis.sdc_checker import check_sdc
-from analysis.sdc_loader import loads_sdc
-from analysis.sdc_output import as_json, text
-from proofs.pbh import MatrixAtPoint, kalman_gap, uncontrollable_modes
+from vehicle_workbench.analysis.sdc._checker import check_sdc
+from vehicle_workbench.analysis.sdc._loader import loads_sdc
+from vehicle_workbench.analysis.sdc._output import as_json, text
+from vehicle_workbench.proofs.controllability._pbh import (
+    MatrixAtPoint,
+    kalman_gap,
+    uncontrollable_modes,
+)
 
 # %% [markdown]
 # ## 1. Write a factorisation
@@ -188,7 +191,7 @@ assert report.verdict == "unknown" and report.exit_code == 3
 # %% [markdown]
 # ## 7. The chapter-3 braking factorisations
 #
-# `analysis/examples/braking_chord.toml` and `braking_secant.toml` are the seed's
+# `analysis/sdc/examples/braking_chord.toml` and `braking_secant.toml` are the seed's
 # antilock-braking model (`shared/spec/braking-model.md`) written as a user would write
 # them.  The chord factorisation's slopes $E_\alpha$ vanish on the far side of the
 # friction peak; where all three do (and the steering and yaw rate satisfy one more
@@ -197,15 +200,15 @@ assert report.verdict == "unknown" and report.exit_code == 3
 # minor of $[B, AB]$ proves controllability on the whole envelope.  From the command line:
 #
 # ```
-# workbench check-sdc analysis/examples/braking_secant.toml   # exit 0: pass
-# workbench check-sdc analysis/examples/braking_chord.toml    # exit 1: fail
+# workbench check-sdc analysis/sdc/examples/braking_secant.toml   # exit 0: pass
+# workbench check-sdc analysis/sdc/examples/braking_chord.toml    # exit 1: fail
 # ```
 
 # %%
-from analysis.sdc_loader import load_sdc  # noqa: E402
-from analysis.notebooks import NOTEBOOK_DIR  # noqa: E402
+from vehicle_workbench.analysis.notebooks import NOTEBOOK_DIR  # noqa: E402
+from vehicle_workbench.analysis.sdc._loader import load_sdc  # noqa: E402
 
-examples = NOTEBOOK_DIR.parent / "analysis" / "examples"
+examples = NOTEBOOK_DIR.parent / "analysis" / "sdc" / "examples"
 for name in ("braking_secant", "braking_chord"):
     rep = check_sdc(load_sdc(examples / f"{name}.toml"), samples=16, max_boxes=6000)
     print(f"{name}: verdict {rep.verdict}; " + ", ".join(

@@ -28,17 +28,27 @@ import numpy as np
 import sympy as sp
 from IPython.display import Math, display
 
-from analysis.checks import c4_proofs
-from analysis.ledger import CheckContext
-from proofs.fdd_observer import alarm_delay, residual_derivation
-from proofs.magic_formula import cornering_stiffness, peak_slip, slope_identity
-from proofs.options import default_interpretation
-from proofs.rsmc_law import (all_splits, law_symbols, layer_margin, pinv_proof, rsmc_law,
-                             sliding_proof)
-from proofs.yaw_model import slip_switch_smoothness, wheel_speed, yaw_model
-from proofs.yaw_reldeg import gain_zero_set, relative_degree
-from sim.rsmc_control import build_case, evaluate_case
-from sim.yaw_functions import yaw_functions
+from vehicle_workbench.analysis.checks import c4_proofs
+from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.proofs.options import default_interpretation
+from vehicle_workbench.proofs.yaw.fdd_observer import alarm_delay, residual_derivation
+from vehicle_workbench.proofs.yaw.magic_formula import (
+    cornering_stiffness,
+    peak_slip,
+    slope_identity,
+)
+from vehicle_workbench.proofs.yaw.model import slip_switch_smoothness, wheel_speed, yaw_model
+from vehicle_workbench.proofs.yaw.reldeg import gain_zero_set, relative_degree
+from vehicle_workbench.proofs.yaw.rsmc_law import (
+    all_splits,
+    law_symbols,
+    layer_margin,
+    pinv_proof,
+    rsmc_law,
+    sliding_proof,
+)
+from vehicle_workbench.sim.yaw.functions import yaw_functions
+from vehicle_workbench.sim.yaw.rsmc_control import build_case, evaluate_case
 
 # %% [markdown]
 # ## The model and its two open choices

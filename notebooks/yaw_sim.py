@@ -20,7 +20,7 @@
 # tracking and brakes the car hard: V(10 s) = 24.48 m/s against 16.3 m/s, fault detected at
 # about t = 2.506 s.  It names two- and three-fault cases and gives no data for them.
 #
-# This notebook runs the workbench's 7-DOF closed loop (`sim.yaw_closed_loop`: the
+# This notebook runs the workbench's 7-DOF closed loop (`sim.yaw.closed_loop`: the
 # generated model of the chapter-4 proofs, the filter (4.8), the law (4.24) with
 # sat(σ/ε), the observer (4.27)-(4.28) and its alarm as an integration event) and shows
 # what the ledger's C4.sim.* rows rest on.  The switching gain ρ is **not** in the seed;
@@ -34,17 +34,17 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, display
 
-from analysis import yaw_sim_figures as figs
-from analysis.yaw_calibration import calibration, disturbance_rho, RHO_MAX
-from analysis.yaw_sensitivity import factorial, format_table, sensitivity
-from analysis.yaw_sim_beta import check_assumptions, linear_comparison
-from analysis.yaw_sim_claims import CLAIM_FUNCTIONS
-from analysis.yaw_sim_runs import RunKey, run_for
-from proofs.beta_bound import beta_bound
-from proofs.fdd_observer import alarm_delay
-from proofs.options import default_interpretation
-from proofs.yaw_disturbance import disturbance_proof
-from sim.yaw_scenarios import MULTI_FAULT, SCENARIOS
+from vehicle_workbench.analysis.yaw import sim_figures as figs
+from vehicle_workbench.analysis.yaw.calibration import RHO_MAX, calibration, disturbance_rho
+from vehicle_workbench.analysis.yaw.sensitivity import factorial, format_table, sensitivity
+from vehicle_workbench.analysis.yaw.sim_beta import check_assumptions, linear_comparison
+from vehicle_workbench.analysis.yaw.sim_claims import CLAIM_FUNCTIONS
+from vehicle_workbench.analysis.yaw.sim_runs import RunKey, run_for
+from vehicle_workbench.proofs.options import default_interpretation
+from vehicle_workbench.proofs.yaw.beta_bound import beta_bound
+from vehicle_workbench.proofs.yaw.disturbance import disturbance_proof
+from vehicle_workbench.proofs.yaw.fdd_observer import alarm_delay
+from vehicle_workbench.sim.yaw.scenarios import MULTI_FAULT, SCENARIOS
 
 
 def show(fig):
@@ -84,7 +84,7 @@ show(figs.fig_4_5(R, S))
 
 # %% [markdown]
 # The alarm delay against the observer's closed form: a constant mismatch ΔT trips
-# |r| > 1 after $-\ln(1 - aJ_w/|\Delta T|)/a$ (`proofs.fdd_observer.alarm_delay`).  The
+# |r| > 1 after $-\ln(1 - aJ_w/|\Delta T|)/a$ (`proofs.yaw.fdd_observer.alarm_delay`).  The
 # commanded T4 changes during the delay, because σ leaves the layer as soon as T4 is lost.
 
 # %%
@@ -100,7 +100,7 @@ print(f"T4 commanded at the onset: {T4:.2f} N m -> constant-fault delay "
 # The bound 0.3678 is the maximum of (4.26) at V ≡ 30 under the reference γd.  Driving
 # (4.26) with the *simulated* γd(t) and δ(t) shows how good the approximation is, and the
 # seed's assumptions can be checked along the trajectory (thresholds fixed in
-# `analysis.yaw_sim_beta`).
+# `analysis.yaw.sim_beta`).
 
 # %%
 lin = linear_comparison(R, interp["yaw"]["beta_coeffs"])

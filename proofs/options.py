@@ -16,9 +16,10 @@ Examples
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any, Callable, Mapping
+from typing import Any
 
 __all__ = ["Option", "OPTIONS", "Interpretation", "OptionError", "default_interpretation"]
 
@@ -173,7 +174,7 @@ class Interpretation(Mapping[str, Mapping[str, Any]]):
         """Plain nested dict (the JSON ``interpretation`` field)."""
         return {s: dict(v) for s, v in self._values.items()}
 
-    def with_setting(self, setting: str) -> "Interpretation":
+    def with_setting(self, setting: str) -> Interpretation:
         """Return a copy with one ``section.option=value`` setting applied.
 
         Raises

@@ -11,8 +11,8 @@ process).
 
 Examples
 --------
->>> key = cache_key("proofs.example", ("proofs.options",), (3,))
->>> len(key), key == cache_key("proofs.example", ("proofs.options",), (4,))
+>>> key = cache_key("proofs.example", ("vehicle_workbench.proofs.options",), (3,))
+>>> len(key), key == cache_key("proofs.example", ("vehicle_workbench.proofs.options",), (4,))
 (64, False)
 """
 from __future__ import annotations
@@ -25,8 +25,9 @@ import pickle
 import platform
 import sys
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable, TypeVar
+from typing import TypeVar
 
 __all__ = ["cache_dir", "cache_key", "disk_cache"]
 

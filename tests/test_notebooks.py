@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import pytest
 
-from analysis.notebooks import execute, in_sync, twins
+from vehicle_workbench.analysis.notebooks import execute, in_sync, twins
 
 pytest.importorskip("nbclient")
 pytest.importorskip("jupytext")

@@ -3,13 +3,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from analysis.bench import benchmark, timed
+from vehicle_workbench.analysis.bench import benchmark, timed
 
 
 @benchmark("beta_bound.certify")
 def certify_vs_ode():
-    from proofs.beta_bound import beta_bound, steering_response
-    from sim.side_slip import simulate_side_slip
+    from vehicle_workbench.proofs.yaw.beta_bound import beta_bound, steering_response
+    from vehicle_workbench.sim.yaw.side_slip import simulate_side_slip
 
     steering_response("printed")  # the symbolic solve is cached: time the certificate
     measured, bound = timed(lambda: beta_bound.__wrapped__("printed"))
@@ -24,7 +24,7 @@ def certify_vs_ode():
 
 @benchmark("beta_bound.symbolic")
 def symbolic_solve():
-    from proofs.beta_bound import steering_response
+    from vehicle_workbench.proofs.yaw.beta_bound import steering_response
 
     measured, _ = timed(lambda: steering_response.__wrapped__("printed"), repeat=1)
     return {"seconds": measured}

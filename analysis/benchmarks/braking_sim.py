@@ -12,10 +12,16 @@ import time
 import numpy as np
 import scipy.linalg
 
-from analysis.bench import benchmark
-from sim.braking_closed_loop import CASES, BrakingConfig, sdc_pair, simulate, weights
-from sim.braking_loop_functions import loop_functions
-from sim.sdre import NewtonKleinmanCare, care_residual
+from vehicle_workbench.analysis.bench import benchmark
+from vehicle_workbench.sim.braking.closed_loop import (
+    CASES,
+    BrakingConfig,
+    sdc_pair,
+    simulate,
+    weights,
+)
+from vehicle_workbench.sim.braking.loop_functions import loop_functions
+from vehicle_workbench.sim.solvers._riccati import NewtonKleinmanCare, care_residual
 
 TICKS = 1500
 BASELINE_S = 0.3
@@ -66,7 +72,7 @@ def sdre_per_step():
     the 7x7 full solves many times slower, which would flatter NK."""
     out = per_step_measure()
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
-    code = ("import json; from analysis.benchmarks.braking_sim import per_step_measure; "
+    code = ("import json; from vehicle_workbench.analysis.benchmarks.braking_sim import per_step_measure; "
             "print(json.dumps(per_step_measure()))")
     single = json.loads(subprocess.run([sys.executable, "-c", code], check=True, env=env,
                                        capture_output=True, text=True).stdout)

@@ -10,10 +10,10 @@ import time
 
 import numpy as np
 
-from analysis.bench import benchmark, timed
+from vehicle_workbench.analysis.bench import benchmark, timed
 
 OPTIONS = [(f, s) for f in ("lambda_v", "v") for s in ("chord", "secant")]
-_PIPELINE = ("from proofs.braking_controllability import chapter3_symbolic\n"
+_PIPELINE = ("from vehicle_workbench.proofs.braking.controllability import chapter3_symbolic\n"
              f"for f, s in {OPTIONS!r}:\n    chapter3_symbolic(f, s)\n")
 
 
@@ -32,7 +32,7 @@ def pipeline_cold_and_warm():
         env = {"XDG_CACHE_HOME": tmp}
         cold = _run_python(_PIPELINE, env)
         warm = min(_run_python(_PIPELINE, env) for _ in range(2))
-    import_only = _run_python("import proofs.braking_controllability", {})
+    import_only = _run_python("import vehicle_workbench.proofs.braking.controllability", {})
     return {"seconds": warm, "baseline_seconds": cold, "ratio": cold / warm,
             "cold_seconds": cold, "warm_seconds": warm, "import_seconds": import_only,
             "options": len(OPTIONS),
@@ -47,8 +47,8 @@ def structured_vs_naive():
     ``simplify(det(M12))`` of the explicit matrix."""
     import sympy as sp
 
-    from proofs import braking_controllability as bc
-    from proofs import braking_model as bm
+    from vehicle_workbench.proofs.braking import controllability as bc
+    from vehicle_workbench.proofs.braking import model as bm
 
     def structured():
         for fn in (bm.braking_model, bm.sdc_identity, bc.m_structure):
@@ -77,9 +77,9 @@ def envelope():
     proof, no zero enclosure)."""
     import sympy as sp
 
-    from proofs import braking_envelope as be
-    from proofs import chord_slope as cs
-    from proofs.friction import NUMPY_FUNCTIONS
+    from vehicle_workbench.proofs.braking import chord_slope as cs
+    from vehicle_workbench.proofs.braking import envelope as be
+    from vehicle_workbench.proofs.braking.friction import NUMPY_FUNCTIONS
 
     cs._zero_set.cache_clear()
     cs._arb.cache_clear()

@@ -10,14 +10,14 @@ from pathlib import Path
 
 import numpy as np
 
-from analysis.bench import benchmark, timed
+from vehicle_workbench.analysis.bench import benchmark, timed
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 TARGETS = {"pendulum": 5.0, "braking_chord": 60.0, "braking_secant": 60.0}
 
 
 def _sampled_rank(model, count: int = 1024) -> int:
-    from proofs.mode_search import PairEvaluator
+    from vehicle_workbench.proofs.controllability._mode_search import PairEvaluator
 
     pair = PairEvaluator(model.A, model.B, model.states, model.float_domain())
     deficient = 0
@@ -29,8 +29,8 @@ def _sampled_rank(model, count: int = 1024) -> int:
 
 
 def _run(name: str) -> dict:
-    from analysis.sdc_checker import check_sdc
-    from analysis.sdc_loader import load_sdc
+    from vehicle_workbench.analysis.sdc._checker import check_sdc
+    from vehicle_workbench.analysis.sdc._loader import load_sdc
 
     model = load_sdc(EXAMPLES / f"{name}.toml")
     measured, report = timed(lambda: check_sdc(model), repeat=1)

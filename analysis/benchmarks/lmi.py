@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from analysis.bench import benchmark, timed
+from vehicle_workbench.analysis.bench import benchmark, timed
 
 
 def _family(count: int = 200, n: int = 7, seed: int = 0) -> list[np.ndarray]:
@@ -17,7 +17,7 @@ def _family(count: int = 200, n: int = 7, seed: int = 0) -> list[np.ndarray]:
 
 @benchmark("lmi.common_lyapunov_200x7")
 def common_lyapunov_200():
-    from analysis import lmi
+    from vehicle_workbench.analysis.lmi import _certificates as lmi
 
     mats = _family()
     measured, res = timed(lambda: lmi.common_lyapunov(mats, iters=20), repeat=1)
@@ -37,13 +37,13 @@ def common_lyapunov_200():
 def margin_map_default():
     """The notebook's (lambda, V_x) margin map against pointwise LMI bisection.
 
-    Baseline: :func:`analysis.lmi.stabilizability_margin` (LMI bisection, 12 steps in a
+    Baseline: :func:`analysis.lmi._certificates.stabilizability_margin` (LMI bisection, 12 steps in a
     Riccati bracket) at every 8th slip of one speed column, extrapolated per point to
     the whole grid (running it on all 4235 points would take minutes).
     """
-    from analysis import lmi
-    from analysis.braking_margin_map import DEFAULT_SLIPS, margin_map, scaled_pair
-    from sim.braking_functions import braking_functions
+    from vehicle_workbench.analysis.braking.margin_map import DEFAULT_SLIPS, margin_map, scaled_pair
+    from vehicle_workbench.analysis.lmi import _certificates as lmi
+    from vehicle_workbench.sim.braking.functions import braking_functions
 
     measured, m = timed(lambda: margin_map(), repeat=1)
     fn = braking_functions("lambda_v", "chord")

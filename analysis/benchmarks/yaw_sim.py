@@ -12,14 +12,14 @@ from __future__ import annotations
 
 import time
 
-from analysis.bench import benchmark, timed
+from vehicle_workbench.analysis.bench import benchmark, timed
 
 
 def _warm():
-    from proofs.rsmc_law import all_splits
-    from sim.rsmc_control import rsmc_control
-    from sim.yaw_loop_functions import loop_functions
-    from sim.yaw_reference import reference_signals
+    from vehicle_workbench.proofs.yaw.rsmc_law import all_splits
+    from vehicle_workbench.sim.yaw.loop_functions import loop_functions
+    from vehicle_workbench.sim.yaw.reference import reference_signals
+    from vehicle_workbench.sim.yaw.rsmc_control import rsmc_control
 
     start = time.perf_counter()
     loop_functions()
@@ -33,8 +33,8 @@ def _warm():
 def one_run():
     from dataclasses import replace
 
-    from sim.yaw_closed_loop import ClosedLoopConfig, simulate
-    from sim.yaw_scenarios import SCENARIOS
+    from vehicle_workbench.sim.yaw.closed_loop import ClosedLoopConfig, simulate
+    from vehicle_workbench.sim.yaw.scenarios import SCENARIOS
 
     generation = _warm()
     faults = SCENARIOS["one_fault"].faults
@@ -56,10 +56,10 @@ def _cpu(fn) -> float:
 
 
 def _ledger_pass(clear_between: bool) -> float:
-    from analysis.yaw_calibration import calibration
-    from analysis.yaw_sim_claims import CLAIM_FUNCTIONS
-    from analysis.yaw_sim_runs import closed_loop_run
-    from proofs.options import default_interpretation
+    from vehicle_workbench.analysis.yaw.calibration import calibration
+    from vehicle_workbench.analysis.yaw.sim_claims import CLAIM_FUNCTIONS
+    from vehicle_workbench.analysis.yaw.sim_runs import closed_loop_run
+    from vehicle_workbench.proofs.options import default_interpretation
 
     interp = default_interpretation()
     closed_loop_run.cache_clear()
@@ -75,8 +75,8 @@ def _ledger_pass(clear_between: bool) -> float:
 
 @benchmark("yaw.sim.ledger")
 def ledger():
-    from analysis.yaw_sim_claims import beta_within
-    from proofs.options import default_interpretation
+    from vehicle_workbench.analysis.yaw.sim_claims import beta_within
+    from vehicle_workbench.proofs.options import default_interpretation
 
     generation = _warm()
     beta_within(default_interpretation())  # the certified bound (not a simulation) once

@@ -9,7 +9,7 @@ import time
 
 import numpy as np
 
-from analysis.bench import benchmark, timed
+from vehicle_workbench.analysis.bench import benchmark, timed
 
 STATES = [[30.0, 0.0, 0.5, 102.0, 102.0, 102.0, 102.0],
           [20.0, 0.05, -0.3, 60.0, 70.0, 65.0, 66.0],
@@ -19,9 +19,9 @@ STATES = [[30.0, 0.0, 0.5, 102.0, 102.0, 102.0, 102.0],
 def _clear_caches():
     from sympy.core.cache import clear_cache
 
-    from proofs.magic_formula import numeric_tyre_curves, tyre_curves
-    from proofs.yaw_model import force_functions, yaw_model
-    from proofs.yaw_reldeg import relative_degree
+    from vehicle_workbench.proofs.yaw.magic_formula import numeric_tyre_curves, tyre_curves
+    from vehicle_workbench.proofs.yaw.model import force_functions, yaw_model
+    from vehicle_workbench.proofs.yaw.reldeg import relative_degree
 
     for fn in (relative_degree, yaw_model, numeric_tyre_curves, tyre_curves, force_functions):
         fn.cache_clear()
@@ -32,7 +32,7 @@ def _brute_force():
     """Baseline: differentiate the concrete γ̇ (Magic Formula substituted) directly."""
     import sympy as sp
 
-    from proofs.yaw_model import yaw_model
+    from vehicle_workbench.proofs.yaw.model import yaw_model
 
     m = yaw_model()
     gamma_dot, rhs = m.concrete(m.rhs[2]), m.concrete(m.rhs)
@@ -43,7 +43,7 @@ def _brute_force():
 
 @benchmark("yaw.symbolic_phi_G")
 def symbolic_phi_g():
-    from proofs.yaw_reldeg import relative_degree
+    from vehicle_workbench.proofs.yaw.reldeg import relative_degree
 
     _clear_caches()
     start = time.perf_counter()
@@ -62,8 +62,8 @@ def symbolic_phi_g():
 
 @benchmark("yaw.generated_vs_evalf")
 def generated_vs_evalf():
-    from proofs.yaw_reldeg import relative_degree
-    from sim.yaw_functions import yaw_functions
+    from vehicle_workbench.proofs.yaw.reldeg import relative_degree
+    from vehicle_workbench.sim.yaw.functions import yaw_functions
 
     rd = relative_degree()
     m = rd.model

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from proofs.braking_parameters import braking_parameters, braking_symbols
+from vehicle_workbench.proofs.braking.parameters import braking_parameters, braking_symbols
 
 __all__ = ["envelope_figure", "nominal_margins"]
 
@@ -48,7 +48,7 @@ def envelope_figure(chord, secant):
 def nominal_margins(friction: str, speeds=None) -> dict[str, np.ndarray]:
     """Sampled evidence for the notebook: the smallest singular value of A1[0:3, 3:7]
     along straight braking at lambda* (delta = gamma = 0), for both factorisations."""
-    from sim.braking_functions import braking_functions
+    from vehicle_workbench.sim.braking.functions import braking_functions
 
     speeds = np.linspace(0.5, 35, 300) if speeds is None else np.asarray(speeds, float)
     out = {"V_x": speeds}

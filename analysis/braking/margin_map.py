@@ -2,7 +2,7 @@ r"""The stabilizability-margin map of the braking SDC pair over (λ, V_x) (issue
 
 At straight braking (:math:`V_y = \gamma = \delta = 0`, all three wheels at slip λ,
 :math:`e = \lambda - \lambda^*`) the margin :math:`\alpha^*` of
-:func:`analysis.lmi.stabilizability_margin` is computed for the pair
+:func:`analysis.lmi._certificates.stabilizability_margin` is computed for the pair
 :math:`(\tilde A, \tilde B) = (D^{-1}A_1D,\; D^{-1}G_1U)` on a (λ, V_x) grid.
 
 Scaling (the margin is not scale-invariant, so the units are a modelling choice, written
@@ -15,8 +15,8 @@ gain in these units.  Raw SI units make the torque columns of :math:`G_1` about 
 and the map flat; the SDRE's own Q, R (a 1e11 spread) make the LMI too
 ill-conditioned to solve.
 
-Method.  :func:`analysis.lmi.riccati_margin` gives α* at every grid point (Brent on a
-CARE, about 10 ms); :func:`analysis.lmi.certify_margin` then solves the LMI once at
+Method.  :func:`analysis.lmi._certificates.riccati_margin` gives α* at every grid point (Brent on a
+CARE, about 10 ms); :func:`analysis.lmi._certificates.certify_margin` then solves the LMI once at
 ``(1 - slack)·α*`` (for α* > 0) on every ``certify_every``-th point of each axis, so the
 plotted value is LMI-certified there to within the slack.  Both are numerical
 (floating-point) evidence, not interval proofs.
@@ -28,9 +28,13 @@ from functools import cache
 
 import numpy as np
 
-from analysis.lmi import certify_margin, riccati_margin
-from proofs.braking_parameters import ENVELOPE, braking_parameters, braking_symbols
-from sim.braking_functions import braking_functions
+from vehicle_workbench.analysis.lmi._certificates import certify_margin, riccati_margin
+from vehicle_workbench.proofs.braking.parameters import (
+    ENVELOPE,
+    braking_parameters,
+    braking_symbols,
+)
+from vehicle_workbench.sim.braking.functions import braking_functions
 
 __all__ = ["margin_scaling", "scaled_pair", "MarginMap", "margin_map", "DEFAULT_SPEEDS",
            "DEFAULT_SLIPS"]

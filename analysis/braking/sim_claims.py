@@ -1,10 +1,10 @@
 """The C3.sim.*, C3.J, C3.J.order and C3.coupled claims as functions of a configuration.
 
-Each ``claim_*`` takes a :class:`sim.braking_closed_loop.BrakingConfig` and returns the
-:class:`analysis.ledger.Finding`; the ledger checks (:mod:`analysis.checks.c3_sim`)
+Each ``claim_*`` takes a :class:`sim.braking.closed_loop.BrakingConfig` and returns the
+:class:`analysis.ledger._registry.Finding`; the ledger checks (:mod:`analysis.checks.c3_sim`)
 call them with the interpretation's configuration, the convergence study and the
 notebook's interpretations table with others.  Statuses follow the criteria of
-:data:`analysis.braking_sim_runs.CRITERIA`, fixed before any run was looked at; every
+:data:`analysis.braking.sim_runs.CRITERIA`, fixed before any run was looked at; every
 measure is over the whole run (to V_x < 0.5 m/s) unless a detail says otherwise.  A
 claim whose runs did not end normally is ``differs`` and names the recorded stop.
 """
@@ -12,16 +12,27 @@ from __future__ import annotations
 
 import numpy as np
 
-from analysis.braking_sim_runs import (CRITERIA, braking_run, common, first_exit,
-                                       layer_radius, q_distance, refined, rms, settle_index,
-                                       three_runs, window_note, hold_study)
-from analysis.claims_table import CLAIMS
-from analysis.ledger import Finding
-from analysis.tolerance import agrees, deviation
-from proofs.braking_parameters import braking_parameters
-from proofs.friction import v_critical
-from proofs.ismc_reaching import COUPLING, seed_premises
-from sim.braking_closed_loop import CASES, BrakingConfig, weights
+from vehicle_workbench.analysis.braking.sim_runs import (
+    CRITERIA,
+    braking_run,
+    common,
+    first_exit,
+    hold_study,
+    layer_radius,
+    q_distance,
+    refined,
+    rms,
+    settle_index,
+    three_runs,
+    window_note,
+)
+from vehicle_workbench.analysis.ledger._claims import CLAIMS
+from vehicle_workbench.analysis.ledger._registry import Finding
+from vehicle_workbench.analysis.ledger._tolerance import agrees, deviation
+from vehicle_workbench.proofs.braking.friction import v_critical
+from vehicle_workbench.proofs.braking.ismc_reaching import COUPLING, seed_premises
+from vehicle_workbench.proofs.braking.parameters import braking_parameters
+from vehicle_workbench.sim.braking.closed_loop import CASES, BrakingConfig, weights
 
 __all__ = ["SIM_CLAIMS", "claim_vx_to_zero", "claim_sdre1_lateral", "claim_sdre1_lambda_rl",
            "claim_in_layer", "claim_eps_trend", "claim_trl_actual", "claim_deltaS", "claim_J",
@@ -211,7 +222,7 @@ def claim_in_layer(config: BrakingConfig) -> Finding:
 
 def claim_eps_trend(config: BrakingConfig) -> Finding:
     """The smaller eps, the closer SDRE+ISMC is to SDRE0: the Q-weighted RMS state distance
-    (:func:`analysis.braking_sim_runs.q_distance`) decreases strictly at each halving of eps
+    (:func:`analysis.braking.sim_runs.q_distance`) decreases strictly at each halving of eps
     over CRITERIA['eps_factors'] x eps."""
     sdre0 = braking_run("SDRE0", config)
     eps = [f * config.eps for f in CRITERIA["eps_factors"]]
@@ -295,7 +306,7 @@ def claim_J(config: BrakingConfig) -> Finding:
                 f"(t >= {ismc.t[k]:.3f} s).")
     return Finding(value, status, _method(config),
                    f"J = int e1'Q e1 + u'R u dt to the end of each run; printed {printed}; "
-                   + "; ".join(parts) + f". Simulated order (commanded): "
+                   + "; ".join(parts) + ". Simulated order (commanded): "
                    + " < ".join(f"J_{c}" for c in order) + "." + tail + failed)
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim.braking_run import BrakingRun
+from vehicle_workbench.sim.braking.run import BrakingRun
 
 __all__ = ["states_figure", "slips_figure", "sliding_figure", "controls_figure", "COLOURS"]
 

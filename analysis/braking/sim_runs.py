@@ -9,7 +9,7 @@ criterion each qualitative word of the seed is held to (:data:`CRITERIA`).
 
 Examples
 --------
->>> from proofs.options import default_interpretation
+>>> from vehicle_workbench.proofs.options import default_interpretation
 >>> config_for(default_interpretation()).sdc_force
 'chord'
 >>> refined(config_for(default_interpretation())).max_step
@@ -23,11 +23,11 @@ from types import MappingProxyType
 
 import numpy as np
 
-from proofs.options import Interpretation
-from sim.braking_closed_loop import CASES, BrakingConfig, simulate, weights
-from sim.braking_loop_functions import loop_functions
-from sim.braking_run import BrakingRun
-from sim.ismc import ismc_law, seed_delta_G
+from vehicle_workbench.proofs.options import Interpretation
+from vehicle_workbench.sim.braking.closed_loop import CASES, BrakingConfig, simulate, weights
+from vehicle_workbench.sim.braking.ismc import ismc_law, seed_delta_G
+from vehicle_workbench.sim.braking.loop_functions import loop_functions
+from vehicle_workbench.sim.braking.run import BrakingRun
 
 __all__ = ["CRITERIA", "braking_run", "three_runs", "config_for", "refined", "first_exit",
            "common", "rms", "q_distance", "layer_radius", "settle_index", "window_note",
@@ -46,7 +46,7 @@ CRITERIA = MappingProxyType({
 
 
 def braking_run(case: str, config: BrakingConfig) -> BrakingRun:
-    """:func:`sim.braking_closed_loop.simulate`, once per process per (case, config).
+    """:func:`sim.braking.closed_loop.simulate`, once per process per (case, config).
 
     SDRE0 and SDRE1 do not use eps or the sliding matrix (their sigma, w are diagnostics),
     so their runs are shared across those options: simulated with the seed's eps and the

@@ -6,13 +6,22 @@ from functools import cache
 
 import numpy as np
 
-from analysis.ledger import CheckContext, Finding, check
-from analysis.braking_margin_map import scaled_pair
-from analysis.lmi import common_lyapunov, convex_combination_witness, stabilizability_margin
-from proofs.friction import v_critical
-from proofs.routh import is_hurwitz
-from proofs.braking_parameters import ENVELOPE, braking_parameters, braking_symbols, seed_weights
-from sim.braking_functions import braking_functions
+from vehicle_workbench.analysis.braking.margin_map import scaled_pair
+from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.analysis.lmi._certificates import (
+    common_lyapunov,
+    convex_combination_witness,
+    stabilizability_margin,
+)
+from vehicle_workbench.proofs.braking.friction import v_critical
+from vehicle_workbench.proofs.braking.parameters import (
+    ENVELOPE,
+    braking_parameters,
+    braking_symbols,
+    seed_weights,
+)
+from vehicle_workbench.proofs.controllability._hurwitz import is_hurwitz
+from vehicle_workbench.sim.braking.functions import braking_functions
 
 #: Sobol sample of (Vx, delta, lambda_f, lambda_rr, lambda_rl), 2**7 - 1 points
 SAMPLE_LOG2 = 7
@@ -66,7 +75,7 @@ def frozen_loops(friction_velocity: str, sdc_force: str, bias: str
 
 def trajectory_loops(interp, count: int = 100) -> tuple[list[np.ndarray], list[str]]:
     """The frozen loops at ``count`` states of the simulated SDRE0 run (nominal plant)."""
-    from analysis.braking_sim_runs import braking_run, config_for
+    from vehicle_workbench.analysis.braking.sim_runs import braking_run, config_for
 
     b = interp["braking"]
     run = braking_run("SDRE0", config_for(interp))

@@ -5,15 +5,19 @@ from __future__ import annotations
 
 import sympy as sp
 
-from analysis.braking_figures import envelope_figure
-from analysis.claims_table import CLAIMS
-from analysis.ledger import CheckContext, Finding, check
-from proofs.braking_controllability import chapter3_symbolic, seed_bracket_delta0
-from proofs.braking_envelope import envelope_certificate, replay_counterexample
-from proofs.braking_model import WHEELS, braking_model
-from proofs.braking_parameters import braking_parameters, braking_symbols, initial_state
-from proofs.chord_slope import zero_set
-from proofs.friction import lambda_peak_v
+from vehicle_workbench.analysis.braking.figures import envelope_figure
+from vehicle_workbench.analysis.ledger._claims import CLAIMS
+from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.proofs.braking.chord_slope import zero_set
+from vehicle_workbench.proofs.braking.controllability import chapter3_symbolic, seed_bracket_delta0
+from vehicle_workbench.proofs.braking.envelope import envelope_certificate, replay_counterexample
+from vehicle_workbench.proofs.braking.friction import lambda_peak_v
+from vehicle_workbench.proofs.braking.model import WHEELS, braking_model
+from vehicle_workbench.proofs.braking.parameters import (
+    braking_parameters,
+    braking_symbols,
+    initial_state,
+)
 
 OTHER_FORCE = {"chord": "secant", "secant": "chord"}
 OTHER_FRICTION = {"lambda_v": "v", "v": "lambda_v"}

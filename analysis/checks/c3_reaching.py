@@ -1,23 +1,23 @@
 """Ledger check of the ISMC reaching condition (C3.reaching, seed §3.2, eq. (3.12)).
 
-The proof is :func:`proofs.ismc_reaching.reaching_proof` (symbolic steps + textbook
+The proof is :func:`proofs.braking.ismc_reaching.reaching_proof` (symbolic steps + textbook
 inequalities); the premises are checked exactly for the seed's ΔG and d under the
 interpretation's Ds; and, as sampled evidence, the margin
 :math:`-\\rho_g\\|w\\| - \\sigma^T\\dot\\sigma` is evaluated with the generated model at
 states of the envelope, with u0 from the SDRE there and ΔG, d drawn inside the premises
-(a third of the draws at their worst case, :func:`sim.ismc.worst_case_uncertainty`).
+(a third of the draws at their worst case, :func:`sim.braking.ismc.worst_case_uncertainty`).
 """
 from __future__ import annotations
 
 import numpy as np
 
-from analysis.ledger import CheckContext, Finding, check
-from proofs.braking_parameters import ENVELOPE
-from proofs.ismc_reaching import reaching_proof, seed_premises
-from sim.braking_closed_loop import BrakingConfig, sdre_u0
-from sim.braking_functions import braking_functions
-from sim.ismc import ismc_law, reaching_margin, worst_case_uncertainty
-from sim.sdre import RiccatiFailure
+from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.proofs.braking.ismc_reaching import reaching_proof, seed_premises
+from vehicle_workbench.proofs.braking.parameters import ENVELOPE
+from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, sdre_u0
+from vehicle_workbench.sim.braking.functions import braking_functions
+from vehicle_workbench.sim.braking.ismc import ismc_law, reaching_margin, worst_case_uncertainty
+from vehicle_workbench.sim.solvers._riccati import RiccatiFailure
 
 SAMPLES = 150
 SEED = 20240

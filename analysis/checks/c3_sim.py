@@ -1,21 +1,25 @@
 """Ledger checks of the chapter-3 simulation (seed §3.3.3): C3.sim.*, C3.J, C3.J.order,
 C3.coupled, with figures like the seed's Figs. 3.2-3.9.
 
-The claims themselves are :mod:`analysis.braking_sim_claims`; here each is registered,
+The claims themselves are :mod:`analysis.braking.sim_claims`; here each is registered,
 run under the interpretation's configuration, and given its figures when a report is
 being written.
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
-from typing import Callable
 
-from analysis.braking_sim_claims import SIM_CLAIMS
-from analysis.braking_sim_figures import (controls_figure, sliding_figure, slips_figure,
-                                          states_figure)
-from analysis.braking_sim_runs import braking_run, config_for, three_runs
-from analysis.ledger import CheckContext, Finding, check
-from proofs.ismc_reaching import COUPLING
+from vehicle_workbench.analysis.braking.sim_claims import SIM_CLAIMS
+from vehicle_workbench.analysis.braking.sim_figures import (
+    controls_figure,
+    sliding_figure,
+    slips_figure,
+    states_figure,
+)
+from vehicle_workbench.analysis.braking.sim_runs import braking_run, config_for, three_runs
+from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.proofs.braking.ismc_reaching import COUPLING
 
 
 def _decoupled(config):

@@ -5,13 +5,19 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-from analysis.claims_table import CLAIMS
-from analysis.ledger import CheckContext, Finding, check
-from analysis.tolerance import agrees, deviation, half_unit
-from proofs.beta_bound import (beta_bound, beta_coefficients, gamma_ss_at, gamma_ss_expr,
-                               lt_ratio_max, steering_response)
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
-from sim.side_slip import beta_closed_form, simulate_side_slip
+from vehicle_workbench.analysis.ledger._claims import CLAIMS
+from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.analysis.ledger._tolerance import agrees, deviation, half_unit
+from vehicle_workbench.proofs.yaw.beta_bound import (
+    beta_bound,
+    beta_coefficients,
+    gamma_ss_at,
+    gamma_ss_expr,
+    lt_ratio_max,
+    steering_response,
+)
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.sim.yaw.side_slip import beta_closed_form, simulate_side_slip
 
 SPEED = 30
 

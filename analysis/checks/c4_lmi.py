@@ -4,12 +4,17 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-from analysis.claims_table import CLAIMS
-from analysis.ledger import CheckContext, Finding, check
-from analysis.lmi import peak_bound
-from proofs.beta_bound import beta_bound, beta_coefficients, gamma_ss_at, side_slip_system
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
-from sim.side_slip import simulate_constant_steering
+from vehicle_workbench.analysis.ledger._claims import CLAIMS
+from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.analysis.lmi._certificates import peak_bound
+from vehicle_workbench.proofs.yaw.beta_bound import (
+    beta_bound,
+    beta_coefficients,
+    gamma_ss_at,
+    side_slip_system,
+)
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.sim.yaw.side_slip import simulate_constant_steering
 
 SPEED = 30
 

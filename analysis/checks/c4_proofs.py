@@ -5,18 +5,24 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-from analysis.claims_table import CLAIMS
-from analysis.ledger import CheckContext, Finding, check
-from analysis.tolerance import agrees, deviation, half_unit
-from proofs.fdd_observer import residual_derivation
-from proofs.magic_formula import cornering_stiffness, peak_slip
-from proofs.rsmc_law import (all_splits, law_symbols, layer_margin, pinv_proof, rsmc_law,
-                             sliding_proof)
-from proofs.yaw_model import ENVELOPE, slip_switch_smoothness
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
-from proofs.yaw_reldeg import gain_zero_set, relative_degree
-from sim.rsmc_control import build_case, evaluate_case, seed_gains
-from sim.yaw_functions import yaw_functions
+from vehicle_workbench.analysis.ledger._claims import CLAIMS
+from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.analysis.ledger._tolerance import agrees, deviation, half_unit
+from vehicle_workbench.proofs.yaw.fdd_observer import residual_derivation
+from vehicle_workbench.proofs.yaw.magic_formula import cornering_stiffness, peak_slip
+from vehicle_workbench.proofs.yaw.model import ENVELOPE, slip_switch_smoothness
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.yaw.reldeg import gain_zero_set, relative_degree
+from vehicle_workbench.proofs.yaw.rsmc_law import (
+    all_splits,
+    law_symbols,
+    layer_margin,
+    pinv_proof,
+    rsmc_law,
+    sliding_proof,
+)
+from vehicle_workbench.sim.yaw.functions import yaw_functions
+from vehicle_workbench.sim.yaw.rsmc_control import build_case, evaluate_case, seed_gains
 
 #: size and seed of the deterministic sample behind C4.sliding's worst margin
 SAMPLE_SIZE, SAMPLE_SEED = 3000, 4
@@ -81,7 +87,7 @@ def _gain_figure(ctx: CheckContext, units: str, mz: str) -> list[str]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from proofs.yaw_model import wheel_speed
+    from vehicle_workbench.proofs.yaw.model import wheel_speed
 
     fns = yaw_functions(units, mz)
     slips = np.linspace(-0.3, 0.3, 601)

@@ -1,22 +1,22 @@
 """Ledger checks of the chapter-4 simulations: C4.sim.* (seed §4.3, Figs. 4.2-4.13).
 
-The statuses and values come from :mod:`analysis.yaw_sim_claims` (shared with the
+The statuses and values come from :mod:`analysis.yaw.sim_claims` (shared with the
 sensitivity study); this module adds the figures of the report.  C4.sim.speed also
 carries the ρ calibration and, when a report is written, the one-option-at-a-time
-sensitivity table (:mod:`analysis.yaw_sensitivity`; it integrates the other readings,
+sensitivity table (:mod:`analysis.yaw.sensitivity`; it integrates the other readings,
 about 15 s more).
 """
 from __future__ import annotations
 
-from analysis import yaw_sim_claims as claims
-from analysis import yaw_sim_figures as figs
-from analysis.ledger import CheckContext, Finding, check
-from analysis.yaw_calibration import calibration
-from analysis.yaw_sensitivity import one_at_a_time, sensitivity
-from analysis.yaw_sim_beta import linear_comparison
-from analysis.yaw_sim_runs import RunKey, run_for
-from proofs.beta_bound import beta_bound
-from sim.yaw_scenarios import MULTI_FAULT
+from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.analysis.yaw import sim_claims as claims
+from vehicle_workbench.analysis.yaw import sim_figures as figs
+from vehicle_workbench.analysis.yaw.calibration import calibration
+from vehicle_workbench.analysis.yaw.sensitivity import one_at_a_time, sensitivity
+from vehicle_workbench.analysis.yaw.sim_beta import linear_comparison
+from vehicle_workbench.analysis.yaw.sim_runs import RunKey, run_for
+from vehicle_workbench.proofs.yaw.beta_bound import beta_bound
+from vehicle_workbench.sim.yaw.scenarios import MULTI_FAULT
 
 ONE = "one_fault"
 

@@ -6,9 +6,10 @@ text, because the tolerance of "reproduced" is half a unit of the last printed d
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any, Mapping
+from typing import Any
 
 __all__ = ["Claim", "CLAIMS"]
 

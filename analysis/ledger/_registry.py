@@ -12,12 +12,13 @@ import importlib
 import pkgutil
 import time
 import traceback
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any
 
-from analysis.claims_table import CLAIMS, Claim
-from proofs.options import Interpretation
+from vehicle_workbench.analysis.ledger._claims import CLAIMS, Claim
+from vehicle_workbench.proofs.options import Interpretation
 
 __all__ = ["STATUSES", "Finding", "Result", "CheckContext", "check", "registered",
            "discover", "select", "run_claims", "LedgerError"]
@@ -115,7 +116,7 @@ _CHECKS: dict[str, CheckFn] = {}
 def check(claim_id: str) -> Callable[[CheckFn], CheckFn]:
     """Register ``fn`` as the check of ``claim_id`` (which must be in the table)."""
     if claim_id not in CLAIMS:
-        raise LedgerError(f"no claim {claim_id!r} in analysis.claims_table")
+        raise LedgerError(f"no claim {claim_id!r} in vehicle_workbench.analysis.ledger._claims")
 
     def register(fn: CheckFn) -> CheckFn:
         if claim_id in _CHECKS and _CHECKS[claim_id] is not fn:
@@ -127,7 +128,7 @@ def check(claim_id: str) -> Callable[[CheckFn], CheckFn]:
 
 def discover() -> None:
     """Import every module of :mod:`analysis.checks` (each registers its checks)."""
-    import analysis.checks as pkg
+    import vehicle_workbench.analysis.checks as pkg
 
     for info in pkgutil.iter_modules(pkg.__path__):
         importlib.import_module(f"{pkg.__name__}.{info.name}")

@@ -6,11 +6,12 @@ import math
 import shutil
 import textwrap
 from collections import Counter
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
-from analysis.ledger import STATUSES, Result
-from proofs.options import Interpretation
+from vehicle_workbench.analysis.ledger._registry import STATUSES, Result
+from vehicle_workbench.proofs.options import Interpretation
 
 __all__ = ["format_value", "table", "summary", "to_json", "write_json", "write_markdown"]
 

@@ -4,20 +4,20 @@ Verdict (``shared/spec/sdc-checker.md``): ``fail`` if identity, stabilizability,
 detectability or riccati is refuted; ``pass`` if identity, stabilizability and
 detectability are proved and riccati is ``sampled``; ``unknown`` otherwise.  Where
 A(x) or B(x) is not defined on the whole domain (a pole, ``sqrt``/``log`` of a
-possibly negative argument; :mod:`proofs.definedness`) the pair's four properties are
+possibly negative argument; :mod:`proofs.intervals._definedness`) the pair's four properties are
 ``unknown`` with that reason.  A refuted
 controllability with a proved stabilizability is reported, not a failure; the
 equilibrium property is information only.  Exit codes of the CLI: 0 pass, 1 fail,
 2 bad input, 3 unknown (:data:`EXIT_CODES`).
 
-Python API: :func:`check_sdc` takes an :class:`~analysis.sdc_model.SDCModel`, built
-from sympy objects with :func:`~analysis.sdc_model.sdc_model` or from a file with
-:func:`~analysis.sdc_loader.load_sdc`.
+Python API: :func:`check_sdc` takes an :class:`~analysis.sdc._model.SDCModel`, built
+from sympy objects with :func:`~analysis.sdc._model.sdc_model` or from a file with
+:func:`~analysis.sdc._loader.load_sdc`.
 
 Examples
 --------
 >>> import sympy as sp
->>> from analysis.sdc_model import sdc_model
+>>> from vehicle_workbench.analysis.sdc._model import sdc_model
 >>> x1, x2, u = sp.symbols("x1 x2 u", real=True)
 >>> model = sdc_model("pendulum", [x1, x2], [u], f=[x2, -sp.sin(x1)], B=[[0], [1]],
 ...                   A=[[0, 1], [-sp.sin(x1) / x1, 0]], domain={x1: (-3, 3), x2: (-5, 5)})
@@ -28,14 +28,21 @@ Examples
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
-from analysis.sdc_model import SDCModel
-from analysis.sdc_properties import (PROPERTIES, PropertyResult, controllability,
-                                     detectability, equilibrium, identity, riccati,
-                                     stabilizability)
-from proofs.definedness import undefined_conditions
+from vehicle_workbench.analysis.sdc._model import SDCModel
+from vehicle_workbench.analysis.sdc._properties import (
+    PROPERTIES,
+    PropertyResult,
+    controllability,
+    detectability,
+    equilibrium,
+    identity,
+    riccati,
+    stabilizability,
+)
+from vehicle_workbench.proofs.intervals._definedness import undefined_conditions
 
 __all__ = ["SDCReport", "check_sdc", "verdict", "EXIT_CODES"]
 
@@ -97,7 +104,7 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
     Parameters
     ----------
     model :
-        From :func:`~analysis.sdc_model.sdc_model` or :func:`~analysis.sdc_loader.load_sdc`.
+        From :func:`~analysis.sdc._model.sdc_model` or :func:`~analysis.sdc._loader.load_sdc`.
     time_limit :
         Seconds for the whole check (branch and bound and searches share it); a property
         whose budget runs out is ``unknown`` with that reason.
@@ -108,7 +115,7 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
     on_progress :
         ``(property, boxes, certified_fraction)`` during long branch-and-bound runs.
     lmi :
-        Also report the ``lmi`` evidence of :mod:`analysis.sdc_lmi` (sampled; it does
+        Also report the ``lmi`` evidence of :mod:`analysis.sdc._lmi` (sampled; it does
         not enter the verdict).
     """
     clock = _Clock(time_limit)
@@ -136,7 +143,7 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
     assert tuple(r.name for r in results) == PROPERTIES
     decided = verdict({r.name: r.status for r in results})
     if lmi:
-        from analysis.sdc_lmi import lmi_evidence
+        from vehicle_workbench.analysis.sdc._lmi import lmi_evidence
 
         results.append(lmi_evidence(model, samples=samples))
     return SDCReport(model, tuple(results), decided, time.perf_counter() - clock.start,

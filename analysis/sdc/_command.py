@@ -88,10 +88,10 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 def run(args) -> int:
     """Load, check, print, write; return the exit code."""
-    from analysis.sdc_checker import check_sdc
-    from analysis.sdc_loader import load_sdc
-    from analysis.sdc_model import SDCFileError
-    from analysis.sdc_output import text, write_json, write_markdown
+    from vehicle_workbench.analysis.sdc._checker import check_sdc
+    from vehicle_workbench.analysis.sdc._loader import load_sdc
+    from vehicle_workbench.analysis.sdc._model import SDCFileError
+    from vehicle_workbench.analysis.sdc._output import text, write_json, write_markdown
 
     try:
         model = load_sdc(args.file)

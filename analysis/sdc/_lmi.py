@@ -1,6 +1,6 @@
 r"""``workbench check-sdc --lmi``: LMI evidence at the Riccati sample (issue 8).
 
-Two semidefinite programs (:mod:`analysis.lmi`, cvxpy) on the same Sobol states as
+Two semidefinite programs (:mod:`analysis.lmi._certificates`, cvxpy) on the same Sobol states as
 the ``riccati`` property:
 
 * the **stabilizability margin** :math:`\alpha^*(A(x), B(x))` at every state (its
@@ -19,11 +19,15 @@ import time
 
 import numpy as np
 
-from analysis.lmi import common_lyapunov, convex_combination_witness, stabilizability_margin
-from analysis.sdc_model import SDCModel
-from analysis.sdc_properties import PropertyResult, _care, _fmt_state
-from proofs.mode_search import PairEvaluator
-from proofs.routh import is_hurwitz
+from vehicle_workbench.analysis.lmi._certificates import (
+    common_lyapunov,
+    convex_combination_witness,
+    stabilizability_margin,
+)
+from vehicle_workbench.analysis.sdc._model import SDCModel
+from vehicle_workbench.analysis.sdc._properties import PropertyResult, _care, _fmt_state
+from vehicle_workbench.proofs.controllability._hurwitz import is_hurwitz
+from vehicle_workbench.proofs.controllability._mode_search import PairEvaluator
 
 __all__ = ["lmi_evidence"]
 

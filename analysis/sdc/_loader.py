@@ -8,9 +8,9 @@ log sqrt atan sinc abs sign tanh``) are turned into sympy objects, node by node.
 Nothing from a file reaches ``eval``, ``exec``, ``compile``, ``sympify`` or
 ``parse_expr``.  Anything else -- attribute access, subscripts, lambdas,
 comprehensions, f-strings, keywords, starred arguments, ``__import__`` or any other
-name -- is rejected, as are exponents larger than :data:`~analysis.sdc_model.MAX_EXPONENT`,
+name -- is rejected, as are exponents larger than :data:`~analysis.sdc._model.MAX_EXPONENT`,
 numbers larger than 2**4096, deep nesting and over-long text.  Every problem is one
-:class:`~analysis.sdc_model.SDCFileError` naming the field.
+:class:`~analysis.sdc._model.SDCFileError` naming the field.
 
 Examples
 --------
@@ -21,20 +21,28 @@ Examples
 >>> parse_expression("__import__('os')", {"x": x}, "model.f[0]")
 Traceback (most recent call last):
 ...
-analysis.sdc_model.SDCFileError: model.f[0]: calls __import__, which is not one of sin cos tan exp log sqrt atan sinc abs sign tanh
+vehicle_workbench.analysis.sdc._model.SDCFileError: model.f[0]: calls __import__, which is not one of sin cos tan exp log sqrt atan sinc abs sign tanh
 """
 from __future__ import annotations
 
 import ast
 import tomllib
+from collections.abc import Mapping
 from decimal import Decimal
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import sympy as sp
 
-from analysis.sdc_model import (FUNCTIONS, MAX_BITS, MAX_EXPONENT, SDCFileError, SDCModel,
-                                sdc_model, to_rational)
+from vehicle_workbench.analysis.sdc._model import (
+    FUNCTIONS,
+    MAX_BITS,
+    MAX_EXPONENT,
+    SDCFileError,
+    SDCModel,
+    sdc_model,
+    to_rational,
+)
 
 __all__ = ["load_sdc", "loads_sdc", "parse_expression", "MAX_TEXT", "MAX_NODES", "MAX_DEPTH"]
 

@@ -7,7 +7,7 @@ factorisation is :math:`f(x) = A(x)\,x + b(x)` (``shared/spec/sdc-checker.md``).
 domain box :math:`X = \prod_i [\underline x_i, \overline x_i]` and the SDRE weights
 :math:`Q \succeq 0`, :math:`R \succ 0`.
 
-:func:`sdc_model` is the Python API (sympy objects in); :mod:`analysis.sdc_loader`
+:func:`sdc_model` is the Python API (sympy objects in); :mod:`analysis.sdc._loader`
 builds the same thing from a TOML file.  Both reject a bad model with one
 :class:`SDCFileError` naming the offending field.
 
@@ -25,10 +25,10 @@ Examples
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from decimal import Decimal
 from fractions import Fraction
-from typing import Mapping, Sequence
 
 import sympy as sp
 

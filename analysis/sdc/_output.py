@@ -18,8 +18,8 @@ import math
 from pathlib import Path
 from typing import Any
 
-from analysis.sdc_checker import SDCReport
-from analysis.sdc_properties import percent
+from vehicle_workbench.analysis.sdc._checker import SDCReport
+from vehicle_workbench.analysis.sdc._properties import percent
 
 __all__ = ["as_json", "text", "markdown", "write_json", "write_markdown"]
 

@@ -1,6 +1,6 @@
 r"""The six properties of ``workbench check-sdc`` (``shared/spec/sdc-checker.md``).
 
-Each function takes an :class:`~analysis.sdc_model.SDCModel` and returns a
+Each function takes an :class:`~analysis.sdc._model.SDCModel` and returns a
 :class:`PropertyResult` whose status is computed, never typed in:
 
 ``identity``
@@ -11,7 +11,7 @@ Each function takes an :class:`~analysis.sdc_model.SDCModel` and returns a
     the origin is an equilibrium, :math:`f(0) = 0`, and :math:`A(0) = Df(0)`.
 ``controllability``
     :math:`\operatorname{rank}[B, AB, \dots, A^{n-1}B] = n` on the domain
-    (:func:`proofs.rank_certificate.certify_controllable`: minors, their factors'
+    (:func:`proofs.controllability._rank_certificate.certify_controllable`: minors, their factors'
     signs by arb branch and bound, a covering for m > 1, refutation at a state).
 ``stabilizability``
     PBH: every eigenvalue with :math:`\operatorname{Re}\lambda \ge 0` controllable.
@@ -28,17 +28,29 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 import sympy as sp
 
-from analysis.sdc_model import SDCModel
-from proofs.mode_search import PairEvaluator, find_uncontrollable_mode
-from proofs.pbh import DPS, MatrixAtPoint, exact_stabilizability, uncontrollable_modes
-from proofs.rank_certificate import RankCertificate, certify_controllable
-from proofs.removable import is_identically_zero, regularize
+from vehicle_workbench.analysis.sdc._model import SDCModel
+from vehicle_workbench.proofs.controllability._mode_search import (
+    PairEvaluator,
+    find_uncontrollable_mode,
+)
+from vehicle_workbench.proofs.controllability._pbh import (
+    DPS,
+    MatrixAtPoint,
+    exact_stabilizability,
+    uncontrollable_modes,
+)
+from vehicle_workbench.proofs.controllability._rank_certificate import (
+    RankCertificate,
+    certify_controllable,
+)
+from vehicle_workbench.proofs.intervals._removable import is_identically_zero, regularize
 
 __all__ = ["PropertyResult", "STATUSES", "PROPERTIES", "identity", "equilibrium",
            "controllability", "stabilizability", "detectability", "riccati", "percent"]

@@ -5,7 +5,7 @@ Two questions, answered separately:
 1. **What the disturbance bound alone justifies.**  Assumption 4.1 asks
    :math:`|G_F\Delta u_F + d_{\rm eff}| \le \rho`.  Without faults,
    :math:`d_{\rm eff} = d + (\partial F_\gamma/\partial\gamma)D` (d enters through γ̇,
-   :mod:`proofs.yaw_disturbance`), so
+   :mod:`proofs.yaw.disturbance`), so
    :math:`\rho_d = (1 + 0.5 + 0.1) + \max_t|\partial F_\gamma/\partial\gamma|\cdot\sup|D|`
    suffices (the triangle bound; the certified :math:`\sup|d|` is smaller), with the
    yaw-damping gain taken along the simulated RSMC run (sampled).  The lumped Δ the run
@@ -27,10 +27,10 @@ from functools import cache
 
 import numpy as np
 
-from analysis.claims_table import CLAIMS
-from analysis.yaw_sim_runs import RunKey, closed_loop_run
-from proofs.yaw_disturbance import disturbance_proof
-from sim.yaw_run import ClosedLoopRun
+from vehicle_workbench.analysis.ledger._claims import CLAIMS
+from vehicle_workbench.analysis.yaw.sim_runs import RunKey, closed_loop_run
+from vehicle_workbench.proofs.yaw.disturbance import disturbance_proof
+from vehicle_workbench.sim.yaw.run import ClosedLoopRun
 
 __all__ = ["DisturbanceRho", "disturbance_rho", "detection_windows", "CalibrationRow",
            "Calibration", "calibration", "ledger_grid", "RHO_MAX"]

@@ -2,14 +2,14 @@
 
 A *reading* is a set of yaw option settings applied to an interpretation; the table
 gives the status of every C4.sim.* claim under each (the statuses are those of
-:mod:`analysis.yaw_sim_claims`, in brief mode: the convergence runs and the ρ study do
+:mod:`analysis.yaw.sim_claims`, in brief mode: the convergence runs and the ρ study do
 not change a status).  :func:`one_at_a_time` switches one option at a time away from
 the given interpretation (the report's table); :func:`factorial` is the full
 tyre_units × mz_form × ρ grid (the notebook's).
 
 Examples
 --------
->>> from proofs.options import default_interpretation
+>>> from vehicle_workbench.proofs.options import default_interpretation
 >>> [label for label, _ in one_at_a_time(default_interpretation())]
 ['as set', 'tyre_units=ratio_radian', 'mz_form=printed', 'rho=2']
 """
@@ -18,8 +18,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from itertools import product
 
-from analysis.yaw_sim_claims import CLAIM_FUNCTIONS
-from proofs.options import OPTIONS, Interpretation
+from vehicle_workbench.analysis.yaw.sim_claims import CLAIM_FUNCTIONS
+from vehicle_workbench.proofs.options import OPTIONS, Interpretation
 
 __all__ = ["Reading", "one_at_a_time", "factorial", "SensitivityRow", "sensitivity",
            "ALTERNATIVE_RHO", "format_table"]

@@ -1,7 +1,7 @@
 r"""The simulated side slip against the linear (4.26) and its assumptions (C4.sim.beta_within).
 
 The bound 0.3678 rests on (4.26) at V ≡ 30, :math:`\dot\beta = a_\beta\beta + a_\gamma\gamma_d
-+ a_\delta\delta` (coefficients of :func:`proofs.beta_bound.beta_coefficients`, option
++ a_\delta\delta` (coefficients of :func:`proofs.yaw.beta_bound.beta_coefficients`, option
 ``yaw.beta_coeffs``), which the seed obtains assuming γ ≈ γd, |V̇| ≈ 0, |β| ≪ 1,
 lt γd/V ≪ 1 and equal tyre forces on both sides.  Here (4.26) is driven by the
 *simulated* γd(t) and δ(t) (exact discretisation for piecewise-linear inputs on the
@@ -20,14 +20,14 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
-from proofs.beta_bound import beta_coefficients
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
-from sim.yaw_run import ClosedLoopRun
+from vehicle_workbench.proofs.yaw.beta_bound import beta_coefficients
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.sim.yaw.run import ClosedLoopRun
 
 __all__ = ["drive_linear", "LinearComparison", "linear_comparison", "AssumptionCheck",
            "ASSUMPTIONS", "check_assumptions", "SPEED"]

@@ -1,12 +1,12 @@
 r"""The C4.sim.* claims computed from the closed-loop runs (statuses, values, details).
 
 Each function takes an :class:`proofs.options.Interpretation` and returns a
-:class:`analysis.ledger.Finding` without figures (the checks in
+:class:`analysis.ledger._registry.Finding` without figures (the checks in
 :mod:`analysis.checks.c4_sim` add them), so the sensitivity study can ask for the
 status of every claim under any reading; ``brief=True`` leaves out what only the
 detail needs (C4.sim.speed's convergence runs and ρ study, the SMC comparison runs of
 C4.sim.multi_fault), never anything the status depends on.  Printed numbers are compared with
-:func:`analysis.tolerance.agrees`; qualitative claims with the explicit criteria below,
+:func:`analysis.ledger._tolerance.agrees`; qualitative claims with the explicit criteria below,
 fixed before looking at any run:
 
 * "σ returns to the layer" (RSMC): |σ| > ε somewhere after the fault, and |σ| ≤ ε on a
@@ -24,20 +24,20 @@ import math
 
 import numpy as np
 
-from analysis.claims_table import CLAIMS
-from analysis.ledger import Finding
-from analysis.tolerance import agrees, deviation, half_unit
-from analysis.yaw_calibration import calibration, disturbance_rho
-from analysis.yaw_sim_beta import check_assumptions, linear_comparison
-from analysis.yaw_sim_runs import REFINEMENT, RunKey, run_for
-from proofs.beta_bound import beta_bound
-from proofs.fdd_observer import alarm_delay
-from proofs.options import Interpretation
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
-from sim.rsmc_control import seed_gains
-from sim.yaw_closed_loop import ALARM_THRESHOLD
-from sim.yaw_run import ClosedLoopRun
-from sim.yaw_scenarios import MULTI_FAULT, SCENARIOS
+from vehicle_workbench.analysis.ledger._claims import CLAIMS
+from vehicle_workbench.analysis.ledger._registry import Finding
+from vehicle_workbench.analysis.ledger._tolerance import agrees, deviation, half_unit
+from vehicle_workbench.analysis.yaw.calibration import calibration, disturbance_rho
+from vehicle_workbench.analysis.yaw.sim_beta import check_assumptions, linear_comparison
+from vehicle_workbench.analysis.yaw.sim_runs import REFINEMENT, RunKey, run_for
+from vehicle_workbench.proofs.options import Interpretation
+from vehicle_workbench.proofs.yaw.beta_bound import beta_bound
+from vehicle_workbench.proofs.yaw.fdd_observer import alarm_delay
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.sim.yaw.closed_loop import ALARM_THRESHOLD
+from vehicle_workbench.sim.yaw.rsmc_control import seed_gains
+from vehicle_workbench.sim.yaw.run import ClosedLoopRun
+from vehicle_workbench.sim.yaw.scenarios import MULTI_FAULT, SCENARIOS
 
 __all__ = ["METHOD", "beta_within", "detect", "speed", "sigma", "residual",
            "controls_after_5", "multi_fault", "CLAIM_FUNCTIONS", "LAYER_SHARE_SMC",
@@ -83,11 +83,11 @@ def beta_within(interp: Interpretation, brief: bool = False) -> Finding:
               f"{lin.max_abs_difference:.4f} rad (t = {lin.t_max_difference:.3f} s, "
               f"{100 * lin.max_abs_difference / max(peak, 1e-12):.0f}% of the simulated peak): "
               f"the approximation the bound rests on is poor. Assumptions of (4.26) along the "
-              f"run (t >= 1; thresholds fixed in analysis.yaw_sim_beta): {assumptions}; equal "
+              f"run (t >= 1; thresholds fixed in vehicle_workbench.analysis.yaw.sim_beta): {assumptions}; equal "
               f"side forces not evaluated.{_stopped(run)}" + _rho_note(interp))
     return Finding({"max_abs_beta_RSMC": peak, "bound": bound.value},
                    "reproduced" if inside else "differs",
-                   METHOD + " against the certified bound of proofs.beta_bound (rigorous)",
+                   METHOD + " against the certified bound of vehicle_workbench.proofs.yaw.beta_bound (rigorous)",
                    detail)
 
 
@@ -119,7 +119,7 @@ def detect(interp: Interpretation, brief: bool = False) -> Finding:
               f"a delay of {1e3 * delay:.3f} ms after the outage; false alarms: "
               f"{false or 'none'}. T{fault.wheel} was commanded {T_cmd:.2f} N m at the onset; a "
               f"constant command of that size would alarm after "
-              f"{1e3 * constant:.3f} ms (proofs.fdd_observer.alarm_delay); the law "
+              f"{1e3 * constant:.3f} ms (vehicle_workbench.proofs.yaw.fdd_observer.alarm_delay); the law "
               f"{'lowers' if delay > constant else 'raises'} the commands as sigma leaves the "
               f"layer, and the simulated delay "
               f"equals that of a constant {_equivalent_torque(delay):.1f} N m, the seed's "
@@ -210,7 +210,7 @@ def residual(interp: Interpretation, brief: bool = False) -> Finding:
     detail = (f"RSMC switches at {t_switch:.6f} s; after it r{wheel} falls from {peak:.4f} to "
               f"{end:.3e} at t = {R.t[-1]:g} s ({100 * abs(end) / peak:.3f}% of its peak; "
               f"criterion <= {100 * RESIDUAL_SHARE:g}%): {'holds' if holds else 'fails'}. Mean "
-              f"decay rate {rate:.4f} 1/s, the observer gain a = {a:g} (proofs.fdd_observer: "
+              f"decay rate {rate:.4f} 1/s, the observer gain a = {a:g} (vehicle_workbench.proofs.yaw.fdd_observer: "
               f"r' = (T_cmd - T_act)/J_w - a r, and T_cmd = T_act = 0 once T{wheel} is no longer "
               f"commanded). The SMC keeps commanding T{wheel}: its r{wheel}(10) = "
               f"{S.signals[f'r_{wheel}'][-1]:.3f}.{_stopped(R)}" + _rho_note(interp))

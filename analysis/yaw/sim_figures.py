@@ -1,14 +1,14 @@
 """Figures of the chapter-4 simulations, in the layout of the seed's Figs. 4.2-4.5.
 
 Each function returns a matplotlib figure (Agg backend); the checks save them into the
-report with :meth:`analysis.ledger.CheckContext.save_figure`, the notebook shows them.
+report with :meth:`analysis.ledger._registry.CheckContext.save_figure`, the notebook shows them.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from sim.rsmc_control import seed_gains
-from sim.yaw_run import ClosedLoopRun
+from vehicle_workbench.sim.yaw.rsmc_control import seed_gains
+from vehicle_workbench.sim.yaw.run import ClosedLoopRun
 
 __all__ = ["fig_4_2", "fig_4_3", "fig_4_4_residuals", "fig_4_4_torques", "fig_4_5",
            "fig_beta_linear", "fig_multi_fault", "fig_calibration", "fig_sensitivity"]
@@ -138,7 +138,7 @@ def fig_multi_fault(runs: dict[str, tuple[ClosedLoopRun, ClosedLoopRun | None]])
 
 def fig_calibration(study):
     """V(10 s) of both schemes and the alarm time against ρ, printed values dashed."""
-    from analysis.claims_table import CLAIMS
+    from vehicle_workbench.analysis.ledger._claims import CLAIMS
 
     printed = CLAIMS["C4.sim.speed"].printed
     rho = [r.rho for r in study.rows]

@@ -5,7 +5,7 @@ process integrates each (scenario, scheme, tyre_units, mz_form, rho) once.
 
 Examples
 --------
->>> from proofs.options import default_interpretation
+>>> from vehicle_workbench.proofs.options import default_interpretation
 >>> key = RunKey.of(default_interpretation(), "one_fault", "RSMC")
 >>> key.rho, key.tyre_units
 (7.0, 'percent_degree')
@@ -15,10 +15,10 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from functools import cache
 
-from proofs.options import Interpretation
-from sim.yaw_closed_loop import ClosedLoopConfig, simulate
-from sim.yaw_run import ClosedLoopRun
-from sim.yaw_scenarios import SCENARIOS
+from vehicle_workbench.proofs.options import Interpretation
+from vehicle_workbench.sim.yaw.closed_loop import ClosedLoopConfig, simulate
+from vehicle_workbench.sim.yaw.run import ClosedLoopRun
+from vehicle_workbench.sim.yaw.scenarios import SCENARIOS
 
 __all__ = ["RunKey", "closed_loop_run", "run_for", "REFINEMENT"]
 
@@ -37,11 +37,11 @@ class RunKey:
     rho: float
 
     @classmethod
-    def of(cls, interpretation: Interpretation, scenario: str, scheme: str) -> "RunKey":
+    def of(cls, interpretation: Interpretation, scenario: str, scheme: str) -> RunKey:
         yaw = interpretation["yaw"]
         return cls(scenario, scheme, yaw["tyre_units"], yaw["mz_form"], float(yaw["rho"]))
 
-    def with_rho(self, rho: float) -> "RunKey":
+    def with_rho(self, rho: float) -> RunKey:
         return replace(self, rho=float(rho))
 
     def config(self, refine: float = 1.0, record: bool = True) -> ClosedLoopConfig:

@@ -2,14 +2,14 @@ r"""Where the force slopes of the SDC factorisation vanish (the premise of Assum
 
 The seed calls :math:`E_1, E_2, E_3` "three nonzero scalars".  Per unit load the chord
 slope is :math:`D(\lambda, V) = [\mu(\lambda, V) - \mu(\lambda^*, V)]/(\lambda - \lambda^*)`
-(:func:`proofs.friction.chord_slope`), so :math:`E_\alpha = F_{z\alpha}D(\lambda_\alpha,
+(:func:`proofs.braking.friction.chord_slope`), so :math:`E_\alpha = F_{z\alpha}D(\lambda_\alpha,
 V_x)` vanishes wherever :math:`\mu(\lambda) = \mu(\lambda^*)` for a
 :math:`\lambda \neq \lambda^*`, i.e. on the far side of the peak of the friction curve,
 and at :math:`\lambda = \lambda^*` itself when the peak *is* :math:`\lambda^*`.  The peak
 is :math:`\ln(c_1c_2/c_3)/c_2 \approx 0.1700`, not :math:`\lambda^* = 0.15`; under
 ``lambda_v`` it moves with speed and crosses :math:`\lambda^*` at
 :math:`V_c = g'(\lambda^*)/(c_4 g(\lambda^*)) \approx 13.72` m/s
-(:func:`proofs.friction.v_critical`).
+(:func:`proofs.braking.friction.v_critical`).
 
 What is proved here, by interval arithmetic (arb):
 
@@ -41,11 +41,15 @@ import numpy as np
 import sympy as sp
 from scipy.optimize import brentq
 
-from proofs.braking_model import state_symbols
-from proofs.braking_parameters import ENVELOPE, braking_parameters, braking_symbols
-from proofs.branch_and_bound import SignCertificate, certify_sign
-from proofs.friction import NUMPY_FUNCTIONS, force_slope, v_critical
-from proofs.rigorous import ArbFunction, bounds, interval
+from vehicle_workbench.proofs.braking.friction import NUMPY_FUNCTIONS, force_slope, v_critical
+from vehicle_workbench.proofs.braking.model import state_symbols
+from vehicle_workbench.proofs.braking.parameters import (
+    ENVELOPE,
+    braking_parameters,
+    braking_symbols,
+)
+from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, bounds, interval
+from vehicle_workbench.proofs.intervals._sign import SignCertificate, certify_sign
 
 __all__ = ["slip_symbol", "slope_function", "RootEnclosure", "enclose_root", "ZeroSet",
            "zero_set", "REFERENCE_SPEEDS"]
@@ -139,7 +143,7 @@ def enclose_root(friction: str, speed, sdc_force: str = "chord", dps: int = 50
 
     A float root finder (Brent) locates the sign change; interval Newton then proves a
     unique root in a small ball around it, refined at ``dps`` digits; the slope is
-    proved nonzero on the rest of [0, 1] by :func:`proofs.branch_and_bound.certify_sign`.
+    proved nonzero on the rest of [0, 1] by :func:`proofs.intervals._sign.certify_sign`.
     Returns ``None`` when the slope has no sign change on [0, 1].
     """
     slip = slip_symbol()

@@ -35,10 +35,14 @@ from functools import cache
 
 import sympy as sp
 
-from proofs.braking_model import IdentityProof, braking_model, sdc_identity
-from proofs.braking_parameters import braking_parameters, braking_symbols, seed_weights
-from proofs.rigorous import ArbFunction
-from proofs.symbolic_cache import disk_cache
+from vehicle_workbench.proofs.braking.model import IdentityProof, braking_model, sdc_identity
+from vehicle_workbench.proofs.braking.parameters import (
+    braking_parameters,
+    braking_symbols,
+    seed_weights,
+)
+from vehicle_workbench.proofs.intervals._enclosure import ArbFunction
+from vehicle_workbench.proofs.symbolic_cache import disk_cache
 
 __all__ = ["MStructure", "m_structure", "Delta0Construction", "delta0_construction",
            "seed_bracket_delta0", "m12_determinants", "UncontrollableFamily",
@@ -118,7 +122,7 @@ def seed_bracket_delta0(friction_velocity: str = "lambda_v",
 
     The factor printed as "(1 + RJ2w w)" is garbled; it is read as :math:`1 + R_w^2/J_w`
     (dimensionally odd: :math:`R_w^2/J_w` is in 1/kg).  The comparisons made with it
-    (:func:`proofs.braking_envelope` and the ledger) do not depend on that factor.
+    (:func:`proofs.braking.envelope` and the ledger) do not depend on that factor.
     """
     model = braking_model(friction_velocity, sdc_force)
     s = braking_symbols()
@@ -197,7 +201,7 @@ def uncontrollable_families(friction_velocity: str, sdc_force: str
     :math:`A_{12}` (a basis of the null space) is tested: :math:`w^TA_{11} = s\,w^T` is
     solved for :math:`(s, V_x, \gamma)`; solutions with :math:`V_x \le 0` are dropped,
     and one already found for fewer vanishing slopes is not repeated.  Whether a slope
-    can vanish at all is :mod:`proofs.chord_slope`'s business: these are conditional
+    can vanish at all is :mod:`proofs.braking.chord_slope`'s business: these are conditional
     families.
     """
     model = braking_model(friction_velocity, sdc_force)
@@ -283,7 +287,7 @@ class Chapter3Symbolic:
     stabilizability: StabilizabilityStructure
 
 
-@disk_cache("proofs.braking_model", "proofs.friction", "proofs.braking_parameters")
+@disk_cache("vehicle_workbench.proofs.braking.model", "vehicle_workbench.proofs.braking.friction", "vehicle_workbench.proofs.braking.parameters")
 def chapter3_symbolic(friction_velocity: str = "lambda_v", sdc_force: str = "chord"
                       ) -> Chapter3Symbolic:
     """The chapter-3 symbolic pipeline: (3.4), M, det(M12), δ = 0, minors, PBH families.

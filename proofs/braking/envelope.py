@@ -6,11 +6,11 @@ Envelope (issue 3): :math:`V_x \in [0.5, 35]` m/s, :math:`\delta \in [-0.2, 0.2]
 name them).
 
 **Proof.** (A1, G1) is controllable wherever one of the four block-triangular
-M-constructions has :math:`\det M_{12} \ne 0` (:func:`proofs.braking_controllability.
+M-constructions has :math:`\det M_{12} \ne 0` (:func:`proofs.braking.controllability.
 m12_determinants`).  Each determinant factors into a nonzero constant, a power of
 :math:`V_x`, slopes :math:`E_\alpha = F_{z\alpha}D(\lambda_\alpha, V_x)` and
 :math:`\sin\delta` or :math:`\cos\delta`; every factor is proved nonzero by branch and
-bound over its own low-dimensional box (:func:`proofs.branch_and_bound.certify_sign`):
+bound over its own low-dimensional box (:func:`proofs.intervals._sign.certify_sign`):
 :math:`D` over :math:`(\lambda, V_x)` (one certificate serves all three wheels: the
 wheels differ by the constant :math:`F_{z\alpha} > 0`), :math:`\cos\delta` and
 :math:`\mathrm{sinc}\,\delta` over δ (so :math:`\sin\delta = \delta\,\mathrm{sinc}\,\delta`
@@ -21,9 +21,9 @@ proved share of slip ratios at speed :math:`V` (piecewise constant on the proved
 the seed's M alone certifies :math:`\int p^3`, the four together
 :math:`\int [p^3 + 3p^2(1-p)]` (any two nonzero slopes suffice).
 
-**Counterexamples.** Where the slopes vanish, :func:`proofs.braking_controllability.
+**Counterexamples.** Where the slopes vanish, :func:`proofs.braking.controllability.
 uncontrollable_families` gives the PBH families; each is instantiated at concrete
-states with the slope zeros enclosed by interval Newton (:mod:`proofs.chord_slope`), and
+states with the slope zeros enclosed by interval Newton (:mod:`proofs.braking.chord_slope`), and
 replayed at 50 digits: :math:`|w^T[A_1 - sI, G_1]|` at the state is reported.
 
 Examples
@@ -43,14 +43,27 @@ from functools import cache
 import flint
 import sympy as sp
 
-from proofs.braking_controllability import chapter3_symbolic, uncontrollable_families
-from proofs.braking_model import WHEELS, braking_model
-from proofs.braking_parameters import ENVELOPE, braking_parameters, braking_symbols
-from proofs.branch_and_bound import SignCertificate, certify_sign
-from proofs.chord_slope import (RootEnclosure, ZeroSet, enclose_root, slope_function,
-                                zero_set, slip_symbol)
-from proofs.friction import v_critical
-from proofs.rigorous import ArbFunction, bounds
+from vehicle_workbench.proofs.braking.chord_slope import (
+    RootEnclosure,
+    ZeroSet,
+    enclose_root,
+    slip_symbol,
+    slope_function,
+    zero_set,
+)
+from vehicle_workbench.proofs.braking.controllability import (
+    chapter3_symbolic,
+    uncontrollable_families,
+)
+from vehicle_workbench.proofs.braking.friction import v_critical
+from vehicle_workbench.proofs.braking.model import WHEELS, braking_model
+from vehicle_workbench.proofs.braking.parameters import (
+    ENVELOPE,
+    braking_parameters,
+    braking_symbols,
+)
+from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, bounds
+from vehicle_workbench.proofs.intervals._sign import SignCertificate, certify_sign
 
 __all__ = ["FactorCertificate", "Counterexample", "EnvelopeCertificate",
            "envelope_certificate", "certify_on_envelope", "replay_counterexample",

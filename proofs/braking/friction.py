@@ -50,7 +50,7 @@ import mpmath
 import numpy as np
 import sympy as sp
 
-from proofs.braking_parameters import braking_symbols
+from vehicle_workbench.proofs.braking.parameters import braking_symbols
 
 __all__ = ["Friction", "SdcForce", "exp_moment", "NUMPY_FUNCTIONS", "mu", "g_curve",
            "chord_slope", "secant_slope", "force_slope", "slope_identity_residual", "zero_test",
@@ -153,7 +153,7 @@ class exp_moment(sp.Function):
         return sp.Float._new(val._mpf_, prec)
 
     def _arb_compile(self, compile_, index):
-        """The rigorous rule of :mod:`proofs.rigorous`: enclose φ_n over the argument's ball."""
+        """The rigorous rule of :mod:`proofs.intervals._enclosure`: enclose φ_n over the argument's ball."""
         args = [compile_(a, index) for a in self.args]
         return lambda xs: _arb_exp_moment(*(a(xs) for a in args))
 

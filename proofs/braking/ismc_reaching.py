@@ -47,14 +47,14 @@ True
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
 from types import MappingProxyType
-from typing import Mapping
 
 import sympy as sp
 
-from proofs.braking_model import braking_model
+from vehicle_workbench.proofs.braking.model import braking_model
 
 __all__ = ["ismc_symbols", "ismc_parameters", "seed_uncertainty", "sliding_D", "sliding_Ds",
            "gain_expr", "ReachingProof", "reaching_proof", "Premises", "seed_premises",

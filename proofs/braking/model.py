@@ -27,7 +27,7 @@ E_\alpha e_{4+\alpha}`, with ``sdc_force``
 - ``secant``: :math:`E_\alpha = S_\alpha = F_{z\alpha}\mu(\lambda_\alpha)/\lambda_\alpha`,
   :math:`F^0_\alpha = S_\alpha\lambda^*`
 
-(:mod:`proofs.friction`; both are entire in the state).  Every force is a *linear form*
+(:mod:`proofs.braking.friction`; both are entire in the state).  Every force is a *linear form*
 ``row · e1 + bias``; the product :math:`V_y\gamma` goes to the :math:`V_y` column
 (coefficient γ), :math:`-V_x\gamma` to the γ column (coefficient :math:`-V_x`),
 :math:`F_{y}` by its linear dependence on :math:`V_y, \gamma, \delta`, the
@@ -37,7 +37,7 @@ E_\alpha e_{4+\alpha}`, with ``sdc_force``
 ":math:`a_{i3} = 1 - e_i - \lambda^*`").  The abstract symbols ``E1, E2, E3`` stand for
 the slope of either factorisation, so the structural proofs hold for both.
 
-:func:`sdc_identity` proves :math:`A_1e_1 + b \equiv f_1`; :mod:`proofs.braking_controllability`
+:func:`sdc_identity` proves :math:`A_1e_1 + b \equiv f_1`; :mod:`proofs.braking.controllability`
 works on M.
 
 Examples
@@ -50,15 +50,15 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
 from types import MappingProxyType
-from typing import Mapping
 
 import sympy as sp
 
-from proofs.braking_parameters import braking_parameters, braking_symbols
-from proofs.friction import force_slope, mu, zero_test
+from vehicle_workbench.proofs.braking.friction import force_slope, mu, zero_test
+from vehicle_workbench.proofs.braking.parameters import braking_parameters, braking_symbols
 
 __all__ = ["WHEELS", "BrakingModel", "IdentityProof", "state_symbols", "input_symbols",
            "braking_model", "augment", "sdc_identity"]
@@ -149,16 +149,16 @@ class _Form:
         self.row = sp.Matrix(row).reshape(1, 7)
         self.bias = sp.sympify(bias)
 
-    def __add__(self, other: "_Form") -> "_Form":
+    def __add__(self, other: _Form) -> _Form:
         return _Form(self.row + other.row, self.bias + other.bias)
 
-    def __sub__(self, other: "_Form") -> "_Form":
+    def __sub__(self, other: _Form) -> _Form:
         return _Form(self.row - other.row, self.bias - other.bias)
 
-    def __rmul__(self, c) -> "_Form":
+    def __rmul__(self, c) -> _Form:
         return _Form(c * self.row, c * self.bias)
 
-    def __mul__(self, c) -> "_Form":
+    def __mul__(self, c) -> _Form:
         return _Form(c * self.row, c * self.bias)
 
 
@@ -260,7 +260,7 @@ class IdentityProof:
     ``structural``: :math:`A_1e_1 + b - f_1` with every force replaced by its split
     :math:`F^0_\alpha + E_\alpha e_{4+\alpha}` (abstract symbols), after ``cancel``.
     ``force``: the scalar identities :math:`F^0_\alpha + E_\alpha e_{4+\alpha} =
-    \mu(\lambda_\alpha)F_{z\alpha}` of the factorisation (:mod:`proofs.friction`).
+    \mu(\lambda_\alpha)F_{z\alpha}` of the factorisation (:mod:`proofs.braking.friction`).
     ``augmented``: :math:`A[e_1; e_8] - [f_1; -k_1e_8]` for option ``bias = augment``.
     All three are zero exactly when the identity is proved.
     """
@@ -306,7 +306,7 @@ def sdc_identity(friction_velocity: str = "lambda_v", sdc_force: str = "chord"
 
 def _force_residual(model: BrakingModel, a: int) -> sp.Expr:
     r"""Residual of :math:`F^0_\alpha + E_\alpha e_\alpha = \mu(\lambda_\alpha)F_{z\alpha}`
-    (divided by the load, which must cancel), reduced by :func:`proofs.friction.zero_test`."""
+    (divided by the load, which must cancel), reduced by :func:`proofs.braking.friction.zero_test`."""
     Fz = braking_symbols()[f"F_z{WHEELS[a]}"]
     lhs = model.explicit(model.F0[a] + model.E[a] * model.states[4 + a])
     per_load = sp.expand((lhs - model.force_values[model.F_x[a]]) / Fz)

@@ -27,8 +27,8 @@ from functools import cache
 
 import sympy as sp
 
-from proofs.braking_model import braking_model
-from proofs.braking_parameters import braking_parameters, braking_symbols
+from vehicle_workbench.proofs.braking.model import braking_model
+from vehicle_workbench.proofs.braking.parameters import braking_parameters, braking_symbols
 
 __all__ = ["CharacteristicSpeed", "characteristic_speed"]
 

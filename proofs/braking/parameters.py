@@ -16,9 +16,9 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from functools import cache
 from types import MappingProxyType
-from typing import Mapping
 
 import sympy as sp
 

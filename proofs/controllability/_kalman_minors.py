@@ -4,7 +4,7 @@ Transcendental atoms of :math:`A(x), B(x)` (``sin δ``, ``exp``, a removable quo
 as a chord slope, ...) become symbols, so every Kalman column is a vector of rational
 functions computed in a polynomial fraction field (``DomainMatrix``); a chosen set of
 ``n`` columns gives a determinant that is factored there and mapped back.  The factors
-are what :mod:`proofs.rank_certificate` proves nonzero by branch and bound.
+are what :mod:`proofs.controllability._rank_certificate` proves nonzero by branch and bound.
 
 Examples
 --------
@@ -17,14 +17,14 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 import sympy as sp
 from sympy.polys.matrices import DomainMatrix
 
-from proofs.mode_search import PairEvaluator, float_kalman_gap
+from vehicle_workbench.proofs.controllability._mode_search import PairEvaluator, float_kalman_gap
 
 __all__ = ["Minor", "KalmanMinors", "subsets_at"]
 
@@ -57,7 +57,7 @@ def _short(expr: sp.Expr, width: int = 120) -> str:
 
 
 class KalmanMinors(PairEvaluator):
-    """The pair on its box (:class:`~proofs.mode_search.PairEvaluator`), plus its Kalman
+    """The pair on its box (:class:`~proofs.controllability._mode_search.PairEvaluator`), plus its Kalman
     columns computed exactly, lazily, and the minors of any ``n`` of them."""
 
     def __init__(self, A, B, symbols, domain):

@@ -4,7 +4,7 @@ For m > 1 inputs no single minor need be nonzero everywhere (the braking chord
 factorisation's minors each contain two of the three slopes).  :func:`cover` splits
 the box; a piece is proved when *some* minor has all its factors proved nonzero on it
 by arb enclosures (natural extension ∩ mean-value form,
-:class:`proofs.branch_and_bound.Enclosure`, each factor on its own variables, memoised
+:class:`proofs.intervals._sign.Enclosure`, each factor on its own variables, memoised
 per projection of the piece).  Pieces are split along the state with the largest
 :math:`|\partial f/\partial x_i|\,w_i` of the failing factors of the minor nearest to
 being proved there.
@@ -12,7 +12,7 @@ being proved there.
 Examples
 --------
 >>> import sympy as sp
->>> from proofs.kalman_minors import KalmanMinors
+>>> from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors
 >>> x1, x2 = sp.symbols("x1 x2", real=True)
 >>> problem = KalmanMinors(sp.Matrix([[0, 0], [1, 0]]),
 ...                        sp.Matrix([[sp.cos(x1), sp.sin(x1)], [0, 0]]), (x1, x2),
@@ -29,14 +29,14 @@ from __future__ import annotations
 import heapq
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 import sympy as sp
 
-from proofs.branch_and_bound import Box, Enclosure
-from proofs.kalman_minors import KalmanMinors, Minor, subsets_at
+from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors, Minor, subsets_at
+from vehicle_workbench.proofs.intervals._sign import Box, Enclosure
 
 __all__ = ["Budget", "FactorEnclosure", "Cover", "cover"]
 
@@ -70,7 +70,7 @@ class FactorEnclosure:
         self._smear: dict = {}
         self.constant = None
         if not own:
-            from proofs.rigorous import ArbFunction, bounds
+            from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, bounds
             self.constant = bounds(ArbFunction(factor, ())([]))
 
     def bounds(self, box: Box) -> tuple[float, float]:

@@ -14,8 +14,8 @@ state:
    exactly and the rest solved again;
 3. Gauss-Newton at 60 digits (minimum-norm steps: the solutions form a manifold) refines
    the state until the residual is below 1e-45;
-4. the 50-digit Kalman gap (:func:`proofs.pbh.kalman_gap`) must be below
-   :data:`proofs.pbh.RANK_TOL`, and the PBH gap of the mode is reported.
+4. the 50-digit Kalman gap (:func:`proofs.controllability._pbh.kalman_gap`) must be below
+   :data:`proofs.controllability._pbh.RANK_TOL`, and the PBH gap of the mode is reported.
 
 This is a numerical confirmation at a 50-digit state, not an interval proof (rank
 deficiency is a closed condition; no enclosure can prove it).  The float search
@@ -36,15 +36,22 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Callable, Sequence
 
 import mpmath
 import numpy as np
 import sympy as sp
 
-from proofs.pbh import DPS, RANK_TOL, MatrixAtPoint, Scaling, kalman_gap, uncontrollable_modes
-from proofs.removable import regularize
+from vehicle_workbench.proofs.controllability._pbh import (
+    DPS,
+    RANK_TOL,
+    MatrixAtPoint,
+    Scaling,
+    kalman_gap,
+    uncontrollable_modes,
+)
+from vehicle_workbench.proofs.intervals._removable import regularize
 
 __all__ = ["PairEvaluator", "UncontrollableMode", "find_uncontrollable_mode",
            "float_matrix_function", "float_kalman_gap"]
@@ -75,7 +82,7 @@ def _scaled(A: np.ndarray, B: np.ndarray, scaling: Scaling):
 
 
 def float_kalman(A: np.ndarray, B: np.ndarray, scaling: Scaling) -> np.ndarray:
-    """The scaled Kalman matrix of :func:`proofs.pbh.scaled_krylov`, in floats."""
+    """The scaled Kalman matrix of :func:`proofs.controllability._pbh.scaled_krylov`, in floats."""
     Ah, Bh = _scaled(A, B, scaling)
     cols = [Bh]
     for _ in range(A.shape[0] - 1):

@@ -7,7 +7,7 @@ with :math:`\operatorname{Re}\lambda \ge 0` is controllable, i.e.
 :math:`\operatorname{rank}[A - \lambda I,\ B] = n` (PBH test).
 
 Everything here evaluates the matrices with arb at ``dps`` digits
-(:class:`MatrixAtPoint`, through :mod:`proofs.rigorous`, so removable quotients are
+(:class:`MatrixAtPoint`, through :mod:`proofs.intervals._enclosure`, so removable quotients are
 fine) and decides ranks with singular values of *scaled* matrices in mpmath: the rank
 of :math:`K` is unchanged by :math:`D^{-1} K`, by scaling each input column and by
 :math:`A \to A/\rho`, which keeps the Krylov columns of one size (:class:`Scaling`:
@@ -30,16 +30,16 @@ True
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Sequence
 
 import flint
 import mpmath
 import sympy as sp
 
-from proofs.removable import regularize
-from proofs.rigorous import ArbFunction
+from vehicle_workbench.proofs.intervals._enclosure import ArbFunction
+from vehicle_workbench.proofs.intervals._removable import regularize
 
 __all__ = ["RANK_TOL", "MatrixAtPoint", "Scaling", "exact", "to_mpf", "kalman_gap",
            "scaled_krylov",
@@ -80,7 +80,7 @@ class MatrixAtPoint:
 
     Calling it on a point returns an ``mpmath.matrix`` of midpoints, or ``None`` when
     an entry is not finite there (a pole of the model).  Removable quotients are
-    handled (:func:`proofs.removable.regularize` is applied to every entry).
+    handled (:func:`proofs.intervals._removable.regularize` is applied to every entry).
     """
 
     def __init__(self, M: sp.MatrixBase, symbols: Sequence[sp.Symbol]):
@@ -117,7 +117,7 @@ class Scaling:
     r"""Fixed scales for rank tests on one box: :math:`\hat A = D^{-1}AD/\rho`,
     :math:`\hat B = D^{-1}B\,\mathrm{diag}(1/\beta_j)`.
 
-    They are constants of the *box* (:class:`proofs.mode_search.PairEvaluator` takes
+    They are constants of the *box* (:class:`proofs.controllability._mode_search.PairEvaluator` takes
     them from sample states), never of the state tested: normalising a column of B by
     its own norm at a state where it vanishes would turn rounding noise into a unit
     vector and hide the rank deficiency.
@@ -128,7 +128,7 @@ class Scaling:
     rate: float
 
     @staticmethod
-    def unit(n: int, m: int) -> "Scaling":
+    def unit(n: int, m: int) -> Scaling:
         return Scaling((1.0,) * n, (1.0,) * m, 1.0)
 
 

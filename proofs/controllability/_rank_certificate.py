@@ -9,7 +9,7 @@ three steps.
    exactly -- transcendental atoms (``sin δ``, a chord slope ...) become symbols, so the
    determinant is a rational function computed in a polynomial domain -- and factored.
    A minor is nonzero where every factor is; each factor's sign is proved over the box
-   of *its own* variables by :func:`proofs.branch_and_bound.certify_sign` (arb branch and
+   of *its own* variables by :func:`proofs.intervals._sign.certify_sign` (arb branch and
    bound).  One minor with every factor of constant sign proves the property on all of X.
 2. **Covering** (m > 1).  Otherwise X is split until each piece has *some* minor whose
    factors are all proved nonzero on it (new minors are chosen at hard pieces by a
@@ -18,10 +18,10 @@ three steps.
 3. **Refutation.**  For m = 1 the determinant is the only minor: a certified sign
    change of a numerator factor (intermediate value theorem, both signs proved with
    arb) is a rank-deficient state.  For m > 1 rank deficiency means a mode of A whose
-   left eigenvector is orthogonal to B (PBH); :func:`proofs.mode_search.find_uncontrollable_mode`
+   left eigenvector is orthogonal to B (PBH); :func:`proofs.controllability._mode_search.find_uncontrollable_mode`
    solves those equations from the undecided pieces, refines the state to 60 digits and
-   confirms the rank deficiency at 50 digits (:func:`proofs.pbh.kalman_gap` below
-   :data:`proofs.pbh.RANK_TOL`).
+   confirms the rank deficiency at 50 digits (:func:`proofs.controllability._pbh.kalman_gap` below
+   :data:`proofs.controllability._pbh.RANK_TOL`).
 
 A state that is neither proved nor refuted stays *unknown*.
 
@@ -42,18 +42,22 @@ from __future__ import annotations
 import itertools
 import math
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
 
 import flint
 import numpy as np
 import sympy as sp
 
-from proofs.branch_and_bound import Box, certify_sign
-from proofs.kalman_minors import KalmanMinors, Minor, subsets_at
-from proofs.minor_cover import Budget, FactorEnclosure, cover
-from proofs.mode_search import find_uncontrollable_mode, float_kalman_gap, float_matrix_function
-from proofs.pbh import exact_rank, kalman_gap
+from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors, Minor, subsets_at
+from vehicle_workbench.proofs.controllability._minor_cover import Budget, FactorEnclosure, cover
+from vehicle_workbench.proofs.controllability._mode_search import (
+    find_uncontrollable_mode,
+    float_kalman_gap,
+    float_matrix_function,
+)
+from vehicle_workbench.proofs.controllability._pbh import exact_rank, kalman_gap
+from vehicle_workbench.proofs.intervals._sign import Box, certify_sign
 
 __all__ = ["Minor", "RankCounterexample", "RankCertificate", "certify_controllable"]
 
@@ -107,7 +111,7 @@ def certify_controllable(A: sp.MatrixBase, B: sp.MatrixBase, symbols: Sequence[s
     ----------
     A, B :
         ``n x n`` and ``n x m`` sympy matrices in ``symbols`` (functions as in
-        :mod:`proofs.rigorous`; removable quotients are regularised here).
+        :mod:`proofs.intervals._enclosure`; removable quotients are regularised here).
     domain :
         ``[(low, high), ...]`` per symbol.
     max_boxes, time_limit :
@@ -285,8 +289,8 @@ def _refine_bracket(factor: sp.Expr, symbols, bracket, dps: int = 60) -> list | 
     """Bisect the segment between two states where ``factor`` has certified opposite
     signs, in arb at ``dps`` digits, down to a ``dps``-digit state (the zero the
     intermediate value theorem puts there lies within 10**-dps of it)."""
-    from proofs.pbh import exact
-    from proofs.rigorous import ArbFunction
+    from vehicle_workbench.proofs.controllability._pbh import exact
+    from vehicle_workbench.proofs.intervals._enclosure import ArbFunction
 
     names = [str(s) for s in symbols]
     with flint.ctx.workdps(dps + 10):

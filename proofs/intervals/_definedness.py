@@ -2,10 +2,10 @@ r"""Is a matrix of expressions real and finite on the whole box?  (Poles, sqrt, 
 
 An SDC matrix can fail to be defined at states of its domain: a denominator that
 vanishes (a true pole, not a removable quotient -- those are regularised first by
-:func:`proofs.removable.regularize`), ``sqrt`` or a fractional power of a negative
+:func:`proofs.intervals._removable.regularize`), ``sqrt`` or a fractional power of a negative
 number, ``log`` of a non-positive one, ``tan`` where the cosine vanishes.  For each
 such condition :func:`undefined_conditions` proves the needed sign over the box of the
-condition's own variables with :func:`proofs.branch_and_bound.certify_sign`; what it
+condition's own variables with :func:`proofs.intervals._sign.certify_sign`; what it
 cannot prove is returned, with a certified zero of the condition when one is found.
 
 Examples
@@ -19,13 +19,13 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import sympy as sp
 
-from proofs.branch_and_bound import certify_sign
-from proofs.removable import RemovableQuotient, regularize
+from vehicle_workbench.proofs.intervals._removable import RemovableQuotient, regularize
+from vehicle_workbench.proofs.intervals._sign import certify_sign
 
 __all__ = ["Condition", "undefined_conditions"]
 

@@ -23,8 +23,8 @@ True
 """
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
 
 import flint
 import sympy as sp
@@ -206,8 +206,8 @@ class ArbFunction:
         A real sympy expression built from + - * / ** and sin cos tan exp log atan
         tanh sinc Abs sign, and any expression class with a method
         ``_arb_compile(compile_, index)`` returning a closure ``balls -> ball`` that
-        encloses its range (the one extension protocol: :class:`proofs.friction.exp_moment`,
-        :class:`proofs.removable.RemovableQuotient`).
+        encloses its range (the one extension protocol: :class:`proofs.braking.friction.exp_moment`,
+        :class:`proofs.intervals._removable.RemovableQuotient`).
     symbols :
         The argument order.
 

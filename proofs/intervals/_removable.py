@@ -28,7 +28,7 @@ too.  :func:`regularize` finds these quotients in a user's expression.
 Examples
 --------
 >>> import sympy as sp
->>> from proofs.rigorous import ArbFunction, interval, bounds
+>>> from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, interval, bounds
 >>> x = sp.Symbol("x", real=True)
 >>> q = regularize(sp.sin(x) / x)
 >>> q
@@ -148,8 +148,8 @@ class RemovableQuotient(sp.Function):
                 f"else ({printer._print(taylor)}))")
 
     def _arb_compile(self, compile_, index):
-        """The rigorous rule :mod:`proofs.rigorous` uses (Taylor form, see the module)."""
-        from proofs.rigorous import hull, interval
+        """The rigorous rule :mod:`proofs.intervals._enclosure` uses (Taylor form, see the module)."""
+        from vehicle_workbench.proofs.intervals._enclosure import hull, interval
 
         N, s, r, k = self.args
         if s not in index:

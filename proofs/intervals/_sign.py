@@ -30,14 +30,14 @@ from __future__ import annotations
 import heapq
 import math
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Callable, Sequence
 
 import flint
 import sympy as sp
 
-from proofs.rigorous import ArbFunction, bounds, interval
+from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, bounds, interval
 
 __all__ = ["Box", "Zero", "SignCertificate", "Enclosure", "certify_sign"]
 
@@ -58,7 +58,7 @@ class Box:
     def midpoint(self) -> tuple[float, ...]:
         return tuple((lo + hi) / 2 for lo, hi in zip(self.lows, self.highs))
 
-    def split(self, scale: Sequence[float]) -> tuple["Box", "Box"]:
+    def split(self, scale: Sequence[float]) -> tuple[Box, Box]:
         """Halve along the dimension widest relative to ``scale``."""
         k = max(range(len(self.lows)),
                 key=lambda i: (self.highs[i] - self.lows[i]) / scale[i] if scale[i] else 0)
@@ -159,7 +159,7 @@ class _Enclosure:
         return lo, hi
 
 
-#: Public name of the enclosure (``proofs.rank_certificate`` evaluates factors with it).
+#: Public name of the enclosure (``proofs.controllability._rank_certificate`` evaluates factors with it).
 Enclosure = _Enclosure
 
 
@@ -236,7 +236,7 @@ def certify_sign(expr: sp.Expr, symbols: Sequence[sp.Symbol],
     Parameters
     ----------
     expr :
-        Real sympy expression in ``symbols`` (functions as in :mod:`proofs.rigorous`).
+        Real sympy expression in ``symbols`` (functions as in :mod:`proofs.intervals._enclosure`).
     domain :
         ``[(low, high), ...]``, one per symbol (a degenerate ``low == high`` is allowed).
     max_boxes, time_limit :

@@ -26,7 +26,7 @@ tyres :math:`f_{yi} = C\,\alpha_i` and the slip angles (4.7), linearised at
 It then solves the cascade of the reference filter (4.8),
 :math:`\tau\dot\gamma_d = \gamma_{ss}\delta - \gamma_d`, and (4.26) in closed form for
 the piecewise steering signal, proves the closed form by substitution, and encloses the
-maximum of :math:`|\beta|` with interval branch and bound (:mod:`proofs.rigorous`).
+maximum of :math:`|\beta|` with interval branch and bound (:mod:`proofs.intervals._enclosure`).
 
 Examples
 --------
@@ -41,8 +41,13 @@ from typing import Literal
 
 import sympy as sp
 
-from proofs.rigorous import ArbFunction, MaxEnclosure, bounds, enclose_max_1d
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.intervals._enclosure import (
+    ArbFunction,
+    MaxEnclosure,
+    bounds,
+    enclose_max_1d,
+)
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 
 __all__ = [
     "time_speed_symbols",
@@ -145,7 +150,7 @@ def side_slip_system(which: Coefficients = "printed", speed=30
               B = \begin{pmatrix} a_\delta \\ \gamma_{ss}/\tau \end{pmatrix}
 
     (4.26) with γ ≈ γd, and the reference filter (4.8).  The simulator integrates this
-    very pair (:mod:`sim.side_slip`).
+    very pair (:mod:`sim.yaw.side_slip`).
     """
     p = yaw_parameters()
     coeffs = beta_coefficients(which, speed)

@@ -8,7 +8,7 @@ equation gets the zero-mean integral
           \qquad \dot D = d,\quad \frac{1}{P}\int_0^P D\,dt = 0,\quad P = \frac{2\pi}{10},
 
 so that :math:`\ddot\gamma = \phi + Gu + d + (\partial F_\gamma/\partial\gamma)D` along the
-model (:attr:`proofs.yaw_reldeg.RelativeDegree.yaw_damping`).  Assumption 4.1 without
+model (:attr:`proofs.yaw.reldeg.RelativeDegree.yaw_damping`).  Assumption 4.1 without
 faults therefore asks :math:`\rho \ge \sup|d + (\partial F_\gamma/\partial\gamma)D|`,
 which is at most :math:`\sup|d| + \sup|\partial F_\gamma/\partial\gamma|\,\sup|D|`.
 This module proves :math:`\dot D = d` and the zero mean, and encloses
@@ -30,7 +30,7 @@ from functools import cache
 
 import sympy as sp
 
-from proofs.rigorous import ArbFunction, enclose_max_1d
+from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, enclose_max_1d
 
 __all__ = ["DISTURBANCE_TERMS", "time_symbol", "disturbance", "disturbance_integral",
            "DisturbanceProof", "disturbance_proof"]

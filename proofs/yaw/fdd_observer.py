@@ -29,14 +29,14 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
 from types import MappingProxyType
-from typing import Mapping
 
 import sympy as sp
 
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 
 __all__ = ["ResidualDerivation", "residual_derivation", "alarm_delay"]
 

@@ -30,8 +30,8 @@ from typing import Literal
 
 import sympy as sp
 
-from proofs.rigorous import ArbFunction, bounds, interval
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, bounds, interval
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 
 __all__ = [
     "TyreUnits",
@@ -101,7 +101,7 @@ class TyreCurves:
 
     ``fx``, ``fy`` are the forces (4.4), (4.5); ``fx_slope``, ``fy_slope`` their
     derivatives with respect to λ and α (chain rule through the unit scale included).
-    Parameters are symbols; substitute :func:`proofs.yaw_parameters.yaw_parameters`.
+    Parameters are symbols; substitute :func:`proofs.yaw.parameters.yaw_parameters`.
     """
 
     tyre_units: str

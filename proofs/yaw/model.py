@@ -21,7 +21,7 @@ slip angles (4.7) as printed.  The yaw moment follows the option ``mz_form``:
 The tyre forces are kept *abstract* (sympy functions ``f_x``, ``f_y`` whose derivatives
 are the functions ``f_x'``, ``f_y'``) so that differentiating along the dynamics stays
 small; :meth:`YawModel.concrete` substitutes the Magic Formula of
-:mod:`proofs.magic_formula` (and, by default, the seed's parameter values).
+:mod:`proofs.yaw.magic_formula` (and, by default, the seed's parameter values).
 
 The slip ratio is the ``Piecewise`` of its braking branch (:math:`V \ge R_w\omega`,
 :math:`\lambda = 1 - R_w\omega/V`) and driving branch (:math:`\lambda = V/(R_w\omega) - 1`);
@@ -38,15 +38,21 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
 from types import MappingProxyType
-from typing import Literal, Mapping
+from typing import Literal
 
 import sympy as sp
 
-from proofs.magic_formula import TyreCurves, TyreUnits, numeric_tyre_curves, tyre_curves
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.yaw.magic_formula import (
+    TyreCurves,
+    TyreUnits,
+    numeric_tyre_curves,
+    tyre_curves,
+)
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 
 __all__ = [
     "MzForm",

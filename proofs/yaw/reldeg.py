@@ -1,7 +1,7 @@
 r"""Relative degree of y = γ (4.10): γ̈ = φ(x) + G(x)u + d, derived by machine.
 
 Differentiating :math:`\dot\gamma = F_\gamma(x, \delta)` along the dynamics of
-:mod:`proofs.yaw_model`, with δ, δ̇ known signals,
+:mod:`proofs.yaw.model`, with δ, δ̇ known signals,
 
 .. math:: \ddot\gamma = \sum_k \frac{\partial F_\gamma}{\partial x_k}\dot x_k
           + \frac{\partial F_\gamma}{\partial\delta}\dot\delta ,
@@ -23,7 +23,7 @@ with the lever :math:`\partial M_{zi}/\partial f_{xi} = l_{xi}\cos\delta_i - l_{
 
 **Where G vanishes.**  The lever is bounded away from 0 for |δ| ≤ 0.05 and ∂λ/∂ω < 0, so
 :math:`g_i = 0 \iff f_x'(\lambda_i) = 0 \iff |\lambda_i| = \lambda^*`, the peak slip of
-:func:`proofs.magic_formula.peak_slip`; G(x) = 0 iff every wheel is at peak slip.
+:func:`proofs.yaw.magic_formula.peak_slip`; G(x) = 0 iff every wheel is at peak slip.
 
 Examples
 --------
@@ -33,17 +33,22 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
 from types import MappingProxyType
-from typing import Mapping
 
 import sympy as sp
 
-from proofs.magic_formula import PeakSlip, TyreUnits, peak_slip
-from proofs.rigorous import ArbFunction, bounds, high_precision_value, interval
-from proofs.yaw_model import ENVELOPE, MzForm, YawModel, wheel_speed, yaw_model
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.intervals._enclosure import (
+    ArbFunction,
+    bounds,
+    high_precision_value,
+    interval,
+)
+from vehicle_workbench.proofs.yaw.magic_formula import PeakSlip, TyreUnits, peak_slip
+from vehicle_workbench.proofs.yaw.model import ENVELOPE, MzForm, YawModel, wheel_speed, yaw_model
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 
 __all__ = ["RelativeDegree", "relative_degree", "rational_state", "evaluate_exact",
            "GainZeroSet", "gain_zero_set", "REFERENCE_STATE"]
@@ -102,7 +107,7 @@ def evaluate_exact(expr: sp.Expr, point: Mapping[sp.Symbol, object], dps: int = 
     """Rigorous bounds of a concrete expression at an exact point.
 
     ``Piecewise`` conditions are decided exactly on the rational point first, then the
-    remaining expression is enclosed with arb (:func:`proofs.rigorous.high_precision_value`).
+    remaining expression is enclosed with arb (:func:`proofs.intervals._enclosure.high_precision_value`).
     """
     resolved = expr.subs(rational_state(point))
     if resolved.has(sp.Piecewise):
@@ -144,7 +149,7 @@ def relative_degree(tyre_units: TyreUnits = "percent_degree",
 
 @dataclass(frozen=True)
 class GainZeroSet:
-    r"""Where :math:`g_i` and G vanish, inside the envelope :data:`proofs.yaw_model.ENVELOPE`.
+    r"""Where :math:`g_i` and G vanish, inside the envelope :data:`proofs.yaw.model.ENVELOPE`.
 
     Attributes
     ----------

@@ -35,15 +35,15 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
 from itertools import combinations
 from types import MappingProxyType
-from typing import Mapping
 
 import sympy as sp
 
-from proofs.yaw_parameters import yaw_symbols
+from vehicle_workbench.proofs.yaw.parameters import yaw_symbols
 
 __all__ = ["sat", "law_symbols", "all_splits", "RsmcLaw", "rsmc_law", "pinv_proof",
            "SlidingProof", "sliding_proof", "layer_margin"]

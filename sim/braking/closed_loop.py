@@ -10,16 +10,16 @@ Controller, at every tick :math:`t_k = kh` (h = 1 ms), from the measured state:
   :math:`u_0 = -R^{-1}G_1^TPe_1 - (G_1[3{:}7,:])^{-1}b[3{:}7]`; ``augment``:
   :math:`A = [[A_1, b/e_8], [0, -k_1]]`, :math:`B = [G_1; 0]`, :math:`e_8 = e^{-k_1t}`,
   :math:`Q_{aug} = \mathrm{blkdiag}(Q, 0)`, :math:`u_0 = -R^{-1}B^TP[e_1; e_8]`; P from
-  the warm-started Newton–Kleinman solver of :mod:`sim.sdre` (verified, fallbacks counted);
-* SDRE+ISMC adds :math:`u_1` of :mod:`sim.ismc`, with
+  the warm-started Newton–Kleinman solver of :mod:`sim.solvers._riccati` (verified, fallbacks counted);
+* SDRE+ISMC adds :math:`u_1` of :mod:`sim.braking.ismc`, with
   :math:`\sigma_k = D_s[e_1(t_k) - e_1(0) - z(t_k)]`, :math:`\dot z = f_1(e_1) + G_1(e_1)u_0`
   integrated with the plant (the integral of (3.12));
 * the control is held on :math:`[t_k, t_k + h)` and the plant (with z and the state cost)
   integrated inside the hold by Dormand–Prince 5(4) with error control
-  (:mod:`sim.dopri5`; ``rtol``, steps at most ``max_step``).
+  (:mod:`sim.solvers._dopri5`; ``rtol``, steps at most ``max_step``).
 
 A run ends at ``t_end`` (3 s), when :math:`V_x < ` ``v_stop`` (0.5 m/s: the model is
-singular at :math:`V_x = 0`), or with a recorded failure (:class:`sim.braking_run.Stop`).
+singular at :math:`V_x = 0`), or with a recorded failure (:class:`sim.braking.run.Stop`).
 
 Examples
 --------
@@ -36,14 +36,18 @@ from functools import cache
 
 import numpy as np
 
-from proofs.braking_parameters import (braking_parameters, braking_symbols, initial_state,
-                                       seed_weights)
-from proofs.options import Interpretation
-from sim.braking_loop_functions import loop_functions
-from sim.braking_run import BLOW_UP, BrakingRun, Stop
-from sim.dopri5 import Counter, IntegrationFailure, hold
-from sim.ismc import disturbance_spec, ismc_law, seed_delta_G
-from sim.sdre import NewtonKleinmanCare, RiccatiFailure, full_care
+from vehicle_workbench.proofs.braking.parameters import (
+    braking_parameters,
+    braking_symbols,
+    initial_state,
+    seed_weights,
+)
+from vehicle_workbench.proofs.options import Interpretation
+from vehicle_workbench.sim.braking.ismc import disturbance_spec, ismc_law, seed_delta_G
+from vehicle_workbench.sim.braking.loop_functions import loop_functions
+from vehicle_workbench.sim.braking.run import BLOW_UP, BrakingRun, Stop
+from vehicle_workbench.sim.solvers._dopri5 import Counter, IntegrationFailure, hold
+from vehicle_workbench.sim.solvers._riccati import NewtonKleinmanCare, RiccatiFailure, full_care
 
 __all__ = ["CASES", "BrakingConfig", "simulate", "sdc_pair", "sdre_law", "sdre_u0", "x0",
            "weights"]
@@ -77,14 +81,14 @@ class BrakingConfig:
     e1_0: tuple[float, ...] | None = None
 
     @classmethod
-    def from_interpretation(cls, interp: Interpretation, **setup) -> "BrakingConfig":
+    def from_interpretation(cls, interp: Interpretation, **setup) -> BrakingConfig:
         """The options of ``interp['braking']`` plus any set-up fields."""
         b = interp["braking"]
         return cls(friction_velocity=b["friction_velocity"], sdc_force=b["sdc_force"],
                    bias=b["bias"], ds_coupling=float(b["ds_coupling"]), eps=float(b["eps"]),
                    **setup)
 
-    def with_(self, **changes) -> "BrakingConfig":
+    def with_(self, **changes) -> BrakingConfig:
         return replace(self, **changes)
 
 

@@ -1,11 +1,11 @@
-r"""Numeric chapter-3 model: f1, G1, A1, b generated from :mod:`proofs.braking_model`.
+r"""Numeric chapter-3 model: f1, G1, A1, b generated from :mod:`proofs.braking.model`.
 
 Every function here is ``sympy.lambdify(..., cse=True)`` of the very matrices the
 proofs check (the SDC identity, M, det(M12)), with the removable singularities of the
-slopes evaluated through :class:`proofs.friction.exp_moment` (``scipy.special.exprel``),
+slopes evaluated through :class:`proofs.braking.friction.exp_moment` (``scipy.special.exprel``),
 so :math:`A_1(e_1)` is finite at :math:`e_\alpha = 0` and :math:`\lambda_\alpha = 0`.
 The normal loads are expressed through :math:`m, g, l_1, l_2`, so a parameter vector
-holds only the seed's printed parameters (:data:`proofs.braking_parameters.SEED_VALUES`).
+holds only the seed's printed parameters (:data:`proofs.braking.parameters.SEED_VALUES`).
 
 Argument order follows python-control: ``rhs(t, x, u, params)``; the others take
 ``(x, params)``; ``params=None`` means the seed's values.
@@ -19,16 +19,21 @@ True
 """
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from functools import cache
-from typing import Callable, Mapping
 
 import numpy as np
 import sympy as sp
 
-from proofs.braking_model import braking_model
-from proofs.braking_parameters import DERIVED, SEED_VALUES, braking_parameters, braking_symbols
-from proofs.friction import NUMPY_FUNCTIONS
+from vehicle_workbench.proofs.braking.friction import NUMPY_FUNCTIONS
+from vehicle_workbench.proofs.braking.model import braking_model
+from vehicle_workbench.proofs.braking.parameters import (
+    DERIVED,
+    SEED_VALUES,
+    braking_parameters,
+    braking_symbols,
+)
 
 __all__ = ["BrakingFunctions", "braking_functions", "PARAMETER_NAMES", "seed_parameters"]
 
@@ -124,7 +129,7 @@ class BrakingFunctions:
 @cache
 def braking_functions(friction_velocity: str = "lambda_v", sdc_force: str = "chord"
                       ) -> BrakingFunctions:
-    """Generate the numeric functions of :func:`proofs.braking_model.braking_model`."""
+    """Generate the numeric functions of :func:`proofs.braking.model.braking_model`."""
     model = braking_model(friction_velocity, sdc_force)
     syms = braking_symbols()
     loads = {syms[n]: sp.sympify(f, locals=dict(syms)) for n, (f, _) in DERIVED.items()}

@@ -1,7 +1,7 @@
 r"""Numeric ISMC of §3.2 (3.12): the sliding matrix, the gain ρ, u1 with the boundary layer.
 
-Everything is generated from :mod:`proofs.ismc_reaching` (the matrix :math:`D_s(c)`, the
-gain formula) and :mod:`sim.braking_functions` (:math:`f_1, G_1`):
+Everything is generated from :mod:`proofs.braking.ismc_reaching` (the matrix :math:`D_s(c)`, the
+gain formula) and :mod:`sim.braking.functions` (:math:`f_1, G_1`):
 
 .. math::
     w = (D_sG_1)^T\sigma, \qquad
@@ -32,8 +32,13 @@ from functools import cache
 import numpy as np
 import sympy as sp
 
-from proofs.ismc_reaching import (gain_expr, ismc_parameters, ismc_symbols, seed_uncertainty,
-                                  sliding_Ds)
+from vehicle_workbench.proofs.braking.ismc_reaching import (
+    gain_expr,
+    ismc_parameters,
+    ismc_symbols,
+    seed_uncertainty,
+    sliding_Ds,
+)
 
 __all__ = ["IsmcLaw", "ismc_law", "seed_delta_G", "disturbance_spec", "disturbance",
            "sigma_dot", "reaching_margin", "worst_case_uncertainty"]
@@ -128,7 +133,7 @@ def reaching_margin(fn, x, sigma, u0, delta_G, d, law: IsmcLaw, rho: float | Non
 
 def worst_case_uncertainty(w, u0, G1s, law: IsmcLaw) -> tuple[np.ndarray, np.ndarray]:
     r"""ΔG and d at the edge of the premises that maximise :math:`\sigma^T\dot\sigma` for
-    this w (module docstring of :mod:`proofs.ismc_reaching`):
+    this w (module docstring of :mod:`proofs.braking.ismc_reaching`):
     :math:`\Delta G = -\kappa\hat w\hat w^T` (:math:`\|\Delta G\| = \kappa`,
     :math:`w^T(I + \Delta G)w = (1 - \kappa)\|w\|^2`; it also maximises
     :math:`w^T\Delta Gu_0` when :math:`u_0 \parallel -w`) and d on the δ/slip rows with

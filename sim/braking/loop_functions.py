@@ -2,9 +2,9 @@ r"""Fused scalar generated functions for the braking closed loop (one call per e
 
 The simulator evaluates the plant at every Dormand–Prince stage and the SDC pair once
 per controller tick, always at one state.  Separate numpy calls of
-:mod:`sim.braking_functions` would repeat the common subexpressions (the friction curve)
+:mod:`sim.braking.functions` would repeat the common subexpressions (the friction curve)
 and pay numpy's per-scalar overhead.  Here the same sympy matrices of
-:func:`proofs.braking_model.braking_model` are lambdified *together* with ``cse=True``
+:func:`proofs.braking.model.braking_model` are lambdified *together* with ``cse=True``
 into plain ``math`` code on Python floats (:math:`\phi_0(x) = \mathrm{expm1}(x)/x`,
 the only ``exp_moment`` the model uses, in scalar form):
 
@@ -13,7 +13,7 @@ the only ``exp_moment`` the model uses, in scalar form):
   C3.M21 prove: :math:`G_1[3{:}7, :] = \mathrm{diag}(g)`, zero elsewhere);
 - ``pair(x, p)`` = :math:`[\mathrm{vec}\,A_1(e_1);\ b(e_1);\ g]`.
 
-``tests/test_braking_sim.py`` checks both against :mod:`sim.braking_functions` and sympy.
+``tests/test_braking_sim.py`` checks both against :mod:`sim.braking.functions` and sympy.
 Scalar ``math`` raises instead of returning inf/NaN (``OverflowError``,
 ``ZeroDivisionError``, ``ValueError``): the simulator records that as a non-finite stop.
 
@@ -29,19 +29,18 @@ True
 """
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
-from typing import Callable
-
-import math
 
 import numpy as np
 import sympy as sp
 
-from proofs.braking_model import braking_model
-from proofs.braking_parameters import DERIVED, braking_symbols
-from proofs.friction import exp_moment
-from sim.braking_functions import PARAMETER_NAMES, braking_functions
+from vehicle_workbench.proofs.braking.friction import exp_moment
+from vehicle_workbench.proofs.braking.model import braking_model
+from vehicle_workbench.proofs.braking.parameters import DERIVED, braking_symbols
+from vehicle_workbench.sim.braking.functions import PARAMETER_NAMES, braking_functions
 
 __all__ = ["LoopFunctions", "loop_functions", "G1_ENTRIES", "MATH_FUNCTIONS"]
 
@@ -91,7 +90,7 @@ class LoopFunctions:
 def loop_functions(friction_velocity: str = "lambda_v", sdc_force: str = "chord"
                    ) -> LoopFunctions:
     """Generate the fused functions (from the same expressions as
-    :func:`sim.braking_functions.braking_functions`)."""
+    :func:`sim.braking.functions.braking_functions`)."""
     model = braking_model(friction_velocity, sdc_force)
     syms = braking_symbols()
     loads = {syms[n]: sp.sympify(f, locals=dict(syms)) for n, (f, _) in DERIVED.items()}

@@ -16,13 +16,14 @@ False
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
-from sim.sdre import CareStats
+from vehicle_workbench.sim.solvers._riccati import CareStats
 
 __all__ = ["Stop", "BrakingRun", "BLOW_UP", "STATE_NAMES", "INPUT_NAMES"]
 
@@ -63,7 +64,7 @@ class BrakingRun:
     ----------
     case, config :
         ``SDRE0`` / ``SDRE1`` / ``SDRE+ISMC`` and the
-        :class:`sim.braking_closed_loop.BrakingConfig`.
+        :class:`sim.braking.closed_loop.BrakingConfig`.
     t, x :
         Tick times (N,) and the state e1 at each tick (N, 7).
     u, u_actual, u0, u1 :

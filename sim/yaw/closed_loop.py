@@ -1,17 +1,17 @@
 r"""The chapter-4 closed loop: 7-DOF vehicle, reference filter, SMC or RSMC, observer, alarms.
 
 State :math:`z = [V, \beta, \gamma, \omega_{1..4}, \gamma_d, \zeta_{1..4}]` (12): the model
-of :mod:`proofs.yaw_model`, the filter (4.8) and the observer (4.27).  At every instant
+of :mod:`proofs.yaw.model`, the filter (4.8) and the observer (4.27).  At every instant
 
 * :math:`e = \gamma - \gamma_d`, :math:`\dot e = \dot\gamma - \dot\gamma_d`,
   :math:`\sigma = \dot e + k_2e` (4.21)-(4.22), with the measured γ̇ (it contains the
   disturbance integral D: all states are measured, §4.2.3);
-* the law (4.24) with sat(σ/ε) (:func:`sim.rsmc_control.rsmc_control`) commands the
+* the law (4.24) with sat(σ/ε) (:func:`sim.yaw.rsmc_control.rsmc_control`) commands the
   healthy set H; before any alarm H = {1, 2, 3, 4} for both schemes; the SMC keeps it;
   the RSMC moves a wheel to F at its alarm, stops commanding it (T_cmd = 0) and uses
   the diagnosis :math:`\hat u_F = T_{F,cmd} - aJ_wr_F` (§4.2.3);
-* the actuators deliver :math:`T_{act} = \kappa T_{cmd}` (:mod:`sim.yaw_faults`); the
-  vehicle gets :math:`T_{act}` and γ̇ + D(t) (:func:`sim.yaw_functions.YawFunctions.dynamics`);
+* the actuators deliver :math:`T_{act} = \kappa T_{cmd}` (:mod:`sim.yaw.faults`); the
+  vehicle gets :math:`T_{act}` and γ̇ + D(t) (:func:`sim.yaw.functions.YawFunctions.dynamics`);
 * the observer uses the commanded torque,
   :math:`\dot\zeta_i = (R_wf_{xi} - T_{i,cmd})/J_w + a(\omega_i - \zeta_i)`, where
   :math:`R_wf_{xi}/J_w = \dot\omega_i + T_{i,act}/J_w` is (4.2) itself; :math:`r = \omega - \zeta`.
@@ -27,7 +27,7 @@ its value at the start), when no healthy actuator is left, or when the integrato
 
 Examples
 --------
->>> from sim.yaw_faults import Fault
+>>> from vehicle_workbench.sim.yaw.faults import Fault
 >>> run = simulate((Fault(4, 2.5),), ClosedLoopConfig(scheme="RSMC", t_end=3.0))
 >>> run.stop.kind, sorted(run.alarms)
 ('completed', [4])
@@ -35,20 +35,20 @@ Examples
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from typing import Sequence
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
-from proofs.yaw_reldeg import REFERENCE_STATE
-from sim.rsmc_control import rsmc_control, seed_gains
-from sim.yaw_faults import Fault, fault_gains, fault_times, validate_faults
-from sim.yaw_functions import yaw_functions
-from sim.yaw_loop_functions import loop_functions
-from sim.yaw_reference import reference_signals
-from sim.yaw_run import SIGNALS, ClosedLoopRun, Stop
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.yaw.reldeg import REFERENCE_STATE
+from vehicle_workbench.sim.yaw.faults import Fault, fault_gains, fault_times, validate_faults
+from vehicle_workbench.sim.yaw.functions import yaw_functions
+from vehicle_workbench.sim.yaw.loop_functions import loop_functions
+from vehicle_workbench.sim.yaw.reference import reference_signals
+from vehicle_workbench.sim.yaw.rsmc_control import rsmc_control, seed_gains
+from vehicle_workbench.sim.yaw.run import SIGNALS, ClosedLoopRun, Stop
 
 __all__ = ["ClosedLoopConfig", "simulate", "initial_state", "singular_threshold", "V_MIN",
            "G_H_MIN_RATIO",
@@ -90,7 +90,7 @@ class ClosedLoopConfig:
         if self.scheme not in SCHEMES:
             raise ValueError(f"scheme must be one of {SCHEMES}, got {self.scheme!r}")
 
-    def refined(self, factor: float = 100.0) -> "ClosedLoopConfig":
+    def refined(self, factor: float = 100.0) -> ClosedLoopConfig:
         """The same run with both tolerances divided by ``factor`` (convergence checks)."""
         return replace(self, rtol=self.rtol / factor, atol=self.atol / factor)
 
@@ -231,7 +231,7 @@ def simulate(faults: Sequence[Fault], config: ClosedLoopConfig = ClosedLoopConfi
              z0: Sequence[float] | None = None) -> ClosedLoopRun:
     """Integrate the closed loop from z0 (default :func:`initial_state`) to ``t_end``.
 
-    Returns a :class:`sim.yaw_run.ClosedLoopRun` with the states and every signal on the
+    Returns a :class:`sim.yaw.run.ClosedLoopRun` with the states and every signal on the
     recording grid, the alarm times and why the run stopped.
     """
     faults = validate_faults(faults)

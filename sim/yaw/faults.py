@@ -21,8 +21,8 @@ Examples
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 __all__ = ["Fault", "actual_torques", "fault_gains", "fault_times", "validate_faults"]
 

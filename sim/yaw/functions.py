@@ -1,7 +1,7 @@
-r"""Numeric 7-DOF yaw dynamics, φ and G, generated from :mod:`proofs.yaw_reldeg`.
+r"""Numeric 7-DOF yaw dynamics, φ and G, generated from :mod:`proofs.yaw.reldeg`.
 
 Every function here is ``sympy.lambdify(..., cse=True)`` of the proved expressions with
-the Magic Formula and the seed's parameters substituted (:meth:`proofs.yaw_model.YawModel.concrete`);
+the Magic Formula and the seed's parameters substituted (:meth:`proofs.yaw.model.YawModel.concrete`);
 nothing is typed in twice.  They take and return floats (``math`` module: about 10 µs
 per call, the simulator's hot loop); shapes are
 
@@ -22,15 +22,15 @@ array([-0.467,  0.467, -0.467,  0.467])
 """
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cache
-from typing import Callable, Sequence
 
 import numpy as np
 import sympy as sp
 
-from proofs.beta_bound import steering_signal, time_speed_symbols
-from proofs.yaw_reldeg import relative_degree
+from vehicle_workbench.proofs.yaw.beta_bound import steering_signal, time_speed_symbols
+from vehicle_workbench.proofs.yaw.reldeg import relative_degree
 
 __all__ = ["YawInputs", "YawFunctions", "yaw_functions", "lane_change_inputs"]
 
@@ -54,7 +54,7 @@ class YawInputs:
 def lane_change_inputs() -> YawInputs:
     """The lane change of §4.3, δ = 0.05 sin(1.5708(t − 1)) on [1, 5], no disturbance.
 
-    Generated from :func:`proofs.beta_bound.steering_signal` and its derivative.
+    Generated from :func:`proofs.yaw.beta_bound.steering_signal` and its derivative.
     """
     delta = steering_signal()
     time_symbol = time_speed_symbols()[0]

@@ -1,7 +1,7 @@
 r"""One fused generated function for the closed loop's hot path: ẋ(u = 0), φ, G, ∂F_γ/∂γ.
 
 The closed loop needs, at every right-hand-side call, the torque-free dynamics (for
-V̇ and γ̇, which have no u), φ and G of (4.10).  :mod:`sim.yaw_functions` generates
+V̇ and γ̇, which have no u), φ and G of (4.10).  :mod:`sim.yaw.functions` generates
 them separately; lambdifying the same proved expressions *together* lets ``cse`` share
 the slips, slip angles and Magic Formula terms, about twice as fast.  The torques then
 enter through the wheel equations (4.2) only,
@@ -20,14 +20,14 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cache
-from typing import Callable, Sequence
 
 import sympy as sp
 
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
-from proofs.yaw_reldeg import relative_degree
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.yaw.reldeg import relative_degree
 
 __all__ = ["LoopFunctions", "loop_functions"]
 

@@ -9,9 +9,9 @@ The reference yaw rate (4.8)-(4.9) is the first-order filter
 with γss of (4.9) at the *actual* speed V (spec) and τ = 10⁻³ s; the law (4.24) needs
 :math:`\dot\gamma_d` (in ė) and :math:`\ddot\gamma_d`.  Every function is generated from
 the proofs' expressions: γss and its V-derivative from
-:func:`proofs.beta_bound.gamma_ss_expr`, δ from :func:`proofs.beta_bound.steering_signal`
-(via :func:`sim.yaw_functions.lane_change_inputs`), d and its zero-mean integral D from
-:mod:`proofs.yaw_disturbance`.
+:func:`proofs.yaw.beta_bound.gamma_ss_expr`, δ from :func:`proofs.yaw.beta_bound.steering_signal`
+(via :func:`sim.yaw.functions.lane_change_inputs`), d and its zero-mean integral D from
+:mod:`proofs.yaw.disturbance`.
 
 Examples
 --------
@@ -27,16 +27,20 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
-from typing import Callable
 
 import sympy as sp
 
-from proofs.beta_bound import gamma_ss_expr, steering_signal, time_speed_symbols
-from proofs.yaw_disturbance import disturbance, disturbance_integral
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
-from sim.yaw_functions import lane_change_inputs
+from vehicle_workbench.proofs.yaw.beta_bound import (
+    gamma_ss_expr,
+    steering_signal,
+    time_speed_symbols,
+)
+from vehicle_workbench.proofs.yaw.disturbance import disturbance, disturbance_integral
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.sim.yaw.functions import lane_change_inputs
 
 __all__ = ["ReferenceSignals", "reference_signals"]
 

@@ -1,4 +1,4 @@
-r"""Numeric reliable SMC law (4.24) and sliding rate (4.23), generated from :mod:`proofs.rsmc_law`.
+r"""Numeric reliable SMC law (4.24) and sliding rate (4.23), generated from :mod:`proofs.yaw.rsmc_law`.
 
 ``rsmc_control(H)`` returns the commanded torques of the healthy wheels; the faulty ones
 are not commanded by (4.24).  ``sliding_rate`` evaluates (4.23),
@@ -16,16 +16,16 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
-from typing import Callable
 
 import numpy as np
 import sympy as sp
 
-from proofs.rsmc_law import law_symbols, rsmc_law
-from proofs.yaw_model import wheel_speed
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.yaw.model import wheel_speed
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.yaw.rsmc_law import law_symbols, rsmc_law
 
 __all__ = ["rsmc_control", "sliding_rate", "seed_gains", "SlidingCase", "ReachingEvaluation",
            "evaluate_case", "build_case"]
@@ -164,7 +164,7 @@ def build_case(functions, *, V, beta, gamma, slips, delta, delta_dot, healthy, u
                theta, d, spread, gamma_dd_d, e, sigma, rho) -> SlidingCase:
     r"""A :class:`SlidingCase` whose uncertainty is :math:`\Delta = \theta\rho` exactly.
 
-    The wheel speeds follow from the slips (:func:`proofs.yaw_model.wheel_speed`).
+    The wheel speeds follow from the slips (:func:`proofs.yaw.model.wheel_speed`).
     :math:`\Delta u_F` is ``spread`` (4,; any direction) with its component along
     :math:`G_F` replaced so that :math:`G_F\Delta u_F + d = \theta\rho`; with no faulty
     wheel, d itself is set to θρ.  |θ| ≤ 1 satisfies Assumption 4.1, |θ| > 1 violates it.

@@ -14,15 +14,16 @@ diagnoses ``u_hat_i`` (0 on healthy wheels).
 
 Examples
 --------
->>> from sim.yaw_closed_loop import ClosedLoopConfig, simulate
+>>> from vehicle_workbench.sim.yaw.closed_loop import ClosedLoopConfig, simulate
 >>> run = simulate((), ClosedLoopConfig(t_end=0.5))
 >>> run.V.shape == run.t.shape, run.stop.kind
 (True, 'completed')
 """
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -72,7 +73,7 @@ class ClosedLoopRun:
 
     @classmethod
     def from_records(cls, times, states, rows, commanded, names: Sequence[str], config, faults,
-                     alarms, switches, stop: Stop, nfev: int) -> "ClosedLoopRun":
+                     alarms, switches, stop: Stop, nfev: int) -> ClosedLoopRun:
         t = np.asarray(times, dtype=float)
         z = np.array(states, dtype=float).T.reshape(len(STATE_NAMES), -1)
         table = np.array(rows, dtype=float).reshape(-1, len(names))

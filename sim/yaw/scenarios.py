@@ -6,7 +6,7 @@ r"""The fault scenarios of §4.3 and the spec: one, two and three actuator outag
 * ``three_staggered``: T4, T3, T2 at 2.5, 3.5, 4.0 s (one healthy wheel, k = 1, remains).
 * ``two_simultaneous``, ``three_simultaneous``: the same wheels all failing at 2.5 s.
 
-All outages (κ = 0); :class:`sim.yaw_faults.Fault` also models degradation and
+All outages (κ = 0); :class:`sim.yaw.faults.Fault` also models degradation and
 amplification, e.g. ``Fault(4, 2.5, 0.6)``.
 
 Examples
@@ -18,11 +18,11 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Mapping
 
-from sim.yaw_faults import Fault, validate_faults
+from vehicle_workbench.sim.yaw.faults import Fault, validate_faults
 
 __all__ = ["Scenario", "SCENARIOS", "MULTI_FAULT"]
 

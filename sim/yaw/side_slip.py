@@ -1,7 +1,7 @@
 r"""Numeric side-slip response of (4.26) with the reference filter (4.8).
 
 Integrates :math:`\dot z = A z + B\,\delta(t)` with the very ``A``, ``B`` and
-:math:`\delta(t)` of :func:`proofs.beta_bound.side_slip_system`, and evaluates the
+:math:`\delta(t)` of :func:`proofs.yaw.beta_bound.side_slip_system`, and evaluates the
 proved closed form as a numpy function, so the two can be compared.
 
 Examples
@@ -12,16 +12,20 @@ Examples
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
-from typing import Callable
 
 import numpy as np
 import sympy as sp
 from scipy.integrate import solve_ivp
 
-from proofs.beta_bound import (side_slip_system, steering_response, steering_signal,
-                                time_speed_symbols)
+from vehicle_workbench.proofs.yaw.beta_bound import (
+    side_slip_system,
+    steering_response,
+    steering_signal,
+    time_speed_symbols,
+)
 
 __all__ = ["SideSlipRun", "simulate_side_slip", "simulate_constant_steering", "beta_closed_form",
            "BREAKS"]
@@ -85,7 +89,7 @@ def simulate_side_slip(which: str = "printed", speed=30, t_end: float = 10.0,
 
 @cache
 def beta_closed_form(which: str = "printed", speed=30) -> Callable[[np.ndarray], np.ndarray]:
-    """The proved closed form β(t) of :func:`proofs.beta_bound.steering_response`."""
+    """The proved closed form β(t) of :func:`proofs.yaw.beta_bound.steering_response`."""
     resp = steering_response(which, speed)
     t = time_speed_symbols()[0]
     on = sp.lambdify(t, resp.beta_on, modules="numpy", cse=True)

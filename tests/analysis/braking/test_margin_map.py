@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from analysis.braking_margin_map import DEFAULT_SLIPS, margin_map, scaled_pair
-from analysis.lmi import certify_margin, stabilizability_margin
-from proofs.chord_slope import enclose_root
-from proofs.oversteer import characteristic_speed
-from sim.braking_functions import braking_functions
+from vehicle_workbench.analysis.braking.margin_map import DEFAULT_SLIPS, margin_map, scaled_pair
+from vehicle_workbench.analysis.lmi._certificates import certify_margin, stabilizability_margin
+from vehicle_workbench.proofs.braking.chord_slope import enclose_root
+from vehicle_workbench.proofs.braking.oversteer import characteristic_speed
+from vehicle_workbench.sim.braking.functions import braking_functions
 
 FRICTION = "lambda_v"
 

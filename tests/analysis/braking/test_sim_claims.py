@@ -7,23 +7,25 @@ from dataclasses import replace
 
 import pytest
 
-from analysis import braking_sim_claims as bsc
-from analysis.claims_table import CLAIMS
-from analysis.ledger import CheckContext, run_claims, select
-from proofs.options import default_interpretation
-from sim.braking_closed_loop import BrakingConfig
+from vehicle_workbench.analysis.braking import sim_claims as bsc
+from vehicle_workbench.analysis.ledger._claims import CLAIMS
+from vehicle_workbench.analysis.ledger._registry import CheckContext, run_claims, select
+from vehicle_workbench.proofs.options import default_interpretation
+from vehicle_workbench.sim.braking.closed_loop import BrakingConfig
 
 IDS = ["C3.reaching", "C3.sim.*", "C3.J", "C3.J.order", "C3.coupled"]
 
 
 @pytest.fixture(scope="module")
 def rows():
-    results = run_claims(select(IDS), CheckContext(default_interpretation()))
+    # the seed's own statements; the added C3.sim.actuators/saturated are tested apart
+    claims = [c for c in select(IDS) if not c.added]
+    results = run_claims(claims, CheckContext(default_interpretation()))
     return {r.claim.id: r for r in results}
 
 
 def test_every_claim_has_a_computed_status_and_json_value(rows):
-    assert set(rows) == {c.id for c in select(IDS)}
+    assert set(rows) == {c.id for c in select(IDS) if not c.added}
     for claim_id, row in rows.items():
         assert row.status not in ("error", "pending"), (claim_id, row.detail)
         json.dumps(row.as_json(), allow_nan=True)

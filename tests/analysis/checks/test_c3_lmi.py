@@ -4,12 +4,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from analysis.checks.c3_lmi import common_lyapunov_claim, envelope_sample, frozen_loops
-from analysis.ledger import CheckContext
-from analysis.lmi import convex_combination_witness
-from proofs.braking_parameters import ENVELOPE
-from proofs.options import default_interpretation
-from proofs.routh import is_hurwitz
+from vehicle_workbench.analysis.checks.c3_lmi import (
+    common_lyapunov_claim,
+    envelope_sample,
+    frozen_loops,
+)
+from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.analysis.lmi._certificates import convex_combination_witness
+from vehicle_workbench.proofs.braking.parameters import ENVELOPE
+from vehicle_workbench.proofs.controllability._hurwitz import is_hurwitz
+from vehicle_workbench.proofs.options import default_interpretation
 
 
 def test_sample_is_deterministic_and_inside_the_envelope():

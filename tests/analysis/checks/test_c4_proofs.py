@@ -3,9 +3,9 @@ from __future__ import annotations
 
 import pytest
 
-from analysis.checks import c4_proofs
-from analysis.ledger import CheckContext
-from proofs.options import default_interpretation
+from vehicle_workbench.analysis.checks import c4_proofs
+from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.proofs.options import default_interpretation
 
 
 def _finding(name, report_dir=None, **opts):

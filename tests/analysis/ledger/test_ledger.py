@@ -8,16 +8,16 @@ from pathlib import Path
 import jsonschema
 import pytest
 
-from analysis import ledger
-from analysis.claims_table import CLAIMS
-from analysis.cli import main
-from analysis.ledger import CheckContext, Finding, run_claims, select
-from analysis.tolerance import agrees, half_unit
-from proofs.options import OptionError, default_interpretation
+from vehicle_workbench.analysis.cli import main
+from vehicle_workbench.analysis.ledger import _registry as ledger
+from vehicle_workbench.analysis.ledger._claims import CLAIMS
+from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, run_claims, select
+from vehicle_workbench.analysis.ledger._tolerance import agrees, half_unit
+from vehicle_workbench.proofs.options import OptionError, default_interpretation
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[3]
 SPEC = ROOT.parent / "shared" / "spec" / "claims.md"
-SCHEMA = json.loads((ROOT / "analysis" / "claims.schema.json").read_text())
+SCHEMA = json.loads((ROOT / "analysis" / "ledger" / "claims.schema.json").read_text())
 
 
 def _spec_ids() -> list[str]:
@@ -148,7 +148,7 @@ def test_agrees_is_a_closed_band():
 
 
 def test_values_never_round_to_a_misleading_integer():
-    from analysis.report import format_value
+    from vehicle_workbench.analysis.ledger._report import format_value
 
     assert format_value(0.99999981) == "0.99999981"  # a certified fraction below 1
     assert format_value(1.0) == "1" and format_value(0.367821) == "0.367821"

@@ -1,4 +1,4 @@
-"""LMI certificates against known answers (analysis.lmi)."""
+"""LMI certificates against known answers (vehicle_workbench.analysis.lmi._certificates)."""
 from __future__ import annotations
 
 import numpy as np
@@ -6,10 +6,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from analysis import lmi
-from analysis.checks.c4_lmi import beta_peak
-from analysis.ledger import CheckContext
-from proofs.options import default_interpretation
+from vehicle_workbench.analysis.checks.c4_lmi import beta_peak
+from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.analysis.lmi import _certificates as lmi
+from vehicle_workbench.proofs.options import default_interpretation
 
 
 @settings(max_examples=10)

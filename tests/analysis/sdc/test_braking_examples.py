@@ -1,10 +1,10 @@
 """check-sdc on the chapter-3 example files agrees with the chapter-3 proofs (proofs.braking_*).
 
-The files ``analysis/examples/braking_{chord,secant}.toml`` are user input written by
+The files ``analysis/sdc/examples/braking_{chord,secant}.toml`` are user input written by
 hand from ``shared/spec/braking-model.md``; here they are compared with
-:func:`proofs.braking_model.braking_model` (same plant and factorisation), and the
-checker's verdicts with what :mod:`proofs.braking_model`, :mod:`proofs.chord_slope` and
-:mod:`proofs.braking_controllability` prove: the identity, whether controllability is
+:func:`proofs.braking.model.braking_model` (same plant and factorisation), and the
+checker's verdicts with what :mod:`proofs.braking.model`, :mod:`proofs.braking.chord_slope` and
+:mod:`proofs.braking.controllability` prove: the identity, whether controllability is
 refuted, where the chord slope vanishes, and the uncontrollable eigenvalue.
 """
 from __future__ import annotations
@@ -15,11 +15,15 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from analysis.sdc_checker import check_sdc
-from analysis.sdc_loader import load_sdc
-from proofs.pbh import MatrixAtPoint, kalman_gap, uncontrollable_modes
+from vehicle_workbench.analysis.sdc._checker import check_sdc
+from vehicle_workbench.analysis.sdc._loader import load_sdc
+from vehicle_workbench.proofs.controllability._pbh import (
+    MatrixAtPoint,
+    kalman_gap,
+    uncontrollable_modes,
+)
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "analysis" / "examples"
+EXAMPLES = Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples"
 FACTORISATIONS = ("chord", "secant")
 
 
@@ -31,14 +35,14 @@ def report(sdc_force: str):
 
 @functools.cache
 def theirs(sdc_force: str):
-    from proofs.braking_model import braking_model
+    from vehicle_workbench.proofs.braking.model import braking_model
 
     return braking_model("lambda_v", sdc_force)
 
 
 @pytest.mark.parametrize("sdc_force", FACTORISATIONS)
 def test_the_file_is_the_chapter3_model(sdc_force):
-    """Same f1, G1, A1, b as proofs.braking_model (default options), entry by entry."""
+    """Same f1, G1, A1, b as vehicle_workbench.proofs.braking.model (default options), entry by entry."""
     mine = load_sdc(EXAMPLES / f"braking_{sdc_force}.toml")
     model = theirs(sdc_force)
     rename = dict(zip(model.states, mine.states))
@@ -63,15 +67,15 @@ def test_the_file_is_the_chapter3_model(sdc_force):
 
 @pytest.mark.parametrize("sdc_force", FACTORISATIONS)
 def test_identity_agrees(sdc_force):
-    from proofs.braking_model import sdc_identity
+    from vehicle_workbench.proofs.braking.model import sdc_identity
 
     assert sdc_identity("lambda_v", sdc_force).residual == 0
     assert report(sdc_force)["identity"].status == "proved"
 
 
 def test_secant_passes_and_chord_fails_as_the_chapter3_proofs_say():
-    from proofs.braking_controllability import uncontrollable_families
-    from proofs.chord_slope import zero_set
+    from vehicle_workbench.proofs.braking.chord_slope import zero_set
+    from vehicle_workbench.proofs.braking.controllability import uncontrollable_families
 
     # chapter 3: the secant slope is positive on the envelope, the chord slope vanishes
     assert not zero_set("lambda_v", "secant", 2000).has_zeros
@@ -91,8 +95,8 @@ def test_secant_passes_and_chord_fails_as_the_chapter3_proofs_say():
 
 def test_chord_counterexample_sits_on_the_slope_zero_set():
     """At the checker's state, at least two slopes vanish (chapter 3's families need two),
-    each slip on the zero lambda_0(Vx) that proofs.chord_slope encloses to 50 digits."""
-    from proofs.chord_slope import enclose_root
+    each slip on the zero lambda_0(Vx) that vehicle_workbench.proofs.braking.chord_slope encloses to 50 digits."""
+    from vehicle_workbench.proofs.braking.chord_slope import enclose_root
 
     result = report("chord")["controllability"]
     point = result.exact_counterexample or {k: repr(v) for k, v in
@@ -112,7 +116,7 @@ def test_chord_counterexamples_replay(name):
     coords = [point[n] for n in model.names]
     A = MatrixAtPoint(model.A, model.states)(coords)
     B = MatrixAtPoint(model.B, model.states)(coords)
-    from proofs.mode_search import PairEvaluator
+    from vehicle_workbench.proofs.controllability._mode_search import PairEvaluator
 
     scaling = PairEvaluator(model.A, model.B, model.states, model.float_domain()).scaling
     assert kalman_gap(A, B, scaling) < 1e-30

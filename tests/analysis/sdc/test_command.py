@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from analysis.cli import main
+from vehicle_workbench.analysis.cli import main
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "analysis" / "examples"
+EXAMPLES = Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples"
 SCHEMA = {
     "type": "object", "additionalProperties": False,
     "required": ["name", "verdict", "properties"],
@@ -127,7 +127,7 @@ def test_usage_errors_exit_2(tmp_path, capsys):
 
 
 def test_help_documents_format_and_exit_codes():
-    out = subprocess.run([sys.executable, "-m", "analysis.cli", "check-sdc", "--help"],
+    out = subprocess.run([sys.executable, "-m", "vehicle_workbench.analysis.cli", "check-sdc", "--help"],
                          capture_output=True, text=True, check=True).stdout
     for needle in ("exit codes: 0 pass, 1 fail, 2 bad input", "3 unknown", "[domain]",
                    "sin cos tan exp log sqrt atan sinc abs sign tanh", "--time-limit",

@@ -3,9 +3,9 @@ from __future__ import annotations
 
 import json
 
-from analysis.cli import main
-from analysis.sdc_checker import check_sdc
-from analysis.sdc_loader import load_sdc
+from vehicle_workbench.analysis.cli import main
+from vehicle_workbench.analysis.sdc._checker import check_sdc
+from vehicle_workbench.analysis.sdc._loader import load_sdc
 
 STABLE = """
 name = "two masses"
@@ -37,7 +37,7 @@ def test_constant_stable_pair_is_sampled_evidence(tmp_path):
 def test_lmi_never_changes_the_verdict_or_exit_code(tmp_path):
     from pathlib import Path
 
-    example = Path(__file__).resolve().parents[1] / "analysis" / "examples" / "pendulum.toml"
+    example = Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples" / "pendulum.toml"
     out = tmp_path / "p.json"
     plain = main(["check-sdc", str(example), "--samples", "8"])
     with_lmi = main(["check-sdc", str(example), "--samples", "8", "--lmi", "--json", str(out)])

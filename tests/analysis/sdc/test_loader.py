@@ -16,13 +16,13 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from analysis.sdc_loader import load_sdc, loads_sdc, parse_expression
-from analysis.sdc_model import SDCFileError, SDCModel
+from vehicle_workbench.analysis.sdc._loader import load_sdc, loads_sdc, parse_expression
+from vehicle_workbench.analysis.sdc._model import SDCFileError, SDCModel
 
 X1, X2 = sp.symbols("x1 x2", real=True)
 G = sp.Rational(981, 100)
 SCOPE = {"x1": X1, "x2": X2, "g": G}
-EXAMPLES = Path(__file__).resolve().parents[1] / "analysis" / "examples"
+EXAMPLES = Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples"
 
 PENDULUM = """
 name = "p"

@@ -12,10 +12,19 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from analysis.sdc_checker import check_sdc, verdict
-from analysis.sdc_model import sdc_model
-from analysis.sdc_properties import controllability, identity, riccati, stabilizability
-from proofs.pbh import MatrixAtPoint, kalman_gap, uncontrollable_modes
+from vehicle_workbench.analysis.sdc._checker import check_sdc, verdict
+from vehicle_workbench.analysis.sdc._model import sdc_model
+from vehicle_workbench.analysis.sdc._properties import (
+    controllability,
+    identity,
+    riccati,
+    stabilizability,
+)
+from vehicle_workbench.proofs.controllability._pbh import (
+    MatrixAtPoint,
+    kalman_gap,
+    uncontrollable_modes,
+)
 
 x1, x2, x3, u, v = sp.symbols("x1 x2 x3 u v", real=True)
 BOX = {x1: (-3, 3), x2: (-2, 2), x3: (-1, 1)}

@@ -7,17 +7,17 @@ import math
 
 import pytest
 
-from analysis.checks import c4_sim
-from analysis.claims_table import CLAIMS
-from analysis.ledger import CheckContext
-from analysis.tolerance import agrees
-from analysis.yaw_calibration import calibration, disturbance_rho
-from analysis.yaw_sensitivity import format_table, one_at_a_time, sensitivity
-from analysis.yaw_sim_claims import CLAIM_FUNCTIONS, TRACKING_SHARE
-from analysis.yaw_sim_runs import RunKey, run_for
-from proofs.beta_bound import beta_bound
-from proofs.options import default_interpretation
-from proofs.yaw_disturbance import disturbance_proof
+from vehicle_workbench.analysis.checks import c4_sim
+from vehicle_workbench.analysis.ledger._claims import CLAIMS
+from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.analysis.ledger._tolerance import agrees
+from vehicle_workbench.analysis.yaw.calibration import calibration, disturbance_rho
+from vehicle_workbench.analysis.yaw.sensitivity import format_table, one_at_a_time, sensitivity
+from vehicle_workbench.analysis.yaw.sim_claims import CLAIM_FUNCTIONS, TRACKING_SHARE
+from vehicle_workbench.analysis.yaw.sim_runs import RunKey, run_for
+from vehicle_workbench.proofs.options import default_interpretation
+from vehicle_workbench.proofs.yaw.beta_bound import beta_bound
+from vehicle_workbench.proofs.yaw.disturbance import disturbance_proof
 
 IDS = list(CLAIM_FUNCTIONS)
 

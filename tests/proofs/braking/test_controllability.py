@@ -13,13 +13,17 @@ from hypothesis import find, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
 
-from proofs.braking_controllability import (chapter3_symbolic, m_structure,
-                                            seed_bracket_delta0, uncontrollable_families)
-from proofs.braking_model import braking_model
-from proofs.braking_parameters import braking_parameters, braking_symbols
-from proofs.chord_slope import slip_symbol, slope_function
-from proofs.friction import NUMPY_FUNCTIONS
-from sim.braking_functions import braking_functions
+from vehicle_workbench.proofs.braking.chord_slope import slip_symbol, slope_function
+from vehicle_workbench.proofs.braking.controllability import (
+    chapter3_symbolic,
+    m_structure,
+    seed_bracket_delta0,
+    uncontrollable_families,
+)
+from vehicle_workbench.proofs.braking.friction import NUMPY_FUNCTIONS
+from vehicle_workbench.proofs.braking.model import braking_model
+from vehicle_workbench.proofs.braking.parameters import braking_parameters, braking_symbols
+from vehicle_workbench.sim.braking.functions import braking_functions
 
 S = braking_symbols()
 LAM_STAR = 0.15
@@ -194,8 +198,8 @@ def test_controllable_where_the_seeds_det_vanishes():
 def test_uncontrollable_at_the_target_slip_at_v_critical():
     """Every wheel at lambda*, straight, at V_c: ctrb loses rank, CARE has no
     stabilizing solution (the uncontrollable mode is at 0)."""
-    from proofs.friction import v_critical
-    from proofs.braking_parameters import seed_weights
+    from vehicle_workbench.proofs.braking.friction import v_critical
+    from vehicle_workbench.proofs.braking.parameters import seed_weights
 
     vc = float(v_critical().xreplace(braking_parameters()))
     fn = braking_functions("lambda_v", "chord")

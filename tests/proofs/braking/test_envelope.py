@@ -7,18 +7,27 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from analysis.checks import c3_proofs
-from analysis.ledger import CheckContext
-from proofs.braking_envelope import (envelope_certificate, replay_counterexample,
-                                     speed_profile, union_fraction)
-from proofs.braking_model import braking_model
-from proofs.braking_parameters import braking_parameters, braking_symbols
-from proofs.branch_and_bound import certify_sign
-from proofs.chord_slope import enclose_root, slip_symbol, slope_function, zero_set
-from proofs.friction import v_critical
-from proofs.options import default_interpretation
-from proofs.rigorous import high_precision_value
-from sim.braking_functions import braking_functions
+from vehicle_workbench.analysis.checks import c3_proofs
+from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.proofs.braking.chord_slope import (
+    enclose_root,
+    slip_symbol,
+    slope_function,
+    zero_set,
+)
+from vehicle_workbench.proofs.braking.envelope import (
+    envelope_certificate,
+    replay_counterexample,
+    speed_profile,
+    union_fraction,
+)
+from vehicle_workbench.proofs.braking.friction import v_critical
+from vehicle_workbench.proofs.braking.model import braking_model
+from vehicle_workbench.proofs.braking.parameters import braking_parameters, braking_symbols
+from vehicle_workbench.proofs.intervals._enclosure import high_precision_value
+from vehicle_workbench.proofs.intervals._sign import certify_sign
+from vehicle_workbench.proofs.options import default_interpretation
+from vehicle_workbench.sim.braking.functions import braking_functions
 
 LAM_STAR = braking_parameters()[braking_symbols()["lambda_star"]]
 

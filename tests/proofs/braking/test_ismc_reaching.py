@@ -8,14 +8,24 @@ import sympy as sp
 from hypothesis import find, given, reject, settings
 from hypothesis import strategies as st
 
-from proofs.braking_model import braking_model
-from proofs.braking_parameters import braking_parameters
-from proofs.ismc_reaching import (gain_expr, ismc_parameters, ismc_symbols, reaching_proof,
-                                  seed_premises)
-from sim.braking_closed_loop import sdre_u0
-from sim.braking_functions import braking_functions
-from sim.ismc import ismc_law, reaching_margin, sigma_dot, worst_case_uncertainty
-from sim.sdre import RiccatiFailure
+from vehicle_workbench.proofs.braking.ismc_reaching import (
+    gain_expr,
+    ismc_parameters,
+    ismc_symbols,
+    reaching_proof,
+    seed_premises,
+)
+from vehicle_workbench.proofs.braking.model import braking_model
+from vehicle_workbench.proofs.braking.parameters import braking_parameters
+from vehicle_workbench.sim.braking.closed_loop import sdre_u0
+from vehicle_workbench.sim.braking.functions import braking_functions
+from vehicle_workbench.sim.braking.ismc import (
+    ismc_law,
+    reaching_margin,
+    sigma_dot,
+    worst_case_uncertainty,
+)
+from vehicle_workbench.sim.solvers._riccati import RiccatiFailure
 
 UNIT = st.floats(-1, 1)
 
@@ -118,7 +128,7 @@ def test_a_gain_below_the_formula_fails_and_the_state_replays():
 @settings(max_examples=8)
 @given(point=reaching_points())
 def test_numeric_sigma_dot_is_the_proved_one(point):
-    """sim.ismc.sigma_dot (generated f1, G1) equals the derived sympy expression."""
+    """vehicle_workbench.sim.braking.ismc.sigma_dot (generated f1, G1) equals the derived sympy expression."""
     x, sigma, u0, dG, d = point
     law = ismc_law(0.0)
     u1 = law.u1(law.DsG1(braking_functions().G1(x)[3:7]).T @ sigma, 100.0, 5e-3)

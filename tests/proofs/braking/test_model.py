@@ -9,12 +9,23 @@ import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
 
-from proofs.braking_controllability import chapter3_symbolic
-from proofs.braking_model import braking_model, sdc_identity
-from proofs.braking_parameters import braking_parameters, braking_symbols, substitute
-from proofs.friction import (NUMPY_FUNCTIONS, exp_moment, lambda_peak_v, mu,
-                             slope_identity_residual, v_critical, zero_test)
-from proofs.rigorous import ArbFunction, interval
+from vehicle_workbench.proofs.braking.controllability import chapter3_symbolic
+from vehicle_workbench.proofs.braking.friction import (
+    NUMPY_FUNCTIONS,
+    exp_moment,
+    lambda_peak_v,
+    mu,
+    slope_identity_residual,
+    v_critical,
+    zero_test,
+)
+from vehicle_workbench.proofs.braking.model import braking_model, sdc_identity
+from vehicle_workbench.proofs.braking.parameters import (
+    braking_parameters,
+    braking_symbols,
+    substitute,
+)
+from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, interval
 
 OPTIONS = [(f, s) for f in ("lambda_v", "v") for s in ("chord", "secant")]
 x = sp.Symbol("x", real=True)

@@ -1,4 +1,4 @@
-"""The arb interval evaluator and the 1-D branch and bound (proofs.rigorous)."""
+"""The arb interval evaluator and the 1-D branch and bound (vehicle_workbench.proofs.intervals._enclosure)."""
 from __future__ import annotations
 
 import math
@@ -8,7 +8,13 @@ import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
 
-from proofs.rigorous import ArbFunction, bounds, enclose_max_1d, high_precision_value, interval
+from vehicle_workbench.proofs.intervals._enclosure import (
+    ArbFunction,
+    bounds,
+    enclose_max_1d,
+    high_precision_value,
+    interval,
+)
 
 x, y = sp.symbols("x y", real=True)
 EXPRS = [x**2 - 3 * x * y + sp.Rational(1, 7), sp.sin(x) * sp.exp(-y**2) + sp.atan(x * y),

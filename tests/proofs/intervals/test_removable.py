@@ -10,8 +10,12 @@ import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
 
-from proofs.removable import RemovableQuotient, regularize, removable_quotient
-from proofs.rigorous import ArbFunction, bounds, interval
+from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, bounds, interval
+from vehicle_workbench.proofs.intervals._removable import (
+    RemovableQuotient,
+    regularize,
+    removable_quotient,
+)
 
 x, y, e = sp.symbols("x y e", real=True)
 # a friction-like curve and its chord slope about 3/20 (braking-model.md)

@@ -1,12 +1,12 @@
-"""The rigorous sign certifier (proofs.branch_and_bound) on families with known answers."""
+"""The rigorous sign certifier (vehicle_workbench.proofs.intervals._sign) on families with known answers."""
 from __future__ import annotations
 
 import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
 
-from proofs.branch_and_bound import certify_sign
-from proofs.rigorous import high_precision_value
+from vehicle_workbench.proofs.intervals._enclosure import high_precision_value
+from vehicle_workbench.proofs.intervals._sign import certify_sign
 
 x, y = sp.symbols("x y", real=True)
 

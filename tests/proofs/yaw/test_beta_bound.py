@@ -7,13 +7,19 @@ import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
 
-from analysis.checks import c4_beta
-from analysis.ledger import CheckContext
-from proofs.beta_bound import (beta_bound, beta_coefficients, beta_equation_physical,
-                               gamma_ss_at, lt_ratio_max, steering_response)
-from proofs.options import default_interpretation
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
-from sim.side_slip import beta_closed_form, simulate_side_slip
+from vehicle_workbench.analysis.checks import c4_beta
+from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.proofs.options import default_interpretation
+from vehicle_workbench.proofs.yaw.beta_bound import (
+    beta_bound,
+    beta_coefficients,
+    beta_equation_physical,
+    gamma_ss_at,
+    lt_ratio_max,
+    steering_response,
+)
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.sim.yaw.side_slip import beta_closed_form, simulate_side_slip
 
 WHICH = ["printed", "physical"]
 

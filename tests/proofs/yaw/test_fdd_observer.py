@@ -8,8 +8,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from proofs.fdd_observer import alarm_delay, residual_derivation
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.yaw.fdd_observer import alarm_delay, residual_derivation
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 
 J_W = float(yaw_parameters()[yaw_symbols()["J_w"]])
 

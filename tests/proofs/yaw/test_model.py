@@ -9,10 +9,22 @@ import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
 
-from proofs.magic_formula import (cornering_stiffness, magic_formula, numeric_tyre_curves,
-                                  peak_slip, slope_identity, tyre_coefficients, varpi)
-from proofs.yaw_model import ENVELOPE, slip_switch_smoothness, wheel_speed, yaw_model
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.yaw.magic_formula import (
+    cornering_stiffness,
+    magic_formula,
+    numeric_tyre_curves,
+    peak_slip,
+    slope_identity,
+    tyre_coefficients,
+    varpi,
+)
+from vehicle_workbench.proofs.yaw.model import (
+    ENVELOPE,
+    slip_switch_smoothness,
+    wheel_speed,
+    yaw_model,
+)
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 
 UNITS = ["percent_degree", "ratio_radian"]
 

@@ -10,12 +10,23 @@ import sympy as sp
 from hypothesis import Phase, assume, find, given, settings
 from hypothesis import strategies as st
 
-from proofs.rsmc_law import (all_splits, law_symbols, layer_margin, pinv_proof, rsmc_law,
-                             sliding_proof)
-from proofs.yaw_model import ENVELOPE
-from proofs.yaw_reldeg import relative_degree
-from sim.rsmc_control import SlidingCase, build_case, evaluate_case, seed_gains
-from sim.yaw_functions import yaw_functions
+from vehicle_workbench.proofs.yaw.model import ENVELOPE
+from vehicle_workbench.proofs.yaw.reldeg import relative_degree
+from vehicle_workbench.proofs.yaw.rsmc_law import (
+    all_splits,
+    law_symbols,
+    layer_margin,
+    pinv_proof,
+    rsmc_law,
+    sliding_proof,
+)
+from vehicle_workbench.sim.yaw.functions import yaw_functions
+from vehicle_workbench.sim.yaw.rsmc_control import (
+    SlidingCase,
+    build_case,
+    evaluate_case,
+    seed_gains,
+)
 
 RHO = 7.0
 #: search settings for ``find``: generation only (the first hit is a concrete, replayable

@@ -10,12 +10,12 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from proofs.braking_model import braking_model
-from proofs.braking_parameters import braking_parameters
-from sim.braking_closed_loop import BrakingConfig, simulate, weights, x0
-from sim.braking_functions import braking_functions
-from sim.braking_loop_functions import G1_ENTRIES, loop_functions
-from sim.dopri5 import IntegrationFailure, hold
+from vehicle_workbench.proofs.braking.model import braking_model
+from vehicle_workbench.proofs.braking.parameters import braking_parameters
+from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, simulate, weights, x0
+from vehicle_workbench.sim.braking.functions import braking_functions
+from vehicle_workbench.sim.braking.loop_functions import G1_ENTRIES, loop_functions
+from vehicle_workbench.sim.solvers._dopri5 import IntegrationFailure, hold
 
 OPTIONS = [(f, s) for f in ("lambda_v", "v") for s in ("chord", "secant")]
 
@@ -111,8 +111,13 @@ def test_halving_the_integration_step_changes_no_ledger_status():
     until its held boundary-layer map turns unstable (radius > 1, C3.sim.in_layer): from
     there on the 1 kHz loop amplifies any difference, so the chattering tail is only
     reproducible statistically (its numbers move by a few %, its statuses do not)."""
-    from analysis.braking_sim_claims import SIM_CLAIMS
-    from analysis.braking_sim_runs import braking_run, first_exit, layer_radius, refined
+    from vehicle_workbench.analysis.braking.sim_claims import SIM_CLAIMS
+    from vehicle_workbench.analysis.braking.sim_runs import (
+        braking_run,
+        first_exit,
+        layer_radius,
+        refined,
+    )
 
     base = BrakingConfig()
     fine = refined(base)

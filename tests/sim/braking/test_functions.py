@@ -7,9 +7,13 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from proofs.braking_model import braking_model
-from proofs.braking_parameters import braking_parameters
-from sim.braking_functions import PARAMETER_NAMES, braking_functions, seed_parameters
+from vehicle_workbench.proofs.braking.model import braking_model
+from vehicle_workbench.proofs.braking.parameters import braking_parameters
+from vehicle_workbench.sim.braking.functions import (
+    PARAMETER_NAMES,
+    braking_functions,
+    seed_parameters,
+)
 
 OPTIONS = [(f, s) for f in ("lambda_v", "v") for s in ("chord", "secant")]
 

@@ -8,12 +8,19 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from proofs.braking_parameters import braking_parameters
-from proofs.friction import v_critical
-from sim.braking_closed_loop import BrakingConfig, sdc_pair, simulate, weights, x0
-from sim.braking_loop_functions import loop_functions
-from sim.sdre import (NewtonKleinmanCare, RiccatiFailure, care_residual, full_care,
-                      is_hurwitz, lyap, newton_kleinman)
+from vehicle_workbench.proofs.braking.friction import v_critical
+from vehicle_workbench.proofs.braking.parameters import braking_parameters
+from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, sdc_pair, simulate, weights, x0
+from vehicle_workbench.sim.braking.loop_functions import loop_functions
+from vehicle_workbench.sim.solvers._riccati import (
+    NewtonKleinmanCare,
+    RiccatiFailure,
+    care_residual,
+    full_care,
+    is_hurwitz,
+    lyap,
+    newton_kleinman,
+)
 
 FINITE = st.floats(-3, 3, allow_nan=False)
 

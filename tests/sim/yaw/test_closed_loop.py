@@ -10,22 +10,32 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from analysis.yaw_sim_beta import drive_linear
-from analysis.yaw_sim_runs import REFINEMENT, RunKey, closed_loop_run
-from proofs.beta_bound import gamma_ss_expr, time_speed_symbols
-from proofs.fdd_observer import alarm_delay
-from proofs.options import default_interpretation
-from proofs.yaw_disturbance import disturbance, disturbance_integral, disturbance_proof, time_symbol
-from proofs.yaw_model import ENVELOPE, wheel_speed
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
-from proofs.yaw_reldeg import relative_degree
-from sim.rsmc_control import seed_gains
-from sim.yaw_closed_loop import (ALARM_THRESHOLD, ClosedLoopConfig, initial_state, simulate,
-                                 singular_threshold)
-from sim.yaw_faults import Fault, actual_torques, fault_gains, validate_faults
-from sim.yaw_loop_functions import loop_functions
-from sim.yaw_reference import reference_signals
-from sim.yaw_scenarios import MULTI_FAULT, SCENARIOS
+from vehicle_workbench.analysis.yaw.sim_beta import drive_linear
+from vehicle_workbench.analysis.yaw.sim_runs import REFINEMENT, RunKey, closed_loop_run
+from vehicle_workbench.proofs.options import default_interpretation
+from vehicle_workbench.proofs.yaw.beta_bound import gamma_ss_expr, time_speed_symbols
+from vehicle_workbench.proofs.yaw.disturbance import (
+    disturbance,
+    disturbance_integral,
+    disturbance_proof,
+    time_symbol,
+)
+from vehicle_workbench.proofs.yaw.fdd_observer import alarm_delay
+from vehicle_workbench.proofs.yaw.model import ENVELOPE, wheel_speed
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.yaw.reldeg import relative_degree
+from vehicle_workbench.sim.yaw.closed_loop import (
+    ALARM_THRESHOLD,
+    ClosedLoopConfig,
+    initial_state,
+    simulate,
+    singular_threshold,
+)
+from vehicle_workbench.sim.yaw.faults import Fault, actual_torques, fault_gains, validate_faults
+from vehicle_workbench.sim.yaw.loop_functions import loop_functions
+from vehicle_workbench.sim.yaw.reference import reference_signals
+from vehicle_workbench.sim.yaw.rsmc_control import seed_gains
+from vehicle_workbench.sim.yaw.scenarios import MULTI_FAULT, SCENARIOS
 
 P, S = yaw_parameters(), yaw_symbols()
 J_W, A_OBS, R_W = float(P[S["J_w"]]), float(P[S["a_obs"]]), float(P[S["R_w"]])
@@ -136,7 +146,7 @@ def test_fused_loop_function_matches_sympy(options, x, delta, delta_dot, T):
 
 @pytest.mark.parametrize("scheme", ["RSMC", "SMC"])
 def test_residuals_follow_the_proved_ode(scheme):
-    """r_i(t) = (1/J_w) ∫ e^{-a(t-s)} (T_cmd - T_act) ds (proofs.fdd_observer), on a 0.5 ms
+    """r_i(t) = (1/J_w) ∫ e^{-a(t-s)} (T_cmd - T_act) ds (vehicle_workbench.proofs.yaw.fdd_observer), on a 0.5 ms
     grid (the quadrature takes the torques linear between samples)."""
     run = simulate(SCENARIOS["one_fault"].faults,
                    ClosedLoopConfig(scheme=scheme, t_end=3.0, dt_record=5e-4))

@@ -10,10 +10,10 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from proofs.yaw_model import ENVELOPE, wheel_speed, yaw_model
-from proofs.yaw_parameters import yaw_parameters, yaw_symbols
-from proofs.yaw_reldeg import gain_zero_set, relative_degree
-from sim.yaw_functions import YawInputs, lane_change_inputs, yaw_functions
+from vehicle_workbench.proofs.yaw.model import ENVELOPE, wheel_speed, yaw_model
+from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.yaw.reldeg import gain_zero_set, relative_degree
+from vehicle_workbench.sim.yaw.functions import YawInputs, lane_change_inputs, yaw_functions
 
 OPTIONS = [("percent_degree", "physical"), ("percent_degree", "printed"),
            ("ratio_radian", "physical")]

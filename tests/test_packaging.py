@@ -1,0 +1,55 @@
+"""Packaging: one top-level import name, the explicit package list against the folders,
+and a ``requires-python`` that the code keeps."""
+from __future__ import annotations
+
+import subprocess
+import sys
+import tomllib
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PYPROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())
+SETUPTOOLS = PYPROJECT["tool"]["setuptools"]
+NAMESPACE = "vehicle_workbench"
+
+
+def folder_packages() -> set[str]:
+    """Every folder of the three layers holding an ``__init__.py``, as an import name."""
+    found = set()
+    for layer in ("proofs", "sim", "analysis"):
+        for init in (ROOT / layer).rglob("__init__.py"):
+            parts = init.parent.relative_to(ROOT).parts
+            found.add(".".join((NAMESPACE,) + parts))
+    return found
+
+
+def test_the_package_list_is_the_folder_tree():
+    assert set(SETUPTOOLS["packages"]) == folder_packages()
+
+
+def test_the_three_folders_map_under_one_name():
+    assert SETUPTOOLS["package-dir"] == {f"{NAMESPACE}.{layer}": layer
+                                         for layer in ("proofs", "sim", "analysis")}
+
+
+def test_requires_python_is_what_the_code_needs():
+    # tomllib (the SDC loader) is 3.11+; the lock pins packages that need 3.11
+    assert PYPROJECT["project"]["requires-python"] == ">=3.11"
+    assert sys.version_info >= (3, 11)
+
+
+@pytest.mark.slow
+def test_the_wheel_installs_one_top_level_name(tmp_path):
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps",
+                    "--no-build-isolation", "--wheel-dir", str(tmp_path), str(ROOT)],
+                   check=True, capture_output=True)
+    wheel, = tmp_path.glob("*.whl")
+    names = zipfile.ZipFile(wheel).namelist()
+    top = {n.split("/")[0] for n in names if not n.split("/")[0].endswith(".dist-info")}
+    assert top == {NAMESPACE}
+    assert f"{NAMESPACE}/analysis/sdc/examples/pendulum.toml" in names
+    assert f"{NAMESPACE}/analysis/ledger/claims.schema.json" in names
+    assert not any(n.startswith(f"{NAMESPACE}/__init__") for n in names)
