@@ -2,20 +2,24 @@
 
 ``workbench verify`` runs the claims ledger.  Exit codes: 0 every check ran (whatever
 the statuses), 1 a check raised (status ``error``), 2 bad usage (unknown option or
-``--set`` key/value, an ``--only`` that matches nothing).
+``--set`` key/value, an ``--only`` that matches nothing, a ``--json`` or ``--report``
+that cannot be written: checked before any claim runs), 130 interrupted (Ctrl-C; the
+outputs are written atomically, so none is left half-written).
 
 ``workbench check-sdc FILE`` checks an SDC factorisation file
-(:mod:`analysis.sdc._command`).  Exit codes: 0 pass, 1 fail, 2 bad input, 3 unknown.
+(:mod:`analysis.sdc`).  Exit codes: 0 pass, 1 fail, 2 bad input, 3 unknown, 4 internal
+error.
 """
 from __future__ import annotations
 
 import argparse
 import sys
+import tempfile
 from pathlib import Path
 
 __all__ = ["main"]
 
-EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
+EXIT_OK, EXIT_ERROR, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 
 class _Parser(argparse.ArgumentParser):
@@ -61,15 +65,47 @@ def _list_options() -> str:
     return "\n".join(lines)
 
 
+def _output_problem(path: Path, directory: bool) -> str | None:
+    """Why ``path`` (a file, or a folder with ``directory``) cannot be written, or None.
+
+    Outputs are written through a temporary file in the target's folder, so that folder
+    (or, where it does not exist yet, its nearest existing ancestor) must take a new
+    file: a probe file is made there and removed at once.
+    """
+    path = Path(path)
+    if path.exists():
+        if directory and not path.is_dir():
+            return "exists and is not a folder"
+        if not directory and not path.is_file():
+            return "exists and is not a regular file"
+    folder = path if directory else path.parent
+    while not folder.exists():
+        folder = folder.parent
+    if not folder.is_dir():
+        return f"{folder} is not a folder"
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        return f"cannot write in {folder} ({exc.strerror or type(exc).__name__})"
+    return None
+
+
+def _check_outputs(args) -> str | None:
+    for flag, path, directory in (("--json", args.json, False),
+                                  ("--report", args.report, True)):
+        if path is not None:
+            problem = _output_problem(path, directory)
+            if problem:
+                return f"{flag} {path}: {problem}"
+    return None
+
+
 def _verify(args) -> int:
-    from vehicle_workbench.analysis.ledger._registry import (
-        CheckContext,
-        LedgerError,
-        run_claims,
-        select,
-    )
+    from vehicle_workbench.analysis.ledger._registry import CheckContext, run_claims, select
     from vehicle_workbench.analysis.ledger._report import summary, table, write_json, write_markdown
-    from vehicle_workbench.proofs.options import OptionError, default_interpretation
+    from vehicle_workbench.proofs.errors import LedgerError, OptionError
+    from vehicle_workbench.proofs.options import default_interpretation
 
     if args.list_options:
         print(_list_options())
@@ -81,6 +117,10 @@ def _verify(args) -> int:
         claims = select(args.only)
     except (OptionError, LedgerError) as exc:
         print(f"workbench: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    problem = _check_outputs(args)
+    if problem:
+        print(f"workbench: error: {problem}", file=sys.stderr)
         return EXIT_USAGE
     ctx = CheckContext(interp, args.report)
     done = []
@@ -118,7 +158,11 @@ def _verify(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "verify":
-        return _verify(args)
+        try:
+            return _verify(args)
+        except KeyboardInterrupt:
+            print("workbench: interrupted", file=sys.stderr)
+            return EXIT_INTERRUPTED
     if args.command == "check-sdc":
         from vehicle_workbench.analysis.sdc._command import run
 

@@ -283,7 +283,7 @@ print("b_1 < 0 on the envelope:", chord.bias_first_row.certificate.sign == -1)
 
 # %%
 from vehicle_workbench.analysis.braking.margin_map import margin_map
-from vehicle_workbench.proofs.braking.oversteer import characteristic_speed
+from vehicle_workbench.proofs.braking.oversteer import critical_speed
 
 mm = margin_map(FRICTION, "chord")
 print(f"{mm.alpha.size} grid points; LMI certificates: {int(mm.attempted.sum())} attempted, "
@@ -301,19 +301,19 @@ plt.show()
 # Two features appear that the computation was not told about: a thin pale line across
 # the map, and a cliff near 26 m/s.  Now compare them with what the proofs know: the
 # zero set $\lambda_0(V)$ of the chord slope (50-digit enclosures, `proofs.braking.chord_slope`)
-# and the characteristic speed of the model's lateral block (`proofs.braking.oversteer`).
+# and the critical speed of the model's lateral block (`proofs.braking.oversteer`).
 
 # %%
 from vehicle_workbench.proofs.braking.chord_slope import enclose_root
 
 roots = np.array([(r.lo + r.hi) / 2 for r in (enclose_root(FRICTION, v) for v in mm.speeds)])
-v_ch = float(characteristic_speed().value)
+v_crit = float(critical_speed().value)
 fig, ax = plt.subplots(figsize=(8, 4))
 im = ax.pcolormesh(mm.speeds, mm.slips, mm.alpha, shading="nearest", cmap="RdBu",
                    vmin=-0.02, vmax=0.02)
 fig.colorbar(im, ax=ax, label=r"$\alpha^*$ [1/s]")
 ax.plot(mm.speeds, roots, "k--", lw=0.8, label=r"$E = 0$: $\lambda_0(V)$ (proofs)")
-ax.axvline(v_ch, color="k", lw=0.8, ls=":", label=f"V_ch = {v_ch:.2f} m/s (proofs)")
+ax.axvline(v_crit, color="k", lw=0.8, ls=":", label=f"V_crit = {v_crit:.2f} m/s (proofs)")
 ax.set_xlabel("V_x [m/s]")
 ax.set_ylabel(r"slip $\lambda$")
 ax.legend(loc="upper right", fontsize=8)
@@ -335,12 +335,12 @@ print("every column's minimum within one grid step of lambda0:",
 #   The dip is narrow: away from the curve the slope is large enough that the margin is
 #   set by the torque budget instead (the $V_x$ mode, at $s = 0$, is reached only
 #   through the slips), as the budget test below shows.
-# * **The characteristic speed.**  The seed's vehicle oversteers ($C_fl_1 > C_rl_2$), so
-#   straight running is unstable above $V_{ch} = 26.05$ m/s.  Within the budgets
+# * **The critical speed.**  The seed's vehicle oversteers ($C_fl_1 > C_rl_2$), so
+#   straight running is unstable above $V_{crit} = 26.05$ m/s.  Within the budgets
 #   (steering through the 30 s actuator, differential braking through the rear
 #   torques) the margin under $P \succeq I$ is then negative: gain-limited, not
 #   unstabilizable, since a larger torque budget brings it back.  The seed's runs start
-#   at 30 m/s, above $V_{ch}$.
+#   at 30 m/s, above $V_{crit}$ (ledger claim C3.critical_speed).
 #
 # Which budget sets the margin: $\alpha^*$ with the steering or the torque budget doubled.
 
@@ -365,6 +365,6 @@ for speed in (15.0, 30.0):
 # %%
 sec = margin_map(FRICTION, "secant", speeds=mm.speeds[::2], slips=mm.slips[::2],
                  certify_every=0)
-print("secant: smallest margin below V_ch:",
-      f"{sec.alpha[:, sec.speeds < v_ch].min():.4f} 1/s;",
-      "chord: ", f"{mm.alpha[:, mm.speeds < v_ch].min():.4f} 1/s")
+print("secant: smallest margin below V_crit:",
+      f"{sec.alpha[:, sec.speeds < v_crit].min():.4f} 1/s;",
+      "chord: ", f"{mm.alpha[:, mm.speeds < v_crit].min():.4f} 1/s")

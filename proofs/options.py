@@ -1,8 +1,8 @@
 """Interpretation options: every choice the seed leaves open, with its default.
 
-The reconstruction specs (``shared/spec/braking-model.md`` and ``yaw-model.md``) name
-the choices the garbled seed does not pin down.  Each one is an option here, grouped
-by section (``braking``, ``yaw``); every claim is computed under an explicit
+The seed is a garbled extract: where it does not pin a choice down (a missing
+equation, an unstated parameter, a printed value at odds with physics) the choice is
+named.  Each one is an option here, grouped by section (``braking``, ``yaw``); every claim is computed under an explicit
 :class:`Interpretation`, and the ledger records which one.
 
 Examples
@@ -21,11 +21,9 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any
 
+from vehicle_workbench.proofs.errors import OptionError
+
 __all__ = ["Option", "OPTIONS", "Interpretation", "OptionError", "default_interpretation"]
-
-
-class OptionError(ValueError):
-    """An unknown option key or an invalid option value (CLI exit code 2)."""
 
 
 def _positive_float(text: str) -> float:

@@ -13,14 +13,9 @@ import numpy as np
 import scipy.linalg
 
 from vehicle_workbench.analysis.bench import benchmark
-from vehicle_workbench.sim.braking.closed_loop import (
-    CASES,
-    BrakingConfig,
-    sdc_pair,
-    simulate,
-    weights,
-)
+from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, sdc_pair, simulate, weights
 from vehicle_workbench.sim.braking.loop_functions import loop_functions
+from vehicle_workbench.sim.braking.scenarios import CASES
 from vehicle_workbench.sim.solvers._riccati import NewtonKleinmanCare, care_residual
 
 TICKS = 1500

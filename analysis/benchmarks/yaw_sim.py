@@ -33,15 +33,15 @@ def _warm():
 def one_run():
     from dataclasses import replace
 
-    from vehicle_workbench.sim.yaw.closed_loop import ClosedLoopConfig, simulate
+    from vehicle_workbench.sim.yaw.closed_loop import YawConfig, simulate
     from vehicle_workbench.sim.yaw.scenarios import SCENARIOS
 
     generation = _warm()
-    faults = SCENARIOS["one_fault"].faults
-    config = ClosedLoopConfig(scheme="RSMC")
-    measured, run = timed(lambda: simulate(faults, config))
-    cpu = _cpu(lambda: simulate(faults, config))
-    baseline, base = timed(lambda: simulate(faults, replace(config, method="Radau")), repeat=1)
+    scenario = SCENARIOS["one_fault"]
+    config = YawConfig(scheme="RSMC")
+    measured, run = timed(lambda: simulate(scenario, config))
+    cpu = _cpu(lambda: simulate(scenario, config))
+    baseline, base = timed(lambda: simulate(scenario, replace(config, method="Radau")), repeat=1)
     return {"seconds": measured, "baseline_seconds": baseline, "ratio": baseline / measured,
             "cpu_seconds": cpu, "target_seconds": 0.5, "generation_seconds": generation,
             "nfev": run.nfev,

@@ -32,7 +32,8 @@ from vehicle_workbench.analysis.ledger._tolerance import agrees, deviation
 from vehicle_workbench.proofs.braking.friction import v_critical
 from vehicle_workbench.proofs.braking.ismc_reaching import COUPLING, seed_premises
 from vehicle_workbench.proofs.braking.parameters import braking_parameters
-from vehicle_workbench.sim.braking.closed_loop import CASES, BrakingConfig, weights
+from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, weights
+from vehicle_workbench.sim.braking.scenarios import CASES
 
 __all__ = ["SIM_CLAIMS", "claim_vx_to_zero", "claim_sdre1_lateral", "claim_sdre1_lambda_rl",
            "claim_in_layer", "claim_eps_trend", "claim_trl_actual", "claim_deltaS", "claim_J",
@@ -50,7 +51,7 @@ def _method(config: BrakingConfig, extra: str = "") -> str:
 
 
 def _failures(*runs) -> list[str]:
-    return [f"{r.case} (eps {r.config.eps:g}, c {r.config.ds_coupling:g}) ended "
+    return [f"{r.scenario.name} (eps {r.config.eps:g}, c {r.config.ds_coupling:g}) ended "
             f"{r.stop.describe()}" for r in runs if not r.stop.ok]
 
 
@@ -93,7 +94,7 @@ def _convergence_note(config: BrakingConfig) -> str:
         dx = np.abs(a.x[:n] - b.x[:n]).max(axis=1) if n else np.zeros(1)
         text = (f"{case}: J {a.J_cmd:.9g} vs {b.J_cmd:.9g}, stop {a.t_stop:.6f} vs "
                 f"{b.t_stop:.6f} s, max |de1| {dx.max():.2g}")
-        radius = layer_radius(a) if CASES[case][1] else np.zeros(0)
+        radius = layer_radius(a) if CASES[case].ismc else np.zeros(0)
         if radius.size and (radius > 1).any():
             k = int(np.argmax(radius > 1))
             text += (f" (before its held-layer radius exceeds 1 at t = {a.t[k]:.3f} s: "

@@ -63,7 +63,7 @@ def sliding_figure(run: BrakingRun, title: str = "Fig. 3.4: sliding variables (S
     axes[5].set_visible(False)
     eps = run.config.eps
     for k, ax in enumerate(axes[:4]):
-        ax.plot(run.t, run.w[:, k], COLOURS[run.case], lw=0.8)
+        ax.plot(run.t, run.w[:, k], COLOURS[run.scenario.name], lw=0.8)
         ax.axhline(eps, color="grey", ls=":", lw=0.8)
         ax.axhline(-eps, color="grey", ls=":", lw=0.8)
         ax.set_ylim(-3 * eps, 3 * eps)

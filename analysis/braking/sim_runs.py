@@ -24,10 +24,11 @@ from types import MappingProxyType
 import numpy as np
 
 from vehicle_workbench.proofs.options import Interpretation
-from vehicle_workbench.sim.braking.closed_loop import CASES, BrakingConfig, simulate, weights
+from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, simulate, weights
 from vehicle_workbench.sim.braking.ismc import ismc_law, seed_delta_G
 from vehicle_workbench.sim.braking.loop_functions import loop_functions
 from vehicle_workbench.sim.braking.run import BrakingRun
+from vehicle_workbench.sim.braking.scenarios import CASES
 
 __all__ = ["CRITERIA", "braking_run", "three_runs", "config_for", "refined", "first_exit",
            "common", "rms", "q_distance", "layer_radius", "settle_index", "window_note",
@@ -52,7 +53,7 @@ def braking_run(case: str, config: BrakingConfig) -> BrakingRun:
     so their runs are shared across those options: simulated with the seed's eps and the
     decoupled Ds.
     """
-    if not CASES[case][1]:
+    if not CASES[case].ismc:
         config = config.with_(eps=BrakingConfig.eps, ds_coupling=0.0)
     return _run(case, config)
 
@@ -112,7 +113,7 @@ def layer_radius(run: BrakingRun) -> np.ndarray:
     means the held layer loop is unstable even though the continuous-time one is not."""
     law = ismc_law(run.config.ds_coupling)
     lf = loop_functions(run.config.friction_velocity, run.config.sdc_force)
-    unc = np.eye(4) + (seed_delta_G() if CASES[run.case][0] else 0.0)
+    unc = np.eye(4) + (seed_delta_G() if run.scenario.uncertain else 0.0)
     h, eps = run.config.hold, run.config.eps
     out = np.full(len(run.t), np.nan)
     for k, (x, rho) in enumerate(zip(run.x, run.rho)):
@@ -135,8 +136,8 @@ def window_note(run: BrakingRun) -> str:
     """How the SDRE+ISMC run ended its boundary layer, in words (for details)."""
     k = first_exit(run)
     if k is None:
-        return f"{run.case} stays in its boundary layer for the whole run"
-    return (f"{run.case} leaves its boundary layer at t = {run.t[k]:.3f} s (V_x = "
+        return f"{run.scenario.name} stays in its boundary layer for the whole run"
+    return (f"{run.scenario.name} leaves its boundary layer at t = {run.t[k]:.3f} s (V_x = "
             f"{run.x[k, 0]:.3f} m/s) and the held-layer radius there is "
             f"{layer_radius(run)[k]:.3g}")
 

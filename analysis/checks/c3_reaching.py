@@ -6,21 +6,34 @@ interpretation's Ds; and, as sampled evidence, the margin
 :math:`-\\rho_g\\|w\\| - \\sigma^T\\dot\\sigma` is evaluated with the generated model at
 states of the envelope, with u0 from the SDRE there and ΔG, d drawn inside the premises
 (a third of the draws at their worst case, :func:`sim.braking.ismc.worst_case_uncertainty`).
+
+The check is three parts: :func:`reaching_facts` computes the proof, the premises and the
+sampled margins (no text), :func:`reaching_status` is the verdict, :func:`reaching_detail`
+the ledger's detail text.
 """
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
 from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
-from vehicle_workbench.proofs.braking.ismc_reaching import reaching_proof, seed_premises
+from vehicle_workbench.proofs.braking.ismc_reaching import (
+    Premises,
+    ReachingProof,
+    reaching_proof,
+    seed_premises,
+)
 from vehicle_workbench.proofs.braking.parameters import ENVELOPE
+from vehicle_workbench.proofs.errors import RiccatiFailure
 from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, sdre_u0
 from vehicle_workbench.sim.braking.functions import braking_functions
 from vehicle_workbench.sim.braking.ismc import ismc_law, reaching_margin, worst_case_uncertainty
-from vehicle_workbench.sim.solvers._riccati import RiccatiFailure
 
 SAMPLES = 150
 SEED = 20240
+#: a sampled relative margin above -TOL counts as nonnegative (rounding)
+TOL = 1e-9
 
 
 def draw_state(rng: np.random.Generator) -> np.ndarray:
@@ -42,11 +55,41 @@ def draw_uncertainty(rng, law, w, u0, G1s, worst: bool):
     return dG, d
 
 
+@dataclass(frozen=True)
+class SampledMargins:
+    r"""Reaching margins :math:`-\rho_g\|w\| - \sigma^T\dot\sigma` at drawn envelope states.
+
+    Attributes
+    ----------
+    worst :
+        The smallest margin.
+    worst_relative :
+        The smallest margin divided by :math:`\rho\|w\|`.
+    n :
+        Number of evaluated states.
+    skipped :
+        States skipped because no verified CARE solution exists there.
+    negative :
+        Number of negative margins.
+    worst_state :
+        The state :math:`e_1` of the smallest margin.
+    """
+
+    worst: float
+    worst_relative: float
+    n: int
+    skipped: int
+    negative: int
+    worst_state: np.ndarray
+
+
 def sampled_margins(config: BrakingConfig, n: int = SAMPLES, seed: int = SEED,
-                    rho_offset: float = 0.0) -> dict:
-    """Margins at ``n`` drawn points (worst = the minimum; relative = margin/(rho ||w||)).
+                    rho_offset: float = 0.0) -> SampledMargins:
+    r"""Margins at ``n`` drawn points (worst = the minimum; relative = margin/(rho ||w||)).
 
     ``rho_offset`` is subtracted from the gain formula (to show a smaller gain fails).
+    A third of the draws align :math:`w` with :math:`-u_0` and take the worst-case
+    :math:`\Delta G, d`, where the bound of (3.12) is tight.
     """
     rng = np.random.default_rng(seed)
     fn = braking_functions(config.friction_velocity, config.sdc_force)
@@ -72,34 +115,76 @@ def sampled_margins(config: BrakingConfig, n: int = SAMPLES, seed: int = SEED,
             worst_state = x
         margins.append(margin)
         relative.append(margin / (rho * nw))
-    return {"worst": min(margins), "worst_relative": min(relative), "n": len(margins),
-            "skipped": skipped, "negative": int(np.sum(np.array(margins) < 0)),
-            "worst_state": worst_state}
+    return SampledMargins(min(margins), min(relative), len(margins), skipped,
+                          int(np.sum(np.array(margins) < 0)), worst_state)
 
 
-@check("C3.reaching")
-def reaching(ctx: CheckContext) -> Finding:
-    b = ctx.interpretation["braking"]
-    config = BrakingConfig.from_interpretation(ctx.interpretation)
-    proof = reaching_proof(b["friction_velocity"])
-    prem = seed_premises(b["ds_coupling"])
-    s = sampled_margins(config)
+@dataclass(frozen=True)
+class ReachingFacts:
+    r"""The ISMC reaching condition :math:`\sigma^T\dot\sigma \le -\rho_g\|w\|` (3.12).
+
+    Attributes
+    ----------
+    proof :
+        The symbolic proof: :math:`\dot\sigma = D_sG_1[\Delta Gu_0 + (I + \Delta G)u_1]
+        + D_sd`, :math:`\det(D_sG_1)`, the split of :math:`\sigma^T\dot\sigma` and the
+        gain identity (each residual 0 when proved).
+    premises :
+        (P1) :math:`\|\Delta G\| \le \kappa`, (P2) :math:`\lambda_{min}(I + \Delta G) \ge
+        1 - \kappa`, (P3) :math:`\max\|D_sd\| \le \rho_d`, exact for the seed's data.
+    sampled :
+        Margins with the gain formula at envelope states.
+    lowered :
+        Margins with :math:`\rho` lowered by :math:`\rho_g/(1 - \kappa)` (the formula
+        without its reaching term).
+    """
+
+    proof: ReachingProof
+    premises: Premises
+    sampled: SampledMargins
+    lowered: SampledMargins
+
+    @property
+    def holds_sampled(self) -> bool:
+        """No sampled relative margin below -TOL."""
+        return self.sampled.worst_relative >= -TOL
+
+    @property
+    def value(self) -> dict:
+        return {"worst_margin": self.sampled.worst,
+                "worst_relative_margin": self.sampled.worst_relative}
+
+
+def reaching_facts(config: BrakingConfig) -> ReachingFacts:
+    """Prove (3.12) symbolically, check its premises exactly, sample its margin."""
     law = ismc_law(config.ds_coupling)
-    low = sampled_margins(config, rho_offset=law.rho_g / (1 - law.kappa))
-    tol = 1e-9
-    holds_sampled = s["worst_relative"] >= -tol
-    if not proof.proved or not holds_sampled:
-        status = "differs"
-    elif not prem.holds:
-        status = "gap"
-    else:
-        status = "reproduced"
-    return Finding(
-        {"worst_margin": s["worst"], "worst_relative_margin": s["worst_relative"]}, status,
-        "symbolic (sympy): sigma_dot of the uncertain plant, the split of sigma' sigma_dot, "
-        "det(Ds G1) and the gain identity, with Cauchy-Schwarz / induced-norm bounds; "
-        f"premises exact (sympy); sampled: {s['n']} envelope states (numpy seed {SEED}), "
-        "u0 from the SDRE, generated f1, G1",
+    return ReachingFacts(
+        reaching_proof(config.friction_velocity), seed_premises(config.ds_coupling),
+        sampled_margins(config),
+        sampled_margins(config, rho_offset=law.rho_g / (1 - law.kappa)))
+
+
+def reaching_status(facts: ReachingFacts) -> str:
+    """``differs`` if the proof or a sample fails, ``gap`` if a premise fails."""
+    if not facts.proof.proved or not facts.holds_sampled:
+        return "differs"
+    if not facts.premises.holds:
+        return "gap"
+    return "reproduced"
+
+
+def reaching_method(facts: ReachingFacts) -> str:
+    """The ledger's method text of C3.reaching (it names the sample size)."""
+    return ("symbolic (sympy): sigma_dot of the uncertain plant, the split of sigma' sigma_dot, "
+            "det(Ds G1) and the gain identity, with Cauchy-Schwarz / induced-norm bounds; "
+            f"premises exact (sympy); sampled: {facts.sampled.n} envelope states (numpy seed "
+            f"{SEED}), u0 from the SDRE, generated f1, G1")
+
+
+def reaching_detail(facts: ReachingFacts) -> str:
+    """The ledger's detail text of C3.reaching."""
+    proof, prem, s, low = facts.proof, facts.premises, facts.sampled, facts.lowered
+    return (
         f"proof {'complete' if proof.proved else 'INCOMPLETE'}: sigma_dot = Ds G1 [dG u0 + "
         f"(I + dG) u1] + Ds d (residual {list(proof.sigma_dot_residual)}), det(Ds G1) = "
         f"{proof.det_DsG1} (zeros of det D in c in [0, 1): {proof.det_D_zeros}), split "
@@ -110,8 +195,15 @@ def reaching(ctx: CheckContext) -> Finding:
         f"{prem.rho_d} ({prem.p3})"
         + ("" if prem.p3 else ": the seed's own disturbance violates (P3) for this Ds, so "
            "the reaching condition is not guaranteed for its coupled simulation")
-        + f". Sampled: worst margin {s['worst']:.4g} (relative to rho ||w|| "
-        f"{s['worst_relative']:.3g}; a third of the draws at the worst-case dG, d with u0 || "
-        f"-w, where the bound is tight), {s['skipped']} states skipped (no verified CARE). "
+        + f". Sampled: worst margin {s.worst:.4g} (relative to rho ||w|| "
+        f"{s.worst_relative:.3g}; a third of the draws at the worst-case dG, d with u0 || "
+        f"-w, where the bound is tight), {s.skipped} states skipped (no verified CARE). "
         f"With rho lowered by rho_g/(1 - kappa) (the formula without its reaching term): "
-        f"{low['negative']} of {low['n']} margins negative, worst {low['worst']:.4g}.")
+        f"{low.negative} of {low.n} margins negative, worst {low.worst:.4g}.")
+
+
+@check("C3.reaching")
+def reaching(ctx: CheckContext) -> Finding:
+    facts = reaching_facts(BrakingConfig.from_interpretation(ctx.interpretation))
+    return Finding(facts.value, reaching_status(facts), reaching_method(facts),
+                   reaching_detail(facts))

@@ -1,7 +1,7 @@
 """The claims of the seed: ids, sources, statements and printed values.
 
-Fixed by ``shared/spec/claims.md`` (outside tools read the ids and the ``thesis``
-values): add entries freely, never rename one.  ``printed`` keeps the seed's digits as
+The ids and the ``thesis`` values are a fixed interface (outside tools read them):
+add entries freely, never rename one.  ``printed`` keeps the seed's digits as
 text, because the tolerance of "reproduced" is half a unit of the last printed digit.
 """
 from __future__ import annotations
@@ -20,18 +20,26 @@ class Claim:
 
     Attributes
     ----------
-    id :
+    id : str
         Stable id (``C3.*`` chapter 3, ``C4.*`` chapter 4).
-    chapter, source :
+    chapter : int
+        The seed's chapter (3 or 4).
+    source : str
         Where the seed states it (section, equation, figure).
-    statement :
+    statement : str
         What the seed says, in words.
-    printed :
+    printed : str, Mapping[str, str] or None
         The seed's printed value(s) as text (``None`` where it prints none): a string,
         or a mapping of named strings.
-    added :
+    added : bool
         ``True`` for a finding the workbench adds beyond the seed's own statements;
         such claims form a section of their own, after the two chapters.
+
+    Examples
+    --------
+    >>> claim = CLAIMS["C3.J"]
+    >>> claim.chapter, claim.printed["SDRE0"], claim.thesis["SDRE0"]
+    (3, '9.2265e5', 922650.0)
     """
 
     id: str

@@ -18,18 +18,15 @@ from pathlib import Path
 from typing import Any
 
 from vehicle_workbench.analysis.ledger._claims import CLAIMS, Claim
+from vehicle_workbench.proofs.errors import LedgerError
 from vehicle_workbench.proofs.options import Interpretation
 
-__all__ = ["STATUSES", "Finding", "Result", "CheckContext", "check", "registered",
+__all__ = ["LEDGER_STATUSES", "Finding", "Result", "CheckContext", "check", "registered",
            "discover", "select", "run_claims", "LedgerError"]
 
-#: The ledger's status words (``pending``: no check exists yet).
-STATUSES = ("reproduced", "differs", "contradicted", "gap", "not-checkable", "error",
-            "pending")
-
-
-class LedgerError(ValueError):
-    """A usage error of the ledger (unknown id, empty selection)."""
+#: The ledger's status words (``pending``: no check exists yet; ``error``: the check raised).
+LEDGER_STATUSES = ("reproduced", "differs", "contradicted", "gap", "not-checkable", "error",
+                   "pending")
 
 
 @dataclass
@@ -38,18 +35,32 @@ class Finding:
 
     Attributes
     ----------
-    value :
-        Number, string, or mapping of named numbers, as ``claims.md`` lists per id.
-    status :
-        One of :data:`STATUSES` but ``pending``/``error``, decided by the check's
+    value : Any
+        Number, string, or mapping of named numbers: the workbench's value of the
+        claim, in the form of the claim's printed value.
+    status : str
+        One of :data:`LEDGER_STATUSES` but ``pending``/``error``, decided by the check's
         computation.
-    method :
+    method : str
         How it was established ("symbolic identity (sympy)", "arb branch and bound",
         "sampled: 200 states", ...).  Sampled evidence is labelled as such.
-    detail :
+    detail : str
         Why the status is what it is, with numbers.
-    figures :
-        Paths (relative to the report directory) of figures the check made.
+    figures : list of str or (str, str)
+        Paths (relative to the report directory) of figures the check made; an entry may
+        be a ``(path, caption)`` pair to give the figure's caption in ``report.md`` (what
+        it shows and what to read from it; without one the report derives a caption).
+
+    Examples
+    --------
+    >>> Finding(0.36782, "reproduced", "closed form", "within half a unit of 0.3678").status
+    'reproduced'
+    >>> Finding(1.0, "gap", "m", "d", [("figures/a.png", "the margin; read its sign")]).figures
+    [('figures/a.png', 'the margin; read its sign')]
+    >>> Finding(1.0, "pending", "", "")
+    Traceback (most recent call last):
+    ...
+    ValueError: a check cannot return status 'pending'
     """
 
     value: Any
@@ -59,13 +70,47 @@ class Finding:
     figures: list[str] = field(default_factory=list)
 
     def __post_init__(self):
-        if self.status not in STATUSES or self.status in ("pending", "error"):
+        if self.status not in LEDGER_STATUSES or self.status in ("pending", "error"):
             raise ValueError(f"a check cannot return status {self.status!r}")
 
 
 @dataclass
 class Result:
-    """One ledger row: the claim, what was found, and how long it took."""
+    """One ledger row: the claim, what was found, and how long it took.
+
+    Made by :func:`run_claims` from a check's :class:`Finding` (or ``pending`` /
+    ``error``).
+
+    Attributes
+    ----------
+    claim : Claim
+        The claim of the row.
+    value : Any
+        The value found (``None`` for ``pending`` and ``error``).
+    status : str
+        One of :data:`LEDGER_STATUSES`.
+    method : str
+        How it was established.
+    detail : str
+        Why the status is what it is.
+    seconds : float
+        Time the check took.
+    figures : list of str
+        Figures of the check, relative to the report directory (``(path, caption)``
+        pairs given here or by the check are split into ``figures`` and ``captions``).
+    captions : dict of str to str
+        Figure path -> caption, for the figures whose check gave one.
+
+    Examples
+    --------
+    >>> claim = Claim("X.demo", 3, "§0", "a statement", "1.0")
+    >>> row = Result(claim, 1.02, "reproduced", "closed form", "1.02 vs 1.0", 0.5)
+    >>> row.as_json()["id"], row.as_json()["thesis"], row.as_json()["value"]
+    ('X.demo', 1.0, 1.02)
+    >>> row = Result(claim, 1.0, "gap", "", "", 0.1, [("figures/a.png", "what it shows")])
+    >>> row.figures, row.captions
+    (['figures/a.png'], {'figures/a.png': 'what it shows'})
+    """
 
     claim: Claim
     value: Any
@@ -74,8 +119,20 @@ class Result:
     detail: str
     seconds: float
     figures: list[str] = field(default_factory=list)
+    captions: dict[str, str] = field(default_factory=dict)
+
+    def __post_init__(self):
+        paths = []
+        for fig in self.figures:
+            if isinstance(fig, (tuple, list)):
+                path, caption = fig
+                self.captions[str(path)] = str(caption)
+                fig = path
+            paths.append(str(fig))
+        self.figures = paths
 
     def as_json(self) -> dict[str, Any]:
+        """The row as the ``claims`` entry of the JSON report (:func:`to_json`)."""
         return {"id": self.claim.id, "chapter": self.claim.chapter,
                 "source": self.claim.source, "statement": self.claim.statement,
                 "thesis": self.claim.thesis, "value": self.value, "status": self.status,
@@ -85,7 +142,23 @@ class Result:
 
 @dataclass
 class CheckContext:
-    """What a check gets: the interpretation, and where to put figures (or None)."""
+    """What a check gets: the interpretation, and where to put figures (or None).
+
+    Attributes
+    ----------
+    interpretation : Interpretation
+        The interpretation options every claim is computed under.
+    report_dir : pathlib.Path or None
+        The report directory, where :meth:`save_figure` writes; ``None`` when no report
+        is being written.
+
+    Examples
+    --------
+    >>> from vehicle_workbench.proofs.options import default_interpretation
+    >>> ctx = CheckContext(default_interpretation())
+    >>> ctx.report_dir is None, ctx.interpretation["braking"]["sdc_force"]
+    (True, 'chord')
+    """
 
     interpretation: Interpretation
     report_dir: Path | None = None
@@ -114,7 +187,34 @@ _CHECKS: dict[str, CheckFn] = {}
 
 
 def check(claim_id: str) -> Callable[[CheckFn], CheckFn]:
-    """Register ``fn`` as the check of ``claim_id`` (which must be in the table)."""
+    """A decorator registering ``fn`` as the check of ``claim_id``.
+
+    Used as ``@check("C4.reldeg")`` above ``def reldeg(ctx: CheckContext) -> Finding``
+    in a module of :mod:`analysis.checks`.
+
+    Parameters
+    ----------
+    claim_id : str
+        An id of :data:`CLAIMS`.
+
+    Returns
+    -------
+    callable
+        The decorator; it returns ``fn`` unchanged.
+
+    Raises
+    ------
+    LedgerError
+        If ``claim_id`` is not in the table, or (from the decorator) a different
+        function is already registered for it.
+
+    Examples
+    --------
+    >>> check("C9.nope")
+    Traceback (most recent call last):
+    ...
+    vehicle_workbench.proofs.errors.LedgerError: no claim 'C9.nope' in ...
+    """
     if claim_id not in CLAIMS:
         raise LedgerError(f"no claim {claim_id!r} in vehicle_workbench.analysis.ledger._claims")
 
@@ -127,7 +227,16 @@ def check(claim_id: str) -> Callable[[CheckFn], CheckFn]:
 
 
 def discover() -> None:
-    """Import every module of :mod:`analysis.checks` (each registers its checks)."""
+    """Import every module of :mod:`analysis.checks` (each registers its checks).
+
+    Importing a module twice does nothing, so calling this again is cheap.
+
+    Examples
+    --------
+    >>> discover()
+    >>> "C4.reldeg" in registered()
+    True
+    """
     import vehicle_workbench.analysis.checks as pkg
 
     for info in pkgutil.iter_modules(pkg.__path__):
@@ -135,13 +244,46 @@ def discover() -> None:
 
 
 def registered() -> dict[str, CheckFn]:
-    """Claim id -> check function, after discovery."""
+    """Claim id -> check function, after discovery.
+
+    Returns
+    -------
+    dict of str to callable
+        A copy of the registry; ids without a check are absent.
+
+    Examples
+    --------
+    >>> checks = registered()
+    >>> checks["C4.reldeg"].__module__
+    'vehicle_workbench.analysis.checks.c4_proofs'
+    """
     discover()
     return dict(_CHECKS)
 
 
 def select(patterns: Iterable[str] | None) -> list[Claim]:
-    """Claims whose id matches any glob (all claims for ``None``), in table order."""
+    """Claims whose id matches any glob (all claims for ``None``), in table order.
+
+    Parameters
+    ----------
+    patterns : iterable of str or None
+        ``fnmatch`` globs on the claim ids (case-sensitive), e.g. ``C4.sim.*``.
+
+    Returns
+    -------
+    list of Claim
+        The matching claims in the order of :data:`CLAIMS`.
+
+    Raises
+    ------
+    LedgerError
+        If some patterns are given and none matches.
+
+    Examples
+    --------
+    >>> [c.id for c in select(["C3.detM12*"])]
+    ['C3.detM12', 'C3.detM12.delta0']
+    """
     claims = list(CLAIMS.values())
     if not patterns:
         return claims
@@ -155,7 +297,33 @@ def select(patterns: Iterable[str] | None) -> list[Claim]:
 
 def run_claims(claims: Iterable[Claim], ctx: CheckContext,
                on_result: Callable[[Result], None] | None = None) -> list[Result]:
-    """Run the checks of ``claims`` in order; ``on_result`` sees each row as it comes."""
+    """Run the checks of ``claims`` in order; ``on_result`` sees each row as it comes.
+
+    A claim without a check is ``pending``; a check that raises is an ``error`` row
+    with the exception in ``detail`` (never hidden, never fatal to the run).
+
+    Parameters
+    ----------
+    claims : iterable of Claim
+        The claims to run (e.g. from :func:`select`).
+    ctx : CheckContext
+        What each check gets.
+    on_result : callable or None
+        Called with each :class:`Result` as soon as it is made.
+
+    Returns
+    -------
+    list of Result
+        One row per claim, in order.
+
+    Examples
+    --------
+    >>> from vehicle_workbench.proofs.options import default_interpretation
+    >>> claim = Claim("X.demo", 3, "§0", "a claim nobody checks")
+    >>> rows = run_claims([claim], CheckContext(default_interpretation()))
+    >>> rows[0].status, rows[0].detail
+    ('pending', 'no check implemented yet')
+    """
     checks = registered()
     results = []
     for claim in claims:

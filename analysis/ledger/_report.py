@@ -1,4 +1,11 @@
-"""Ledger output: the terminal table, the JSON form (``claims.md``) and ``report.md``."""
+"""Ledger output: the terminal table, the JSON form and ``report.md``.
+
+The JSON document (``workbench verify --json``, described by ``claims.schema.json``):
+``{"schema": 1, "interpretation": {section: {option: value}}, "claims": [row, ...]}``
+with one row per claim: ``id``, ``chapter``, ``source``, ``statement``, ``thesis``
+(the printed value as JSON), ``value``, ``status``, ``method``, ``detail``, ``seconds``
+and ``figures``.  Non-finite floats are written as strings.
+"""
 from __future__ import annotations
 
 import json
@@ -10,8 +17,9 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from vehicle_workbench.analysis.ledger._registry import STATUSES, Result
+from vehicle_workbench.analysis.ledger._registry import LEDGER_STATUSES, Result
 from vehicle_workbench.proofs.options import Interpretation
+from vehicle_workbench.proofs.safe_io import atomic_write_text
 
 __all__ = ["format_value", "table", "summary", "to_json", "write_json", "write_markdown"]
 
@@ -19,7 +27,28 @@ SCHEMA_VERSION = 1
 
 
 def format_value(value: Any, width: int | None = None) -> str:
-    """Compact text for a ledger value (6 significant digits for numbers)."""
+    """Compact text for a ledger value (6 significant digits for numbers).
+
+    Parameters
+    ----------
+    value : Any
+        ``None``, a bool, number, string, mapping or sequence (formatted recursively).
+    width : int or None
+        Cut to this many characters, ending in ``…``.
+
+    Returns
+    -------
+    str
+        The text; a float keeps more digits where 6 would print a non-integer as an
+        integer.
+
+    Examples
+    --------
+    >>> format_value({"J": 0.123456789, "ok": True}), format_value(0.99999981)
+    ('J=0.123457, ok=true', '0.99999981')
+    >>> format_value("a long statement", width=6)
+    'a lon…'
+    """
     if value is None:
         text = "-"
     elif isinstance(value, bool):
@@ -63,7 +92,27 @@ def _seed_says(result: Result) -> str:
 
 
 def table(results: Iterable[Result]) -> str:
-    """The ledger as a fixed-width text table."""
+    """The ledger as a fixed-width text table, as wide as the terminal.
+
+    Parameters
+    ----------
+    results : iterable of Result
+        The rows, in order; the workbench's added claims get a section line.
+
+    Returns
+    -------
+    str
+        A header, a rule and one line per row (id, the seed says, the workbench finds,
+        status, seconds).
+
+    Examples
+    --------
+    >>> from vehicle_workbench.analysis.ledger import Claim
+    >>> claim = Claim("X.demo", 3, "§0", "a statement", "1.0")
+    >>> lines = table([Result(claim, 1.02, "reproduced", "", "", 0.5)]).splitlines()
+    >>> lines[0].split()[:2], lines[2].split()
+    (['id', 'the'], ['X.demo', '1.0', '1.02', 'reproduced', '0.50'])
+    """
     cols = shutil.get_terminal_size((140, 24)).columns
     seed_w = max(20, min(44, (cols - 50) // 2))
     find_w = max(20, cols - 50 - seed_w)
@@ -83,9 +132,28 @@ _ADDED_TITLE = "-- added by the workbench: findings beyond the seed's own statem
 
 
 def summary(results: list[Result]) -> str:
-    """One line of counts by status, e.g. ``3 reproduced, 1 differs, 30 pending``."""
+    """One line of counts by status, e.g. ``3 reproduced, 1 differs, 30 pending``.
+
+    Parameters
+    ----------
+    results : list of Result
+        The rows.
+
+    Returns
+    -------
+    str
+        The counts in the order of :data:`LEDGER_STATUSES`, zeros left out.
+
+    Examples
+    --------
+    >>> from vehicle_workbench.analysis.ledger import Claim
+    >>> claim = Claim("X.demo", 3, "§0", "a statement")
+    >>> summary([Result(claim, 1, "reproduced", "", "", 0.1),
+    ...          Result(claim, None, "pending", "", "", 0.0)])
+    '2 claims: 1 reproduced, 1 pending (pending: no check implemented yet)'
+    """
     counts = Counter(r.status for r in results)
-    parts = [f"{counts[s]} {s}" for s in STATUSES if counts[s]]
+    parts = [f"{counts[s]} {s}" for s in LEDGER_STATUSES if counts[s]]
     line = f"{len(results)} claims: " + ", ".join(parts)
     if counts["pending"]:
         line += " (pending: no check implemented yet)"
@@ -93,7 +161,30 @@ def summary(results: list[Result]) -> str:
 
 
 def to_json(results: Iterable[Result], interpretation: Interpretation) -> dict[str, Any]:
-    """The machine form of ``shared/spec/claims.md``."""
+    """The JSON document of a ledger run (the form of the module docstring).
+
+    Parameters
+    ----------
+    results : iterable of Result
+        The rows.
+    interpretation : Interpretation
+        The options the run was computed under.
+
+    Returns
+    -------
+    dict
+        ``{"schema": 1, "interpretation": ..., "claims": [...]}`` (non-finite floats
+        are left as they are; :func:`write_json` writes them as strings).
+
+    Examples
+    --------
+    >>> from vehicle_workbench.proofs.options import default_interpretation
+    >>> from vehicle_workbench.analysis.ledger import Claim
+    >>> claim = Claim("X.demo", 3, "§0", "a statement")
+    >>> doc = to_json([Result(claim, 2.0, "gap", "", "", 0.1)], default_interpretation())
+    >>> doc["schema"], sorted(doc["interpretation"]), doc["claims"][0]["status"]
+    (1, ['braking', 'yaw'], 'gap')
+    """
     return {"schema": SCHEMA_VERSION, "interpretation": interpretation.as_dict(),
             "claims": [r.as_json() for r in results]}
 
@@ -110,18 +201,68 @@ def _finite(obj: Any) -> Any:
 
 
 def write_json(path: Path, results: Iterable[Result], interpretation: Interpretation) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(_finite(to_json(results, interpretation)), indent=1,
-                               allow_nan=False) + "\n")
+    """Write :func:`to_json` to ``path`` (parent directories made), valid JSON.
+
+    Parameters
+    ----------
+    path : pathlib.Path or str
+        The file.
+    results : iterable of Result
+        The rows.
+    interpretation : Interpretation
+        The options the run was computed under.
+
+    Examples
+    --------
+    >>> import json, tempfile
+    >>> from pathlib import Path
+    >>> from vehicle_workbench.proofs.options import default_interpretation
+    >>> from vehicle_workbench.analysis.ledger import Claim
+    >>> claim = Claim("X.demo", 3, "§0", "a statement")
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     write_json(Path(tmp) / "out" / "claims.json",
+    ...                [Result(claim, float("nan"), "gap", "", "", 0.1)],
+    ...                default_interpretation())
+    ...     json.loads((Path(tmp) / "out" / "claims.json").read_text())["claims"][0]["value"]
+    'nan'
+    """
+    atomic_write_text(Path(path), json.dumps(_finite(to_json(results, interpretation)),
+                                             indent=1, allow_nan=False) + "\n")
 
 
 def write_markdown(report_dir: Path, results: list[Result], interpretation: Interpretation,
                    total: int | None = None) -> Path:
     """Write ``report.md``: the table, then one section per claim with its figures.
 
-    Called after every claim, so a long run leaves a readable partial report;
-    ``total`` is the number of claims the run will have.
+    Called after every claim, so a long run leaves a readable partial report.
+
+    Parameters
+    ----------
+    report_dir : pathlib.Path or str
+        The report directory (made if missing); figures are relative to it.
+    results : list of Result
+        The rows so far.
+    interpretation : Interpretation
+        The options the run was computed under.
+    total : int or None
+        The number of claims the run will have (a partial report says so).
+
+    Returns
+    -------
+    pathlib.Path
+        ``report_dir / "report.md"``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from vehicle_workbench.proofs.options import default_interpretation
+    >>> from vehicle_workbench.analysis.ledger import Claim
+    >>> claim = Claim("X.demo", 3, "§0", "a statement")
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = write_markdown(tmp, [Result(claim, 1, "reproduced", "", "ok", 0.1)],
+    ...                           default_interpretation(), total=2)
+    ...     path.read_text().splitlines()[2]
+    '*In progress: 1 of 2 claims done.*'
     """
     report_dir = Path(report_dir)
     report_dir.mkdir(parents=True, exist_ok=True)
@@ -157,7 +298,7 @@ def write_markdown(report_dir: Path, results: list[Result], interpretation: Inte
         if r.figures:
             out.append("")
     path = report_dir / "report.md"
-    path.write_text("\n".join(out))
+    atomic_write_text(path, "\n".join(out))
     return path
 
 

@@ -40,24 +40,34 @@ _SOLVERS = ("CLARABEL", "SCS")
 
 @dataclass(frozen=True)
 class LMIResult:
-    """Outcome of a bisection over a decay rate α.
+    """Outcome of an LMI certificate search over a decay rate α.
+
+    Returned by :func:`common_lyapunov`, :func:`stabilizability_margin` and
+    :func:`certify_margin`.
 
     Attributes
     ----------
-    status :
+    status : str
         ``"feasible"`` (a certificate P was found and re-checked), ``"infeasible"``
         (the LMI is infeasible even at the lowest α tried), or ``"solver_failed"``.
-    alpha :
+    alpha : float or None
         The largest α for which a re-checked certificate exists (``None`` if none).
-    P :
+    P : numpy.ndarray or None
         That certificate.
-    condition :
+    condition : float or None
         Condition number of P.
-    check_margin :
+    check_margin : float or None
         Largest eigenvalue of the constraint matrix at P (≤ 0 up to tolerance means
         the certificate holds in floating point).
-    detail :
+    detail : str
         What the solver said.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> res = certify_margin(np.array([[1.0]]), np.array([[2.0]]), 0.5)
+    >>> res.status, bool(res.alpha >= 0.5), res.P.shape
+    ('feasible', True, (1, 1))
     """
 
     status: str
@@ -129,6 +139,31 @@ def common_lyapunov(matrices: Sequence[np.ndarray], iters: int = 30,
     :math:`P \succeq I` fixes the scale).  Then :math:`V = x^T P x` decays at least at
     rate α along every :math:`\dot x = A_i x` and every switching among them.  The
     problem is compiled once with α as a cvxpy parameter (DPP) and re-solved.
+
+    Parameters
+    ----------
+    matrices : sequence of numpy.ndarray
+        The family :math:`A_i`, all ``n x n``.
+    iters : int
+        Bisection steps on α over :math:`[0, \min_i(-\max\operatorname{Re}\lambda(A_i))]`.
+    tol : float
+        Strictness of the decay LMIs: :math:`\preceq -\mathrm{tol}\,I`.
+
+    Returns
+    -------
+    LMIResult
+        ``feasible`` with α and P, or ``infeasible`` (also at once when some
+        :math:`A_i` is not Hurwitz), or ``solver_failed``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> res = common_lyapunov([np.array([[-1.0]]), np.array([[-3.0]])], iters=10)
+    >>> res.status, round(float(res.alpha), 2)
+    ('feasible', 1.0)
+    >>> A1, A2 = np.array([[-1.0, 10.0], [0.0, -1.0]]), np.array([[-1.0, 0.0], [10.0, -1.0]])
+    >>> common_lyapunov([A1, A2], iters=5).status
+    'infeasible'
     """
     import cvxpy as cp
 
@@ -175,8 +210,28 @@ def convex_combination_witness(matrices: Sequence[np.ndarray], thetas: int = 19
     If a common P exists, :math:`A_i^TP + PA_i \prec 0` for all i makes every convex
     combination Hurwitz; one unstable combination therefore *proves* that no common
     quadratic Lyapunov function exists (up to the floating-point eigenvalue, whose
-    value is returned so its margin can be judged).  Returns the largest real part
-    found and ``(i, j, theta)``.
+    value is returned so its margin can be judged).
+
+    Parameters
+    ----------
+    matrices : sequence of numpy.ndarray
+        The family :math:`A_i`, all ``n x n``; every pair :math:`i < j` is tried.
+    thetas : int
+        Interior grid points :math:`\theta \in (0, 1)`, equally spaced.
+
+    Returns
+    -------
+    tuple of (float, int, int, float)
+        ``(worst, i, j, theta)``: the largest real part of an eigenvalue found and
+        the combination where it is (``worst > 0``: an unstable combination).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> A1, A2 = np.array([[-1.0, 10.0], [0.0, -1.0]]), np.array([[-1.0, 0.0], [10.0, -1.0]])
+    >>> worst, i, j, theta = convex_combination_witness([A1, A2])
+    >>> round(worst, 6), i, j, theta
+    (4.0, 0, 1, 0.5)
     """
     mats = np.asarray(matrices, dtype=float)
     i, j = np.triu_indices(len(mats), k=1)
@@ -262,6 +317,31 @@ def riccati_margin(A: np.ndarray, B: np.ndarray, xtol: float = 1e-12,
     certificate: :func:`certify_margin` turns it into one with a single LMI solve, and
     the tests compare the two.  ``hint`` (e.g. the value at a neighbouring grid point)
     is tried first as a ±5 % bracket, which saves most of the bracketing solves.
+
+    Parameters
+    ----------
+    A, B : numpy.ndarray
+        The pair, ``n x n`` and ``n x m``.
+    xtol : float
+        Absolute tolerance of Brent's method (relative to ``max(1, |bracket end|)``).
+    hint : float or None
+        A guess of α* tried first as a ±5 % bracket.
+
+    Returns
+    -------
+    float
+        The margin α*.
+
+    Raises
+    ------
+    ValueError
+        If the margin exceeds 1e9 (a badly scaled B).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> round(riccati_margin(np.array([[1.0]]), np.array([[2.0]])), 9)   # b^2/2 - a = 1
+    1.0
     """
     from scipy.linalg import solve_continuous_are
     from scipy.optimize import brentq
@@ -313,9 +393,35 @@ def riccati_margin(A: np.ndarray, B: np.ndarray, xtol: float = 1e-12,
 
 
 def certify_margin(A: np.ndarray, B: np.ndarray, alpha: float) -> LMIResult:
-    """One LMI solve at α: a float-checked certificate that the margin is at least the
-    returned ``alpha`` (α itself up to the solver's slack, see :func:`_certified`), or
-    ``infeasible`` / ``solver_failed``."""
+    r"""One LMI solve at α: a float-checked certificate that the margin is at least α.
+
+    Solves the margin LMI of :func:`stabilizability_margin` at the given α (as a slack
+    maximisation) and re-checks the answer in floating point: with
+    :math:`P_c = P/\lambda_{min}(P) \succeq I` and
+    :math:`v = \lambda_{max}(A_\alpha P_c + P_cA_\alpha^T - BB^T)`, the certified value
+    is :math:`\alpha - v/2` for :math:`v > 0` and
+    :math:`\alpha + |v|/(2\lambda_{max}(P_c))` otherwise.
+
+    Parameters
+    ----------
+    A, B : numpy.ndarray
+        The pair, ``n x n`` and ``n x m``.
+    alpha : float
+        The margin to certify (e.g. the value of :func:`riccati_margin`).
+
+    Returns
+    -------
+    LMIResult
+        ``feasible`` with the certified α (α itself up to the solver's slack), or
+        ``infeasible`` / ``solver_failed``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> A, B = np.array([[1.0]]), np.array([[2.0]])   # margin b^2/2 - a = 1
+    >>> certify_margin(A, B, 0.9).status, certify_margin(A, B, 1.5).status
+    ('feasible', 'infeasible')
+    """
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
     failures: list[str] = []
@@ -349,6 +455,26 @@ def stabilizability_margin(A: np.ndarray, B: np.ndarray, iters: int = 12) -> LMI
     around the Riccati value of :func:`riccati_margin` (widened if the LMI disagrees).
     The reported α is the largest whose certificate survives the float re-check of
     :func:`_certified`; ``detail`` gives the Riccati value beside it.
+
+    Parameters
+    ----------
+    A, B : numpy.ndarray
+        The pair, ``n x n`` and ``n x m``.
+    iters : int
+        Bisection steps on α.
+
+    Returns
+    -------
+    LMIResult
+        ``feasible`` with α* and its certificate P, or ``infeasible`` /
+        ``solver_failed``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> res = stabilizability_margin(np.array([[1.0]]), np.array([[2.0]]))
+    >>> res.status, round(res.alpha, 4)   # scalar pair: b^2/2 - a = 1
+    ('feasible', 1.0)
     """
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
@@ -391,11 +517,28 @@ def stabilizability_margin(A: np.ndarray, B: np.ndarray, iters: int = 12) -> LMI
 
 @dataclass(frozen=True)
 class PeakBound:
-    """Invariant-ellipsoid bound on ``|C x|`` for every bounded input.
+    r"""Invariant-ellipsoid bound on :math:`|Cx|` for every bounded input (:func:`peak_bound`).
 
-    ``bound``: guaranteed ``sup_t |C x(t)|`` from ``x(0) = 0`` (or inside the
-    ellipsoid); ``alpha``: the S-procedure multiplier at the optimum; ``Q``: the
-    ellipsoid ``{x : x^T Q^{-1} x <= 1}``.
+    Attributes
+    ----------
+    status : str
+        ``"feasible"``, ``"infeasible"`` (A not Hurwitz) or ``"solver_failed"``.
+    bound : float or None
+        Guaranteed :math:`\sup_t |Cx(t)|` from :math:`x(0) = 0` (or from inside the
+        ellipsoid).
+    alpha : float or None
+        The S-procedure multiplier at the optimum.
+    Q : numpy.ndarray or None
+        The ellipsoid :math:`\{x : x^TQ^{-1}x \le 1\}`.
+    detail : str
+        How it was found.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> res = peak_bound(np.array([[1.0]]), np.array([[1.0]]), np.array([[1.0]]), 1.0)
+    >>> res.status, res.bound, res.detail
+    ('infeasible', None, 'A is not Hurwitz: no bound')
     """
 
     status: str
@@ -420,6 +563,37 @@ def peak_bound(A: np.ndarray, B: np.ndarray, C: np.ndarray, w_max: float,
     around the best α by golden-section search.  For a scalar system
     :math:`\dot x = -a x + b w` the optimum is α = a and the bound |b| w̄ / a, which is
     exact.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        ``n x n``, Hurwitz.
+    B : numpy.ndarray
+        ``n x 1``: the input w is a scalar.
+    C : numpy.ndarray
+        ``1 x n``: the output bounded.
+    w_max : float
+        The input bound :math:`\bar w > 0`.
+    n_alpha : int
+        Points of the log grid of α.
+
+    Returns
+    -------
+    PeakBound
+        The bound, the optimal α and the ellipsoid.
+
+    Raises
+    ------
+    ValueError
+        If B has more than one column.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> res = peak_bound(np.array([[-2.0]]), np.array([[3.0]]), np.array([[1.0]]), 0.5,
+    ...                  n_alpha=8)
+    >>> res.status, round(res.bound, 4), round(res.alpha, 3)   # b w / a = 0.75 at alpha = a
+    ('feasible', 0.75, 2.0)
     """
     import cvxpy as cp
     from scipy.optimize import minimize_scalar

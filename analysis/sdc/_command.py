@@ -90,8 +90,8 @@ def run(args) -> int:
     """Load, check, print, write; return the exit code."""
     from vehicle_workbench.analysis.sdc._checker import check_sdc
     from vehicle_workbench.analysis.sdc._loader import load_sdc
-    from vehicle_workbench.analysis.sdc._model import SDCFileError
     from vehicle_workbench.analysis.sdc._output import text, write_json, write_markdown
+    from vehicle_workbench.proofs.errors import SDCFileError
 
     try:
         model = load_sdc(args.file)

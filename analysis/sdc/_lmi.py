@@ -1,4 +1,4 @@
-r"""``workbench check-sdc --lmi``: LMI evidence at the Riccati sample (issue 8).
+r"""``workbench check-sdc --lmi``: LMI evidence at the Riccati sample.
 
 Two semidefinite programs (:mod:`analysis.lmi._certificates`, cvxpy) on the same Sobol states as
 the ``riccati`` property:
@@ -25,9 +25,10 @@ from vehicle_workbench.analysis.lmi._certificates import (
     stabilizability_margin,
 )
 from vehicle_workbench.analysis.sdc._model import SDCModel
-from vehicle_workbench.analysis.sdc._properties import PropertyResult, _care, _fmt_state
+from vehicle_workbench.analysis.sdc._properties import PropertyResult, _fmt_state
 from vehicle_workbench.proofs.controllability._hurwitz import is_hurwitz
 from vehicle_workbench.proofs.controllability._mode_search import PairEvaluator
+from vehicle_workbench.sim.solvers import RiccatiFailure, care, hurwitz_abscissa
 
 __all__ = ["lmi_evidence"]
 
@@ -45,12 +46,14 @@ def lmi_evidence(model: SDCModel, samples: int = 64) -> PropertyResult:
         if not (np.all(np.isfinite(A)) and np.all(np.isfinite(B))):
             continue
         margins.append((stabilizability_margin(A, B, iters=15).alpha, x))
-        P, _ = _care(A, B, Q, R)
-        if P is not None:
-            acl = A - B @ Rinv @ B.T @ (0.5 * (P + P.T))
-            if np.linalg.eigvals(acl).real.max() < 0:
-                loops.append(acl)
-                points.append(x)
+        try:
+            P = care(A, B, Q, R).P
+        except RiccatiFailure:
+            continue
+        acl = A - B @ Rinv @ B.T @ (0.5 * (P + P.T))
+        if hurwitz_abscissa(acl) < 0:
+            loops.append(acl)
+            points.append(x)
     method = (f"sampled: {samples} Sobol states; stabilizability-margin and "
               "common-Lyapunov LMIs (cvxpy/Clarabel, numerical)")
     state = lambda x: dict(zip(model.names, map(float, x)))  # noqa: E731

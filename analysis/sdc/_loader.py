@@ -1,4 +1,11 @@
-r"""The safe TOML loader of ``workbench check-sdc`` (file format: ``shared/spec/sdc-checker.md``).
+r"""The safe TOML loader of ``workbench check-sdc``.
+
+The file format: top-level ``name`` (optional), ``states`` and ``inputs`` (lists of
+names), a ``[parameters]`` table of numbers (optional), a ``[model]`` table with ``f``
+(one expression per state), ``B`` (``n x m`` rows), ``A`` (``n x n`` rows) and the
+optional bias ``b``, a ``[domain]`` table giving ``[low, high]`` for every state, and
+an optional ``[weights]`` table with the matrices ``Q`` and ``R`` (default identities).
+Any other key is an error.  An expression is a string (or a number).
 
 A file is parsed with :mod:`tomllib` (numbers as :class:`decimal.Decimal`, so ``9.81``
 means 981/100 exactly) and every expression string is parsed by :func:`ast.parse`
@@ -21,7 +28,7 @@ Examples
 >>> parse_expression("__import__('os')", {"x": x}, "model.f[0]")
 Traceback (most recent call last):
 ...
-vehicle_workbench.analysis.sdc._model.SDCFileError: model.f[0]: calls __import__, which is not one of sin cos tan exp log sqrt atan sinc abs sign tanh
+vehicle_workbench.proofs.errors.SDCFileError: model.f[0]: calls __import__, which is not one of ...
 """
 from __future__ import annotations
 
@@ -159,12 +166,22 @@ def parse_expression(text: str | int | Decimal, names: Mapping[str, sp.Expr],
 
     Parameters
     ----------
-    text :
+    text : str, int or decimal.Decimal
         The expression (or a TOML number).
-    names :
+    names : Mapping[str, sympy.Expr]
         What each allowed name means (a state symbol or a parameter's rational value).
-    field :
+    field : str
         Where the text comes from, for the error message.
+
+    Returns
+    -------
+    sympy.Expr
+        The expression, with exact rational numbers.
+
+    Raises
+    ------
+    SDCFileError
+        Naming ``field``, for anything outside the whitelist of the module docstring.
     """
     if isinstance(text, Decimal) or (isinstance(text, int) and not isinstance(text, bool)):
         return to_rational(text, field)
@@ -274,10 +291,51 @@ _KEYWORDS = frozenset(__import__("keyword").kwlist + ["True", "False", "None"])
 
 
 def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
-    """Parse the text of a check-sdc TOML file into an :class:`SDCModel`.
+    r"""Parse the text of a check-sdc TOML file into an :class:`SDCModel`.
 
-    Raises :class:`SDCFileError` (naming the field) for anything that is not a valid
-    model; never another exception for any text.
+    The expressions are parsed by walking their syntax trees over the whitelist of the
+    module docstring (never evaluated); the result is validated by
+    :func:`~analysis.sdc._model.sdc_model`.
+
+    Parameters
+    ----------
+    text : str
+        The TOML document (format in the module docstring).
+    default_name : str
+        The model's name when the file gives none.
+
+    Returns
+    -------
+    SDCModel
+        The validated model, parameters substituted as exact rationals.
+
+    Raises
+    ------
+    SDCFileError
+        Naming the field, for anything that is not a valid model; no other exception
+        is raised for any text.
+
+    Examples
+    --------
+    >>> model = loads_sdc('''
+    ... states = ["x1", "x2"]
+    ... inputs = ["u"]
+    ... [parameters]
+    ... g = 9.81
+    ... [model]
+    ... f = ["x2", "-g*sin(x1)"]
+    ... B = [["0"], ["1"]]
+    ... A = [["0", "1"], ["-g*sinc(x1)", "0"]]
+    ... [domain]
+    ... x1 = [-3.0, 3.0]
+    ... x2 = [-5.0, 5.0]
+    ... ''', default_name="pendulum")
+    >>> model.name, model.names, model.f.T
+    ('pendulum', ('x1', 'x2'), Matrix([[x2, -981*sin(x1)/100]]))
+    >>> loads_sdc('states = ["x"]\ninputs = ["u"]\n[model]\nf = ["eval(x)"]')
+    Traceback (most recent call last):
+    ...
+    vehicle_workbench.proofs.errors.SDCFileError: model.f[0]: calls eval, which is not one of ...
     """
     if not isinstance(text, str):
         raise SDCFileError("file", "expected text")
@@ -374,7 +432,31 @@ def _numbers(value, field: str):
 
 
 def load_sdc(path: str | Path) -> SDCModel:
-    """Read and parse a check-sdc TOML file (see :func:`loads_sdc`)."""
+    """Read and parse a check-sdc TOML file (see :func:`loads_sdc`).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file: UTF-8 text of at most 2 000 000 bytes.
+
+    Returns
+    -------
+    SDCModel
+        The validated model; its name defaults to the file's stem.
+
+    Raises
+    ------
+    SDCFileError
+        With the field ``file`` when the file cannot be read or is not UTF-8, else as
+        :func:`loads_sdc`.
+
+    Examples
+    --------
+    >>> from importlib.resources import files
+    >>> model = load_sdc(files("vehicle_workbench.analysis.sdc") / "examples" / "pendulum.toml")
+    >>> model.name, model.n, model.m, model.parameters["g"]
+    ('pendulum', 2, 1, 981/100)
+    """
     path = Path(path)
     try:
         raw = path.read_bytes()

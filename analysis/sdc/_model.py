@@ -2,14 +2,18 @@ r"""The input of ``workbench check-sdc``: a plant, its SDC factorisation and a d
 
 The plant is :math:`\dot x = f(x) + B(x)\,u` with states :math:`x \in \mathbb R^n` and
 inputs :math:`u \in \mathbb R^m`; the proposed state-dependent-coefficient (SDC)
-factorisation is :math:`f(x) = A(x)\,x + b(x)` (``shared/spec/sdc-checker.md``).  An
-:class:`SDCModel` holds all of it as sympy objects with exact rational numbers, the
-domain box :math:`X = \prod_i [\underline x_i, \overline x_i]` and the SDRE weights
-:math:`Q \succeq 0`, :math:`R \succ 0`.
+factorisation is :math:`f(x) = A(x)\,x + b(x)`, with a bias :math:`b(x)` that is zero
+unless given.  An :class:`SDCModel` holds all of it as sympy objects with exact rational
+numbers, the domain box :math:`X = \prod_i [\underline x_i, \overline x_i]` and the
+SDRE weights :math:`Q = Q^\top \succeq 0`, :math:`R = R^\top \succ 0`.
 
-:func:`sdc_model` is the Python API (sympy objects in); :mod:`analysis.sdc._loader`
-builds the same thing from a TOML file.  Both reject a bad model with one
-:class:`SDCFileError` naming the offending field.
+The expressions of :math:`f, A, b, B` depend on the states only (never on an input),
+use only the functions of :data:`FUNCTIONS` and exact numbers (a float ``0.1`` becomes
+the rational ``1/10``; integers are limited to :data:`MAX_BITS` bits and numeric powers
+to :data:`MAX_EXPONENT`).  :func:`sdc_model` is the Python API (sympy objects in);
+:mod:`analysis.sdc._loader` builds the same thing from a TOML file.  Both reject a bad
+model with one :class:`~vehicle_workbench.proofs.errors.SDCFileError` naming the
+offending field.
 
 Examples
 --------
@@ -32,10 +36,12 @@ from fractions import Fraction
 
 import sympy as sp
 
+from vehicle_workbench.proofs.errors import SDCFileError
+
 __all__ = ["SDCFileError", "SDCModel", "sdc_model", "FUNCTIONS", "to_rational",
            "float_box"]
 
-#: The functions a factorisation may use (``shared/spec/sdc-checker.md``), by file name.
+#: The functions a factorisation may use, by their name in a model file.
 FUNCTIONS: Mapping[str, type] = {
     "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "exp": sp.exp, "log": sp.log,
     "sqrt": sp.sqrt, "atan": sp.atan, "sinc": sp.sinc, "abs": sp.Abs, "sign": sp.sign,
@@ -47,18 +53,6 @@ _FUNCTION_CLASSES = (sp.sin, sp.cos, sp.tan, sp.exp, sp.log, sp.atan, sp.sinc, s
 MAX_BITS = 4096
 #: Largest |exponent| of a numeric power ``x**k``.
 MAX_EXPONENT = 64
-
-
-class SDCFileError(ValueError):
-    """A model file or API input that cannot be checked (CLI exit code 2).
-
-    ``field`` names where the problem is (``model.A[1][0]``, ``domain.x1``, ...).
-    """
-
-    def __init__(self, field: str, message: str):
-        self.field = field
-        self.message = message
-        super().__init__(f"{field}: {message}")
 
 
 def to_rational(value, field: str) -> sp.Rational:
@@ -105,20 +99,36 @@ def float_box(domain: Sequence[tuple[sp.Rational, sp.Rational]]) -> list[tuple[f
 class SDCModel:
     r"""A plant :math:`\dot x = f(x) + B(x)u`, a factorisation :math:`f = A(x)x + b(x)`.
 
+    Built (and validated) by :func:`sdc_model` or by the TOML loader; the checker
+    reads it and never changes it.
+
     Attributes
     ----------
-    states, inputs :
+    name : str
+        The model's name (for reports).
+    states, inputs : tuple of sympy.Symbol
         The real symbols :math:`x_1..x_n`, :math:`u_1..u_m`.
-    f, b :
-        :math:`n\times 1` sympy matrices (parameters substituted, exact rationals).
-    A, B :
-        :math:`n\times n` and :math:`n\times m` sympy matrices.
-    domain :
-        ``((low, high), ...)`` exact rationals, one per state.
-    Q, R :
+    f, b : sympy.ImmutableMatrix
+        :math:`n\times 1` (parameters substituted, exact rationals).
+    A, B : sympy.ImmutableMatrix
+        :math:`n\times n` and :math:`n\times m`.
+    domain : tuple of (sympy.Rational, sympy.Rational)
+        ``((low, high), ...)`` exact rationals, one per state: the box
+        :math:`X = \prod_i [\underline x_i, \overline x_i]`.
+    Q, R : sympy.ImmutableMatrix
         Constant rational weights, :math:`Q = Q^\top \succeq 0`, :math:`R = R^\top \succ 0`.
-    parameters :
-        The numbers substituted for the file's parameter names (for the report).
+    parameters : Mapping[str, sympy.Rational]
+        The numbers substituted for the parameter names (for the report).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x, u = sp.symbols("x u", real=True)
+    >>> model = sdc_model("linear", [x], [u], f=[-x], B=[[1]], A=[[-1]], domain={x: (-1, 2)})
+    >>> model.n, model.m, model.names, model.domain
+    (1, 1, ('x',), ((-1, 2),))
+    >>> model.float_domain()
+    [(-1.0, 2.0)]
     """
 
     name: str
@@ -135,18 +145,21 @@ class SDCModel:
 
     @property
     def n(self) -> int:
+        """The number of states :math:`n`."""
         return len(self.states)
 
     @property
     def m(self) -> int:
+        """The number of inputs :math:`m`."""
         return len(self.inputs)
 
     @property
     def names(self) -> tuple[str, ...]:
+        """The state names, in order (the keys of a counterexample)."""
         return tuple(str(s) for s in self.states)
 
     def float_domain(self) -> list[tuple[float, float]]:
-        """The domain as float intervals containing the exact ones."""
+        """The domain as float intervals containing the exact ones (rounded outward)."""
         return float_box(self.domain)
 
 
@@ -227,20 +240,35 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
               parameters: Mapping | None = None) -> SDCModel:
     r"""Validate a factorisation given as sympy objects (the Python API of ``check-sdc``).
 
+    The plant is :math:`\dot x = f(x) + B(x)u` and the factorisation
+    :math:`f(x) = A(x)x + b(x)`; whether that identity holds is for the checker to
+    decide, not for this function.  Every number is made an exact rational (a float by
+    its shortest decimal form) and every parameter is substituted exactly.
+
     Parameters
     ----------
-    states, inputs :
-        Distinct sympy symbols (made real if they are not).
-    f, b :
+    name : str
+        A non-empty name, for the report.
+    states, inputs : sequence of sympy.Symbol
+        Distinct symbols :math:`x_1..x_n` and :math:`u_1..u_m` (made real if they are
+        not); at least one of each.
+    f, b : sequence of sympy.Expr or number
         Drift and bias, ``n`` expressions each (``b`` defaults to zeros).
-    A, B :
-        ``n x n`` and ``n x m`` nested sequences (or sympy matrices) of expressions.
-    domain :
-        ``{state: (low, high)}`` for every state, finite numbers, ``low <= high``.
-    Q, R :
-        Constant weights (default identities).
-    parameters :
+    A, B : nested sequence or sympy.Matrix
+        ``n x n`` and ``n x m`` expressions (rows of entries).
+    domain : Mapping
+        ``{state (symbol or name): (low, high)}`` for every state, finite numbers,
+        ``low <= high``.
+    Q, R : nested sequence of numbers, optional
+        Constant weights, :math:`Q = Q^\top \succeq 0` and :math:`R = R^\top \succ 0`
+        (default identities).
+    parameters : Mapping, optional
         ``{symbol or name: number}`` substituted (exactly) into every expression.
+
+    Returns
+    -------
+    SDCModel
+        The validated model.
 
     Raises
     ------
@@ -248,6 +276,22 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
         Naming the field: wrong shapes, undeclared names, inputs inside f/A/b/B, a
         function outside :data:`FUNCTIONS`, a non-finite number, a bad domain or
         weights.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x1, x2, u, g = sp.symbols("x1 x2 u g", real=True)
+    >>> model = sdc_model("pendulum", [x1, x2], [u], f=[x2, -g * sp.sin(x1)],
+    ...                   B=[[0], [1]], A=[[0, 1], [-g * sp.sinc(x1), 0]],
+    ...                   domain={x1: (-3, 3), x2: (-5, 5)}, parameters={g: 9.81})
+    >>> model.A
+    Matrix([
+    [               0, 1],
+    [-981*sinc(x1)/100, 0]])
+    >>> sdc_model("bad", [x1], [u], f=[u], B=[[1]], A=[[0]], domain={x1: (0, 1)})
+    Traceback (most recent call last):
+    ...
+    vehicle_workbench.proofs.errors.SDCFileError: model.f[0]: uses the input u; ...
     """
     if not isinstance(name, str) or not name:
         raise SDCFileError("name", "must be a non-empty string")

@@ -1,6 +1,6 @@
-"""Text, JSON and Markdown forms of a ``check-sdc`` report (``shared/spec/sdc-checker.md``).
+"""Text, JSON and Markdown forms of a ``check-sdc`` report.
 
-JSON, exactly as the contract gives it::
+The JSON document (the form outside tools read; its keys are fixed)::
 
     {"name", "verdict": "pass"|"fail"|"unknown",
      "properties": [{"name", "status": "proved"|"refuted"|"unknown"|"sampled", "detail",

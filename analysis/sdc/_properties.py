@@ -1,7 +1,10 @@
-r"""The six properties of ``workbench check-sdc`` (``shared/spec/sdc-checker.md``).
+r"""The six properties of ``workbench check-sdc``.
 
 Each function takes an :class:`~analysis.sdc._model.SDCModel` and returns a
-:class:`PropertyResult` whose status is computed, never typed in:
+:class:`PropertyResult` whose status (one of :data:`PROPERTY_STATUSES`: ``proved``
+symbolically or by rigorous interval arithmetic over the whole domain, ``refuted`` at a
+concrete state, ``unknown`` with the reason, ``sampled`` when it held at every sample)
+is computed, never typed in:
 
 ``identity``
     :math:`A(x)x + b(x) \equiv f(x)`: ``proved`` only symbolically; otherwise the
@@ -22,7 +25,9 @@ Each function takes an :class:`~analysis.sdc._model.SDCModel` and returns a
 ``riccati``
     at a deterministic Sobol sample the CARE
     :math:`A^\top P + PA - PBR^{-1}B^\top P + Q = 0` has a solution :math:`P \succ 0`
-    with :math:`A - BR^{-1}B^\top P` Hurwitz: ``sampled`` at best, never ``proved``.
+    with :math:`A - BR^{-1}B^\top P` Hurwitz (the verified
+    :func:`vehicle_workbench.sim.solvers.care` of the simulators, then the checks here):
+    ``sampled`` at best, never ``proved``.
 """
 from __future__ import annotations
 
@@ -36,6 +41,7 @@ import numpy as np
 import sympy as sp
 
 from vehicle_workbench.analysis.sdc._model import SDCModel
+from vehicle_workbench.proofs.budget import OBSERVABILITY_RANK, Budget
 from vehicle_workbench.proofs.controllability._mode_search import (
     PairEvaluator,
     find_uncontrollable_mode,
@@ -51,12 +57,13 @@ from vehicle_workbench.proofs.controllability._rank_certificate import (
     certify_controllable,
 )
 from vehicle_workbench.proofs.intervals._removable import is_identically_zero, regularize
+from vehicle_workbench.sim.solvers import RiccatiFailure, care
 
-__all__ = ["PropertyResult", "STATUSES", "PROPERTIES", "identity", "equilibrium",
+__all__ = ["PropertyResult", "PROPERTY_STATUSES", "PROPERTIES", "identity", "equilibrium",
            "controllability", "stabilizability", "detectability", "riccati", "percent"]
 
-#: The statuses of the contract.
-STATUSES = ("proved", "refuted", "unknown", "sampled")
+#: The status words of a property result.
+PROPERTY_STATUSES = ("proved", "refuted", "unknown", "sampled")
 #: Property names, in report order.
 PROPERTIES = ("identity", "equilibrium", "controllability", "stabilizability",
               "detectability", "riccati")
@@ -66,10 +73,42 @@ PROPERTIES = ("identity", "equilibrium", "controllability", "stabilizability",
 class PropertyResult:
     """One property's outcome.
 
-    ``counterexample`` is a concrete state (floats) for ``refuted``, else None;
-    ``exact_counterexample`` the state as tested (up to 50-digit decimal strings) when
-    it is not exactly the floats; ``method`` says how the status was established
-    (symbolic / arb branch and bound / 50-digit numerics / sampled).
+    The constructor enforces the meaning of the statuses: a ``refuted`` result has a
+    counterexample, a ``proved`` one is certified on the whole domain.
+
+    Attributes
+    ----------
+    name : str
+        The property (one of :data:`PROPERTIES`, or ``lmi``).
+    status : str
+        One of :data:`PROPERTY_STATUSES`.
+    detail : str
+        Why the status is what it is, with numbers.
+    method : str
+        How the status was established (symbolic / arb branch and bound / 50-digit
+        numerics / sampled).
+    counterexample : dict of str to float or None
+        A concrete state for ``refuted``, else None.
+    certified_fraction : float
+        Share of the domain's volume on which the property is proved (1 for ``proved``).
+    seconds : float
+        Time the property took.
+    exact_counterexample : dict of str to str or None
+        The state as tested (up to 50-digit decimal strings) when it is not exactly
+        the floats of ``counterexample``.
+    boxes : int
+        Boxes of the branch and bound (0 where there was none).
+    extra : dict
+        Property-specific numbers (e.g. ``worst_margin`` of ``riccati``).
+
+    Examples
+    --------
+    >>> PropertyResult("identity", "proved", "simplifies to 0", "symbolic", None, 1.0).status
+    'proved'
+    >>> PropertyResult("identity", "refuted", "residual 1", "sampled")
+    Traceback (most recent call last):
+    ...
+    ValueError: a refuted property needs a counterexample
     """
 
     name: str
@@ -84,7 +123,7 @@ class PropertyResult:
     extra: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self):
-        if self.status not in STATUSES:
+        if self.status not in PROPERTY_STATUSES:
             raise ValueError(f"bad status {self.status!r}")
         if self.status == "refuted" and self.counterexample is None:
             raise ValueError("a refuted property needs a counterexample")
@@ -201,11 +240,11 @@ def equilibrium(model: SDCModel) -> PropertyResult:
 
 @_timed
 def controllability(model: SDCModel, *, max_boxes: int = 20_000,
-                    time_limit: float | None = None,
+                    time_limit: float | None = None, budget: Budget | None = None,
                     on_progress: Callable[[int, float], None] | None = None) -> PropertyResult:
     r""":math:`\operatorname{rank}[B, AB, \dots, A^{n-1}B] = n` on the whole domain."""
     cert = certify_controllable(model.A, model.B, model.states, model.float_domain(),
-                                max_boxes=max_boxes, time_limit=time_limit,
+                                max_boxes=max_boxes, time_limit=time_limit, budget=budget,
                                 on_progress=on_progress)
     return _from_certificate("controllability", cert)
 
@@ -235,51 +274,29 @@ def _from_certificate(name: str, cert: RankCertificate) -> PropertyResult:
 
 
 def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bool,
-                  deadline: float | None) -> PropertyResult:
-    """Stabilizability (or, with ``dual``, detectability) from the rank property's result."""
+                  budget: Budget) -> PropertyResult:
+    """Stabilizability (or, with ``dual``, detectability) from the rank property's result;
+    the PBH search from the hard states stops at ``budget``'s deadline."""
     word = "observability" if dual else "controllability"
     mode_word = "unobservable" if dual else "uncontrollable"
     if rank.status == "proved":
         return PropertyResult(name, "proved", f"{word} is proved on the whole domain, which "
                               "implies it", rank.method, None, 1.0)
-    if not (pair.A.free_symbols | pair.B.free_symbols):
-        decided = exact_stabilizability(pair.A, pair.B)
-        if decided is not None:
-            ok, poly = decided
-            method = "exact Kalman decomposition + Routh-Hurwitz (constant pair)"
-            text = (f"the pair is constant; its {mode_word} part has characteristic "
-                    f"polynomial {poly.as_expr()}")
-            if ok:
-                return PropertyResult(name, "proved", text + ", which is Hurwitz", method,
-                                      None, 1.0)
-            centre = dict(zip(pair.names, (0.5 * (lo + hi) for lo, hi in pair.domain)))
-            return PropertyResult(name, "refuted", text + ", which has a root with Re ≥ 0 "
-                                  "(at every state)", method, centre, 0.0)
+    constant = _constant_pair_pbh(name, pair, mode_word)
+    if constant is not None:
+        return constant
     starts, notes = [], []
-    cert: RankCertificate | None = rank.extra.get("certificate")
     if rank.status == "refuted":
-        exact = rank.exact_counterexample or {k: repr(v) for k, v in rank.counterexample.items()}
-        point = [exact[n] for n in pair.names]
-        A, B = pair.A_at(point), pair.B_at(point)
-        modes = uncontrollable_modes(A, B, scaling=pair.scaling)
-        bad = [md for md in modes if md.unstable and not md.controllable]
-        if bad:
-            return PropertyResult(
-                name, "refuted",
-                f"at the state where {word} fails, the mode {bad[0].describe()} (PBH at "
-                f"{DPS} digits: every mode with Re λ ≥ 0 must be controllable)",
-                f"PBH at {DPS} digits", rank.counterexample, rank.certified_fraction,
-                exact_counterexample=rank.exact_counterexample,
-                extra={"eigenvalue": bad[0].eigenvalue})
-        lost = [md.describe() for md in modes if not md.controllable]
-        notes.append(f"where {word} fails ({_fmt_state(rank.counterexample)}) "
-                     + (f"the {mode_word} modes are stable: {'; '.join(lost)}" if lost else
-                        f"PBH at {DPS} digits finds no {mode_word} mode"))
+        refuted, note, point = _pbh_at_rank_counterexample(name, rank, pair, word, mode_word)
+        if refuted is not None:
+            return refuted
+        notes.append(note)
         starts.append(point)
+    cert: RankCertificate | None = rank.extra.get("certificate")
     if cert is not None:
         starts += [[s[n] for n in pair.names] for s in cert.hard_states]
     mode = find_uncontrollable_mode(pair, [[float(v) for v in s] for s in starts],
-                                    min_real=0.0, deadline=deadline) if starts else None
+                                    min_real=0.0, deadline=budget.deadline) if starts else None
     if mode is not None:
         return PropertyResult(
             name, "refuted", f"an unstable {mode_word} mode: {mode.how}",
@@ -294,13 +311,59 @@ def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bo
                           rank.certified_fraction)
 
 
+def _constant_pair_pbh(name: str, pair: PairEvaluator, mode_word: str
+                       ) -> PropertyResult | None:
+    """A constant pair: its uncontrollable part's characteristic polynomial, exactly."""
+    if pair.A.free_symbols | pair.B.free_symbols:
+        return None
+    decided = exact_stabilizability(pair.A, pair.B)
+    if decided is None:
+        return None
+    ok, poly = decided
+    method = "exact Kalman decomposition + Routh-Hurwitz (constant pair)"
+    text = (f"the pair is constant; its {mode_word} part has characteristic "
+            f"polynomial {poly.as_expr()}")
+    if ok:
+        return PropertyResult(name, "proved", text + ", which is Hurwitz", method, None, 1.0)
+    centre = dict(zip(pair.names, (0.5 * (lo + hi) for lo, hi in pair.domain)))
+    return PropertyResult(name, "refuted", text + ", which has a root with Re ≥ 0 "
+                          "(at every state)", method, centre, 0.0)
+
+
+def _pbh_at_rank_counterexample(name: str, rank: PropertyResult, pair: PairEvaluator,
+                                word: str, mode_word: str
+                                ) -> tuple[PropertyResult | None, str, list[str]]:
+    """PBH at the state where the rank fails: refuted if an unstable mode is lost there;
+    else a note on the modes lost and the state (as tested) to start the search from."""
+    exact = rank.exact_counterexample or {k: repr(v) for k, v in rank.counterexample.items()}
+    point = [exact[n] for n in pair.names]
+    A, B = pair.A_at(point), pair.B_at(point)
+    modes = uncontrollable_modes(A, B, scaling=pair.scaling)
+    bad = [md for md in modes if md.unstable and not md.controllable]
+    if bad:
+        return PropertyResult(
+            name, "refuted",
+            f"at the state where {word} fails, the mode {bad[0].describe()} (PBH at "
+            f"{DPS} digits: every mode with Re λ ≥ 0 must be controllable)",
+            f"PBH at {DPS} digits", rank.counterexample, rank.certified_fraction,
+            exact_counterexample=rank.exact_counterexample,
+            extra={"eigenvalue": bad[0].eigenvalue}), "", point
+    lost = [md.describe() for md in modes if not md.controllable]
+    note = (f"where {word} fails ({_fmt_state(rank.counterexample)}) "
+            + (f"the {mode_word} modes are stable: {'; '.join(lost)}" if lost else
+               f"PBH at {DPS} digits finds no {mode_word} mode"))
+    return None, note, point
+
+
 @_timed
 def stabilizability(model: SDCModel, rank: PropertyResult,
-                    time_limit: float | None = None) -> PropertyResult:
+                    time_limit: float | None = None, budget: Budget | None = None
+                    ) -> PropertyResult:
     """PBH stabilizability of (A(x), B(x)) over the domain, given the controllability result."""
+    if budget is None:
+        budget = Budget(time_limit)
     pair = PairEvaluator(model.A, model.B, model.states, model.float_domain())
-    deadline = None if time_limit is None else time.perf_counter() + time_limit
-    return _pbh_property("stabilizability", rank, pair, False, deadline)
+    return _pbh_property("stabilizability", rank, pair, False, budget)
 
 
 def _output_matrix(Q: sp.MatrixBase) -> sp.Matrix:
@@ -311,7 +374,7 @@ def _output_matrix(Q: sp.MatrixBase) -> sp.Matrix:
 
 @_timed
 def detectability(model: SDCModel, *, max_boxes: int = 20_000,
-                  time_limit: float | None = None,
+                  time_limit: float | None = None, budget: Budget | None = None,
                   on_progress: Callable[[int, float], None] | None = None) -> PropertyResult:
     r"""Detectability of :math:`(A(x), Q^{1/2})` (dual PBH), observability first."""
     C = _output_matrix(model.Q)
@@ -319,38 +382,19 @@ def detectability(model: SDCModel, *, max_boxes: int = 20_000,
         return PropertyResult("detectability", "proved", "Q ≻ 0, so Q^½ is invertible and "
                               "(A, Q^½) is observable at every state", "exact rank of Q",
                               None, 1.0)
-    start = time.perf_counter()
+    if budget is None:
+        budget = Budget(time_limit, max_boxes=max_boxes)
     cert = certify_controllable(model.A.T, C.T, model.states, model.float_domain(),
-                                max_boxes=max_boxes,
-                                time_limit=None if time_limit is None else 0.7 * time_limit,
+                                budget=budget.share(OBSERVABILITY_RANK),
                                 on_progress=on_progress)
     rank = _from_certificate("observability", cert)
     pair = PairEvaluator(model.A.T, C.T, model.states, model.float_domain())
-    deadline = None if time_limit is None else start + time_limit
-    result = _pbh_property("detectability", rank, pair, True, deadline)
+    result = _pbh_property("detectability", rank, pair, True, budget)
     if rank.status != "proved":
         result = dataclasses.replace(
             result, detail=f"Q is singular (rank {C.rank()}); observability of (A, Q^½): "
                            f"{rank.status}, {rank.detail}. {result.detail}")
     return result
-
-
-def _care(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray):
-    """Stabilizing CARE solution (scipy; python-control/slycot as a fallback) or an error text."""
-    from scipy.linalg import solve_continuous_are
-
-    try:
-        with np.errstate(all="raise"):
-            return solve_continuous_are(A, B, Q, R), None
-    except (np.linalg.LinAlgError, ValueError, FloatingPointError) as exc:
-        first = f"{type(exc).__name__}: {exc}"
-    try:
-        import control
-
-        P, _, _ = control.care(A, B, Q, R)
-        return np.asarray(P), None
-    except Exception as exc:  # noqa: BLE001 - any solver failure is reported, not raised
-        return None, f"{first}; python-control care: {type(exc).__name__}: {exc}"
 
 
 @_timed
@@ -368,9 +412,10 @@ def riccati(model: SDCModel, samples: int = 64) -> PropertyResult:
         if not (np.all(np.isfinite(A)) and np.all(np.isfinite(B))):
             failures.append((point, "A or B is not finite there"))
             continue
-        P, error = _care(A, B, Q, R)
-        if P is None:
-            failures.append((point, f"no solution: {error}"))
+        try:
+            P = care(A, B, Q, R).P
+        except RiccatiFailure as exc:
+            failures.append((point, f"no solution: {exc}"))
             continue
         P = 0.5 * (P + P.T)
         residual = A.T @ P + P @ A - P @ B @ Rinv @ B.T @ P + Q
@@ -389,25 +434,10 @@ def riccati(model: SDCModel, samples: int = 64) -> PropertyResult:
         elif worst is None or margin < worst[0]:
             worst = (margin, point, pmin)
     n_ok = len(points) - len(failures)
-    method = f"sampled: CARE (scipy) at {len(points)} Sobol states"
+    method = (f"sampled: verified CARE (python-control/slycot, else scipy) at {len(points)} "
+              "Sobol states")
     if failures:
-        for point, why in failures:
-            exact = [repr(point[k]) for k in model.names]
-            A, B = pair.A_at(exact), pair.B_at(exact)
-            modes = ([] if A is None or B is None
-                     else uncontrollable_modes(A, B, scaling=pair.scaling))
-            bad = [md for md in modes if md.unstable and not md.controllable]
-            if bad:
-                return PropertyResult(
-                    "riccati", "refuted", f"no stabilizing solution can exist at "
-                    f"{_fmt_state(point)}: {bad[0].describe()} (PBH at {DPS} digits); "
-                    f"solver: {why}", method + f" + PBH at {DPS} digits", point, 0.0)
-        point, why = failures[0]
-        return PropertyResult(
-            "riccati", "unknown", f"failed at {len(failures)} of {len(points)} states, e.g. "
-            f"{_fmt_state(point)}: {why}; PBH at {DPS} digits finds no unstable "
-            "uncontrollable mode there (numerical trouble, not a proof of failure)", method,
-            None, 0.0, extra={"failures": len(failures)})
+        return _riccati_failed(model, pair, failures, len(points), method)
     margin, point, pmin = worst
     return PropertyResult(
         "riccati", "sampled",
@@ -416,3 +446,26 @@ def riccati(model: SDCModel, samples: int = 64) -> PropertyResult:
         extra={"worst_margin": margin, "where": point, "min_eig_P": pmin,
                "samples": len(points)})
 
+
+def _riccati_failed(model: SDCModel, pair: PairEvaluator,
+                    failures: list[tuple[dict[str, float], str]], n_points: int, method: str
+                    ) -> PropertyResult:
+    """The CARE failed at some states: refuted where PBH at 50 digits finds an unstable
+    uncontrollable mode (no stabilizing solution can exist there), else unknown."""
+    for point, why in failures:
+        exact = [repr(point[k]) for k in model.names]
+        A, B = pair.A_at(exact), pair.B_at(exact)
+        modes = ([] if A is None or B is None
+                 else uncontrollable_modes(A, B, scaling=pair.scaling))
+        bad = [md for md in modes if md.unstable and not md.controllable]
+        if bad:
+            return PropertyResult(
+                "riccati", "refuted", f"no stabilizing solution can exist at "
+                f"{_fmt_state(point)}: {bad[0].describe()} (PBH at {DPS} digits); "
+                f"solver: {why}", method + f" + PBH at {DPS} digits", point, 0.0)
+    point, why = failures[0]
+    return PropertyResult(
+        "riccati", "unknown", f"failed at {len(failures)} of {n_points} states, e.g. "
+        f"{_fmt_state(point)}: {why}; PBH at {DPS} digits finds no unstable "
+        "uncontrollable mode there (numerical trouble, not a proof of failure)", method,
+        None, 0.0, extra={"failures": len(failures)})

@@ -30,7 +30,7 @@ import numpy as np
 from vehicle_workbench.analysis.ledger._claims import CLAIMS
 from vehicle_workbench.analysis.yaw.sim_runs import RunKey, closed_loop_run
 from vehicle_workbench.proofs.yaw.disturbance import disturbance_proof
-from vehicle_workbench.sim.yaw.run import ClosedLoopRun
+from vehicle_workbench.sim.yaw.run import YawRun
 
 __all__ = ["DisturbanceRho", "disturbance_rho", "detection_windows", "CalibrationRow",
            "Calibration", "calibration", "ledger_grid", "RHO_MAX"]
@@ -57,16 +57,16 @@ class DisturbanceRho:
     t_sampled: float
 
 
-def detection_windows(run: ClosedLoopRun) -> np.ndarray:
+def detection_windows(run: YawRun) -> np.ndarray:
     """Mask of the times when some fault is active but not yet alarmed."""
     mask = np.zeros_like(run.t, dtype=bool)
-    for fault in run.faults:
+    for fault in run.scenario.faults:
         t_alarm = run.alarms.get(fault.wheel, np.inf)
         mask |= (run.t >= fault.time) & (run.t <= t_alarm)
     return mask
 
 
-def disturbance_rho(run: ClosedLoopRun) -> DisturbanceRho:
+def disturbance_rho(run: YawRun) -> DisturbanceRho:
     """:class:`DisturbanceRho` along ``run`` (an RSMC run)."""
     proof = disturbance_proof()
     sup_D = proof.sup_D[1]
@@ -150,7 +150,7 @@ def calibration(base: RunKey, grid: tuple[float, ...] | None = None) -> Calibrat
         smc = closed_loop_run(RunKey(base.scenario, "SMC", base.tyre_units, base.mz_form,
                                      float(rho)), record=record)
         stopped = ", ".join(f"{r.config.scheme} {r.stop.kind} at {r.stop.t:.3g} s"
-                            for r in (rsmc, smc) if r.stop.diverged)
+                            for r in (rsmc, smc) if not r.stop.ok)
         vr, vs = rsmc.final("V"), smc.final("V")
         rows.append(CalibrationRow(float(rho), vr, vs, rsmc.alarms.get(4), _misfit(vr, vs),
                                    stopped))

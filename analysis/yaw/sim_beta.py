@@ -27,7 +27,7 @@ import numpy as np
 
 from vehicle_workbench.proofs.yaw.beta_bound import beta_coefficients
 from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
-from vehicle_workbench.sim.yaw.run import ClosedLoopRun
+from vehicle_workbench.sim.yaw.run import YawRun
 
 __all__ = ["drive_linear", "LinearComparison", "linear_comparison", "AssumptionCheck",
            "ASSUMPTIONS", "check_assumptions", "SPEED"]
@@ -67,7 +67,7 @@ class LinearComparison:
     t_max_difference: float
 
 
-def linear_comparison(run: ClosedLoopRun, which: str) -> LinearComparison:
+def linear_comparison(run: YawRun, which: str) -> LinearComparison:
     """(4.26) with ``which`` coefficients at V = 30 along ``run``."""
     c = beta_coefficients(which, int(SPEED))
     a_b, a_g, a_d = float(c.a_beta), float(c.a_gamma), float(c.a_delta)
@@ -113,7 +113,7 @@ ASSUMPTIONS: dict[str, tuple[str, Callable, Callable]] = {
 }
 
 
-def check_assumptions(run: ClosedLoopRun, t0: float = 1.0) -> list[AssumptionCheck]:
+def check_assumptions(run: YawRun, t0: float = 1.0) -> list[AssumptionCheck]:
     """Each of :data:`ASSUMPTIONS` on the samples with t ≥ t0 (the manoeuvre starts at 1 s)."""
     m = run.window(t0)
     out = []

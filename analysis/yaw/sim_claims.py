@@ -36,7 +36,7 @@ from vehicle_workbench.proofs.yaw.fdd_observer import alarm_delay
 from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 from vehicle_workbench.sim.yaw.closed_loop import ALARM_THRESHOLD
 from vehicle_workbench.sim.yaw.rsmc_control import seed_gains
-from vehicle_workbench.sim.yaw.run import ClosedLoopRun
+from vehicle_workbench.sim.yaw.run import YawRun
 from vehicle_workbench.sim.yaw.scenarios import MULTI_FAULT, SCENARIOS
 
 __all__ = ["METHOD", "beta_within", "detect", "speed", "sigma", "residual",
@@ -57,10 +57,10 @@ def _rho_note(interp: Interpretation) -> str:
             f"C4.sim.speed); the disturbance bound alone justifies rho >= {d.triangle:.3f}.]")
 
 
-def _stopped(*runs: ClosedLoopRun) -> str:
+def _stopped(*runs: YawRun) -> str:
     """' RSMC run stopped: ...' for every run that did not reach t_end ('' if none)."""
     return "".join(f" {r.config.scheme} run stopped: {r.stop.message}." for r in runs
-                   if r.stop.diverged)
+                   if not r.stop.ok)
 
 
 def beta_within(interp: Interpretation, brief: bool = False) -> Finding:
@@ -70,7 +70,7 @@ def beta_within(interp: Interpretation, brief: bool = False) -> Finding:
     lo, hi = bound.enclosure
     i = int(np.argmax(np.abs(run.beta)))
     peak, t_peak = float(abs(run.beta[i])), float(run.t[i])
-    inside = peak <= lo and not run.stop.diverged
+    inside = peak <= lo and run.stop.ok
     lin = linear_comparison(run, which)
     assumptions = "; ".join(a.describe() for a in check_assumptions(run))
     printed = CLAIMS["C4.sim.beta_within"].printed
@@ -134,7 +134,7 @@ def speed(interp: Interpretation, brief: bool = False) -> Finding:
     printed = CLAIMS["C4.sim.speed"].printed
     V_R, V_S = R.final("V"), S.final("V")
     ok = (agrees(V_R, printed["RSMC"]) and agrees(V_S, printed["SMC"])
-          and not (R.stop.diverged or S.stop.diverged))
+          and R.stop.ok and S.stop.ok)
     detail = (f"V(10 s): RSMC {V_R:.4f} (printed {printed['RSMC']}, +/-"
               f"{half_unit(printed['RSMC']):g}: {deviation(V_R, printed['RSMC'])}), SMC "
               f"{V_S:.4f} (printed {printed['SMC']}, +/-{half_unit(printed['SMC']):g}: "
@@ -153,7 +153,7 @@ def speed(interp: Interpretation, brief: bool = False) -> Finding:
                    METHOD + "; convergence by re-running at tolerances / 100", detail)
 
 
-def _back_in_layer(run: ClosedLoopRun, t_fault: float, eps: float) -> tuple[bool, float | None]:
+def _back_in_layer(run: YawRun, t_fault: float, eps: float) -> tuple[bool, float | None]:
     """(left the layer after t_fault, start of the final in-layer stretch or None)."""
     after = run.window(t_fault)
     outside = np.abs(run.signals["sigma"]) > eps
@@ -171,10 +171,10 @@ def sigma(interp: Interpretation, brief: bool = False) -> Finding:
     eps = seed_gains()["epsilon"]
     t_fault = SCENARIOS[ONE].faults[0].time
     left, back = _back_in_layer(R, t_fault, eps)
-    holds_R = left and back is not None and back <= 5.0 and not R.stop.diverged
+    holds_R = left and back is not None and back <= 5.0 and R.stop.ok
     m = S.window(5.0, 10.0)
     share = float(np.mean(np.abs(S.signals["sigma"][m]) <= eps)) if m.any() else float("nan")
-    holds_S = share < LAYER_SHARE_SMC and not S.stop.diverged
+    holds_S = share < LAYER_SHARE_SMC and S.stop.ok
     reach = {r.config.scheme: _first_entry(r, eps) for r in (R, S)}
     detail = (f"epsilon = {eps:g}. RSMC: sigma {'leaves' if left else 'never leaves'} the layer "
               f"after the fault at {t_fault:g} s (max |sigma| = "
@@ -189,7 +189,7 @@ def sigma(interp: Interpretation, brief: bool = False) -> Finding:
                    "reproduced" if holds_R and holds_S else "differs", METHOD, detail)
 
 
-def _first_entry(run: ClosedLoopRun, eps: float) -> float | None:
+def _first_entry(run: YawRun, eps: float) -> float | None:
     inside = np.abs(run.signals["sigma"]) <= eps
     return round(float(run.t[np.argmax(inside)]), 4) if inside.any() else None
 
@@ -204,7 +204,7 @@ def residual(interp: Interpretation, brief: bool = False) -> Finding:
     after = R.window(t_switch)
     peak = float(np.abs(r[after]).max())
     end = float(r[-1])
-    holds = abs(end) <= RESIDUAL_SHARE * peak and not R.stop.diverged
+    holds = abs(end) <= RESIDUAL_SHARE * peak and R.stop.ok
     rate = math.log(peak / abs(end)) / (R.t[-1] - t_switch) if end != 0 else float("inf")
     a = float(yaw_parameters()[yaw_symbols()["a_obs"]])
     detail = (f"RSMC switches at {t_switch:.6f} s; after it r{wheel} falls from {peak:.4f} to "
@@ -217,8 +217,8 @@ def residual(interp: Interpretation, brief: bool = False) -> Finding:
     return Finding({"r4_at_10s": end}, "reproduced" if holds else "differs", METHOD, detail)
 
 
-def _torque_windows(run: ClosedLoopRun) -> tuple[float, float, float]:
-    T = np.abs(run.wheels("T_cmd")).max(axis=0)
+def _torque_windows(run: YawRun) -> tuple[float, float, float]:
+    T = np.abs(run.wheels("T_cmd")).max(axis=1)
     lane = (run.t >= 1.0 + SETTLE) & (run.t < 5.0)
     return (float(T[run.window(5.0)].max()), float(T[run.window(5.0 + SETTLE)].max()),
             float(T[lane].max()))
@@ -227,7 +227,7 @@ def _torque_windows(run: ClosedLoopRun) -> tuple[float, float, float]:
 def controls_after_5(interp: Interpretation, brief: bool = False) -> Finding:
     R, S = run_for(interp, ONE, "RSMC"), run_for(interp, ONE, "SMC")
     after, settled, lane = _torque_windows(R)
-    holds = settled <= CONTROL_SHARE * lane and not R.stop.diverged
+    holds = settled <= CONTROL_SHARE * lane and R.stop.ok
     s_after, s_settled, s_lane = _torque_windows(S)
     detail = (f"RSMC: max|T_i| = {after:.2f} N m on [5, 10] (the steering corner at 5 s "
               f"included), {settled:.3f} N m on [{5 + SETTLE:g}, 10], against {lane:.1f} N m on "
@@ -240,14 +240,14 @@ def controls_after_5(interp: Interpretation, brief: bool = False) -> Finding:
                    "reproduced" if holds else "differs", METHOD, detail)
 
 
-def _max_abs_e(run: ClosedLoopRun, t0: float) -> float:
+def _max_abs_e(run: YawRun, t0: float) -> float:
     m = run.window(t0)
     return float(np.abs(run.signals["e"][m]).max()) if m.any() else float("nan")
 
 
-def _tracking(run: ClosedLoopRun, last: float) -> tuple[float, bool]:
+def _tracking(run: YawRun, last: float) -> tuple[float, bool]:
     e_after = _max_abs_e(run, last)
-    tracks = (not run.stop.diverged) and e_after <= TRACKING_SHARE * float(np.abs(run.gamma_d).max())
+    tracks = run.stop.ok and e_after <= TRACKING_SHARE * float(np.abs(run.gamma_d).max())
     return e_after, tracks
 
 
@@ -276,7 +276,7 @@ def multi_fault(interp: Interpretation, brief: bool = False) -> Finding:
                      f"{'n/a' if math.isnan(settled) else f'{settled:.4f}'}), alarms {alarms}, "
                      f"min ||G_H|| = {R.signals['G_H_norm'].min():.3g}, V(10) = "
                      f"{R.final('V'):.2f}{smc}"
-                     + (f"; stopped: {R.stop.message}" if R.stop.diverged else ""))
+                     + (f"; stopped: {R.stop.message}" if not R.stop.ok else ""))
     status = "reproduced" if not failed else ("gap" if singular else "differs")
     detail = ("Cases of the spec (the seed gives no data for them). " + "; ".join(parts) + "."
               + (f" The singular-G_H stops ({', '.join(singular)}) are the rank loss "

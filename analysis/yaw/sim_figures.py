@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from vehicle_workbench.sim.yaw.rsmc_control import seed_gains
-from vehicle_workbench.sim.yaw.run import ClosedLoopRun
+from vehicle_workbench.sim.yaw.run import YawRun
 
 __all__ = ["fig_4_2", "fig_4_3", "fig_4_4_residuals", "fig_4_4_torques", "fig_4_5",
            "fig_beta_linear", "fig_multi_fault", "fig_calibration", "fig_sensitivity"]
@@ -40,7 +40,7 @@ def _both(ax, runs, values, label, ylabel):
     ax.legend(fontsize=7)
 
 
-def fig_4_2(R: ClosedLoopRun, S: ClosedLoopRun, bound: float):
+def fig_4_2(R: YawRun, S: YawRun, bound: float):
     """(a) V, (b) β with the bound of (4.26), (c) γ and γd, (d) e = γ − γd."""
     fig, ax = _grid(title="Fig. 4.2: one fault (T4 = 0 from 2.5 s)")
     _both(ax[0, 0], (R, S), lambda r: r.V, "V", "V [m/s]")
@@ -54,15 +54,15 @@ def fig_4_2(R: ClosedLoopRun, S: ClosedLoopRun, bound: float):
     return fig
 
 
-def fig_4_3(R: ClosedLoopRun, S: ClosedLoopRun):
+def fig_4_3(R: YawRun, S: YawRun):
     """Wheel speeds ω1..ω4."""
     fig, ax = _grid(title="Fig. 4.3: wheel speeds")
     for i in range(4):
-        _both(ax.flat[i], (R, S), lambda r, i=i: r.omega[i], f"omega_{i + 1}", "[rad/s]")
+        _both(ax.flat[i], (R, S), lambda r, i=i: r.omega[:, i], f"omega_{i + 1}", "[rad/s]")
     return fig
 
 
-def fig_4_4_residuals(R: ClosedLoopRun, S: ClosedLoopRun):
+def fig_4_4_residuals(R: YawRun, S: YawRun):
     """(a) residuals r_i, (b) alarms, both schemes."""
     fig, ax = _grid(1, 2, "Fig. 4.4(a, b): residuals and alarms", height=3.4)
     for run in (R, S):
@@ -80,20 +80,20 @@ def fig_4_4_residuals(R: ClosedLoopRun, S: ClosedLoopRun):
     return fig
 
 
-def fig_4_4_torques(R: ClosedLoopRun, S: ClosedLoopRun):
+def fig_4_4_torques(R: YawRun, S: YawRun):
     """(c) commanded torques of the RSMC, (d) of the SMC."""
     fig, ax = _grid(1, 2, "Fig. 4.4(c, d): commanded torques", height=3.4)
     for a, run in zip(ax[0], (R, S)):
         T = run.wheels("T_cmd")
         for i in range(4):
-            a.plot(run.t, T[i], label=f"T{i + 1}")
+            a.plot(run.t, T[:, i], label=f"T{i + 1}")
         a.set_title(run.config.scheme)
         a.set_ylabel("T [N m]")
         a.legend(fontsize=7)
     return fig
 
 
-def fig_4_5(R: ClosedLoopRun, S: ClosedLoopRun):
+def fig_4_5(R: YawRun, S: YawRun):
     """σ of both schemes with the boundary layer ±ε."""
     eps = seed_gains()["epsilon"]
     fig, ax = _grid(1, 2, f"Fig. 4.5: sliding variables, layer +/-{eps:g}", height=3.4)
@@ -107,7 +107,7 @@ def fig_4_5(R: ClosedLoopRun, S: ClosedLoopRun):
     return fig
 
 
-def fig_beta_linear(R: ClosedLoopRun, beta_linear: np.ndarray, bound: float, which: str):
+def fig_beta_linear(R: YawRun, beta_linear: np.ndarray, bound: float, which: str):
     """Simulated β of the RSMC against (4.26) driven by the simulated γd and δ."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(8, 3.4))
@@ -122,7 +122,7 @@ def fig_beta_linear(R: ClosedLoopRun, beta_linear: np.ndarray, bound: float, whi
     return fig
 
 
-def fig_multi_fault(runs: dict[str, tuple[ClosedLoopRun, ClosedLoopRun | None]]):
+def fig_multi_fault(runs: dict[str, tuple[YawRun, YawRun | None]]):
     """Per multi-fault case: e of both schemes, and the RSMC's commanded torques."""
     fig, ax = _grid(len(runs), 2, "Two and three actuator outages", height=2.6)
     for row, (case, (R, S)) in zip(ax, runs.items()):
@@ -130,7 +130,7 @@ def fig_multi_fault(runs: dict[str, tuple[ClosedLoopRun, ClosedLoopRun | None]])
               "e", f"{case}\ne [rad/s]")
         T = R.wheels("T_cmd")
         for i in range(4):
-            row[1].plot(R.t, T[i], label=f"T{i + 1}")
+            row[1].plot(R.t, T[:, i], label=f"T{i + 1}")
         row[1].set_ylabel("RSMC T [N m]")
         row[1].legend(fontsize=6, ncol=4)
     return fig

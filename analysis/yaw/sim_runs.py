@@ -16,8 +16,8 @@ from dataclasses import dataclass, replace
 from functools import cache
 
 from vehicle_workbench.proofs.options import Interpretation
-from vehicle_workbench.sim.yaw.closed_loop import ClosedLoopConfig, simulate
-from vehicle_workbench.sim.yaw.run import ClosedLoopRun
+from vehicle_workbench.sim.yaw.closed_loop import YawConfig, simulate
+from vehicle_workbench.sim.yaw.run import YawRun
 from vehicle_workbench.sim.yaw.scenarios import SCENARIOS
 
 __all__ = ["RunKey", "closed_loop_run", "run_for", "REFINEMENT"]
@@ -44,8 +44,8 @@ class RunKey:
     def with_rho(self, rho: float) -> RunKey:
         return replace(self, rho=float(rho))
 
-    def config(self, refine: float = 1.0, record: bool = True) -> ClosedLoopConfig:
-        base = ClosedLoopConfig(scheme=self.scheme, rho=self.rho, tyre_units=self.tyre_units,
+    def config(self, refine: float = 1.0, record: bool = True) -> YawConfig:
+        base = YawConfig(scheme=self.scheme, rho=self.rho, tyre_units=self.tyre_units,
                                 mz_form=self.mz_form)
         if not record:  # only the segment ends: final values and events
             base = replace(base, dt_record=base.t_end)
@@ -53,13 +53,13 @@ class RunKey:
 
 
 @cache
-def closed_loop_run(key: RunKey, refine: float = 1.0, record: bool = True) -> ClosedLoopRun:
+def closed_loop_run(key: RunKey, refine: float = 1.0, record: bool = True) -> YawRun:
     """The run of ``key`` (tolerances divided by ``refine``), cached for the process."""
-    return simulate(SCENARIOS[key.scenario].faults, key.config(refine, record))
+    return simulate(SCENARIOS[key.scenario], key.config(refine, record))
 
 
 def run_for(interpretation: Interpretation, scenario: str, scheme: str,
-            refine: float = 1.0) -> ClosedLoopRun:
+            refine: float = 1.0) -> YawRun:
     """The run of a scenario and scheme under an interpretation.
 
     Recorded on the full grid at the default tolerances; a refined run (``refine`` > 1,

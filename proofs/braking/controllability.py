@@ -287,7 +287,8 @@ class Chapter3Symbolic:
     stabilizability: StabilizabilityStructure
 
 
-@disk_cache("vehicle_workbench.proofs.braking.model", "vehicle_workbench.proofs.braking.friction", "vehicle_workbench.proofs.braking.parameters")
+@disk_cache("vehicle_workbench.proofs.braking.model", "vehicle_workbench.proofs.braking.friction",
+            "vehicle_workbench.proofs.braking.parameters", returns=Chapter3Symbolic)
 def chapter3_symbolic(friction_velocity: str = "lambda_v", sdc_force: str = "chord"
                       ) -> Chapter3Symbolic:
     """The chapter-3 symbolic pipeline: (3.4), M, det(M12), δ = 0, minors, PBH families.

@@ -1,6 +1,6 @@
 r"""The rigorous controllability certificate of (A1, G1) over the operating envelope.
 
-Envelope (issue 3): :math:`V_x \in [0.5, 35]` m/s, :math:`\delta \in [-0.2, 0.2]` rad,
+Envelope: :math:`V_x \in [0.5, 35]` m/s, :math:`\delta \in [-0.2, 0.2]` rad,
 :math:`\lambda_f, \lambda_{rr}, \lambda_{rl} \in [0, 1]`; :math:`V_y, \gamma` are free
 (no certified statement below depends on them, except the counterexample states, which
 name them).

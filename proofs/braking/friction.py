@@ -1,6 +1,6 @@
 r"""The tyre friction curve of §3.3.2 and its two slopes (chord and secant).
 
-Option ``friction_velocity`` (``spec/braking-model.md``):
+Option ``friction_velocity`` (the seed leaves the speed argument open):
 
 .. math::
     \mu(\lambda, V) = g(\lambda)\,h(\lambda, V), \qquad

@@ -8,7 +8,7 @@ Uncertain plant (§3.3.2): :math:`\dot e_1 = f_1(e_1) + G_1(e_1)(I + \Delta G)u 
     \qquad w = (D_sG_1)^T\sigma, \qquad u_1 = -\rho\,\frac{w}{\|w\|},
 
 :math:`D_s = [0_{4\times3}\ D]`, :math:`D = I_4` (decoupled) or the coupled
-:math:`D(c)` of ``spec/braking-model.md`` (:func:`sliding_D`), with the gain
+:math:`D(c)` (:func:`sliding_D`; the seed prints no value), with the gain
 
 .. math:: \rho = \frac{\kappa\|u_0\| + \rho_d\|(D_sG_1)^{-1}\| + \rho_g}{1 - \kappa}.
 
@@ -60,7 +60,7 @@ __all__ = ["ismc_symbols", "ismc_parameters", "seed_uncertainty", "sliding_D", "
            "gain_expr", "ReachingProof", "reaching_proof", "Premises", "seed_premises",
            "COUPLING"]
 
-#: the coupled variant's off-diagonal (spec: c = 0.5; option ``braking.ds_coupling``)
+#: the coupled variant's off-diagonal (c = 0.5 by default; option ``braking.ds_coupling``)
 COUPLING = 0.5
 
 

@@ -3,7 +3,7 @@ r"""The chapter-3 braking model and its SDC factorisation (3.4)/(3.6), symbolica
 State :math:`e_1 = [V_x, V_y, \gamma, \delta, e_5, e_6, e_7]`,
 :math:`e_{4+\alpha} = \lambda_\alpha - \lambda^*` (α = f, rr, rl), input
 :math:`u = [\delta_S, T_f, T_{rr}, T_{rl}]`; :math:`\dot e_1 = f_1(e_1) + G_1(e_1)u`
-with (``spec/braking-model.md``)
+with (the seed's (3.1)-(3.3), completed where the extract is garbled)
 
 .. math::
     \dot V_x &= V_y\gamma + [-F_{xf}\cos\delta - F_{yf}\sin\delta - F_{xrr} - F_{xrl}]/m\\

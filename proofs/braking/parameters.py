@@ -2,7 +2,7 @@
 
 Values are exact rationals of the printed decimals.  The static normal loads are
 derived, not printed: :math:`F_{zf} = m g l_2/(l_1+l_2)` and
-:math:`F_{zrr} = F_{zrl} = m g l_1/(2(l_1+l_2))` (``spec/braking-model.md``).  A lookup
+:math:`F_{zrr} = F_{zrl} = m g l_1/(2(l_1+l_2))` (static load split; not printed).  A lookup
 of a symbol without a value raises ``KeyError``, and :func:`substitute` refuses to
 leave a parameter symbol free: nothing is silently filled in.
 
@@ -54,7 +54,7 @@ DERIVED: Mapping[str, tuple[str, str]] = MappingProxyType({
     "F_zrl": ("m*g*l_1/(2*(l_1 + l_2))", "N"),
 })
 
-#: the operating envelope of the controllability certificate (issue 3): speed (m/s),
+#: the operating envelope of the controllability certificate: speed (m/s),
 #: steering angle (rad) and every wheel's slip ratio
 ENVELOPE: Mapping[str, tuple[float, float]] = MappingProxyType({
     "V_x": (0.5, 35.0),

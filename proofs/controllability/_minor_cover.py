@@ -19,7 +19,7 @@ Examples
 ...                        [(-1, 1), (-1, 1)])
 >>> minors = [problem.minor(c) for c in [(0, 2), (1, 3)]]
 >>> total = Box((-1.0, -1.0), (1.0, 1.0))
->>> done = cover(problem, minors, set(), lambda f: False, Budget(4000, None, None), total,
+>>> done = cover(problem, minors, set(), lambda f: False, Budget(max_boxes=4000), total,
 ...              Box.volume, None, 4)
 >>> done.fraction, done.leaves
 (1.0, ())
@@ -28,34 +28,23 @@ from __future__ import annotations
 
 import heapq
 import math
-import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import sympy as sp
 
+from vehicle_workbench.proofs.budget import Budget
 from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors, Minor, subsets_at
 from vehicle_workbench.proofs.intervals._sign import Box, Enclosure
 
+# Budget: the type of cover's budget, re-exported (the package imports it from here)
 __all__ = ["Budget", "FactorEnclosure", "Cover", "cover"]
 
-
-@dataclass
-class Budget:
-    """Boxes and seconds: ``deadline`` for the branch and bound, ``final`` for everything."""
-
-    max_boxes: int
-    deadline: float | None
-    final: float | None
-    boxes: int = 0
-
-    def left(self) -> float | None:
-        return None if self.deadline is None else self.deadline - time.perf_counter()
-
-    def out(self) -> bool:
-        left = self.left()
-        return self.boxes >= self.max_boxes or (left is not None and left <= 0)
+#: Pieces narrower than this fraction of the state scale in every direction are not split.
+MIN_WIDTH = 1e-7
+#: Every this many levels of splitting, a piece that is still hard gets a new minor.
+NEW_MINOR_EVERY = 6
 
 
 class FactorEnclosure:
@@ -103,7 +92,30 @@ class FactorEnclosure:
 
 @dataclass(frozen=True)
 class Cover:
-    """Certified share of the box, the minors that proved pieces, the undecided pieces."""
+    r"""Certified share of the box, the minors that proved pieces, the undecided pieces.
+
+    On every proved piece :math:`P` some minor in ``minors`` has all its factors
+    proved nonzero by arb enclosures, so :math:`\operatorname{rank} K(x) = n` for every
+    :math:`x \in P`; the proved pieces cover the share ``fraction`` of the box's
+    volume.  ``fraction == 1`` with no ``leaves`` is a proof on the whole box.
+
+    Attributes
+    ----------
+    fraction : float
+        Proved volume / box volume, in ``[0, 1]``.
+    minors : tuple of Minor
+        The minors that proved at least one piece.
+    leaves : tuple of Box
+        The pieces left undecided (too small to split, or left when the budget
+        expired).
+
+    Examples
+    --------
+    >>> from vehicle_workbench.proofs.intervals import Box
+    >>> done = Cover(0.75, (), (Box((0.5,), (1.0,)),))
+    >>> done.fraction, len(done.leaves)
+    (0.75, 1)
+    """
 
     fraction: float
     minors: tuple[Minor, ...]
@@ -112,84 +124,191 @@ class Cover:
 
 def cover(problem: KalmanMinors, minors: Sequence[Minor], subsets, globally_nonzero,
           budget: Budget, total: Box, volume, on_progress, max_minors: int) -> Cover:
-    """Split ``total`` until each piece has a minor whose open factors are proved nonzero
+    r"""Split ``total`` until each piece has a minor whose open factors are proved nonzero
     on it (arb enclosures), or the budget is spent.  New minors come from a pivoted QR
-    of the Kalman matrix at pieces that stay hard."""
-    n_sym = problem.n_symbols
-    symbols = problem.symbols
-    encs: dict[sp.Expr, FactorEnclosure] = {}
+    of the Kalman matrix at pieces that stay hard.
 
-    def open_factors(minor: Minor) -> list[FactorEnclosure]:
-        out = []
+    ``globally_nonzero(factor)`` says a factor is proved nonzero on the whole box (it is
+    then not tested per piece); ``budget`` is charged one box per piece examined and
+    stops the search when it expires (the pieces left are undecided leaves).
+
+    This is step 2 of :func:`certify_controllable` for ``m > 1`` inputs, where no single
+    minor need be nonzero on the whole box: the box is a union of pieces, each with its
+    own nonvanishing minor, so the rank is ``n`` on the union.  A piece is split along
+    the state with the largest :math:`|\partial f/\partial x_i|\,w_i` over the failing
+    factors :math:`f`; every few levels a piece that stays hard gets a new minor, of
+    the most independent Kalman columns at its midpoint (pivoted QR).
+
+    Parameters
+    ----------
+    problem : KalmanMinors
+        The pair on its box.
+    minors : sequence of Minor
+        The minors to start with.
+    subsets : iterable of tuple of int
+        Column subsets already tried (their minors are not computed again).
+    globally_nonzero : callable
+        ``factor -> bool``: True when the factor is already proved nonzero on the
+        whole box.
+    budget : Budget
+        The box and time budget, charged one box per piece examined.
+    total : Box
+        The box to cover.
+    volume : callable
+        ``Box -> float``, the volume measure (e.g. over the non-degenerate states).
+    on_progress : callable or None
+        Called with ``(boxes, certified_fraction)`` every 200 boxes.
+    max_minors : int
+        The most minors that may be used, the starting ones included.
+
+    Returns
+    -------
+    Cover
+        The proved fraction, the minors used and the undecided leaves.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from vehicle_workbench.proofs.intervals import Box
+    >>> x1, x2 = sp.symbols("x1 x2", real=True)
+    >>> km = KalmanMinors(sp.Matrix([[0, 1], [0, 0]]), sp.Matrix([[0], [1 + x1**2]]),
+    ...                   (x1, x2), [(-1, 1), (-1, 1)])
+    >>> done = cover(km, [km.minor((0, 1))], set(), lambda f: False,
+    ...              Budget(max_boxes=100), Box((-1.0, -1.0), (1.0, 1.0)), Box.volume,
+    ...              None, 4)
+    >>> done.fraction, done.leaves, [str(m) for m in done.minors]
+    (1.0, (), ['det[B[:,0], A B[:,0]] = const · (x1**2 + 1)'])
+    """
+    pieces = _Pieces(problem, globally_nonzero, volume, set(subsets), max_minors)
+    for minor in minors:
+        pieces.add_minor(minor)
+    return pieces.run(budget, total, on_progress)
+
+
+class _Pieces:
+    """The state of :func:`cover`: minors with their open factors, the heap of pieces
+    (largest first), the proved volume and the undecided leaves."""
+
+    def __init__(self, problem: KalmanMinors, globally_nonzero: Callable[[sp.Expr], bool],
+                 volume: Callable[[Box], float], tried_subsets: set, max_minors: int):
+        self.problem = problem
+        self.globally_nonzero = globally_nonzero
+        self.volume = volume
+        self.tried_subsets = tried_subsets
+        self.max_minors = max_minors
+        self.encs: dict[sp.Expr, FactorEnclosure] = {}
+        self.conditions: list[tuple[Minor, list[FactorEnclosure]]] = []
+        self.used: set[int] = set()
+        self.heap: list = []
+        self.counter = 0
+        self.proved = 0.0
+        self.leaves: list[Box] = []
+
+    def add_minor(self, minor: Minor) -> None:
+        """Add a minor with those of its factors not proved nonzero on the whole box."""
+        open_factors = []
         for f in minor.factors:
-            if f not in encs:
-                encs[f] = FactorEnclosure(f, symbols)
-            if not globally_nonzero(f):
-                out.append(encs[f])
-        return out
-    conditions = [(mn, open_factors(mn)) for mn in minors]
-    used: set[int] = set()
-    total_volume = volume(total) or 1.0
-    heap = [(-volume(total), 0, 0, total)]
-    counter = 1
-    proved = 0.0
-    leaves: list[Box] = []
-    min_width = 1e-7
-    tried_subsets = set(subsets)
-    while heap:
-        if budget.out():
-            leaves.extend(b for _, _, _, b in heap)
-            break
-        _, _, depth, box = heapq.heappop(heap)
-        budget.boxes += 1
-        best_score, best_fail = math.inf, None
-        for k, (mn, factors) in enumerate(conditions):
-            # a failing factor whose enclosure barely reaches 0 is nearly proved; one
-            # with 0 in the middle probably vanishes in the box: split for the minor
-            # whose failing factors are nearest to being proved
-            score, failing = 0.0, []
-            for f in factors:
-                lo, hi = f.bounds(box)
-                if lo > 0 or hi < 0:
-                    continue
-                failing.append(f)
-                width = hi - lo
-                score += min(-lo, hi) / width if math.isfinite(width) and width > 0 else 1.0
-            if not failing:
-                proved += volume(box)
-                used.add(k)
+            if f not in self.encs:
+                self.encs[f] = FactorEnclosure(f, self.problem.symbols)
+            if not self.globally_nonzero(f):
+                open_factors.append(self.encs[f])
+        self.conditions.append((minor, open_factors))
+
+    def push(self, box: Box, depth: int) -> None:
+        heapq.heappush(self.heap, (-self.volume(box), self.counter, depth, box))
+        self.counter += 1
+
+    def run(self, budget: Budget, total: Box, on_progress) -> Cover:
+        total_volume = self.volume(total) or 1.0
+        self.push(total, 0)
+        while self.heap:
+            if budget.expired():
+                self.leaves.extend(b for _, _, _, b in self.heap)
                 break
+            _, _, depth, box = heapq.heappop(self.heap)
+            budget.spend(1)
+            if self.examine(box, depth) and on_progress is not None \
+                    and budget.boxes % 200 == 0:
+                on_progress(budget.boxes, self.proved / total_volume)
+        chosen = tuple(self.conditions[k][0] for k in sorted(self.used))
+        return Cover(min(1.0, self.proved / total_volume), chosen, tuple(self.leaves))
+
+    def examine(self, box: Box, depth: int) -> bool:
+        """Prove the piece, keep it as a leaf, or split it (False: requeued for a new minor)."""
+        k, failing = self.proving_minor(box)
+        if k is not None:
+            self.proved += self.volume(box)
+            self.used.add(k)
+        elif all(box.highs[i] - box.lows[i] <= MIN_WIDTH * self.problem.scale[i]
+                 for i in range(self.problem.n_symbols)):
+            self.leaves.append(box)
+        elif depth % NEW_MINOR_EVERY == NEW_MINOR_EVERY - 1 and self.new_minor_at(box):
+            self.push(box, depth + 1)
+            return False
+        else:
+            for child in box.split(_split_scale(self.problem, box, failing)):
+                self.push(child, depth + 1)
+        return True
+
+    def proving_minor(self, box: Box) -> tuple[int | None, list[FactorEnclosure] | None]:
+        """The index of the first minor proved on ``box``, else ``None`` and the failing
+        factors of the minor nearest to being proved there."""
+        best_score, best_fail = math.inf, None
+        for k, (_, factors) in enumerate(self.conditions):
+            score, failing = _failing_factors(factors, box)
+            if not failing:
+                return k, None
             if score < best_score:
                 best_score, best_fail = score, failing
-        else:
-            if all(box.highs[i] - box.lows[i] <= min_width * problem.scale[i]
-                   for i in range(n_sym)):
-                leaves.append(box)
-            else:
-                if depth % 6 == 5 and len(conditions) < max_minors:
-                    subset = subsets_at(problem, np.array(box.midpoint()), None)
-                    if subset is not None and subset not in tried_subsets:
-                        tried_subsets.add(subset)
-                        minor = problem.minor(subset)
-                        if minor is not None:
-                            conditions.append((minor, open_factors(minor)))
-                            heapq.heappush(heap, (-volume(box), counter, depth + 1, box))
-                            counter += 1
-                            continue
-                smear = [0.0] * n_sym
-                for f in best_fail:
-                    for i, v in enumerate(f.smear(box, n_sym)):
-                        smear[i] += v
-                if max(smear) <= 0:
-                    smear = [(box.highs[i] - box.lows[i]) / problem.scale[i]
-                             for i in range(n_sym)]
-                scale = [(box.highs[i] - box.lows[i]) / smear[i] if smear[i] > 0 else math.inf
-                         for i in range(n_sym)]
-                scale = [s if math.isfinite(s) and s > 0 else 1e300 for s in scale]
-                for child in box.split(scale):
-                    heapq.heappush(heap, (-volume(child), counter, depth + 1, child))
-                    counter += 1
-        if on_progress is not None and budget.boxes % 200 == 0:
-            on_progress(budget.boxes, proved / total_volume)
-    chosen = tuple(conditions[k][0] for k in sorted(used))
-    return Cover(min(1.0, proved / total_volume), chosen, tuple(leaves))
+        return None, best_fail
+
+    def new_minor_at(self, box: Box) -> bool:
+        """Add the minor of the most independent Kalman columns at the piece's midpoint,
+        if it is new and nonzero."""
+        if len(self.conditions) >= self.max_minors:
+            return False
+        subset = subsets_at(self.problem, np.array(box.midpoint()), None)
+        if subset is None or subset in self.tried_subsets:
+            return False
+        self.tried_subsets.add(subset)
+        minor = self.problem.minor(subset)
+        if minor is None:
+            return False
+        self.add_minor(minor)
+        return True
+
+
+def _failing_factors(factors: Sequence[FactorEnclosure], box: Box
+                     ) -> tuple[float, list[FactorEnclosure]]:
+    r"""The factors whose enclosure on ``box`` contains 0, and a score of the minor.
+
+    A failing factor with enclosure :math:`[l, h] \ni 0` adds :math:`\min(-l, h)/(h - l)`
+    (1 when the width is not finite): one that barely reaches 0 is nearly proved, one
+    with 0 in the middle probably vanishes in the box; the lowest score is split for.
+    """
+    score, failing = 0.0, []
+    for f in factors:
+        lo, hi = f.bounds(box)
+        if lo > 0 or hi < 0:
+            continue
+        failing.append(f)
+        width = hi - lo
+        score += min(-lo, hi) / width if math.isfinite(width) and width > 0 else 1.0
+    return score, failing
+
+
+def _split_scale(problem: KalmanMinors, box: Box, failing: Sequence[FactorEnclosure]
+                 ) -> list[float]:
+    r"""Scales for :meth:`Box.split`: it halves the state with the largest
+    :math:`\sum_f |\partial f/\partial x_i|\,w_i` over the failing factors (the widths
+    relative to the state scale when no factor depends on the piece)."""
+    n_sym = problem.n_symbols
+    smear = [0.0] * n_sym
+    for f in failing:
+        for i, v in enumerate(f.smear(box, n_sym)):
+            smear[i] += v
+    if max(smear) <= 0:
+        smear = [(box.highs[i] - box.lows[i]) / problem.scale[i] for i in range(n_sym)]
+    scale = [(box.highs[i] - box.lows[i]) / smear[i] if smear[i] > 0 else math.inf
+             for i in range(n_sym)]
+    return [s if math.isfinite(s) and s > 0 else 1e300 for s in scale]

@@ -99,7 +99,55 @@ def float_kalman_gap(K: np.ndarray) -> float:
 
 
 class PairEvaluator:
-    """``(A(x), B(x))`` on a box: float and 50-digit evaluation, Sobol samples."""
+    r"""``(A(x), B(x))`` on a box: float and 50-digit evaluation, Sobol samples.
+
+    Every entry is regularised (:func:`~vehicle_workbench.proofs.intervals.regularize`)
+    and compiled twice: to floats (``lambdify``, for sampling and searching) and to arb
+    (:class:`~vehicle_workbench.proofs.controllability._pbh.MatrixAtPoint`, for the
+    50-digit tests).  The rank tests use one :class:`Scaling` of the box,
+    :math:`\hat A = D^{-1}AD/\rho`, :math:`\hat B = D^{-1}B\,\mathrm{diag}(1/\beta)`, with
+    :math:`D` the state widths, :math:`\beta_j` the largest scaled input column and
+    :math:`\rho` the largest spectral radius over 16 sample states.
+
+    Parameters
+    ----------
+    A : sympy.Matrix
+        The ``n x n`` state matrix in ``symbols``.
+    B : sympy.Matrix
+        The ``n x m`` input matrix.
+    symbols : sequence of sympy.Symbol
+        The state variables.
+    domain : sequence of (float, float)
+        The box, ``[(low, high), ...]`` per symbol.
+
+    Attributes
+    ----------
+    n, m : int
+        State and input dimensions.
+    lows, highs : numpy.ndarray
+        The corners of the box.
+    scale : numpy.ndarray
+        The width of each state (``max(|low|, 1)`` for a degenerate one).
+    fA, fB : callable
+        ``x -> numpy array`` (NaN where an entry cannot be evaluated).
+    A_at, B_at : MatrixAtPoint
+        The 50-digit evaluations.
+    scaling : Scaling
+        The box's scaling of the rank tests.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x1, x2 = sp.symbols("x1 x2", real=True)
+    >>> A = sp.Matrix([[-1, 0], [0, -2]]); B = sp.Matrix([[x1 - sp.Rational(1, 4)], [1]])
+    >>> pair = PairEvaluator(A, B, (x1, x2), [(-1, 1), (-1, 1)])
+    >>> pair.n, pair.m, pair.scaling.rows, pair.scaling.rate
+    (2, 1, (2.0, 2.0), 2.0)
+    >>> pair.gap([0.25, 0.0]) < 1e-12 < pair.gap([0.0, 0.0])    # B(x) is an eigenvector
+    True
+    >>> pair.float_kalman([0.0, 0.0]).shape, len(pair.sample_points(4))
+    ((2, 2), 5)
+    """
 
     def __init__(self, A: sp.MatrixBase, B: sp.MatrixBase, symbols: Sequence[sp.Symbol],
                  domain: Sequence[tuple[float, float]]):
@@ -137,9 +185,33 @@ class PairEvaluator:
                        rate if rate > 0 else 1.0)
 
     def float_kalman(self, x) -> np.ndarray:
+        r"""The scaled Kalman matrix :math:`[\hat B, \hat A\hat B, \dots]` at ``x``, in floats.
+
+        Parameters
+        ----------
+        x : sequence of float
+            The state.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``n x nm``; same rank as :math:`K(x)`.
+        """
         return float_kalman(self.fA(x), self.fB(x), self.scaling)
 
     def gap(self, x) -> float:
+        r"""The float Kalman gap :math:`\sigma_n/\sigma_1` of the scaled Kalman matrix at ``x``.
+
+        Parameters
+        ----------
+        x : sequence of float
+            The state.
+
+        Returns
+        -------
+        float
+            Near 0 close to rank deficiency; NaN where the pair is not finite.
+        """
         return float_kalman_gap(self.float_kalman(x))
 
     def sample_points(self, count: int, seed: int = 20240607) -> list[np.ndarray]:
@@ -154,10 +226,35 @@ class PairEvaluator:
 
 @dataclass(frozen=True)
 class UncontrollableMode:
-    """A state where the mode ``eigenvalue`` of A is uncontrollable (confirmed at 50 digits).
+    r"""A state where the mode ``eigenvalue`` of A is uncontrollable (confirmed at 50 digits).
 
     ``point`` as floats, ``exact`` the 50-digit state where the test was made,
-    ``kalman_gap`` and ``pbh_gap`` the relative singular values there.
+    ``kalman_gap`` and ``pbh_gap`` the relative singular values there.  At that state
+    :math:`\operatorname{rank}[A - \lambda I,\ B] < n` to 50 digits (PBH), i.e. a left
+    eigenvector :math:`w^\top A = \lambda w^\top` with :math:`w^\top B = 0`: numerical
+    evidence at a 50-digit point, not an interval proof.
+
+    Attributes
+    ----------
+    point : dict of str to float
+        The state, rounded to floats.
+    exact : dict of str to str
+        The 50-digit state at which the test was made (decimal strings).
+    eigenvalue : complex
+        The uncontrollable eigenvalue :math:`\lambda` of :math:`A` there.
+    kalman_gap : float
+        :math:`\sigma_n/\sigma_1` of the scaled Kalman matrix at ``exact`` (below
+        :data:`~vehicle_workbench.proofs.controllability.RANK_TOL`).
+    pbh_gap : float
+        The same for the PBH matrix :math:`[A - \lambda I,\ B]`.
+    how : str
+        A sentence for the report.
+
+    Examples
+    --------
+    >>> mode = UncontrollableMode({"x": 0.25}, {"x": "0.25"}, -1 + 0j, 0.0, 0.0, "PBH")
+    >>> mode.eigenvalue.real < 0, mode.point
+    (True, {'x': 0.25})
     """
 
     point: dict[str, float]
@@ -238,6 +335,44 @@ def find_uncontrollable_mode(pair: PairEvaluator, starts: Sequence, *,
     modes, then the Kalman form :math:`w^\top A^kB = 0` (which Jordan blocks do not
     slow down).  ``min_real = 0`` keeps only unstable modes
     (:math:`\operatorname{Re}\lambda \ge 0`).  Returns the first confirmed state, or None.
+
+    The unknowns are the state (bounded to the box), :math:`\lambda` and :math:`w`; a
+    float least-squares solution is snapped to 0 or to a face of the box where it is
+    within 1e-7, refined by Gauss-Newton at 60 digits, and accepted only if the
+    50-digit Kalman gap is below
+    :data:`~vehicle_workbench.proofs.controllability.RANK_TOL` and the PBH test finds a
+    lost mode (unstable, with ``min_real``).  ``None`` proves nothing.
+
+    Parameters
+    ----------
+    pair : PairEvaluator
+        The pair on its box.
+    starts : sequence of array_like
+        Start states (clipped to the box), tried in order.
+    min_real : float or None
+        Lower bound on :math:`\operatorname{Re}\lambda` (``0``: a stabilizability
+        counterexample); None: any mode.
+    deadline : float or None
+        A :func:`time.perf_counter` reading after which the search gives up.
+    modes_per_start : int
+        How many of the least controllable modes at each start are followed.
+
+    Returns
+    -------
+    UncontrollableMode or None
+        The first confirmed state, or None when none was found.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x1, x2 = sp.symbols("x1 x2", real=True)
+    >>> A = sp.Matrix([[-1, 0], [0, -2]]); B = sp.Matrix([[x1 - sp.Rational(1, 4)], [1]])
+    >>> pair = PairEvaluator(A, B, (x1, x2), [(-1, 1), (-1, 1)])
+    >>> mode = find_uncontrollable_mode(pair, [[0.0, 0.0]])
+    >>> mode.point["x1"], mode.eigenvalue, mode.kalman_gap < 1e-30
+    (0.25, (-1+0j), True)
+    >>> find_uncontrollable_mode(pair, [[0.0, 0.0]], min_real=0) is None   # stable mode
+    True
     """
     for x0 in starts:
         x0 = np.clip(np.array(x0, dtype=float), pair.lows, pair.highs)

@@ -32,41 +32,22 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from fractions import Fraction
 
 import flint
 import mpmath
 import sympy as sp
 
-from vehicle_workbench.proofs.intervals._enclosure import ArbFunction
+from vehicle_workbench.proofs.controllability._hurwitz import is_hurwitz_polynomial
+from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, exact_ball
 from vehicle_workbench.proofs.intervals._removable import regularize
 
-__all__ = ["RANK_TOL", "MatrixAtPoint", "Scaling", "exact", "to_mpf", "kalman_gap",
-           "scaled_krylov",
-           "Mode", "uncontrollable_modes", "exact_rank", "DPS", "routh_hurwitz",
-           "exact_stabilizability"]
+__all__ = ["RANK_TOL", "MatrixAtPoint", "Scaling", "to_mpf", "kalman_gap", "scaled_krylov",
+           "Mode", "uncontrollable_modes", "exact_rank", "DPS", "exact_stabilizability"]
 
 #: Digits used for the pointwise tests.
 DPS = 50
 #: Relative singular value below which a matrix is called rank deficient at DPS digits.
 RANK_TOL = mpmath.mpf("1e-30")
-
-
-def exact(value) -> flint.arb:
-    """An exact arb ball from a float, int, Fraction, decimal string or sympy Rational."""
-    if isinstance(value, flint.arb):
-        return value
-    if isinstance(value, mpmath.mpf):
-        if not mpmath.isfinite(value):
-            raise ValueError(f"not a finite number: {value}")
-        sign, man, exp, _ = value._mpf_  # value = (-1)**sign * man * 2**exp
-        man = -int(man) if sign else int(man)
-        return flint.arb(flint.fmpq(man * 2 ** max(int(exp), 0), 2 ** max(-int(exp), 0)))
-    if isinstance(value, sp.Basic):
-        value = sp.Rational(value)
-        return flint.arb(flint.fmpq(int(value.p), int(value.q)))
-    frac = Fraction(value) if not isinstance(value, str) else Fraction(sp.Rational(value))
-    return flint.arb(flint.fmpq(frac.numerator, frac.denominator))
 
 
 def to_mpf(ball: flint.arb) -> mpmath.mpf:
@@ -81,6 +62,38 @@ class MatrixAtPoint:
     Calling it on a point returns an ``mpmath.matrix`` of midpoints, or ``None`` when
     an entry is not finite there (a pole of the model).  Removable quotients are
     handled (:func:`proofs.intervals._removable.regularize` is applied to every entry).
+
+    Each entry is an arb ball at ``dps`` digits around the exact value at the exact
+    point (coordinates taken by
+    :func:`~vehicle_workbench.proofs.intervals.exact_ball`); its midpoint is within the
+    ball's radius, about :math:`10^{-dps}` relative, of the true entry.
+
+    Parameters
+    ----------
+    M : sympy.Matrix
+        The matrix of expressions.
+    symbols : sequence of sympy.Symbol
+        The variables, in the order of a point's coordinates.
+
+    Attributes
+    ----------
+    shape : tuple of int
+        The shape of ``M``.
+    symbols : tuple of sympy.Symbol
+        The variables.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x", real=True)
+    >>> at = MatrixAtPoint(sp.Matrix([[sp.sin(x) / x, 1 / (x - 1)]]), (x,))
+    >>> at([0])                                       # sin(x)/x is 1 at 0
+    matrix(
+    [['1.0', '-1.0']])
+    >>> at([1]) is None                               # a pole
+    True
+    >>> at.balls(["1/2"], dps=15)[0][1]
+    -2.00000000000000
     """
 
     def __init__(self, M: sp.MatrixBase, symbols: Sequence[sp.Symbol]):
@@ -99,9 +112,24 @@ class MatrixAtPoint:
         return self._compiled[dps]
 
     def balls(self, point: Sequence, dps: int = DPS) -> list[list[flint.arb]]:
+        """The entries at ``point`` as arb balls (rigorous enclosures).
+
+        Parameters
+        ----------
+        point : sequence of number
+            The coordinates, each taken by :func:`exact_ball` (floats, decimal strings,
+            rationals).
+        dps : int
+            Working precision, decimal digits.
+
+        Returns
+        -------
+        list of list of flint.arb
+            Row-major balls, each containing the exact entry at the point.
+        """
         entries = self._entries(dps)
         with flint.ctx.workdps(dps):
-            xs = [exact(v) for v in point]
+            xs = [exact_ball(v) for v in point]
             return [[f(xs) for f in row] for row in entries]
 
     def __call__(self, point: Sequence, dps: int = DPS) -> mpmath.matrix | None:
@@ -121,6 +149,24 @@ class Scaling:
     them from sample states), never of the state tested: normalising a column of B by
     its own norm at a state where it vanishes would turn rounding noise into a unit
     vector and hide the rank deficiency.
+
+    The rank is unchanged: :math:`[\hat B, \hat A\hat B, \dots] =
+    D^{-1} K\,\mathrm{diag}(\rho^{-k}\beta_j^{-1})`, a product of :math:`K` with
+    invertible diagonal matrices; likewise for the PBH matrix.
+
+    Attributes
+    ----------
+    rows : tuple of float
+        :math:`D`, one scale per state (the box widths).
+    inputs : tuple of float
+        :math:`\beta_j`, one scale per input column.
+    rate : float
+        :math:`\rho > 0`, a typical spectral radius of :math:`D^{-1}AD` on the box.
+
+    Examples
+    --------
+    >>> Scaling.unit(2, 1)                       # no scaling: the plain Kalman matrix
+    Scaling(rows=(1.0, 1.0), inputs=(1.0,), rate=1.0)
     """
 
     rows: tuple[float, ...]
@@ -129,6 +175,18 @@ class Scaling:
 
     @staticmethod
     def unit(n: int, m: int) -> Scaling:
+        """The identity scaling of ``n`` states and ``m`` inputs (all ones).
+
+        Parameters
+        ----------
+        n, m : int
+            State and input dimensions.
+
+        Returns
+        -------
+        Scaling
+            :math:`D = I`, :math:`\\beta = 1`, :math:`\\rho = 1`.
+        """
         return Scaling((1.0,) * n, (1.0,) * m, 1.0)
 
 
@@ -175,14 +233,70 @@ def _gap(M: mpmath.matrix) -> mpmath.mpf:
 
 def kalman_gap(A: mpmath.matrix, B: mpmath.matrix, scaling: Scaling | None = None,
                dps: int = DPS) -> mpmath.mpf:
-    r"""Relative distance to rank deficiency, :math:`\sigma_n/\sigma_1` of the scaled Kalman matrix."""
+    r"""Relative distance to rank deficiency, :math:`\sigma_n/\sigma_1` of the scaled Kalman matrix.
+
+    Precisely :math:`\sigma_n(\hat K)/\max(\sigma_1(\hat K), 1)` for
+    :math:`\hat K = [\hat B, \hat A\hat B, \dots, \hat A^{n-1}\hat B]` (box scaling,
+    :class:`Scaling`), computed by an mpmath SVD at ``dps`` digits.  By the
+    Eckart-Young theorem :math:`\sigma_n` is the distance (2-norm) of :math:`\hat K` to
+    the nearest matrix of rank :math:`< n`.  A gap below :data:`RANK_TOL` is reported as
+    rank deficiency confirmed at high precision (evidence, not proof).
+
+    Parameters
+    ----------
+    A : mpmath.matrix
+        The ``n x n`` state matrix at a point (e.g. from :class:`MatrixAtPoint`).
+    B : mpmath.matrix
+        The ``n x m`` input matrix at the point.
+    scaling : Scaling or None
+        The box scaling; None: :meth:`Scaling.unit`.
+    dps : int
+        Working precision, decimal digits.
+
+    Returns
+    -------
+    mpmath.mpf
+        The relative gap, in ``[0, 1]`` (0 when ``B`` vanishes or there are fewer
+        than ``n`` columns).
+
+    Examples
+    --------
+    >>> import mpmath
+    >>> A = mpmath.matrix([[0, 1], [0, 0]])                   # a double integrator
+    >>> kalman_gap(A, mpmath.matrix([[0], [1]]))              # force on the velocity
+    mpf('1.0')
+    >>> kalman_gap(A, mpmath.matrix([[1], [0]]))              # on the position only
+    mpf('0.0')
+    """
     with mpmath.workdps(dps):
         return _gap(scaled_krylov(A, B, scaling))
 
 
 @dataclass(frozen=True)
 class Mode:
-    """An eigenvalue of A at a point and the PBH gap of ``[A - lambda I, B]``."""
+    r"""An eigenvalue of A at a point and the PBH gap of ``[A - lambda I, B]``.
+
+    By the Popov-Belevitch-Hautus test the mode :math:`\lambda` is controllable iff
+    :math:`\operatorname{rank}[A - \lambda I,\ B] = n`; the pair is stabilizable iff
+    every mode with :math:`\operatorname{Re}\lambda \ge 0` is.
+
+    Attributes
+    ----------
+    eigenvalue : complex
+        :math:`\lambda`, rounded from its 50-digit value.
+    gap : float
+        :math:`\sigma_n/\max(\sigma_1, 1)` of the scaled :math:`[A - \lambda I,\ B]`.
+    controllable : bool
+        ``gap >= RANK_TOL``.
+    unstable : bool
+        :math:`\operatorname{Re}\lambda \ge 0` to the precision of the test (a mode on
+        the imaginary axis counts).
+
+    Examples
+    --------
+    >>> Mode(-2 + 0j, 0.0, False, False).describe()
+    'lambda = -2 (stable, uncontrollable: PBH gap 0)'
+    """
 
     eigenvalue: complex
     gap: float
@@ -190,6 +304,13 @@ class Mode:
     unstable: bool  # Re(lambda) >= 0 (to the precision of the test)
 
     def describe(self) -> str:
+        """One line for a report: the eigenvalue, its stability and PBH verdict.
+
+        Returns
+        -------
+        str
+            For example ``'lambda = 1 (unstable, controllable: PBH gap 0.33)'``.
+        """
         ev = self.eigenvalue
         if abs(ev) < 1e-30:
             text, kind = f"0 to {DPS} digits (computed {abs(ev):.1e})", "marginal, Re λ ≥ 0"
@@ -212,6 +333,36 @@ def uncontrollable_modes(A: mpmath.matrix, B: mpmath.matrix, dps: int = DPS,
     eigenvalue on the imaginary axis to the working precision counts: PBH
     stabilizability needs every mode with :math:`\operatorname{Re}\lambda \ge 0`
     controllable), *uncontrollable* when the gap is below :data:`RANK_TOL`.
+
+    Eigenvalues closer than :math:`10^{-dps/5}` (relative) are merged and tested at
+    their mean, since a Jordan block of size :math:`k` scatters a multiple eigenvalue
+    by about :math:`\varepsilon^{1/k}`.
+
+    Parameters
+    ----------
+    A : mpmath.matrix
+        The ``n x n`` state matrix at a point (``n >= 2``: for a 1 x 1 matrix
+        ``mpmath.eig`` returns a tuple and this raises ``TypeError`` at present).
+    B : mpmath.matrix
+        The ``n x m`` input matrix at the point.
+    dps : int
+        Working precision, decimal digits.
+    scaling : Scaling or None
+        The box scaling; None: :meth:`Scaling.unit`.
+
+    Returns
+    -------
+    list of Mode
+        One per distinct eigenvalue, by increasing real part.
+
+    Examples
+    --------
+    >>> import mpmath
+    >>> A = mpmath.matrix([[1, 0], [0, -2]]); B = mpmath.matrix([[1], [0]])
+    >>> for mode in uncontrollable_modes(A, B):
+    ...     print(mode.describe())
+    lambda = -2 (stable, uncontrollable: PBH gap 0)
+    lambda = 1 (unstable, controllable: PBH gap 0.33)
     """
     with mpmath.workdps(dps):
         n, m = A.rows, B.cols
@@ -249,7 +400,39 @@ def uncontrollable_modes(A: mpmath.matrix, B: mpmath.matrix, dps: int = DPS,
 
 def exact_rank(A: sp.MatrixBase, B: sp.MatrixBase, symbols: Sequence[sp.Symbol],
                point: Sequence) -> int | None:
-    """Exact rank of the Kalman matrix at a rational point (None unless A, B are rational there)."""
+    """Exact rank of the Kalman matrix at a rational point (None unless A, B are rational there).
+
+    The point's coordinates are made sympy Rationals (a float is taken as the binary
+    rational it is), every entry is regularised and substituted, and the rank of
+    :math:`[B, AB, \\dots, A^{n-1}B]` is computed over :math:`\\mathbb{Q}`: a proof, not
+    a numerical test.
+
+    Parameters
+    ----------
+    A : sympy.Matrix
+        The ``n x n`` state matrix in ``symbols``.
+    B : sympy.Matrix
+        The ``n x m`` input matrix.
+    symbols : sequence of sympy.Symbol
+        The variables, in the order of ``point``.
+    point : sequence of number
+        The state (ints, floats, decimal or fraction strings).
+
+    Returns
+    -------
+    int or None
+        The exact rank, or None when an entry is not rational at the point (``sin 1``).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x1, x2 = sp.symbols("x1 x2", real=True)
+    >>> A = sp.Matrix([[0, 1], [0, 0]]); B = sp.Matrix([[0], [x1]])
+    >>> exact_rank(A, B, (x1, x2), [0, 0]), exact_rank(A, B, (x1, x2), ["1/2", 0])
+    (0, 2)
+    >>> exact_rank(A, sp.Matrix([[0], [sp.cos(x1)]]), (x1, x2), [1, 0]) is None
+    True
+    """
     subs = dict(zip(symbols, (sp.Rational(p) for p in point)))
     values = []
     for M in (A, B):
@@ -268,37 +451,37 @@ def _is_rational_matrix(M: sp.MatrixBase) -> bool:
     return all(sp.sympify(v).is_Rational for v in M)
 
 
-def routh_hurwitz(poly: sp.Poly) -> bool:
-    """Whether every root of a real polynomial has Re < 0 (Routh array, exact arithmetic).
-
-    A zero or sign change in the first column means a root with Re >= 0.
-    """
-    coeffs = [sp.Rational(c) for c in poly.all_coeffs()]
-    if coeffs[0] < 0:
-        coeffs = [-c for c in coeffs]
-    if len(coeffs) == 1:
-        return True
-    rows = [coeffs[0::2], coeffs[1::2]]
-    while len(rows[-1]) < len(rows[-2]):
-        rows[-1].append(sp.Integer(0))
-    for _ in range(len(coeffs) - 2):
-        above, row = rows[-2], rows[-1]
-        if row[0] <= 0:
-            return False
-        new = [(row[0] * above[k + 1] - above[0] * row[k + 1]) / row[0]
-               for k in range(len(row) - 1)] + [sp.Integer(0)]
-        rows.append(new)
-    return all(r[0] > 0 for r in rows)
-
-
 def exact_stabilizability(A: sp.MatrixBase, B: sp.MatrixBase) -> tuple[bool, sp.Poly] | None:
     r"""For constant rational (A, B): whether the pair is stabilizable, exactly.
 
     Kalman decomposition over the rationals: with :math:`T = [\text{basis of }
     \operatorname{range} K,\ \text{completion}]`, the uncontrollable block of
     :math:`T^{-1}AT` has characteristic polynomial ``p``; the pair is stabilizable iff
-    ``p`` is Hurwitz (:func:`routh_hurwitz`).  Returns ``(stabilizable, p)``, or None
-    when an entry is not rational.
+    ``p`` is Hurwitz (every root with :math:`\operatorname{Re} s < 0`), decided exactly
+    by :func:`~vehicle_workbench.proofs.controllability._hurwitz.is_hurwitz_polynomial`.
+
+    Parameters
+    ----------
+    A : sympy.Matrix
+        The n x n state matrix (rational entries).
+    B : sympy.Matrix
+        The n x m input matrix (rational entries).
+
+    Returns
+    -------
+    tuple of (bool, sympy.Poly) or None
+        ``(stabilizable, p)`` (``p = 1`` for a controllable pair), or None when an entry
+        is not rational.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> A = sp.Matrix([[1, 0], [0, -2]])
+    >>> ok, p = exact_stabilizability(A, sp.Matrix([[1], [0]]))  # the mode at -2 is lost
+    >>> ok, p.as_expr()
+    (True, s + 2)
+    >>> exact_stabilizability(A, sp.Matrix([[0], [1]]))[0]  # the mode at +1 is lost
+    False
     """
     A, B = sp.Matrix(A), sp.Matrix(B)
     if not (_is_rational_matrix(A) and _is_rational_matrix(B)):
@@ -319,4 +502,4 @@ def exact_stabilizability(A: sp.MatrixBase, B: sp.MatrixBase) -> tuple[bool, sp.
     r = len(basis)
     block = (T.inv() * A * T)[r:, r:]
     p = block.charpoly(s)
-    return routh_hurwitz(p), p
+    return is_hurwitz_polynomial(p), p

@@ -49,27 +49,64 @@ import flint
 import numpy as np
 import sympy as sp
 
+from vehicle_workbench.proofs.budget import (
+    FACTOR_SIGN,
+    MIN_SECONDS,
+    RANK_BRANCH_AND_BOUND,
+    Budget,
+)
 from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors, Minor, subsets_at
-from vehicle_workbench.proofs.controllability._minor_cover import Budget, FactorEnclosure, cover
+from vehicle_workbench.proofs.controllability._minor_cover import FactorEnclosure, cover
 from vehicle_workbench.proofs.controllability._mode_search import (
     find_uncontrollable_mode,
     float_kalman_gap,
     float_matrix_function,
 )
 from vehicle_workbench.proofs.controllability._pbh import exact_rank, kalman_gap
-from vehicle_workbench.proofs.intervals._sign import Box, certify_sign
+from vehicle_workbench.proofs.intervals._sign import Box, SignCertificate, certify_sign
 
 __all__ = ["Minor", "RankCounterexample", "RankCertificate", "certify_controllable"]
 
 
 @dataclass(frozen=True)
 class RankCounterexample:
-    """A state where the rank is < n.
+    r"""A state where the rank is < n.
 
     ``point`` is the state as floats; ``exact`` the state at which the test was made
     (decimal strings, up to 50 digits); ``gap`` the relative singular value there;
     ``certified`` whether it is a proof (exact rank, or a certified sign change of det K)
     rather than a 50-digit numerical confirmation; ``how`` says which.
+
+    Three kinds: the exact rank over :math:`\mathbb{Q}` at a rational state (a proof);
+    for ``m = 1``, a zero of :math:`\det K` located by the intermediate value theorem
+    between two states of arb-proved opposite sign (a proof that the rank drops at a
+    state within about :math:`10^{-50}` of ``exact``); else a PBH mode confirmed at 50
+    digits (``certified`` False).
+
+    Attributes
+    ----------
+    point : dict of str to float
+        The state, rounded to floats.
+    exact : dict of str to str
+        The state at which the test was made (decimal strings, up to 50 digits).
+    gap : float
+        The 50-digit Kalman gap :math:`\sigma_n/\sigma_1` there (0 for an exact rank).
+    certified : bool
+        True for a proof, False for a 50-digit numerical confirmation.
+    how : str
+        How it was found and confirmed, for the report.
+    eigenvalue : complex or None
+        The uncontrollable mode, when a PBH search found it.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x1, x2 = sp.symbols("x1 x2", real=True)
+    >>> A = sp.Matrix([[0, 1], [0, 0]]); B = sp.Matrix([[0], [x1]])
+    >>> cex = certify_controllable(A, B, (x1, x2), [(-1, 1), (-1, 1)],
+    ...                            max_boxes=200).counterexample
+    >>> cex.point, cex.certified, cex.how
+    ({'x1': 0.0, 'x2': 0.0}, True, 'det K is exactly 0 there (arb); Kalman gap at the 50-digit state 0')
     """
 
     point: dict[str, float]
@@ -82,7 +119,50 @@ class RankCounterexample:
 
 @dataclass(frozen=True)
 class RankCertificate:
-    """Outcome of :func:`certify_controllable` (status ``proved``/``refuted``/``unknown``)."""
+    r"""Outcome of :func:`certify_controllable` (status ``proved``/``refuted``/``unknown``).
+
+    ``proved``: :math:`\operatorname{rank} K(x) = n` for every :math:`x` of the closed
+    box (one minor, or one minor per piece of a cover, has every factor proved nonzero
+    with arb).  ``refuted``: ``counterexample`` is a rank-deficient state.
+    ``unknown``: neither, within the budget.
+
+    Attributes
+    ----------
+    status : str
+        ``"proved"``, ``"refuted"`` or ``"unknown"``.
+    certified_fraction : float
+        The share of the box's volume on which the rank is proved to be ``n``.
+    minors : tuple of Minor
+        The minors used (the proving one, or those of the cover).
+    counterexample : RankCounterexample or None
+        The rank-deficient state, when ``refuted``.
+    boxes : int
+        Box evaluations spent.
+    seconds : float
+        Wall-clock time.
+    undecided : int
+        The number of pieces left undecided.
+    reason : str
+        One sentence on how the status was reached.
+    poles : tuple of dict
+        States where a denominator factor of a minor vanishes (a pole of A or B).
+    hard_states : tuple of dict
+        The states of smallest Kalman gap among the undecided pieces (starts for a
+        further search, e.g. of stabilizability).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x1, x2 = sp.symbols("x1 x2", real=True)
+    >>> A = sp.Matrix([[0, 1], [0, 0]]); B = sp.Matrix([[0], [1 + x1**2]])
+    >>> cert = certify_controllable(A, B, (x1, x2), [(-1, 1), (-1, 1)], max_boxes=200)
+    >>> cert.status, cert.certified_fraction, cert.counterexample, cert.undecided
+    ('proved', 1.0, None, 0)
+    >>> cert.reason
+    'the minor det[B[:,0], A B[:,0]] = const · (x1**2 + 1) has every factor of constant sign on the domain (arb branch and bound)'
+    >>> cert.boxes_per_second > 0
+    True
+    """
 
     status: str
     certified_fraction: float
@@ -97,62 +177,159 @@ class RankCertificate:
 
     @property
     def boxes_per_second(self) -> float:
+        """Throughput of the branch and bound (infinite when no time was measured)."""
         return self.boxes / self.seconds if self.seconds > 0 else float("inf")
 
 
 def certify_controllable(A: sp.MatrixBase, B: sp.MatrixBase, symbols: Sequence[sp.Symbol],
                          domain: Sequence[tuple[float, float]], *, max_boxes: int = 20_000,
-                         time_limit: float | None = None, max_minors: int = 16,
+                         time_limit: float | None = None, budget: Budget | None = None,
+                         max_minors: int = 16,
                          on_progress: Callable[[int, float], None] | None = None
                          ) -> RankCertificate:
     r"""Prove or refute :math:`\operatorname{rank}[B, AB, \dots, A^{n-1}B] = n` on a box.
 
+    The Kalman rank condition: the (frozen) pair :math:`(A(x), B(x))` is controllable
+    at :math:`x` iff :math:`K(x) = [B, AB, \dots, A^{n-1}B](x)` has rank :math:`n`, iff
+    some :math:`n \times n` minor of :math:`K(x)` is nonzero.  ``proved`` means this
+    holds at every state of the closed box: exact minors are factored and each
+    factor's sign is proved by arb branch and bound
+    (:func:`~vehicle_workbench.proofs.intervals.certify_sign`), on the whole box or,
+    for ``m > 1``, on each piece of a cover (:func:`cover`).  ``refuted`` comes with a
+    rank-deficient state (:class:`RankCounterexample`): exact, by the intermediate
+    value theorem on a factor of :math:`\det K` (``m = 1``), or a PBH mode confirmed at
+    50 digits.  A constant rational pair is decided by its exact rank.
+
     Parameters
     ----------
-    A, B :
+    A, B : sympy.Matrix
         ``n x n`` and ``n x m`` sympy matrices in ``symbols`` (functions as in
         :mod:`proofs.intervals._enclosure`; removable quotients are regularised here).
-    domain :
+    symbols : sequence of sympy.Symbol
+        The state variables, in the order of ``domain``.
+    domain : sequence of (float, float)
         ``[(low, high), ...]`` per symbol.
-    max_boxes, time_limit :
-        Budget of the branch and bound (box evaluations; seconds for everything).
-    max_minors :
+    max_boxes : int
+        Box evaluations the branch and bound may spend (used only when ``budget`` is
+        None).
+    time_limit : float or None
+        Seconds for everything (None: no limit; used only when ``budget`` is None).
+    budget : Budget or None
+        The budget itself (:class:`~proofs.budget.Budget`), in place of ``max_boxes`` and
+        ``time_limit``: the branch and bound takes the share
+        :data:`~proofs.budget.RANK_BRANCH_AND_BOUND` of its time, the search for a
+        rank-deficient state the rest.  Its deadline and box pool (and its ancestors')
+        bound the call, and every box spent is charged to it.  None: a fresh
+        ``Budget(time_limit, max_boxes=max_boxes)``.
+    max_minors : int
         How many maximal minors may be computed.
-    on_progress :
+    on_progress : callable or None
         Called with ``(boxes, certified_fraction)`` now and then.
+
+    Returns
+    -------
+    RankCertificate
+        The status (``proved``, ``refuted`` or ``unknown``), the certified fraction of
+        the box, the minors used, a counterexample when refuted, and the cost.
+
+    Examples
+    --------
+    A double integrator whose input gain :math:`1 + x_1^2` never vanishes, and one
+    whose gain :math:`x_1 - 1/3` does:
+
+    >>> import sympy as sp
+    >>> x1, x2 = sp.symbols("x1 x2", real=True)
+    >>> A = sp.Matrix([[0, 1], [0, 0]])
+    >>> certify_controllable(A, sp.Matrix([[0], [1 + x1**2]]), (x1, x2),
+    ...                      [(-1, 1), (-1, 1)], max_boxes=200).status
+    'proved'
+    >>> cert = certify_controllable(A, sp.Matrix([[0], [x1 - sp.Rational(1, 3)]]),
+    ...                             (x1, x2), [(-1, 1), (-1, 1)],
+    ...                             budget=Budget(5.0, max_boxes=200))
+    >>> cert.status, cert.counterexample.exact["x1"][:12], cert.counterexample.certified
+    ('refuted', '0.3333333333', True)
+    >>> cert.reason
+    'det K = -(3*x1 - 1)**2/9: its factor 3*x1 - 1 vanishes inside the domain'
     """
     start = time.perf_counter()
-    budget = Budget(max_boxes, None if time_limit is None else start + 0.8 * time_limit,
-                     None if time_limit is None else start + time_limit)
-    problem = KalmanMinors(A, B, symbols, domain)
-    n, m = problem.n, problem.m
-    total = Box(tuple(problem.lows), tuple(problem.highs))
-    live = [i for i in range(problem.n_symbols) if problem.highs[i] > problem.lows[i]]
-
-    def volume(box: Box) -> float:
-        return math.prod(box.highs[i] - box.lows[i] for i in live)
-
-    def done(status, fraction, minors, cex, reason, undecided=0, poles=(), hard=()):
-        hard = tuple(dict(zip(problem.names, map(float, x))) for x in hard)
-        return RankCertificate(status, fraction, tuple(minors), cex, budget.boxes,
-                               time.perf_counter() - start, undecided, reason, tuple(poles),
-                               hard)
-
-    centre = 0.5 * (problem.lows + problem.highs)
-    if not (problem.A.free_symbols | problem.B.free_symbols):  # a constant pair
-        rank = exact_rank(problem.A, problem.B, problem.symbols, list(centre))
-        if rank is not None:
-            point = dict(zip(problem.names, map(float, centre)))
-            if rank == n:
-                return done("proved", 1.0, [], None, "constant pair: the Kalman matrix has "
-                            f"exact rank {n}")
-            cex = RankCounterexample(point, {k: repr(v) for k, v in point.items()}, 0.0, True,
-                                     f"constant pair: exact Kalman rank {rank} < {n} (at "
-                                     "every state)")
-            return done("refuted", 0.0, [], cex, f"the Kalman matrix has exact rank {rank}")
+    if budget is None:
+        budget = Budget(time_limit, max_boxes=max_boxes)
+    own = budget.child()  # the caller's deadline and box pool; counts this call's boxes
+    search = own.share(RANK_BRANCH_AND_BOUND)  # of the whole call, minors included
+    run = _Run(KalmanMinors(A, B, symbols, domain), own, search, start)
+    problem = run.problem
+    constant = _constant_pair(run)
+    if constant is not None:
+        return constant
     samples = problem.sample_points(16)
-    gaps = [float_kalman_gap(problem.float_kalman(x)) for x in samples]
-    # the shortest prefix [B .. A^L B] of full numerical rank at the samples
+    prefix, subsets = _candidate_subsets(problem, samples)
+    signs = _FactorSigns(problem, samples, run.search, run.total)
+    # 1. scalar conditions: minors and the sign of each factor over its own variables
+    minors, proved = _scalar_conditions(problem, subsets, signs, run.search, max_minors)
+    if proved is not None:
+        if on_progress is not None:
+            on_progress(run.budget.boxes, 1.0)
+        return run.done("proved", 1.0, [proved], None,
+                        f"the minor {proved} has every factor of constant sign on the domain "
+                        "(arb branch and bound)")
+    if not minors:
+        return _without_minors(run, samples)
+    # 2. refutation for m = 1: a certified sign change of a factor of det K
+    if problem.m == 1 and problem.n == prefix:
+        return _refute_by_sign_change(run, minors[0], signs)
+    # 3. covering by pieces, each with one minor proved nonzero on it
+    return _cover_and_refute(run, minors, subsets, signs, on_progress, max_minors)
+
+
+class _Run:
+    """One call of :func:`certify_controllable`: the pair on its box, the call's budget,
+    the branch and bound's share of it, and the construction of the certificate."""
+
+    def __init__(self, problem: KalmanMinors, budget: Budget, search: Budget, start: float):
+        self.problem = problem
+        self.budget = budget
+        self.search = search
+        self.start = start
+        self.total = Box(tuple(problem.lows), tuple(problem.highs))
+        self.live = [i for i in range(problem.n_symbols) if problem.highs[i] > problem.lows[i]]
+
+    def volume(self, box: Box) -> float:
+        """Volume over the states of nonzero width."""
+        return math.prod(box.highs[i] - box.lows[i] for i in self.live)
+
+    def done(self, status, fraction, minors, cex, reason, undecided=0, poles=(), hard=()
+             ) -> RankCertificate:
+        hard = tuple(dict(zip(self.problem.names, map(float, x))) for x in hard)
+        return RankCertificate(status, fraction, tuple(minors), cex, self.budget.boxes,
+                               time.perf_counter() - self.start, undecided, reason,
+                               tuple(poles), hard)
+
+
+def _constant_pair(run: _Run) -> RankCertificate | None:
+    """The exact rank of a constant pair's Kalman matrix, when it can be computed."""
+    problem = run.problem
+    if problem.A.free_symbols | problem.B.free_symbols:
+        return None
+    centre = 0.5 * (problem.lows + problem.highs)
+    rank = exact_rank(problem.A, problem.B, problem.symbols, list(centre))
+    if rank is None:
+        return None
+    n = problem.n
+    if rank == n:
+        return run.done("proved", 1.0, [], None, "constant pair: the Kalman matrix has "
+                        f"exact rank {n}")
+    point = dict(zip(problem.names, map(float, centre)))
+    cex = RankCounterexample(point, {k: repr(v) for k, v in point.items()}, 0.0, True,
+                             f"constant pair: exact Kalman rank {rank} < {n} (at "
+                             "every state)")
+    return run.done("refuted", 0.0, [], cex, f"the Kalman matrix has exact rank {rank}")
+
+
+def _candidate_subsets(problem: KalmanMinors, samples) -> tuple[int, list[tuple[int, ...]]]:
+    """The shortest prefix ``[B .. A^L B]`` of full numerical rank at the samples (its
+    column count) and the column subsets whose minors are tried first: all ``n`` of the
+    prefix when there are at most 12, else the pivoted-QR choice at each sample."""
+    n, m = problem.n, problem.m
     level = 0
     for level in range(n):
         cols = m * (level + 1)
@@ -169,101 +346,134 @@ def certify_controllable(A: sp.MatrixBase, B: sp.MatrixBase, symbols: Sequence[s
             s = subsets_at(problem, x, prefix)
             if s is not None and s not in subsets:
                 subsets.append(s)
-    # 1. scalar conditions: minors and the sign of each factor over its own variables
-    minors: list[Minor] = []
-    signs: dict[sp.Expr, object] = {}
+    return prefix, subsets
 
-    def factor_certificate(factor: sp.Expr, zeros: bool = False):
+
+class _FactorSigns:
+    """Sign certificates of factors over the box of their own variables, memoised."""
+
+    #: Box cap of one factor's sign certificate (a search for zeros may take more).
+    BOXES = 1500
+
+    def __init__(self, problem: KalmanMinors, samples, budget: Budget, total: Box):
+        self.problem = problem
+        self.samples = samples
+        self.budget = budget
+        self.total = total
+        self._memo: dict[tuple[sp.Expr, bool], SignCertificate | None] = {}
+
+    def certificate(self, factor: sp.Expr, zeros: bool = False) -> SignCertificate | None:
         """certify_sign on the factor's own variables; None for a constant or (unless
         ``zeros``: then the search for a certified zero is the point) a factor that
         already changes sign between two sample states."""
         key = (factor, zeros)
-        if key not in signs:
-            own = [s for s in problem.symbols if s in factor.free_symbols]
-            signs[key] = None
-            if own and (zeros or not _changes_sign(problem, factor, samples)):
-                sub = [problem.domain[problem.symbols.index(s)] for s in own]
-                left = budget.left()
-                cap = max(1500, (budget.max_boxes - budget.boxes) // 2) if zeros else 1500
-                cert = certify_sign(factor, own, sub, max_boxes=cap,
-                                    min_width=1e-9 if zeros else 1e-6,
-                                    time_limit=None if left is None else max(left / 4, 0.05))
-                budget.boxes += cert.boxes
-                signs[key] = cert
-        return signs[key]
+        if key not in self._memo:
+            self._memo[key] = None
+            self._memo[key] = self._certify(factor, zeros)
+        return self._memo[key]
 
-    def globally_nonzero(factor: sp.Expr) -> bool:
-        cert = factor_certificate(factor)
+    def _certify(self, factor: sp.Expr, zeros: bool) -> SignCertificate | None:
+        problem = self.problem
+        own = [s for s in problem.symbols if s in factor.free_symbols]
+        if not own or (not zeros and _changes_sign(problem, factor, self.samples)):
+            return None
+        sub = [problem.domain[problem.symbols.index(s)] for s in own]
+        left = self.budget.boxes_left()
+        cap = max(self.BOXES, left // 2) if zeros and left is not None else self.BOXES
+        piece = self.budget.share(FACTOR_SIGN, floor=MIN_SECONDS)
+        cert = certify_sign(factor, own, sub, max_boxes=cap,
+                            min_width=1e-9 if zeros else 1e-6, time_limit=piece.remaining())
+        piece.spend(cert.boxes)
+        return cert
+
+    def nonzero(self, factor: sp.Expr) -> bool:
+        """Whether the factor is proved nonzero on the whole box."""
+        cert = self.certificate(factor)
         if cert is None:
-            return (not (factor.free_symbols & set(problem.symbols))
-                    and FactorEnclosure(factor, problem.symbols).nonzero(total))
+            return (not (factor.free_symbols & set(self.problem.symbols))
+                    and FactorEnclosure(factor, self.problem.symbols).nonzero(self.total))
         return cert.sign is not None
 
+
+def _scalar_conditions(problem: KalmanMinors, subsets, signs: _FactorSigns, budget: Budget,
+                       max_minors: int) -> tuple[list[Minor], Minor | None]:
+    """The nonzero minors of ``subsets`` in turn, until one has every factor proved
+    nonzero on the box (returned second), ``max_minors`` or the budget."""
+    minors: list[Minor] = []
     for subset in subsets:
-        if len(minors) >= max_minors or budget.out():
+        if len(minors) >= max_minors or budget.expired():
             break
         minor = problem.minor(subset)
         if minor is None:
             continue
         minors.append(minor)
-        if all(globally_nonzero(f) for f in minor.factors):
-            if on_progress is not None:
-                on_progress(budget.boxes, 1.0)
-            return done("proved", 1.0, [minor], None,
-                        f"the minor {minor} has every factor of constant sign on the domain "
-                        "(arb branch and bound)")
-    if not minors:
-        ranked = [x for _, x in sorted(zip(gaps, samples), key=_first)][:4]
-        cex = _refute(problem, ranked, budget)
-        if cex is not None:
-            return done("refuted", 0.0, [], cex, "every maximal minor of the Kalman matrix "
+        if all(signs.nonzero(f) for f in minor.factors):
+            return minors, minor
+    return minors, None
+
+
+def _without_minors(run: _Run, samples) -> RankCertificate:
+    """No nonzero minor: refute from the samples of smallest Kalman gap, or unknown."""
+    problem = run.problem
+    gaps = [float_kalman_gap(problem.float_kalman(x)) for x in samples]
+    ranked = [x for _, x in sorted(zip(gaps, samples), key=_first)][:4]
+    cex = _refute(problem, ranked, run.budget)
+    if cex is not None:
+        return run.done("refuted", 0.0, [], cex, "every maximal minor of the Kalman matrix "
                         "is identically zero", hard=ranked)
-        return done("unknown", 0.0, [], None, "no nonzero maximal minor found", hard=ranked)
-    # 2. refutation for m = 1: a certified sign change of a factor of det K
-    if m == 1 and n == prefix:
-        minor = minors[0]
-        missing = 0.0
-        poles = []
-        for factor in minor.factors:
-            cert = factor_certificate(factor, zeros=True)
-            if cert is None or cert.sign is not None:
+    return run.done("unknown", 0.0, [], None, "no nonzero maximal minor found", hard=ranked)
+
+
+def _refute_by_sign_change(run: _Run, minor: Minor, signs: _FactorSigns) -> RankCertificate:
+    """m = 1: det K is the only minor; a certified zero of a numerator factor refutes."""
+    problem = run.problem
+    missing = 0.0
+    poles = []
+    for factor in minor.factors:
+        cert = signs.certificate(factor, zeros=True)
+        if cert is None or cert.sign is not None:
+            continue
+        missing += 1 - cert.certified_fraction
+        for zero in cert.zeros:
+            point = _full_point(problem, zero.point)
+            if factor in minor.denominator_factors:
+                poles.append(dict(zip(problem.names, map(float, point))))
                 continue
-            missing += 1 - cert.certified_fraction
-            for zero in cert.zeros:
-                point = _full_point(problem, zero.point)
-                if factor in minor.denominator_factors:
-                    poles.append(dict(zip(problem.names, map(float, point))))
-                    continue
-                cex = _confirm_zero(problem, point, zero, factor)
-                if cex is not None:
-                    return done("refuted", max(0.0, 1 - missing), minors, cex,
+            cex = _confirm_zero(problem, point, zero, factor)
+            if cex is not None:
+                return run.done("refuted", max(0.0, 1 - missing), [minor], cex,
                                 f"det K = {sp.factor(minor.expression)}: its factor "
                                 f"{factor} vanishes inside the domain", 1, poles)
-        reason = ("A or B has a pole inside the domain" if poles else
-                  f"det K = {sp.factor(minor.expression)} not proved nonzero everywhere "
-                  "(budget spent, no certified sign change)")
-        return done("unknown", max(0.0, 1 - missing), minors, None, reason, 1, poles)
-    # 3. covering by pieces, each with one minor proved nonzero on it
-    done_cover = cover(problem, minors, set(subsets), globally_nonzero, budget, total, volume,
-                       on_progress, max_minors)
+    reason = ("A or B has a pole inside the domain" if poles else
+              f"det K = {sp.factor(minor.expression)} not proved nonzero everywhere "
+              "(budget spent, no certified sign change)")
+    return run.done("unknown", max(0.0, 1 - missing), [minor], None, reason, 1, poles)
+
+
+def _cover_and_refute(run: _Run, minors: list[Minor], subsets, signs: _FactorSigns,
+                      on_progress, max_minors: int) -> RankCertificate:
+    """m > 1: cover the box by pieces; refute from the largest undecided pieces."""
+    problem = run.problem
+    done_cover = cover(problem, minors, set(subsets), signs.nonzero, run.search, run.total,
+                       run.volume, on_progress, max_minors)
     chosen = done_cover.minors
     leaves = done_cover.leaves
     if not leaves:
-        return done("proved", 1.0, chosen, None,
-                    f"the domain is covered by pieces, each with one of {len(chosen)} maximal "
-                    "minors proved nonzero on it (arb branch and bound)")
-    starts = sorted(leaves, key=volume, reverse=True)[:64]
+        return run.done("proved", 1.0, chosen, None,
+                        f"the domain is covered by pieces, each with one of {len(chosen)} "
+                        "maximal minors proved nonzero on it (arb branch and bound)")
+    starts = sorted(leaves, key=run.volume, reverse=True)[:64]
     ranked = sorted(starts, key=lambda b: _first((float_kalman_gap(problem.float_kalman(
         np.array(b.midpoint()))), 0)))
     hard = [np.array(b.midpoint()) for b in ranked[:8]]
-    cex = _refute(problem, hard[:4], budget)
+    cex = _refute(problem, hard[:4], run.budget)
     if cex is not None:
-        return done("refuted", done_cover.fraction, chosen, cex,
-                    f"rank deficient at the state below; {len(leaves)} pieces undecided",
-                    len(leaves), hard=hard)
-    return done("unknown", done_cover.fraction, chosen, None,
-                f"{len(leaves)} pieces undecided (budget spent or minors vanish there) and no "
-                "rank-deficient state found", len(leaves), hard=hard)
+        return run.done("refuted", done_cover.fraction, chosen, cex,
+                        f"rank deficient at the state below; {len(leaves)} pieces undecided",
+                        len(leaves), hard=hard)
+    return run.done("unknown", done_cover.fraction, chosen, None,
+                    f"{len(leaves)} pieces undecided (budget spent or minors vanish there) "
+                    "and no rank-deficient state found", len(leaves), hard=hard)
 
 
 def _changes_sign(problem: KalmanMinors, factor: sp.Expr, samples) -> bool:
@@ -289,14 +499,13 @@ def _refine_bracket(factor: sp.Expr, symbols, bracket, dps: int = 60) -> list | 
     """Bisect the segment between two states where ``factor`` has certified opposite
     signs, in arb at ``dps`` digits, down to a ``dps``-digit state (the zero the
     intermediate value theorem puts there lies within 10**-dps of it)."""
-    from vehicle_workbench.proofs.controllability._pbh import exact
-    from vehicle_workbench.proofs.intervals._enclosure import ArbFunction
+    from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, exact_ball
 
     names = [str(s) for s in symbols]
     with flint.ctx.workdps(dps + 10):
         fn = ArbFunction(factor, tuple(symbols))
-        a = [exact(bracket[0][n]) for n in names]
-        b = [exact(bracket[1][n]) for n in names]
+        a = [exact_ball(bracket[0][n]) for n in names]
+        b = [exact_ball(bracket[1][n]) for n in names]
         fa = fn(a)
         if not (fa > 0 or fa < 0):
             return None
@@ -338,7 +547,7 @@ def _confirm_zero(problem: KalmanMinors, x: np.ndarray, zero, factor) -> RankCou
 
 def _refute(problem: KalmanMinors, starts: Sequence[np.ndarray], budget: Budget
             ) -> RankCounterexample | None:
-    mode = find_uncontrollable_mode(problem, starts, deadline=budget.final)
+    mode = find_uncontrollable_mode(problem, starts, deadline=budget.deadline)
     if mode is None:
         return None
     floats = [mode.point[name] for name in problem.names]

@@ -34,13 +34,47 @@ __all__ = ["Condition", "undefined_conditions"]
 class Condition:
     """``expr`` must be nonzero (``denominator``, ``tan``) or positive (``sqrt``, ``log``,
     ``power``) on the box and is not proved so; ``point`` is a certified zero of it, if
-    one was found."""
+    one was found.
+
+    A condition is reported only when :func:`certify_sign` could not prove the needed
+    sign on the whole box of the condition's own variables: with ``point`` it is a
+    definite failure (the matrix is undefined there), without it it is *not proved*.
+
+    Attributes
+    ----------
+    kind : str
+        ``"denominator"``, ``"tan"`` (``expr`` must be nonzero; for ``tan`` it is the
+        cosine of its argument), ``"sqrt"``, ``"log"`` or ``"power"`` (``expr`` must
+        be positive).
+    expr : sympy.Expr
+        The expression whose sign was not proved (a factor of a denominator, a
+        radicand, a logarithm's argument).
+    point : dict of str to float, or None
+        A certified zero of ``expr`` in the box, or None when none was found.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x", real=True)
+    >>> cond = Condition("denominator", x, {"x": 0.0})
+    >>> cond.describe()
+    'denominator: x ≠ 0 not proved on the domain (it is 0 at x=0)'
+    >>> Condition("log", x + 1, None).describe()
+    'log: x + 1 > 0 not proved on the domain'
+    """
 
     kind: str
     expr: sp.Expr
     point: dict[str, float] | None
 
     def describe(self) -> str:
+        """One line for a report: the condition, the sign needed, and the zero if any.
+
+        Returns
+        -------
+        str
+            For example ``'denominator: x ≠ 0 not proved on the domain (it is 0 at x=0)'``.
+        """
         need = "≠ 0" if self.kind in ("denominator", "tan") else "> 0"
         where = "" if self.point is None else " (it is 0 at " + ", ".join(
             f"{k}={v:.10g}" for k, v in self.point.items()) + ")"
@@ -70,7 +104,42 @@ def _conditions(expr: sp.Expr) -> list[tuple[str, sp.Expr]]:
 def undefined_conditions(exprs: Sequence[sp.Expr], symbols: Sequence[sp.Symbol],
                          domain: Sequence[tuple[float, float]], max_boxes: int = 2000
                          ) -> tuple[Condition, ...]:
-    """The conditions for ``exprs`` to be real and finite on the box that are not proved."""
+    """The conditions for ``exprs`` to be real and finite on the box that are not proved.
+
+    Each expression is first regularised (:func:`regularize`: removable quotients such
+    as ``sin(x)/x`` are no conditions).  Then every denominator factor must be proved
+    nonzero, every ``sqrt``/fractional-power base and ``log`` argument positive, every
+    ``tan`` argument's cosine nonzero, each by :func:`certify_sign` over the box of
+    the condition's own variables.  An empty result is a proof that every entry is
+    real and finite on the whole closed box.
+
+    Parameters
+    ----------
+    exprs : sequence of sympy.Expr
+        The expressions, e.g. the entries of an SDC matrix :math:`A(x)`.
+    symbols : sequence of sympy.Symbol
+        The variables, in the order of ``domain``.
+    domain : sequence of (float, float)
+        ``[(low, high), ...]``, one per symbol.
+    max_boxes : int
+        Branch-and-bound budget of each sign proof.
+
+    Returns
+    -------
+    tuple of Condition
+        The conditions not proved, each with a certified zero when one was found
+        (duplicates removed); ``()`` when everything is proved.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x", real=True)
+    >>> undefined_conditions([sp.sin(x) / x, 1 / (x - 2)], (x,), [(-1, 1)])
+    ()
+    >>> (cond,) = undefined_conditions([1 / x], (x,), [(-1, 1)], max_boxes=200)
+    >>> cond.kind, cond.expr, cond.point
+    ('denominator', x, {'x': 0.0})
+    """
     symbols = tuple(symbols)
     seen: dict[tuple[str, sp.Expr], None] = {}
     for e in exprs:

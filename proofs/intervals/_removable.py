@@ -3,7 +3,7 @@ r"""Removable singularities, kept removable: ``N(s)/(s - r)**k`` where ``N`` van
 A factorisation is full of quotients that are finite although their denominator
 vanishes: the pendulum's :math:`\sin x_1 / x_1` at :math:`x_1 = 0`, the braking chord
 slope :math:`E_\alpha = F_{z\alpha}[\mu(\lambda^* + e_\alpha) - \mu(\lambda^*)]/e_\alpha`
-at :math:`e_\alpha = 0` (``shared/spec/braking-model.md``), the secant
+at :math:`e_\alpha = 0`, the secant
 :math:`\mu(\lambda)/\lambda` at :math:`\lambda = 0`.  A plain interval evaluation of such
 a quotient on a box that contains the singular point divides by a ball containing 0 and
 returns an infinite ball, so nothing could be proved there and a naive checker would call
@@ -52,7 +52,30 @@ def is_identically_zero(expr: sp.Expr) -> bool:
     """Whether ``expr`` is symbolically 0 (expand; one denominator; small simplify).
 
     ``False`` means *not proved* zero, not proved nonzero.  A value clearly away from 0
-    at a rational point returns False early.
+    at a rational point returns False early.  ``True`` is a symbolic proof (an
+    identity of sympy's rewriting), which is what :func:`regularize` needs before it
+    treats a numerator as vanishing at a pole.
+
+    Parameters
+    ----------
+    expr : sympy.Expr
+        The expression; one containing ``zoo``, ``nan`` or ``oo`` is never zero.
+
+    Returns
+    -------
+    bool
+        True when ``expr`` was proved identically 0 in all its symbols.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x", real=True)
+    >>> is_identically_zero(sp.sin(x)**2 + sp.cos(x)**2 - 1)
+    True
+    >>> is_identically_zero((x**2 - 1) / (x - 1) - x - 1)
+    True
+    >>> is_identically_zero(sp.sin(x))
+    False
     """
     if expr.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
         return False
@@ -80,6 +103,36 @@ class RemovableQuotient(sp.Function):
     ``k`` at ``s = r`` identically in the other variables (use :func:`regularize`,
     which proves it, rather than building one by hand).  Substitute with ``subs``
     (not ``xreplace``) so that ``s = r`` gives the Taylor coefficient.
+
+    Its interval enclosure (see the module) is Taylor's theorem with the Lagrange
+    remainder, :math:`q(x) = \partial_s^k N(\xi, y)/k!` for some :math:`\xi` between
+    :math:`s` and :math:`r`, so a box containing :math:`s = r` gives a finite ball.
+
+    Parameters
+    ----------
+    N : sympy.Expr
+        The numerator, vanishing to order ``k`` in ``s`` at ``s = r``.
+    s : sympy.Symbol
+        The variable of the removable singularity.
+    r : sympy.Rational
+        The singular point.
+    k : sympy.Integer
+        The order of the pole cancelled, ``k >= 1``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, interval
+    >>> x = sp.Symbol("x", real=True)
+    >>> q = RemovableQuotient(1 - sp.cos(x), x, 0, 2)       # (1 - cos x)/x**2
+    >>> q.subs(x, 0), q.subs(x, 2)
+    (1/2, 1/4 - cos(2)/4)
+    >>> q.taylor_coefficient()
+    cos(x)/2
+    >>> sp.diff(q, x)                                       # stays in the family
+    RemovableQuotient(x*sin(x) + 2*cos(x) - 2, x, 0, 3)
+    >>> ArbFunction(q, (x,))([interval(-0.1, 0.1)]).is_finite()   # 0 is in the box
+    True
     """
 
     nargs = 4
@@ -87,6 +140,8 @@ class RemovableQuotient(sp.Function):
 
     @classmethod
     def eval(cls, N, s, r, k):
+        """sympy's automatic evaluation: 0 for ``N == 0``, the plain quotient at a
+        number ``s != r``, else unevaluated (None)."""
         if N == 0:
             return sp.S.Zero
         if s.is_Number:  # reached only through xreplace; subs goes through _eval_subs
@@ -182,9 +237,39 @@ class RemovableQuotient(sp.Function):
 
 
 def removable_quotient(N: sp.Expr, s: sp.Symbol, r, k: int) -> sp.Expr:
-    """``c * RemovableQuotient(N', s, r, k)`` with the rational content ``c`` of ``N``
+    r"""``c * RemovableQuotient(N', s, r, k)`` with the rational content ``c`` of ``N``
     taken out and the sign normalised, so the same quotient written twice (as
-    ``-2*(g(e) - g(0))`` and ``g(0) - g(e)``, say) is one sympy atom."""
+    ``-2*(g(e) - g(0))`` and ``g(0) - g(e)``, say) is one sympy atom.
+
+    The value is :math:`N/(s - r)^k`, continuously extended at :math:`s = r`.  Nothing
+    is proved here: the caller guarantees that :math:`\partial_s^j N|_{s=r} \equiv 0`
+    for :math:`j < k` (:func:`regularize` proves it before calling this).
+
+    Parameters
+    ----------
+    N : sympy.Expr
+        The numerator, vanishing to order ``k`` at ``s = r``.
+    s : sympy.Symbol
+        The variable of the singularity.
+    r : number
+        The singular point, made a sympy ``Rational``.
+    k : int
+        The order of the pole, ``k >= 1``.
+
+    Returns
+    -------
+    sympy.Expr
+        ``c * RemovableQuotient(N', s, r, k)`` with ``N = c * N'``, ``c`` rational.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x", real=True)
+    >>> removable_quotient(2 - 2 * sp.cos(x), x, 0, 2)
+    -2*RemovableQuotient(cos(x) - 1, x, 0, 2)
+    >>> removable_quotient(-sp.sin(x), x, 0, 1) == -removable_quotient(sp.sin(x), x, 0, 1)
+    True
+    """
     coeff, rest = sp.factor_terms(N).as_coeff_Mul()
     if rest.could_extract_minus_sign():
         coeff, rest = -coeff, -rest
@@ -255,6 +340,35 @@ def regularize(expr: sp.Expr) -> sp.Expr:
     ``s = r`` (with its s-derivatives, to the order of the pole).  Sums whose terms have
     such a denominator are brought over one denominator first (``(g(a+e) - g(a))/e``
     written as two fractions).
+
+    The vanishing is *proved* (:func:`is_identically_zero` of :math:`N` and its
+    :math:`s`-derivatives at :math:`s = r`); a true pole such as ``1/x`` is left as it
+    is, to be reported by :func:`undefined_conditions`.  A numerator with ``Abs`` or
+    ``sign`` is not regularised (Taylor's theorem needs it smooth in :math:`s`).
+
+    Parameters
+    ----------
+    expr : sympy.Expr
+        The expression (anything ``sympify`` takes).
+
+    Returns
+    -------
+    sympy.Expr
+        An expression equal to ``expr`` wherever ``expr`` is defined, with each
+        recognised removable quotient a :class:`RemovableQuotient`.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x, e = sp.symbols("x e", real=True)
+    >>> regularize(sp.sin(x) / x), regularize(1 / x)
+    (RemovableQuotient(sin(x), x, 0, 1), 1/x)
+    >>> regularize((sp.cos(x) - 1) / x**2)
+    RemovableQuotient(cos(x) - 1, x, 0, 2)
+    >>> regularize((sp.exp(x + e) - sp.exp(x)) / e)          # a difference quotient
+    -RemovableQuotient(exp(x) - exp(e + x), e, 0, 1)
+    >>> regularize(sp.sin(x) / x).subs(x, 0)
+    1
     """
     expr = sp.sympify(expr)
     if expr.is_Atom or isinstance(expr, RemovableQuotient):

@@ -1,4 +1,4 @@
-r"""The 7-DOF yaw model of chapter 4 (spec ``yaw-model.md``), symbolic and cached.
+r"""The 7-DOF yaw model of chapter 4 (the seed's model, completed where garbled), symbolic and cached.
 
 State :math:`x = [V, \beta, \gamma, \omega_1, \dots, \omega_4]`, input
 :math:`u = [T_1, \dots, T_4]` (T > 0 brakes), known signals δ and δ̇; wheels 1 front-right,
@@ -257,7 +257,7 @@ def yaw_model(tyre_units: TyreUnits = "percent_degree",
 
 @dataclass(frozen=True)
 class YawEnvelope:
-    """The operating envelope of the chapter-4 checks (issue 4).
+    """The operating envelope of the chapter-4 checks.
 
     V in m/s, β in rad, γ in rad/s, wheel slip ratios, δ and δ̇ bounded by the seed's
     lane change (amplitude 0.05 rad at 1.5708 rad/s).

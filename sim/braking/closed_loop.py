@@ -10,7 +10,8 @@ Controller, at every tick :math:`t_k = kh` (h = 1 ms), from the measured state:
   :math:`u_0 = -R^{-1}G_1^TPe_1 - (G_1[3{:}7,:])^{-1}b[3{:}7]`; ``augment``:
   :math:`A = [[A_1, b/e_8], [0, -k_1]]`, :math:`B = [G_1; 0]`, :math:`e_8 = e^{-k_1t}`,
   :math:`Q_{aug} = \mathrm{blkdiag}(Q, 0)`, :math:`u_0 = -R^{-1}B^TP[e_1; e_8]`; P from
-  the warm-started Newton–Kleinman solver of :mod:`sim.solvers._riccati` (verified, fallbacks counted);
+  the warm-started Newton–Kleinman solver of :mod:`sim.solvers._riccati` (verified,
+  fallbacks counted);
 * SDRE+ISMC adds :math:`u_1` of :mod:`sim.braking.ismc`, with
   :math:`\sigma_k = D_s[e_1(t_k) - e_1(0) - z(t_k)]`, :math:`\dot z = f_1(e_1) + G_1(e_1)u_0`
   integrated with the plant (the integral of (3.12));
@@ -19,7 +20,15 @@ Controller, at every tick :math:`t_k = kh` (h = 1 ms), from the measured state:
   (:mod:`sim.solvers._dopri5`; ``rtol``, steps at most ``max_step``).
 
 A run ends at ``t_end`` (3 s), when :math:`V_x < ` ``v_stop`` (0.5 m/s: the model is
-singular at :math:`V_x = 0`), or with a recorded failure (:class:`sim.braking.run.Stop`).
+singular at :math:`V_x = 0`), or with a recorded failure (:class:`sim.stop.Stop`).
+
+:func:`simulate` takes ``(scenario, config)`` as the yaw loop's does: the scenario is a
+:class:`sim.braking.scenarios.BrakingScenario` or its name in
+:data:`sim.braking.scenarios.CASES` (which plant, whether the ISMC acts); the
+:class:`BrakingConfig` holds the interpretation options, the numerical set-up and the
+initial state.  Its steps are private helpers: :class:`_Controller` (one tick of the
+held law), :class:`_Plant` (the integration inside a hold and the checks after it) and
+:class:`_Recorder` (the tick signals, the cost and the final :class:`BrakingRun`).
 
 Examples
 --------
@@ -45,15 +54,13 @@ from vehicle_workbench.proofs.braking.parameters import (
 from vehicle_workbench.proofs.options import Interpretation
 from vehicle_workbench.sim.braking.ismc import disturbance_spec, ismc_law, seed_delta_G
 from vehicle_workbench.sim.braking.loop_functions import loop_functions
-from vehicle_workbench.sim.braking.run import BLOW_UP, BrakingRun, Stop
+from vehicle_workbench.sim.braking.run import BLOW_UP, STATE_NAMES, BrakingRun
+from vehicle_workbench.sim.braking.scenarios import CASES, BrakingScenario
 from vehicle_workbench.sim.solvers._dopri5 import Counter, IntegrationFailure, hold
-from vehicle_workbench.sim.solvers._riccati import NewtonKleinmanCare, RiccatiFailure, full_care
+from vehicle_workbench.sim.solvers._riccati import NewtonKleinmanCare, RiccatiFailure, care
+from vehicle_workbench.sim.stop import Stop
 
-__all__ = ["CASES", "BrakingConfig", "simulate", "sdc_pair", "sdre_law", "sdre_u0", "x0",
-           "weights"]
-
-#: the three cases of §3.3.3: (uncertain plant, ISMC on)
-CASES = {"SDRE0": (False, False), "SDRE1": (True, False), "SDRE+ISMC": (True, True)}
+__all__ = ["BrakingConfig", "simulate", "sdc_pair", "sdre_law", "sdre_u0", "x0", "weights"]
 
 
 @dataclass(frozen=True)
@@ -151,12 +158,13 @@ def sdre_u0(x, config: BrakingConfig = BrakingConfig(), t: float = 0.0) -> np.nd
     Q, R = weights()
     Qc = np.zeros(A.shape)
     Qc[:7, :7] = Q
-    P = full_care(A, B, Qc, R)[0]
+    P = care(A, B, Qc, R).P
     return sdre_law(P, B, x, b, g, t, config.bias, np.linalg.inv(R))
 
 
-def _stop(kind: str, t: float, state, what: str) -> Stop:
-    return Stop(kind, float(t), tuple(np.asarray(state, dtype=float).tolist()), what)
+def _stop(kind: str, t: float, state, message: str) -> Stop:
+    """A :class:`Stop` of this loop (its state named by :data:`STATE_NAMES`)."""
+    return Stop.of(kind, t, state, message, STATE_NAMES)
 
 
 def _plant_rhs(lf, uncertain: bool):
@@ -196,103 +204,183 @@ def _after_hold(x, y, t: float, config: BrakingConfig) -> Stop | None:
     return None
 
 
-def simulate(case: str, config: BrakingConfig = BrakingConfig()) -> BrakingRun:
-    """Run one case (``SDRE0``, ``SDRE1``, ``SDRE+ISMC``) under ``config``.
+@dataclass(frozen=True)
+class _Tick:
+    """What the controller decided at one tick: the held control and its parts."""
+
+    u: np.ndarray
+    u_actual: np.ndarray
+    u0: np.ndarray
+    u1: np.ndarray
+    sigma: np.ndarray
+    w: np.ndarray
+    rho: float
+    abscissa: float
+    P_norm: float
+
+
+class _Controller:
+    """The held controller of one run: SDC pair, CARE, SDRE law and (with ISMC) u1."""
+
+    def __init__(self, scenario: BrakingScenario, config: BrakingConfig):
+        self.config, self.ismc = config, scenario.ismc
+        self.lf = loop_functions(config.friction_velocity, config.sdc_force)
+        self.law = ismc_law(config.ds_coupling)
+        Q, self.R = weights()
+        self.Rinv = np.linalg.inv(self.R)
+        n = 8 if config.bias == "augment" else 7
+        Qc = np.zeros((n, n))
+        Qc[:7, :7] = Q
+        self.solver = NewtonKleinmanCare(Qc, self.R)
+        self.gain_actual = np.eye(4) + (seed_delta_G() if scenario.uncertain else 0.0)
+        self.Dinv = np.linalg.inv(self.law.D)
+
+    def tick(self, x: np.ndarray, t: float, e_init: np.ndarray, z: np.ndarray) -> _Tick | Stop:
+        """The control at tick ``t`` from the measured ``x`` and the integral ``z``.
+
+        Returns
+        -------
+        _Tick or Stop
+            The decision, or the stop when the state, the SDC pair, the CARE or the
+            control fails.
+        """
+        config, law, solver = self.config, self.law, self.solver
+        if not np.all(np.isfinite(x)):
+            return _stop("non_finite", t, x, "non-finite state")
+        try:
+            A, B, b, g = sdc_pair(self.lf, x, t, config.bias)
+            if config.riccati == "full":
+                solver.reset()          # no warm start: a full solve every tick
+            P = solver.solve(A, B)
+        except ArithmeticError as exc:
+            return _stop("non_finite", t, x, f"SDC pair: {type(exc).__name__}: {exc}")
+        except (RiccatiFailure, np.linalg.LinAlgError) as exc:
+            return _stop("riccati", t, x, f"no verified CARE solution: {exc}")
+        u0 = sdre_law(P, B, x, b, g, t, config.bias, self.Rinv)
+        sigma = law.D @ (x[3:7] - e_init[3:7] - z)
+        w = g * (law.D.T @ sigma)
+        u1, rho = np.zeros(4), math.nan
+        if self.ismc:
+            # ||(D diag g)^-1||_2 = ||diag(1/g) D^-1||_2 (max 1/|g| when D = I)
+            Dinv = self.Dinv
+            N = (float(np.max(1 / np.abs(g))) if law.c == 0 else
+                 math.sqrt(np.linalg.eigvalsh(Dinv.T @ (Dinv / (g * g)[:, None]))[-1]))
+            rho = law.gain(u0, None, N)
+            u1 = law.u1(w, rho, config.eps)
+        u = u0 + u1
+        ua = self.gain_actual @ u
+        if not np.all(np.isfinite(u)):
+            return _stop("non_finite", t, x, f"non-finite control u = {u}")
+        return _Tick(u, ua, u0, u1, sigma, w, rho, solver.abscissa,
+                     math.sqrt(float(P.ravel() @ P.ravel())))
+
+
+class _Plant:
+    r"""The plant inside the holds: :math:`y = [e_1, z, q]` integrated by Dormand–Prince,
+    the step size carried from hold to hold, the steps counted."""
+
+    def __init__(self, scenario: BrakingScenario, config: BrakingConfig, lf):
+        self.config = config
+        self.rhs = _plant_rhs(lf, scenario.uncertain)
+        self.dt, self.counter = config.max_step, Counter()
+        self.atol = np.r_[np.full(11, 1e-10), 1e-6]  # states and z; the cost integral (J ~ 1e6)
+
+    def hold(self, x: np.ndarray, y: np.ndarray, t: float, tick: _Tick
+             ) -> tuple[np.ndarray, Stop | None]:
+        """``y`` at ``t + h`` under the held control, and the stop if the hold ends the run.
+
+        On an integration failure ``y`` is returned unchanged (the state at ``t``).
+        """
+        config, rhs = self.config, self.rhs
+        ual, u0l = tick.u_actual.tolist(), tick.u0.tolist()
+        try:
+            y, dt = hold(lambda ts, yy: rhs(ts, yy, ual, u0l), t, config.hold, y, self.dt,
+                         config.rtol, self.atol, counter=self.counter)
+        except IntegrationFailure as exc:
+            return y, _stop("integrator", t, x, f"inside the hold: {exc}")
+        except ArithmeticError as exc:   # math overflow / division by zero in the plant
+            return y, _stop("non_finite", t, x, f"plant: {type(exc).__name__}: {exc}")
+        self.dt = min(dt, config.max_step)
+        return y, _after_hold(x, y, t, config)
+
+
+_SIGNALS = ("u", "u_actual", "u0", "u1", "sigma", "w")
+
+
+class _Recorder:
+    """The tick signals (NaN-filled up to ``steps``), the control costs, the result."""
+
+    def __init__(self, steps: int, h: float, R: np.ndarray):
+        self.h, self.R, self.done = h, R, 0
+        self.signals = {key: np.full((steps, 4), np.nan) for key in _SIGNALS}
+        self.x, self.rho = np.full((steps, 7), np.nan), np.full(steps, np.nan)
+        self.diag = np.full((steps, 2), np.nan)      # closed-loop abscissa, ||P||_F
+        self.J_u_cmd = self.J_u_act = 0.0
+
+    def add(self, k: int, x: np.ndarray, tick: _Tick) -> None:
+        r"""Record tick ``k`` and add its hold's control cost :math:`h\,u^TRu`."""
+        self.x[k], self.rho[k] = x, tick.rho
+        self.diag[k] = tick.abscissa, tick.P_norm
+        for key in _SIGNALS:
+            self.signals[key][k] = getattr(tick, key)
+        self.done = k + 1
+        self.J_u_cmd += self.h * float(tick.u @ self.R @ tick.u)
+        self.J_u_act += self.h * float(tick.u_actual @ self.R @ tick.u_actual)
+
+    def run(self, scenario: BrakingScenario, config: BrakingConfig, y: np.ndarray, stop: Stop,
+            controller: _Controller, plant: _Plant, start: float) -> BrakingRun:
+        """The :class:`BrakingRun` of the recorded ticks, ``y`` the last integrated state."""
+        J_x, sl, h, stats = float(y[11]), slice(0, self.done), self.h, controller.solver.stats
+        return BrakingRun(
+            scenario=scenario, config=config, t=np.arange(self.done) * h, x=self.x[sl].copy(),
+            **{key: self.signals[key][sl].copy() for key in _SIGNALS}, rho=self.rho[sl].copy(),
+            abscissa=self.diag[sl, 0].copy(), P_norm=self.diag[sl, 1].copy(),
+            x_end=np.array(stop.state), t_stop=stop.t, J_cmd=J_x + self.J_u_cmd,
+            J_act=J_x + self.J_u_act, stop=stop, care=stats,
+            fallback_times=tuple(s * h for s, _ in stats.fallback_log),
+            steps=(plant.counter.accepted, plant.counter.rejected),
+            seconds=time.perf_counter() - start)
+
+
+def simulate(scenario: BrakingScenario | str, config: BrakingConfig = BrakingConfig()
+             ) -> BrakingRun:
+    """Run one case under ``config``: at each tick control, record, hold, check.
+
+    Parameters
+    ----------
+    scenario : BrakingScenario or str
+        The case, or its name in :data:`sim.braking.scenarios.CASES` (``SDRE0``,
+        ``SDRE1``, ``SDRE+ISMC``).
+    config : BrakingConfig
+        Options, numerical set-up and initial state.
 
     Returns
     -------
     BrakingRun
         Sampled signals, the costs, the Riccati statistics and the :class:`Stop`.
     """
-    uncertain, use_ismc = CASES[case]
+    scenario = CASES[scenario] if isinstance(scenario, str) else scenario
     if config.riccati not in ("nk", "full"):
         raise ValueError(f"unknown riccati solver {config.riccati!r}")
     start = time.perf_counter()
-    lf = loop_functions(config.friction_velocity, config.sdc_force)
-    law = ismc_law(config.ds_coupling)
-    Q, R = weights()
-    Rinv = np.linalg.inv(R)
-    n = 8 if config.bias == "augment" else 7
-    Qc = np.zeros((n, n))
-    Qc[:7, :7] = Q
-    solver = NewtonKleinmanCare(Qc, R)
-    gain_actual = np.eye(4) + (seed_delta_G() if uncertain else 0.0)
-    Dinv = np.linalg.inv(law.D)
-    rhs = _plant_rhs(lf, uncertain)
-    h, dt, steps_taken = config.hold, config.max_step, Counter()
-    atol = np.r_[np.full(11, 1e-10), 1e-6]    # states and z; the cost integral (J ~ 1e6)
-    steps = int(round(config.t_end / h))
+    controller = _Controller(scenario, config)
+    plant = _Plant(scenario, config, controller.lf)
+    h, steps = config.hold, int(round(config.t_end / config.hold))
+    rec = _Recorder(steps, h, controller.R)
     e_init = x0() if config.e1_0 is None else np.array(config.e1_0, dtype=float)
-    names = ("u", "u_actual", "u0", "u1", "sigma", "w")
-    rec = {key: np.full((steps, 4), np.nan) for key in names}
-    xs, rhos = np.full((steps, 7), np.nan), np.full(steps, np.nan)
-    diag = np.full((steps, 2), np.nan)      # closed-loop abscissa, ||P||_F
     y = np.zeros(12)            # [e1 (7), z = integral of (f1 + G1 u0)[3:7] (4), e1'Qe1 (1)]
     y[:7] = e_init
-    J_u_cmd = J_u_act = 0.0
-    stop, done = None, 0
     for k in range(steps):
         t = k * h
         x = y[:7].copy()
-        if not np.all(np.isfinite(x)):
-            stop = _stop("non_finite", t, x, "non-finite state")
+        tick = controller.tick(x, t, e_init, y[7:11])
+        if isinstance(tick, Stop):
+            stop = tick
             break
-        try:
-            A, B, b, g = sdc_pair(lf, x, t, config.bias)
-            if config.riccati == "full":
-                solver.reset()          # no warm start: a full solve every tick
-            P = solver.solve(A, B)
-        except ArithmeticError as exc:
-            stop = _stop("non_finite", t, x, f"SDC pair: {type(exc).__name__}: {exc}")
-            break
-        except (RiccatiFailure, np.linalg.LinAlgError) as exc:
-            stop = _stop("riccati", t, x, f"no verified CARE solution: {exc}")
-            break
-        u0 = sdre_law(P, B, x, b, g, t, config.bias, Rinv)
-        sigma = law.D @ (x[3:7] - e_init[3:7] - y[7:11])
-        w = g * (law.D.T @ sigma)
-        u1 = np.zeros(4)
-        if use_ismc:
-            # ||(D diag g)^-1||_2 = ||diag(1/g) D^-1||_2 (max 1/|g| when D = I)
-            N = (float(np.max(1 / np.abs(g))) if law.c == 0 else
-                 math.sqrt(np.linalg.eigvalsh(Dinv.T @ (Dinv / (g * g)[:, None]))[-1]))
-            rhos[k] = law.gain(u0, None, N)
-            u1 = law.u1(w, rhos[k], config.eps)
-        u = u0 + u1
-        ua = gain_actual @ u
-        if not np.all(np.isfinite(u)):
-            stop = _stop("non_finite", t, x, f"non-finite control u = {u}")
-            break
-        xs[k] = x
-        diag[k] = solver.abscissa, math.sqrt(float(P.ravel() @ P.ravel()))
-        for key, val in zip(names, (u, ua, u0, u1, sigma, w)):
-            rec[key][k] = val
-        done = k + 1
-        J_u_cmd += h * float(u @ R @ u)
-        J_u_act += h * float(ua @ R @ ua)
-        ual, u0l = ua.tolist(), u0.tolist()
-        try:
-            y, dt = hold(lambda ts, yy: rhs(ts, yy, ual, u0l), t, h, y, dt, config.rtol,
-                         atol, counter=steps_taken)
-        except IntegrationFailure as exc:
-            stop = _stop("integrator", t, x, f"inside the hold: {exc}")
-            break
-        except ArithmeticError as exc:   # math overflow / division by zero in the plant
-            stop = _stop("non_finite", t, x, f"plant: {type(exc).__name__}: {exc}")
-            break
-        dt = min(dt, config.max_step)
-        stop = _after_hold(x, y, t, config)
+        rec.add(k, x, tick)
+        y, stop = plant.hold(x, y, t, tick)
         if stop is not None:
             break
     else:
         stop = _stop("horizon", steps * h, y[:7], f"t_end = {config.t_end:g} s reached")
-    J_x = float(y[11])
-    sl = slice(0, done)
-    return BrakingRun(
-        case=case, config=config, t=np.arange(done) * h, x=xs[sl].copy(),
-        **{key: rec[key][sl].copy() for key in names}, rho=rhos[sl].copy(),
-        abscissa=diag[sl, 0].copy(), P_norm=diag[sl, 1].copy(),
-        x_end=np.array(stop.state), t_stop=stop.time, J_cmd=J_x + J_u_cmd,
-        J_act=J_x + J_u_act, stop=stop, care=solver.stats,
-        fallback_times=tuple(s * h for s, _ in solver.stats.fallback_log),
-        steps=(steps_taken.accepted, steps_taken.rejected), seconds=time.perf_counter() - start)
+    return rec.run(scenario, config, y, stop, controller, plant, start)

@@ -1,17 +1,18 @@
 """The record of one chapter-3 closed-loop run: sampled signals, cost, why it stopped.
 
-A run never ends in an exception or in silent garbage: it ends with a :class:`Stop`
-naming what happened (``v_stop``: V_x fell below the threshold, the normal end;
-``horizon``: t_end reached; ``non_finite``: NaN/inf in the state or the control;
-``riccati``: no verified CARE solution; ``integrator``: the error control needed a step
-below its minimum; ``blown_up``: the state left :data:`BLOW_UP`), when, and in which
-state.
+A run never ends in an exception or in silent garbage: it ends with a
+:class:`sim.stop.Stop` naming what happened (``v_stop``: V_x fell below the threshold,
+the normal end; ``horizon``: t_end reached; ``non_finite``: NaN/inf in the state or the
+control; ``riccati``: no verified CARE solution; ``integrator``: the error control needed
+a step below its minimum; ``blown_up``: the state left :data:`BLOW_UP`), when, and in
+which state.  Arrays are time-first, (ticks, ...), as in :class:`sim.yaw.run.YawRun`.
 
 Examples
 --------
->>> Stop("v_stop", 2.91, (0.49,) + (0.0,) * 6, "V_x < 0.5").ok
+>>> from vehicle_workbench.sim.stop import Stop
+>>> Stop.of("v_stop", 2.91, (0.49,) + (0.0,) * 6, "V_x < 0.5", STATE_NAMES).ok
 True
->>> Stop("riccati", 1.2, (13.7,) + (0.0,) * 6, "scipy: residual 1e-3").ok
+>>> Stop.of("riccati", 1.2, (13.7,) + (0.0,) * 6, "scipy: residual 1e-3", STATE_NAMES).ok
 False
 """
 from __future__ import annotations
@@ -23,9 +24,11 @@ from typing import Any
 
 import numpy as np
 
+from vehicle_workbench.sim.braking.scenarios import BrakingScenario
 from vehicle_workbench.sim.solvers._riccati import CareStats
+from vehicle_workbench.sim.stop import Stop
 
-__all__ = ["Stop", "BrakingRun", "BLOW_UP", "STATE_NAMES", "INPUT_NAMES"]
+__all__ = ["BrakingRun", "BLOW_UP", "STATE_NAMES", "INPUT_NAMES"]
 
 STATE_NAMES = ("V_x", "V_y", "gamma", "delta", "e5", "e6", "e7")
 INPUT_NAMES = ("delta_S", "T_f", "T_rr", "T_rl")
@@ -38,33 +41,14 @@ BLOW_UP: Mapping[str, float] = MappingProxyType({
 
 
 @dataclass(frozen=True)
-class Stop:
-    """Why and when a run ended (see the module docstring)."""
-
-    kind: str
-    time: float
-    state: tuple[float, ...]
-    what: str
-
-    @property
-    def ok(self) -> bool:
-        """True for the normal ends (``v_stop``, ``horizon``)."""
-        return self.kind in ("v_stop", "horizon")
-
-    def describe(self) -> str:
-        st = ", ".join(f"{n}={v:.6g}" for n, v in zip(STATE_NAMES, self.state))
-        return f"{self.kind} at t = {self.time:.4f} s ({self.what}); state [{st}]"
-
-
-@dataclass(frozen=True)
 class BrakingRun:
     """One closed-loop run, sampled at the controller ticks ``t_k = k h``.
 
     Attributes
     ----------
-    case, config :
-        ``SDRE0`` / ``SDRE1`` / ``SDRE+ISMC`` and the
-        :class:`sim.braking.closed_loop.BrakingConfig`.
+    scenario, config :
+        The :class:`sim.braking.scenarios.BrakingScenario` (``SDRE0`` / ``SDRE1`` /
+        ``SDRE+ISMC``) and the :class:`sim.braking.closed_loop.BrakingConfig`.
     t, x :
         Tick times (N,) and the state e1 at each tick (N, 7).
     u, u_actual, u0, u1 :
@@ -76,8 +60,9 @@ class BrakingRun:
     abscissa, P_norm :
         The largest real part of eig(A - BK) and the Frobenius norm of P at each tick (N,).
     x_end, t_stop :
-        The state when the run ended and the stop time (for ``v_stop`` interpolated
-        linearly to V_x = v_stop between the last two ticks).
+        The state when the run ended and the stop time, ``stop.state`` and ``stop.t``
+        (for ``v_stop`` the time is interpolated linearly to V_x = v_stop between the last
+        two ticks).
     J_cmd, J_act :
         :math:`\\int_0^{t_{end}} e_1^TQe_1 + u^TRu\\,dt` with the commanded and with the
         actual torque, up to the last completed hold.
@@ -86,7 +71,7 @@ class BrakingRun:
         integrator's (accepted, rejected) steps and the wall time of the run.
     """
 
-    case: str
+    scenario: BrakingScenario
     config: Any
     t: np.ndarray
     x: np.ndarray
@@ -115,7 +100,18 @@ class BrakingRun:
             getattr(self, name).setflags(write=False)
 
     def signal(self, name: str) -> np.ndarray:
-        """A state (``V_x`` ... ``e7``) or input (``delta_S`` ... ``T_rl``, commanded) by name."""
+        """A state (``V_x`` ... ``e7``) or input (``delta_S`` ... ``T_rl``, commanded) by name.
+
+        Parameters
+        ----------
+        name : str
+            One of :data:`STATE_NAMES` or :data:`INPUT_NAMES`.
+
+        Returns
+        -------
+        numpy.ndarray
+            The signal at each tick, (N,).
+        """
         if name in STATE_NAMES:
             return self.x[:, STATE_NAMES.index(name)]
         return self.u[:, INPUT_NAMES.index(name)]

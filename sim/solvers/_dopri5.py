@@ -24,6 +24,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from vehicle_workbench.proofs.errors import IntegrationFailure
+
 __all__ = ["hold", "IntegrationFailure", "Counter"]
 
 _C = np.array([0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1, 1])
@@ -35,10 +37,6 @@ _B5 = np.array([35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0])
 _B4 = np.array([5179 / 57600, 0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100,
                 1 / 40])
 _E = _B5 - _B4
-
-
-class IntegrationFailure(RuntimeError):
-    """The error control asked for a step below ``min_step``."""
 
 
 class Counter:

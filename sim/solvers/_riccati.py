@@ -15,13 +15,15 @@ one Lyapunov solve per iteration (:func:`lyap`), quadratically convergent when
 :math:`A - BK_0` is Hurwitz.  :class:`NewtonKleinmanCare` starts from the linear
 extrapolation :math:`2P_{k-1} - P_{k-2}` of the last two solutions (then, if needed,
 from :math:`P_{k-1}`), stops when the Riccati residual (:func:`care_residual`) is below
-``rtol`` and then *verifies* the answer: residual small and :math:`A - BK` Hurwitz.
+``rtol`` and then *verifies* the answer: residual small and :math:`A - BK` Hurwitz
+(:func:`~vehicle_workbench.sim.solvers._abscissa.hurwitz_abscissa`).
 Whenever that fails (no convergence, a non-finite iterate, a non-stabilizing gain) it
-falls back to a full CARE solve (:func:`full_care`: python-control's ``care`` with
+falls back to a full CARE solve (:func:`care`: python-control's ``care`` with
 slycot and, if that is not verified either, ``scipy.linalg.solve_continuous_are``, a
 different algorithm); each fallback is counted and recorded.  If no solver gives a
 verified solution, :class:`RiccatiFailure` is raised: the simulator stops with that
-reason, it never continues on an unverified gain.
+reason, it never continues on an unverified gain.  :func:`care` is also the CARE of
+the SDC checker (``workbench check-sdc``).
 
 Examples
 --------
@@ -38,16 +40,20 @@ True
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
+from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg
 from scipy.linalg import lapack
 
-__all__ = ["lyap", "care_residual", "is_hurwitz", "newton_kleinman", "full_care",
-           "RiccatiFailure",
-           "CareStats", "NewtonKleinmanCare"]
+from vehicle_workbench.proofs.errors import RiccatiFailure
+from vehicle_workbench.sim.solvers._abscissa import hurwitz_abscissa
+
+__all__ = ["lyap", "care_residual", "newton_kleinman", "care", "CareSolution",
+           "RiccatiFailure", "CareStats", "NewtonKleinmanCare"]
 
 
 @cache
@@ -100,9 +106,34 @@ def lyap(Ac: np.ndarray, C: np.ndarray) -> np.ndarray:
 
 
 def care_residual(A, B, Q, R, P, Rinv=None) -> float:
-    r"""Relative Riccati residual :math:`\|A^TP + PA - PBR^{-1}B^TP + Q\|_F` divided by
-    :math:`2\|A^TP\|_F + \|PBR^{-1}B^TP\|_F + \|Q\|_F` (a backward-error measure; ``inf``
-    for a non-finite P)."""
+    r"""Relative Riccati residual of a candidate solution P.
+
+    :math:`\|A^TP + PA - PBR^{-1}B^TP + Q\|_F` divided by
+    :math:`2\|A^TP\|_F + \|PBR^{-1}B^TP\|_F + \|Q\|_F`, a backward-error measure.
+
+    Parameters
+    ----------
+    A, B, Q, R : numpy.ndarray
+        The Riccati data (n x n, n x m, n x n, m x m).
+    P : numpy.ndarray
+        The candidate solution (n x n).
+    Rinv : numpy.ndarray or None
+        :math:`R^{-1}` if already computed.
+
+    Returns
+    -------
+    float
+        The relative residual (``inf`` for a non-finite P).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> A, B = np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([[0.0], [1.0]])
+    >>> P = np.array([[3 ** 0.5, 1.0], [1.0, 3 ** 0.5]])
+    >>> Q, R = np.eye(2), np.eye(1)
+    >>> care_residual(A, B, Q, R, P) < 1e-15, care_residual(A, B, Q, R, 2 * P) > 0.1
+    (True, True)
+    """
     if not np.all(np.isfinite(P)):
         return float("inf")
     Rinv = np.linalg.inv(R) if Rinv is None else Rinv
@@ -119,27 +150,46 @@ def _fro(M: np.ndarray) -> float:
     return math.sqrt(v @ v)
 
 
-def is_hurwitz(M: np.ndarray) -> tuple[bool, float]:
-    """Whether every eigenvalue of M has a negative real part, and the largest real part
-    (LAPACK ``dgeev``, eigenvalues only)."""
-    wr, _, _, _, info = lapack.dgeev(M, compute_vl=0, compute_vr=0)
-    if info != 0:
-        return False, float("nan")
-    top = float(np.max(wr))
-    return top < 0, top
-
-
-class RiccatiFailure(RuntimeError):
-    """No solver gave a verified stabilizing CARE solution (the message says why)."""
-
-
 def newton_kleinman(A, B, Q, R, P0, rtol: float = 1e-10, max_iter: int = 8, Rinv=None
                     ) -> tuple[np.ndarray | None, str, int, float]:
-    """Newton–Kleinman from ``P0`` (its gain :math:`K_0 = R^{-1}B^TP_0`).
+    r"""Newton–Kleinman iteration for the CARE from ``P0`` (its gain :math:`K_0 = R^{-1}B^TP_0`).
 
-    Returns ``(P, "", iterations, abscissa)`` once :func:`care_residual` is at most
-    ``rtol`` *and* :math:`A - BK` is Hurwitz (verified; ``abscissa`` = its largest real
-    eigenvalue part), else ``(None, reason, iterations, nan)``.
+    Each iteration solves :math:`(A - BK_k)^TP_{k+1} + P_{k+1}(A - BK_k) = -(Q +
+    K_k^TRK_k)` (:func:`lyap`) and sets :math:`K_{k+1} = R^{-1}B^TP_{k+1}`; it stops at
+    the first :math:`P` whose :func:`care_residual` is at most ``rtol``, which is
+    accepted only if :math:`A - BK` is Hurwitz
+    (:func:`~vehicle_workbench.sim.solvers._abscissa.hurwitz_abscissa` < 0).
+
+    Parameters
+    ----------
+    A, B, Q, R : numpy.ndarray
+        The Riccati data (n x n, n x m, n x n, m x m).
+    P0 : numpy.ndarray
+        The starting guess (n x n, symmetric).
+    rtol : float
+        The residual at which to stop.
+    max_iter : int
+        The most Lyapunov solves.
+    Rinv : numpy.ndarray or None
+        :math:`R^{-1}` if already computed.
+
+    Returns
+    -------
+    tuple
+        ``(P, "", iterations, abscissa)`` when verified (``abscissa`` the largest real
+        part of the eigenvalues of :math:`A - BK`), else ``(None, reason, iterations,
+        nan)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> A, B = np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([[0.0], [1.0]])
+    >>> P0 = np.array([[2.0, 1.0], [1.0, 2.0]])          # K0 = [1, 2] is stabilizing
+    >>> P, why, it, top = newton_kleinman(A, B, np.eye(2), np.eye(1), P0)
+    >>> why, it <= 8, bool(np.allclose(P, [[3 ** 0.5, 1], [1, 3 ** 0.5]])), round(top, 6)
+    ('', True, True, -0.866025)
+    >>> newton_kleinman(A, B, np.eye(2), np.eye(1), np.zeros((2, 2)))[1]  # K0 = 0: A not Hurwitz
+    'Lyapunov solve failed at iteration 1: singular Lyapunov operator (dgesv info ...)'
     """
     Rinv = np.linalg.inv(R) if Rinv is None else Rinv
     K = Rinv @ B.T @ P0
@@ -152,8 +202,8 @@ def newton_kleinman(A, B, Q, R, P0, rtol: float = 1e-10, max_iter: int = 8, Rinv
         res = care_residual(A, B, Q, R, P, Rinv)
         K = Rinv @ B.T @ P
         if res <= rtol:
-            ok, top = is_hurwitz(A - B @ K)
-            if not ok:
+            top = hurwitz_abscissa(A - B @ K)
+            if not top < 0:
                 return (None, f"converged in {it} but A - BK not Hurwitz (max Re {top:.3g})",
                         it, math.nan)
             return P, "", it, top
@@ -163,36 +213,138 @@ def newton_kleinman(A, B, Q, R, P0, rtol: float = 1e-10, max_iter: int = 8, Rinv
             math.nan)
 
 
-def full_care(A, B, Q, R, rtol: float = 1e-10) -> tuple[np.ndarray, str, float]:
-    """A verified full CARE solve, polished by Newton: python-control's ``care`` (slycot
-    ``sb02md``, Laub's Schur method), then ``scipy.linalg.solve_continuous_are``
-    (balanced QZ) if slycot's answer cannot be verified.  Returns ``(P, solver name,
-    closed-loop abscissa)``.
+class CareSolution(NamedTuple):
+    """A verified stabilizing CARE solution, as :func:`care` returns it.
 
-    Each solver's P is refined by at most 4 Newton–Kleinman iterations (a Schur-method
-    solution of this badly scaled Q, 1e-5 ... 1e6, has a residual near 1e-8) and accepted
-    only when verified (:func:`newton_kleinman`).
+    Attributes
+    ----------
+    P : numpy.ndarray
+        The stabilizing solution (symmetric, positive semidefinite).
+    solver : str
+        The backend whose answer was verified (``"slycot"`` or ``"scipy"``).
+    abscissa : float
+        The largest real part of the eigenvalues of :math:`A - BR^{-1}B^TP` (< 0).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> sol = care(np.array([[0.0]]), np.array([[1.0]]), np.eye(1), np.eye(1))
+    >>> sol.P, sol.solver, sol.abscissa
+    (array([[1.]]), 'slycot', -1.0)
+    """
+
+    P: np.ndarray
+    solver: str
+    abscissa: float
+
+
+def _slycot(A, B, Q, R) -> np.ndarray:
+    """python-control's ``care``: slycot ``sb02md``, Laub's Schur method."""
+    import control  # loaded on the first full solve only
+
+    return np.asarray(control.care(A, B, Q, R)[0])
+
+
+def _scipy(A, B, Q, R) -> np.ndarray:
+    """``scipy.linalg.solve_continuous_are``: balanced QZ on the Hamiltonian pencil."""
+    return scipy.linalg.solve_continuous_are(A, B, Q, R)
+
+
+#: The backends :func:`care` tries, in this order (the name is reported).
+_BACKENDS: dict[str, Callable[..., np.ndarray]] = {"slycot": _slycot, "scipy": _scipy}
+
+#: Relative tolerance of the symmetry and semidefiniteness checks of :func:`care`.
+_PSD_TOL = 1e-8
+
+
+def _not_semidefinite(P: np.ndarray) -> str:
+    r"""Why a (polished) P fails the symmetry or semidefiniteness check, else ``""``.
+
+    Symmetric: :math:`\max|P - P^T| \le 10^{-8}\max|P|`; positive semidefinite:
+    :math:`\lambda_{\min}(P) \ge -10^{-8}\max(\lambda_{\max}(P), 0)` (rounding
+    can take an exact 0 eigenvalue slightly below 0).
+    """
+    size = float(np.abs(P).max())
+    if not float(np.abs(P - P.T).max()) <= _PSD_TOL * size:
+        return f"P not symmetric (max |P - P'| {np.abs(P - P.T).max():.3g})"
+    eig = np.linalg.eigvalsh((P + P.T) / 2)
+    if not eig[0] >= -_PSD_TOL * max(float(eig[-1]), 0.0):
+        return f"P not positive semidefinite (min eigenvalue {eig[0]:.3g})"
+    return ""
+
+
+def care(A, B, Q, R, rtol: float = 1e-10) -> CareSolution:
+    r"""The stabilizing solution of the continuous algebraic Riccati equation, verified.
+
+    Solves
+
+    .. math:: A^TP + PA - PBR^{-1}B^TP + Q = 0
+
+    for the :math:`P \succeq 0` with :math:`A - BR^{-1}B^TP` Hurwitz, trying the
+    backends in order: python-control's ``care`` (slycot ``sb02md``, Laub's Schur
+    method), then ``scipy.linalg.solve_continuous_are`` (balanced QZ, a different
+    algorithm).  A backend's answer is symmetrised and polished by at most 4
+    Newton–Kleinman iterations (:func:`newton_kleinman`; a Schur-method solution of a
+    badly scaled Q, 1e-5 ... 1e6, has a residual near 1e-8), and accepted only when
+    *verified*: relative residual (:func:`care_residual`) at most ``rtol``, P symmetric
+    and positive semidefinite, and the closed loop Hurwitz
+    (:func:`~vehicle_workbench.sim.solvers._abscissa.hurwitz_abscissa` < 0).  A backend
+    that raises or whose answer fails is a reason to try the next one.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        The n x n state matrix.
+    B : numpy.ndarray
+        The n x m input matrix.
+    Q : numpy.ndarray
+        The n x n state weight (symmetric positive semidefinite).
+    R : numpy.ndarray
+        The m x m input weight (symmetric positive definite).
+    rtol : float
+        The largest accepted relative residual.
+
+    Returns
+    -------
+    CareSolution
+        ``(P, solver, abscissa)``: the solution, the backend that gave it and the
+        closed-loop abscissa.
 
     Raises
     ------
     RiccatiFailure
-        Naming what each solver gave.
+        When no backend gives a verified solution; the message names what each gave.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> A = np.array([[0.0, 1.0], [0.0, 0.0]]); B = np.array([[0.0], [1.0]])
+    >>> P, solver, abscissa = care(A, B, np.eye(2), np.eye(1))
+    >>> bool(np.allclose(P, [[3 ** 0.5, 1], [1, 3 ** 0.5]])), solver, round(abscissa, 6)
+    (True, 'slycot', -0.866025)
+    >>> care(np.eye(2), np.zeros((2, 1)), np.eye(2), np.eye(1))   # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    vehicle_workbench.proofs.errors.RiccatiFailure: slycot: ...; scipy: ...
     """
     reasons = []
-    for name in ("slycot", "scipy"):
+    for name, backend in _BACKENDS.items():
         try:
-            if name == "scipy":
-                P0 = scipy.linalg.solve_continuous_are(A, B, Q, R)
-            else:
-                import control
-                P0 = np.asarray(control.care(A, B, Q, R)[0])
+            P0 = np.asarray(backend(A, B, Q, R), dtype=float)
+            if P0.shape != np.shape(A):
+                raise ValueError(f"P of shape {P0.shape}, not {np.shape(A)}")
         except Exception as exc:  # any solver error is a reason to try the next one
             reasons.append(f"{name}: {type(exc).__name__}: {exc}")
             continue
-        P, why, _, top = newton_kleinman(A, B, Q, R, (P0 + P0.T) / 2, rtol, max_iter=4)
-        if P is not None:
-            return P, name, top
-        reasons.append(f"{name} (residual {care_residual(A, B, Q, R, P0):.3g}), polished: {why}")
+        # an overflow in polishing a bad P0 is caught by the verification, not raised
+        with np.errstate(all="ignore"):
+            P, why, _, top = newton_kleinman(A, B, Q, R, (P0 + P0.T) / 2, rtol, max_iter=4)
+            if P is not None:
+                why = _not_semidefinite(P)
+                if not why:
+                    return CareSolution(P, name, top)
+            residual = care_residual(A, B, Q, R, P0)
+        reasons.append(f"{name} (residual {residual:.3g}), polished: {why}")
     raise RiccatiFailure("; ".join(reasons))
 
 
@@ -232,17 +384,27 @@ class NewtonKleinmanCare:
 
     Parameters
     ----------
-    Q, R :
+    Q, R : numpy.ndarray
         The weights (Q symmetric positive semidefinite, R positive definite).
-    rtol :
+    rtol : float
         Accept a P when :func:`care_residual` is at most ``rtol`` and A - BK is Hurwitz.
-    max_iter :
-        Newton iterations before falling back to a full solve.
+    max_iter : int
+        Newton iterations before falling back to a full solve (:func:`care`).
 
     Notes
     -----
     ``solve`` is stateful: it starts from the P of the previous call (``reset`` forgets
     it).  The answer of every call is verified the same way, whichever solver gave it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> solver = NewtonKleinmanCare(np.eye(2), np.eye(1))
+    >>> A, B = np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([[0.0], [1.0]])
+    >>> P = solver.solve(A, B)                          # a full solve (care)
+    >>> P = solver.solve(A + 1e-3, B)                   # warm-started Newton
+    >>> solver.stats.solvers, solver.stats.nk_solves, bool(solver.abscissa < 0)
+    ({'slycot': 1}, 1, True)
     """
 
     def __init__(self, Q, R, rtol: float = 1e-10, max_iter: int = 8):
@@ -292,7 +454,7 @@ class NewtonKleinmanCare:
                 why.append(reason)
             self.stats.fallbacks += 1
             self.stats.fallback_log.append((self._step - 1, "; ".join(why)))
-        P, name, self.abscissa = full_care(A, B, self.Q, self.R, rtol=self.rtol)
+        P, name, self.abscissa = care(A, B, self.Q, self.R, rtol=self.rtol)
         self.stats.full_solves += 1
         self.stats.solvers[name] = self.stats.solvers.get(name, 0) + 1
         self._P_before, self.P = None, P

@@ -19,18 +19,22 @@ of :mod:`proofs.yaw.model`, the filter (4.8) and the observer (4.27).  At every 
 Integration: LSODA (stiff/non-stiff switching; the filter pole is −1/τ = −1000 and the
 wheels' about −500) with rtol = atol = 1e-8, restarted at the corners of the right-hand side
 (t = 1, 5 of δ, every fault onset) and at each alarm, which is an integration event
-(|r_i| = 1).  A run stops early, with a recorded :class:`Stop`, when the state or its
+(|r_i| = 1).  A run stops early, with a recorded :class:`sim.stop.Stop`, when the state or its
 derivative is not finite, when V falls to :data:`V_MIN`, when
 :math:`\|G_H\| \le` :data:`G_H_MIN_RATIO` :math:`\cdot\|G(x_0)\|/2`, x0 the seed's (the
 pseudo-inverse is numerically singular: the law's gain :math:`1/\|G_H\|` is 10³ times
 its value at the start), when no healthy actuator is left, or when the integrator fails.
 
+:func:`simulate` takes ``(scenario, config)`` as the braking loop's does: the scenario is a
+:class:`sim.yaw.scenarios.YawScenario` (the faults and z(0)) or its name in
+:data:`sim.yaw.scenarios.SCENARIOS`; the :class:`YawConfig` holds the scheme, the options
+and the numerical set-up.
+
 Examples
 --------
->>> from vehicle_workbench.sim.yaw.faults import Fault
->>> run = simulate((Fault(4, 2.5),), ClosedLoopConfig(scheme="RSMC", t_end=3.0))
->>> run.stop.kind, sorted(run.alarms)
-('completed', [4])
+>>> run = simulate("one_fault", YawConfig(scheme="RSMC", t_end=3.0))
+>>> run.stop.kind, sorted(run.alarms), run.z.shape == (run.t.size, 12)
+('horizon', [4], True)
 """
 from __future__ import annotations
 
@@ -41,16 +45,19 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from vehicle_workbench.proofs.errors import WorkbenchError
 from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 from vehicle_workbench.proofs.yaw.reldeg import REFERENCE_STATE
-from vehicle_workbench.sim.yaw.faults import Fault, fault_gains, fault_times, validate_faults
+from vehicle_workbench.sim.stop import Stop
+from vehicle_workbench.sim.yaw.faults import Fault, fault_gains, fault_times
 from vehicle_workbench.sim.yaw.functions import yaw_functions
 from vehicle_workbench.sim.yaw.loop_functions import loop_functions
 from vehicle_workbench.sim.yaw.reference import reference_signals
 from vehicle_workbench.sim.yaw.rsmc_control import rsmc_control, seed_gains
-from vehicle_workbench.sim.yaw.run import SIGNALS, ClosedLoopRun, Stop
+from vehicle_workbench.sim.yaw.run import SIGNALS, STATE_NAMES, YawRun
+from vehicle_workbench.sim.yaw.scenarios import SCENARIOS, YawScenario
 
-__all__ = ["ClosedLoopConfig", "simulate", "initial_state", "singular_threshold", "V_MIN",
+__all__ = ["YawConfig", "simulate", "initial_state", "singular_threshold", "V_MIN",
            "G_H_MIN_RATIO",
            "STEERING_CORNERS", "ALARM_THRESHOLD"]
 
@@ -67,8 +74,8 @@ WHEELS = (1, 2, 3, 4)
 
 
 @dataclass(frozen=True)
-class ClosedLoopConfig:
-    """Everything but the faults that defines a run (hashable: a cache key).
+class YawConfig:
+    """Everything but the scenario (faults, z(0)) that defines a run (hashable: a cache key).
 
     ``scheme`` ``RSMC`` or ``SMC``; ``rho`` the switching gain of (4.24) (option
     ``yaw.rho``); ``tyre_units``, ``mz_form`` the model options; ``disturbance`` whether
@@ -90,7 +97,7 @@ class ClosedLoopConfig:
         if self.scheme not in SCHEMES:
             raise ValueError(f"scheme must be one of {SCHEMES}, got {self.scheme!r}")
 
-    def refined(self, factor: float = 100.0) -> ClosedLoopConfig:
+    def refined(self, factor: float = 100.0) -> YawConfig:
         """The same run with both tolerances divided by ``factor`` (convergence checks)."""
         return replace(self, rtol=self.rtol / factor, atol=self.atol / factor)
 
@@ -101,18 +108,23 @@ def initial_state() -> tuple[float, ...]:
     return tuple(x0 + [0.0] + x0[3:])
 
 
-class _Diverged(Exception):
+class _Diverged(WorkbenchError):
     """Raised inside the integration; becomes the run's :class:`Stop` at time ``t``."""
 
-    def __init__(self, kind: str, t: float, message: str):
+    def __init__(self, kind: str, t: float, message: str, state: Sequence[float]):
         super().__init__(message)
-        self.kind, self.t = kind, float(t)
+        self.kind, self.t, self.state = kind, float(t), state
+
+
+def _stop(kind: str, t: float, state, message: str) -> Stop:
+    """A :class:`Stop` of this loop (its state named by :data:`sim.yaw.run.STATE_NAMES`)."""
+    return Stop.of(kind, t, state, message, STATE_NAMES)
 
 
 class _Loop:
     """The closed loop in one mode (healthy set), as right-hand side and recorder."""
 
-    def __init__(self, config: ClosedLoopConfig, faults: tuple[Fault, ...],
+    def __init__(self, config: YawConfig, faults: tuple[Fault, ...],
                  healthy: tuple[int, ...], segment: tuple[float, float]):
         p, s = yaw_parameters(), yaw_symbols()
         self.loop = loop_functions(config.tyre_units, config.mz_form)
@@ -161,7 +173,7 @@ class _Loop:
         if not math.isfinite(sum(out)):  # NaN or inf anywhere makes the sum non-finite
             raise _Diverged("non_finite", t,
                             f"non-finite right-hand side at t = {t:.6g} "
-                            f"(state {np.array2string(np.asarray(z), precision=4)})")
+                            f"(state {np.array2string(np.asarray(z), precision=4)})", z)
         if not record:
             return out
         gamma_ddot = phi + sum(g * T for g, T in zip(G, T_act)) + d + damping * D
@@ -178,7 +190,7 @@ class _Loop:
             return self.evaluate(t, z)
         except (ZeroDivisionError, OverflowError, ValueError) as exc:  # math-module errors
             raise _Diverged("non_finite", t, f"{type(exc).__name__} ({exc}) in the "
-                                             f"right-hand side at t = {t:.6g}") from exc
+                                             f"right-hand side at t = {t:.6g}", z) from exc
 
 
 @dataclass
@@ -215,7 +227,7 @@ def _events(loop: _Loop, alarmed: set[int], g_min: float):
             G = G_of(z[:7].tolist(), loop.delta(t))
         except (ZeroDivisionError, OverflowError, ValueError) as exc:
             raise _Diverged("non_finite", t,
-                            f"{type(exc).__name__} ({exc}) in G at t = {t:.6g}") from exc
+                            f"{type(exc).__name__} ({exc}) in G at t = {t:.6g}", z) from exc
         return math.sqrt(sum(G[i - 1] ** 2 for i in healthy)) - g_min
     singular.terminal, singular.direction = True, -1
     return out + [speed, singular], names + [("V_to_zero", 0), ("singular_G_H", 0)]
@@ -227,15 +239,26 @@ def singular_threshold(tyre_units: str, mz_form: str) -> float:
     return G_H_MIN_RATIO * math.hypot(*G) / 2
 
 
-def simulate(faults: Sequence[Fault], config: ClosedLoopConfig = ClosedLoopConfig(),
-             z0: Sequence[float] | None = None) -> ClosedLoopRun:
-    """Integrate the closed loop from z0 (default :func:`initial_state`) to ``t_end``.
+def simulate(scenario: YawScenario | str, config: YawConfig = YawConfig()) -> YawRun:
+    """Integrate the closed loop of a scenario from its z(0) to ``t_end``.
 
-    Returns a :class:`sim.yaw.run.ClosedLoopRun` with the states and every signal on the
-    recording grid, the alarm times and why the run stopped.
+    Parameters
+    ----------
+    scenario : YawScenario or str
+        The faults and z(0) (``z0 = None``: :func:`initial_state`), or the name of a
+        scenario in :data:`sim.yaw.scenarios.SCENARIOS`.
+    config : YawConfig
+        Scheme, options and numerical set-up.
+
+    Returns
+    -------
+    YawRun
+        The states and every signal on the recording grid, the alarm times and why the
+        run stopped.
     """
-    faults = validate_faults(faults)
-    z = np.array(initial_state() if z0 is None else z0, dtype=float)
+    scenario = SCENARIOS[scenario] if isinstance(scenario, str) else scenario
+    faults = scenario.faults
+    z = np.array(initial_state() if scenario.z0 is None else scenario.z0, dtype=float)
     t_end = config.t_end
     corners = sorted({*STEERING_CORNERS, *fault_times(faults), t_end})
     corners = [c for c in corners if 0 < c <= t_end]
@@ -243,10 +266,10 @@ def simulate(faults: Sequence[Fault], config: ClosedLoopConfig = ClosedLoopConfi
     g_min = singular_threshold(config.tyre_units, config.mz_form)
     healthy, alarms, switches = WHEELS, {}, []
     rec, nfev, t = _Recorder(), 0, 0.0
-    stop = Stop("completed", t_end, "reached t_end")
+    stop = None
     while t < t_end:
         if not np.all(np.isfinite(z)):
-            stop = Stop("non_finite", t, f"non-finite state at t = {t:.6g}: {z}")
+            stop = _stop("non_finite", t, z, f"non-finite state at t = {t:.6g}: {z}")
             break
         hi = next(c for c in corners if c > t)
         loop = _Loop(config, faults, healthy, (t, hi))
@@ -256,7 +279,7 @@ def simulate(faults: Sequence[Fault], config: ClosedLoopConfig = ClosedLoopConfi
             sol = solve_ivp(loop.rhs, (t, hi), z, method=config.method, t_eval=times,
                             events=events, rtol=config.rtol, atol=config.atol)
         except _Diverged as exc:
-            stop = Stop(exc.kind, exc.t, str(exc))  # the segment's samples are lost
+            stop = _stop(exc.kind, exc.t, exc.state, str(exc))  # the segment's samples are lost
             break
         nfev += sol.nfev
         seg_t, seg_z = sol.t, sol.y
@@ -267,7 +290,8 @@ def simulate(faults: Sequence[Fault], config: ClosedLoopConfig = ClosedLoopConfi
             seg_t, seg_z = np.append(seg_t, te), np.column_stack([seg_z, ze])
         rec.add(loop, seg_t, seg_z)
         if sol.status == -1:
-            stop = Stop("integrator", float(seg_t[-1]), f"integrator failed: {sol.message}")
+            stop = _stop("integrator", seg_t[-1], seg_z[:, -1],
+                         f"integrator failed: {sol.message}")
             break
         if not fired:
             t, z = hi, sol.y[:, -1]
@@ -280,21 +304,24 @@ def simulate(faults: Sequence[Fault], config: ClosedLoopConfig = ClosedLoopConfi
                 alarms[f[1][1]] = t
         if ends:
             kind = ends[0][1][0]
-            stop = Stop(kind, t, _stop_message(kind, t, z, healthy, config))
+            stop = _stop(kind, t, z, _stop_message(kind, t, z, healthy, config))
             break
         if config.scheme == "RSMC":
             new = tuple(i for i in healthy if i not in alarms)
             if not new:
-                stop = Stop("no_healthy", t, f"every actuator alarmed by t = {t:.6g} s (k = 0)")
+                stop = _stop("no_healthy", t, z,
+                             f"every actuator alarmed by t = {t:.6g} s (k = 0)")
                 break
             if new != healthy:
                 switches.append((t, new))
             healthy = new
-    return ClosedLoopRun.from_records(rec.t, rec.z, rec.rows, rec.healthy, SIGNALS, config,
-                                      faults, dict(alarms), tuple(switches), stop, nfev)
+    if stop is None:
+        stop = _stop("horizon", t_end, z, f"t_end = {t_end:g} s reached")
+    return YawRun.from_records(rec.t, rec.z, rec.rows, rec.healthy, SIGNALS, config, scenario,
+                               dict(alarms), tuple(switches), stop, nfev)
 
 
-def _stop_message(kind: str, t: float, z, healthy, config: ClosedLoopConfig) -> str:
+def _stop_message(kind: str, t: float, z, healthy, config: YawConfig) -> str:
     if kind == "V_to_zero":
         return f"V fell to {V_MIN:g} m/s at t = {t:.6g} s"
     slips = ", ".join(f"{lam:.4f}" for lam in yaw_functions(config.tyre_units, config.mz_form)

@@ -7,7 +7,10 @@ r"""The fault scenarios of §4.3 and the spec: one, two and three actuator outag
 * ``two_simultaneous``, ``three_simultaneous``: the same wheels all failing at 2.5 s.
 
 All outages (κ = 0); :class:`sim.yaw.faults.Fault` also models degradation and
-amplification, e.g. ``Fault(4, 2.5, 0.6)``.
+amplification, e.g. ``Fault(4, 2.5, 0.6)``.  A :class:`YawScenario` is what
+:func:`sim.yaw.closed_loop.simulate` runs: the faults and the initial state z(0)
+(``z0 = None``: the seed's, :func:`sim.yaw.closed_loop.initial_state`); a scenario
+without faults is ``YawScenario("fault_free")``.
 
 Examples
 --------
@@ -15,6 +18,8 @@ Examples
 ['T4 outage at 2.5 s', 'T3 outage at 3.5 s']
 >>> SCENARIOS["three_simultaneous"].last_fault
 2.5
+>>> YawScenario("fault_free").faults, YawScenario("fault_free").last_fault
+((), None)
 """
 from __future__ import annotations
 
@@ -24,23 +29,46 @@ from types import MappingProxyType
 
 from vehicle_workbench.sim.yaw.faults import Fault, validate_faults
 
-__all__ = ["Scenario", "SCENARIOS", "MULTI_FAULT"]
+__all__ = ["YawScenario", "SCENARIOS", "MULTI_FAULT"]
+
+#: the length of the closed loop's state z (:data:`sim.yaw.run.STATE_NAMES`)
+_STATES = 12
 
 
 @dataclass(frozen=True)
-class Scenario:
-    """A named set of faults (hashable)."""
+class YawScenario:
+    """A named chapter-4 run set-up: the faults and the initial state (hashable).
+
+    Attributes
+    ----------
+    name : str
+        The scenario's name (the key in :data:`SCENARIOS` for the spec's cases).
+    faults : tuple of Fault
+        The actuator faults, validated and sorted by :func:`sim.yaw.faults.validate_faults`.
+    source : str
+        Where the scenario comes from (seed section or spec).
+    z0 : tuple of float or None
+        z(0), 12 values in the order of :data:`sim.yaw.run.STATE_NAMES`; ``None``: the
+        seed's initial state.
+    """
 
     name: str
-    faults: tuple[Fault, ...]
-    source: str
+    faults: tuple[Fault, ...] = ()
+    source: str = ""
+    z0: tuple[float, ...] | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "faults", validate_faults(self.faults))
+        if self.z0 is not None:
+            z0 = tuple(float(v) for v in self.z0)
+            if len(z0) != _STATES:
+                raise ValueError(f"z0 needs {_STATES} values, got {len(z0)}")
+            object.__setattr__(self, "z0", z0)
 
     @property
-    def last_fault(self) -> float:
-        return max(f.time for f in self.faults)
+    def last_fault(self) -> float | None:
+        """The time of the last fault onset (``None`` without faults)."""
+        return max((f.time for f in self.faults), default=None)
 
     @property
     def healthy_after(self) -> tuple[int, ...]:
@@ -48,15 +76,15 @@ class Scenario:
         return tuple(i for i in (1, 2, 3, 4) if i not in {f.wheel for f in self.faults})
 
 
-def _scenarios() -> Mapping[str, Scenario]:
+def _scenarios() -> Mapping[str, YawScenario]:
     out = [
-        Scenario("one_fault", (Fault(4, 2.5),), "seed §4.3.1"),
-        Scenario("two_staggered", (Fault(4, 2.5), Fault(3, 3.5)), "spec (seed: no data)"),
-        Scenario("two_simultaneous", (Fault(4, 2.5), Fault(3, 2.5)), "spec (seed: no data)"),
-        Scenario("three_staggered", (Fault(4, 2.5), Fault(3, 3.5), Fault(2, 4.0)),
-                 "spec (seed: no data)"),
-        Scenario("three_simultaneous", (Fault(4, 2.5), Fault(3, 2.5), Fault(2, 2.5)),
-                 "spec (seed: no data)"),
+        YawScenario("one_fault", (Fault(4, 2.5),), "seed §4.3.1"),
+        YawScenario("two_staggered", (Fault(4, 2.5), Fault(3, 3.5)), "spec (seed: no data)"),
+        YawScenario("two_simultaneous", (Fault(4, 2.5), Fault(3, 2.5)), "spec (seed: no data)"),
+        YawScenario("three_staggered", (Fault(4, 2.5), Fault(3, 3.5), Fault(2, 4.0)),
+                    "spec (seed: no data)"),
+        YawScenario("three_simultaneous", (Fault(4, 2.5), Fault(3, 2.5), Fault(2, 2.5)),
+                    "spec (seed: no data)"),
     ]
     return MappingProxyType({s.name: s for s in out})
 

@@ -1,5 +1,5 @@
-"""The stabilizability-margin map of the braking pair (issue 8): the E = 0 curve and the
-characteristic speed show up in it, and the map is LMI-certified where it is sampled."""
+"""The stabilizability-margin map of the braking pair: the E = 0 curve and the critical
+speed show up in it, and the map is LMI-certified where it is sampled."""
 from __future__ import annotations
 
 import numpy as np
@@ -8,7 +8,7 @@ import pytest
 from vehicle_workbench.analysis.braking.margin_map import DEFAULT_SLIPS, margin_map, scaled_pair
 from vehicle_workbench.analysis.lmi._certificates import certify_margin, stabilizability_margin
 from vehicle_workbench.proofs.braking.chord_slope import enclose_root
-from vehicle_workbench.proofs.braking.oversteer import characteristic_speed
+from vehicle_workbench.proofs.braking.oversteer import critical_speed
 from vehicle_workbench.sim.braking.functions import braking_functions
 
 FRICTION = "lambda_v"
@@ -40,18 +40,18 @@ def test_map_valley_tracks_the_e0_curve_without_being_told():
     step = DEFAULT_SLIPS[1] - DEFAULT_SLIPS[0]
     for v, found in zip(speeds, m.valley()):
         # the grid minimum of every column is a grid neighbour of lambda0(V), also past
-        # the characteristic speed where the whole column is negative
+        # the critical speed where the whole column is negative
         assert abs(found - _root(v)) <= step + 1e-12, (v, found, _root(v))
 
 
-def test_map_drops_below_zero_past_the_characteristic_speed():
-    v_ch = float(characteristic_speed().value)
-    assert v_ch == pytest.approx(26.0537, abs=1e-4) and characteristic_speed().oversteer
+def test_map_drops_below_zero_past_the_critical_speed():
+    v_crit = float(critical_speed().value)
+    assert v_crit == pytest.approx(26.0537, abs=1e-4) and critical_speed().oversteer
     fn = braking_functions(FRICTION, "chord")
-    x = [v_ch, 0, 0, 0, 0, 0, 0]
+    x = [v_crit, 0, 0, 0, 0, 0, 0]
     lateral = fn.A1(x)[1:3, 1:3]
     assert abs(np.linalg.det(lateral)) < 1e-9 * np.abs(lateral).max() ** 2
-    m = margin_map(FRICTION, "chord", speeds=[v_ch - 1, v_ch + 1], slips=[0.05, 0.3],
+    m = margin_map(FRICTION, "chord", speeds=[v_crit - 1, v_crit + 1], slips=[0.05, 0.3],
                    certify_every=0)
     assert (m.alpha[:, 0] > 0).all() and (m.alpha[:, 1] < 0).all()
 

@@ -6,6 +6,9 @@ import pytest
 
 from vehicle_workbench.analysis.checks.c3_lmi import (
     common_lyapunov_claim,
+    common_lyapunov_detail,
+    common_lyapunov_facts,
+    common_lyapunov_status,
     envelope_sample,
     frozen_loops,
 )
@@ -50,3 +53,17 @@ def test_routh_hurwitz_agrees_with_eigenvalues():
         assert is_hurwitz(M) == stable
         outcomes.add(stable)
     assert outcomes == {True, False}  # both cases were exercised
+
+
+def test_common_lyapunov_facts_hold_the_witness_and_the_margin_at_the_target():
+    facts = common_lyapunov_facts(default_interpretation())
+    assert facts.samples == len(envelope_sample()) and not facts.care_failures
+    assert not facts.feasible and facts.lmi.status == "infeasible"
+    w = facts.witness
+    assert w is not None and w.max_real_eig > 0 and w.proved_exactly
+    assert facts.v_c == pytest.approx(13.7249713224, abs=1e-9)
+    assert facts.margin_at_target == pytest.approx(0.0, abs=1e-6)
+    assert common_lyapunov_status(facts) == "gap"
+    text = common_lyapunov_detail(facts)
+    assert f"real part {w.max_real_eig:.3g} > 0" in text
+    assert "at V_c = 13.725 m/s" in text and "(the uncontrollable V_x mode at s = 0)" in text

@@ -56,3 +56,36 @@ def test_report_figures_are_written(tmp_path):
     for name in ("reldeg", "sliding"):
         found = _finding(name, report_dir=tmp_path)
         assert found.figures and (tmp_path / found.figures[0]).stat().st_size > 10_000
+
+
+def test_reldeg_facts_enclose_the_peak_slip_and_the_detail_shows_it():
+    facts = c4_proofs.reldeg_facts("percent_degree", "physical")
+    lo, hi = facts.peak
+    assert lo <= 0.119884972626855 <= hi and hi - lo < 1e-11
+    assert facts.proved and facts.no_u and facts.in_envelope and facts.zero_proved
+    assert facts.slip_c1 and min(facts.lever_lower_bound) > 0.7
+    assert c4_proofs.reldeg_status(facts) == "gap"
+    text = c4_proofs.reldeg_detail(facts)
+    assert f"lambda* in [{lo:.12f}, {hi:.12f}]" in text and "0.119884972627" in text
+
+
+def test_sliding_facts_verdict_and_text():
+    facts = c4_proofs.sliding_facts("percent_degree", "physical", 7.0)
+    assert facts.proved and facts.closed_loop and facts.sampled_ok and facts.inside_fails
+    rho, eta, eps = facts.rho, facts.eta, facts.epsilon
+    assert facts.layer_min == pytest.approx(-eps * (rho + eta) / 4)
+    assert facts.ultimate_bound == pytest.approx(rho * eps / (rho + eta))
+    assert c4_proofs.sliding_status(facts) == "gap"
+    text = c4_proofs.sliding_detail(facts)
+    assert f"worst margin {facts.worst_margin:.4g}" in text
+    assert f"= {facts.ultimate_bound:.4g} is attractive" in text
+
+
+def test_fdd_and_tyre_facts():
+    fdd = c4_proofs.fdd_facts()
+    assert fdd.proved and not fdd.vanishes and c4_proofs.fdd_status(fdd) == "gap"
+    assert f"amplitude {fdd.sinusoid_amplitude} and does not" in c4_proofs.fdd_detail(fdd)
+    tyre = c4_proofs.tyre_consistency_facts("percent_degree")
+    assert tyre.per_wheel == pytest.approx(54060.68, abs=0.01) and not tyre.agrees
+    assert tyre.a_beta == pytest.approx(-5.545, abs=1e-3)
+    assert "54060.7 N/rad per wheel" in c4_proofs.tyre_consistency_detail(tyre)

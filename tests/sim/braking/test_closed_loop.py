@@ -15,6 +15,8 @@ from vehicle_workbench.proofs.braking.parameters import braking_parameters
 from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, simulate, weights, x0
 from vehicle_workbench.sim.braking.functions import braking_functions
 from vehicle_workbench.sim.braking.loop_functions import G1_ENTRIES, loop_functions
+from vehicle_workbench.sim.braking.run import STATE_NAMES
+from vehicle_workbench.sim.braking.scenarios import CASES
 from vehicle_workbench.sim.solvers._dopri5 import IntegrationFailure, hold
 
 OPTIONS = [(f, s) for f in ("lambda_v", "v") for s in ("chord", "secant")]
@@ -91,8 +93,17 @@ def test_uncertain_plant_receives_the_degraded_torque():
 def test_a_failing_run_stops_with_its_reason(e1_0, kind):
     run = simulate("SDRE+ISMC", BrakingConfig(e1_0=e1_0, t_end=0.05))
     assert run.stop.kind == kind and not run.stop.ok
-    assert run.stop.time <= 1e-3 and len(run.stop.state) == 7
+    assert run.stop.t <= 1e-3 and len(run.stop.state) == 7
     assert kind in run.stop.describe()
+
+
+def test_a_scenario_and_its_name_give_the_same_run():
+    config = BrakingConfig(t_end=0.02)
+    by_name, by_object = simulate("SDRE1", config), simulate(CASES["SDRE1"], config)
+    assert by_name.scenario == by_object.scenario == CASES["SDRE1"]
+    assert np.array_equal(by_name.x, by_object.x) and by_name.J_cmd == by_object.J_cmd
+    assert by_name.stop.kind == "horizon" and by_name.stop.t == by_name.t_stop
+    assert by_name.stop.names == STATE_NAMES and by_name.stop.state == tuple(by_name.x_end)
 
 
 def test_default_run_ends_below_the_stop_speed():

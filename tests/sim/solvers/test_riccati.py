@@ -12,12 +12,12 @@ from vehicle_workbench.proofs.braking.friction import v_critical
 from vehicle_workbench.proofs.braking.parameters import braking_parameters
 from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, sdc_pair, simulate, weights, x0
 from vehicle_workbench.sim.braking.loop_functions import loop_functions
-from vehicle_workbench.sim.solvers._riccati import (
+from vehicle_workbench.sim.solvers import (
     NewtonKleinmanCare,
     RiccatiFailure,
+    care,
     care_residual,
-    full_care,
-    is_hurwitz,
+    hurwitz_abscissa,
     lyap,
     newton_kleinman,
 )
@@ -57,7 +57,7 @@ def test_warm_started_nk_matches_scipy_along_a_trajectory(bias):
         ref = scipy.linalg.solve_continuous_are(A, B, Qc, R)
         assert np.abs(P - ref).max() <= 1e-7 * np.abs(ref).max()
         assert care_residual(A, B, Qc, R, P) <= solver.rtol
-        assert is_hurwitz(A - B @ np.linalg.solve(R, B.T @ P))[0]
+        assert hurwitz_abscissa(A - B @ np.linalg.solve(R, B.T @ P)) < 0
     assert solver.stats.full_solves == 1 and solver.stats.fallbacks == 0
     assert solver.stats.nk_solves == len(pairs) - 1
     # warm started from the extrapolated P, Newton needs at most 3 Lyapunov solves per
@@ -88,18 +88,18 @@ def test_unstabilizable_pair_raises_and_the_run_records_it():
     Q, R = weights()
     A, B, _, _ = sdc_pair(loop_functions(), _singular_state(), 0.0, "cancel")
     with pytest.raises(RiccatiFailure):
-        full_care(A, B, Q, R)
+        care(A, B, Q, R)
     run = simulate("SDRE0", BrakingConfig(e1_0=tuple(_singular_state()), t_end=0.01))
-    assert run.stop.kind == "riccati" and run.stop.time == 0.0
+    assert run.stop.kind == "riccati" and run.stop.t == 0.0
     assert run.stop.state[0] == pytest.approx(_singular_state()[0])
-    assert "slycot" in run.stop.what and "scipy" in run.stop.what
+    assert "slycot" in run.stop.message and "scipy" in run.stop.message
     assert len(run.t) == 0 and not run.stop.ok
 
 
 def test_secant_pair_at_the_same_state_is_solved():
     Q, R = weights()
     A, B, _, _ = sdc_pair(loop_functions("lambda_v", "secant"), _singular_state(), 0.0, "cancel")
-    P, _, top = full_care(A, B, Q, R)
+    P, _, top = care(A, B, Q, R)
     assert top < 0 and care_residual(A, B, Q, R, P) <= 1e-10
 
 

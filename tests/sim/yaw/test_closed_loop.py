@@ -26,7 +26,7 @@ from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 from vehicle_workbench.proofs.yaw.reldeg import relative_degree
 from vehicle_workbench.sim.yaw.closed_loop import (
     ALARM_THRESHOLD,
-    ClosedLoopConfig,
+    YawConfig,
     initial_state,
     simulate,
     singular_threshold,
@@ -35,7 +35,8 @@ from vehicle_workbench.sim.yaw.faults import Fault, actual_torques, fault_gains,
 from vehicle_workbench.sim.yaw.loop_functions import loop_functions
 from vehicle_workbench.sim.yaw.reference import reference_signals
 from vehicle_workbench.sim.yaw.rsmc_control import seed_gains
-from vehicle_workbench.sim.yaw.scenarios import MULTI_FAULT, SCENARIOS
+from vehicle_workbench.sim.yaw.run import STATE_NAMES
+from vehicle_workbench.sim.yaw.scenarios import MULTI_FAULT, SCENARIOS, YawScenario
 
 P, S = yaw_parameters(), yaw_symbols()
 J_W, A_OBS, R_W = float(P[S["J_w"]]), float(P[S["a_obs"]]), float(P[S["R_w"]])
@@ -134,7 +135,9 @@ def test_fused_loop_function_matches_sympy(options, x, delta, delta_dot, T):
     fns = loop_functions(*options)
     free, phi, G, damping = fns.evaluate(x, delta, delta_dot)
     assert np.allclose(free + [phi] + G + [damping], ref, rtol=1e-9, atol=1e-9)
-    assert np.allclose(fns.G(x, delta), G, rtol=1e-14, atol=0)
+    # two lambdified evaluations of one expression (fused cse vs separate): they agree to
+    # rounding, a few dozen ulps where G's terms cancel, not bit for bit
+    assert np.allclose(fns.G(x, delta), G, rtol=1e-12, atol=0)
     # the torques enter as -T_i/J_w (checked symbolically by loop_functions), here numerically
     full = m.concrete(list(m.rhs))
     point |= {u: sp.Float(v, 30) for u, v in zip(m.u, T)}
@@ -148,20 +151,19 @@ def test_fused_loop_function_matches_sympy(options, x, delta, delta_dot, T):
 def test_residuals_follow_the_proved_ode(scheme):
     """r_i(t) = (1/J_w) ∫ e^{-a(t-s)} (T_cmd - T_act) ds (vehicle_workbench.proofs.yaw.fdd_observer), on a 0.5 ms
     grid (the quadrature takes the torques linear between samples)."""
-    run = simulate(SCENARIOS["one_fault"].faults,
-                   ClosedLoopConfig(scheme=scheme, t_end=3.0, dt_record=5e-4))
+    run = simulate("one_fault", YawConfig(scheme=scheme, t_end=3.0, dt_record=5e-4))
     T_cmd, T_act, r = run.wheels("T_cmd"), run.wheels("T_act"), run.wheels("r")
     for i in range(4):
-        predicted = drive_linear(-A_OBS, (T_cmd[i] - T_act[i]) / J_W, run.t)
-        assert np.abs(predicted - r[i]).max() < 1e-3 * max(1.0, np.abs(r[i]).max())
-    assert np.abs(r[:3]).max() < 1e-6  # healthy wheels: no residual, no false alarm
+        predicted = drive_linear(-A_OBS, (T_cmd[:, i] - T_act[:, i]) / J_W, run.t)
+        assert np.abs(predicted - r[:, i]).max() < 1e-3 * max(1.0, np.abs(r[:, i]).max())
+    assert np.abs(r[:, :3]).max() < 1e-6  # healthy wheels: no residual, no false alarm
     assert set(run.alarms) == {4}
     # the alarm is an event: |r4| = 1 at the alarm time, and the delay is that of the
     # proved formula for a constant fault between the torques commanded over the delay
     k = np.flatnonzero(run.t == run.alarms[4])[0]
-    assert abs(r[3, k]) == pytest.approx(ALARM_THRESHOLD, abs=1e-6)
+    assert abs(r[k, 3]) == pytest.approx(ALARM_THRESHOLD, abs=1e-6)
     window = (run.t >= 2.5) & (run.t < run.alarms[4])
-    lo, hi = np.abs(T_cmd[3][window]).min(), np.abs(T_cmd[3][window]).max()
+    lo, hi = np.abs(T_cmd[window, 3]).min(), np.abs(T_cmd[window, 3]).max()
     assert float(alarm_delay(hi)) <= run.alarms[4] - 2.5 <= float(alarm_delay(lo))
 
 
@@ -184,10 +186,10 @@ def test_closed_loop_sigma_dot_is_the_proved_one(scenario, scheme):
     s = run.signals
     G, T_cmd, T_act, u_hat = run.wheels("G"), run.wheels("T_cmd"), run.wheels("T_act"), run.wheels("u_hat")
     used = np.where(run.commanded, T_cmd, u_hat)  # what the law counted on
-    mismatch = s["d"] + s["damping"] * s["D"] + (G * (T_act - used)).sum(axis=0)
+    mismatch = s["d"] + s["damping"] * s["D"] + (G * (T_act - used)).sum(axis=1)
     sat = np.clip(s["sigma"] / GAINS["epsilon"], -1, 1)
     rho = run.config.rho
-    scale = 1 + np.abs(s["phi"]) + np.abs(G * T_act).sum(axis=0)
+    scale = 1 + np.abs(s["phi"]) + np.abs(G * T_act).sum(axis=1)
     assert np.abs(s["Delta"] - mismatch).max() < 1e-9 * scale.max()
     assert np.allclose(s["sigma_dot"], mismatch - (rho + GAINS["eta"]) * sat, atol=1e-9 * scale.max())
     # sigma_dot is the time derivative of the recorded sigma (central differences on the
@@ -224,7 +226,7 @@ def test_tolerances_divided_by_100_change_nothing_the_ledger_reports(scheme):
 
 def test_recording_grid_halved_changes_the_sampled_values_within_the_grid():
     coarse = _run()
-    fine = simulate(SCENARIOS["one_fault"].faults, ClosedLoopConfig(dt_record=2.5e-3))
+    fine = simulate(SCENARIOS["one_fault"], YawConfig(dt_record=2.5e-3))
     assert np.abs(fine.beta).max() == pytest.approx(np.abs(coarse.beta).max(), abs=1e-5)
     eps = GAINS["epsilon"]
     share = [np.mean(np.abs(r.signals["sigma"][r.window(5)]) <= eps) for r in (coarse, fine)]
@@ -232,24 +234,39 @@ def test_recording_grid_halved_changes_the_sampled_values_within_the_grid():
     assert fine.final("V") == coarse.final("V")  # same steps: recording does not steer
 
 
-# --- stop reasons ---------------------------------------------------------------------
+# --- the run record and stop reasons ----------------------------------------------------
+
+def test_run_arrays_are_time_first_and_a_full_run_ends_at_the_horizon():
+    run = _run()
+    n = run.t.size
+    assert run.z.shape == (n, 12) and run.omega.shape == (n, 4) and run.commanded.shape == (n, 4)
+    assert np.array_equal(run.wheels("T_cmd")[:, 3], run.signals["T_cmd_4"])
+    assert np.array_equal(run.state("omega_2"), run.omega[:, 1])
+    assert np.array_equal(run.state("gamma_d"), run.gamma_d)
+    assert np.array_equal(run.k, run.commanded.sum(axis=1))
+    assert run.stop.kind == "horizon" and run.stop.ok and run.stop.t == run.config.t_end
+    assert run.stop.state == tuple(run.z[-1]) and run.scenario == SCENARIOS["one_fault"]
+
 
 def test_non_finite_state_stops_with_a_reason():
     z0 = list(initial_state())
     z0[0] = float("nan")
-    run = simulate((), ClosedLoopConfig(t_end=1.0), z0)
+    run = simulate(YawScenario("nan_speed", z0=z0), YawConfig(t_end=1.0))
     assert run.stop.kind == "non_finite" and "non-finite" in run.stop.message
+    assert not run.stop.ok and run.stop.t == 0.0 and np.isnan(run.stop.state[0])
 
 
 def test_speed_to_zero_stops_with_a_reason():
     z0 = [1.5, 0, 0, 1, 1, 1, 1, 0, 1, 1, 1, 1]  # locked-ish wheels at walking speed
-    run = simulate((), ClosedLoopConfig(t_end=1.0), z0)
+    run = simulate(YawScenario("walking_speed", z0=z0), YawConfig(t_end=1.0))
     assert run.stop.kind == "V_to_zero" and run.V[-1] == pytest.approx(1.0)
+    assert run.stop.state == tuple(run.z[-1]) and run.stop.names == STATE_NAMES
     assert run.stop.t < 0.2
 
 
 def test_losing_every_actuator_stops_the_rsmc():
-    run = simulate(tuple(Fault(i, 2.5) for i in (1, 2, 3, 4)), ClosedLoopConfig(t_end=4.0))
+    run = simulate(YawScenario("all_four", tuple(Fault(i, 2.5) for i in (1, 2, 3, 4))),
+                   YawConfig(t_end=4.0))
     assert run.stop.kind == "no_healthy" and set(run.alarms) == {1, 2, 3, 4}
 
 

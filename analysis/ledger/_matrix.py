@@ -1,0 +1,205 @@
+"""The claim × option matrix: which statuses change under which interpretation option.
+
+:func:`option_matrix` re-runs claims under every alternative value of the options of
+their chapter's section (``braking`` options for the chapter-3 claims, ``yaw`` options
+for the chapter-4 claims, one option switched at a time away from the run's
+interpretation) and records each status.  ``workbench verify --option-matrix`` calls it
+after the ledger run and writes the matrix into ``report.md``.
+
+Which claims are re-run (the cost rule): a claim whose check took at most
+``max_seconds`` (5 s by default) in the run being reported.  The slow ones (long
+simulations with convergence studies, large symbolic determinants) are left out and
+listed as such, so the matrix costs seconds per option value, not minutes; claims that
+read a run cached by an earlier claim count with their own (short) time, so the first
+of them pays for a fresh simulation under each alternative.  ``pending`` claims (no
+check) and ``error`` claims are not re-run.
+
+Alternative values: every other choice of a choice option; for a numeric option the
+values of :data:`NUMERIC_ALTERNATIVES` (the option's default where the run already uses
+that value).  A numeric option without an entry there is not varied.
+
+Examples
+--------
+>>> from vehicle_workbench.proofs.options import default_interpretation
+>>> [s for s in alternatives(default_interpretation()) if s.startswith("yaw.")]
+['yaw.tyre_units=ratio_radian', 'yaw.mz_form=printed', 'yaw.rho=2', 'yaw.beta_coeffs=physical']
+"""
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+
+from vehicle_workbench.analysis.ledger._claims import Claim
+from vehicle_workbench.analysis.ledger._registry import Result
+from vehicle_workbench.proofs.options import OPTIONS, Interpretation
+
+__all__ = ["SECTION_CHAPTER", "NUMERIC_ALTERNATIVES", "DEFAULT_MAX_SECONDS", "OptionMatrix",
+           "alternatives", "option_matrix"]
+
+#: The chapter whose claims an option section can change.
+SECTION_CHAPTER = {"braking": 3, "yaw": 4}
+
+#: The alternative value of each numeric option: the coupled sliding matrix of the seed's
+#: Figs. 3.6-3.9 (c = 0.5), a boundary layer twice as wide, and the switching gain at
+#: about the disturbance bound (the rho of the chapter-4 sensitivity study).
+NUMERIC_ALTERNATIVES = {"braking.ds_coupling": (0.5,), "braking.eps": (1e-2,),
+                        "yaw.rho": (2.0,)}
+
+#: Claims whose check took longer than this (seconds) in the reported run are not re-run.
+DEFAULT_MAX_SECONDS = 5.0
+
+
+@dataclass
+class OptionMatrix:
+    """The statuses of claims re-run with one option switched at a time.
+
+    Attributes
+    ----------
+    settings : dict of int to list of str
+        Chapter -> the ``section.option=value`` settings its claims were re-run under.
+    baseline : dict of str to str
+        Claim id -> its status in the reported run.
+    statuses : dict of str to dict of str to str
+        Claim id -> setting -> status under that setting (only re-run claims).
+    skipped : dict of str to str
+        Claim id -> why it was not re-run.
+    seconds : dict of str to float
+        Setting -> time spent re-running under it.
+    max_seconds : float
+        The cost rule's limit.
+
+    Examples
+    --------
+    >>> m = OptionMatrix({4: ["yaw.rho=2"]}, {"C4.x": "gap"}, {"C4.x": {"yaw.rho=2": "gap"}})
+    >>> m.changes()
+    []
+    """
+
+    settings: dict[int, list[str]]
+    baseline: dict[str, str]
+    statuses: dict[str, dict[str, str]]
+    skipped: dict[str, str] = field(default_factory=dict)
+    seconds: dict[str, float] = field(default_factory=dict)
+    max_seconds: float = DEFAULT_MAX_SECONDS
+
+    def changes(self) -> list[tuple[str, str, str, str]]:
+        """``(claim id, setting, status as run, status under the setting)`` where they differ.
+
+        Returns
+        -------
+        list of tuple of str
+            In claim order, then setting order.
+        """
+        return [(cid, setting, self.baseline[cid], status)
+                for cid, row in self.statuses.items() for setting, status in row.items()
+                if status != self.baseline[cid]]
+
+
+def alternatives(interpretation: Interpretation) -> list[str]:
+    """Every one-option-away setting of ``interpretation``, as ``section.option=value``.
+
+    Parameters
+    ----------
+    interpretation : Interpretation
+        The interpretation of the reported run.
+
+    Returns
+    -------
+    list of str
+        In the order of :data:`OPTIONS`; numeric options without an entry in
+        :data:`NUMERIC_ALTERNATIVES` are left out.
+
+    Examples
+    --------
+    >>> from vehicle_workbench.proofs.options import default_interpretation
+    >>> alternatives(default_interpretation().with_setting("yaw.rho=2"))[-2]
+    'yaw.rho=7'
+    """
+    out = []
+    for section, options in OPTIONS.items():
+        for name, opt in options.items():
+            current = interpretation[section][name]
+            key = f"{section}.{name}"
+            if opt.choices is not None:
+                values = [c for c in opt.choices if c != current]
+            else:
+                values = [v if v != current else opt.default
+                          for v in NUMERIC_ALTERNATIVES.get(key, ())]
+                values = [v for v in values if v != current]
+            out += [f"{key}={v:g}" if isinstance(v, float) else f"{key}={v}" for v in values]
+    return out
+
+
+def _default_run(claims: list[Claim], interpretation: Interpretation) -> list[Result]:
+    from vehicle_workbench.analysis.ledger._registry import CheckContext, run_claims
+
+    return run_claims(claims, CheckContext(interpretation))
+
+
+def option_matrix(results: Iterable[Result], interpretation: Interpretation,
+                  max_seconds: float = DEFAULT_MAX_SECONDS,
+                  run: Callable[[list[Claim], Interpretation], list[Result]] | None = None,
+                  on_setting: Callable[[str, float], None] | None = None) -> OptionMatrix:
+    """Re-run the quick claims of ``results`` under each alternative option value.
+
+    Parameters
+    ----------
+    results : iterable of Result
+        The reported run (its statuses are the baseline, its seconds the cost rule's).
+    interpretation : Interpretation
+        The interpretation of that run; one option at a time is switched away from it.
+    max_seconds : float
+        Claims whose check took longer in ``results`` are not re-run.
+    run : callable or None
+        ``run(claims, interpretation) -> list of Result``; ``None`` runs the checks
+        (without a report directory, so no figures are written).
+    on_setting : callable or None
+        Called with each setting and the seconds it took, as it finishes.
+
+    Returns
+    -------
+    OptionMatrix
+        The statuses, the skipped claims with the reason, the time per setting.
+
+    Examples
+    --------
+    >>> from vehicle_workbench.analysis.ledger import Claim
+    >>> from vehicle_workbench.proofs.options import default_interpretation
+    >>> claim = Claim("C4.demo", 4, "§0", "a statement")
+    >>> def fake(claims, interp):
+    ...     status = "differs" if interp["yaw"]["rho"] == 2 else "reproduced"
+    ...     return [Result(c, 1, status, "", "", 0.0) for c in claims]
+    >>> m = option_matrix([Result(claim, 1, "reproduced", "", "", 0.1)],
+    ...                   default_interpretation(), run=fake)
+    >>> m.changes()
+    [('C4.demo', 'yaw.rho=2', 'reproduced', 'differs')]
+    """
+    results = list(results)
+    run = run or _default_run
+    matrix = OptionMatrix({}, {r.claim.id: r.status for r in results}, {},
+                          max_seconds=max_seconds)
+    chosen: dict[int, list[Claim]] = {}
+    for r in results:
+        if r.status in ("pending", "error"):
+            matrix.skipped[r.claim.id] = ("no check to re-run" if r.status == "pending"
+                                          else "its check raised in this run")
+        elif r.seconds > max_seconds:
+            matrix.skipped[r.claim.id] = f"took {r.seconds:.1f} s > {max_seconds:g} s"
+        else:
+            chosen.setdefault(r.claim.chapter, []).append(r.claim)
+    for setting in alternatives(interpretation):
+        section = setting.split(".", 1)[0]
+        claims = chosen.get(SECTION_CHAPTER.get(section, -1), [])
+        if not claims:
+            continue
+        matrix.settings.setdefault(SECTION_CHAPTER[section], []).append(setting)
+        start = time.perf_counter()
+        for row in run(claims, interpretation.with_setting(setting)):
+            matrix.statuses.setdefault(row.claim.id, {})[setting] = row.status
+        matrix.seconds[setting] = time.perf_counter() - start
+        if on_setting is not None:
+            on_setting(setting, matrix.seconds[setting])
+    order = [r.claim.id for r in results]
+    matrix.statuses = {cid: matrix.statuses[cid] for cid in order if cid in matrix.statuses}
+    return matrix

@@ -1,0 +1,147 @@
+"""Every error the workbench raises, under one root, :class:`WorkbenchError`.
+
+The module is the bottom of the import graph: it imports nothing of the project, so
+every layer (``proofs``, ``sim``, ``analysis``) can raise these classes.  Each public
+error also derives from the builtin exception a caller would expect, so both
+``except WorkbenchError`` (anything the workbench refused or could not do) and the
+builtin (``except ValueError``) catch it:
+
+==========================  ======================  =====================================
+error                       builtin mix-in          raised when
+==========================  ======================  =====================================
+:class:`OptionError`        :class:`ValueError`     an unknown or invalid option setting
+:class:`SDCFileError`       :class:`ValueError`     an SDC model that cannot be checked
+:class:`LedgerError`        :class:`ValueError`     a bad claim id or an empty selection
+:class:`RiccatiFailure`     :class:`RuntimeError`   no verified stabilizing CARE solution
+:class:`IntegrationFailure` :class:`RuntimeError`   the step size fell below its minimum
+==========================  ======================  =====================================
+
+The usage errors (the three :class:`ValueError` ones) are exit code 2 of the
+``workbench`` command line; the two :class:`RuntimeError` ones stop a simulation,
+which records the reason.
+
+Examples
+--------
+>>> issubclass(SDCFileError, WorkbenchError) and issubclass(SDCFileError, ValueError)
+True
+>>> try:
+...     raise RiccatiFailure("no solver gave a verified stabilizing solution")
+... except WorkbenchError as exc:
+...     print(type(exc).__name__, "-", exc)
+RiccatiFailure - no solver gave a verified stabilizing solution
+"""
+from __future__ import annotations
+
+__all__ = ["WorkbenchError", "OptionError", "SDCFileError", "LedgerError", "RiccatiFailure",
+           "IntegrationFailure"]
+
+
+class WorkbenchError(Exception):
+    """The root of every exception the workbench defines.
+
+    Raised only through a subclass; catch it to handle any error of the workbench
+    while letting the errors of Python and of the libraries (sympy, numpy, cvxpy)
+    through.
+
+    Examples
+    --------
+    >>> issubclass(LedgerError, WorkbenchError), issubclass(KeyError, WorkbenchError)
+    (True, False)
+    """
+
+
+class OptionError(WorkbenchError, ValueError):
+    """An unknown option key or an invalid option value (CLI exit code 2).
+
+    Raised by :meth:`vehicle_workbench.proofs.options.Interpretation.with_setting` for a
+    ``section.key=value`` setting whose key is not an option or whose value its parser
+    rejects.
+
+    Examples
+    --------
+    >>> try:
+    ...     raise OptionError("unknown option 'yaw.nope'")
+    ... except ValueError as exc:
+    ...     print(exc)
+    unknown option 'yaw.nope'
+    """
+
+
+class SDCFileError(WorkbenchError, ValueError):
+    """A model file or API input of the SDC checker that cannot be checked (exit code 2).
+
+    Raised by the loader (``load_sdc``, ``loads_sdc``, ``parse_expression``) and by
+    ``sdc_model`` for anything that is not a valid model: bad TOML, a disallowed
+    expression, wrong shapes, undeclared names, a bad domain or bad weights.  The
+    message is ``"{field}: {message}"``.
+
+    Parameters
+    ----------
+    field : str
+        Where the problem is, e.g. ``model.A[1][0]`` or ``domain.x1``.
+    message : str
+        What is wrong there.
+
+    Attributes
+    ----------
+    field : str
+        As given.
+    message : str
+        As given.
+
+    Examples
+    --------
+    >>> exc = SDCFileError("domain.x1", "low 3 > high 2")
+    >>> exc.field, str(exc)
+    ('domain.x1', 'domain.x1: low 3 > high 2')
+    """
+
+    def __init__(self, field: str, message: str):
+        self.field = field
+        self.message = message
+        super().__init__(f"{field}: {message}")
+
+
+class LedgerError(WorkbenchError, ValueError):
+    """A usage error of the claims ledger (CLI exit code 2).
+
+    Raised for a check registered under an id that is not in the claims table, for
+    two checks of one id, and for an ``--only`` selection that matches no claim.
+
+    Examples
+    --------
+    >>> try:
+    ...     raise LedgerError("--only C9.* matches no claim")
+    ... except WorkbenchError as exc:
+    ...     print(exc)
+    --only C9.* matches no claim
+    """
+
+
+class RiccatiFailure(WorkbenchError, RuntimeError):
+    r"""No solver gave a verified stabilizing CARE solution (the message says why).
+
+    Raised by the Riccati solvers of ``sim.solvers`` when neither Newton–Kleinman nor
+    any full CARE solver returns a :math:`P` whose residual is small and whose gain
+    makes :math:`A - BR^{-1}B^\top P` Hurwitz; a simulation stops with the reason
+    instead of continuing on an unverified gain.
+
+    Examples
+    --------
+    >>> issubclass(RiccatiFailure, RuntimeError)
+    True
+    """
+
+
+class IntegrationFailure(WorkbenchError, RuntimeError):
+    """The error control of the integrator asked for a step below ``min_step``.
+
+    Raised by the Dormand–Prince hold integrator of ``sim.solvers``: the model has
+    become too stiff to trust, and the simulator records the stop rather than carry
+    on with a wrong answer.
+
+    Examples
+    --------
+    >>> issubclass(IntegrationFailure, RuntimeError)
+    True
+    """
