@@ -1,7 +1,9 @@
 """The ``workbench`` command.
 
-``workbench verify`` runs the claims ledger.  Exit codes: 0 every check ran (whatever
-the statuses), 1 a check raised (status ``error``), 2 bad usage (unknown option or
+``workbench verify`` runs the claims ledger (``--option-matrix`` then re-runs the quick
+claims under each alternative interpretation option, :mod:`analysis.ledger._matrix`).
+Exit codes: 0 every check ran (whatever the statuses), 1 a check raised (status
+``error``) or the option matrix failed, 2 bad usage (unknown option or
 ``--set`` key/value, an ``--only`` that matches nothing, a ``--json`` or ``--report``
 that cannot be written: checked before any claim runs), 130 interrupted (Ctrl-C; the
 outputs are written atomically, so none is left half-written).
@@ -14,8 +16,9 @@ from __future__ import annotations
 
 import argparse
 import sys
-import tempfile
 from pathlib import Path
+
+from vehicle_workbench.proofs.safe_io import output_problem as _output_problem
 
 __all__ = ["main"]
 
@@ -49,6 +52,11 @@ def _parser() -> argparse.ArgumentParser:
                         help="write DIR/report.md with figures in DIR/figures")
     verify.add_argument("--list-options", action="store_true",
                         help="print the interpretation options and exit")
+    verify.add_argument("--option-matrix", action="store_true",
+                        help="then re-run each claim that took at most 5 s under every "
+                             "alternative value of its chapter's options (braking -> C3, "
+                             "yaw -> C4), print the status changes and write the claim x "
+                             "option matrix into the report (slower; off by default)")
     from vehicle_workbench.analysis.sdc._command import add_parser as add_check_sdc
 
     add_check_sdc(sub)
@@ -63,32 +71,6 @@ def _list_options() -> str:
         for name, opt in options.items():
             lines.append(f"{section}.{name} = {opt.default!s:<15} ({opt.rule}) {opt.doc}")
     return "\n".join(lines)
-
-
-def _output_problem(path: Path, directory: bool) -> str | None:
-    """Why ``path`` (a file, or a folder with ``directory``) cannot be written, or None.
-
-    Outputs are written through a temporary file in the target's folder, so that folder
-    (or, where it does not exist yet, its nearest existing ancestor) must take a new
-    file: a probe file is made there and removed at once.
-    """
-    path = Path(path)
-    if path.exists():
-        if directory and not path.is_dir():
-            return "exists and is not a folder"
-        if not directory and not path.is_file():
-            return "exists and is not a regular file"
-    folder = path if directory else path.parent
-    while not folder.exists():
-        folder = folder.parent
-    if not folder.is_dir():
-        return f"{folder} is not a folder"
-    try:
-        with tempfile.TemporaryFile(dir=folder):
-            pass
-    except OSError as exc:
-        return f"cannot write in {folder} ({exc.strerror or type(exc).__name__})"
-    return None
 
 
 def _check_outputs(args) -> str | None:
@@ -146,13 +128,30 @@ def _verify(args) -> int:
     if args.json is not None:
         write_json(args.json, results, interp)
         print(f"JSON written to {args.json}")
+    matrix, failed = None, False
+    if args.option_matrix:
+        from vehicle_workbench.analysis.ledger._matrix import option_matrix
+
+        try:
+            matrix = option_matrix(results, interp)
+        except Exception as exc:  # the ledger's report must not be lost to the extra study
+            print(f"workbench: error: the option matrix failed ({type(exc).__name__}: {exc})",
+                  file=sys.stderr)
+            failed = True
+        else:
+            changes = matrix.changes()
+            settings = sum(len(v) for v in matrix.settings.values())
+            print(f"option matrix: {len(matrix.statuses)} claims re-run under {settings} "
+                  f"option values, {len(changes)} status changes"
+                  + "".join(f"\n  {cid}: {old} -> {new} under {setting}"
+                            for cid, setting, old, new in changes))
     if args.report is not None:
-        path = write_markdown(args.report, results, interp)
+        path = write_markdown(args.report, results, interp, matrix=matrix)
         print(f"report written to {path}")
     errors = [r for r in results if r.status == "error"]
     for r in errors:
         print(f"error in {r.claim.id}: {r.detail}", file=sys.stderr)
-    return EXIT_ERROR if errors else EXIT_OK
+    return EXIT_ERROR if errors or failed else EXIT_OK
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -164,9 +163,9 @@ def main(argv: list[str] | None = None) -> int:
             print("workbench: interrupted", file=sys.stderr)
             return EXIT_INTERRUPTED
     if args.command == "check-sdc":
-        from vehicle_workbench.analysis.sdc._command import run
+        from vehicle_workbench.analysis.sdc._command import run_command
 
-        return run(args)
+        return run_command(args)
     raise AssertionError(args.command)  # argparse enforces the choices
 
 

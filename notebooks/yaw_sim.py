@@ -26,14 +26,32 @@
 # what the ledger's C4.sim.* rows rest on.  The switching gain ρ is **not** in the seed;
 # its calibration is below, and so is the table of which claims hold under which
 # reading of the open options.
+#
+# **Symbols.**  State $x = [V, \beta, \gamma, \omega_1, \dots, \omega_4]$ (speed, side
+# slip, yaw rate, wheel speeds; wheels 1-4 front-right, front-left, rear-right,
+# rear-left, notebook `yaw_rsmc` draws them), torques $T_1, \dots, T_4$ ($T_i > 0$
+# brakes), steering angle $\delta$.  $\gamma_d$ is the reference yaw rate from the filter
+# (4.8) with time constant $\tau$ and the steady-state gain $\gamma_{ss}$ (4.9) of the
+# cornering stiffnesses $C_f$, $C_r$, the mass $m$ and the axle distances $l_f$, $l_r$;
+# $e = \gamma - \gamma_d$, $\sigma = \dot e + k_2e$.  (4.10) writes
+# $\ddot\gamma = \phi + Gu + d$ with $G = [g_1, \dots, g_4]$; $H$ and $F$ are the healthy
+# and faulty actuator sets with gains $G_H$, $G_F$ and pseudo-inverse $G_H^+$; $\hat u_F$
+# is the diagnosed faulty torque; $\rho$, $\eta$ the switching gains, $\varepsilon$ the
+# boundary layer.  The observer (4.27) has states $\zeta_i$, gain $a$ and residuals
+# $r_i = \omega_i - \zeta_i$ (4.28); $R_w$, $J_w$ wheel radius and inertia, $f_{xi}$ the
+# longitudinal tyre force, $T_{cmd}$ the commanded torque.  $d$ is the disturbance, $D$
+# its integral; $\Delta$ the lumped uncertainty of Assumption 4.1.
 
 # %%
 import io
 
 import matplotlib.pyplot as plt
 import numpy as np
-from IPython.display import Image, display
+import sympy as sp
+from IPython.display import Image, Markdown, Math, display
 
+from vehicle_workbench.analysis.checks.c4_physics import adhesion_facts
+from vehicle_workbench.analysis.notation import equation, latex
 from vehicle_workbench.analysis.yaw import sim_figures as figs
 from vehicle_workbench.analysis.yaw.calibration import RHO_MAX, calibration, disturbance_rho
 from vehicle_workbench.analysis.yaw.sensitivity import factorial, format_table, sensitivity
@@ -41,16 +59,18 @@ from vehicle_workbench.analysis.yaw.sim_beta import check_assumptions, linear_co
 from vehicle_workbench.analysis.yaw.sim_claims import CLAIM_FUNCTIONS
 from vehicle_workbench.analysis.yaw.sim_runs import RunKey, run_for
 from vehicle_workbench.proofs.options import default_interpretation
-from vehicle_workbench.proofs.yaw.beta_bound import beta_bound
+from vehicle_workbench.proofs.yaw.beta_bound import beta_bound, gamma_ss_expr
 from vehicle_workbench.proofs.yaw.disturbance import disturbance_proof
 from vehicle_workbench.proofs.yaw.fdd_observer import alarm_delay
+from vehicle_workbench.proofs.yaw.rsmc_law import law_symbols
+from vehicle_workbench.sim.yaw.rsmc_control import seed_gains
 from vehicle_workbench.sim.yaw.scenarios import MULTI_FAULT, SCENARIOS
 
 
 def show(fig):
-    """Display a figure as PNG (the figure module draws with the Agg backend)."""
+    """Display a figure as PNG at its own resolution (at least 100 dpi)."""
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=70, bbox_inches="tight")
+    fig.savefig(buffer, format="png", dpi=max(fig.dpi, 100), bbox_inches="tight")
     plt.close(fig)
     display(Image(buffer.getvalue()))
 
@@ -59,18 +79,65 @@ interp = default_interpretation()
 print(dict(interp["yaw"]))
 
 # %% [markdown]
-# ## One fault: T4 = 0 from t = 2.5 s (§4.3.1)
+# ## The control law being simulated
 #
-# Both schemes run (4.24) with all four wheels until the first alarm; the SMC keeps doing
-# so, the RSMC moves the alarmed wheel to F, stops commanding it and uses the diagnosis
-# $\hat u_F = T_{F,cmd} - aJ_wr_F$.
+# The reference yaw rate: the steady-state gain (4.9) through the first-order filter (4.8),
+# $\tau\dot\gamma_d = \gamma_{ss}\delta - \gamma_d$, with
+
+# %%
+display(Math(equation(r"\gamma_{ss}", gamma_ss_expr())))
+
+# %% [markdown]
+# The reliable SMC (4.24) for a healthy set $H$, with the seed's anti-chatter
+# replacement of $\mathrm{sgn}(\sigma)$ by $\mathrm{sat}(\sigma/\varepsilon)$; for the
+# seed's single fault $H = \{1, 2, 3\}$, $F = \{4\}$:
+
+# %%
+ls = law_symbols()
+sat = sp.Function("sat")
+g_ = [ls[f"g_{i}"] for i in (1, 2, 3, 4)]
+G_H = sp.Matrix([g_[:3]])
+G_H_pinv = G_H.T / (G_H * G_H.T)[0, 0]
+bracket = (ls["phi"] + g_[3] * ls["u_hat_4"] - ls["gamma_dd_d"] + ls["k_2"] * ls["e_dot"]
+           + (ls["rho"] + ls["eta"]) * sat(ls["sigma"] / ls["epsilon"]))
+display(Math(r"u_H = -G_H^+\bigl[\phi + G_F\hat u_F - \ddot\gamma_d + k_2\dot e + (\rho + \eta)"
+             r"\,\mathrm{sat}(\sigma/\varepsilon)\bigr],\qquad G_H^+ = G_H^T(G_HG_H^T)^{-1}"))
+display(Math(r"\begin{bmatrix}T_1\\T_2\\T_3\end{bmatrix} = u_H = " + latex(-G_H_pinv * bracket)
+             + r",\qquad \mathrm{sat}(z) = \min(1, \max(-1, z))"))
+
+# %% [markdown]
+# The diagnosis from the observer (4.27)-(4.28), which also raises the alarm:
+
+# %%
+display(Math(r"\dot\zeta_i = \frac{R_wf_{xi} - T_{cmd,i}}{J_w} + a(\omega_i - \zeta_i),\quad "
+             r"r_i = \omega_i - \zeta_i,\quad \hat u_F = T_{F,cmd} - aJ_wr_F,\quad "
+             r"\text{alarm } i \text{ when } |r_i| > 1"))
+gains = seed_gains()
+display(Math(r",\quad ".join(equation(latex(ls[k]), sp.nsimplify(v)) for k, v in gains.items())
+             + r",\quad " + equation(r"\rho", sp.nsimplify(interp["yaw"]["rho"]))
+             + r"\ \text{(not in the seed; calibrated below)}"))
+
+# %% [markdown]
+# The conventional **SMC** is the same law with $H = \{1, 2, 3, 4\}$, $F = \emptyset$
+# throughout: it keeps commanding the failed wheel.  The **RSMC** starts the same way and
+# moves an alarmed wheel from $H$ to $F$, stops commanding it and uses its diagnosis
+# $\hat u_F$.
+#
+# ## One fault: T4 = 0 from t = 2.5 s (§4.3.1)
 
 # %%
 R, S = (run_for(interp, "one_fault", scheme) for scheme in ("RSMC", "SMC"))
+rows = ["| scheme | end | alarms [s] | V(10 s) [m/s] | max abs β [rad] |",
+        "|---|---|---|---|---|"]
 for run in (R, S):
-    print(f"{run.config.scheme}: stop = {run.stop.kind}, alarms = {run.alarms}, "
-          f"V(10) = {run.final('V'):.4f} m/s, max|beta| = {np.abs(run.beta).max():.4f} rad, "
-          f"{run.nfev} right-hand-side calls")
+    alarms = ", ".join(f"wheel {w}: {t:.4f}" for w, t in run.alarms.items())
+    rows.append(f"| {run.config.scheme} | {run.stop.kind} | {alarms} | {run.final('V'):.4f} | "
+                f"{np.abs(run.beta).max():.4f} |")
+display(Markdown("\n".join(rows)))
+
+# %% [markdown]
+# The figures carry the seed's caption numbers; its body text calls Fig. 4.2(c), (d)
+# "Figs. 1(c) and 1(d)" and Fig. 4.5 "Fig. 4".
 
 # %%
 bound = beta_bound(interp["yaw"]["beta_coeffs"], 30)
@@ -112,6 +179,20 @@ for a in check_assumptions(R):
     print(" -", a.describe())
 
 # %% [markdown]
+# ## What the lane change asks of the tyres
+#
+# Tracking $\gamma = \gamma_d$ at constant speed takes the lateral acceleration
+# $V\gamma_d$; no tyre gives more than its peak force, $\mu_{peak}g$ with
+# $\mu_{peak} = D_y/F_z$ of the lateral Magic Formula (ledger claim
+# C4.scenario.adhesion):
+
+# %%
+adhesion = adhesion_facts()
+demand, limit = adhesion.demand_lo, float(adhesion.adhesion_limit)
+print(f"max V|gamma_d| >= {demand:.2f} m/s^2 against the adhesion limit {limit:.2f} m/s^2 "
+      f"({demand / limit:.2f} times)")
+
+# %% [markdown]
 # ## Calibrating ρ
 #
 # Assumption 4.1 asks $|G_F\Delta u_F + d_{\rm eff}| \le \rho$.  With d entering through γ̇,
@@ -136,10 +217,11 @@ print(f"rho_d = {d.triangle:.4f} (triangle), {d.certified:.4f} (certified sup|d|
 # %%
 grid = (round(d.triangle, 3), 3.0, 4.0, 5.0, 6.0, 6.5, 7.0, 7.5, 8.0, 9.0, RHO_MAX)
 study = calibration(RunKey.of(interp, "one_fault", "RSMC"), grid)
-print(f"{'rho':>6} {'V_RSMC':>8} {'V_SMC':>8} {'alarm':>9} {'misfit':>8}")
-for r in study.rows:
-    print(f"{r.rho:6.3g} {r.V_RSMC:8.3f} {r.V_SMC:8.3f} {r.alarm_RSMC:9.5f} "
-          f"{100 * r.misfit:7.2f}% {r.stopped}")
+rows = ["| ρ | V(10) RSMC | V(10) SMC | alarm RSMC [s] | misfit | stopped |",
+        "|---|---|---|---|---|---|"]
+rows += [f"| {r.rho:.3g} | {r.V_RSMC:.3f} | {r.V_SMC:.3f} | {r.alarm_RSMC:.5f} | "
+         f"{100 * r.misfit:.2f} % | {r.stopped} |" for r in study.rows]
+display(Markdown("\n".join(rows)))
 print(f"best on this grid: rho = {study.best.rho:g}; in use: rho = {study.current:g}")
 show(figs.fig_calibration(study))
 
@@ -151,20 +233,26 @@ show(figs.fig_calibration(study))
 #
 # ## Two and three faults
 #
-# The spec's cases: T4 at 2.5 s then T3 at 3.5 s (then T2 at 4.0 s), and the same wheels
-# failing together at 2.5 s.  With three faults one healthy wheel (k = 1) carries (4.24)
-# alone, and $G_H = g_1$ vanishes at its peak slip (C4.pinv).
+# The workbench's cases: T4 at 2.5 s then T3 at 3.5 s (then T2 at 4.0 s), and the same
+# wheels failing together at 2.5 s.  With three faults one healthy wheel (k = 1) carries
+# (4.24) alone, and $G_H = g_1$ vanishes at its peak slip (C4.pinv).  Each case shows V,
+# β, e and σ of both schemes, and the RSMC's residuals and torques.
 
 # %%
-multi = {case: (run_for(interp, case, "RSMC"), run_for(interp, case, "SMC")) for case in MULTI_FAULT}
+multi = {case: (run_for(interp, case, "RSMC"), run_for(interp, case, "SMC"))
+         for case in MULTI_FAULT}
+rows = ["| case | RSMC end | alarms | RSMC max abs e after the last fault | min norm of $G_H$ | "
+        "V(10) RSMC | SMC max abs e | V(10) SMC |", "|---|---|---|---|---|---|---|---|"]
 for case, (Rm, Sm) in multi.items():
     last = SCENARIOS[case].last_fault
     e_R = np.abs(Rm.signals["e"][Rm.window(last)]).max()
     e_S = np.abs(Sm.signals["e"][Sm.window(last)]).max()
-    print(f"{case:19s} RSMC: {Rm.stop.kind}, alarms {Rm.alarms}, max|e| after {last:g} s = "
-          f"{e_R:.4f}, min||G_H|| = {Rm.signals['G_H_norm'].min():.3f}, V(10) = "
-          f"{Rm.final('V'):.2f} | SMC: max|e| = {e_S:.4f}, V(10) = {Sm.final('V'):.2f}")
-show(figs.fig_multi_fault(multi))
+    alarms = ", ".join(f"{w}: {t:.3f}" for w, t in Rm.alarms.items())
+    rows.append(f"| {case} | {Rm.stop.kind} | {alarms} | {e_R:.4f} | "
+                f"{Rm.signals['G_H_norm'].min():.3f} | {Rm.final('V'):.2f} | {e_S:.4f} | "
+                f"{Sm.final('V'):.2f} |")
+display(Markdown("\n".join(rows)))
+show(figs.fig_multi_fault(multi, bound.value))
 
 # %% [markdown]
 # ## The ledger rows under the defaults
@@ -199,3 +287,44 @@ for r in rows:
     print(f"{r.label:33s} {speed['RSMC']:7.3f} {speed['SMC']:7.3f} {v['C4.sim.detect']:8.5f} "
           f"{v['C4.sim.beta_within']['max_abs_beta_RSMC']:9.4f} {share:8.3f} "
           f"{v['C4.sim.multi_fault']['three_simultaneous']:15.4f}")
+
+# %% [markdown]
+# ## Appendix: integrator counters
+
+# %%
+for run in (R, S):
+    print(f"{run.config.scheme}: {run.nfev} right-hand-side calls, stop: {run.stop.describe()}")
+for case, (Rm, Sm) in multi.items():
+    print(f"{case}: RSMC {Rm.nfev}, SMC {Sm.nfev} right-hand-side calls")
+
+# %% [markdown]
+# ## Summary of the computed numbers
+
+# %%
+summary = {
+    "V(10 s) RSMC / SMC (seed 24.48 / 16.3)": f"{R.final('V'):.2f} / {S.final('V'):.2f} m/s",
+    "alarm of wheel 4 (seed 2.506 s)": f"{R.alarms[4]:.4f} s",
+    "max abs β RSMC against the bound of (4.26)":
+        f"{np.abs(R.beta).max():.4f} / {bound.value:.4f} rad",
+    "lateral acceleration demanded / adhesion limit": f"{demand:.1f} / {limit:.1f} m/s²",
+    "ρ from the disturbance bound / in use": f"{d.triangle:.2f} / {study.current:g}",
+}
+display(Markdown("| quantity | value |\n|---|---|\n"
+                 + "\n".join(f"| {k} | {v} |" for k, v in summary.items())))
+
+# %% [markdown]
+# ## What a designer should take from this
+#
+# * The reliable switch works: after the alarm the RSMC holds the yaw rate on its
+#   reference with three, two or even one healthy wheel, where the SMC loses tracking
+#   and brakes the car much harder (summary and multi-fault table).  Keep the observer
+#   and the switch of $H$; the alarm comes a few milliseconds after an outage.
+# * The seed's lane change is not drivable as specified: it demands a lateral
+#   acceleration about twice the adhesion limit of its own tyres (summary).  Re-plan the
+#   manoeuvre (smaller steering amplitude or speed) before judging any controller on it.
+# * $\rho$ is not in the seed and the disturbance bound alone does not reproduce the
+#   printed speeds; choose $\rho$ from Assumption 4.1 for the faults you must survive,
+#   and remember that no $\rho$ covers the detection window of an undetected outage.
+# * With one healthy wheel left, $G_H = g_1$ passes near zero at its peak slip (minimum
+#   of $\lVert G_H\rVert$ in the multi-fault table): limit that wheel's slip or
+#   regularise the pseudo-inverse (notebook `yaw_rsmc`).

@@ -34,7 +34,8 @@ from __future__ import annotations
 import time
 
 __all__ = ["Budget", "MIN_SECONDS", "RANK_BRANCH_AND_BOUND", "FACTOR_SIGN",
-           "CHECK_CONTROLLABILITY", "CHECK_STABILIZABILITY", "CHECK_DETECTABILITY",
+           "CHECK_IDENTITY", "CHECK_DEFINEDNESS", "CHECK_CONTROLLABILITY",
+           "CHECK_STABILIZABILITY", "CHECK_DETECTABILITY", "CHECK_RICCATI",
            "OBSERVABILITY_RANK"]
 
 # -- the shares -------------------------------------------------------------------------
@@ -53,6 +54,13 @@ RANK_BRANCH_AND_BOUND = 0.8
 #: One factor's sign certificate inside that branch and bound: a quarter of what is
 #: left, so the other factors of the minor, and further minors, still get time.
 FACTOR_SIGN = 0.25
+#: check-sdc, identity: the symbolic zero test (bounded by the growth limits of the
+#: checker) and its 50-digit sampling; at most a quarter, so that a residual that does
+#: not simplify cannot starve the rank certificates after it.
+CHECK_IDENTITY = 0.25
+#: check-sdc, definedness of A(x) and B(x) (sign proofs of denominators, radicands):
+#: usually instant; a quarter at most, for the same reason.
+CHECK_DEFINEDNESS = 0.25
 #: check-sdc, controllability: the costliest step (minors, covering, refutation) and the
 #: one stabilizability builds on, so it comes first and takes most.
 CHECK_CONTROLLABILITY = 0.6
@@ -62,6 +70,9 @@ CHECK_STABILIZABILITY = 0.3
 #: check-sdc, detectability: a second rank certificate (the dual pair) and its PBH
 #: search; the time left after it is the margin for the Riccati sampling.
 CHECK_DETECTABILITY = 0.7
+#: check-sdc, riccati, when ``--lmi`` follows it: half of what is left, the other half for
+#: the LMIs (without ``--lmi`` the sampling takes all that is left).
+CHECK_RICCATI = 0.5
 #: Detectability: the observability rank certificate's share; the rest is for the PBH
 #: search for an unobservable unstable mode.
 OBSERVABILITY_RANK = 0.7

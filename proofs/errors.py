@@ -6,19 +6,21 @@ error also derives from the builtin exception a caller would expect, so both
 ``except WorkbenchError`` (anything the workbench refused or could not do) and the
 builtin (``except ValueError``) catch it:
 
-==========================  ======================  =====================================
-error                       builtin mix-in          raised when
-==========================  ======================  =====================================
-:class:`OptionError`        :class:`ValueError`     an unknown or invalid option setting
-:class:`SDCFileError`       :class:`ValueError`     an SDC model that cannot be checked
-:class:`LedgerError`        :class:`ValueError`     a bad claim id or an empty selection
-:class:`RiccatiFailure`     :class:`RuntimeError`   no verified stabilizing CARE solution
-:class:`IntegrationFailure` :class:`RuntimeError`   the step size fell below its minimum
-==========================  ======================  =====================================
+============================  ======================  =====================================
+error                         builtin mix-in          raised when
+============================  ======================  =====================================
+:class:`OptionError`          :class:`ValueError`     an unknown or invalid option setting
+:class:`SDCFileError`         :class:`ValueError`     an SDC model that cannot be checked
+:class:`InvalidArgument`      :class:`ValueError`     an API argument with a bad value
+:class:`InvalidArgumentType`  :class:`TypeError`      an API argument of a wrong type
+:class:`LedgerError`          :class:`ValueError`     a bad claim id or an empty selection
+:class:`RiccatiFailure`       :class:`RuntimeError`   no verified stabilizing CARE solution
+:class:`IntegrationFailure`   :class:`RuntimeError`   the step size fell below its minimum
+============================  ======================  =====================================
 
-The usage errors (the three :class:`ValueError` ones) are exit code 2 of the
-``workbench`` command line; the two :class:`RuntimeError` ones stop a simulation,
-which records the reason.
+The usage errors (the :class:`ValueError` ones; :class:`InvalidArgumentType` is
+both) are exit code 2 of the ``workbench`` command line; the two :class:`RuntimeError`
+ones stop a simulation, which records the reason.
 
 Examples
 --------
@@ -32,8 +34,9 @@ RiccatiFailure - no solver gave a verified stabilizing solution
 """
 from __future__ import annotations
 
-__all__ = ["WorkbenchError", "OptionError", "SDCFileError", "LedgerError", "RiccatiFailure",
-           "IntegrationFailure"]
+__all__ = ["WorkbenchError", "OptionError", "SDCFileError", "InvalidArgument",
+           "InvalidArgumentType", "LedgerError", "RiccatiFailure", "IntegrationFailure",
+           "SDCAssertionError"]
 
 
 class WorkbenchError(Exception):
@@ -102,6 +105,58 @@ class SDCFileError(WorkbenchError, ValueError):
         super().__init__(f"{field}: {message}")
 
 
+class InvalidArgument(WorkbenchError, ValueError):
+    """An argument of a workbench function with a value the function does not accept.
+
+    Raised by the Python API (for example ``check_sdc(model, samples=0)``) before any
+    work is done; the CLI's own flags are checked by its parser instead.  The message
+    is ``"{argument}: {message}"`` and names the value given.
+
+    Parameters
+    ----------
+    argument : str
+        The argument's name, e.g. ``samples``.
+    message : str
+        What is wrong with its value.
+
+    Attributes
+    ----------
+    argument : str
+        As given.
+    message : str
+        As given.
+
+    Examples
+    --------
+    >>> exc = InvalidArgument("samples", "must be an integer in 1..100000, got 0")
+    >>> exc.argument, str(exc), isinstance(exc, ValueError)
+    ('samples', 'samples: must be an integer in 1..100000, got 0', True)
+    """
+
+    def __init__(self, argument: str, message: str):
+        self.argument = argument
+        self.message = message
+        super().__init__(f"{argument}: {message}")
+
+
+class InvalidArgumentType(InvalidArgument, TypeError):
+    """An argument of the wrong type: an :class:`InvalidArgument` that is also a :class:`TypeError`.
+
+    Parameters
+    ----------
+    argument : str
+        The argument's name.
+    message : str
+        The type expected and the one given.
+
+    Examples
+    --------
+    >>> exc = InvalidArgumentType("model", "expected an SDCModel, got str 'x'")
+    >>> isinstance(exc, TypeError), isinstance(exc, ValueError), exc.argument
+    (True, True, 'model')
+    """
+
+
 class LedgerError(WorkbenchError, ValueError):
     """A usage error of the claims ledger (CLI exit code 2).
 
@@ -143,5 +198,18 @@ class IntegrationFailure(WorkbenchError, RuntimeError):
     Examples
     --------
     >>> issubclass(IntegrationFailure, RuntimeError)
+    True
+    """
+
+
+class SDCAssertionError(WorkbenchError, AssertionError):
+    """A factorisation checked by ``assert_sdc`` (or the pytest plugin) that does not pass.
+
+    The message lists every property that falls short, with its detail, counterexample
+    and the 50-digit replay of the refuting state.
+
+    Examples
+    --------
+    >>> issubclass(SDCAssertionError, AssertionError)
     True
     """

@@ -109,6 +109,11 @@ OPTIONS: Mapping[str, Mapping[str, Option]] = MappingProxyType({
         "eps": _number(
             5e-3, _positive_float, "a finite number > 0",
             "ISMC boundary-layer width epsilon (seed: 5e-3)."),
+        "actuators": _choice(
+            "ideal", ("ideal", "saturated"),
+            "Actuators of the chapter-3 runs: ideal (the seed's reading: every command is "
+            "delivered, a negative brake torque included) or saturated (each brake torque "
+            "clipped to [0, 1.5 c1 Fz Rw], the steering command to |delta_S| <= 0.2 rad)."),
     }),
     "yaw": MappingProxyType({
         "tyre_units": _choice(
@@ -126,6 +131,10 @@ OPTIONS: Mapping[str, Mapping[str, Option]] = MappingProxyType({
             "printed", ("printed", "physical"),
             "Coefficients of the side-slip equation (4.26) at V = 30: as printed "
             "(-0.90 beta - gamma_d + 0.90 delta) or derived from the parameters."),
+        "controller": _choice(
+            "continuous", ("continuous", "held"),
+            "The RSMC/SMC control of chapter 4: evaluated continuously along the run, or "
+            "held for 1 ms by a 1 kHz controller (observer and plant continuous)."),
     }),
 })
 

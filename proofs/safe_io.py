@@ -7,7 +7,8 @@ Two rules, shared by every reader and writer of the workbench:
   symbolic link is refused at once instead of blocking or filling memory.
 * :func:`atomic_write_bytes` / :func:`atomic_write_text` write a temporary file in the
   target's folder and rename it over the target, so an interrupted run never leaves a
-  complete-looking but truncated output.
+  complete-looking but truncated output; :func:`output_problem` says, before a long run,
+  why such a write would fail.
 
 Examples
 --------
@@ -26,7 +27,8 @@ import stat
 import tempfile
 from pathlib import Path
 
-__all__ = ["read_regular", "regular_file_problem", "atomic_write_bytes", "atomic_write_text"]
+__all__ = ["read_regular", "regular_file_problem", "output_problem", "atomic_write_bytes",
+           "atomic_write_text"]
 
 
 def regular_file_problem(path: Path, limit: int) -> str | None:
@@ -88,6 +90,56 @@ def read_regular(path: Path, limit: int) -> bytes | None:
         return None
     finally:
         os.close(fd)
+
+
+def output_problem(path: Path, directory: bool = False) -> str | None:
+    """Why ``path`` (a file, or a folder with ``directory``) cannot be written, or ``None``.
+
+    Outputs are written through a temporary file in the target's folder
+    (:func:`atomic_write_bytes`), so that folder (or, where it does not exist yet, its
+    nearest existing ancestor) must take a new file: a probe file is made there and
+    removed at once.  An existing target must be a regular file (or a folder with
+    ``directory``): a device, a FIFO or a folder is never written over.
+
+    Parameters
+    ----------
+    path : Path
+        The output.
+    directory : bool
+        Whether the output is a folder (a report with figures) rather than a file.
+
+    Returns
+    -------
+    str or None
+        A short reason ("exists and is not a regular file", "cannot write in ..."), or
+        ``None`` when the output can be written.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> output_problem(folder / "new" / "report.json") is None
+    True
+    >>> output_problem(folder)
+    'exists and is not a regular file'
+    """
+    path = Path(path)
+    if path.exists():
+        if directory and not path.is_dir():
+            return "exists and is not a folder"
+        if not directory and not path.is_file():
+            return "exists and is not a regular file"
+    folder = path if directory else path.parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir():
+        return f"{folder} is not a folder"
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        return f"cannot write in {folder} ({exc.strerror or type(exc).__name__})"
+    return None
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:

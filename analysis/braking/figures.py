@@ -1,26 +1,37 @@
-"""Figures of the chapter-3 proofs: the envelope certificate in the (lambda, V_x) plane,
-and the controllability margin along straight braking (sampled evidence)."""
+"""Figures of the chapter-3 proofs: the friction curve and its chord slope, the envelope
+certificate in the (lambda, V_x) plane, the controllability margin along straight braking
+(sampled evidence) and the stabilizability-margin map of :mod:`analysis.braking.margin_map`.
+
+Every figure is drawn in the house style of :mod:`analysis.figure_style` (at least 100
+dpi, constrained layout, every reference line in a legend).
+"""
 from __future__ import annotations
 
 import numpy as np
 
+from vehicle_workbench.analysis.figure_style import figure, legend, vline
 from vehicle_workbench.proofs.braking.parameters import braking_parameters, braking_symbols
 
-__all__ = ["envelope_figure", "nominal_margins"]
+__all__ = ["envelope_figure", "nominal_margins", "friction_figure", "margins_figure",
+           "margin_map_figure"]
+
+
+def _lambda_star() -> float:
+    return float(braking_parameters()[braking_symbols()["lambda_star"]])
 
 
 def envelope_figure(chord, secant):
     """The (lambda, V_x) picture of the slope certificates: where the factors are proved
     nonzero (green: > 0, blue: < 0), undecided boxes (red), the counterexample speeds."""
-    import matplotlib.pyplot as plt
     from matplotlib.collections import PatchCollection
-    from matplotlib.patches import Rectangle
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch, Rectangle
 
-    lam_star = float(braking_parameters()[braking_symbols()["lambda_star"]])
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
-    for ax, cert in zip(axes, (chord, secant)):
+    lam_star = _lambda_star()
+    fig, axes = figure(1, 2, figsize=(11, 4.6))
+    colours = {1: "#9fd49f", -1: "#9fb8e0"}
+    for ax, cert in zip(axes.flat, (chord, secant), strict=False):
         sc = cert.slope.certificate
-        colours = {1: "#9fd49f", -1: "#9fb8e0"}
         for sign in (1, -1):
             rects = [Rectangle((b.lows[0], b.lows[1]), b.highs[0] - b.lows[0],
                                b.highs[1] - b.lows[1]) for b, s in sc.proved_boxes if s == sign]
@@ -33,15 +44,24 @@ def envelope_figure(chord, secant):
             ax.plot(r.mid, r.speed, "k.", ms=5)
         for c in cert.counterexamples:
             ax.plot(c.roots[0].mid, float(c.state["V_x"]), "kx", ms=8)
-        ax.axvline(lam_star, color="k", lw=0.6, ls=":")
+        vline(ax, lam_star, rf"target slip $\lambda^* = {lam_star:g}$")
         ax.set_xlim(0, 1)
         ax.set_ylim(0.5, 35)
-        ax.set_xlabel("lambda")
-        ax.set_title(f"{cert.sdc_force}: certified share {cert.fraction:.7f}, "
-                     f"{len(cert.counterexamples)} counterexamples", fontsize=9)
-    axes[0].set_ylabel("V_x [m/s]")
-    fig.suptitle(f"slope sign certificate ({chord.friction}); green > 0, blue < 0, red "
-                 f"undecided, x = uncontrollable states", fontsize=10)
+        ax.set_xlabel(r"slip ratio $\lambda$ [-]")
+        ax.set_ylabel(r"$V_x$ [m/s]")
+        ax.set_title(f"{cert.sdc_force} slope: certified share {cert.fraction:.7f}, "
+                     f"{len(cert.counterexamples)} uncontrollable states", fontsize=9)
+        handles = [Patch(color=colours[1], label=r"slope proved $> 0$"),
+                   Patch(color=colours[-1], label=r"slope proved $< 0$"),
+                   Patch(color="red", label="undecided box"),
+                   Line2D([], [], color="k", marker=".", ls="", label=r"zero $\lambda_0(V)$ "
+                          "(interval Newton)"),
+                   Line2D([], [], color="k", marker="x", ls="",
+                          label="uncontrollable state (PBH)")]
+        handles += [ln for ln in ax.get_lines() if not ln.get_label().startswith("_")]
+        ax.legend(handles=handles, fontsize=7, loc="upper right")
+    fig.suptitle(f"Sign certificate of the slope $E_\\alpha/F_{{z\\alpha}}$ over the "
+                 f"envelope (friction option {chord.friction})", fontsize=10)
     return fig
 
 
@@ -57,3 +77,83 @@ def nominal_margins(friction: str, speeds=None) -> dict[str, np.ndarray]:
         out[force] = np.array([np.linalg.svd(fn.A1([v, 0, 0, 0, 0, 0, 0])[0:3, 3:7],
                                              compute_uv=False)[-1] for v in speeds])
     return out
+
+
+def friction_figure(friction: str, speeds=(0.5, 13.725, 30.0)):
+    r"""(a) :math:`\mu(\lambda, V)` and (b) the chord slope :math:`E_\alpha/F_{z\alpha}` at
+    a few speeds, with :math:`\lambda^*`."""
+    import sympy as sp
+
+    from vehicle_workbench.proofs.braking.chord_slope import slip_symbol, slope_function
+    from vehicle_workbench.proofs.braking.friction import NUMPY_FUNCTIONS, mu
+    from vehicle_workbench.proofs.braking.model import state_symbols
+
+    P = braking_parameters()
+    V, lam_sym = state_symbols()[0], slip_symbol()
+    mu_num = sp.lambdify((lam_sym, V), mu(lam_sym, V, friction).xreplace(P), "numpy")
+    chord_num = sp.lambdify((lam_sym, V), slope_function(friction, "chord"),
+                            [NUMPY_FUNCTIONS, "numpy"])
+    lam = np.linspace(0, 0.5, 801)
+    lam_star = _lambda_star()
+    fig, axes = figure(1, 2, figsize=(11, 3.8))
+    ax1, ax2 = axes.flat
+    for speed, ls in zip(speeds, ("-", "--", "-.", ":"), strict=False):
+        ax1.plot(lam, mu_num(lam, speed) * np.ones_like(lam), ls=ls, label=f"V = {speed:g} m/s")
+        ax2.plot(lam, chord_num(lam, speed) * np.ones_like(lam), ls=ls,
+                 label=f"V = {speed:g} m/s")
+    for ax in (ax1, ax2):
+        vline(ax, lam_star, rf"target slip $\lambda^* = {lam_star:g}$")
+        ax.set_xlabel(r"slip ratio $\lambda$ [-]")
+    ax2.axhline(0.0, color="grey", lw=0.6, label="zero slope")
+    ax1.set_ylabel(r"friction coefficient $\mu(\lambda, V)$ [-]")
+    ax2.set_ylabel(r"chord slope $E_\alpha/F_{z\alpha}$ [-]")
+    ax1.set_title(f"friction curve (option {friction})", fontsize=9)
+    ax2.set_title(r"chord slope $[\mu(\lambda) - \mu(\lambda^*)]/(\lambda - \lambda^*)$",
+                  fontsize=9)
+    legend(ax1)
+    legend(ax2)
+    return fig
+
+
+def margins_figure(margins: dict[str, np.ndarray], v_c: float):
+    r"""The sampled controllability margin :math:`\sigma_{min}(A_1[0{:}3, 3{:}7])` of
+    :func:`nominal_margins` against :math:`V_x`, both factorisations, with :math:`V_c`."""
+    fig, axes = figure(1, 1, figsize=(8, 3.6))
+    ax = axes[0, 0]
+    for force, ls in (("chord", "-"), ("secant", "--")):
+        ax.semilogy(margins["V_x"], margins[force], ls=ls, label=f"{force} SDC")
+    vline(ax, v_c, f"$V_c$ = {v_c:.3f} m/s: chord slope zero at $\\lambda^*$", color="grey")
+    ax.set_xlabel(r"$V_x$ [m/s]")
+    ax.set_ylabel(r"$\sigma_{min}(A_1[0{:}3, 3{:}7])$ [SI]")
+    ax.set_title(r"straight braking, every wheel at $\lambda^*$ (sampled)", fontsize=9)
+    legend(ax)
+    return fig
+
+
+def margin_map_figure(mm, roots=None, v_crit: float | None = None, title: str | None = None):
+    r"""The margin map :math:`\alpha^*(\lambda, V_x)` on a symmetric-log colour scale
+    (linear within :math:`\pm 10^{-3}` 1/s), so neither the thin valley near 0 nor the
+    deep negative values above the critical speed are clipped; optionally the proved zero
+    set :math:`\lambda_0(V)` and the critical speed."""
+    from matplotlib.colors import SymLogNorm
+
+    fig, axes = figure(1, 1, figsize=(8.5, 4.4))
+    ax = axes[0, 0]
+    reach = float(np.nanmax(np.abs(mm.alpha)))
+    norm = SymLogNorm(linthresh=1e-3, linscale=1.0, vmin=-reach, vmax=reach, base=10)
+    im = ax.pcolormesh(mm.speeds, mm.slips, mm.alpha, shading="nearest", cmap="RdBu",
+                       norm=norm)
+    fig.colorbar(im, ax=ax, label=r"$\alpha^*$ [1/s] (symmetric log, linear within "
+                 r"$\pm 10^{-3}$)")
+    if roots is not None:
+        ax.plot(mm.speeds, roots, "k--", lw=0.8, label=r"$E = 0$: $\lambda_0(V)$ (proved)")
+    if v_crit is not None:
+        vline(ax, v_crit, f"$V_{{crit}}$ = {v_crit:.2f} m/s (proved)", lw=0.8)
+    ax.set_xlabel(r"$V_x$ [m/s]")
+    ax.set_ylabel(r"slip ratio $\lambda$ of every wheel [-]")
+    ax.set_title(title or f"stabilizability margin of the {mm.sdc_force} SDC pair, straight "
+                 f"braking (range {np.nanmin(mm.alpha):.3g} to {np.nanmax(mm.alpha):.3g} 1/s)",
+                 fontsize=9)
+    if roots is not None or v_crit is not None:
+        legend(ax, loc="upper left", fontsize=8)
+    return fig

@@ -47,7 +47,9 @@ OTHER_FORCE = {"chord": "secant", "secant": "chord"}
 
 
 def _method(config: BrakingConfig, extra: str = "") -> str:
-    return METHOD.format(rtol=config.rtol, max_step=config.max_step) + extra
+    sat = ("; saturated actuators (|delta_S| <= 0.2 rad, 0 <= T <= 1.5 c1 Fz Rw)"
+           if config.actuators == "saturated" else "")
+    return METHOD.format(rtol=config.rtol, max_step=config.max_step) + sat + extra
 
 
 def _failures(*runs) -> list[str]:

@@ -19,9 +19,10 @@ Everything in it is computed from the :class:`Result` rows: nothing is typed in.
 * **Relative deviation** (:func:`relative_deviation`): ``|value - printed| / |printed|``
   when the printed value and the value are both single numbers, or named numbers with
   the same names (one deviation per name; the table shows the largest).
-* **Why this status** (:func:`why_status`): a sentence of the check's detail -- the
-  first one that states a failure, a difference or a missing case for the statuses
-  that say so, otherwise the first.
+* **Why this status** (:func:`why_status`): a sentence of the check's detail -- for
+  the finding statuses the first one that states the difference, the criterion, a
+  failure, a counterexample or a missing case (a long sentence keeps the clause that
+  does), otherwise the first sentence.
 * **Anchors** (:func:`github_anchor`): GitHub's rule (lower case, punctuation removed,
   spaces to hyphens, ``-1``, ``-2`` for repeats), so every link resolves on GitHub.
 
@@ -30,8 +31,8 @@ Examples
 >>> method_class("closed form (sympy, proved by substitution) + arb branch and bound "
 ...              "(rigorous); cross-checked by a Radau integration")
 'proved'
->>> relative_deviation({"a": "2.0", "b": "4"}, {"a": 2.1, "b": 4.0})
-{'a': 0.05, 'b': 0.0}
+>>> relative_deviation({"a": "2.0", "b": "4"}, {"a": 2.5, "b": 4.0})
+{'a': 0.25, 'b': 0.0}
 """
 from __future__ import annotations
 
@@ -47,12 +48,15 @@ import sys
 import textwrap
 from collections import Counter
 from collections.abc import Iterable, Mapping
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from vehicle_workbench.analysis.ledger._registry import LEDGER_STATUSES, Result
 from vehicle_workbench.proofs.options import OPTIONS, Interpretation
+
+if TYPE_CHECKING:
+    from vehicle_workbench.analysis.ledger._matrix import OptionMatrix
 
 __all__ = ["STATUS_MEANING", "METHOD_CLASSES", "NOTEBOOKS", "method_class",
            "relative_deviation", "why_status", "github_anchor", "provenance",
@@ -217,8 +221,8 @@ def relative_deviation(printed: Any, value: Any) -> float | dict[str, float] | N
 
     Examples
     --------
-    >>> relative_deviation("0.3678", 0.36782), relative_deviation("0", "0")
-    (5.437737901031013e-05, 0.0)
+    >>> round(relative_deviation("0.3678", 0.36782), 8), relative_deviation("0", "0")
+    (5.438e-05, 0.0)
     >>> relative_deviation("0.3678", {"max": 0.3}), relative_deviation(None, 1.0) is None
     (None, True)
     """
@@ -247,12 +251,18 @@ def _deviation_cell(dev: float | dict[str, float] | None) -> str:
 
 _ABBREV = re.compile(r"(?:\b(?:e\.g|i\.e|eqs?|figs?|cf|vs|approx|resp|no|ref|sec|al)|\.\.)$",
                      re.IGNORECASE)
-_NEGATIVE = re.compile(
-    r"\b(fails?|failing|does not|do not|did not|is not|are not|was not|cannot|"
+#: A sentence stating a failure, a missing case or an inconsistency (strong, then weak).
+_FAILURE = re.compile(
+    r"\b(fails?|failing|does not|do not|did not|is not|are not|was not|cannot|not every|"
     r"not (?:defined|reached|achieved|guaranteed|stabilizable|controllable|hold|bound)|"
-    r"contradict\w*|inconsistent|unless|INCOMPLETE|lost|violates?|exceeds?|neither|"
-    r"reverse|no common|differs?)\b")
+    r"counterexamples?|contradict\w*|inconsistent|unless|incomplete|violates?|exceeds?|"
+    r"neither|reverse|no common|differs?)\b", re.IGNORECASE)
+_WEAK = re.compile(r"\b(lost|leaves|beyond|unstable|only)\b", re.IGNORECASE)
 _DIFFERENCE = re.compile(r"[+-]\d[\d.]*%|\bdiffers?\b")
+_CRITERION = re.compile(r"\bcriterion\b")
+_RESULT = re.compile(r"\b(found|holds|fails)\b")
+#: A sentence that defines the test rather than reports it (skipped unless it has a result).
+_DEFINITION = re.compile(r"\b(criterion|criteria|rule|limits?|thresholds?)\s*:", re.IGNORECASE)
 
 
 def _sentences(text: str) -> list[str]:
@@ -273,22 +283,38 @@ def _clip(text: str, limit: int) -> str:
     return cut + " …"
 
 
+def _around(sentence: str, match: re.Match, limit: int) -> str:
+    """``sentence`` cut to ``limit``, keeping the ``;``-clause of ``match`` when it is far."""
+    if len(sentence) <= limit or match.end() <= limit - 2:
+        return _clip(sentence, limit)
+    stop = sentence.find("; ", match.end())
+    begin = sentence.rfind("; ", 0, match.start())
+    begin = 0 if begin < 0 else begin + 2
+    clause = sentence[begin:] if stop < 0 else sentence[begin:stop] + " …"
+    return _clip(("… " if begin else "") + clause, limit)
+
+
 def why_status(result: Result, limit: int = 400) -> str:
-    """One sentence of the detail saying why the row has its status.
+    """One or two sentences of the detail saying why the row has its status.
 
     Parameters
     ----------
     result : Result
         The row.
     limit : int
-        Longer sentences are cut at a word, ending in ``…``.
+        Longer text is cut at a word, ending in ``…`` (a long sentence keeps the clause
+        that states the reason).
 
     Returns
     -------
     str
-        For ``differs``, the first sentence naming a signed percentage or a difference,
-        else (and for ``gap``, ``contradicted``, ``not-checkable``) the first sentence
-        stating a failure or a missing case, else the detail's first sentence.
+        For ``differs``: the first sentence naming a signed percentage or a difference,
+        else the sentence stating the criterion (with the next one when it gives no
+        result); then, for every finding status (``differs``, ``gap``, ``contradicted``,
+        ``not-checkable``), the first sentence stating a failure, a counterexample or an
+        inconsistency, else one naming a weaker sign (lost, leaves, beyond, unstable,
+        only), leaving out sentences that only define the test (``criterion:``, ``rule:``);
+        otherwise the detail's first sentence (with the next when it is very short).
 
     Examples
     --------
@@ -297,17 +323,32 @@ def why_status(result: Result, limit: int = 400) -> str:
     >>> why_status(Result(claim, "0", "gap", "", "The identity is 0 (eq. 4.1). "
     ...                   "It is not defined where G = 0.", 0.1))
     'It is not defined where G = 0.'
+    >>> why_status(Result(claim, 1, "differs", "", "Criterion: x < 1. Here x = 2. "
+    ...                   "Done.", 0.1))
+    'Criterion: x < 1. Here x = 2.'
     """
     sentences = _sentences(result.detail)
     if not sentences:
         return ""
-    cues = {"differs": (_DIFFERENCE, _NEGATIVE), "gap": (_NEGATIVE,),
-            "contradicted": (_NEGATIVE,), "not-checkable": (_NEGATIVE,)}
-    for cue in cues.get(result.status, ()):
+    if result.status == "differs":
         for sentence in sentences:
-            if cue.search(sentence):
+            if m := _DIFFERENCE.search(sentence):
+                return _around(sentence, m, limit)
+        for i, sentence in enumerate(sentences):
+            if _CRITERION.search(sentence.lower()):
+                if not _RESULT.search(sentence) and i + 1 < len(sentences):
+                    sentence += " " + sentences[i + 1]
                 return _clip(sentence, limit)
-    return _clip(sentences[0], limit)
+    if result.status in ("differs", "gap", "contradicted", "not-checkable"):
+        reports = [x for x in sentences if _RESULT.search(x) or not _DEFINITION.search(x)]
+        for cue in (_FAILURE, _WEAK):
+            for sentence in reports:
+                if m := cue.search(sentence):
+                    return _around(sentence, m, limit)
+    first = sentences[0]
+    if len(first) < 30 and len(sentences) > 1:  # a bare setting, e.g. "epsilon = 0.1."
+        first += " " + sentences[1]
+    return _clip(first, limit)
 
 
 # --- provenance ----------------------------------------------------------------------------
@@ -363,7 +404,7 @@ def provenance(argv: list[str] | None = None) -> dict[str, Any]:
     versions = {"python": platform.python_version()}
     versions.update({label: _version(dist) for label, dist in _PACKAGES})
     return {"commit": commit, "dirty": dirty,
-            "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+            "date": datetime.now(UTC).isoformat(timespec="seconds"),
             "versions": versions, "command": shlex.join(argv)}
 
 
@@ -377,7 +418,8 @@ def github_anchor(text: str, used: dict[str, int] | None = None) -> str:
     text : str
         The heading's text (plain: no inline markup).
     used : dict of str to int or None
-        Anchors given so far in the document -> times; a repeat gets ``-1``, ``-2``, ...
+        The anchors given so far in the document (updated; GitHub's slugger state): a
+        repeated heading gets ``-1``, ``-2``, ...
 
     Returns
     -------
@@ -392,24 +434,79 @@ def github_anchor(text: str, used: dict[str, int] | None = None) -> str:
     >>> github_anchor("Legend", used)
     'legend-1'
     """
-    slug = re.sub(r"[^\w\- ]", "", text.strip().lower()).replace(" ", "-")
+    base = re.sub(r"[^\w\- ]", "", text.strip().lower()).replace(" ", "-")
     if used is None:
-        return slug
-    n = used.get(slug, 0)
-    used[slug] = n + 1
-    if n == 0 and slug not in used or n == 0:
-        return slug
-    candidate = f"{slug}-{n}"
-    while candidate in used:
-        n += 1
-        candidate = f"{slug}-{n}"
-    used[candidate] = 1
-    return candidate
+        return base
+    slug = base
+    while slug in used:
+        used[base] += 1
+        slug = f"{base}-{used[base]}"
+    used[slug] = 0
+    return slug
 
 
 def _esc(text: str) -> str:
-    """Text safe in markdown prose: no emphasis from ``*``, no HTML from ``<``."""
-    return text.replace("\\", "\\\\").replace("*", "\\*").replace("<", "&lt;")
+    """Text safe in markdown: no emphasis from ``*``, no HTML tag from ``<``."""
+    text = text.replace("\\", "\\\\").replace("*", "\\*")
+    return re.sub(r"<(?=[A-Za-z/!?])", "&lt;", text)
+
+
+def _depth(text: str) -> tuple[int, int]:
+    """(final, lowest) bracket depth of ``text`` read left to right."""
+    depth = low = 0
+    for c in text:
+        depth += (c in "([") - (c in ")]")
+        low = min(low, depth)
+    return depth, low
+
+
+def _balanced_core(run: str) -> str:
+    """``run`` without trailing punctuation and unmatched closing brackets, if balanced."""
+    core = run.rstrip(".,;:")
+    while _depth(core)[0] < 0 and core.endswith((")", "]")):
+        core = core[:-1]
+    return core if _depth(core) == (0, 0) and "`" not in core else ""
+
+
+def _prose(text: str) -> str:
+    """Prose for markdown: formulas as code spans, the rest escaped.
+
+    A formula grows from a word with a ``*`` next to a letter or digit, back and forth
+    across spaces, until its brackets balance (at most 40 words each way).
+    """
+    words = re.split(r"(\s+)", text)  # words at even indices, spaces at odd ones
+    spans: list[tuple[int, int, str]] = []
+    i = 0
+    while i < len(words):
+        if i % 2 or not re.search(r"\w\*|\*\w", words[i]) or "`" in words[i]:
+            i += 1
+            continue
+        core = _balanced_core(words[i])
+        if core:  # the word alone is a formula (closing brackets of the prose cut off)
+            spans.append((i, i, core))
+            i += 1
+            continue
+        floor = spans[-1][1] + 2 if spans else 0
+        a = b = i
+        while _depth("".join(words[a:b + 1]))[1] < 0 and a - 2 >= floor and i - a < 80:
+            a -= 2
+        while _depth("".join(words[a:b + 1]))[0] > 0 and b + 2 < len(words) and b - i < 80:
+            b += 2
+        core = _balanced_core("".join(words[a:b + 1]))
+        if core:
+            spans.append((a, b, core))
+            i = b + 1
+        else:
+            spans.append((i, i, ""))  # unbalanced: left as escaped text
+            i += 1
+    out, k = [], 0
+    for a, b, core in spans:
+        out.append(_esc("".join(words[k:a])))
+        run = "".join(words[a:b + 1])
+        out.append(_code(core) + _esc(run[len(core):]) if core else _esc(run))
+        k = b + 1
+    out.append(_esc("".join(words[k:])))
+    return "".join(out)
 
 
 def _cell(text: str) -> str:
@@ -421,15 +518,16 @@ def _code(text: str) -> str:
     return f"{tick}{text}{tick}"
 
 
-def _wrap(text: str) -> list[str]:
+def _wrap(text: str, indent: str = "") -> list[str]:
     """Wrap prose at 100 characters without starting a line with markdown syntax."""
-    lines = textwrap.wrap(text, 100, break_long_words=False, break_on_hyphens=False)
+    lines = textwrap.wrap(text, 100, break_long_words=False, break_on_hyphens=False,
+                          subsequent_indent=indent)
     out: list[str] = []
     for line in lines:
-        if out and re.match(r"(?:[-+*>#=]|\d+[.)])(?:\s|$)", line):
-            head, _, tail = line.partition(" ")
+        if out and re.match(r"\s*(?:[-+*>#=]|\d+[.)])(?:\s|$)", line):
+            head, _, tail = line.strip().partition(" ")
             out[-1] += " " + head
-            line = tail
+            line = indent + tail if tail else ""
             if not line:
                 continue
         out.append(line)
@@ -497,6 +595,8 @@ def _short_cell(text: str, link: str) -> str:
         kept.append(part)
     if kept and "=" in kept[0]:
         return _cell(", ".join(kept)) + f", [… ↓]({link})"
+    if "=" in parts[0] and "=" in parts[-1]:
+        return f"[{len(parts)} values ↓]({link})"
     return _cell(_clip(text, _CELL)).replace(" …", f" [… ↓]({link})")
 
 
@@ -539,9 +639,19 @@ class _Doc:
         used: dict[str, int] = {}
         anchors = {key: github_anchor(text, used) for _, text, key in self.headings}
         toc = [f"{'  ' * (level - 2)}- [{text}]({self.link(key)})"
-               for level, text, key in self.headings if 2 <= level <= 2]
+               for level, text, key in self.headings if level == 2 and key != "toc"]
         text = "\n".join(self.lines).replace("\x00TOC\x00", "\n".join(toc))
-        return re.sub(r"#\x00(.*?)\x00", lambda m: "#" + anchors[m.group(1)], text)
+        text = re.sub(r"#\x00(.*?)\x00", lambda m: "#" + anchors.get(m.group(1), ""), text)
+        out, fence = [], False
+        for line in text.split("\n"):  # prose at 100 columns; tables, code, headings as is
+            if line.startswith("```"):
+                fence = not fence
+            if fence or line.startswith("```") or len(line) <= 100 or line.startswith(
+                    ("|", "#", "![")):
+                out.append(line)
+            else:
+                out += _wrap(line, "  " if line.startswith("- ") else "")
+        return "\n".join(out)
 
 
 def _key(result: Result) -> str:
@@ -571,8 +681,9 @@ def _summary(doc: _Doc, results: list[Result]) -> None:
         by_status.setdefault(r.status, []).append(r)
     shown = [s for s in FINDING_STATUSES if s in by_status]
     if shown:
+        names = [f"**{s}**" for s in shown]
         doc.add("What a designer must know: every claim whose status is "
-                + ", ".join(f"**{s}**" for s in shown)
+                + (", ".join(names[:-1]) + " or " if len(names) > 1 else "") + names[-1]
                 + ", worst first, with the seed's statement, what the workbench finds and "
                   "why.", "")
     else:
@@ -583,8 +694,9 @@ def _summary(doc: _Doc, results: list[Result]) -> None:
         doc.add(f"**{status}** ({len(rows)}) — {STATUS_MEANING[status]}:", "")
         for r in rows:
             value = _clip(_fmt(r.value), 90)
-            doc.add(f"- [{r.claim.id}]({doc.link(_key(r))}): {_esc(r.claim.statement)}. "
-                    f"Found: {_code(value)}. *Why:* {_esc(why_status(r, 240))}")
+            doc.add(*_wrap(f"- [{r.claim.id}]({doc.link(_key(r))}): "
+                           f"{_prose(r.claim.statement)}. Found: {_code(value)}. "
+                           f"*Why:* {_prose(why_status(r, 300))}", "  "))
         doc.add("")
     for status in ("not-checkable", "error", "pending"):
         rows = by_status.get(status, [])
@@ -672,7 +784,7 @@ def _value_block(label: str, value: Any, printed: Any = None) -> list[str]:
     if len(text) <= 60 and not _is_formula(text):
         return [f"{label}: {_code(text)}", ""]
     if not _is_formula(text):
-        return [f"{label}:", "", *[f"> {line}" for line in _wrap(_esc(text))], ""]
+        return [f"{label}:", "", *[f"> {line}" for line in _wrap(_prose(text))], ""]
     out = [f"{label}:", "", "```text", *textwrap.wrap(text, 96, break_on_hyphens=False),
            "```", ""]
     latex = _latex(text)
@@ -684,7 +796,7 @@ def _value_block(label: str, value: Any, printed: Any = None) -> list[str]:
 def _caption(result: Result, path: str) -> str:
     """A caption for a figure the check gave none: from its file name and the claim."""
     words = [w for w in Path(path).stem.split("_") if not re.fullmatch(r"c[34]", w)]
-    subject, rest, i = [], [], 0
+    seed_figures, rest, i = [], [], 0
     while i < len(words):
         m = re.fullmatch(r"fig(\d)(\d*)([a-z]*)", words[i])
         if m:
@@ -693,24 +805,23 @@ def _caption(result: Result, path: str) -> str:
                 i += 1
                 number, panels = re.fullmatch(r"(\d+)([a-z]*)", words[i]).groups()
             label = f"Fig. {chapter}.{number}" if number else f"Fig. {chapter}"
-            if panels:
-                label += "(" + ", ".join(panels) + ")"
-            subject.append(label)
+            seed_figures.append(label + ("(" + ", ".join(panels) + ")" if panels else ""))
         elif words[i] != "sim":
             rest.append(words[i])
         i += 1
     simulated = "sim" in words or method_class(result.method) == "simulated"
-    what = " ".join(rest)
-    if subject:
-        shows = ("The workbench's re-simulation of the seed's " if simulated
-                 else "The workbench's version of the seed's ") + " and ".join(subject)
-        shows += f" ({what})" if what else ""
+    topic = " ".join(rest)
+    if seed_figures:
+        shows = ("the seed's " + " and ".join(seed_figures)
+                 + (", re-simulated" if simulated else ", re-computed")
+                 + (f" ({topic})" if topic else ""))
     else:
-        shows = f"The workbench's plot of the {what}" if what else "The check's figure"
-        shows += " (from its re-simulation)" if simulated else ""
-    return (f"{shows}, for {result.claim.id} ({result.claim.source}). What to read: whether "
-            f"it bears out the seed's statement that {result.claim.statement}; the "
-            f"workbench's verdict is **{result.status}**, for the reason given above.")
+        shows = (f"*{topic[:1].upper()}{topic[1:]}*" if topic else "The check's figure") + (
+            ", from the re-simulation" if simulated else "")
+    return (f"{shows[0].upper()}{shows[1:]}, made by the check of {result.claim.id} "
+            f"({_prose(result.claim.source)}). Read it against the seed's statement "
+            f"({_prose(result.claim.statement)}): the workbench's verdict is "
+            f"**{result.status}**, for the reason given above.")
 
 
 def _claim_section(doc: _Doc, r: Result, figure_no: list[int], notebook_dir: str) -> None:
@@ -722,41 +833,49 @@ def _claim_section(doc: _Doc, r: Result, figure_no: list[int], notebook_dir: str
         meta.append("notebook: " + ", ".join(f"[{n}]({notebook_dir}/{n}.ipynb)"
                                              for n in notebooks))
     doc.add(" · ".join(meta), "")
-    doc.add(*_wrap(f"**The seed:** {_esc(r.claim.statement)}."), "")
-    if r.claim.printed is not None:
+    doc.add(*_wrap(f"**The seed:** {_prose(r.claim.statement)}."), "")
+    dev = relative_deviation(r.claim.printed, r.value)
+    if r.claim.printed is not None and not isinstance(dev, dict):  # else in the next table
         doc.add(*_value_block("**The seed prints**", r.claim.printed))
     if r.value is not None:
         doc.add(*_value_block("**The workbench finds**", r.value, r.claim.printed))
-    dev = relative_deviation(r.claim.printed, r.value)
     if dev is not None and not isinstance(dev, dict):
         doc.add(f"**Relative deviation:** {_percent(dev)}.", "")
-    why = why_status(r)
+    why = why_status(r, 900)  # a whole sentence where it is not very long
+    if len(why) > 400 and why.endswith("…"):
+        why = why_status(r)
     if why:
-        doc.add(*_wrap(f"**Why this status ({r.status}):** {_esc(why)}"), "")
+        doc.add(*_wrap(f"**Why this status ({r.status}):** {_prose(why)}"), "")
     if r.method:
-        doc.add(*_wrap(f"**Method:** {_esc(r.method)}."), "")
-    if r.detail and r.detail != why:
-        doc.add(*_wrap(f"**Detail:** {_esc(r.detail)}"), "")
+        doc.add(*_wrap(f"**Method:** {_prose(r.method)}."), "")
+    detail = r.detail
+    if why and not why.endswith("…") and detail.startswith(why):
+        detail = detail[len(why):].strip()  # the why line is its first sentence
+    if detail:
+        label = "More" if detail != r.detail else "Detail"
+        doc.add(*_wrap(f"**{label}:** {_prose(detail)}"), "")
     for path in r.figures:
         figure_no[0] += 1
         caption = r.captions.get(path) or _caption(r, path)
-        doc.add(f"![Figure {figure_no[0]}: {r.claim.id}]({path})", "",
-                *_wrap(f"*Figure {figure_no[0]}.* {caption}"), "")
+        doc.add(f"![Figure {figure_no[0]}: {r.claim.id}, {Path(path).name}]({path})", "",
+                *_wrap(f"**Figure {figure_no[0]}** ({_code(Path(path).name)}). {caption}"), "")
 
 
-def _matrix(doc: _Doc, results: list[Result], matrix) -> None:
+def _matrix(doc: _Doc, results: list[Result], matrix: OptionMatrix | None) -> None:
     from vehicle_workbench.analysis.ledger._matrix import SECTION_CHAPTER
 
-    doc.heading(2, "Statuses under the other interpretation options", "matrix")
+    doc.heading(2, "Statuses under other interpretation options", "matrix")
     if matrix is None:
         doc.add("The claim × option matrix was not computed in this run "
                 "(`workbench verify --option-matrix` computes it).", "")
         return
     chapter_section = {c: s for s, c in SECTION_CHAPTER.items()}
-    doc.add(f"Each claim whose check took at most {matrix.max_seconds:g} s in this run was "
-            "re-run with one option of its chapter's section switched at a time (braking "
-            "options for chapter 3, yaw options for chapter 4). `·` = the status of this "
-            "run; a status in bold = it changes.", "")
+    doc.add(*_wrap(f"Each claim whose check took at most {matrix.max_seconds:g} s in this run "
+                   "was re-run with one option of its chapter's section switched at a time "
+                   "(braking options for chapter 3, yaw options for chapter 4), each option "
+                   f"value within a budget of {matrix.budget:g} s. `·` = the status of this "
+                   "run; a status in bold = it changes; *n/r* = not re-run under that value "
+                   "(its budget was spent)."), "")
     by_id = {r.claim.id: r for r in results}
     for chapter in sorted(matrix.settings):
         settings = matrix.settings[chapter]
@@ -769,8 +888,8 @@ def _matrix(doc: _Doc, results: list[Result], matrix) -> None:
                 "|---|---|" + "---|" * len(settings))
         for cid in ids:
             row = matrix.statuses[cid]
-            cells = ["·" if row.get(s) == matrix.baseline[cid] else f"**{row.get(s, '-')}**"
-                     for s in settings]
+            cells = ["*n/r*" if s not in row else "·" if row[s] == matrix.baseline[cid]
+                     else f"**{row[s]}**" for s in settings]
             doc.add(f"| [{cid}]({doc.link('claim:' + cid)}) | {matrix.baseline[cid]} | "
                     + " | ".join(cells) + " |")
         doc.add("", "Time per setting: " + ", ".join(
@@ -783,6 +902,8 @@ def _matrix(doc: _Doc, results: list[Result], matrix) -> None:
         doc.add("")
     else:
         doc.add("No status changes under any of these option values.", "")
+    for setting, ids in matrix.cut.items():
+        doc.add(f"Budget spent under {_code(setting)}: not re-run " + ", ".join(ids) + ".", "")
     if matrix.skipped:
         doc.add("Not re-run: " + "; ".join(f"{cid} ({why})"
                                            for cid, why in matrix.skipped.items()) + ".", "")
@@ -796,12 +917,13 @@ def _notebooks(doc: _Doc, results: list[Result], notebook_dir: str) -> None:
     for name, (what, ids) in NOTEBOOKS.items():
         covered = [f"[{cid}]({doc.link('claim:' + cid)})" for cid in ids if cid in present]
         doc.add(*_wrap(f"- [{name}]({notebook_dir}/{name}.ipynb): {_esc(what)}."
-                       + (f" Claims: {', '.join(covered)}." if covered else "")))
+                       + (f" Claims: {', '.join(covered)}." if covered else ""), "  "))
     doc.add("")
 
 
 def render_markdown(results: Iterable[Result], interpretation: Interpretation,
-                    total: int | None = None, matrix=None, report_dir: Path | None = None,
+                    total: int | None = None, matrix: OptionMatrix | None = None,
+                    report_dir: Path | None = None,
                     argv: list[str] | None = None) -> str:
     """The text of ``report.md`` (the layout of the module docstring).
 

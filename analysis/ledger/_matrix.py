@@ -9,10 +9,14 @@ after the ledger run and writes the matrix into ``report.md``.
 Which claims are re-run (the cost rule): a claim whose check took at most
 ``max_seconds`` (5 s by default) in the run being reported.  The slow ones (long
 simulations with convergence studies, large symbolic determinants) are left out and
-listed as such, so the matrix costs seconds per option value, not minutes; claims that
-read a run cached by an earlier claim count with their own (short) time, so the first
-of them pays for a fresh simulation under each alternative.  ``pending`` claims (no
-check) and ``error`` claims are not re-run.
+listed as such.  Claims that read a simulation cached by an earlier claim count with
+their own (short) time, so under an alternative the first of them pays for the whole
+fresh simulation; so that no option value takes minutes, each has a time budget
+(``budget``, 60 s by default): the claims are re-run in ledger order and, once the
+budget is spent, the rest of that option value's claims are left out (shown as not
+re-run).  ``pending`` claims (no check) and ``error`` claims are not re-run.  With
+the defaults the whole ledger's matrix takes a few minutes (the braking option values
+under a minute each, the yaw ones seconds), which is why it is off by default.
 
 Alternative values: every other choice of a choice option; for a numeric option the
 values of :data:`NUMERIC_ALTERNATIVES` (the option's default where the run already uses
@@ -21,8 +25,8 @@ that value).  A numeric option without an entry there is not varied.
 Examples
 --------
 >>> from vehicle_workbench.proofs.options import default_interpretation
->>> [s for s in alternatives(default_interpretation()) if s.startswith("yaw.")]
-['yaw.tyre_units=ratio_radian', 'yaw.mz_form=printed', 'yaw.rho=2', 'yaw.beta_coeffs=physical']
+>>> [s for s in alternatives(default_interpretation()) if s.startswith(("yaw.mz", "yaw.rho"))]
+['yaw.mz_form=printed', 'yaw.rho=2']
 """
 from __future__ import annotations
 
@@ -34,8 +38,8 @@ from vehicle_workbench.analysis.ledger._claims import Claim
 from vehicle_workbench.analysis.ledger._registry import Result
 from vehicle_workbench.proofs.options import OPTIONS, Interpretation
 
-__all__ = ["SECTION_CHAPTER", "NUMERIC_ALTERNATIVES", "DEFAULT_MAX_SECONDS", "OptionMatrix",
-           "alternatives", "option_matrix"]
+__all__ = ["SECTION_CHAPTER", "NUMERIC_ALTERNATIVES", "DEFAULT_MAX_SECONDS", "DEFAULT_BUDGET",
+           "OptionMatrix", "alternatives", "option_matrix"]
 
 #: The chapter whose claims an option section can change.
 SECTION_CHAPTER = {"braking": 3, "yaw": 4}
@@ -48,6 +52,9 @@ NUMERIC_ALTERNATIVES = {"braking.ds_coupling": (0.5,), "braking.eps": (1e-2,),
 
 #: Claims whose check took longer than this (seconds) in the reported run are not re-run.
 DEFAULT_MAX_SECONDS = 5.0
+
+#: Seconds one option value may spend re-running claims before its remaining ones are cut.
+DEFAULT_BUDGET = 60.0
 
 
 @dataclass
@@ -68,6 +75,10 @@ class OptionMatrix:
         Setting -> time spent re-running under it.
     max_seconds : float
         The cost rule's limit.
+    cut : dict of str to list of str
+        Setting -> the claims left out under it once its time budget was spent.
+    budget : float
+        The time budget of one setting, in seconds.
 
     Examples
     --------
@@ -82,6 +93,8 @@ class OptionMatrix:
     skipped: dict[str, str] = field(default_factory=dict)
     seconds: dict[str, float] = field(default_factory=dict)
     max_seconds: float = DEFAULT_MAX_SECONDS
+    cut: dict[str, list[str]] = field(default_factory=dict)
+    budget: float = DEFAULT_BUDGET
 
     def changes(self) -> list[tuple[str, str, str, str]]:
         """``(claim id, setting, status as run, status under the setting)`` where they differ.
@@ -113,8 +126,9 @@ def alternatives(interpretation: Interpretation) -> list[str]:
     Examples
     --------
     >>> from vehicle_workbench.proofs.options import default_interpretation
-    >>> alternatives(default_interpretation().with_setting("yaw.rho=2"))[-2]
-    'yaw.rho=7'
+    >>> interp = default_interpretation().with_setting("yaw.rho=2")
+    >>> [s for s in alternatives(interp) if s.startswith(("braking.eps", "yaw.rho"))]
+    ['braking.eps=0.01', 'yaw.rho=7']
     """
     out = []
     for section, options in OPTIONS.items():
@@ -140,7 +154,8 @@ def _default_run(claims: list[Claim], interpretation: Interpretation) -> list[Re
 def option_matrix(results: Iterable[Result], interpretation: Interpretation,
                   max_seconds: float = DEFAULT_MAX_SECONDS,
                   run: Callable[[list[Claim], Interpretation], list[Result]] | None = None,
-                  on_setting: Callable[[str, float], None] | None = None) -> OptionMatrix:
+                  on_setting: Callable[[str, float], None] | None = None,
+                  budget: float = DEFAULT_BUDGET) -> OptionMatrix:
     """Re-run the quick claims of ``results`` under each alternative option value.
 
     Parameters
@@ -156,11 +171,13 @@ def option_matrix(results: Iterable[Result], interpretation: Interpretation,
         (without a report directory, so no figures are written).
     on_setting : callable or None
         Called with each setting and the seconds it took, as it finishes.
+    budget : float
+        Seconds one setting may spend; its claims still to run after that are cut.
 
     Returns
     -------
     OptionMatrix
-        The statuses, the skipped claims with the reason, the time per setting.
+        The statuses, the skipped and cut claims, the time per setting.
 
     Examples
     --------
@@ -178,7 +195,7 @@ def option_matrix(results: Iterable[Result], interpretation: Interpretation,
     results = list(results)
     run = run or _default_run
     matrix = OptionMatrix({}, {r.claim.id: r.status for r in results}, {},
-                          max_seconds=max_seconds)
+                          max_seconds=max_seconds, budget=budget)
     chosen: dict[int, list[Claim]] = {}
     for r in results:
         if r.status in ("pending", "error"):
@@ -194,9 +211,14 @@ def option_matrix(results: Iterable[Result], interpretation: Interpretation,
         if not claims:
             continue
         matrix.settings.setdefault(SECTION_CHAPTER[section], []).append(setting)
+        alternative = interpretation.with_setting(setting)
         start = time.perf_counter()
-        for row in run(claims, interpretation.with_setting(setting)):
-            matrix.statuses.setdefault(row.claim.id, {})[setting] = row.status
+        for claim in claims:
+            if time.perf_counter() - start > budget:
+                matrix.cut.setdefault(setting, []).append(claim.id)
+                continue
+            for row in run([claim], alternative):
+                matrix.statuses.setdefault(row.claim.id, {})[setting] = row.status
         matrix.seconds[setting] = time.perf_counter() - start
         if on_setting is not None:
             on_setting(setting, matrix.seconds[setting])

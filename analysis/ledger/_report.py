@@ -11,7 +11,6 @@ from __future__ import annotations
 import json
 import math
 import shutil
-import textwrap
 from collections import Counter
 from collections.abc import Iterable
 from pathlib import Path
@@ -32,7 +31,8 @@ def format_value(value: Any, width: int | None = None) -> str:
     Parameters
     ----------
     value : Any
-        ``None``, a bool, number, string, mapping or sequence (formatted recursively).
+        ``None``, a bool, number, string, mapping or sequence (formatted recursively;
+        a mapping inside a mapping in parentheses).
     width : int or None
         Cut to this many characters, ending in ``…``.
 
@@ -58,7 +58,8 @@ def format_value(value: Any, width: int | None = None) -> str:
     elif isinstance(value, float):
         text = _short_float(value)
     elif isinstance(value, dict):
-        text = ", ".join(f"{k}={format_value(v)}" for k, v in value.items())
+        text = ", ".join(f"{k}=({format_value(v)})" if isinstance(v, dict) and v
+                         else f"{k}={format_value(v)}" for k, v in value.items())
     elif isinstance(value, (list, tuple)):
         text = "[" + ", ".join(format_value(v) for v in value) + "]"
     else:
@@ -231,9 +232,15 @@ def write_json(path: Path, results: Iterable[Result], interpretation: Interpreta
 
 
 def write_markdown(report_dir: Path, results: list[Result], interpretation: Interpretation,
-                   total: int | None = None) -> Path:
-    """Write ``report.md``: the table, then one section per claim with its figures.
+                   total: int | None = None, matrix: Any = None) -> Path:
+    """Write ``report.md`` for a reader who never opens the code.
 
+    The layout (:mod:`analysis.ledger._markdown`): a summary of the findings, a legend
+    of the status words and method classes, the provenance of the run, a table of
+    contents, one table per chapter and one for the claims the workbench added (short
+    cells, relative deviation, method class; each id links to its section), a section
+    per claim (why this status, method, detail, figures with captions), the claim ×
+    option matrix (or a line saying it was not computed) and links to the notebooks.
     Called after every claim, so a long run leaves a readable partial report.
 
     Parameters
@@ -246,6 +253,9 @@ def write_markdown(report_dir: Path, results: list[Result], interpretation: Inte
         The options the run was computed under.
     total : int or None
         The number of claims the run will have (a partial report says so).
+    matrix : OptionMatrix or None
+        The claim × option matrix of :func:`analysis.ledger._matrix.option_matrix`, or
+        ``None`` when it was not computed.
 
     Returns
     -------
@@ -264,43 +274,11 @@ def write_markdown(report_dir: Path, results: list[Result], interpretation: Inte
     ...     path.read_text().splitlines()[2]
     '*In progress: 1 of 2 claims done.*'
     """
+    from vehicle_workbench.analysis.ledger._markdown import render_markdown
+
     report_dir = Path(report_dir)
     report_dir.mkdir(parents=True, exist_ok=True)
-    out = ["# Claims ledger report", ""]
-    if total is not None and len(results) < total:
-        out += [f"*In progress: {len(results)} of {total} claims done.*", ""]
-    added_started = False
-    out += ["Interpretation: " + "; ".join(
-        f"{sec}: " + ", ".join(f"{k}={v}" for k, v in opts.items())
-        for sec, opts in interpretation.as_dict().items()), "", summary(results), "",
-        "| id | the seed says | the workbench finds | status | s |",
-        "|---|---|---|---|---|"]
-    for r in results:
-        if r.claim.added and not added_started:
-            added_started = True
-            out.append("| *added by the workbench* | | | | |")
-        out.append(f"| {r.claim.id} | {_md(format_value(_seed_says(r)))} | "
-                   f"{_md(format_value(r.value))} | **{r.status}** | {r.seconds:.2f} |")
-    out.append("")
-    added_started = False
-    for r in results:
-        if r.claim.added and not added_started:
-            added_started = True
-            out += ["# Added by the workbench", "",
-                    "Findings beyond the seed's own statements: each statement says what "
-                    "the workbench tested.", ""]
-        out += [f"## {r.claim.id}: {r.status}", "",
-                f"*{r.claim.source}.* The seed: {r.claim.statement}.", ""]
-        if r.method:
-            out += [f"Method: {r.method}.", ""]
-        out += [textwrap.fill(r.detail, 100), ""]
-        out += [f"![{r.claim.id}]({fig})" for fig in r.figures]
-        if r.figures:
-            out.append("")
     path = report_dir / "report.md"
-    atomic_write_text(path, "\n".join(out))
+    atomic_write_text(path, render_markdown(results, interpretation, total, matrix,
+                                            report_dir))
     return path
-
-
-def _md(text: str) -> str:
-    return text.replace("|", "\\|")

@@ -43,6 +43,8 @@ from vehicle_workbench.analysis.sdc._properties import (
     PROPERTY_STATUSES as PROPERTY_STATUSES,
 )
 from vehicle_workbench.analysis.sdc._properties import PropertyResult as PropertyResult
+from vehicle_workbench.analysis.sdc._assert import assert_sdc as assert_sdc
+from vehicle_workbench.proofs.errors import SDCAssertionError as SDCAssertionError
 from vehicle_workbench.proofs.errors import SDCFileError as SDCFileError
 
 __all__ = [
@@ -57,4 +59,6 @@ __all__ = [
     "PROPERTIES",
     "PROPERTY_STATUSES",
     "EXIT_CODES",
+    "assert_sdc",
+    "SDCAssertionError",
 ]

@@ -6,7 +6,9 @@ Verdict: ``fail`` if identity, stabilizability, detectability or riccati is refu
 domain (a pole, ``sqrt``/``log`` of a possibly negative argument;
 :mod:`proofs.intervals._definedness`) the pair's four properties are ``unknown`` with
 that reason.  A refuted controllability with a proved stabilizability is reported, not
-a failure; the equilibrium property is information only.  Exit codes of the CLI: 0 pass, 1 fail,
+a failure; a refutation that contradicts proved properties implying the contrary is
+withdrawn, ``unknown`` (:func:`respect_implications`); the equilibrium property is
+information only.  Exit codes of the CLI: 0 pass, 1 fail,
 2 bad input, 3 unknown (:data:`EXIT_CODES`).
 
 Python API: :func:`check_sdc` takes an :class:`~analysis.sdc._model.SDCModel`, built
@@ -26,34 +28,56 @@ Examples
 """
 from __future__ import annotations
 
-from collections.abc import Callable
+import dataclasses
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
+from vehicle_workbench.analysis.sdc._arguments import check_arguments
 from vehicle_workbench.analysis.sdc._model import SDCModel
 from vehicle_workbench.analysis.sdc._properties import (
     PROPERTIES,
+    REFUTED_BY_UNCONTROLLABLE_MODE,
+    TIME_LIMIT,
     PropertyResult,
     controllability,
     detectability,
     equilibrium,
     identity,
+    not_finished,
     riccati,
     stabilizability,
 )
 from vehicle_workbench.proofs.budget import (
     CHECK_CONTROLLABILITY,
+    CHECK_DEFINEDNESS,
     CHECK_DETECTABILITY,
+    CHECK_IDENTITY,
+    CHECK_RICCATI,
     CHECK_STABILIZABILITY,
     MIN_SECONDS,
     Budget,
 )
 from vehicle_workbench.proofs.intervals._definedness import undefined_conditions
 
-__all__ = ["SDCReport", "check_sdc", "verdict", "EXIT_CODES"]
+__all__ = ["SDCReport", "check_sdc", "verdict", "respect_implications", "EXIT_CODES",
+           "IMPLICATIONS"]
 
 #: CLI exit code per verdict (2 is a bad input file, before any verdict).
 EXIT_CODES = {"pass": 0, "fail": 1, "unknown": 3}
 _DECISIVE = ("identity", "stabilizability", "detectability", "riccati")
+#: ``(property, premises, cause, why)``: where every premise is proved, ``property``
+#: cannot be refuted (for that ``extra["cause"]`` only, unless it is None), because
+#: ``why`` (:func:`respect_implications`).
+IMPLICATIONS = (
+    ("stabilizability", ("controllability",), None,
+     "controllability is proved on the whole domain, which implies stabilizability"),
+    ("riccati", ("stabilizability", "detectability"), None,
+     "stabilizability and detectability are proved on the whole domain, so at every "
+     "state the CARE has a unique stabilizing solution"),
+    ("riccati", ("stabilizability",), REFUTED_BY_UNCONTROLLABLE_MODE,
+     "stabilizability is proved on the whole domain: no state has an unstable "
+     "uncontrollable mode"),
+)
 
 
 def verdict(results: dict[str, str]) -> str:
@@ -84,6 +108,69 @@ def verdict(results: dict[str, str]) -> str:
             and results.get("riccati") == "sampled":
         return "pass"
     return "unknown"
+
+
+def respect_implications(result: PropertyResult, earlier: Sequence[PropertyResult]
+                         ) -> PropertyResult:
+    r"""Withdraw a refutation that properties proved before it rule out (:data:`IMPLICATIONS`).
+
+    The rule: no property is refuted where the checker has proved properties that imply
+    it.  Controllability at every state implies stabilizability there; stabilizability
+    and detectability of :math:`(A(x), Q^{1/2})` at every state give the CARE a unique
+    stabilizing solution at every state, so ``riccati`` cannot be refuted (for lack of
+    one); and a ``riccati`` refutation *by an unstable uncontrollable mode*
+    (``extra["cause"]``) cannot stand where stabilizability is proved.  Such a
+    refutation is numerical trouble (the solver, or a PBH test at the box's scale): it
+    becomes ``unknown`` with the reason, its counterexample dropped and its old detail
+    kept in ``extra["withdrawn"]``.  Applied to each property as it is finished, so the
+    premises come before it in report order.
+
+    Parameters
+    ----------
+    result : PropertyResult
+        The property just computed.
+    earlier : sequence of PropertyResult
+        The properties computed before it.
+
+    Returns
+    -------
+    PropertyResult
+        ``result`` itself, or its withdrawn (``unknown``) form.
+
+    Examples
+    --------
+    >>> proved = [PropertyResult(n, "proved", "", "", None, 1.0)
+    ...           for n in ("controllability", "stabilizability", "detectability")]
+    >>> care = PropertyResult("riccati", "refuted", "no stabilizing solution can exist at "
+    ...                       "x=0: ...; solver: did not converge", "sampled", {"x": 0.0},
+    ...                       extra={"solver": "did not converge"})
+    >>> withdrawn = respect_implications(care, proved)
+    >>> withdrawn.status, withdrawn.counterexample, withdrawn.detail[:40]
+    ('unknown', None, 'solver trouble at x=0: did not converge;')
+    >>> respect_implications(care, proved[2:]) is care          # nothing proved implies it
+    True
+    """
+    if result.status != "refuted":
+        return result
+    proved = {r.name for r in earlier if r.status == "proved"}
+    for name, premises, cause, why in IMPLICATIONS:
+        if name != result.name or not proved.issuperset(premises) or (
+                cause is not None and result.extra.get("cause") != cause):
+            continue
+        where = ", ".join(f"{k}={v:.10g}" for k, v in result.counterexample.items())
+        claim = result.detail.split("; solver: ")[0]
+        solver = result.extra.get("solver")
+        detail = (f"solver trouble at {where}: {solver}; no uncontrollable mode confirmed: "
+                  f"{why}, so the refutation found ({claim}) is numerical trouble, not a "
+                  "failure" if solver is not None else
+                  f"{why}, so the refutation found at {where} ({claim}) is numerical "
+                  "trouble, not a failure")
+        return dataclasses.replace(
+            result, status="unknown", detail=detail, counterexample=None,
+            exact_counterexample=None,
+            method=result.method + "; withdrawn: contradicts properties proved",
+            extra={**result.extra, "withdrawn": result.detail})
+    return result
 
 
 @dataclass(frozen=True)
@@ -138,7 +225,9 @@ class SDCReport:
 
 def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int = 64,
               max_boxes: int = 20_000, lmi: bool = False,
-              on_progress: Callable[[str, int, float], None] | None = None) -> SDCReport:
+              on_progress: Callable[[str, int, float], None] | None = None,
+              on_result: Callable[[PropertyResult], None] | None = None,
+              isolate: bool = False, memory_limit: float | None = None) -> SDCReport:
     r"""Check a factorisation :math:`f = A(x)x + b(x)` of :math:`\dot x = f + B(x)u` on its domain.
 
     The properties, in order: identity :math:`A(x)x + b(x) \equiv f(x)`, equilibrium
@@ -152,9 +241,13 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
     model : SDCModel
         From :func:`~analysis.sdc._model.sdc_model` or :func:`~analysis.sdc._loader.load_sdc`.
     time_limit : float or None
-        Seconds for the whole check (branch and bound and searches share it); a property
-        whose budget runs out is ``unknown`` with that reason.  ``None``: no limit (the
-        box budget bounds the work).
+        Seconds for the whole check: one :class:`~vehicle_workbench.proofs.budget.Budget`
+        is handed down every step (identity, equilibrium, definedness, the rank
+        certificates and PBH searches, the Riccati sampling, ``lmi``), each of which
+        checks its deadline between units of work; a property whose budget runs out is
+        ``unknown`` with reason ``time limit``.  ``None``: no limit (the box budget
+        bounds the work).  The check is cooperative: a single step that does not return
+        (a large solve) can overrun it, unless ``isolate``.
     samples : int
         Sobol states for the Riccati property (and the identity's fallback).
     max_boxes : int
@@ -165,11 +258,32 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
     on_progress : callable or None
         Called as ``on_progress(property, boxes, certified_fraction)`` during long
         branch-and-bound runs.
+    on_result : callable or None
+        Called with each :class:`PropertyResult` as soon as it is finished, in report
+        order.
+    isolate : bool
+        Run the check in a child process (:func:`~analysis.sdc._isolated.run_isolated`)
+        that is stopped at ``time_limit`` plus a grace of
+        :data:`~analysis.sdc._isolated.GRACE_SECONDS` and runs under ``memory_limit``:
+        what did not finish is ``unknown (time limit)`` or ``unknown (memory limit)``,
+        whatever the model does.
+    memory_limit : float or None
+        With ``isolate``: megabytes of address space for the child (``None``:
+        :func:`~analysis.sdc._isolated.default_memory_limit`).  Ignored otherwise.
 
     Returns
     -------
     SDCReport
         The six properties (seven with ``lmi``), the verdict and the time taken.
+
+    Raises
+    ------
+    InvalidArgument
+        Before any work, naming the argument and its value: ``model`` not an
+        :class:`SDCModel`, ``time_limit`` (or ``memory_limit``) not ``None`` or a
+        positive finite number, ``samples`` not an integer in 1..100000, ``max_boxes``
+        not one in 1..10**7 (:mod:`analysis.sdc._arguments`); an
+        :class:`InvalidArgumentType` (also a :class:`TypeError`) for a wrong type.
 
     Examples
     --------
@@ -184,35 +298,62 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
     >>> check_sdc(wrong, samples=4, max_boxes=50)["identity"].status
     'refuted'
     """
+    check_arguments(model, time_limit=time_limit, samples=samples, max_boxes=max_boxes,
+                    lmi=lmi, on_progress=on_progress, on_result=on_result,
+                    memory_limit=memory_limit)
+    if isolate:
+        from vehicle_workbench.analysis.sdc._isolated import run_isolated
+
+        return run_isolated(model, time_limit=time_limit, memory_limit=memory_limit,
+                            samples=samples, max_boxes=max_boxes, lmi=lmi,
+                            on_progress=on_progress, on_result=on_result).report
     budget = Budget(time_limit)  # the whole check; each step below takes a share of it
+    results: list[PropertyResult] = []
+
+    def done(result: PropertyResult) -> PropertyResult:
+        result = respect_implications(result, results)
+        results.append(result)
+        if on_result is not None:
+            on_result(result)
+        return result
 
     def progress(name):
         if on_progress is None:
             return None
         return lambda boxes, fraction: on_progress(name, boxes, fraction)
-    results = [identity(model, samples=samples), equilibrium(model)]
+    done(identity(model, samples=samples,
+                  budget=budget.share(CHECK_IDENTITY, floor=MIN_SECONDS)))
+    done(equilibrium(model, budget=budget))
+    defined = budget.share(CHECK_DEFINEDNESS, floor=MIN_SECONDS)
     undefined = undefined_conditions(list(model.A) + list(model.B), model.states,
-                                     model.float_domain())
+                                     model.float_domain(), budget=defined)
     if undefined:  # the pair does not exist at some states: nothing about it is proved
-        why = ("A(x) or B(x) is not real and finite on the whole domain: "
-               + "; ".join(c.describe() for c in undefined[:3]))
-        results += [PropertyResult(name, "unknown", why, "arb branch and bound on the "
-                                   "definedness conditions") for name in PROPERTIES[2:]]
+        conditions = "; ".join(c.describe() for c in undefined[:3])
+        why = "A(x) or B(x) is not real and finite on the whole domain: " + conditions
+        # without a certified zero, a condition the deadline cut short is not a failure
+        stopped = defined.out_of_time() and all(c.point is None for c in undefined)
+        for name in PROPERTIES[2:]:
+            done(not_finished(name, TIME_LIMIT, "the definedness of A(x) and B(x) on the "
+                              f"domain was not settled before the deadline ({conditions})",
+                              "arb branch and bound on the definedness conditions")
+                 if stopped else
+                 PropertyResult(name, "unknown", why, "arb branch and bound on the "
+                                "definedness conditions"))
     else:
-        ctrl = controllability(model, budget=budget.share(
+        ctrl = done(controllability(model, budget=budget.share(
             CHECK_CONTROLLABILITY, floor=MIN_SECONDS, max_boxes=max_boxes),
-            on_progress=progress("controllability"))
-        results.append(ctrl)
-        results.append(stabilizability(model, ctrl, budget=budget.share(
+            on_progress=progress("controllability")))
+        done(stabilizability(model, ctrl, budget=budget.share(
             CHECK_STABILIZABILITY, floor=MIN_SECONDS)))
-        results.append(detectability(model, budget=budget.share(
+        done(detectability(model, budget=budget.share(
             CHECK_DETECTABILITY, floor=MIN_SECONDS, max_boxes=max_boxes),
             on_progress=progress("detectability")))
-        results.append(riccati(model, samples=samples))
+        done(riccati(model, samples=samples,
+                     budget=budget.share(CHECK_RICCATI, floor=MIN_SECONDS) if lmi else budget))
     assert tuple(r.name for r in results) == PROPERTIES
     decided = verdict({r.name: r.status for r in results})
     if lmi:
         from vehicle_workbench.analysis.sdc._lmi import lmi_evidence
 
-        results.append(lmi_evidence(model, samples=samples))
+        done(lmi_evidence(model, samples=samples, budget=budget))
     return SDCReport(model, tuple(results), decided, budget.elapsed(), time_limit)

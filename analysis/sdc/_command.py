@@ -1,16 +1,29 @@
 """``workbench check-sdc FILE``: the subcommand's arguments, help text and handler.
 
 :mod:`analysis.cli` adds the subparser with :func:`add_parser` and dispatches to
-:func:`run`.  Exit codes: 0 pass, 1 fail (something refuted), 2 bad input (file or
-usage), 3 unknown (nothing refuted, something unproved).
+:func:`run_command`: the usage checks the parser cannot make (outputs that would
+overwrite the input or each other, or cannot be written), then :func:`run`, with every
+exception mapped to an exit code.  Exit codes: 0 pass, 1 fail (something refuted), 2
+bad input (file or usage), 3 unknown (nothing refuted, something unproved), 4 internal
+error (one line; never 1, which is a refutation), 130 interrupted.  Every message is
+one line, and what comes from the user (a path) is printed escaped.
 """
 from __future__ import annotations
 
 import argparse
+import math
 import sys
+import time
 from pathlib import Path
 
-__all__ = ["add_parser", "run", "EPILOG"]
+from vehicle_workbench.analysis.sdc._arguments import MAX_BOXES, MAX_SAMPLES
+
+__all__ = ["add_parser", "run", "run_command", "EPILOG", "EXIT_INTERNAL", "EXIT_INTERRUPTED"]
+
+#: Exit code of an unexpected exception (a bug: one line on stderr, never a traceback).
+EXIT_INTERNAL = 4
+#: Exit code of Ctrl-C.
+EXIT_INTERRUPTED = 130
 
 EPILOG = """\
 file format (TOML):
@@ -44,18 +57,51 @@ properties: identity, equilibrium (information), controllability, stabilizabilit
   refuted; pass if identity, stabilizability, detectability are proved and riccati is
   sampled; unknown otherwise.
 
-exit codes: 0 pass, 1 fail, 2 bad input (file or usage), 3 unknown.
+limits: the file is loaded and checked in a child process.  --time-limit SECONDS
+  bounds the whole run, loading included (the process is stopped 2 s after it); what
+  did not finish is unknown (time limit).  --memory-limit MB caps its address space
+  (default: the smaller of 8192 MB and 3/4 of the RAM); what it stopped is unknown
+  (memory limit).  Unfinished properties never let the verdict pass.
+
+options: --samples is at most 100000 and --max-boxes at most 10000000; --json and
+  --markdown must be different files, neither the input, and writable (checked before
+  the run).  The input must be a regular file of at most 2000000 bytes.
+
+exit codes: 0 pass, 1 fail, 2 bad input (file or usage), 3 unknown, 4 internal error
+  (fail: something refuted; unknown: nothing refuted, something not proved; internal
+  error: a bug, reported in one line -- please report it); 130 interrupted.
 """
 
 
-def _positive(kind):
+def _positive(kind, high=None):
+    """An argparse type: a positive (finite) ``kind``, at most ``high`` if given."""
     def parse(text: str):
-        value = kind(text)
-        if not value > 0:
-            raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+        try:
+            value = kind(text)
+        except (ValueError, OverflowError):
+            what = "an integer" if kind is int else "a number"
+            raise argparse.ArgumentTypeError(f"expected {what}, got {_shown(text)}") from None
+        if not (value > 0 and math.isfinite(value)):
+            raise argparse.ArgumentTypeError(f"must be a finite number > 0, got "
+                                             f"{_shown(text)}")
+        if high is not None and value > high:
+            raise argparse.ArgumentTypeError(f"must be at most {high}, got {_shown(text)}")
         return value
     parse.__name__ = kind.__name__
     return parse
+
+
+def _shown(value) -> str:
+    """A user's text or path for a one-line message: control characters escaped."""
+    text = str(value)
+    if text.isprintable():
+        return text
+    return text.encode("unicode_escape", "backslashreplace").decode("ascii")
+
+
+def _one_line(text: str, limit: int = 500) -> str:
+    text = " ".join(_shown(text).split())
+    return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -75,29 +121,33 @@ def add_parser(sub) -> argparse.ArgumentParser:
     parser.add_argument("--time-limit", type=_positive(float), metavar="SECONDS",
                         help="seconds for the whole check (default: no limit; the box "
                              "budget bounds it)")
-    parser.add_argument("--samples", type=_positive(int), default=64, metavar="N",
-                        help="Sobol states for the Riccati property (default 64)")
+    parser.add_argument("--memory-limit", type=_positive(float), metavar="MB",
+                        help="megabytes of address space for the check process (default: "
+                             "the smaller of 8192 and 3/4 of the RAM)")
+    parser.add_argument("--samples", type=_positive(int, MAX_SAMPLES), default=64, metavar="N",
+                        help=f"Sobol states for the Riccati property (default 64, at most "
+                             f"{MAX_SAMPLES})")
     parser.add_argument("--lmi", action="store_true",
                         help="also report LMI evidence at the Riccati sample: the "
                              "stabilizability margin and a common Lyapunov function of the "
                              "sampled closed loops (sampled; not part of the verdict)")
-    parser.add_argument("--max-boxes", type=_positive(int), default=20_000, metavar="N",
-                        help="box budget of each branch and bound (default 20000)")
+    parser.add_argument("--max-boxes", type=_positive(int, MAX_BOXES), default=20_000,
+                        metavar="N", help=f"box budget of each branch and bound (default "
+                                          f"20000, at most {MAX_BOXES})")
     return parser
 
 
 def run(args) -> int:
-    """Load, check, print, write; return the exit code."""
-    from vehicle_workbench.analysis.sdc._checker import check_sdc
-    from vehicle_workbench.analysis.sdc._loader import load_sdc
-    from vehicle_workbench.analysis.sdc._output import text, write_json, write_markdown
-    from vehicle_workbench.proofs.errors import SDCFileError
+    """Load, check, print, write; return the exit code.
 
-    try:
-        model = load_sdc(args.file)
-    except SDCFileError as exc:
-        print(f"workbench check-sdc: error: {args.file}: {exc}", file=sys.stderr)
-        return 2
+    Loading and checking run in a child process under ``--time-limit`` (counted from
+    here) and ``--memory-limit`` (:func:`~analysis.sdc._isolated.run_isolated`); this
+    process only waits, shows the progress the child sends and writes the report, so it
+    imports the checker only once the child has started.
+    """
+    start = time.monotonic()
+    from vehicle_workbench.analysis.sdc._isolated import run_isolated
+
     bars: dict[str, object] = {}
     on_progress = None
     if sys.stderr.isatty():
@@ -111,12 +161,20 @@ def run(args) -> int:
             bar.set_postfix_str(f"{100 * fraction:.2f}% certified")
             bar.refresh()
     try:
-        report = check_sdc(model, time_limit=args.time_limit, samples=args.samples,
-                           max_boxes=args.max_boxes, lmi=args.lmi,
-                           on_progress=on_progress)
+        outcome = run_isolated(args.file, time_limit=args.time_limit,
+                               memory_limit=getattr(args, "memory_limit", None),
+                               samples=args.samples, max_boxes=args.max_boxes, lmi=args.lmi,
+                               on_progress=on_progress, start=start)
     finally:
         for bar in bars.values():
             bar.close()
+    if outcome.bad_input is not None:
+        print(f"workbench check-sdc: error: {_shown(args.file)}: "
+              f"{_one_line(outcome.bad_input)}", file=sys.stderr)
+        return 2
+    from vehicle_workbench.analysis.sdc._output import text, write_json, write_markdown
+
+    report = outcome.report
     print(text(report))
     try:
         if args.json is not None:
@@ -124,6 +182,75 @@ def run(args) -> int:
         if args.markdown is not None:
             print(f"Markdown written to {write_markdown(args.markdown, report)}")
     except OSError as exc:
-        print(f"workbench check-sdc: error: cannot write a report: {exc}", file=sys.stderr)
+        print(f"workbench check-sdc: error: cannot write a report: {_one_line(str(exc))}",
+              file=sys.stderr)
         return 2
-    return report.exit_code
+    if outcome.internal_error is not None:
+        print(_internal_error_line(outcome.internal_error), file=sys.stderr)
+    return outcome.exit_code
+
+
+def _internal_error_line(what: str) -> str:
+    return f"workbench check-sdc: internal error: {_one_line(what)} (please report)"
+
+
+def _output_problems(args) -> str | None:
+    """Why ``--json`` / ``--markdown`` cannot be written as asked, or None (before the run)."""
+    from vehicle_workbench.proofs.safe_io import output_problem
+
+    def real(path: Path) -> Path:
+        try:
+            return Path(path).resolve()
+        except (OSError, RuntimeError, ValueError):
+            return Path(path).absolute()
+    source = real(args.file)
+    outputs = [(flag, path) for flag, path in (("--json", args.json),
+                                                ("--markdown", args.markdown))
+               if path is not None]
+    for flag, path in outputs:
+        if real(path) == source:
+            return f"{flag} {_shown(path)}: is the input file; it would be overwritten"
+    if len(outputs) == 2 and real(outputs[0][1]) == real(outputs[1][1]):
+        return (f"--json {_shown(outputs[0][1])} and --markdown {_shown(outputs[1][1])} are "
+                "the same file; give two")
+    for flag, path in outputs:
+        problem = output_problem(path)
+        if problem:
+            return f"{flag} {_shown(path)}: {_one_line(problem)}"
+    return None
+
+
+def run_command(args) -> int:
+    """``check-sdc``: the usage checks, :func:`run`, and every exception as an exit code.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        As parsed by the parser of :func:`add_parser`.
+
+    Returns
+    -------
+    int
+        0 pass, 1 fail, 2 bad input or usage (one line on stderr), 3 unknown, 4 an
+        unexpected exception (one line on stderr: ``workbench check-sdc: internal
+        error: <type>: <message> (please report)``; never a traceback, never 1), 130
+        interrupted.
+    """
+    from vehicle_workbench.proofs.errors import InvalidArgument, SDCFileError
+
+    try:
+        problem = _output_problems(args)
+        if problem:
+            print(f"workbench check-sdc: error: {problem}", file=sys.stderr)
+            return 2
+        return run(args)
+    except KeyboardInterrupt:
+        print("workbench check-sdc: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except (SDCFileError, InvalidArgument) as exc:
+        print(f"workbench check-sdc: error: {_shown(args.file)}: {_one_line(str(exc))}",
+              file=sys.stderr)
+        return 2
+    except Exception as exc:  # noqa: BLE001 - a bug, reported in one line
+        print(_internal_error_line(f"{type(exc).__name__}: {exc}"), file=sys.stderr)
+        return EXIT_INTERNAL

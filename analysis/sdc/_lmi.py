@@ -15,6 +15,7 @@ not enter the verdict (the contract's six properties decide it).
 """
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import numpy as np
@@ -25,7 +26,13 @@ from vehicle_workbench.analysis.lmi._certificates import (
     stabilizability_margin,
 )
 from vehicle_workbench.analysis.sdc._model import SDCModel
-from vehicle_workbench.analysis.sdc._properties import PropertyResult, _fmt_state
+from vehicle_workbench.analysis.sdc._properties import (
+    TIME_LIMIT,
+    PropertyResult,
+    _fmt_state,
+    not_finished,
+)
+from vehicle_workbench.proofs.budget import Budget
 from vehicle_workbench.proofs.controllability._hurwitz import is_hurwitz
 from vehicle_workbench.proofs.controllability._mode_search import PairEvaluator
 from vehicle_workbench.sim.solvers import RiccatiFailure, care, hurwitz_abscissa
@@ -33,15 +40,29 @@ from vehicle_workbench.sim.solvers import RiccatiFailure, care, hurwitz_abscissa
 __all__ = ["lmi_evidence"]
 
 
-def lmi_evidence(model: SDCModel, samples: int = 64) -> PropertyResult:
-    """The ``lmi`` property of ``check-sdc --lmi`` (see the module docstring)."""
+def lmi_evidence(model: SDCModel, samples: int = 64, budget: Budget | None = None
+                 ) -> PropertyResult:
+    """The ``lmi`` property of ``check-sdc --lmi`` (see the module docstring).
+
+    The sample states are taken one at a time, and the common-Lyapunov LMI started,
+    only while ``budget`` has time; otherwise ``unknown`` with reason ``time limit``.
+    """
     start = time.perf_counter()
+
+    def out_of_time() -> bool:
+        return budget is not None and budget.out_of_time()
     pair = PairEvaluator(model.A, model.B, model.states, model.float_domain())
     Q = np.array(model.Q.tolist(), dtype=float)
     R = np.array(model.R.tolist(), dtype=float)
     Rinv = np.linalg.inv(R)
     points, loops, margins = [], [], []
-    for x in pair.sample_points(samples):
+    sample = pair.sample_points(samples)
+    for k, x in enumerate(sample):
+        if out_of_time():
+            return dataclasses.replace(not_finished(
+                "lmi", TIME_LIMIT, f"{k} of {len(sample)} sample states done before the "
+                "deadline", "sampled (stopped at the deadline)"),
+                seconds=time.perf_counter() - start)
         A, B = pair.fA(x), pair.fB(x)
         if not (np.all(np.isfinite(A)) and np.all(np.isfinite(B))):
             continue
@@ -68,6 +89,10 @@ def lmi_evidence(model: SDCModel, samples: int = 64) -> PropertyResult:
         return PropertyResult("lmi", "unknown", f"no stabilizing CARE solution at the "
                               f"sample; {text_margin}", method,
                               seconds=time.perf_counter() - start, extra=extra)
+    if out_of_time():
+        return dataclasses.replace(not_finished(
+            "lmi", TIME_LIMIT, f"the common-Lyapunov LMI did not start before the deadline; "
+            f"{text_margin}", method), seconds=time.perf_counter() - start, extra=extra)
     res = common_lyapunov(loops, iters=20)
     extra["common_lyapunov"] = res.status
     extra["alpha"] = res.alpha

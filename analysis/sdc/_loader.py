@@ -16,7 +16,11 @@ Nothing from a file reaches ``eval``, ``exec``, ``compile``, ``sympify`` or
 ``parse_expr``.  Anything else -- attribute access, subscripts, lambdas,
 comprehensions, f-strings, keywords, starred arguments, ``__import__`` or any other
 name -- is rejected, as are exponents larger than :data:`~analysis.sdc._model.MAX_EXPONENT`,
-numbers larger than 2**4096, deep nesting and over-long text.  Every problem is one
+numbers whose float overflows, constant parts that are not real and finite (``log(0)``,
+``(-8)**(1/3)``), deep nesting and over-long text.  Names (states, inputs, parameters)
+are plain identifiers in Unicode normal form NFKC, not reserved
+(:func:`~analysis.sdc._model.check_name`).  The file is read only if it is a regular
+file, with a bound on its size.  Every problem is one
 :class:`~analysis.sdc._model.SDCFileError` naming the field.
 
 Examples
@@ -33,7 +37,9 @@ vehicle_workbench.proofs.errors.SDCFileError: model.f[0]: calls __import__, whic
 from __future__ import annotations
 
 import ast
+import os
 import tomllib
+import warnings
 from collections.abc import Mapping
 from decimal import Decimal
 from pathlib import Path
@@ -47,9 +53,14 @@ from vehicle_workbench.analysis.sdc._model import (
     MAX_EXPONENT,
     SDCFileError,
     SDCModel,
+    check_constant,
+    check_name,
+    field_key,
     sdc_model,
     to_rational,
 )
+from vehicle_workbench.proofs.errors import InvalidArgumentType
+from vehicle_workbench.proofs.safe_io import read_regular, regular_file_problem
 
 __all__ = ["load_sdc", "loads_sdc", "parse_expression", "MAX_TEXT", "MAX_NODES", "MAX_DEPTH"]
 
@@ -95,7 +106,9 @@ def _syntax_tree(text: str, field: str) -> ast.Expression:
     if not flat:
         raise SDCFileError(field, "empty expression")
     try:
-        tree = ast.parse(flat, mode="eval")
+        with warnings.catch_warnings():  # "1(2)" or "'\\d'" warn on stderr; a rejection follows
+            warnings.simplefilter("ignore")
+            tree = ast.parse(flat, mode="eval")
     except SyntaxError as exc:
         raise SDCFileError(field, f"not a valid expression ({exc.msg})") from None
     except (ValueError, RecursionError, MemoryError, OverflowError) as exc:
@@ -130,6 +143,8 @@ def _number(value: Any, field: str) -> sp.Expr:
 
 
 def _guard(value: sp.Expr, field: str) -> sp.Expr:
+    if not value.free_symbols:  # a constant part: real, finite, a float's magnitude
+        check_constant(value, field)
     if value.is_Number:
         if not value.is_finite or value is sp.nan:
             raise SDCFileError(field, "division by zero or a non-finite number")
@@ -277,17 +292,7 @@ def _get(table: Mapping, key: str, field: str, kind: type, required: bool = True
 def _names(value, field: str) -> list[str]:
     if not isinstance(value, list):
         raise SDCFileError(field, "expected a list of names")
-    out = []
-    for i, name in enumerate(value):
-        if not isinstance(name, str) or not name.isidentifier() or name.startswith("_"):
-            raise SDCFileError(f"{field}[{i}]", f"{name!r} is not a valid name")
-        if name in FUNCTIONS or name in _CONSTANTS or name in _KEYWORDS:
-            raise SDCFileError(f"{field}[{i}]", f"{name!r} is reserved")
-        out.append(name)
-    return out
-
-
-_KEYWORDS = frozenset(__import__("keyword").kwlist + ["True", "False", "None"])
+    return [check_name(name, f"{field}[{i}]") for i, name in enumerate(value)]
 
 
 def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
@@ -314,6 +319,8 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
     SDCFileError
         Naming the field, for anything that is not a valid model; no other exception
         is raised for any text.
+    InvalidArgumentType
+        When ``text`` or ``default_name`` is not a str.
 
     Examples
     --------
@@ -338,7 +345,11 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
     vehicle_workbench.proofs.errors.SDCFileError: model.f[0]: calls eval, which is not one of ...
     """
     if not isinstance(text, str):
-        raise SDCFileError("file", "expected text")
+        raise InvalidArgumentType("text", f"expected the TOML text as a str, got "
+                                          f"{type(text).__name__}")
+    if not isinstance(default_name, str):
+        raise InvalidArgumentType("default_name", f"expected a str, got "
+                                                  f"{type(default_name).__name__}")
     if len(text) > _MAX_FILE:
         raise SDCFileError("file", f"larger than {_MAX_FILE} characters")
     try:
@@ -350,14 +361,14 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
                                    f"{str(exc)[:80]})") from None
     extra = set(doc) - _TOP_KEYS
     if extra:
-        raise SDCFileError(sorted(extra)[0], "unknown key (expected "
+        raise SDCFileError(field_key(sorted(extra)[0]), "unknown key (expected "
                            + ", ".join(sorted(_TOP_KEYS)) + ")")
     name = _get(doc, "name", "name", str, required=False) or default_name
     states = _names(_get(doc, "states", "states", list), "states")
     inputs = _names(_get(doc, "inputs", "inputs", list), "inputs")
     params = _get(doc, "parameters", "parameters", dict, required=False) or {}
     for key in params:
-        _names([key], "parameters")
+        check_name(key, f"parameters.{field_key(key)}")
         if key in states or key in inputs:
             raise SDCFileError(f"parameters.{key}", "is also a state or an input")
     if len(set(states)) != len(states):
@@ -370,7 +381,8 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
     model = _get(doc, "model", "model", dict)
     extra = set(model) - _MODEL_KEYS
     if extra:
-        raise SDCFileError(f"model.{sorted(extra)[0]}", "unknown key (expected f, B, A, b)")
+        raise SDCFileError(f"model.{field_key(sorted(extra)[0])}",
+                           "unknown key (expected f, B, A, b)")
 
     def parse_vector(key: str, required: bool = True):
         value = _get(model, key, f"model.{key}", list, required)
@@ -398,10 +410,11 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
     weights = _get(doc, "weights", "weights", dict, required=False) or {}
     extra = set(weights) - {"Q", "R"}
     if extra:
-        raise SDCFileError(f"weights.{sorted(extra)[0]}", "unknown key (expected Q, R)")
+        raise SDCFileError(f"weights.{field_key(sorted(extra)[0])}",
+                           "unknown key (expected Q, R)")
     st = [symbols[s] for s in states]
     return sdc_model(name, st, [symbols[u] for u in inputs], f=f, B=B, A=A, b=b,
-                     domain={k: _pair(v, f"domain.{k}") for k, v in domain.items()},
+                     domain={k: _pair(v, f"domain.{field_key(k)}") for k, v in domain.items()},
                      Q=_numbers(weights.get("Q"), "weights.Q"),
                      R=_numbers(weights.get("R"), "weights.R"), parameters=values)
 
@@ -447,8 +460,12 @@ def load_sdc(path: str | Path) -> SDCModel:
     Raises
     ------
     SDCFileError
-        With the field ``file`` when the file cannot be read or is not UTF-8, else as
+        With the field ``file`` when the file cannot be read, is not a regular file
+        (a folder, a FIFO, a device such as ``/dev/zero``: refused at once, never
+        read), is larger than 2 000 000 bytes or is not UTF-8, else as
         :func:`loads_sdc`.
+    InvalidArgumentType
+        When ``path`` is neither a str nor a path.
 
     Examples
     --------
@@ -457,15 +474,25 @@ def load_sdc(path: str | Path) -> SDCModel:
     >>> model.name, model.n, model.m, model.parameters["g"]
     ('pendulum', 2, 1, 981/100)
     """
+    if not isinstance(path, (str, os.PathLike)) or isinstance(path, bytes):
+        raise InvalidArgumentType("path", f"expected a str or a path, got "
+                                          f"{type(path).__name__}")
     path = Path(path)
     try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise SDCFileError("file", f"cannot read {path}: {exc.strerror or exc}") from None
-    if len(raw) > _MAX_FILE:
-        raise SDCFileError("file", f"larger than {_MAX_FILE} bytes")
+        real = path.resolve()  # a symbolic link is followed here, never by the read
+    except (OSError, RuntimeError, ValueError) as exc:
+        raise SDCFileError("file", f"cannot read it: {type(exc).__name__}") from None
+    # a regular file only, read with a bound: a FIFO would block, /dev/zero never end
+    problem = regular_file_problem(real, _MAX_FILE)
+    raw = None if problem else read_regular(real, _MAX_FILE)
+    if raw is None:
+        if problem is None:
+            problem = ("permission denied" if not os.access(real, os.R_OK)
+                       else "it changed while being read")
+        raise SDCFileError("file", f"cannot read it: {problem}")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
         raise SDCFileError("file", "not UTF-8 text") from None
-    return loads_sdc(text, default_name=path.stem)
+    stem = path.stem
+    return loads_sdc(text, default_name=stem if stem.isprintable() and stem else "sdc")

@@ -8,9 +8,15 @@ numbers, the domain box :math:`X = \prod_i [\underline x_i, \overline x_i]` and 
 SDRE weights :math:`Q = Q^\top \succeq 0`, :math:`R = R^\top \succ 0`.
 
 The expressions of :math:`f, A, b, B` depend on the states only (never on an input),
-use only the functions of :data:`FUNCTIONS` and exact numbers (a float ``0.1`` becomes
-the rational ``1/10``; integers are limited to :data:`MAX_BITS` bits and numeric powers
-to :data:`MAX_EXPONENT`).  :func:`sdc_model` is the Python API (sympy objects in);
+use only ``+ - * / **``, the functions of :data:`FUNCTIONS`, the constants ``pi`` and
+``E`` and exact numbers (a float ``0.1`` becomes the rational ``1/10``; integers are
+limited to :data:`MAX_BITS` bits and numeric powers to :data:`MAX_EXPONENT`), and every
+constant part of them is a real number whose float is finite: the Python API is held
+to the same whitelist as a file.  A name (state, input, parameter) is a plain
+identifier in Unicode normal form NFKC, without control characters, and not one of
+:data:`RESERVED`; the model's name has no control characters.  Numpy arrays are
+accepted where a list is (numeric or object arrays, converted entry by entry as
+Python numbers or sympy objects are).  :func:`sdc_model` is the Python API (sympy objects in);
 :mod:`analysis.sdc._loader` builds the same thing from a TOML file.  Both reject a bad
 model with one :class:`~vehicle_workbench.proofs.errors.SDCFileError` naming the
 offending field.
@@ -28,7 +34,12 @@ Examples
 """
 from __future__ import annotations
 
+import builtins
+import keyword
 import math
+import numbers
+import sys
+import unicodedata
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from decimal import Decimal
@@ -38,8 +49,8 @@ import sympy as sp
 
 from vehicle_workbench.proofs.errors import SDCFileError
 
-__all__ = ["SDCFileError", "SDCModel", "sdc_model", "FUNCTIONS", "to_rational",
-           "float_box"]
+__all__ = ["SDCFileError", "SDCModel", "sdc_model", "FUNCTIONS", "RESERVED", "to_rational",
+           "float_box", "check_name", "check_constant", "field_key"]
 
 #: The functions a factorisation may use, by their name in a model file.
 FUNCTIONS: Mapping[str, type] = {
@@ -51,35 +62,239 @@ _FUNCTION_CLASSES = (sp.sin, sp.cos, sp.tan, sp.exp, sp.log, sp.atan, sp.sinc, s
                      sp.sign, sp.tanh)
 #: Largest magnitude (bits) of an integer numerator/denominator in a model.
 MAX_BITS = 4096
-#: Largest |exponent| of a numeric power ``x**k``.
+#: Largest |exponent| of a numeric power ``x**k`` (and largest denominator of a rational k).
 MAX_EXPONENT = 64
+#: Largest magnitude of a number or constant: beyond it a float overflows.
+FLOAT_MAX = sys.float_info.max
+#: Longest name of a state, input or parameter, and longest model name.
+MAX_NAME, MAX_MODEL_NAME = 64, 200
+#: Names a state, input or parameter may not take, because they already mean something
+#: to a reader of an expression, to Python or to the generated numeric code: the
+#: functions of :data:`FUNCTIONS` and their sympy spellings, the constants, the modules
+#: and helpers of the numeric code, Python's keywords and builtins.
+RESERVED: frozenset[str] = frozenset(
+    set(FUNCTIONS)
+    | {"Abs", "pi", "e", "E", "I", "oo", "zoo", "nan", "inf", "infinity", "NaN"}
+    | {"math", "cmath", "numpy", "np", "mpmath", "mp", "sympy", "sp", "scipy", "flint"}
+    | {"copysign", "fabs", "isnan", "isinf", "isfinite", "nextafter", "atan2", "hypot",
+       "Piecewise", "Max", "Min", "Heaviside", "Symbol", "Dummy", "Function", "Integer",
+       "Rational", "Float", "Matrix", "lambdify", "select", "where"}
+    | set(keyword.kwlist) | set(keyword.softkwlist)
+    | {n for n in dir(builtins) if not n.startswith("_")})
+_CONSTANT_SYMBOLS = (sp.pi, sp.E)
+_FLOAT_MAX_EXACT = sp.Integer(int(FLOAT_MAX))
+
+
+def _show(value, limit: int = 60) -> str:
+    """``repr(value)`` cut to ``limit`` characters (a message never carries a huge value)."""
+    try:
+        text = repr(value)
+    except Exception:  # noqa: BLE001 - a hostile __repr__
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def field_key(key) -> str:
+    """A key of a user's table as part of a field name: as it is if it is plain, else quoted.
+
+    A key with control characters (a newline could forge a line of the output) or a
+    very long one is shown by its (cut) ``repr``.
+
+    Parameters
+    ----------
+    key : object
+        The key, usually a string from the file.
+
+    Returns
+    -------
+    str
+        ``key`` itself, or its escaped and shortened ``repr``.
+
+    Examples
+    --------
+    >>> field_key("x3"), field_key("a\nverdict: pass")
+    ('x3', "'a\\nverdict: pass'")
+    """
+    if isinstance(key, str) and key.isprintable() and 0 < len(key) <= MAX_NAME \
+            and "'" not in key:
+        return key
+    return _show(str(key) if isinstance(key, str) else key)
+
+
+def check_name(name, field: str) -> str:
+    """``name`` if it may name a state, input or parameter, else :class:`SDCFileError`.
+
+    A name is a string of at most :data:`MAX_NAME` characters that is a plain Python
+    identifier not starting with ``_``, equal to its Unicode NFKC normal form (Python's
+    parser reads the fullwidth ``ｘ1`` as ``x1``, so two names differing only so would
+    be one name in an expression), without control or invisible characters, and not
+    one of :data:`RESERVED`.
+
+    Parameters
+    ----------
+    name : object
+        The name to check.
+    field : str
+        Where it comes from, for the message (``states[1]``).
+
+    Returns
+    -------
+    str
+        The name, unchanged.
+
+    Raises
+    ------
+    SDCFileError
+        Naming ``field`` and the name.
+
+    Examples
+    --------
+    >>> check_name("x1", "states[0]")
+    'x1'
+    >>> check_name("copysign", "states[1]")
+    Traceback (most recent call last):
+    ...
+    vehicle_workbench.proofs.errors.SDCFileError: states[1]: 'copysign' is reserved ...
+    >>> check_name("\uff581", "states[1]")
+    Traceback (most recent call last):
+    ...
+    vehicle_workbench.proofs.errors.SDCFileError: states[1]: '\uff581' is not in ... 'x1'
+    """
+    if not isinstance(name, str):
+        raise SDCFileError(field, f"expected a name (a string), got {type(name).__name__} "
+                                  f"{_show(name)}")
+    if not name:
+        raise SDCFileError(field, "empty name")
+    if not name.isprintable():
+        raise SDCFileError(field, f"{_show(name)} contains a control or invisible character")
+    if len(name) > MAX_NAME:
+        raise SDCFileError(field, f"{_show(name)} is longer than {MAX_NAME} characters")
+    normal = unicodedata.normalize("NFKC", name)
+    if normal != name:
+        raise SDCFileError(field, f"{_show(name)} is not in Unicode normal form NFKC "
+                                  f"(Python reads it as {_show(normal)}); write {_show(normal)}")
+    if not name.isidentifier() or name.startswith("_"):
+        raise SDCFileError(field, f"{_show(name)} is not a valid name (letters, digits and _, "
+                                  "not starting with a digit or _)")
+    if name in RESERVED:
+        raise SDCFileError(field, f"{_show(name)} is reserved (a function, constant, keyword "
+                                  "or builtin of the expressions, of Python or of the "
+                                  "numeric code); rename it")
+    return name
+
+
+def check_constant(value: sp.Expr, field: str) -> sp.Expr:
+    """``value``, a constant (no free symbols), if it is real with a finite float.
+
+    Exact numbers are checked exactly; any other constant (``(-8)**(1/3)``,
+    ``exp(1000)``, ``log(2) - 1``) is evaluated to 30 digits.
+
+    Parameters
+    ----------
+    value : sympy.Expr
+        A constant subexpression of a model.
+    field : str
+        Where it comes from, for the message.
+
+    Returns
+    -------
+    sympy.Expr
+        ``value``, unchanged.
+
+    Raises
+    ------
+    SDCFileError
+        When ``value`` is not finite (``log(0)``, ``1/0``), not real (``sqrt(-1)``,
+        ``(-8)**(1/3)``) or larger in magnitude than a float can hold.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> check_constant(sp.sqrt(2) / 2, "model.A[0][0]")
+    sqrt(2)/2
+    >>> check_constant(sp.Integer(-8) ** sp.Rational(1, 3), "model.A[0][0]")
+    Traceback (most recent call last):
+    ...
+    vehicle_workbench.proofs.errors.SDCFileError: model.A[0][0]: the constant 2*(-1)**(1/3) ...
+    """
+    if value.is_Rational:
+        if max(int(value.p).bit_length(), int(value.q).bit_length()) > MAX_BITS:
+            raise SDCFileError(field, f"number {_number_text(value)} is too large (more "
+                                      f"than {MAX_BITS} bits)")
+        if abs(value) > _FLOAT_MAX_EXACT:
+            raise SDCFileError(field, f"number {_number_text(value)} overflows a float "
+                                      f"(largest {FLOAT_MAX:.4g})")
+        return value
+    if value.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+        raise SDCFileError(field, f"the constant {_show(value)} is not finite (division "
+                                  "by zero, log(0), ...)")
+    if value.has(sp.I) or value.is_extended_real is False:
+        raise SDCFileError(field, f"the constant {_show(value)} is not real (e.g. sqrt or "
+                                  "log of a negative number, or a fractional power of one)")
+    try:
+        approx = sp.N(value, 30)
+    except Exception as exc:  # noqa: BLE001 - sympy's evaluation of a hostile constant
+        raise SDCFileError(field, f"the constant {_show(value)} cannot be evaluated "
+                                  f"({type(exc).__name__})") from None
+    if approx.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+        raise SDCFileError(field, f"the constant {_show(value)} is not finite")
+    if approx.has(sp.I) or approx.is_extended_real is False:
+        raise SDCFileError(field, f"the constant {_show(value)} = {_show(approx)} is not real")
+    if approx.is_Number and abs(approx) > _FLOAT_MAX_EXACT:
+        raise SDCFileError(field, f"the constant {_show(value)} ≈ {sp.N(approx, 5)} "
+                                  f"overflows a float (largest {FLOAT_MAX:.4g})")
+    return value
+
+
+def _number_text(value: sp.Rational) -> str:
+    text = str(value)
+    return text if len(text) <= 30 else f"≈ {sp.N(value, 5)}"
+
+
+def _plain(value, field: str):
+    """A numpy array as nested Python lists (numeric or object dtype); others unchanged."""
+    np = sys.modules.get("numpy")
+    if np is not None and isinstance(value, np.ndarray):
+        if value.dtype.kind not in "iufO":
+            raise SDCFileError(field, f"a numpy array of dtype {value.dtype} is not accepted "
+                                      "(use integers, floats or sympy objects)")
+        return value.tolist()
+    return value
 
 
 def to_rational(value, field: str) -> sp.Rational:
-    """An exact, finite rational from an int, float, Decimal, Fraction or sympy number."""
+    """An exact, finite rational from an int, float, Decimal, Fraction or sympy number.
+
+    Numpy scalars count as the Python numbers they stand for; a float (Python, numpy
+    or sympy) is taken by its shortest decimal form.  The magnitude must fit a float.
+    """
     if isinstance(value, bool) or value is None:
         raise SDCFileError(field, f"expected a number, got {value!r}")
     if isinstance(value, Decimal):
         if not value.is_finite():
             raise SDCFileError(field, f"{value} is not a finite number")
         if abs(value.adjusted()) > 300 or len(value.as_tuple().digits) > 100:
-            raise SDCFileError(field, f"{value} is too large or too long a number")
+            raise SDCFileError(field, f"{_show(value)} is too large or too long a number")
         return sp.Rational(str(value))
+    if not isinstance(value, (int, float, Fraction, sp.Basic)):
+        if isinstance(value, numbers.Integral):
+            value = int(value)  # a numpy integer
+        elif isinstance(value, numbers.Real):
+            value = float(value)  # a numpy float
     if isinstance(value, float):
         if not math.isfinite(value):
             raise SDCFileError(field, f"{value} is not a finite number")
-        return sp.Rational(repr(value))
+        return sp.Rational(repr(float(value)))
     if isinstance(value, (int, Fraction)):
         r = sp.Rational(value)
     elif isinstance(value, sp.Basic) and value.is_Number:
         if not (value.is_finite and value.is_real):
-            raise SDCFileError(field, f"{value} is not a finite real number")
-        r = sp.Rational(value)
+            raise SDCFileError(field, f"{_show(value)} is not a finite real number")
+        r = sp.Rational(str(value)) if value.is_Float else sp.Rational(value)
     else:
-        raise SDCFileError(field, f"expected a number, got {type(value).__name__} {value!r}")
-    if max(int(r.p).bit_length(), int(r.q).bit_length()) > MAX_BITS:
-        raise SDCFileError(field, "number too large")
-    return r
+        raise SDCFileError(field, f"expected a number, got {type(value).__name__} "
+                                  f"{_show(value)}")
+    return check_constant(r, field)
 
 
 def float_box(domain: Sequence[tuple[sp.Rational, sp.Rational]]) -> list[tuple[float, float]]:
@@ -165,58 +380,105 @@ class SDCModel:
 
 def _as_expr(value, field: str) -> sp.Expr:
     if isinstance(value, sp.Expr):
-        floats = {fl: to_rational(sp.Rational(str(fl)), field) for fl in value.atoms(sp.Float)}
+        floats = {fl: to_rational(fl, field) for fl in value.atoms(sp.Float)}
         return value.xreplace(floats) if floats else value
     if isinstance(value, sp.Basic):
-        raise SDCFileError(field, f"expected an expression, got {type(value).__name__}")
+        raise SDCFileError(field, f"expected an expression, got {type(value).__name__} "
+                                  f"{_show(value)}")
+    if isinstance(value, str):
+        raise SDCFileError(field, f"expected a sympy expression or a number, got the string "
+                                  f"{_show(value)} (text is for loads_sdc; the Python API "
+                                  "takes sympy objects)")
     return to_rational(value, field)
+
+
+def _node_problem(node: sp.Basic) -> str | None:
+    """Why ``node`` may not appear in a model's expression (the whitelist), or None."""
+    if isinstance(node, (sp.Symbol, sp.Number, sp.Add, sp.Mul, sp.Pow)) \
+            or any(node is c for c in _CONSTANT_SYMBOLS):
+        return None
+    if isinstance(node, _FUNCTION_CLASSES):
+        return None if len(node.args) == 1 else f"{type(node).__name__} takes one argument"
+    if isinstance(node, sp.Function):
+        return (f"function {type(node).__name__} is not allowed; use "
+                + " ".join(FUNCTIONS))
+    return (f"{type(node).__name__} is not allowed (expressions use numbers, pi, E, the "
+            "states, + - * / ** and the functions " + " ".join(FUNCTIONS) + ")")
+
+
+def _walk_checked(expr: sp.Expr, field: str) -> None:
+    """Every node of ``expr``, children first: the whitelist, exponents, constants."""
+    constant: dict[sp.Basic, bool] = {}
+    stack: list[tuple[sp.Basic, bool]] = [(expr, False)]
+    while stack:
+        node, ready = stack.pop()
+        if node in constant:
+            continue
+        if not ready:
+            problem = _node_problem(node)
+            if problem:
+                raise SDCFileError(field, problem)
+            stack.append((node, True))
+            stack.extend((a, False) for a in node.args if a not in constant)
+            continue
+        is_constant = not isinstance(node, sp.Symbol) and all(constant[a] for a in node.args)
+        constant[node] = is_constant
+        if node.is_Pow:
+            base, exp = node.args
+            if exp.is_Number and abs(exp) > MAX_EXPONENT:
+                raise SDCFileError(field, f"exponent {exp} is larger than {MAX_EXPONENT}")
+            if exp.is_Rational and exp.q > MAX_EXPONENT:
+                raise SDCFileError(field, f"exponent {exp} has a denominator larger than "
+                                          f"{MAX_EXPONENT}")
+            if constant[base] and not constant[exp] and not base.is_positive:
+                raise SDCFileError(field, f"a variable power of {_show(base)}, which is not "
+                                          "a positive number, is not real")
+        if is_constant and not isinstance(node, sp.NumberSymbol):
+            check_constant(node, field)
 
 
 def _check_expr(expr: sp.Expr, field: str, allowed: set[sp.Symbol],
                 inputs: set[sp.Symbol]) -> sp.Expr:
     if expr.has(sp.I, sp.zoo, sp.nan, sp.oo, -sp.oo):
-        raise SDCFileError(field, f"{expr} is not a finite real expression")
+        raise SDCFileError(field, f"{_show(expr)} is not a finite real expression")
     used_inputs = expr.free_symbols & inputs
     if used_inputs:
         raise SDCFileError(field, f"uses the input {sorted(map(str, used_inputs))[0]}; f, A, b "
                                   "and B depend on the states only")
+    _walk_checked(expr, field)
     unknown = expr.free_symbols - allowed
     if unknown:
-        raise SDCFileError(field, f"undeclared name {sorted(map(str, unknown))[0]}")
-    for node in sp.preorder_traversal(expr):
-        if isinstance(node, (sp.Derivative, sp.Integral, sp.Piecewise)):
-            raise SDCFileError(field, f"{type(node).__name__} is not allowed")
-        if isinstance(node, sp.Function) and not isinstance(node, _FUNCTION_CLASSES):
-            raise SDCFileError(field, f"function {type(node).__name__} is not allowed; use "
-                                      + " ".join(FUNCTIONS))
-        if node.is_Rational and max(int(node.p).bit_length(),
-                                    int(node.q).bit_length()) > MAX_BITS:
-            raise SDCFileError(field, "number too large")
-        if node.is_Pow and node.exp.is_Number and abs(node.exp) > MAX_EXPONENT:
-            raise SDCFileError(field, f"exponent {node.exp} is larger than {MAX_EXPONENT}")
+        raise SDCFileError(field, f"undeclared name {_show(sorted(map(str, unknown))[0])}")
     return expr
 
 
 def _matrix(rows, shape: tuple[int, int], field: str, check) -> sp.ImmutableMatrix:
+    rows = _plain(rows, field)
     if isinstance(rows, sp.MatrixBase):
         rows = rows.tolist()
-    if not isinstance(rows, (list, tuple)) or len(rows) != shape[0]:
-        raise SDCFileError(field, f"expected {shape[0]} rows, got "
-                                  f"{len(rows) if isinstance(rows, (list, tuple)) else rows!r}")
+    if not isinstance(rows, (list, tuple)):
+        raise SDCFileError(field, f"expected a {shape[0]} x {shape[1]} matrix (a list of "
+                                  f"rows, a sympy Matrix or a numpy array), got "
+                                  f"{type(rows).__name__} {_show(rows)}")
+    if len(rows) != shape[0]:
+        raise SDCFileError(field, f"expected {shape[0]} rows, got {len(rows)}")
     out = []
     for i, row in enumerate(rows):
         if not isinstance(row, (list, tuple)) or len(row) != shape[1]:
-            got = len(row) if isinstance(row, (list, tuple)) else "a scalar"
+            got = (len(row) if isinstance(row, (list, tuple))
+                   else f"{type(row).__name__} {_show(row)}")
             raise SDCFileError(f"{field}[{i}]", f"expected {shape[1]} entries, got {got}")
         out.append([check(v, f"{field}[{i}][{j}]") for j, v in enumerate(row)])
     return sp.ImmutableMatrix(out)
 
 
 def _vector(values, n: int, field: str, check) -> sp.ImmutableMatrix:
+    values = _plain(values, field)
     if isinstance(values, sp.MatrixBase):
         values = list(values)
     if not isinstance(values, (list, tuple)) or len(values) != n:
-        got = len(values) if isinstance(values, (list, tuple)) else "a scalar"
+        got = (len(values) if isinstance(values, (list, tuple))
+               else f"{type(values).__name__} {_show(values)}")
         raise SDCFileError(field, f"expected {n} entries (one per state), got {got}")
     return sp.ImmutableMatrix([check(v, f"{field}[{i}]") for i, v in enumerate(values)])
 
@@ -248,14 +510,18 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
     Parameters
     ----------
     name : str
-        A non-empty name, for the report.
+        A non-empty name, for the report (printable: no control characters).
     states, inputs : sequence of sympy.Symbol
         Distinct symbols :math:`x_1..x_n` and :math:`u_1..u_m` (made real if they are
-        not); at least one of each.
+        not); at least one of each; names as :func:`check_name` accepts.
     f, b : sequence of sympy.Expr or number
-        Drift and bias, ``n`` expressions each (``b`` defaults to zeros).
-    A, B : nested sequence or sympy.Matrix
-        ``n x n`` and ``n x m`` expressions (rows of entries).
+        Drift and bias, ``n`` expressions each (``b`` defaults to zeros); a sympy
+        column or a numpy array does too.
+    A, B : nested sequence, sympy.Matrix or numpy.ndarray
+        ``n x n`` and ``n x m`` expressions (rows of entries).  A numpy array of
+        integers or floats is converted entry by entry (a float by its shortest
+        decimal form, as a Python float is); an object array holds sympy expressions or
+        numbers.
     domain : Mapping
         ``{state (symbol or name): (low, high)}`` for every state, finite numbers,
         ``low <= high``.
@@ -273,9 +539,10 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
     Raises
     ------
     SDCFileError
-        Naming the field: wrong shapes, undeclared names, inputs inside f/A/b/B, a
-        function outside :data:`FUNCTIONS`, a non-finite number, a bad domain or
-        weights.
+        Naming the field and the value: wrong types or shapes, undeclared or reserved
+        names, inputs inside f/A/b/B, anything outside the whitelist (a function not in
+        :data:`FUNCTIONS`, ``Max``, ``Piecewise``, ...), a constant that is not real or
+        whose float overflows, a bad domain or weights.
 
     Examples
     --------
@@ -294,7 +561,17 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
     vehicle_workbench.proofs.errors.SDCFileError: model.f[0]: uses the input u; ...
     """
     if not isinstance(name, str) or not name:
-        raise SDCFileError("name", "must be a non-empty string")
+        raise SDCFileError("name", f"must be a non-empty string, got {_show(name)}")
+    if not name.isprintable() or len(name) > MAX_MODEL_NAME:
+        raise SDCFileError("name", f"{_show(name)} must be printable text (no control or "
+                                   f"invisible characters) of at most {MAX_MODEL_NAME} "
+                                   "characters")
+    if parameters is not None and not isinstance(parameters, Mapping):
+        raise SDCFileError("parameters", f"expected a mapping {{name: number}}, got "
+                                         f"{type(parameters).__name__} {_show(parameters)}")
+    if not isinstance(domain, Mapping):
+        raise SDCFileError("domain", f"expected a mapping {{state: (low, high)}}, got "
+                                     f"{type(domain).__name__} {_show(domain)}")
     parameters = dict(parameters or {})
     sym_states = _symbols(states, "states")
     sym_inputs = _symbols(inputs, "inputs")
@@ -307,7 +584,9 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
     for key, value in parameters.items():
         key_name = key if isinstance(key, str) else getattr(key, "name", None)
         if not isinstance(key_name, str):
-            raise SDCFileError("parameters", f"bad parameter key {key!r}")
+            raise SDCFileError("parameters", f"bad parameter key {_show(key)} (a name or a "
+                                             "sympy Symbol)")
+        check_name(key_name, f"parameters.{field_key(key_name)}")
         if key_name in by_name:
             raise SDCFileError(f"parameters.{key_name}", "is also a state or an input")
         values[key_name] = to_rational(value, f"parameters.{key_name}")
@@ -327,9 +606,10 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
     for s in sym_states:
         if s.name not in domain:
             raise SDCFileError(f"domain.{s.name}", "missing: every state needs [low, high]")
-        interval = domain[s.name]
+        interval = _plain(domain[s.name], f"domain.{s.name}")
         if not isinstance(interval, (list, tuple)) or len(interval) != 2:
-            raise SDCFileError(f"domain.{s.name}", "expected [low, high]")
+            raise SDCFileError(f"domain.{s.name}", f"expected [low, high], got "
+                                                   f"{_show(interval)}")
         lo = to_rational(interval[0], f"domain.{s.name}")
         hi = to_rational(interval[1], f"domain.{s.name}")
         if lo > hi:
@@ -337,7 +617,7 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
         box.append((lo, hi))
     extra = set(domain) - {s.name for s in sym_states}
     if extra:
-        raise SDCFileError(f"domain.{sorted(map(str, extra))[0]}", "not a state")
+        raise SDCFileError(f"domain.{field_key(sorted(map(str, extra))[0])}", "not a state")
     Q_m, R_m = _weights(Q, R, n, m)
     return SDCModel(name, sym_states, sym_inputs, sp.ImmutableMatrix(f_m),
                     sp.ImmutableMatrix(B_m), sp.ImmutableMatrix(A_m), sp.ImmutableMatrix(b_m),
@@ -345,13 +625,16 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
 
 
 def _symbols(items, field: str) -> tuple[sp.Symbol, ...]:
+    items = _plain(items, field)
     if isinstance(items, (str, bytes)) or not isinstance(items, Sequence):
-        raise SDCFileError(field, "expected a list of symbols")
+        raise SDCFileError(field, f"expected a list of sympy Symbols, got "
+                                  f"{type(items).__name__} {_show(items)}")
     out = []
     for i, s in enumerate(items):
         if not isinstance(s, sp.Symbol):
-            raise SDCFileError(f"{field}[{i}]", f"expected a sympy Symbol, got {s!r}")
-        out.append(sp.Symbol(s.name, real=True))
+            raise SDCFileError(f"{field}[{i}]", f"expected a sympy Symbol, got "
+                                                f"{type(s).__name__} {_show(s)}")
+        out.append(sp.Symbol(check_name(s.name, f"{field}[{i}]"), real=True))
     if len(set(out)) != len(out):
         raise SDCFileError(field, "names must be distinct")
     if field == "states" and not out:

@@ -40,8 +40,10 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
+from vehicle_workbench.analysis.sdc._growth import symbolic_cost
 from vehicle_workbench.analysis.sdc._model import SDCModel
 from vehicle_workbench.proofs.budget import OBSERVABILITY_RANK, Budget
+from vehicle_workbench.proofs.controllability._local_pbh import LocalPBH, local_pbh
 from vehicle_workbench.proofs.controllability._mode_search import (
     PairEvaluator,
     find_uncontrollable_mode,
@@ -60,13 +62,19 @@ from vehicle_workbench.proofs.intervals._removable import is_identically_zero, r
 from vehicle_workbench.sim.solvers import RiccatiFailure, care
 
 __all__ = ["PropertyResult", "PROPERTY_STATUSES", "PROPERTIES", "identity", "equilibrium",
-           "controllability", "stabilizability", "detectability", "riccati", "percent"]
+           "controllability", "stabilizability", "detectability", "riccati", "percent",
+           "TIME_LIMIT", "not_finished"]
 
 #: The status words of a property result.
 PROPERTY_STATUSES = ("proved", "refuted", "unknown", "sampled")
 #: Property names, in report order.
 PROPERTIES = ("identity", "equilibrium", "controllability", "stabilizability",
               "detectability", "riccati")
+#: ``extra["cause"]`` of a riccati refutation by an unstable uncontrollable mode.
+REFUTED_BY_UNCONTROLLABLE_MODE = "uncontrollable mode"
+#: The reason a property is ``unknown`` when the run's deadline came first: the start of
+#: its detail, so a report reads "unknown ... time limit: what was done".
+TIME_LIMIT = "time limit"
 
 
 @dataclass(frozen=True)
@@ -140,6 +148,41 @@ def _timed(fn):
     return run
 
 
+def not_finished(name: str, reason: str, what: str, method: str = "not finished",
+                 certified_fraction: float = 0.0) -> PropertyResult:
+    """An ``unknown`` result for a property stopped before it finished.
+
+    Parameters
+    ----------
+    name : str
+        The property.
+    reason : str
+        Why it stopped, first in the detail: :data:`TIME_LIMIT`, ``"memory limit"``, ...
+    what : str
+        What had been done by then.
+    method : str
+        How far it got (the method of the part that ran).
+    certified_fraction : float
+        Share of the domain certified before it stopped.
+
+    Returns
+    -------
+    PropertyResult
+        Status ``unknown``, detail ``"{reason}: {what}"``.
+
+    Examples
+    --------
+    >>> not_finished("riccati", TIME_LIMIT, "3 of 65 sample states solved").detail
+    'time limit: 3 of 65 sample states solved'
+    """
+    return PropertyResult(name, "unknown", f"{reason}: {what}", method, None,
+                          certified_fraction)
+
+
+def _out_of_time(budget: Budget | None) -> bool:
+    return budget is not None and budget.out_of_time()
+
+
 def percent(fraction: float) -> str:
     """A certified share for a report: never "100%" unless all of it is certified."""
     if fraction >= 1.0:
@@ -159,21 +202,46 @@ def _state_vector(model: SDCModel) -> sp.Matrix:
 
 
 @_timed
-def identity(model: SDCModel, samples: int = 64) -> PropertyResult:
-    r""":math:`A(x)x + b(x) - f(x) \equiv 0`, symbolically, else refuted/unknown by 50-digit sampling."""
+def identity(model: SDCModel, samples: int = 64, budget: Budget | None = None
+             ) -> PropertyResult:
+    r""":math:`A(x)x + b(x) - f(x) \equiv 0`: symbolically, else by 50-digit sampling.
+
+    Refuted at a sample state where the residual's ball excludes 0, else unknown.  A
+    row whose residual would grow past the bounds of
+    :func:`~vehicle_workbench.analysis.sdc._growth.symbolic_cost` is not rewritten
+    symbolically (it goes straight to the sampling); the rows and the sample states are
+    taken one at a time while ``budget`` has time, and what the deadline leaves
+    untested makes the result ``unknown`` with reason :data:`TIME_LIMIT` (a refutation
+    found before it stands).
+    """
     residual = model.A * _state_vector(model) + model.b - model.f
     # sinc(a) -> sin(a)/a: equal off a = 0, so an identity of the rewritten (continuous)
     # residual holds everywhere by continuity
     sincs = {s: sp.sin(s.args[0]) / s.args[0] for s in residual.atoms(sp.sinc)}
-    open_rows = [i for i in range(model.n)
-                 if not is_identically_zero(residual[i].xreplace(sincs))]
+    open_rows, too_large, untested = [], [], 0
+    for i in range(model.n):
+        row = residual[i].xreplace(sincs)
+        if _out_of_time(budget):
+            open_rows.append(i)
+            untested += 1
+            continue
+        cost = symbolic_cost(row)
+        if cost is not None:
+            too_large.append(f"row {i}: {cost}")
+        if cost is not None or not is_identically_zero(row):
+            open_rows.append(i)
+    skipped = ("" if not too_large else
+               f" (not rewritten symbolically, {'; '.join(too_large)})")
     if not open_rows:
         return PropertyResult("identity", "proved", "A(x) x + b(x) - f(x) simplifies to 0 "
                               "in every row", "symbolic identity (sympy)", None, 1.0)
     pair = PairEvaluator(model.A, model.B, model.states, model.float_domain())
     at = MatrixAtPoint(sp.Matrix([residual[i] for i in open_rows]), model.states)
-    worst = None
-    for x in pair.sample_points(samples):
+    worst, points, evaluated = None, pair.sample_points(samples), 0
+    for x in points:
+        if _out_of_time(budget):
+            break
+        evaluated += 1
         balls = at.balls([float(v) for v in x])
         for row, ball in zip(open_rows, (r[0] for r in balls)):
             if ball.is_finite() and not ball.contains(0):
@@ -189,25 +257,73 @@ def identity(model: SDCModel, samples: int = 64) -> PropertyResult:
             f" ± {float(ball.rad()):.1e} (50-digit arb, excludes 0) at {_fmt_state(point)}",
             "symbolic test inconclusive; 50-digit arb at Sobol states", point, 0.0,
             extra={"row": row, "residual": float(ball.mid())})
+    if untested or evaluated < len(points):
+        return not_finished(
+            "identity", TIME_LIMIT,
+            f"rows {open_rows} not shown to simplify to 0{skipped}"
+            + (f", {untested} of them not tested symbolically" if untested else "")
+            + f"; the residual is 0 within 50-digit arb at the {evaluated} of "
+            f"{len(points)} sample states evaluated before the deadline",
+            "symbolic test + 50-digit arb at Sobol states (stopped at the deadline)")
     return PropertyResult(
         "identity", "unknown",
-        f"rows {open_rows} do not simplify to 0 symbolically, but the residual is 0 within "
-        f"50-digit arb at all {samples + 1} sample states", "symbolic test inconclusive; "
-        "50-digit arb at Sobol states (evidence only)", None, 0.0)
+        f"rows {open_rows} do not simplify to 0 symbolically{skipped}, but the residual is "
+        f"0 within 50-digit arb at all {len(points)} sample states", "symbolic test "
+        "inconclusive; 50-digit arb at Sobol states (evidence only)", None, 0.0)
+
+
+class _Undecided(Exception):
+    """A symbolic step not started: its expression is too large, or the deadline came."""
+
+
+def _zero(expr: sp.Expr, budget: Budget | None) -> bool:
+    """:func:`is_identically_zero`, within the growth bounds and the budget's deadline."""
+    _affordable(expr, budget)
+    return is_identically_zero(expr)
+
+
+def _affordable(expr: sp.Expr, budget: Budget | None, expand: bool = True) -> None:
+    if _out_of_time(budget):
+        raise _Undecided(TIME_LIMIT)
+    cost = symbolic_cost(expr, expand=expand)
+    if cost is not None:
+        raise _Undecided(f"an expression is too large for the symbolic test ({cost})")
 
 
 @_timed
-def equilibrium(model: SDCModel) -> PropertyResult:
-    """Information: f(0) = 0 and A(0) = Df(0) (b ≡ 0 makes the origin an equilibrium)."""
+def equilibrium(model: SDCModel, budget: Budget | None = None) -> PropertyResult:
+    """Information: f(0) = 0 and A(0) = Df(0) (b ≡ 0 makes the origin an equilibrium).
+
+    Each symbolic test starts only while ``budget`` has time and its expression is
+    within the bounds of :func:`~vehicle_workbench.analysis.sdc._growth.symbolic_cost`;
+    otherwise the result is ``unknown`` with that reason (:data:`TIME_LIMIT` for the
+    deadline).
+    """
+    try:
+        return _equilibrium(model, budget)
+    except _Undecided as why:
+        reason = str(why)
+        return (not_finished("equilibrium", reason, "f(0) = 0 and A(0) = Df(0) were not "
+                             "decided before the deadline", "symbolic (sympy)")
+                if reason == TIME_LIMIT else
+                PropertyResult("equilibrium", "unknown", f"not decided: {reason}",
+                               "symbolic (sympy)"))
+
+
+def _equilibrium(model: SDCModel, budget: Budget | None) -> PropertyResult:
     origin = {s: 0 for s in model.states}
     zero_point = dict(zip(model.names, [0.0] * model.n))
     inside = all(lo <= 0 <= hi for lo, hi in model.domain)
-    b_zero = all(is_identically_zero(v) for v in model.b)
+    b_zero = all(_zero(v, budget) for v in model.b)
     note = "b ≡ 0" if b_zero else "b ≢ 0, a bias: f(0) = b(0)"
 
     def value(e: sp.Expr) -> sp.Expr:
+        _affordable(e, budget, expand=False)  # sympy's is_finite may evaluate the value
         v = e.subs(origin)
-        return v if v.is_finite else regularize(e).subs(origin)  # sin(x)/x at 0, ...
+        if v.is_finite:
+            return v
+        _affordable(e, budget)
+        return regularize(e).subs(origin)  # sin(x)/x at 0, ...
 
     def at_origin(M: sp.MatrixBase) -> sp.Matrix | None:
         values = sp.Matrix(M).applyfunc(value)
@@ -219,7 +335,7 @@ def equilibrium(model: SDCModel) -> PropertyResult:
     jac = at_origin(model.f.jacobian(model.states))
     A0 = at_origin(model.A)
     where = "" if inside else " (the origin is outside the domain)"
-    if any(not is_identically_zero(v) for v in f0):
+    if any(not _zero(v, budget) for v in f0):
         return PropertyResult("equilibrium", "refuted",
                               f"f(0) = {list(f0)} ≠ 0: the origin is not an equilibrium; "
                               f"{note}{where}", "symbolic (sympy)", zero_point)
@@ -227,7 +343,7 @@ def equilibrium(model: SDCModel) -> PropertyResult:
         return PropertyResult("equilibrium", "unknown", f"f(0) = 0 but A(0) or Df(0) is not "
                               f"defined; {note}{where}", "symbolic (sympy)")
     diff = [(i, j) for i in range(model.n) for j in range(model.n)
-            if not is_identically_zero(A0[i, j] - jac[i, j])]
+            if not _zero(A0[i, j] - jac[i, j], budget)]
     if diff:
         i, j = diff[0]
         return PropertyResult(
@@ -242,11 +358,62 @@ def equilibrium(model: SDCModel) -> PropertyResult:
 def controllability(model: SDCModel, *, max_boxes: int = 20_000,
                     time_limit: float | None = None, budget: Budget | None = None,
                     on_progress: Callable[[int, float], None] | None = None) -> PropertyResult:
-    r""":math:`\operatorname{rank}[B, AB, \dots, A^{n-1}B] = n` on the whole domain."""
+    r""":math:`\operatorname{rank}[B, AB, \dots, A^{n-1}B] = n` on the whole domain.
+
+    The Kalman rank test at every state of the box, by
+    :func:`~vehicle_workbench.proofs.controllability.certify_controllable`: ``proved``
+    by exact minors whose factors' signs are proved with arb, ``refuted`` at a
+    rank-deficient state, else ``unknown`` with the certified fraction.
+
+    Parameters
+    ----------
+    model : SDCModel
+        The plant and its factorisation; its ``A``, ``B``, ``states`` and domain are
+        used.
+    max_boxes : int
+        Box evaluations of the branch and bound (used only when ``budget`` is None).
+    time_limit : float or None
+        Seconds for the whole test (None: no limit; used only when ``budget`` is None).
+    budget : Budget or None
+        The :class:`~vehicle_workbench.proofs.budget.Budget` to draw on, in place of
+        ``max_boxes`` and ``time_limit``: its deadline and box pool (and those of its
+        ancestors) bound the test, and every box spent is charged to it, so one budget
+        made at the top of ``check-sdc`` bounds all the properties.  Inside, the
+        branch and bound gets the share
+        :data:`~vehicle_workbench.proofs.budget.RANK_BRANCH_AND_BOUND` of the time
+        left, the search for a rank-deficient state the rest.  None: a fresh
+        ``Budget(time_limit, max_boxes=max_boxes)``.
+    on_progress : callable or None
+        Called with ``(boxes, certified_fraction)`` now and then.
+
+    Returns
+    -------
+    PropertyResult
+        Named ``controllability``; ``extra["certificate"]`` holds the
+        :class:`~vehicle_workbench.proofs.controllability.RankCertificate` (its hard
+        states seed :func:`stabilizability`).
+
+    Examples
+    --------
+    An oscillator whose input gain :math:`x_1` vanishes at :math:`x_1 = 0`:
+
+    >>> import sympy as sp
+    >>> from vehicle_workbench.analysis.sdc import sdc_model
+    >>> x1, x2, u = sp.symbols("x1 x2 u", real=True)
+    >>> model = sdc_model("osc", [x1, x2], [u], f=[x2, -x1], B=[[0], [x1]],
+    ...                   A=[[0, 1], [-1, 0]], domain={x1: (-1, 1), x2: (-1, 1)})
+    >>> budget = Budget(10.0, max_boxes=500)
+    >>> rank = controllability(model, budget=budget)
+    >>> rank.status, rank.counterexample, budget.boxes == rank.boxes
+    ('refuted', {'x1': 0.0, 'x2': 0.0}, True)
+    """
     cert = certify_controllable(model.A, model.B, model.states, model.float_domain(),
                                 max_boxes=max_boxes, time_limit=time_limit, budget=budget,
                                 on_progress=on_progress)
-    return _from_certificate("controllability", cert)
+    result = _from_certificate("controllability", cert)
+    if result.status == "unknown" and _out_of_time(budget):
+        result = dataclasses.replace(result, detail=f"{TIME_LIMIT}: {result.detail}")
+    return result
 
 
 def _from_certificate(name: str, cert: RankCertificate) -> PropertyResult:
@@ -282,6 +449,10 @@ def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bo
     if rank.status == "proved":
         return PropertyResult(name, "proved", f"{word} is proved on the whole domain, which "
                               "implies it", rank.method, None, 1.0)
+    if budget.out_of_time():
+        return not_finished(name, TIME_LIMIT, f"{word} is {rank.status} and the PBH test "
+                            "did not start before the deadline", "PBH (not started)",
+                            rank.certified_fraction)
     constant = _constant_pair_pbh(name, pair, mode_word)
     if constant is not None:
         return constant
@@ -306,6 +477,8 @@ def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bo
     notes.append(f"{word} is certified on {percent(rank.certified_fraction)} of the "
                  "domain (which implies it there); no state with an unstable "
                  f"{mode_word} mode was found elsewhere")
+    if budget.out_of_time():
+        notes.insert(0, f"{TIME_LIMIT}: the PBH search stopped at the deadline")
     return PropertyResult(name, "unknown", "; ".join(notes),
                           f"from {word} + PBH search at {DPS} digits", None,
                           rank.certified_fraction)
@@ -340,7 +513,10 @@ def _pbh_at_rank_counterexample(name: str, rank: PropertyResult, pair: PairEvalu
     A, B = pair.A_at(point), pair.B_at(point)
     modes = uncontrollable_modes(A, B, scaling=pair.scaling)
     bad = [md for md in modes if md.unstable and not md.controllable]
-    if bad:
+    # the box-scaled test flags; the local, scale-invariant test at the state confirms
+    local = (local_pbh(pair, point, exact_point=rank.exact_counterexample is None)
+             if bad else None)
+    if bad and local is not None and local.refutes(unstable_only=True):
         return PropertyResult(
             name, "refuted",
             f"at the state where {word} fails, the mode {bad[0].describe()} (PBH at "
@@ -350,16 +526,62 @@ def _pbh_at_rank_counterexample(name: str, rank: PropertyResult, pair: PairEvalu
             extra={"eigenvalue": bad[0].eigenvalue}), "", point
     lost = [md.describe() for md in modes if not md.controllable]
     note = (f"where {word} fails ({_fmt_state(rank.counterexample)}) "
-            + (f"the {mode_word} modes are stable: {'; '.join(lost)}" if lost else
-               f"PBH at {DPS} digits finds no {mode_word} mode"))
+            + (f"the {mode_word} modes are stable: {'; '.join(lost)}" if lost and not bad
+               else f"PBH at {DPS} digits finds no {mode_word} mode" if not bad else
+               f"the box-scaled PBH test flags {bad[0].describe()}, but the local test "
+               f"at the state does not confirm it ({_local_how(local)}): solver trouble, "
+               f"no unstable {mode_word} mode confirmed"))
     return None, note, point
+
+
+def _local_how(local: LocalPBH | None) -> str:
+    return "A or B is not finite there" if local is None else local.how
 
 
 @_timed
 def stabilizability(model: SDCModel, rank: PropertyResult,
                     time_limit: float | None = None, budget: Budget | None = None
                     ) -> PropertyResult:
-    """PBH stabilizability of (A(x), B(x)) over the domain, given the controllability result."""
+    r"""PBH stabilizability of (A(x), B(x)) over the domain, given the controllability result.
+
+    Stabilizable at :math:`x` iff every eigenvalue :math:`\lambda` of :math:`A(x)` with
+    :math:`\operatorname{Re}\lambda \ge 0` has :math:`\operatorname{rank}[A - \lambda I,\
+    B] = n` (PBH).  ``proved`` when controllability is proved (it implies it) or, for a
+    constant pair, exactly (Kalman decomposition, Routh-Hurwitz); ``refuted`` at a state
+    with an unstable (or marginal) uncontrollable mode confirmed at 50 digits; else
+    ``unknown``.
+
+    Parameters
+    ----------
+    model : SDCModel
+        The plant and its factorisation.
+    rank : PropertyResult
+        The result of :func:`controllability` for the same model: its counterexample
+        and hard states are where the PBH search starts.
+    time_limit : float or None
+        Seconds for the PBH search (None: no limit; used only when ``budget`` is None).
+    budget : Budget or None
+        The :class:`~vehicle_workbench.proofs.budget.Budget` to draw on, in place of
+        ``time_limit``: the PBH search from the hard states stops at its deadline
+        (no boxes are spent here).  None: a fresh ``Budget(time_limit)``.
+
+    Returns
+    -------
+    PropertyResult
+        Named ``stabilizability``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from vehicle_workbench.analysis.sdc import sdc_model
+    >>> x1, x2, u = sp.symbols("x1 x2 u", real=True)
+    >>> model = sdc_model("osc", [x1, x2], [u], f=[x2, -x1], B=[[0], [x1]],
+    ...                   A=[[0, 1], [-1, 0]], domain={x1: (-1, 1), x2: (-1, 1)})
+    >>> rank = controllability(model, max_boxes=500)
+    >>> result = stabilizability(model, rank, budget=Budget(10.0))
+    >>> result.status          # at x1 = 0 the modes +-1j (Re = 0) are uncontrollable
+    'refuted'
+    """
     if budget is None:
         budget = Budget(time_limit)
     pair = PairEvaluator(model.A, model.B, model.states, model.float_domain())
@@ -376,7 +598,48 @@ def _output_matrix(Q: sp.MatrixBase) -> sp.Matrix:
 def detectability(model: SDCModel, *, max_boxes: int = 20_000,
                   time_limit: float | None = None, budget: Budget | None = None,
                   on_progress: Callable[[int, float], None] | None = None) -> PropertyResult:
-    r"""Detectability of :math:`(A(x), Q^{1/2})` (dual PBH), observability first."""
+    r"""Detectability of :math:`(A(x), Q^{1/2})` (dual PBH), observability first.
+
+    :math:`(A, C)` is detectable iff :math:`(A^\top, C^\top)` is stabilizable, with
+    :math:`C` a rational basis of the row space of :math:`Q` (:math:`\ker C = \ker
+    Q^{1/2}`).  :math:`Q \succ 0` proves it at once; otherwise observability is
+    certified as the controllability of the dual pair, then the dual PBH search looks
+    for an unobservable mode with :math:`\operatorname{Re}\lambda \ge 0`.
+
+    Parameters
+    ----------
+    model : SDCModel
+        The plant, its factorisation and its weight ``Q``.
+    max_boxes : int
+        Box evaluations of the observability branch and bound (used only when
+        ``budget`` is None).
+    time_limit : float or None
+        Seconds for the whole test (None: no limit; used only when ``budget`` is None).
+    budget : Budget or None
+        The :class:`~vehicle_workbench.proofs.budget.Budget` to draw on, in place of
+        ``max_boxes`` and ``time_limit``.  The observability rank certificate gets the
+        share :data:`~vehicle_workbench.proofs.budget.OBSERVABILITY_RANK` of the time
+        left (and the budget's box pool); the dual PBH search stops at the budget's
+        own deadline.  None: a fresh ``Budget(time_limit, max_boxes=max_boxes)``.
+    on_progress : callable or None
+        Called with ``(boxes, certified_fraction)`` by the observability certificate.
+
+    Returns
+    -------
+    PropertyResult
+        Named ``detectability``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from vehicle_workbench.analysis.sdc import sdc_model
+    >>> x1, x2, u = sp.symbols("x1 x2 u", real=True)
+    >>> model = sdc_model("osc", [x1, x2], [u], f=[x2, -x1], B=[[0], [x1]],
+    ...                   A=[[0, 1], [-1, 0]], domain={x1: (-1, 1), x2: (-1, 1)})
+    >>> result = detectability(model, budget=Budget(10.0))     # Q = I by default
+    >>> result.status, result.method
+    ('proved', 'exact rank of Q')
+    """
     C = _output_matrix(model.Q)
     if C.rank() == model.n:
         return PropertyResult("detectability", "proved", "Q ≻ 0, so Q^½ is invertible and "
@@ -384,6 +647,9 @@ def detectability(model: SDCModel, *, max_boxes: int = 20_000,
                               None, 1.0)
     if budget is None:
         budget = Budget(time_limit, max_boxes=max_boxes)
+    if budget.out_of_time():
+        return not_finished("detectability", TIME_LIMIT, "Q is singular and the "
+                            "observability test did not start before the deadline")
     cert = certify_controllable(model.A.T, C.T, model.states, model.float_domain(),
                                 budget=budget.share(OBSERVABILITY_RANK),
                                 on_progress=on_progress)
@@ -398,15 +664,24 @@ def detectability(model: SDCModel, *, max_boxes: int = 20_000,
 
 
 @_timed
-def riccati(model: SDCModel, samples: int = 64) -> PropertyResult:
-    r"""CARE at Sobol states: :math:`P \succ 0`, :math:`A - BR^{-1}B^\top P` Hurwitz (sampled)."""
+def riccati(model: SDCModel, samples: int = 64, budget: Budget | None = None
+            ) -> PropertyResult:
+    r"""CARE at Sobol states: :math:`P \succ 0`, :math:`A - BR^{-1}B^\top P` Hurwitz (sampled).
+
+    The states are solved one at a time while ``budget`` has time; the deadline ends the
+    sampling (``unknown`` with reason :data:`TIME_LIMIT`, unless a state already failed,
+    which is then examined by PBH as long as time is left).
+    """
     pair = PairEvaluator(model.A, model.B, model.states, model.float_domain())
     Q = np.array(model.Q.tolist(), dtype=float)
     R = np.array(model.R.tolist(), dtype=float)
     Rinv = np.linalg.inv(R)
-    worst, failures = None, []
+    worst, failures, solved = None, [], 0
     points = pair.sample_points(samples)
     for x in points:
+        if _out_of_time(budget):
+            break
+        solved += 1
         A, B = pair.fA(x), pair.fB(x)
         point = dict(zip(model.names, map(float, x)))
         if not (np.all(np.isfinite(A)) and np.all(np.isfinite(B))):
@@ -437,7 +712,13 @@ def riccati(model: SDCModel, samples: int = 64) -> PropertyResult:
     method = (f"sampled: verified CARE (python-control/slycot, else scipy) at {len(points)} "
               "Sobol states")
     if failures:
-        return _riccati_failed(model, pair, failures, len(points), method)
+        return _riccati_failed(model, pair, failures, len(points), method, budget=budget)
+    if solved < len(points):
+        done = ("" if worst is None else f"; worst closed-loop margin so far {worst[0]:.6g} "
+                f"at {_fmt_state(worst[1])}")
+        return not_finished("riccati", TIME_LIMIT, f"the CARE held at the {solved} of "
+                            f"{len(points)} sample states solved before the deadline{done}",
+                            method + " (stopped at the deadline)")
     margin, point, pmin = worst
     return PropertyResult(
         "riccati", "sampled",
@@ -448,24 +729,53 @@ def riccati(model: SDCModel, samples: int = 64) -> PropertyResult:
 
 
 def _riccati_failed(model: SDCModel, pair: PairEvaluator,
-                    failures: list[tuple[dict[str, float], str]], n_points: int, method: str
-                    ) -> PropertyResult:
+                    failures: list[tuple[dict[str, float], str]], n_points: int, method: str,
+                    budget: Budget | None = None) -> PropertyResult:
     """The CARE failed at some states: refuted where PBH at 50 digits finds an unstable
-    uncontrollable mode (no stabilizing solution can exist there), else unknown."""
+    uncontrollable mode (no stabilizing solution can exist there), else unknown; the
+    PBH tests stop at ``budget``'s deadline.
+
+    A mode flagged against the box's scaling must be confirmed by the local,
+    scale-invariant test at its own state
+    (:func:`~vehicle_workbench.proofs.controllability._local_pbh.local_pbh`: exact where
+    the entries there are rational, as for a constant pair, else balanced at 50
+    digits); otherwise the failure is solver trouble and the result ``unknown``.  A
+    refutation carries ``extra["cause"] = REFUTED_BY_UNCONTROLLABLE_MODE``, which the
+    checker's implication rule reads."""
+    unconfirmed: list[str] = []
     for point, why in failures:
+        if _out_of_time(budget):
+            point, why = failures[0]
+            return not_finished(
+                "riccati", TIME_LIMIT, f"the CARE failed at {len(failures)} of the states "
+                f"solved (of {n_points}), e.g. {_fmt_state(point)}: {why}; the PBH test of "
+                "those states did not finish before the deadline", method)
         exact = [repr(point[k]) for k in model.names]
         A, B = pair.A_at(exact), pair.B_at(exact)
         modes = ([] if A is None or B is None
                  else uncontrollable_modes(A, B, scaling=pair.scaling))
         bad = [md for md in modes if md.unstable and not md.controllable]
-        if bad:
+        if not bad:
+            continue
+        # flagged against the box's scale: confirmed only by the local, scale-invariant
+        # test at the state (exact where the entries there are rational)
+        local = local_pbh(pair, exact, exact_point=True)
+        if local is not None and local.refutes(unstable_only=True):
+            how = (local.how if local.exact else
+                   f"PBH at {DPS} digits, confirmed by the balanced test at the state")
             return PropertyResult(
                 "riccati", "refuted", f"no stabilizing solution can exist at "
-                f"{_fmt_state(point)}: {bad[0].describe()} (PBH at {DPS} digits); "
-                f"solver: {why}", method + f" + PBH at {DPS} digits", point, 0.0)
+                f"{_fmt_state(point)}: {bad[0].describe()} ({how}); solver: {why}",
+                method + f" + PBH at {DPS} digits", point, 0.0,
+                extra={"cause": REFUTED_BY_UNCONTROLLABLE_MODE, "solver": why})
+        unconfirmed.append(f"at {_fmt_state(point)} the box-scaled PBH test flags "
+                           f"{bad[0].describe()}, but the local test does not confirm it "
+                           f"({_local_how(local)})")
     point, why = failures[0]
     return PropertyResult(
-        "riccati", "unknown", f"failed at {len(failures)} of {n_points} states, e.g. "
-        f"{_fmt_state(point)}: {why}; PBH at {DPS} digits finds no unstable "
-        "uncontrollable mode there (numerical trouble, not a proof of failure)", method,
+        "riccati", "unknown", f"solver trouble at {len(failures)} of {n_points} states, "
+        f"e.g. at {_fmt_state(point)}: {why}; no unstable uncontrollable mode confirmed "
+        f"there (PBH at {DPS} digits, exact or balanced at the state"
+        + "".join(f"; {note}" for note in unconfirmed[:1])
+        + "): numerical trouble, not a proof of failure", method,
         None, 0.0, extra={"failures": len(failures)})

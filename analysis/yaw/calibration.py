@@ -22,7 +22,7 @@ Examples
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache
 
 import numpy as np
@@ -147,8 +147,7 @@ def calibration(base: RunKey, grid: tuple[float, ...] | None = None) -> Calibrat
     for rho in grid:
         record = rho == base.rho
         rsmc = closed_loop_run(base.with_rho(rho), record=record)
-        smc = closed_loop_run(RunKey(base.scenario, "SMC", base.tyre_units, base.mz_form,
-                                     float(rho)), record=record)
+        smc = closed_loop_run(replace(base.with_rho(rho), scheme="SMC"), record=record)
         stopped = ", ".join(f"{r.config.scheme} {r.stop.kind} at {r.stop.t:.3g} s"
                             for r in (rsmc, smc) if not r.stop.ok)
         vr, vs = rsmc.final("V"), smc.final("V")

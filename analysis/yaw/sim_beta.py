@@ -30,10 +30,12 @@ from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 from vehicle_workbench.sim.yaw.run import YawRun
 
 __all__ = ["drive_linear", "LinearComparison", "linear_comparison", "AssumptionCheck",
-           "ASSUMPTIONS", "check_assumptions", "SPEED"]
+           "ASSUMPTIONS", "check_assumptions", "SPEED", "SMALL_BETA"]
 
 #: the speed (4.26) is written for (§4.3.1)
 SPEED = 30.0
+#: "|β| ≪ 1" read as |β| ≤ 0.1 rad (tan β within 0.34 % of β, cos β ≥ 0.995)
+SMALL_BETA = 0.1
 _G = 9.81
 
 
@@ -107,7 +109,8 @@ ASSUMPTIONS: dict[str, tuple[str, Callable, Callable]] = {
     "|V_dot| ~ 0": ("|V_dot| <= 0.1 g", lambda r: np.abs(r.signals["V_dot"]),
                     lambda r: 0.1 * _G),
     "V ~ 30": ("|V - 30| <= 3 m/s", lambda r: np.abs(r.V - SPEED), lambda r: 0.1 * SPEED),
-    "|beta| << 1": ("|beta| <= 0.1 rad", lambda r: np.abs(r.beta), lambda r: 0.1),
+    "|beta| << 1": (f"|beta| <= {SMALL_BETA:g} rad", lambda r: np.abs(r.beta),
+                    lambda r: SMALL_BETA),
     "lt gamma_d/V << 1": ("lt |gamma_d|/V <= 0.1", lambda r: _lt() * np.abs(r.gamma_d) / r.V,
                           lambda r: 0.1),
 }

@@ -21,6 +21,7 @@ fixed before looking at any run:
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -30,21 +31,30 @@ from vehicle_workbench.analysis.ledger._tolerance import agrees, deviation, half
 from vehicle_workbench.analysis.yaw.calibration import calibration, disturbance_rho
 from vehicle_workbench.analysis.yaw.sim_beta import check_assumptions, linear_comparison
 from vehicle_workbench.analysis.yaw.sim_runs import REFINEMENT, RunKey, run_for
-from vehicle_workbench.proofs.options import Interpretation
+from vehicle_workbench.proofs.options import OPTIONS, Interpretation
 from vehicle_workbench.proofs.yaw.beta_bound import beta_bound
 from vehicle_workbench.proofs.yaw.fdd_observer import alarm_delay
 from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
-from vehicle_workbench.sim.yaw.closed_loop import ALARM_THRESHOLD
+from vehicle_workbench.sim.yaw.closed_loop import ALARM_THRESHOLD, CONTROLLERS
 from vehicle_workbench.sim.yaw.rsmc_control import seed_gains
 from vehicle_workbench.sim.yaw.run import YawRun
 from vehicle_workbench.sim.yaw.scenarios import MULTI_FAULT, SCENARIOS
 
-__all__ = ["METHOD", "beta_within", "detect", "speed", "sigma", "residual",
+__all__ = ["METHOD", "METHOD_HELD", "beta_within", "detect", "speed", "sigma", "residual",
            "controls_after_5", "multi_fault", "CLAIM_FUNCTIONS", "LAYER_SHARE_SMC",
-           "RESIDUAL_SHARE", "CONTROL_SHARE", "SETTLE", "TRACKING_SHARE"]
+           "RESIDUAL_SHARE", "CONTROL_SHARE", "SETTLE", "TRACKING_SHARE", "ControllerReading",
+           "controller_readings", "supported_controller", "rho_dependence"]
 
 METHOD = ("closed-loop simulation (LSODA, rtol = atol = 1e-8, restarted at t = 1, 5, the fault "
           "onsets and each alarm event; recorded on a 5 ms grid)")
+METHOD_HELD = ("closed-loop simulation, control held for 1 ms by a 1 kHz controller (plant, "
+               "filter and observer by Dormand-Prince 5(4) across each hold, rtol = atol = "
+               "1e-8; alarms located inside the hold by bisection; recorded on a 5 ms grid)")
+
+
+def _method(interp: Interpretation) -> str:
+    """The method text of the interpretation's controller reading (``yaw.controller``)."""
+    return METHOD_HELD if interp["yaw"]["controller"] == "held" else METHOD
 #: thresholds of the qualitative claims (see the module docstring)
 LAYER_SHARE_SMC, RESIDUAL_SHARE, CONTROL_SHARE, SETTLE, TRACKING_SHARE = 0.9, 0.01, 0.05, 0.1, 0.1
 ONE = "one_fault"
@@ -84,10 +94,12 @@ def beta_within(interp: Interpretation, brief: bool = False) -> Finding:
               f"{100 * lin.max_abs_difference / max(peak, 1e-12):.0f}% of the simulated peak): "
               f"the approximation the bound rests on is poor. Assumptions of (4.26) along the "
               f"run (t >= 1; thresholds fixed in vehicle_workbench.analysis.yaw.sim_beta): {assumptions}; equal "
-              f"side forces not evaluated.{_stopped(run)}" + _rho_note(interp))
+              f"side forces not evaluated. How much of this run lies outside the small-beta, "
+              f"linear-tyre range (4.26) is derived for, with its slip angles, is "
+              f"C4.beta_bound.assumptions.{_stopped(run)}" + _rho_note(interp))
     return Finding({"max_abs_beta_RSMC": peak, "bound": bound.value},
                    "reproduced" if inside else "differs",
-                   METHOD + " against the certified bound of vehicle_workbench.proofs.yaw.beta_bound (rigorous)",
+                   _method(interp) + " against the certified bound of vehicle_workbench.proofs.yaw.beta_bound (rigorous)",
                    detail)
 
 
@@ -105,7 +117,7 @@ def detect(interp: Interpretation, brief: bool = False) -> Finding:
     t_alarm = run.alarms.get(fault.wheel)
     false = {w: t for w, t in run.alarms.items() if w != fault.wheel}
     if t_alarm is None:
-        return Finding(None, "differs", METHOD,
+        return Finding(None, "differs", _method(interp),
                        f"no alarm for T{fault.wheel} in the run.{_stopped(run)}"
                        + _rho_note(interp))
     ok = agrees(t_alarm, printed) and not false
@@ -124,9 +136,12 @@ def detect(interp: Interpretation, brief: bool = False) -> Finding:
               f"layer, and the simulated delay "
               f"equals that of a constant {_equivalent_torque(delay):.1f} N m, the seed's "
               f"{1e3 * seed_delay:.0f} ms one of {_equivalent_torque(seed_delay):.1f} N m. Both "
-              f"schemes alarm alike (identical before the first alarm)." + _rho_note(interp))
+              f"schemes alarm alike (identical before the first alarm)."
+              + ("" if brief else " " + _controller_note(interp)) + _rho_note(interp))
     return Finding(t_alarm, "reproduced" if ok else "differs",
-                   METHOD + "; the alarm is an integration event", detail)
+                   _method(interp) + ("; the alarm is an integration event"
+                                      if interp["yaw"]["controller"] == "continuous" else ""),
+                   detail)
 
 
 def speed(interp: Interpretation, brief: bool = False) -> Finding:
@@ -148,9 +163,122 @@ def speed(interp: Interpretation, brief: bool = False) -> Finding:
         study = calibration(RunKey.of(interp, ONE, "RSMC"))
         detail += (f" Converged: tolerances /{REFINEMENT:g} (rtol {R.config.rtol:g} -> "
                    f"{fine_R.config.rtol:g}) change V(10) by at most {change:.2e} m/s and the "
-                   f"alarm time by {change_alarm:.1e} s. Calibration of rho: {study.summary()}")
+                   f"alarm time by {change_alarm:.1e} s. Calibration of rho: {study.summary()} "
+                   + _circularity_note(interp, study))
     return Finding({"RSMC": V_R, "SMC": V_S}, "reproduced" if ok else "differs",
-                   METHOD + "; convergence by re-running at tolerances / 100", detail)
+                   _method(interp) + "; convergence by re-running at tolerances / 100", detail)
+
+
+@dataclass(frozen=True)
+class ControllerReading:
+    """The printed one-fault quantities under one reading of ``yaw.controller``.
+
+    ``alarm`` the T4 alarm time (s, None without one), ``V_RSMC``, ``V_SMC`` the speeds at
+    10 s (m/s), ``sigma_status`` the status of C4.sim.sigma (the σ behaviour the seed
+    describes).
+    """
+
+    controller: str
+    alarm: float | None
+    V_RSMC: float
+    V_SMC: float
+    sigma_status: str
+
+
+def controller_readings(interp: Interpretation) -> tuple[ControllerReading, ...]:
+    """The one-fault runs under each reading of ``yaw.controller`` (other options kept)."""
+    out = []
+    for controller in CONTROLLERS:
+        reading = interp.with_setting(f"yaw.controller={controller}")
+        R, S = run_for(reading, ONE, "RSMC"), run_for(reading, ONE, "SMC")
+        out.append(ControllerReading(controller, R.alarms.get(SCENARIOS[ONE].faults[0].wheel),
+                                     R.final("V"), S.final("V"),
+                                     sigma(reading, brief=True).status))
+    return tuple(out)
+
+
+def supported_controller(readings: tuple[ControllerReading, ...]
+                         ) -> tuple[str | None, dict[str, list[str]]]:
+    """Which reading each printed quantity supports, and the reading most of them support.
+
+    The printed alarm time and the two printed speeds each support the reading(s) whose
+    value is nearest to it; the σ behaviour supports the readings under which
+    C4.sim.sigma is reproduced.  The supported reading has the most votes (None on a tie).
+    """
+    printed_alarm = float(CLAIMS["C4.sim.detect"].printed)
+    speeds = CLAIMS["C4.sim.speed"].printed
+    measures = {
+        f"alarm {CLAIMS['C4.sim.detect'].printed} s": lambda r: (
+            math.inf if r.alarm is None else abs(r.alarm - printed_alarm)),
+        f"V_RSMC {speeds['RSMC']}": lambda r: abs(r.V_RSMC - float(speeds["RSMC"])),
+        f"V_SMC {speeds['SMC']}": lambda r: abs(r.V_SMC - float(speeds["SMC"])),
+    }
+    votes: dict[str, list[str]] = {}
+    for name, distance in measures.items():
+        best = min(distance(r) for r in readings)
+        votes[name] = [r.controller for r in readings if distance(r) == best]
+    votes["sigma behaviour"] = [r.controller for r in readings if r.sigma_status == "reproduced"]
+    count = {r.controller: sum(r.controller in v for v in votes.values()) for r in readings}
+    top = max(count.values())
+    winners = [c for c, n in count.items() if n == top]
+    return (winners[0] if len(winners) == 1 else None), votes
+
+
+def _controller_note(interp: Interpretation) -> str:
+    """The held and the continuous controller against the printed values (computed)."""
+    readings = controller_readings(interp)
+    supported, votes = supported_controller(readings)
+    default = OPTIONS["yaw"]["controller"].default
+    printed, speeds = CLAIMS["C4.sim.detect"].printed, CLAIMS["C4.sim.speed"].printed
+    rows = "; ".join(
+        f"{r.controller}: alarm "
+        + ("none" if r.alarm is None else f"{r.alarm:.6f} ({deviation(r.alarm, printed)})")
+        + f", V_RSMC {r.V_RSMC:.4f} ({deviation(r.V_RSMC, speeds['RSMC'])}), V_SMC "
+        f"{r.V_SMC:.4f} ({deviation(r.V_SMC, speeds['SMC'])}), C4.sim.sigma {r.sigma_status}"
+        for r in readings)
+    verdict = ("No reading is supported by more of them" if supported is None else
+               f"So {supported} is supported by {sum(supported in v for v in votes.values())} "
+               f"of {len(votes)}")
+    return (f"Controller reading (option yaw.controller; the seed does not say whether its "
+            f"controller was sampled; held = 1 kHz zero-order hold): {rows}. Nearest the "
+            f"printed values / reproducing them: "
+            + "; ".join(f"{name}: {', '.join(v) or 'neither'}" for name, v in votes.items())
+            + f". {verdict}; the default is yaw.controller={default}"
+            + ("" if supported is None else
+               (" (the supported reading)." if supported == default else
+                " (NOT the supported reading).")))
+
+
+def rho_dependence(interp: Interpretation, rhos: tuple[float, ...]) -> dict[str, list[str]]:
+    """The status of every C4.sim claim but C4.sim.speed at each ρ of ``rhos`` (brief)."""
+    out: dict[str, list[str]] = {cid: [] for cid in CLAIM_FUNCTIONS if cid != "C4.sim.speed"}
+    for rho in rhos:
+        reading = interp.with_setting(f"yaw.rho={rho}")
+        for cid in out:
+            out[cid].append(CLAIM_FUNCTIONS[cid](reading, brief=True).status)
+    return out
+
+
+def _circularity_note(interp: Interpretation, study) -> str:
+    """rho is fitted to the printed V(10 s): what the other claims do across the fit's grid."""
+    rhos = tuple(r.rho for r in study.rows)
+    moves = rho_dependence(interp, rhos)
+    changing = [cid.removeprefix("C4.sim.") for cid, s in moves.items() if len(set(s)) > 1]
+    steady = [cid.removeprefix("C4.sim.") for cid, s in moves.items() if len(set(s)) == 1]
+    alarms = [r.alarm_RSMC for r in study.rows if r.alarm_RSMC is not None]
+    fitted = study.current == study.best.rho
+    head = (f"Circularity: rho = {study.current:g} is the calibration's best fit to the printed "
+            f"V(10 s) this claim compares, so the comparison is in-sample (it fits rho, it does "
+            f"not test the model). " if fitted else
+            f"rho = {study.current:g} is not the calibration's best fit ({study.best.rho:g}). ")
+    return (head + "Out of sample, across the calibration grid rho = "
+            + ", ".join(f"{r:g}" for r in rhos) + ": "
+            + "; ".join(f"{cid.removeprefix('C4.sim.')} {'/'.join(s)}"
+                        for cid, s in moves.items())
+            + f". Statuses that move with rho: {', '.join(changing) or 'none'}; that do not: "
+            f"{', '.join(steady) or 'none'}"
+            + (f"; the alarm time spans {min(alarms):.5f}-{max(alarms):.5f} s over the grid."
+               if alarms else "."))
 
 
 def _back_in_layer(run: YawRun, t_fault: float, eps: float) -> tuple[bool, float | None]:
@@ -186,7 +314,7 @@ def sigma(interp: Interpretation, brief: bool = False) -> Finding:
               f"{np.abs(S.signals['sigma'][m]).max():.4f}. Reaching phase: first entry into "
               f"the layer at {reach}.{_stopped(R, S)}" + _rho_note(interp))
     return Finding({"RSMC_back_in_layer_at": back, "SMC_share_in_layer_after_5s": share},
-                   "reproduced" if holds_R and holds_S else "differs", METHOD, detail)
+                   "reproduced" if holds_R and holds_S else "differs", _method(interp), detail)
 
 
 def _first_entry(run: YawRun, eps: float) -> float | None:
@@ -199,7 +327,7 @@ def residual(interp: Interpretation, brief: bool = False) -> Finding:
     wheel = SCENARIOS[ONE].faults[0].wheel
     t_switch = R.alarms.get(wheel)
     if t_switch is None:
-        return Finding(None, "differs", METHOD, f"no alarm, no switch.{_stopped(R)}")
+        return Finding(None, "differs", _method(interp), f"no alarm, no switch.{_stopped(R)}")
     r = R.signals[f"r_{wheel}"]
     after = R.window(t_switch)
     peak = float(np.abs(r[after]).max())
@@ -214,7 +342,8 @@ def residual(interp: Interpretation, brief: bool = False) -> Finding:
               f"r' = (T_cmd - T_act)/J_w - a r, and T_cmd = T_act = 0 once T{wheel} is no longer "
               f"commanded). The SMC keeps commanding T{wheel}: its r{wheel}(10) = "
               f"{S.signals[f'r_{wheel}'][-1]:.3f}.{_stopped(R)}" + _rho_note(interp))
-    return Finding({"r4_at_10s": end}, "reproduced" if holds else "differs", METHOD, detail)
+    return Finding({"r4_at_10s": end}, "reproduced" if holds else "differs", _method(interp),
+                   detail)
 
 
 def _torque_windows(run: YawRun) -> tuple[float, float, float]:
@@ -237,7 +366,7 @@ def controls_after_5(interp: Interpretation, brief: bool = False) -> Finding:
               f"({100 * s_settled / s_lane:.2f}%).{_stopped(R)}" + _rho_note(interp))
     return Finding({"max_abs_T_after_5s": after, "max_abs_T_after_5.1s": settled,
                     "max_abs_T_lane_change": lane},
-                   "reproduced" if holds else "differs", METHOD, detail)
+                   "reproduced" if holds else "differs", _method(interp), detail)
 
 
 def _max_abs_e(run: YawRun, t0: float) -> float:
@@ -282,7 +411,7 @@ def multi_fault(interp: Interpretation, brief: bool = False) -> Finding:
               + (f" The singular-G_H stops ({', '.join(singular)}) are the rank loss "
                  f"C4.pinv found: with one healthy wheel at peak slip (4.24) has no solution."
                  if singular else "") + _rho_note(interp))
-    return Finding(value, status, METHOD, detail)
+    return Finding(value, status, _method(interp), detail)
 
 
 #: claim id -> function of the interpretation

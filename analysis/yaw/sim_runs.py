@@ -1,14 +1,14 @@
 """Cached chapter-4 closed-loop runs, keyed by scenario, scheme and the yaw options.
 
 Every C4.sim.* check, the calibration study and the notebook ask for runs here, so a
-process integrates each (scenario, scheme, tyre_units, mz_form, rho) once.
+process integrates each (scenario, scheme, tyre_units, mz_form, rho, controller) once.
 
 Examples
 --------
 >>> from vehicle_workbench.proofs.options import default_interpretation
 >>> key = RunKey.of(default_interpretation(), "one_fault", "RSMC")
->>> key.rho, key.tyre_units
-(7.0, 'percent_degree')
+>>> key.rho, key.tyre_units, key.controller in ("continuous", "held")
+(7.0, 'percent_degree', True)
 """
 from __future__ import annotations
 
@@ -28,25 +28,28 @@ REFINEMENT = 100.0
 
 @dataclass(frozen=True)
 class RunKey:
-    """What determines a run: the scenario's name, the scheme and the yaw options."""
+    """What determines a run: the scenario's name, the scheme and the yaw options
+    (``controller``: option ``yaw.controller``, ``continuous`` or ``held``)."""
 
     scenario: str
     scheme: str
     tyre_units: str
     mz_form: str
     rho: float
+    controller: str
 
     @classmethod
     def of(cls, interpretation: Interpretation, scenario: str, scheme: str) -> RunKey:
         yaw = interpretation["yaw"]
-        return cls(scenario, scheme, yaw["tyre_units"], yaw["mz_form"], float(yaw["rho"]))
+        return cls(scenario, scheme, yaw["tyre_units"], yaw["mz_form"], float(yaw["rho"]),
+                   yaw["controller"])
 
     def with_rho(self, rho: float) -> RunKey:
         return replace(self, rho=float(rho))
 
     def config(self, refine: float = 1.0, record: bool = True) -> YawConfig:
         base = YawConfig(scheme=self.scheme, rho=self.rho, tyre_units=self.tyre_units,
-                                mz_form=self.mz_form)
+                         mz_form=self.mz_form, controller=self.controller)
         if not record:  # only the segment ends: final values and events
             base = replace(base, dt_record=base.t_end)
         return base.refined(refine) if refine != 1.0 else base

@@ -341,8 +341,7 @@ def uncontrollable_modes(A: mpmath.matrix, B: mpmath.matrix, dps: int = DPS,
     Parameters
     ----------
     A : mpmath.matrix
-        The ``n x n`` state matrix at a point (``n >= 2``: for a 1 x 1 matrix
-        ``mpmath.eig`` returns a tuple and this raises ``TypeError`` at present).
+        The ``n x n`` state matrix at a point (``n >= 1``).
     B : mpmath.matrix
         The ``n x m`` input matrix at the point.
     dps : int
@@ -370,7 +369,8 @@ def uncontrollable_modes(A: mpmath.matrix, B: mpmath.matrix, dps: int = DPS,
         D = [mpmath.mpf(v) for v in scaling.rows]
         beta = [mpmath.mpf(v) for v in scaling.inputs]
         rate = mpmath.mpf(scaling.rate)
-        eig = mpmath.eig(A, left=False, right=False)
+        # mpmath.eig returns a tuple for a 1 x 1 matrix whatever left/right say
+        eig = mpmath.eig(A, left=False, right=False) if n > 1 else [A[0, 0]]
         size = max([abs(e) for e in eig] + [mpmath.mpf(1)])
         tol = mpmath.mpf(10) ** (-(dps // 2)) * size
         # a Jordan block of size k splits a multiple eigenvalue by ~eps^(1/k): test the

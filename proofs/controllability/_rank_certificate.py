@@ -105,8 +105,10 @@ class RankCounterexample:
     >>> A = sp.Matrix([[0, 1], [0, 0]]); B = sp.Matrix([[0], [x1]])
     >>> cex = certify_controllable(A, B, (x1, x2), [(-1, 1), (-1, 1)],
     ...                            max_boxes=200).counterexample
-    >>> cex.point, cex.certified, cex.how
-    ({'x1': 0.0, 'x2': 0.0}, True, 'det K is exactly 0 there (arb); Kalman gap at the 50-digit state 0')
+    >>> cex.point, cex.certified
+    ({'x1': 0.0, 'x2': 0.0}, True)
+    >>> print(cex.how)
+    det K is exactly 0 there (arb); Kalman gap at the 50-digit state 0
     """
 
     point: dict[str, float]
@@ -158,8 +160,9 @@ class RankCertificate:
     >>> cert = certify_controllable(A, B, (x1, x2), [(-1, 1), (-1, 1)], max_boxes=200)
     >>> cert.status, cert.certified_fraction, cert.counterexample, cert.undecided
     ('proved', 1.0, None, 0)
-    >>> cert.reason
-    'the minor det[B[:,0], A B[:,0]] = const · (x1**2 + 1) has every factor of constant sign on the domain (arb branch and bound)'
+    >>> print(cert.reason)
+    the minor det[B[:,0], A B[:,0]] = const · (x1**2 + 1) has every factor of constant
+    sign on the domain (arb branch and bound)
     >>> cert.boxes_per_second > 0
     True
     """

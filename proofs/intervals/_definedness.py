@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from vehicle_workbench.proofs.budget import Budget
 from vehicle_workbench.proofs.intervals._removable import RemovableQuotient, regularize
 from vehicle_workbench.proofs.intervals._sign import certify_sign
 
@@ -102,8 +103,8 @@ def _conditions(expr: sp.Expr) -> list[tuple[str, sp.Expr]]:
 
 
 def undefined_conditions(exprs: Sequence[sp.Expr], symbols: Sequence[sp.Symbol],
-                         domain: Sequence[tuple[float, float]], max_boxes: int = 2000
-                         ) -> tuple[Condition, ...]:
+                         domain: Sequence[tuple[float, float]], max_boxes: int = 2000,
+                         budget: Budget | None = None) -> tuple[Condition, ...]:
     """The conditions for ``exprs`` to be real and finite on the box that are not proved.
 
     Each expression is first regularised (:func:`regularize`: removable quotients such
@@ -123,6 +124,9 @@ def undefined_conditions(exprs: Sequence[sp.Expr], symbols: Sequence[sp.Symbol],
         ``[(low, high), ...]``, one per symbol.
     max_boxes : int
         Branch-and-bound budget of each sign proof.
+    budget : Budget or None
+        Its deadline bounds the sign proofs: each stops there, and a condition not
+        started by then is returned as not proved.  None: no deadline.
 
     Returns
     -------
@@ -152,9 +156,13 @@ def undefined_conditions(exprs: Sequence[sp.Expr], symbols: Sequence[sp.Symbol],
                         seen.setdefault((kind, base), None)
     failed = []
     for kind, cond in seen:
+        if budget is not None and budget.out_of_time():
+            failed.append(Condition(kind, cond, None))
+            continue
         own = [s for s in symbols if s in cond.free_symbols]
         box = [domain[symbols.index(s)] for s in own]
-        cert = certify_sign(cond, own, box, max_boxes=max_boxes, min_width=1e-6)
+        cert = certify_sign(cond, own, box, max_boxes=max_boxes, min_width=1e-6,
+                            time_limit=None if budget is None else budget.remaining())
         ok = cert.sign is not None if kind in ("denominator", "tan") else cert.sign == 1
         if not ok:
             point = cert.zeros[0].point if cert.zeros else None

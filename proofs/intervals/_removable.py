@@ -191,7 +191,10 @@ class RemovableQuotient(sp.Function):
     def _pythoncode(self, printer):
         """Float code for ``lambdify(..., modules="math")``: the quotient away from the
         root, its Taylor polynomial (degree 2) within 1e-5 of it.  Floats are for
-        sampling and searching; proofs use :meth:`_arb_compile`."""
+        sampling and searching; proofs use :meth:`_arb_compile`.  The variable is
+        printed as the printer names it: callers generate from private dummies
+        (:func:`~vehicle_workbench.proofs.controllability._mode_search.float_matrix_function`),
+        so no user name (a state ``e``, ``abs``, ``math``) reaches the code."""
         N, s, r, k = self.args
         var, root = printer._print(s), printer._print(sp.Float(r, 17))
         k = int(k)

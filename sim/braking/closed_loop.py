@@ -15,6 +15,15 @@ Controller, at every tick :math:`t_k = kh` (h = 1 ms), from the measured state:
 * SDRE+ISMC adds :math:`u_1` of :mod:`sim.braking.ismc`, with
   :math:`\sigma_k = D_s[e_1(t_k) - e_1(0) - z(t_k)]`, :math:`\dot z = f_1(e_1) + G_1(e_1)u_0`
   integrated with the plant (the integral of (3.12));
+* the actuators (option ``actuators``): ``ideal`` (the seed's reading) deliver the law's
+  :math:`u = u_0 + u_1` as commanded; ``saturated`` clip it, after the law, to what a
+  steering actuator and a brake can deliver (:func:`actuator_limits`):
+  :math:`|\delta_S| \le 0.2` rad (the steering envelope of
+  :data:`proofs.braking.parameters.ENVELOPE`) and
+  :math:`0 \le T_\alpha \le` :data:`BRAKE_CAPACITY` :math:`\cdot c_1F_{z\alpha}R_w`
+  (a brake cannot drive the wheel); the SDRE, the integral z and the ISMC compute as
+  before, from :math:`u_0`, and the run records both the law's demand and the held,
+  delivered command;
 * the control is held on :math:`[t_k, t_k + h)` and the plant (with z and the state cost)
   integrated inside the hold by Dormand–Prince 5(4) with error control
   (:mod:`sim.solvers._dopri5`; ``rtol``, steps at most ``max_step``).
@@ -46,6 +55,7 @@ from functools import cache
 import numpy as np
 
 from vehicle_workbench.proofs.braking.parameters import (
+    ENVELOPE,
     braking_parameters,
     braking_symbols,
     initial_state,
@@ -60,15 +70,30 @@ from vehicle_workbench.sim.solvers._dopri5 import Counter, IntegrationFailure, h
 from vehicle_workbench.sim.solvers._riccati import NewtonKleinmanCare, RiccatiFailure, care
 from vehicle_workbench.sim.stop import Stop
 
-__all__ = ["BrakingConfig", "simulate", "sdc_pair", "sdre_law", "sdre_u0", "x0", "weights"]
+__all__ = ["BrakingConfig", "simulate", "sdc_pair", "sdre_law", "sdre_u0", "x0", "weights",
+           "ACTUATORS", "BRAKE_CAPACITY", "actuator_limits"]
+
+#: the actuator readings of option ``braking.actuators``
+ACTUATORS = ("ideal", "saturated")
+
+#: a brake's largest torque as a multiple of :math:`c_1F_zR_w`, the most the road can react
+#: (:math:`\mu \le c_1`: the bracket of the friction curve stays below :math:`c_1` and its
+#: exponential below 1).  1.5, not 1: the brake must also decelerate the wheel itself
+#: (:math:`J_w\dot\omega`, about 7 % of :math:`c_1F_zR_w` at 1 g), and a brake is sized
+#: to lock a wheel on the driest road with margin; at 1.0 the nominal SDRE0 run, which
+#: needs up to 354 N m at the front wheel and 389 N m at the rear ones against
+#: :math:`c_1F_zR_w` = 325 and 370 N m, would saturate, and the option would test the
+#: brake's size, not the sign and steering the seed's runs ask of their actuators.
+BRAKE_CAPACITY = 1.5
 
 
 @dataclass(frozen=True)
 class BrakingConfig:
     """Everything a run depends on (hashable: the cache key of the analysis layer).
 
-    The first five fields are the interpretation options ``braking.*``
-    (:mod:`proofs.options`); the rest is the simulation set-up of §3.3.3: horizon, hold,
+    The first six fields are the interpretation options ``braking.*``
+    (:mod:`proofs.options`; ``actuators``: ``ideal`` or ``saturated``, see
+    :func:`actuator_limits`); the rest is the simulation set-up of §3.3.3: horizon, hold,
     the integrator's tolerance and largest step, the stop speed, the Riccati solver
     (``nk``: warm-started Newton–Kleinman; ``full``: a full verified solve every tick, the
     benchmark's baseline) and an initial state other than the seed's (``e1_0``).
@@ -79,6 +104,7 @@ class BrakingConfig:
     bias: str = "cancel"
     ds_coupling: float = 0.0
     eps: float = 5e-3
+    actuators: str = "ideal"
     t_end: float = 3.0
     hold: float = 1e-3
     rtol: float = 1e-8
@@ -93,7 +119,7 @@ class BrakingConfig:
         b = interp["braking"]
         return cls(friction_velocity=b["friction_velocity"], sdc_force=b["sdc_force"],
                    bias=b["bias"], ds_coupling=float(b["ds_coupling"]), eps=float(b["eps"]),
-                   **setup)
+                   actuators=b["actuators"], **setup)
 
     def with_(self, **changes) -> BrakingConfig:
         return replace(self, **changes)
@@ -113,6 +139,28 @@ def weights() -> tuple[np.ndarray, np.ndarray]:
 @cache
 def _k1() -> float:
     return float(braking_parameters()[braking_symbols()["k_1"]])
+
+
+@cache
+def actuator_limits() -> tuple[np.ndarray, np.ndarray]:
+    r"""Lower and upper limits of :math:`u = [\delta_S, T_f, T_{rr}, T_{rl}]` under
+    ``saturated`` actuators.
+
+    :math:`|\delta_S| \le 0.2` rad, the steering envelope (``ENVELOPE["delta"]``), and
+    :math:`0 \le T_\alpha \le` :data:`BRAKE_CAPACITY` :math:`\cdot c_1F_{z\alpha}R_w`
+    (rad, N m).
+
+    Examples
+    --------
+    >>> lo, hi = actuator_limits()
+    >>> lo.tolist(), hi.round(1).tolist()
+    ([-0.2, 0.0, 0.0, 0.0], [0.2, 487.3, 555.2, 555.2])
+    """
+    p, s = braking_parameters(), braking_symbols()
+    road = [float((s["c_1"] * s[f"F_z{w}"] * s["R_w"]).xreplace(p)) for w in ("f", "rr", "rl")]
+    d_lo, d_hi = ENVELOPE["delta"]
+    return (np.array([d_lo, 0.0, 0.0, 0.0]),
+            np.array([d_hi] + [BRAKE_CAPACITY * r for r in road]))
 
 
 _ROWS, _COLS = np.arange(3, 7), np.arange(4)
@@ -217,6 +265,7 @@ class _Tick:
     rho: float
     abscissa: float
     P_norm: float
+    u_demand: np.ndarray
 
 
 class _Controller:
@@ -234,6 +283,9 @@ class _Controller:
         self.solver = NewtonKleinmanCare(Qc, self.R)
         self.gain_actual = np.eye(4) + (seed_delta_G() if scenario.uncertain else 0.0)
         self.Dinv = np.linalg.inv(self.law.D)
+        if config.actuators not in ACTUATORS:
+            raise ValueError(f"unknown actuators option {config.actuators!r}")
+        self.limits = actuator_limits() if config.actuators == "saturated" else None
 
     def tick(self, x: np.ndarray, t: float, e_init: np.ndarray, z: np.ndarray) -> _Tick | Stop:
         """The control at tick ``t`` from the measured ``x`` and the integral ``z``.
@@ -267,12 +319,14 @@ class _Controller:
                  math.sqrt(np.linalg.eigvalsh(Dinv.T @ (Dinv / (g * g)[:, None]))[-1]))
             rho = law.gain(u0, None, N)
             u1 = law.u1(w, rho, config.eps)
-        u = u0 + u1
+        demand = u0 + u1
+        if not np.all(np.isfinite(demand)):
+            return _stop("non_finite", t, x, f"non-finite control u = {demand}")
+        # the actuators: the law's demand as commanded, or saturated to what they deliver
+        u = demand if self.limits is None else np.clip(demand, *self.limits)
         ua = self.gain_actual @ u
-        if not np.all(np.isfinite(u)):
-            return _stop("non_finite", t, x, f"non-finite control u = {u}")
         return _Tick(u, ua, u0, u1, sigma, w, rho, solver.abscissa,
-                     math.sqrt(float(P.ravel() @ P.ravel())))
+                     math.sqrt(float(P.ravel() @ P.ravel())), demand)
 
 
 class _Plant:
@@ -304,7 +358,7 @@ class _Plant:
         return y, _after_hold(x, y, t, config)
 
 
-_SIGNALS = ("u", "u_actual", "u0", "u1", "sigma", "w")
+_SIGNALS = ("u", "u_actual", "u0", "u1", "sigma", "w", "u_demand")
 
 
 class _Recorder:

@@ -52,8 +52,10 @@ class BrakingRun:
     t, x :
         Tick times (N,) and the state e1 at each tick (N, 7).
     u, u_actual, u0, u1 :
-        The commanded control held on [t_k, t_k + h), the torque the plant received
-        ((I + ΔG)u for the uncertain plant), its SDRE and ISMC parts (N, 4).
+        The commanded control held on [t_k, t_k + h) (what the actuators deliver: under
+        ``saturated`` actuators the law's demand clipped to their limits), the torque
+        the plant received ((I + ΔG)u for the uncertain plant), and the SDRE and ISMC
+        parts of the law (N, 4).
     sigma, w, rho :
         The sliding variable σ, w = (Ds G1)ᵀσ (both computed in every case, applied in
         SDRE+ISMC only) and the gain ρ (NaN outside SDRE+ISMC) (N, 4), (N, 4), (N,).
@@ -69,6 +71,9 @@ class BrakingRun:
     stop, care, fallback_times, steps, seconds :
         Why it ended, the Riccati solver's statistics, the times of its fallbacks, the
         integrator's (accepted, rejected) steps and the wall time of the run.
+    u_demand :
+        The law's demand u0 + u1 before the actuators (N, 4); equal to ``u`` with
+        ``ideal`` actuators.
     """
 
     scenario: BrakingScenario
@@ -93,10 +98,11 @@ class BrakingRun:
     fallback_times: tuple[float, ...]
     steps: tuple[int, int]
     seconds: float
+    u_demand: np.ndarray
 
     def __post_init__(self):
         for name in ("t", "x", "u", "u_actual", "u0", "u1", "sigma", "w", "rho", "abscissa",
-                     "P_norm", "x_end"):
+                     "P_norm", "x_end", "u_demand"):
             getattr(self, name).setflags(write=False)
 
     def signal(self, name: str) -> np.ndarray:
@@ -115,3 +121,11 @@ class BrakingRun:
         if name in STATE_NAMES:
             return self.x[:, STATE_NAMES.index(name)]
         return self.u[:, INPUT_NAMES.index(name)]
+
+    @property
+    def saturated_share(self) -> np.ndarray:
+        """Share of the ticks at which the actuators cut the law's demand, per input (4,)
+        (zeros with ``ideal`` actuators)."""
+        if not len(self.t):
+            return np.zeros(4)
+        return np.mean(self.u != self.u_demand, axis=0)

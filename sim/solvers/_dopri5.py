@@ -40,7 +40,27 @@ _E = _B5 - _B4
 
 
 class Counter:
-    """Accepted and rejected steps (for the run's statistics)."""
+    """Accepted and rejected steps (for the run's statistics).
+
+    Pass one to :func:`hold` as ``counter``; it is incremented in place, so one
+    counter can accumulate the steps of every hold of a simulation.
+
+    Attributes
+    ----------
+    accepted : int
+        Steps whose error estimate was at most 1 (the solution advanced).
+    rejected : int
+        Steps retried with a smaller step size.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> steps = Counter()
+    >>> y, _ = hold(lambda t, y: -y, 0.0, 1.0, np.array([1.0]), 0.1, rtol=1e-10,
+    ...             atol=1e-12, counter=steps)
+    >>> steps.accepted, steps.rejected
+    (27, 1)
+    """
 
     def __init__(self):
         self.accepted = 0
@@ -51,9 +71,70 @@ def hold(f: Callable[[float, np.ndarray], np.ndarray], t0: float, h: float, y0: 
          dt: float, rtol: float = 1e-8, atol: float | np.ndarray = 1e-10,
          min_step: float = 1e-10, counter: Counter | None = None
          ) -> tuple[np.ndarray, float]:
-    """Integrate ``y' = f(t, y)`` from ``t0`` to ``t0 + h``; return ``(y, next step)``.
+    r"""Integrate ``y' = f(t, y)`` from ``t0`` to ``t0 + h``; return ``(y, next step)``.
 
     ``dt`` is the first trial step (the suggestion of the previous hold), capped at h.
+
+    Dormand–Prince 5(4) with local extrapolation (the 5th-order solution is kept) and
+    the FSAL property (six new evaluations of ``f`` per step).  A step is accepted when
+    the RMS norm of :math:`(y_5 - y_4)/(\mathrm{atol} + \mathrm{rtol}\max(|y|, |y_5|))`
+    is at most 1; the step size is then multiplied by
+    :math:`0.9\,\mathrm{err}^{-1/5}` clipped to [0.2, 5].  The last step is shortened
+    so that ``t0 + h`` is hit exactly (the controller's next sample).  The error
+    control is local, per step: it bounds the error committed in each step, not the
+    global error.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(t, y) -> dy/dt``, a 1-d array like ``y0``; smooth inside the hold (the
+        control is constant there).
+    t0 : float
+        Start time of the hold.
+    h : float
+        Length of the hold (> 0).
+    y0 : numpy.ndarray
+        The state at ``t0`` (1-d).
+    dt : float
+        First trial step; typically the value returned by the previous hold.
+    rtol : float
+        Relative tolerance of the local error.
+    atol : float or numpy.ndarray
+        Absolute tolerance, a scalar or one per state.
+    min_step : float
+        A step size below this raises :class:`IntegrationFailure`.
+    counter : Counter or None
+        Incremented with the accepted and rejected steps.
+
+    Returns
+    -------
+    y : numpy.ndarray
+        The state at ``t0 + h``.
+    dt : float
+        The suggested first step of the next hold.
+
+    Raises
+    ------
+    IntegrationFailure
+        When the step size falls below ``min_step`` (the model became too stiff).
+
+    Examples
+    --------
+    A harmonic oscillator over one 1 ms hold, and :math:`y' = -y` over 1 s:
+
+    >>> import numpy as np
+    >>> y, dt = hold(lambda t, y: np.array([y[1], -y[0]]), 0.0, 0.001,
+    ...              np.array([1.0, 0.0]), 0.01)
+    >>> bool(np.allclose(y, [np.cos(0.001), -np.sin(0.001)], rtol=0, atol=1e-12)), dt
+    (True, 0.005)
+    >>> y, dt = hold(lambda t, y: -y, 0.0, 1.0, np.array([1.0]), 0.1, rtol=1e-10,
+    ...              atol=1e-12)
+    >>> float(abs(y[0] - np.exp(-1))) < 1e-10
+    True
+    >>> hold(lambda t, y: -1e12 * y, 0.0, 1.0, np.array([1.0]), 0.1, min_step=1e-6)
+    Traceback (most recent call last):
+    ...
+    vehicle_workbench.proofs.errors.IntegrationFailure: step ... s below 1e-06 s at t = 0.000000
     """
     t, t_end, y = t0, t0 + h, y0
     k = np.empty((7, y0.size))

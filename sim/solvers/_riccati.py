@@ -83,11 +83,34 @@ def lyap(Ac: np.ndarray, C: np.ndarray) -> np.ndarray:
 
     The :math:`n(n+1)/2` unknowns of the upper triangle solve one dense linear system
     (LU with partial pivoting); fast for the n = 7, 8 of the SDRE.  The solution is
-    unique iff no two eigenvalues of :math:`A_c` sum to zero.
+    unique iff no two eigenvalues of :math:`A_c` sum to zero.  For Hurwitz
+    :math:`A_c` and :math:`C \succeq 0` it is
+    :math:`X = \int_0^\infty e^{A_c^Tt} C e^{A_ct}\,dt \succeq 0` (Lyapunov's theorem);
+    in Newton–Kleinman, :math:`A_c = A - BK_k` and :math:`C = Q + K_k^TRK_k`.
+
+    Parameters
+    ----------
+    Ac : numpy.ndarray
+        The ``n x n`` matrix :math:`A_c` (the closed loop).
+    C : numpy.ndarray
+        The symmetric ``n x n`` right-hand side (only its upper triangle is read).
+
+    Returns
+    -------
+    numpy.ndarray
+        The symmetric ``n x n`` solution :math:`X`.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        When the Lyapunov operator is singular (two eigenvalues of :math:`A_c` sum to
+        zero).
 
     Examples
     --------
     >>> import numpy as np
+    >>> lyap(np.array([[-1.0]]), np.array([[2.0]]))      # -x - x + 2 = 0
+    array([[1.]])
     >>> X = lyap(np.array([[-1.0, 2.0], [0.0, -3.0]]), np.eye(2))
     >>> bool(np.allclose(np.array([[-1.0, 0], [2, -3]]) @ X + X @ [[-1, 2], [0, -3]], -np.eye(2)))
     True
@@ -352,22 +375,40 @@ def care(A, B, Q, R, rtol: float = 1e-10) -> CareSolution:
 class CareStats:
     """What the solver did over a run.
 
+    Each step is answered either by NK or by a full solve, so ``full_solves +
+    nk_solves`` counts the steps, and ``full_solves == 1 + fallbacks`` unless the solver
+    was :meth:`~NewtonKleinmanCare.reset`; a rising ``fallbacks`` means the warm start
+    stops working (the pair moves fast, or :math:`A - BK` is losing stability).
+
     Attributes
     ----------
-    full_solves :
+    full_solves : int
         Full CARE solves (the first step, and every fallback).
-    nk_solves :
+    nk_solves : int
         Steps answered by warm-started Newton–Kleinman.
-    iterations :
+    iterations : int
         Lyapunov solves spent by Newton (verified or not).
-    max_iterations :
+    max_iterations : int
         The most any one NK step needed.
-    fallbacks :
+    fallbacks : int
         Steps where NK was not verified and a full solve answered instead.
-    fallback_log :
+    fallback_log : list of (int, str)
         ``(step, reason)`` of each fallback (the simulator adds the time).
-    solvers :
+    solvers : dict of str to int
         How often each full solver answered (``scipy``, ``slycot``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> care = NewtonKleinmanCare(np.eye(1), np.eye(1))
+    >>> P = care.solve(np.array([[1.0]]), np.array([[1.0]]))   # P = 1 + sqrt(2)
+    >>> P = care.solve(np.array([[1.001]]), np.array([[1.0]]))
+    >>> s = care.stats
+    >>> s.full_solves, s.nk_solves, s.fallbacks, s.fallback_log
+    (1, 1, 0, [])
+    >>> CareStats()
+    CareStats(full_solves=0, nk_solves=0, iterations=0, max_iterations=0, fallbacks=0,
+              fallback_log=[], solvers={})
     """
 
     full_solves: int = 0

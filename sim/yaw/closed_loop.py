@@ -16,14 +16,25 @@ of :mod:`proofs.yaw.model`, the filter (4.8) and the observer (4.27).  At every 
   :math:`\dot\zeta_i = (R_wf_{xi} - T_{i,cmd})/J_w + a(\omega_i - \zeta_i)`, where
   :math:`R_wf_{xi}/J_w = \dot\omega_i + T_{i,act}/J_w` is (4.2) itself; :math:`r = \omega - \zeta`.
 
-Integration: LSODA (stiff/non-stiff switching; the filter pole is −1/τ = −1000 and the
-wheels' about −500) with rtol = atol = 1e-8, restarted at the corners of the right-hand side
-(t = 1, 5 of δ, every fault onset) and at each alarm, which is an integration event
-(|r_i| = 1).  A run stops early, with a recorded :class:`sim.stop.Stop`, when the state or its
+Integration (option ``controller``): ``continuous``, the law evaluated at every instant
+(the seed's equations): LSODA (stiff/non-stiff switching; the filter pole is −1/τ = −1000
+and the wheels' about −500) with rtol = atol = 1e-8, restarted at the corners of the
+right-hand side (t = 1, 5 of δ, every fault onset) and at each alarm, which is an
+integration event (|r_i| = 1).  ``held``, a 1 kHz digital controller: at every tick
+:math:`t_k = kh` (``hold`` h = 1 ms) the law computes :math:`T_{cmd}` from the measured
+z(t_k) and holds it on :math:`[t_k, t_{k+1})`; the vehicle, the filter and the observer
+stay continuous, integrated across each hold with the torques frozen by one
+Dormand–Prince 5(4) call (:func:`sim.solvers.hold`, the step carried from hold to hold;
+split only at a corner or a recording time inside the hold).  An alarm is located inside
+its hold (bisection on |r_i| = 1, re-integrating from the hold's start); the RSMC learns
+of it, and switches, at the next tick.
+
+A run stops early, with a recorded :class:`sim.stop.Stop`, when the state or its
 derivative is not finite, when V falls to :data:`V_MIN`, when
 :math:`\|G_H\| \le` :data:`G_H_MIN_RATIO` :math:`\cdot\|G(x_0)\|/2`, x0 the seed's (the
 pseudo-inverse is numerically singular: the law's gain :math:`1/\|G_H\|` is 10³ times
-its value at the start), when no healthy actuator is left, or when the integrator fails.
+its value at the start), when no healthy actuator is left, or when the integrator fails
+(held: V and G_H checked at each tick).
 
 :func:`simulate` takes ``(scenario, config)`` as the braking loop's does: the scenario is a
 :class:`sim.yaw.scenarios.YawScenario` (the faults and z(0)) or its name in
@@ -48,6 +59,7 @@ from scipy.integrate import solve_ivp
 from vehicle_workbench.proofs.errors import WorkbenchError
 from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 from vehicle_workbench.proofs.yaw.reldeg import REFERENCE_STATE
+from vehicle_workbench.sim.solvers import Counter, IntegrationFailure, hold
 from vehicle_workbench.sim.stop import Stop
 from vehicle_workbench.sim.yaw.faults import Fault, fault_gains, fault_times
 from vehicle_workbench.sim.yaw.functions import yaw_functions
@@ -59,7 +71,7 @@ from vehicle_workbench.sim.yaw.scenarios import SCENARIOS, YawScenario
 
 __all__ = ["YawConfig", "simulate", "initial_state", "singular_threshold", "V_MIN",
            "G_H_MIN_RATIO",
-           "STEERING_CORNERS", "ALARM_THRESHOLD"]
+           "STEERING_CORNERS", "ALARM_THRESHOLD", "CONTROLLERS"]
 
 #: corners of δ(t) (§4.3): the right-hand side is not smooth there
 STEERING_CORNERS = (1.0, 5.0)
@@ -70,7 +82,10 @@ V_MIN = 1.0
 #: ‖G_H‖ below this share of ‖G(x0)‖/2 (one wheel's |g| at x0) stops a run as singular
 G_H_MIN_RATIO = 1e-3
 SCHEMES = ("RSMC", "SMC")
+#: the readings of option ``yaw.controller``
+CONTROLLERS = ("continuous", "held")
 WHEELS = (1, 2, 3, 4)
+_T_CMD = SIGNALS.index("T_cmd_1")
 
 
 @dataclass(frozen=True)
@@ -79,7 +94,9 @@ class YawConfig:
 
     ``scheme`` ``RSMC`` or ``SMC``; ``rho`` the switching gain of (4.24) (option
     ``yaw.rho``); ``tyre_units``, ``mz_form`` the model options; ``disturbance`` whether
-    d of §4.3 acts; ``dt_record`` the recording grid (s, plus every segment's ends).
+    d of §4.3 acts; ``dt_record`` the recording grid (s, plus every segment's ends);
+    ``controller`` ``continuous`` or ``held`` (option ``yaw.controller``) and ``hold``
+    the held controller's period (s; ``method`` is then unused: Dormand–Prince).
     """
 
     scheme: str = "RSMC"
@@ -92,10 +109,15 @@ class YawConfig:
     atol: float = 1e-8
     method: str = "LSODA"
     dt_record: float = 5e-3
+    controller: str = "continuous"
+    hold: float = 1e-3
 
     def __post_init__(self):
         if self.scheme not in SCHEMES:
             raise ValueError(f"scheme must be one of {SCHEMES}, got {self.scheme!r}")
+        if self.controller not in CONTROLLERS:
+            raise ValueError(f"controller must be one of {CONTROLLERS}, got "
+                             f"{self.controller!r}")
 
     def refined(self, factor: float = 100.0) -> YawConfig:
         """The same run with both tolerances divided by ``factor`` (convergence checks)."""
@@ -143,7 +165,10 @@ class _Loop:
         self.J_w, self.a = float(p[s["J_w"]]), float(p[s["a_obs"]])
         self.dist = 1.0 if config.disturbance else 0.0
 
-    def evaluate(self, t: float, z: Sequence[float], record: bool = False):
+    def evaluate(self, t: float, z: Sequence[float], record: bool = False,
+                 T_held: Sequence[float] | None = None):
+        """ż (12,) at ``(t, z)``, and with ``record`` the signal row; ``T_held``: the
+        commanded torques of a held controller instead of the law's at this instant."""
         sig = self.sig
         z = z.tolist() if isinstance(z, np.ndarray) else list(z)  # floats index faster
         x = z[:7]
@@ -160,11 +185,14 @@ class _Loop:
         u_hat = [0.0] * 4
         for i in self.faulty:  # no longer commanded: T_cmd = 0, diagnosis (4.27)
             u_hat[i - 1] = -self.a * self.J_w * r[i - 1]
-        u_H = self.law(phi=phi, G=G, u_hat=u_hat, gamma_dd_d=gd_ddot, e_dot=e_dot,
-                       sigma=sigma, rho=self.config.rho)
-        T_cmd = [0.0] * 4
-        for i, value in zip(self.healthy, u_H):
-            T_cmd[i - 1] = float(value)
+        if T_held is None:
+            u_H = self.law(phi=phi, G=G, u_hat=u_hat, gamma_dd_d=gd_ddot, e_dot=e_dot,
+                           sigma=sigma, rho=self.config.rho)
+            T_cmd = [0.0] * 4
+            for i, value in zip(self.healthy, u_H):
+                T_cmd[i - 1] = float(value)
+        else:
+            T_cmd = list(T_held)
         T_act = [k * T for k, T in zip(self.gains, T_cmd)]
         x_dot = self.loop.with_torques(free, T_act)
         zeta_dot = [x_dot[3 + k] + (T_act[k] - T_cmd[k]) / self.J_w + self.a * r[k]
@@ -185,12 +213,21 @@ class _Loop:
                math.sqrt(sum(g * g for g in G_H)), *G, *T_cmd, *T_act, *r, *u_hat]
         return out, row
 
-    def rhs(self, t, z):
+    def rhs(self, t, z, T_held: Sequence[float] | None = None):
         try:
-            return self.evaluate(t, z)
+            return self.evaluate(t, z, T_held=T_held)
         except (ZeroDivisionError, OverflowError, ValueError) as exc:  # math-module errors
             raise _Diverged("non_finite", t, f"{type(exc).__name__} ({exc}) in the "
                                              f"right-hand side at t = {t:.6g}", z) from exc
+
+    def control(self, t: float, z: Sequence[float]) -> list[float]:
+        """The law's commanded torques :math:`T_{cmd}` (4,) at ``(t, z)``, 0 off H."""
+        try:
+            _, row = self.evaluate(t, z, record=True)
+        except (ZeroDivisionError, OverflowError, ValueError) as exc:
+            raise _Diverged("non_finite", t, f"{type(exc).__name__} ({exc}) in the "
+                                             f"control at t = {t:.6g}", z) from exc
+        return row[_T_CMD:_T_CMD + 4]
 
 
 @dataclass
@@ -200,9 +237,9 @@ class _Recorder:
     rows: list = field(default_factory=list)
     healthy: list = field(default_factory=list)
 
-    def add(self, loop: _Loop, times, states):
+    def add(self, loop: _Loop, times, states, T_held=None):
         for k, tk in enumerate(times):
-            _, row = loop.evaluate(tk, states[:, k], record=True)
+            _, row = loop.evaluate(tk, states[:, k], record=True, T_held=T_held)
             self.t.append(tk)
             self.z.append(states[:, k])
             self.rows.append(row)
@@ -257,6 +294,8 @@ def simulate(scenario: YawScenario | str, config: YawConfig = YawConfig()) -> Ya
         run stopped.
     """
     scenario = SCENARIOS[scenario] if isinstance(scenario, str) else scenario
+    if config.controller == "held":
+        return _simulate_held(scenario, config)
     faults = scenario.faults
     z = np.array(initial_state() if scenario.z0 is None else scenario.z0, dtype=float)
     t_end = config.t_end
@@ -317,6 +356,125 @@ def simulate(scenario: YawScenario | str, config: YawConfig = YawConfig()) -> Ya
             healthy = new
     if stop is None:
         stop = _stop("horizon", t_end, z, f"t_end = {t_end:g} s reached")
+    return YawRun.from_records(rec.t, rec.z, rec.rows, rec.healthy, SIGNALS, config, scenario,
+                               dict(alarms), tuple(switches), stop, nfev)
+
+
+class _Segments:
+    """The :class:`_Loop` of each (healthy set, smooth piece between corners), made once."""
+
+    def __init__(self, config: YawConfig, faults: tuple[Fault, ...], corners: list[float]):
+        self.config, self.faults, self.corners, self.loops = config, faults, corners, {}
+
+    def at(self, t0: float, t1: float, healthy: tuple[int, ...]) -> _Loop:
+        """The loop of the piece containing the open interval (t0, t1)."""
+        mid = (t0 + t1) / 2
+        lo = max([0.0] + [c for c in self.corners if c <= mid])
+        hi = min([c for c in self.corners if c > mid], default=self.config.t_end)
+        key = (healthy, lo, hi)
+        if key not in self.loops:
+            self.loops[key] = _Loop(self.config, self.faults, healthy, (lo, hi))
+        return self.loops[key]
+
+
+def _alarm_time(loop: _Loop, wheel: int, t0: float, z0: np.ndarray, t1: float, T: list,
+                config: YawConfig, iterations: int = 40) -> tuple[float, np.ndarray]:
+    """Where |r_wheel| reaches the alarm threshold inside [t0, t1] under the held T (bisection,
+    re-integrating from the hold's start ``(t0, z0)``): the time and the state there."""
+    def state(t):
+        if t <= t0:
+            return z0
+        return hold(lambda s, y: np.array(loop.rhs(s, y, T)), t0, t - t0, z0, t - t0,
+                    config.rtol, config.atol)[0]
+    lo, hi, z_hi = t0, t1, None
+    for _ in range(iterations):
+        mid = (lo + hi) / 2
+        z_mid = state(mid)
+        if abs(z_mid[2 + wheel] - z_mid[7 + wheel]) >= ALARM_THRESHOLD:
+            hi, z_hi = mid, z_mid
+        else:
+            lo = mid
+    return hi, (state(hi) if z_hi is None else z_hi)
+
+
+def _simulate_held(scenario: YawScenario, config: YawConfig) -> YawRun:
+    """:func:`simulate` with the law held for ``config.hold`` (the ``held`` controller)."""
+    faults, h, t_end = scenario.faults, config.hold, config.t_end
+    z = np.array(initial_state() if scenario.z0 is None else scenario.z0, dtype=float)
+    corners = sorted(c for c in {*STEERING_CORNERS, *fault_times(faults)} if 0 < c < t_end)
+    grid = np.linspace(0.0, t_end, int(round(t_end / config.dt_record)) + 1)
+    g_min = singular_threshold(config.tyre_units, config.mz_form)
+    segments, counter = _Segments(config, faults, corners), Counter()
+    healthy, alarms, switches = WHEELS, {}, []
+    rec, calls, dt, stop, T, loop = _Recorder(), 0, h, None, [0.0] * 4, None
+    steps = int(math.ceil(t_end / h - 1e-9))
+    tol = 1e-9 * h
+    for k in range(steps):
+        t, t_next = k * h, min((k + 1) * h, t_end)
+        if not np.all(np.isfinite(z)):
+            stop = _stop("non_finite", t, z, f"non-finite state at t = {t:.6g}: {z}")
+            break
+        if z[0] <= V_MIN:
+            stop = _stop("V_to_zero", t, z, _stop_message("V_to_zero", t, z, healthy, config))
+            break
+        lo, hi = np.searchsorted(grid, (t - tol, t_next - tol))
+        on_tick = lo < hi and grid[lo] <= t + tol
+        inside = grid[lo + on_tick:hi].tolist()     # recording times inside the hold
+        points = sorted({*inside, *(c for c in corners if t + tol < c < t_next - tol), t_next})
+        loop = segments.at(t, points[0], healthy)
+        try:
+            G = loop.loop.G(z[:7].tolist(), loop.delta(t))
+            if math.sqrt(sum(G[i - 1] ** 2 for i in healthy)) <= g_min:
+                stop = _stop("singular_G_H", t, z,
+                             _stop_message("singular_G_H", t, z, healthy, config))
+                break
+            T = loop.control(t, z)          # the tick: the law from the measured z(t_k)
+        except (_Diverged, ZeroDivisionError, OverflowError, ValueError) as exc:
+            stop = _stop("non_finite", t, z, str(exc))
+            break
+        calls += 1
+        if on_tick:
+            rec.add(loop, [t], z[:, None], T_held=T)
+        s, fired = t, {}
+        try:
+            for p in points:
+                piece = segments.at(s, p, healthy)
+                z_s = z
+                z, dt = hold(lambda ts, y, f=piece.rhs, u=T: np.array(f(ts, y, u)), s, p - s,
+                             z_s, dt, config.rtol, config.atol, counter=counter)
+                calls += 1
+                for i in WHEELS:
+                    if i in alarms or i in fired:
+                        continue
+                    if abs(z[2 + i] - z[7 + i]) >= ALARM_THRESHOLD:
+                        fired[i] = _alarm_time(piece, i, s, z_s, p, T, config)
+                        rec.add(piece, [fired[i][0]], fired[i][1][:, None], T_held=T)
+                if p in inside or (p == t_end and abs(grid[-1] - p) <= tol):
+                    rec.add(piece, [p], z[:, None], T_held=T)
+                dt = min(dt, h)
+                s = p
+        except _Diverged as exc:
+            stop = _stop(exc.kind, exc.t, exc.state, str(exc))
+            break
+        except IntegrationFailure as exc:
+            stop = _stop("integrator", s, z, f"integrator failed inside the hold: {exc}")
+            break
+        for i, (ta, _) in sorted(fired.items(), key=lambda f: f[1][0]):
+            alarms[i] = ta
+        if fired and config.scheme == "RSMC":      # the controller learns of it at t_next
+            new = tuple(i for i in healthy if i not in alarms)
+            if not new:
+                stop = _stop("no_healthy", t_next, z,
+                             f"every actuator alarmed by t = {t_next:.6g} s (k = 0)")
+                break
+            if new != healthy:
+                switches.append((t_next, new))
+            healthy = new
+    if stop is None:
+        stop = _stop("horizon", t_end, z, f"t_end = {t_end:g} s reached")
+    elif loop is not None and np.all(np.isfinite(z)) and (not rec.t or rec.t[-1] < stop.t):
+        rec.add(loop, [stop.t], z[:, None], T_held=T)     # the state the run stopped in
+    nfev = 6 * (counter.accepted + counter.rejected) + 2 * calls
     return YawRun.from_records(rec.t, rec.z, rec.rows, rec.healthy, SIGNALS, config, scenario,
                                dict(alarms), tuple(switches), stop, nfev)
 

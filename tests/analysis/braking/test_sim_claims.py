@@ -93,3 +93,18 @@ def test_a_failed_run_makes_its_claims_differ():
     finding = bsc.claim_vx_to_zero(config)
     assert finding.status == "differs" and "FAILED RUNS" in finding.detail
     assert "blown_up" in finding.detail
+
+
+def test_saturated_actuators_reach_every_run_of_the_claims():
+    """braking.actuators=saturated: the configuration, every run and the claims' method."""
+    from vehicle_workbench.analysis.braking.sim_runs import config_for, three_runs
+    from vehicle_workbench.sim.braking.closed_loop import actuator_limits
+
+    interp = default_interpretation().with_setting("braking.actuators=saturated")
+    config = config_for(interp)
+    lo, hi = actuator_limits()
+    for run in three_runs(config).values():
+        assert run.config.actuators == "saturated"
+        assert (run.u >= lo).all() and (run.u <= hi).all()
+    assert "saturated actuators" in bsc.claim_sdre1_lateral(config).method
+    assert "saturated" not in bsc.claim_sdre1_lateral(BrakingConfig()).method

@@ -11,11 +11,12 @@ from vehicle_workbench.analysis.checks import c4_sim
 from vehicle_workbench.analysis.ledger._claims import CLAIMS
 from vehicle_workbench.analysis.ledger._registry import CheckContext
 from vehicle_workbench.analysis.ledger._tolerance import agrees
+from vehicle_workbench.analysis.yaw import sim_claims
 from vehicle_workbench.analysis.yaw.calibration import calibration, disturbance_rho
 from vehicle_workbench.analysis.yaw.sensitivity import format_table, one_at_a_time, sensitivity
 from vehicle_workbench.analysis.yaw.sim_claims import CLAIM_FUNCTIONS, TRACKING_SHARE
 from vehicle_workbench.analysis.yaw.sim_runs import RunKey, run_for
-from vehicle_workbench.proofs.options import default_interpretation
+from vehicle_workbench.proofs.options import OPTIONS, default_interpretation
 from vehicle_workbench.proofs.yaw.beta_bound import beta_bound
 from vehicle_workbench.proofs.yaw.disturbance import disturbance_proof
 
@@ -70,6 +71,35 @@ def test_default_reading_findings():
     assert multi["three_simultaneous"] > limit  # the transient of three outages at once
     for f in found.values():
         assert "rho = 7" in f.detail and "disturbance bound alone" in f.detail
+    # the default controller reading is the one the printed values support, computed
+    assert "So continuous is supported by 3 of 4" in found["C4.sim.detect"].detail
+    assert "yaw.controller=continuous (the supported reading)" in found["C4.sim.detect"].detail
+    # rho is fitted to V(10 s): the detail says so, with the other claims across the fit
+    speed_detail = found["C4.sim.speed"].detail
+    assert "in-sample" in speed_detail and "Statuses that move with rho: sigma;" in speed_detail
+
+
+def test_the_held_controller_reading():
+    """The 1 kHz hold matches the printed alarm time but loses the sigma behaviour and
+    the SMC's speed: the evidence for the continuous default."""
+    readings = {r.controller: r for r in sim_claims.controller_readings(default_interpretation())}
+    held, cont = readings["held"], readings["continuous"]
+    assert agrees(held.alarm, "2.506") and not agrees(cont.alarm, "2.506")
+    assert (held.sigma_status, cont.sigma_status) == ("differs", "reproduced")
+    assert abs(cont.V_SMC - 16.3) < abs(held.V_SMC - 16.3)
+    supported, votes = sim_claims.supported_controller(tuple(readings.values()))
+    assert supported == OPTIONS["yaw"]["controller"].default == "continuous"
+    assert votes["alarm 2.506 s"] == ["held"]
+    assert _check("C4.sim.detect", "yaw.controller=held").status == "reproduced"
+
+
+def test_the_supported_reading_is_computed_from_the_votes():
+    R = sim_claims.ControllerReading
+    a = R("continuous", 2.5076, 24.53, 16.35, "reproduced")
+    b = R("held", 2.5060, 24.48, 16.30, "differs")
+    assert sim_claims.supported_controller((a, b))[0] == "held"        # 3 of 4
+    tie = R("held", 2.5060, 24.48, 16.40, "differs")
+    assert sim_claims.supported_controller((a, tie))[0] is None       # 2 against 2
 
 
 def test_every_check_returns_a_status_with_the_physical_beta_coefficients():

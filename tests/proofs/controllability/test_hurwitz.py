@@ -64,3 +64,4 @@ def test_exact_stabilizability_uses_the_polynomial_test():
     assert not ok and is_hurwitz_polynomial(p) is False
     assert exact_stabilizability(A, sp.Matrix([[1], [1], [1]])) == (True, sp.Poly(1, s))
     assert exact_stabilizability(sp.Matrix([[sp.sqrt(2)]]), sp.Matrix([[0]])) is None
+

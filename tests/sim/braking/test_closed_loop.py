@@ -11,8 +11,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from vehicle_workbench.proofs.braking.model import braking_model
-from vehicle_workbench.proofs.braking.parameters import braking_parameters
-from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, simulate, weights, x0
+from vehicle_workbench.proofs.braking.parameters import braking_parameters, braking_symbols
+from vehicle_workbench.sim.braking.closed_loop import (
+    BRAKE_CAPACITY,
+    BrakingConfig,
+    actuator_limits,
+    simulate,
+    weights,
+    x0,
+)
 from vehicle_workbench.sim.braking.functions import braking_functions
 from vehicle_workbench.sim.braking.loop_functions import G1_ENTRIES, loop_functions
 from vehicle_workbench.sim.braking.run import STATE_NAMES
@@ -84,6 +91,30 @@ def test_uncertain_plant_receives_the_degraded_torque():
     assert np.allclose(run.u_actual[:, :3], run.u[:, :3])
     assert np.allclose(run.u_actual[:, 3], 0.6 * run.u[:, 3])
     assert np.isnan(run.rho).all() and not run.u1.any()
+
+
+def test_saturated_actuators_deliver_one_signed_bounded_torques_and_steering():
+    """The ideal SDRE+ISMC run commands drive torques (T < 0) and |delta_S| > 0.2 rad;
+    with saturated actuators every delivered command is inside the limits, the law's
+    demand is recorded beside it, and the plant receives (I + Delta G) of the delivered u."""
+    lo, hi = actuator_limits()
+    assert lo.tolist() == [-0.2, 0.0, 0.0, 0.0]
+    p, s = braking_parameters(), braking_symbols()
+    road = float((s["c_1"] * s["F_zrl"] * s["R_w"]).xreplace(p))
+    assert hi[3] == pytest.approx(BRAKE_CAPACITY * road)
+    ideal = simulate("SDRE+ISMC", BrakingConfig())
+    assert np.array_equal(ideal.u, ideal.u_demand) and not ideal.saturated_share.any()
+    assert ideal.u[:, 1:].min() < 0 and np.abs(ideal.u[:, 0]).max() > 0.2
+    run = simulate("SDRE+ISMC", BrakingConfig(actuators="saturated"))
+    assert run.stop.ok
+    assert (run.u[:, 1:] >= 0).all() and (run.u[:, 1:] <= hi[1:]).all()
+    assert (np.abs(run.u[:, 0]) <= 0.2).all()
+    assert np.array_equal(run.u, np.clip(run.u_demand, lo, hi))
+    assert run.saturated_share[3] > 0 and (run.u_demand != run.u).any()
+    assert np.allclose(run.u_actual[:, 3], 0.6 * run.u[:, 3])
+    assert np.allclose(run.u_demand, run.u0 + run.u1)      # the law computes as before
+    with pytest.raises(ValueError, match="actuators"):
+        simulate("SDRE0", BrakingConfig(actuators="limp", t_end=0.01))
 
 
 @pytest.mark.parametrize("e1_0, kind", [

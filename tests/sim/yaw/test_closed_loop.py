@@ -2,6 +2,7 @@
 the simulated trajectories, convergence, and the recorded stop reasons."""
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import cache
 
 import numpy as np
@@ -278,3 +279,61 @@ def test_one_healthy_wheel_at_peak_slip_is_a_recorded_singular_stop():
     assert run.signals["G_H_norm"][-1] == pytest.approx(threshold, rel=1e-6)
     assert run.signals["G_H_norm"][:-1].min() > threshold * (1 - 1e-6)
     assert "H = {1}" in run.stop.message and run.stop.t > 4.0
+
+
+# --- the held (1 kHz) controller ------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def held_pair():
+    """One-fault RSMC runs to 3 s with the held and the continuous law, on a 0.25 ms grid."""
+    config = YawConfig(t_end=3.0, dt_record=2.5e-4)
+    return (simulate("one_fault", replace(config, controller="held")),
+            simulate("one_fault", config))
+
+
+def test_held_control_is_piecewise_constant_over_each_hold(held_pair):
+    held, cont = held_pair
+    h = held.config.hold
+    T = held.wheels("T_cmd")
+    # samples at t_k carry the new hold's value, the last one (t_end) the last hold's
+    k = np.floor(held.t / h + 1e-6).astype(int)
+    k[-1] -= 1
+    for name, run, constant in (("held", held, True), ("continuous", cont, False)):
+        Tr = run.wheels("T_cmd")
+        kr = np.floor(run.t / h + 1e-6).astype(int)
+        spread = max(np.ptp(Tr[kr == j], axis=0).max() for j in np.unique(kr[:-1]))
+        assert (spread == 0) == constant, (name, spread)
+    # four samples per hold (a fifth: the alarm's, and t_end in the last hold), all with
+    # the torque the law computed at the hold's tick
+    counts = np.bincount(k)
+    assert set(np.flatnonzero(counts != 4)) == {int(held.alarms[4] // h), k.max()}
+    assert counts.max() == 5
+    ticks = np.flatnonzero(np.isclose(held.t, k * h, atol=1e-12))
+    first = {j: T[i] for i, j in zip(ticks, k[ticks])}
+    assert all(np.array_equal(T[i], first[k[i]]) for i in range(held.t.size))
+
+
+def test_held_alarm_is_located_inside_its_hold_and_the_switch_waits_for_the_next_tick(held_pair):
+    held, cont = held_pair
+    h = held.config.hold
+    t_alarm = held.alarms[4]
+    i = np.flatnonzero(held.t == t_alarm)[0]
+    assert abs(held.signals["r_4"][i]) == pytest.approx(ALARM_THRESHOLD, abs=1e-9)
+    t_switch, healthy = held.switches[0]
+    assert healthy == (1, 2, 3) and t_switch == pytest.approx(np.ceil(t_alarm / h) * h)
+    between = (held.t > 2.5) & (held.t < t_switch)
+    assert np.abs(held.signals["T_cmd_4"][between]).min() > 1      # still commanded
+    assert np.all(held.signals["T_cmd_4"][held.t >= t_switch] == 0)
+    # the hold shifts the alarm by about a millisecond and V(3 s) by less than 0.5 %
+    assert abs(t_alarm - cont.alarms[4]) < 2e-3
+    assert abs(held.final("V") - cont.final("V")) < 5e-3 * cont.final("V")
+    with pytest.raises(ValueError, match="controller"):
+        YawConfig(controller="sampled")
+
+
+def test_the_controller_option_reaches_the_run():
+    interp = default_interpretation().with_setting("yaw.controller=held")
+    key = RunKey.of(interp, "one_fault", "RSMC")
+    assert key.controller == "held" and key.config().controller == "held"
+    assert RunKey.of(default_interpretation(), "one_fault", "RSMC").config().controller == \
+        "continuous"

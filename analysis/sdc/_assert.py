@@ -1,0 +1,212 @@
+r"""``assert_sdc``: the checker inside a test a user writes, and the replay of a refutation.
+
+A controller repository keeps its factorisations under test like any other code::
+
+    from vehicle_workbench.analysis.sdc import assert_sdc
+
+    def test_arm_factorisation():
+        assert_sdc("models/arm.sdc.toml", time_limit=120)
+
+:func:`assert_sdc` runs :func:`~analysis.sdc._checker.check_sdc` and raises
+:class:`~vehicle_workbench.proofs.errors.SDCAssertionError` (an ``AssertionError``) when a
+property the verdict needs is not established, with every refuting state and its
+:func:`replay`: the pair re-evaluated at that state with 50-digit arithmetic, so that the
+reader sees the failure without trusting the checker's search.
+
+Which properties must hold (the verdict's rule): ``identity``, ``stabilizability`` and
+``detectability`` proved, ``riccati`` sampled (it can never be proved).
+``controllability`` is needed only where stabilizability is not proved (a refuted
+controllability with a proved stabilizability is reported, not a failure), and
+``equilibrium`` is information only.
+"""
+from __future__ import annotations
+
+from collections.abc import Iterable
+from pathlib import Path
+
+import mpmath
+import sympy as sp
+
+from vehicle_workbench.analysis.sdc._checker import SDCReport, check_sdc
+from vehicle_workbench.analysis.sdc._loader import load_sdc
+from vehicle_workbench.analysis.sdc._model import SDCModel
+from vehicle_workbench.analysis.sdc._properties import PROPERTIES, PropertyResult
+from vehicle_workbench.proofs.errors import SDCAssertionError, SDCFileError
+
+__all__ = ["assert_sdc", "property_problem", "replay"]
+
+#: the best status of each property the verdict needs (None: never required)
+REQUIRED = {"identity": "proved", "equilibrium": None, "controllability": "proved",
+            "stabilizability": "proved", "detectability": "proved", "riccati": "sampled"}
+DPS = 50
+
+
+def _at(expr: sp.Expr, model: SDCModel, state: dict[str, str | float]) -> mpmath.mpf:
+    point = {s: sp.Float(str(state[s.name]), DPS) for s in model.states}
+    return expr.xreplace(point).evalf(DPS)
+
+
+def replay(model: SDCModel, result: PropertyResult) -> str:
+    """What fails at a refuting state, recomputed there at 50 digits.
+
+    ``identity``: the residual :math:`A(x)x + b(x) - f(x)`; the other properties: the
+    eigenvalues :math:`\\lambda` of :math:`A(x)` with the PBH gap
+    :math:`\\sigma_{\\min}[A(x) - \\lambda I, B(x)]` of each (near 0: :math:`\\lambda` is
+    uncontrollable there).
+
+    Parameters
+    ----------
+    model : SDCModel
+        The model the result belongs to.
+    result : PropertyResult
+        A property result; only a ``refuted`` one has a state to replay.
+
+    Returns
+    -------
+    str
+        One line per quantity, or ``""`` when there is nothing to replay.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from vehicle_workbench.analysis.sdc._model import sdc_model
+    >>> x, u = sp.symbols("x u", real=True)
+    >>> m = sdc_model("bad", [x], [u], f=[x], B=[[x]], A=[[2]], domain={x: (-1, 1)})
+    >>> r = PropertyResult("identity", "refuted", "residual", "sampled", {"x": 0.5})
+    >>> print(replay(m, r))
+    at x = 0.5: residual of A x + b - f = [0.5]
+    """
+    if result.status != "refuted" or not result.counterexample:
+        return ""
+    state = dict(result.counterexample)
+    if result.exact_counterexample:
+        state.update(result.exact_counterexample)
+    where = ", ".join(f"{k} = {state[k]}" for k in state)
+    if result.name == "identity":
+        residual = [_at(e, model, state) for e in (model.A * sp.Matrix(model.states)
+                                                   + model.b - model.f)]
+        return f"at {where}: residual of A x + b - f = [" + ", ".join(
+            mpmath.nstr(mpmath.mpf(str(r)), 12) for r in residual) + "]"
+    with mpmath.workdps(DPS):
+        A = mpmath.matrix([[mpmath.mpf(str(_at(e, model, state))) for e in row]
+                           for row in model.A.tolist()])
+        B = mpmath.matrix([[mpmath.mpf(str(_at(e, model, state))) for e in row]
+                           for row in model.B.tolist()])
+        n = A.rows
+        eigenvalues = mpmath.eig(A)[0] if n > 1 else [A[0, 0]]
+        lines = []
+        for lam in eigenvalues:
+            M = mpmath.matrix(n, n + B.cols)
+            for i in range(n):
+                for j in range(n):
+                    M[i, j] = A[i, j] - (lam if i == j else 0)
+                for j in range(B.cols):
+                    M[i, n + j] = B[i, j]
+            gap = min(mpmath.svd_c(M, compute_uv=False))
+            lines.append(f"eigenvalue {mpmath.nstr(lam, 12)}: PBH gap "
+                         f"sigma_min[A - lambda I, B] = {mpmath.nstr(gap, 6)}")
+    return f"at {where} (50 digits): " + "; ".join(lines)
+
+
+def property_problem(report: SDCReport, name: str) -> str | None:
+    """Why property ``name`` of ``report`` falls short of what the verdict needs, or None.
+
+    Parameters
+    ----------
+    report : SDCReport
+        A finished check.
+    name : str
+        One of the six properties.
+
+    Returns
+    -------
+    str or None
+        The status and the detail (with the replay of a refutation), or ``None`` when
+        the property is as good as the verdict needs it to be.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from vehicle_workbench.analysis.sdc._model import sdc_model
+    >>> x, u = sp.symbols("x u", real=True)
+    >>> m = sdc_model("ok", [x], [u], f=[-x], B=[[1]], A=[[-1]], domain={x: (-1, 1)})
+    >>> property_problem(check_sdc(m, samples=4, max_boxes=50), "riccati") is None
+    True
+    """
+    result = report[name]
+    need = REQUIRED[name]
+    if need is None or result.status == need:
+        return None
+    if name == "controllability" and report["stabilizability"].status == "proved":
+        return None  # not needed: stabilizability is proved on the whole domain
+    text = f"{name}: {result.status} ({result.method}): {result.detail}"
+    again = replay(report.model, result)
+    if again:
+        text += f"\n  replay {again}"
+    if result.counterexample:
+        text += "\n  counterexample: " + ", ".join(
+            f"{k} = {v!r}" for k, v in result.counterexample.items())
+    return text
+
+
+def assert_sdc(model_or_path: SDCModel | str | Path, *,
+               properties: Iterable[str] | None = None, time_limit: float | None = 300.0,
+               samples: int = 64, max_boxes: int = 20_000) -> SDCReport:
+    """Check a factorisation and raise with the counterexamples unless it passes.
+
+    Parameters
+    ----------
+    model_or_path : SDCModel or str or Path
+        A model from :func:`~analysis.sdc._model.sdc_model`, or a ``.toml`` file.
+    properties : iterable of str, optional
+        The properties that must hold (default: all that the verdict needs).
+    time_limit : float or None
+        Seconds for the whole check, loading included (in a child process, killed at
+        the limit); ``None`` for no limit.
+    samples : int
+        Sobol states of the Riccati property.
+    max_boxes : int
+        Box budget of each branch and bound.
+
+    Returns
+    -------
+    SDCReport
+        The report, when every requested property is established.
+
+    Raises
+    ------
+    SDCAssertionError
+        Listing each property that is not, with its detail, counterexample and replay.
+    SDCFileError
+        For a file that cannot be loaded (its message names the field).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from vehicle_workbench.analysis.sdc._model import sdc_model
+    >>> x, u = sp.symbols("x u", real=True)
+    >>> m = sdc_model("ok", [x], [u], f=[-x], B=[[1]], A=[[-1]], domain={x: (-1, 1)})
+    >>> assert_sdc(m, samples=4, max_boxes=50).verdict
+    'pass'
+    >>> bad = sdc_model("typo", [x], [u], f=[-x], B=[[1]], A=[[-2]], domain={x: (-1, 1)})
+    >>> assert_sdc(bad, properties=["identity"], samples=4, max_boxes=50)
+    Traceback (most recent call last):
+    ...
+    vehicle_workbench.proofs.errors.SDCAssertionError: typo: identity: refuted ...
+    """
+    names = list(PROPERTIES if properties is None else properties)
+    unknown = [n for n in names if n not in PROPERTIES]
+    if unknown:
+        raise SDCFileError(f"properties: {unknown} are not among {list(PROPERTIES)}")
+    model = model_or_path
+    if isinstance(model_or_path, (str, Path)):
+        model = load_sdc(Path(model_or_path))
+    if not isinstance(model, SDCModel):
+        raise SDCFileError(f"model_or_path: expected an SDCModel or a path, got "
+                           f"{type(model_or_path).__name__}")
+    report = check_sdc(model, time_limit=time_limit, samples=samples, max_boxes=max_boxes,
+                       isolate=time_limit is not None)
+    problems = [p for p in (property_problem(report, n) for n in names) if p]
+    if problems:
+        raise SDCAssertionError(f"{model.name}: " + "\n".join(problems))
+    return report
