@@ -27,6 +27,12 @@ test: setup
 test-fast: setup
 	$(PY) -m pytest -n $(WORKERS) -m "not slow"
 
+## make fuzz: the check-sdc fuzzer with many random files (FUZZ_EXAMPLES, default 1000)
+FUZZ_EXAMPLES ?= 1000
+.PHONY: fuzz
+fuzz: setup
+	FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(PY) -m pytest -p no:cacheprovider -q tests/analysis/sdc/test_fuzz.py
+
 ## make lint: ruff, configured in pyproject.toml
 lint: setup
 	$(VENV)/bin/ruff check .

@@ -272,7 +272,9 @@ display(Markdown("\n".join(table)))
 # SDRE+ISMC.
 
 # %%
-print(rows["C3.sim.vx_to_zero"].detail)
+print(f"Riccati fallbacks: SDRE0 {runs['SDRE0'].care.fallbacks}, SDRE1 "
+      f"{runs['SDRE1'].care.fallbacks}, SDRE+ISMC {ismc.care.fallbacks} (first at "
+      f"t = {min(ismc.fallback_times):.3f} s, after the layer exit at {t_exit:.3f} s)")
 assert all(runs[c].care.fallbacks == 0 for c in ("SDRE0", "SDRE1"))
 assert min(ismc.fallback_times) > ismc.t[k]       # every fallback after the layer exit
 by_force = {force: braking_run("SDRE0", CONFIG.with_(sdc_force=force))
@@ -327,6 +329,7 @@ for cid in rows:
     assert SIM_CLAIMS[cid](refined(CONFIG), **kwargs).status == rows[cid].status
 
 # %%
+print(rows["C3.sim.vx_to_zero"].detail)
 for case, run in runs.items():
     print(f"{case:10s} {run.stop.describe()}\n{'':10s} {run.seconds:.2f} s wall; Riccati: "
           f"{run.care.nk_solves} warm-started NK steps, {run.care.full_solves} full solves, "
@@ -362,5 +365,6 @@ display(Markdown("| quantity | value |\n|---|---|\n"
 #   like $h\rho/(\varepsilon V_x^2)$; or hand over to a plain ABS below that speed.
 # * With the coupled $D_s$ the seed's disturbance bound (P3) no longer holds (summary):
 #   raise $\rho_d$ with the coupling, or the reaching guarantee is void.
-# * Compare the cases by their cost $J$ with care: the seed's printed ordering of the
-#   three costs is not what the runs give (ledger rows above).
+# * Do not choose between the schemes by the seed's printed costs: their ordering is
+#   contradicted by the runs (ledger row C3.J.order), and the SDRE+ISMC cost is inflated
+#   by its chattering tail below the layer-exit speed (summary).

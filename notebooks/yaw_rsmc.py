@@ -435,6 +435,8 @@ def fmt(value):
     """A ledger value for a table: sympy as LaTeX, floats to 4 digits, dicts entry-wise."""
     if isinstance(value, dict):
         return ", ".join(f"{k} = {fmt(v)}" for k, v in value.items())
+    if isinstance(value, str) and value.startswith(("Eq(", "Derivative(")):
+        value = sp.sympify(value)  # a ledger value stored as sympy text
     if isinstance(value, sp.Basic):
         return f"${latex(value)}$"
     return f"{value:.4g}" if isinstance(value, float) else str(value)

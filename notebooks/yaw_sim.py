@@ -258,9 +258,20 @@ show(figs.fig_multi_fault(multi, bound.value))
 # ## The ledger rows under the defaults
 
 # %%
+
+
+def fmt(value):
+    """A ledger value for a table: floats to 4 digits, dicts entry-wise."""
+    if isinstance(value, dict):
+        return ", ".join(f"{k} = {fmt(v)}" for k, v in value.items())
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
+
+
+table = ["| claim | status | value |", "|---|---|---|"]
 for cid, fn in CLAIM_FUNCTIONS.items():
     found = fn(interp)
-    print(f"{cid:24s} {found.status:11s} {found.value}")
+    table.append(f"| {cid} | {found.status} | {fmt(found.value)} |")
+display(Markdown("\n".join(table)))
 
 # %% [markdown]
 # ## Which claims hold under which reading

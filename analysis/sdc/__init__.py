@@ -16,6 +16,9 @@ Public surface
     A model from sympy objects, from a file or from its text.
 :class:`SDCFileError`
     The one error of a bad model (a :class:`ValueError`).
+:class:`InvalidArgument`, :class:`InvalidArgumentType`
+    A bad argument of :func:`check_sdc`, :func:`load_sdc` or :func:`loads_sdc` (a
+    :class:`ValueError`; the second, for a wrong type, also a :class:`TypeError`).
 :data:`PROPERTIES`, :data:`PROPERTY_STATUSES`, :data:`EXIT_CODES`
     The property names in report order, their status words, the CLI exit code of
     each verdict.
@@ -44,6 +47,8 @@ from vehicle_workbench.analysis.sdc._properties import (
 )
 from vehicle_workbench.analysis.sdc._properties import PropertyResult as PropertyResult
 from vehicle_workbench.analysis.sdc._assert import assert_sdc as assert_sdc
+from vehicle_workbench.proofs.errors import InvalidArgument as InvalidArgument
+from vehicle_workbench.proofs.errors import InvalidArgumentType as InvalidArgumentType
 from vehicle_workbench.proofs.errors import SDCAssertionError as SDCAssertionError
 from vehicle_workbench.proofs.errors import SDCFileError as SDCFileError
 
@@ -56,6 +61,8 @@ __all__ = [
     "loads_sdc",
     "SDCModel",
     "SDCFileError",
+    "InvalidArgument",
+    "InvalidArgumentType",
     "PROPERTIES",
     "PROPERTY_STATUSES",
     "EXIT_CODES",

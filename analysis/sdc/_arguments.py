@@ -25,12 +25,15 @@ import numbers
 from vehicle_workbench.analysis.sdc._model import SDCModel
 from vehicle_workbench.proofs.errors import InvalidArgument, InvalidArgumentType
 
-__all__ = ["MAX_SAMPLES", "MAX_BOXES", "check_arguments", "check_count", "check_seconds"]
+__all__ = ["MAX_SAMPLES", "MAX_BOXES", "MAX_WORKERS", "check_arguments", "check_count",
+           "check_seconds"]
 
 #: Largest ``samples`` (Riccati sample states): each one is a CARE solve at 50 digits.
 MAX_SAMPLES = 100_000
 #: Largest ``max_boxes`` of one branch and bound.
 MAX_BOXES = 10_000_000
+#: Largest ``workers`` (local worker processes of the branch and bound).
+MAX_WORKERS = 256
 
 
 def _show(value) -> str:
@@ -99,7 +102,7 @@ def check_seconds(value, argument: str, unit: str = "seconds") -> float | None:
     >>> check_seconds(-10, "time_limit")
     Traceback (most recent call last):
     ...
-    vehicle_workbench.proofs.errors.InvalidArgument: time_limit: must be a positive ...
+    vehicle_workbench.proofs.errors.InvalidArgument: time_limit: must be a positive, finite ...
     """
     if value is None:
         return None

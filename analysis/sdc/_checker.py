@@ -32,7 +32,7 @@ import dataclasses
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from vehicle_workbench.analysis.sdc._arguments import check_arguments
+from vehicle_workbench.analysis.sdc._arguments import MAX_WORKERS, check_arguments, check_count
 from vehicle_workbench.analysis.sdc._model import SDCModel
 from vehicle_workbench.analysis.sdc._properties import (
     PROPERTIES,
@@ -47,6 +47,7 @@ from vehicle_workbench.analysis.sdc._properties import (
     riccati,
     stabilizability,
 )
+from vehicle_workbench.proofs import parallel
 from vehicle_workbench.proofs.budget import (
     CHECK_CONTROLLABILITY,
     CHECK_DEFINEDNESS,
@@ -57,6 +58,7 @@ from vehicle_workbench.proofs.budget import (
     MIN_SECONDS,
     Budget,
 )
+from vehicle_workbench.proofs.errors import InvalidArgument
 from vehicle_workbench.proofs.intervals._definedness import undefined_conditions
 
 __all__ = ["SDCReport", "check_sdc", "verdict", "respect_implications", "EXIT_CODES",
@@ -227,7 +229,8 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
               max_boxes: int = 20_000, lmi: bool = False,
               on_progress: Callable[[str, int, float], None] | None = None,
               on_result: Callable[[PropertyResult], None] | None = None,
-              isolate: bool = False, memory_limit: float | None = None) -> SDCReport:
+              isolate: bool = False, memory_limit: float | None = None,
+              workers: int | None = None, scheduler: str | None = None) -> SDCReport:
     r"""Check a factorisation :math:`f = A(x)x + b(x)` of :math:`\dot x = f + B(x)u` on its domain.
 
     The properties, in order: identity :math:`A(x)x + b(x) \equiv f(x)`, equilibrium
@@ -270,6 +273,16 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
     memory_limit : float or None
         With ``isolate``: megabytes of address space for the child (``None``:
         :func:`~analysis.sdc._isolated.default_memory_limit`).  Ignored otherwise.
+    workers : int or None
+        Local worker processes for the branch and bound, 1..:data:`MAX_WORKERS`
+        (:func:`~vehicle_workbench.proofs.parallel.local`); ``None``: one per core
+        (:func:`os.cpu_count`); 1: in this process.  The report is the same for any
+        number (but for the seconds, and how far a search got under ``time_limit``); a
+        search with fewer than :data:`~vehicle_workbench.proofs.parallel.MIN_PARALLEL_ITEMS`
+        boxes ahead runs in process, and no process is started for a small problem.
+    scheduler : str or None
+        The address of a Dask scheduler: the branch and bound runs on that cluster's
+        workers instead (``workers`` is then ignored).
 
     Returns
     -------
@@ -301,12 +314,24 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
     check_arguments(model, time_limit=time_limit, samples=samples, max_boxes=max_boxes,
                     lmi=lmi, on_progress=on_progress, on_result=on_result,
                     memory_limit=memory_limit)
+    if workers is not None:
+        workers = check_count(workers, "workers", MAX_WORKERS)
+    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
+        raise InvalidArgument("scheduler", "must be the address of a Dask scheduler, e.g. "
+                              f"'tcp://127.0.0.1:8786', got {scheduler!r}")
     if isolate:
         from vehicle_workbench.analysis.sdc._isolated import run_isolated
 
         return run_isolated(model, time_limit=time_limit, memory_limit=memory_limit,
                             samples=samples, max_boxes=max_boxes, lmi=lmi,
-                            on_progress=on_progress, on_result=on_result).report
+                            on_progress=on_progress, on_result=on_result,
+                            workers=workers, scheduler=scheduler).report
+    with parallel.using(parallel.local(workers, scheduler), close=True):
+        return _check(model, time_limit, samples, max_boxes, lmi, on_progress, on_result)
+
+
+def _check(model, time_limit, samples, max_boxes, lmi, on_progress, on_result) -> SDCReport:
+    """The body of :func:`check_sdc`, its arguments checked, under the executor."""
     budget = Budget(time_limit)  # the whole check; each step below takes a share of it
     results: list[PropertyResult] = []
 

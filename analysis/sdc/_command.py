@@ -16,7 +16,7 @@ import sys
 import time
 from pathlib import Path
 
-from vehicle_workbench.analysis.sdc._arguments import MAX_BOXES, MAX_SAMPLES
+from vehicle_workbench.analysis.sdc._arguments import MAX_BOXES, MAX_SAMPLES, MAX_WORKERS
 
 __all__ = ["add_parser", "run", "run_command", "EPILOG", "EXIT_INTERNAL", "EXIT_INTERRUPTED"]
 
@@ -100,7 +100,7 @@ def _shown(value) -> str:
 
 
 def _one_line(text: str, limit: int = 500) -> str:
-    text = " ".join(_shown(text).split())
+    text = _shown(" ".join(str(text).split()))
     return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
@@ -134,7 +134,21 @@ def add_parser(sub) -> argparse.ArgumentParser:
     parser.add_argument("--max-boxes", type=_positive(int, MAX_BOXES), default=20_000,
                         metavar="N", help=f"box budget of each branch and bound (default "
                                           f"20000, at most {MAX_BOXES})")
+    parser.add_argument("--workers", type=_positive(int, MAX_WORKERS), default=None,
+                        metavar="N", help="local worker processes for the branch and bound "
+                                          f"(default: one per core, at most {MAX_WORKERS}; "
+                                          "1: none); the report does not depend on it")
+    parser.add_argument("--scheduler", type=_address, default=None, metavar="ADDRESS",
+                        help="run the branch and bound on the Dask cluster whose scheduler "
+                             "is at ADDRESS (e.g. tcp://127.0.0.1:8786)")
     return parser
+
+
+def _address(text: str) -> str:
+    """An argparse type: a non-empty scheduler address without spaces."""
+    if not text.strip() or any(c.isspace() for c in text):
+        raise argparse.ArgumentTypeError(f"expected a scheduler address, got {_shown(text)}")
+    return text
 
 
 def run(args) -> int:
@@ -164,7 +178,9 @@ def run(args) -> int:
         outcome = run_isolated(args.file, time_limit=args.time_limit,
                                memory_limit=getattr(args, "memory_limit", None),
                                samples=args.samples, max_boxes=args.max_boxes, lmi=args.lmi,
-                               on_progress=on_progress, start=start)
+                               on_progress=on_progress, start=start,
+                               workers=getattr(args, "workers", None),
+                               scheduler=getattr(args, "scheduler", None))
     finally:
         for bar in bars.values():
             bar.close()

@@ -15,10 +15,12 @@ cooperative bounds memory.  :func:`run_isolated` gives the hard guarantee:
 * the parent waits until the time limit plus :data:`GRACE_SECONDS` (the child's own
   budget ends at the time limit, so normally it has finished by then) and kills the
   child if it has not;
-* what did not finish reads ``unknown`` with reason ``time limit`` or ``memory limit``
-  (a ``MemoryError`` in the child, or its death by a signal under the memory limit), or
-  the crash; the verdict follows the statuses, so it is never ``pass`` with a property
-  unfinished.
+* what did not finish reads ``unknown`` with reason ``time limit``, ``memory limit`` (a
+  ``MemoryError`` in the child, or a ``SIGKILL`` that was not ours: the kernel's
+  out-of-memory killer) or ``crash (SIGSEGV)`` and the like (C code whose allocation is
+  refused may end so too); the verdict follows the statuses, so it is never ``pass``
+  with a property unfinished, and an unexpected exception in the child is an internal
+  error (:attr:`IsolatedRun.internal_error`, exit code 4) reported in one line.
 
 The parent imports nothing heavy before it starts the child: this module's imports are
 the standard library only, the checker is imported in the child.
@@ -183,13 +185,16 @@ def _left(limit: float | None, start: float) -> float | None:
 
 
 def _send(conn, message: tuple) -> None:
-    """Send, dropping what does not pickle from a result's ``extra``; never raise."""
+    """Send, dropping what does not pickle from a result's ``extra``; never raise (and
+    end the child at once when the parent has gone)."""
     try:
         conn.send(message)
         return
     except (pickle.PicklingError, TypeError, AttributeError, RecursionError):
         pass
-    except (OSError, ValueError, MemoryError):  # the parent is gone, or no memory left
+    except OSError:  # the parent is gone: nobody reads the results, stop working
+        os._exit(1)
+    except (ValueError, MemoryError):  # a closed connection, or no memory left to send
         return
     if message[0] == "result":
         result = message[1]
@@ -280,7 +285,8 @@ def run_isolated(source, *, time_limit: float | None = None,
                  max_boxes: int = 20_000, lmi: bool = False,
                  on_progress: Callable[[str, int, float], None] | None = None,
                  on_result: Callable[[Any], None] | None = None,
-                 start: float | None = None) -> IsolatedRun:
+                 start: float | None = None, workers: int | None = None,
+                 scheduler: str | None = None) -> IsolatedRun:
     """Load (for a path) and check a model in a child process (module docstring).
 
     Parameters
@@ -305,6 +311,10 @@ def run_isolated(source, *, time_limit: float | None = None,
     start : float or None
         The :func:`time.monotonic` reading the time limit counts from (the CLI passes
         its own start); ``None``: now.
+    workers, scheduler : int or None, str or None
+        Where the child runs the branch and bound, as for
+        :func:`~analysis.sdc._checker.check_sdc` (its worker processes are the child's
+        and end with it).
 
     Returns
     -------
@@ -324,7 +334,7 @@ def run_isolated(source, *, time_limit: float | None = None,
     start = time.monotonic() if start is None else start
     memory_limit = default_memory_limit() if memory_limit is None else memory_limit
     options = {"time_limit": time_limit, "samples": samples, "max_boxes": max_boxes,
-               "lmi": lmi}
+               "lmi": lmi, "workers": workers, "scheduler": scheduler}
     ctx = _context()
     receiver, sender = ctx.Pipe(duplex=False)
     # not a daemon, so that the check may start worker processes of its own; it is

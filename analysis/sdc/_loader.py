@@ -138,7 +138,9 @@ def _number(value: Any, field: str) -> sp.Expr:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SDCFileError(field, f"constant {value!r} is not allowed (numbers only)")
     if isinstance(value, int) and value.bit_length() > MAX_BITS:
-        raise SDCFileError(field, "number too large")
+        raise SDCFileError(field, f"number too large (more than {MAX_BITS} bits)")
+    if isinstance(value, float) and value in (float("inf"), float("-inf")):
+        raise SDCFileError(field, "a number too large for a float (it overflows to inf)")
     return to_rational(value, field)
 
 

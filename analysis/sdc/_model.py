@@ -112,8 +112,8 @@ def field_key(key) -> str:
 
     Examples
     --------
-    >>> field_key("x3"), field_key("a\nverdict: pass")
-    ('x3', "'a\\nverdict: pass'")
+    >>> field_key("x3"), field_key("a\\nverdict: pass")
+    ('x3', "'a\\\\nverdict: pass'")
     """
     if isinstance(key, str) and key.isprintable() and 0 < len(key) <= MAX_NAME \
             and "'" not in key:
@@ -219,8 +219,8 @@ def check_constant(value: sp.Expr, field: str) -> sp.Expr:
     """
     if value.is_Rational:
         if max(int(value.p).bit_length(), int(value.q).bit_length()) > MAX_BITS:
-            raise SDCFileError(field, f"number {_number_text(value)} is too large (more "
-                                      f"than {MAX_BITS} bits)")
+            raise SDCFileError(field, f"number {_number_text(value)} has too many digits (a "
+                                      f"numerator or denominator over {MAX_BITS} bits)")
         if abs(value) > _FLOAT_MAX_EXACT:
             raise SDCFileError(field, f"number {_number_text(value)} overflows a float "
                                       f"(largest {FLOAT_MAX:.4g})")
@@ -241,14 +241,20 @@ def check_constant(value: sp.Expr, field: str) -> sp.Expr:
     if approx.has(sp.I) or approx.is_extended_real is False:
         raise SDCFileError(field, f"the constant {_show(value)} = {_show(approx)} is not real")
     if approx.is_Number and abs(approx) > _FLOAT_MAX_EXACT:
-        raise SDCFileError(field, f"the constant {_show(value)} ≈ {sp.N(approx, 5)} "
+        raise SDCFileError(field, f"the constant {_show(value)} {_number_text(approx)} "
                                   f"overflows a float (largest {FLOAT_MAX:.4g})")
     return value
 
 
-def _number_text(value: sp.Rational) -> str:
-    text = str(value)
-    return text if len(text) <= 30 else f"≈ {sp.N(value, 5)}"
+def _number_text(value: sp.Expr) -> str:
+    """A number for a message: exact if short, else ``≈`` five digits (never a huge text)."""
+    if value.is_Rational and max(int(value.p).bit_length(), int(value.q).bit_length()) <= 96:
+        return str(value)
+    try:
+        text = "≈ " + str(sp.N(value, 5))
+    except Exception:  # noqa: BLE001 - a magnitude beyond what can be printed
+        text = ""
+    return text if 0 < len(text) <= 40 else "(a number too large to print)"
 
 
 def _plain(value, field: str):

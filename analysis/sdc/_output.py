@@ -82,7 +82,8 @@ def as_json(report: SDCReport) -> dict[str, Any]:
 
 def _domain(report: SDCReport) -> str:
     return ", ".join(f"{printable(name)} ∈ [{float(lo):g}, {float(hi):g}]"
-                     for name, (lo, hi) in zip(report.model.names, report.model.domain))
+                     for name, (lo, hi) in zip(report.model.names, report.model.domain,
+                                               strict=False))
 
 
 def _why(report: SDCReport) -> str:

@@ -32,6 +32,7 @@ is computed, never typed in:
 from __future__ import annotations
 
 import dataclasses
+import re
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -57,6 +58,10 @@ from vehicle_workbench.proofs.controllability._pbh import (
 from vehicle_workbench.proofs.controllability._rank_certificate import (
     RankCertificate,
     certify_controllable,
+)
+from vehicle_workbench.proofs.controllability._structural import (
+    StructuralCertificate,
+    certify_structurally_controllable,
 )
 from vehicle_workbench.proofs.intervals._removable import is_identically_zero, regularize
 from vehicle_workbench.sim.solvers import RiccatiFailure, care
@@ -235,6 +240,10 @@ def identity(model: SDCModel, samples: int = 64, budget: Budget | None = None
     if not open_rows:
         return PropertyResult("identity", "proved", "A(x) x + b(x) - f(x) simplifies to 0 "
                               "in every row", "symbolic identity (sympy)", None, 1.0)
+    if _out_of_time(budget):
+        return not_finished("identity", TIME_LIMIT, f"rows {open_rows} not shown to "
+                            f"simplify to 0{skipped}, and the sampling did not start before "
+                            "the deadline", "symbolic test (stopped at the deadline)")
     pair = PairEvaluator(model.A, model.B, model.states, model.float_domain())
     at = MatrixAtPoint(sp.Matrix([residual[i] for i in open_rows]), model.states)
     worst, points, evaluated = None, pair.sample_points(samples), 0
@@ -407,13 +416,64 @@ def controllability(model: SDCModel, *, max_boxes: int = 20_000,
     >>> rank.status, rank.counterexample, budget.boxes == rank.boxes
     ('refuted', {'x1': 0.0, 'x2': 0.0}, True)
     """
+    structural = _structural(model, budget if budget is not None else
+                             Budget(time_limit, max_boxes=max_boxes))
+    if structural is not None and structural.status == "controllable":
+        return _from_structure(structural)
     cert = certify_controllable(model.A, model.B, model.states, model.float_domain(),
                                 max_boxes=max_boxes, time_limit=time_limit, budget=budget,
                                 on_progress=on_progress)
     result = _from_certificate("controllability", cert)
+    if structural is not None:
+        result = dataclasses.replace(
+            result, detail=f"{result.detail}; the zero pattern does not decide it "
+                           f"({structural.verdict.detail})",
+            extra={**result.extra, "structural": structural})
     if result.status == "unknown" and _out_of_time(budget):
         result = dataclasses.replace(result, detail=f"{TIME_LIMIT}: {result.detail}")
     return result
+
+
+#: Seconds (at most, and at most this share of the time left) for the sign of one entry
+#: of the three-valued pattern.
+_ENTRY_SECONDS, _ENTRY_SHARE = 2.0, 0.05
+
+
+def _structural(model: SDCModel, budget: Budget) -> StructuralCertificate | None:
+    """The strong structural certificate of the pair over the domain (None: no time)."""
+    left = budget.remaining()
+    if left is not None and left <= 0:
+        return None
+    seconds = _ENTRY_SECONDS if left is None else min(_ENTRY_SECONDS, _ENTRY_SHARE * left)
+    cert = certify_structurally_controllable(model.A, model.B, model.states,
+                                             model.float_domain(), max_boxes=500,
+                                             time_limit=seconds)
+    # the pattern's sign proofs are bounded by their own time limit, not the box pool
+    return cert
+
+
+def _pattern_boxes(cert: StructuralCertificate) -> int:
+    """Boxes the sign proofs of the pattern's entries took (read from their notes)."""
+    found = (re.search(r"\((\d+) boxes\)", e.note) for e in cert.pattern.entries
+             if e.how == "sign")
+    return sum(int(m.group(1)) for m in found if m)
+
+
+def _from_structure(cert: StructuralCertificate) -> PropertyResult:
+    """``proved`` from a strongly structurally controllable pattern."""
+    signs = sum(e.how == "sign" for e in cert.pattern.entries)
+    boxes = _pattern_boxes(cert)
+    n = len(cert.pattern.a)
+    detail = (f"every pair with the zero pattern of (A(x), B(x)) on the domain is "
+              f"controllable: colour change blackens all {n} rows of [A B] and of "
+              f"[A - λI B] (λ ≠ 0); {signs} entries proved nonzero by arb branch and bound "
+              f"({boxes} boxes), the others zero or nonzero constants")
+    return PropertyResult("controllability", "proved", detail,
+                          f"strong structural controllability (colour change) + arb sign of "
+                          f"{signs} entries", None, 1.0, boxes=boxes,
+                          extra={"boxes": boxes, "boxes_per_second": 0.0, "undecided": 0,
+                                 "certificate": None, "structural": cert,
+                                 "path": "structural"})
 
 
 def _from_certificate(name: str, cert: RankCertificate) -> PropertyResult:
@@ -474,6 +534,17 @@ def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bo
             f"PBH at {DPS} digits (search from the undecided pieces)", mode.point,
             rank.certified_fraction, exact_counterexample=mode.exact,
             extra={"eigenvalue": mode.eigenvalue})
+    if not budget.out_of_time():
+        found = _minimised_gap(pair, [[float(v) for v in s] for s in starts]
+                               + [list(map(float, x)) for x in pair.sample_points(8)], budget)
+        if found is not None:
+            point, exact, local = found
+            return PropertyResult(
+                name, "refuted", f"an unstable {mode_word} mode at the state where the "
+                f"Kalman matrix is least independent (local minimum of its smallest singular "
+                f"value): {local.how}", f"local minimisation of σ_min(K) + PBH at {DPS} "
+                "digits at the state", point, rank.certified_fraction,
+                exact_counterexample=exact)
     notes.append(f"{word} is certified on {percent(rank.certified_fraction)} of the "
                  "domain (which implies it there); no state with an unstable "
                  f"{mode_word} mode was found elsewhere")
@@ -482,6 +553,37 @@ def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bo
     return PropertyResult(name, "unknown", "; ".join(notes),
                           f"from {word} + PBH search at {DPS} digits", None,
                           rank.certified_fraction)
+
+
+def _minimised_gap(pair: PairEvaluator, starts: list[list[float]], budget: Budget
+                   ) -> tuple[dict[str, float], dict[str, str], LocalPBH] | None:
+    """A state with an unstable lost mode where the Kalman gap has a local minimum 0.
+
+    From each start (at most 12), a bounded local minimisation of the scaled Kalman gap
+    (its smallest singular value); at a minimum near 0, the state rounded to a short
+    rational and the float state itself are tested by the local PBH test at 50 digits
+    (exact where the entries are rational there), which alone confirms."""
+    from scipy.optimize import minimize
+
+    bounds = list(pair.domain)
+    for x0 in starts[:12]:
+        if budget.out_of_time():
+            return None
+        with np.errstate(all="ignore"):
+            res = minimize(lambda x: pair.gap(np.clip(x, *np.array(bounds).T)), x0,
+                           method="Nelder-Mead", options={"xatol": 1e-13, "fatol": 1e-16,
+                                                          "maxiter": 4000})
+        x = np.clip(res.x, *np.array(bounds).T)
+        if not np.isfinite(res.fun) or res.fun > 1e-6:
+            continue
+        snapped = [sp.nsimplify(float(v), tolerance=1e-7, rational=True) for v in x]
+        for point in ([str(sp.Float(v, DPS)) if not v.is_Integer else str(v)
+                       for v in snapped], [repr(float(v)) for v in x]):
+            local = local_pbh(pair, point, exact_point=True)
+            if local is not None and local.exact and local.refutes(unstable_only=True):
+                return (dict(zip(pair.names, (float(sp.Float(v)) for v in point))),
+                        dict(zip(pair.names, point)), local)
+    return None
 
 
 def _constant_pair_pbh(name: str, pair: PairEvaluator, mode_word: str

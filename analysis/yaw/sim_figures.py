@@ -191,8 +191,8 @@ def fig_4_1_vehicle():
     ax.annotate(r"$\gamma > 0$ (counter-clockwise)", (0.15, -0.62), color="tab:green",
                 fontsize=8)
     # dimensions
-    for (x0, y0), (x1, y1), text, pos in (((-1.75, 0), (-1.75, lf), "$l_f$", (-1.95, lf / 2)),
-                                         ((-1.75, 0), (-1.75, -lr), "$l_r$", (-1.95, -lr / 2)),
+    for (x0, y0), (x1, y1), text, pos in (((-2.75, 0), (-2.75, lf), "$l_f$", (-2.95, lf / 2)),
+                                         ((-2.75, 0), (-2.75, -lr), "$l_r$", (-2.95, -lr / 2)),
                                          ((0, -2.0), (lt, -2.0), "$l_t$", (lt / 2, -2.2))):
         ax.add_patch(FancyArrowPatch((x0, y0), (x1, y1), arrowstyle="<->", mutation_scale=8,
                                      color="0.3", lw=0.8))
@@ -390,17 +390,16 @@ def fig_sensitivity(rows, claim_ids):
     _plt()
     colours = {"reproduced": "#b7e1b0", "differs": "#f4c7a1", "gap": "#f7e59c",
                "contradicted": "#f0a0a0", "not-checkable": "#dddddd"}
-    fig, axes = figure(1, 1, figsize=(12, 0.45 * len(rows) + 1.4))
+    fig, axes = figure(1, 1, figsize=(12, 0.3 * len(rows) + 0.9))
     ax = axes[0, 0]
     ax.axis("off")
     cells = [[r.statuses[c] for c in claim_ids] for r in rows]
     table = ax.table(cellText=cells, rowLabels=[r.label for r in rows],
                      colLabels=[c.removeprefix("C4.sim.") for c in claim_ids],
                      cellColours=[[colours.get(s, "white") for s in row] for row in cells],
-                     loc="center")
+                     cellLoc="center", bbox=[0.22, 0.0, 0.78, 1.0])
     table.auto_set_font_size(False)
     table.set_fontsize(8)
-    table.scale(1, 1.3)
     ax.set_title("C4.sim.* statuses under each reading", fontsize=10)
     return fig
 

@@ -17,16 +17,24 @@ Examples
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import sympy as sp
+from sympy.polys.fields import FracElement
 from sympy.polys.matrices import DomainMatrix
 
 from vehicle_workbench.proofs.controllability._mode_search import PairEvaluator, float_kalman_gap
 
-__all__ = ["Minor", "KalmanMinors", "subsets_at"]
+__all__ = ["Minor", "KalmanMinors", "subsets_at", "MAX_MINOR_TERMS"]
+
+#: Most monomials the numerator of one exact minor may have, by the a-priori bound of
+#: :meth:`KalmanMinors.minor_cost`, before it is computed: ``DomainMatrix.det`` cannot be
+#: interrupted, and its time grows with this size (a 6-state chain of cubic springs,
+#: bound 5456, takes a second; an 8-state one, bound 487635, up to a minute).
+MAX_MINOR_TERMS = 50_000
 
 
 @dataclass(frozen=True)
@@ -148,6 +156,100 @@ class KalmanMinors(PairEvaluator):
         self.dB = joint.extract(rows, list(range(self.n, self.n + self.m)))
         self.levels = [self.dB]
         self.labels = [f"B[:,{j}]" for j in range(self.m)]
+        self._degrees: tuple[int, int, tuple[int, ...]] | None = None
+        #: Column subsets whose minor was not computed because of :meth:`minor_cost`.
+        self.too_large: list[tuple[tuple[int, ...], str]] = []
+
+    # -- a-priori size of a minor -------------------------------------------
+    def _degree_bounds(self) -> tuple[int, int, tuple[int, ...]]:
+        r"""``(generators, degree added per power of A, numerator degree of each B column)``.
+
+        With :math:`A = N/L` over one common denominator (:math:`\deg L` at most the sum
+        of the distinct denominators' degrees), :math:`A^k b_j` has numerator degree at
+        most :math:`k(\deg N) + \deg b_j`."""
+        if self._degrees is None:
+            def degrees(matrix: DomainMatrix) -> tuple[list[list[int]], int]:
+                nums, dens = [], {}
+                for row in matrix.to_list():
+                    out = []
+                    for e in row:
+                        if not isinstance(e, FracElement):  # a constant domain
+                            out.append(0)
+                            continue
+                        numer = e.numer
+                        out.append(max((sum(mo) for mo in numer.monoms()), default=0))
+                        den = e.denom
+                        d = max((sum(mo) for mo in den.monoms()), default=0)
+                        if d > 0:
+                            dens[den] = d
+                    nums.append(out)
+                return nums, sum(dens.values())
+            a_num, a_den = degrees(self.dA)
+            b_num, b_den = degrees(self.dB)
+            step = max((max(r, default=0) for r in a_num), default=0) + 2 * a_den
+            cols = tuple(max((b_num[i][j] for i in range(self.n)), default=0) + 2 * b_den
+                         for j in range(self.m))
+            gens = len(getattr(self.dA.domain, "gens", ()))
+            self._degrees = (gens, step, cols)
+        return self._degrees
+
+    def minor_cost(self, columns: Sequence[int]) -> str | None:
+        r"""Why the exact minor of ``columns`` is too large to compute, or None.
+
+        An a-priori bound from the degrees of :math:`A` and :math:`B` alone (no Kalman
+        column is formed): the numerator of the minor has total degree at most
+        :math:`D = \sum_j \deg(A^{k_j} b_{i_j})` in :math:`v` generators, so at most
+        :math:`\binom{D + v}{v}` monomials; above :data:`MAX_MINOR_TERMS` it is not
+        computed.
+
+        Parameters
+        ----------
+        columns : sequence of int
+            ``n`` column indices.
+
+        Returns
+        -------
+        str or None
+            The reason, or None when the minor is affordable.
+
+        Examples
+        --------
+        >>> import sympy as sp
+        >>> x = sp.Symbol("x", real=True)
+        >>> km = KalmanMinors(sp.Matrix([[0, 1], [-x**2, 0]]), sp.Matrix([[0], [1]]),
+        ...                   (x,), [(-1, 1)])
+        >>> km.minor_cost((0, 1)) is None
+        True
+        """
+        gens, step, cols = self._degree_bounds()
+        total = sum(step * (c // self.m) + cols[c % self.m] for c in columns)
+        if gens == 0 or total == 0:
+            return None
+        by_degree = math.comb(total + gens, gens)
+        if by_degree <= MAX_MINOR_TERMS:
+            return None
+        # the expansion of the determinant has at most prod_j (terms of column j) terms
+        product = 1
+        for c in sorted(set(columns), key=lambda c: c // self.m):
+            terms = self._column_terms(c)
+            product *= terms if terms is not None else MAX_MINOR_TERMS + 1
+            if product > MAX_MINOR_TERMS:
+                return (f"the exact minor of {len(columns)} Kalman columns could have more "
+                        f"than {MAX_MINOR_TERMS} terms (degree {total} in {gens} variables, "
+                        f"and the columns' terms multiply past it)")
+        return None
+
+    def _column_terms(self, index: int) -> int | None:
+        """Terms of Kalman column ``index`` over one denominator, or None when a power of
+        :math:`A` below it already has more than :data:`MAX_MINOR_TERMS` (it is then not
+        formed)."""
+        level, j = divmod(index, self.m)
+        while len(self.levels) <= level:
+            if _level_terms(self.levels[-1]) > MAX_MINOR_TERMS:
+                return None
+            self.levels.append(self.dA.matmul(self.levels[-1]))
+        column = [row[j] for row in self.levels[level].to_list()]
+        return _vector_terms(column)
 
     # -- the Kalman matrix -------------------------------------------------
     def column(self, index: int) -> DomainMatrix:
@@ -197,8 +299,13 @@ class KalmanMinors(PairEvaluator):
         -------
         Minor or None
             The minor with its distinct non-constant factors, or None when the
-            determinant is identically zero.
+            determinant is identically zero or too large to compute
+            (:meth:`minor_cost`; the subset is then listed in :attr:`too_large`).
         """
+        cost = self.minor_cost(columns)
+        if cost is not None:
+            self.too_large.append((tuple(columns), cost))
+            return None
         M = DomainMatrix.hstack(*[self.column(c) for c in columns])
         det = M.det()
         if det == M.domain.zero:
@@ -221,6 +328,31 @@ class KalmanMinors(PairEvaluator):
     def n_symbols(self) -> int:
         """The number of state variables (dimensions of the box)."""
         return len(self.symbols)
+
+
+def _element_terms(e) -> tuple[int, object]:
+    """``(terms of the numerator, the denominator or None)`` of a field element."""
+    if not isinstance(e, FracElement):
+        return (0 if not e else 1), None
+    numer, den = e.numer, e.denom
+    return len(numer.terms()) if numer else 0, (den if len(den.terms()) > 1 or
+                                                 any(den.monoms()[0]) else None)
+
+
+def _vector_terms(entries) -> int:
+    """Terms of a vector over one common denominator: the numerators' terms times the
+    product of the distinct denominators' terms (an upper bound)."""
+    total, dens = 0, {}
+    for e in entries:
+        t, den = _element_terms(e)
+        total += t
+        if den is not None:
+            dens[den] = len(den.terms())
+    return total * math.prod(dens.values())
+
+
+def _level_terms(level: DomainMatrix) -> int:
+    return max((_vector_terms(col) for col in zip(*level.to_list())), default=0)
 
 
 def _tidy(factor: sp.Expr) -> sp.Expr:

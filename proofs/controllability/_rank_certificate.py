@@ -421,10 +421,13 @@ def _without_minors(run: _Run, samples) -> RankCertificate:
     gaps = [float_kalman_gap(problem.float_kalman(x)) for x in samples]
     ranked = [x for _, x in sorted(zip(gaps, samples), key=_first)][:4]
     cex = _refute(problem, ranked, run.budget)
+    large = (f"no exact minor computed: {problem.too_large[0][1]}" if problem.too_large
+             else "")
     if cex is not None:
-        return run.done("refuted", 0.0, [], cex, "every maximal minor of the Kalman matrix "
-                        "is identically zero", hard=ranked)
-    return run.done("unknown", 0.0, [], None, "no nonzero maximal minor found", hard=ranked)
+        return run.done("refuted", 0.0, [], cex, large or "every maximal minor of the "
+                        "Kalman matrix is identically zero", hard=ranked)
+    return run.done("unknown", 0.0, [], None, large or "no nonzero maximal minor found",
+                    hard=ranked)
 
 
 def _refute_by_sign_change(run: _Run, minor: Minor, signs: _FactorSigns) -> RankCertificate:

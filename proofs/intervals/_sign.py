@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 import flint
 import sympy as sp
 
+from vehicle_workbench.proofs import parallel
 from vehicle_workbench.proofs.intervals._enclosure import (
     ArbFunction,
     bounds,
@@ -286,6 +287,7 @@ class Enclosure:
     """
 
     def __init__(self, expr: sp.Expr, symbols: tuple[sp.Symbol, ...], mean_value: bool):
+        self.expr, self.symbols, self.mean_value = expr, tuple(symbols), mean_value
         self.f = ArbFunction(expr, symbols)
         # the mean-value form needs f differentiable on the box: not with |.| or sign
         smooth = not expr.has(sp.Abs, sp.sign)
@@ -397,7 +399,8 @@ def certify_sign(expr: sp.Expr, symbols: Sequence[sp.Symbol],
                  domain: Sequence[tuple[float, float]], *, max_boxes: int = 20_000,
                  min_width: float = 1e-9, time_limit: float | None = None,
                  mean_value: bool = True, max_zeros: int = 5,
-                 on_progress: Callable[[int, float], None] | None = None) -> SignCertificate:
+                 on_progress: Callable[[int, float], None] | None = None,
+                 executor: parallel.Executor | None = None) -> SignCertificate:
     r"""Prove the sign of ``expr`` over ``domain`` or localise where it vanishes.
 
     Three steps: branch and bound splits the box, largest piece first, until each leaf
@@ -428,6 +431,12 @@ def certify_sign(expr: sp.Expr, symbols: Sequence[sp.Symbol],
         Stop looking for sign changes after this many.
     on_progress : callable or None
         Called every 200 boxes with ``(boxes, certified_fraction)``.
+    executor : Executor or None
+        Where the enclosures of the boxes are computed
+        (:mod:`~vehicle_workbench.proofs.parallel`); ``None``: the context's
+        (:func:`~vehicle_workbench.proofs.parallel.current`, serial by default).  The
+        certificate is the same on every executor, but for ``seconds`` (and, under a
+        ``time_limit``, how far the search got).
 
     Returns
     -------
@@ -453,7 +462,7 @@ def certify_sign(expr: sp.Expr, symbols: Sequence[sp.Symbol],
     continuous = not expr.has(sp.sign)
     search = _Search(Box(tuple(float(lo) for lo, _ in domain),
                          tuple(float(hi) for _, hi in domain)))
-    search.run(enc, max_boxes, min_width, start, time_limit, on_progress)
+    search.run(enc, max_boxes, min_width, start, time_limit, on_progress, executor)
     zeros = _sign_changes(enc, expr, symbols, names, search, continuous, max_zeros)
     sign, complete = _overall_sign(search, continuous)
     return SignCertificate(names, search.root, sign, search.pos_vol, search.neg_vol,
@@ -489,22 +498,63 @@ class _Search:
         return (self.pos_vol + self.neg_vol) / self.total if self.total else 0.0
 
     def run(self, enc: Enclosure, max_boxes: int, min_width: float, start: float,
-            time_limit: float | None, on_progress: Callable[[int, float], None] | None) -> None:
-        """Examine boxes until none is left or the budget is spent (the rest: leaves)."""
+            time_limit: float | None, on_progress: Callable[[int, float], None] | None,
+            executor: parallel.Executor | None = None) -> None:
+        """Examine boxes until none is left or the budget is spent (the rest: leaves).
+
+        With an executor of several workers, the enclosures of the next boxes to be
+        popped are computed ahead, in parallel (:meth:`_ahead`); the boxes are still
+        popped, proved or split one at a time in heap order, each with its precomputed
+        enclosure (or one computed here, for a box that was not ahead), so the search is
+        the same whatever the executor.
+        """
+        executor = parallel.current() if executor is None else executor
+        ahead: dict[int, tuple[float, float]] = {}
         while self.heap:
             if self.boxes >= max_boxes or (time_limit is not None
                                            and time.perf_counter() - start > time_limit):
                 self.complete = False
                 self.leaves.extend(b for _, _, b in self.heap)
                 break
-            _, _, box = heapq.heappop(self.heap)
-            self._examine(enc, box, min_width)
+            if not ahead and executor.workers > 1:
+                ahead = self._ahead(enc, executor, max_boxes - self.boxes, start, time_limit)
+            _, counter, box = heapq.heappop(self.heap)
+            self._examine(enc, box, min_width, ahead.pop(counter, None))
             if on_progress is not None and self.boxes % 200 == 0:
                 on_progress(self.boxes, self.fraction())
 
-    def _examine(self, enc: Enclosure, box: Box, min_width: float) -> None:
-        """Prove the box of one sign, keep it as an undecided leaf, or split it."""
-        lo, hi = enc.box(box)
+    def _ahead(self, enc: Enclosure, executor: parallel.Executor, boxes_left: int,
+               start: float, time_limit: float | None) -> dict[int, tuple[float, float]]:
+        """Enclosures of the next boxes of the heap, ``{counter: (lo, hi)}``, in parallel.
+
+        The batch is the ``min(boxes_left, AHEAD_BATCH)`` smallest heap entries (the next
+        pops, unless a child of one of them comes first); none when it would have fewer
+        than :data:`~vehicle_workbench.proofs.parallel.MIN_PARALLEL_ITEMS` boxes (small
+        searches run in process).  A box a worker did not reach before the deadline is
+        left out.
+        """
+        k = min(len(self.heap), boxes_left, AHEAD_BATCH)
+        if k < parallel.MIN_PARALLEL_ITEMS:
+            return {}
+        batch = heapq.nsmallest(k, self.heap)
+        left = None if time_limit is None else time_limit - (time.perf_counter() - start)
+        tasks = [(enc.expr, enc.symbols, enc.mean_value,
+                  [(b.lows, b.highs) for _, _, b in part], left)
+                 for part in parallel.chunks(batch, executor)]
+        results = executor.map(_enclose_boxes, tasks,
+                               timeout=None if left is None else left + 1.0)
+        out: dict[int, tuple[float, float]] = {}
+        for part, result in zip(parallel.chunks(batch, executor), results, strict=True):
+            for (_, counter, _), lohi in zip(part, result or (None,) * len(part), strict=True):
+                if lohi is not None:
+                    out[counter] = lohi
+        return out
+
+    def _examine(self, enc: Enclosure, box: Box, min_width: float,
+                 lohi: tuple[float, float] | None = None) -> None:
+        """Prove the box of one sign, keep it as an undecided leaf, or split it (``lohi``:
+        its enclosure when already computed)."""
+        lo, hi = enc.box(box) if lohi is None else lohi
         self.boxes += 1
         if lo > 0 or hi < 0:
             sign = 1 if lo > 0 else -1
@@ -520,6 +570,32 @@ class _Search:
             for child in box.split(self.scale):
                 heapq.heappush(self.heap, (-self.volume(child), self.counter, child))
                 self.counter += 1
+
+
+#: The most boxes whose enclosures :meth:`_Search._ahead` computes in one parallel batch.
+AHEAD_BATCH = 8192
+_WORKER_ENCLOSURES: dict = {}
+
+
+def _enclose_boxes(task) -> list[tuple[float, float] | None]:
+    """Worker side of :meth:`_Search._ahead`: ``Enclosure.box`` on each box of the task,
+    ``None`` for the boxes after its time is up (the enclosure is built once per process
+    and expression)."""
+    expr, symbols, mean_value, boxes, seconds = task
+    key = (expr, symbols, mean_value)
+    enc = _WORKER_ENCLOSURES.get(key)
+    if enc is None:
+        if len(_WORKER_ENCLOSURES) > 16:
+            _WORKER_ENCLOSURES.clear()
+        enc = _WORKER_ENCLOSURES[key] = Enclosure(expr, symbols, mean_value)
+    stop = None if seconds is None else time.perf_counter() + seconds
+    out: list[tuple[float, float] | None] = []
+    for lows, highs in boxes:
+        if stop is not None and time.perf_counter() > stop:
+            out.append(None)
+        else:
+            out.append(enc.box(Box(lows, highs)))
+    return out
 
 
 def _sign_changes(enc: Enclosure, expr, symbols, names, search: _Search, continuous: bool,

@@ -78,11 +78,29 @@ def _lyap_operator(n: int) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray]]:
     return T.reshape(m * m, n * n), iu
 
 
+#: Largest n solved by the dense system of the :math:`n(n+1)/2` unknowns in :func:`lyap`
+#: (the braking and yaw simulators' sizes); beyond it, Bartels–Stewart.
+LYAP_DENSE_MAX = 8
+
+
+def _bartels_stewart(Ac: np.ndarray, C: np.ndarray) -> np.ndarray:
+    """:func:`lyap` by Schur forms (``scipy.linalg.solve_continuous_lyapunov``), O(n^3)."""
+    C = np.triu(C) + np.triu(C, 1).T
+    with np.errstate(all="ignore"):
+        X = scipy.linalg.solve_continuous_lyapunov(Ac.T, -C)
+    if not np.all(np.isfinite(X)):
+        raise np.linalg.LinAlgError("singular Lyapunov operator (Bartels-Stewart)")
+    return 0.5 * (X + X.T)
+
+
 def lyap(Ac: np.ndarray, C: np.ndarray) -> np.ndarray:
     r"""Solve :math:`A_c^TX + XA_c + C = 0` for symmetric :math:`X` (C symmetric).
 
-    The :math:`n(n+1)/2` unknowns of the upper triangle solve one dense linear system
-    (LU with partial pivoting); fast for the n = 7, 8 of the SDRE.  The solution is
+    For ``n <= LYAP_DENSE_MAX`` the :math:`n(n+1)/2` unknowns of the upper triangle solve
+    one dense linear system (LU with partial pivoting); fast for the n = 7, 8 of the
+    SDRE.  Larger ``n`` go to Bartels–Stewart (real Schur forms,
+    ``scipy.linalg.solve_continuous_lyapunov``): :math:`O(n^3)` time and :math:`O(n^2)`
+    memory, where the dense system would take :math:`O(n^6)` and :math:`O(n^4)`.  The solution is
     unique iff no two eigenvalues of :math:`A_c` sum to zero.  For Hurwitz
     :math:`A_c` and :math:`C \succeq 0` it is
     :math:`X = \int_0^\infty e^{A_c^Tt} C e^{A_ct}\,dt \succeq 0` (Lyapunov's theorem);
@@ -114,8 +132,13 @@ def lyap(Ac: np.ndarray, C: np.ndarray) -> np.ndarray:
     >>> X = lyap(np.array([[-1.0, 2.0], [0.0, -3.0]]), np.eye(2))
     >>> bool(np.allclose(np.array([[-1.0, 0], [2, -3]]) @ X + X @ [[-1, 2], [0, -3]], -np.eye(2)))
     True
+    >>> A = -np.eye(30) + np.diag(np.ones(29), 1)          # Bartels-Stewart
+    >>> bool(np.allclose(A.T @ lyap(A, np.eye(30)) + lyap(A, np.eye(30)) @ A, -np.eye(30)))
+    True
     """
     n = Ac.shape[0]
+    if n > LYAP_DENSE_MAX:
+        return _bartels_stewart(Ac, C)
     T, iu = _lyap_operator(n)
     m = len(iu[0])
     M = (T @ Ac.ravel()).reshape(m, m)

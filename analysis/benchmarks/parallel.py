@@ -1,0 +1,77 @@
+"""Parallel branch and bound: the chapter-3 envelope certificate on 1 and 2 local workers
+and on a Dask ``LocalCluster``.
+
+Each configuration runs in a fresh interpreter (the certificate and its slope zero set
+are memoised per process), with ``OMP_NUM_THREADS=OPENBLAS_NUM_THREADS=1`` in its
+environment and in that of its workers (:data:`~vehicle_workbench.proofs.parallel.WORKER_ENV`),
+so that the workers do not oversubscribe the cores with BLAS threads.  Baseline, in the
+same run: one worker (in process).  ``ratio`` = baseline / measured (the speedup).  Every
+figure carries :func:`os.cpu_count`, :func:`os.getloadavg` before it and the BLAS
+thread settings: on a loaded machine the speedup is bounded by the idle cores.
+"""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+from vehicle_workbench.analysis.bench import benchmark
+from vehicle_workbench.proofs.parallel import WORKER_ENV
+
+_CHILD = r"""
+import json, sys, time
+from vehicle_workbench.proofs import parallel
+from vehicle_workbench.proofs.braking.envelope import envelope_certificate
+kind, arg = sys.argv[1], sys.argv[2]
+if kind == "dask":
+    from dask.distributed import LocalCluster
+    cluster = LocalCluster(n_workers=int(arg), threads_per_worker=1, processes=True,
+                           dashboard_address=None, env=dict(%(env)r))
+    ex = parallel.dask(cluster.scheduler_address)
+else:
+    cluster, ex = None, parallel.local(int(arg))
+start = time.perf_counter()
+with parallel.using(ex, close=True):
+    cert = envelope_certificate("lambda_v", "chord", 20000)
+seconds = time.perf_counter() - start
+if cluster is not None:
+    cluster.close()
+print(json.dumps({"seconds": seconds, "fraction": cert.fraction, "boxes": cert.boxes,
+                  "counterexamples": len(cert.counterexamples)}))
+""" % {"env": WORKER_ENV}
+
+
+def _machine() -> dict:
+    return {"cpu_count": os.cpu_count(), "loadavg": list(os.getloadavg()),
+            "blas_threads": dict(WORKER_ENV)}
+
+
+def _run(kind: str, arg: int) -> dict:
+    before = _machine()
+    env = {**os.environ, **WORKER_ENV}
+    done = subprocess.run([sys.executable, "-c", _CHILD, kind, str(arg)], env=env,
+                          capture_output=True, text=True, timeout=1800, check=True)
+    return {**json.loads(done.stdout.strip().splitlines()[-1]), **before}
+
+
+def _compare(kind: str, arg: int) -> dict:
+    one = _run("local", 1)
+    other = _run(kind, arg)
+    return {"seconds": other["seconds"], "baseline_seconds": one["seconds"],
+            "ratio": one["seconds"] / other["seconds"],
+            "same_result": all(one[k] == other[k] for k in ("fraction", "boxes",
+                                                            "counterexamples")),
+            "cpu_count": os.cpu_count(), "loadavg_baseline": one["loadavg"],
+            "loadavg": other["loadavg"], "blas_threads": json.dumps(WORKER_ENV),
+            "baseline": "envelope_certificate on 1 worker (in process)"}
+
+
+@benchmark("parallel.envelope_2_workers")
+def two_workers():
+    return _compare("local", 2)
+
+
+@benchmark("parallel.envelope_dask_local_cluster")
+def dask_cluster():
+    return _compare("dask", 2)

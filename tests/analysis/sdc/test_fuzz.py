@@ -1,0 +1,177 @@
+"""A fuzzer of ``workbench check-sdc``: random files through the CLI, in process.
+
+Random expression trees over the whitelist (and a few forbidden constructs), inside
+random TOML documents (keys missing, extra or of the wrong type, huge and non-finite
+numbers, odd names), are written to a fresh folder and run through
+``vehicle_workbench.analysis.cli.main`` with a small time limit and small budgets.
+Whatever the file:
+
+* the exit code is 0, 1, 2 or 3 (never 4, an internal error);
+* stderr carries no traceback, and at most one line for exit code 2;
+* nothing is written in the folder but the outputs named on the command line.
+
+``FUZZ_EXAMPLES`` sets the number of files (small by default, for CI); ``make fuzz``
+runs many.
+"""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
+
+from vehicle_workbench.analysis.cli import main
+
+EXAMPLES = int(os.environ.get("FUZZ_EXAMPLES", "12"))
+
+# -- expressions ---------------------------------------------------------------------------
+FUNCTIONS = ["sin", "cos", "tan", "exp", "log", "sqrt", "atan", "sinc", "abs", "sign", "tanh"]
+NUMBERS = ["0", "1", "2", "0.5", "1e-3", "3.25", "1e308", "1e400", "10", "7", "0.1",
+           "123456789"]
+FORBIDDEN = ["__import__('os')", "x1.real", "x1[0]", "(lambda: 1)()", "eval('1')",
+             "x1 if 1 else 2", "max(x1, 1)", "Piecewise(1)", "'a'", "x1 // 2", "x1 ^ 2",
+             "not x1", "[x1]", "x1 == 1", "f'{x1}'", "1(2)", "'\\d'", "copysign(1, x1)", "e",
+             "E", "I"]
+
+
+def _leaves(names):
+    return st.one_of(st.sampled_from(names), st.sampled_from(NUMBERS),
+                     st.sampled_from(["pi", "k"]))
+
+
+def _trees(names, forbidden: bool):
+    def extend(inner):
+        options = [
+            st.tuples(inner, st.sampled_from(["+", "-", "*", "/"]), inner).map(
+                lambda t: f"({t[0]}) {t[1]} ({t[2]})"),
+            st.tuples(inner, st.sampled_from(["2", "3", "-1", "(1/3)", "0.5", "-2", "100",
+                                              "x1"])).map(lambda t: f"({t[0]})**{t[1]}"),
+            st.tuples(st.sampled_from(FUNCTIONS), inner).map(lambda t: f"{t[0]}({t[1]})"),
+            inner.map(lambda t: f"-({t})"),
+        ]
+        return st.one_of(*options)
+    base = _leaves(names)
+    if forbidden:
+        base = st.one_of(base, st.sampled_from(FORBIDDEN))
+    return st.recursive(base, extend, max_leaves=6)
+
+
+# -- documents ------------------------------------------------------------------------------
+ODD_NAMES = ["e", "pi", "copysign", "lambda", "math", "\uff581", "x\n1", "x\u202e", "1x",
+             "_x", "a b", "sin", "u", "x1"]
+ODD_NUMBERS = ["1e400", "-1e400", "nan", "inf", "-inf", '"1e308*10"', "1e308", "-1e308",
+               "true", '"pi"', "[1, 2]", "{a = 1}", "-0.0", "123456789012345678"]
+#: What a document may get wrong (at most one per document, so that each is reached
+#: past the others); None: nothing.
+FAULTS = [None, None, None, None, "name", "state", "missing", "extra", "parameter",
+          "forbidden", "shape", "domain", "weights", "corrupt"]
+
+
+def _toml_string(text: str) -> str:
+    return json.dumps(text, ensure_ascii=False)
+
+
+@st.composite
+def documents(draw) -> str:
+    """A TOML model with random expressions and at most one random fault."""
+    fault = draw(st.sampled_from(FAULTS))
+    n = draw(st.integers(1, 2))
+    states = [f"x{i + 1}" for i in range(n)]
+    if fault == "state":
+        states[draw(st.integers(0, n - 1))] = draw(st.sampled_from(ODD_NAMES + ["θ"]))
+    names = [s for s in states if s.isidentifier()] or ["x1"]
+    tree = _trees(names, forbidden=fault == "forbidden")
+
+    def expr() -> str:
+        return _toml_string(draw(tree))
+    sections = {}
+    name = (draw(st.sampled_from(["p\nverdict: pass", "", "\x1b[2J", "x" * 300, "ok"]))
+            if fault == "name" else "fuzz")
+    sections["name"] = f"name = {_toml_string(name)}"
+    sections["states"] = "states = " + json.dumps(states, ensure_ascii=False)
+    inputs = draw(st.sampled_from([["u"], ["u"], ["u", "v"]]))
+    sections["inputs"] = "inputs = " + json.dumps(inputs)
+    k = (draw(st.sampled_from(ODD_NUMBERS)) if fault == "parameter"
+         else draw(st.sampled_from(["2", "0.5", "-1", "7"])))
+    key = draw(st.sampled_from(["e", "x1", "sin", "k"])) if fault == "parameter" else "k"
+    sections["parameters"] = f"[parameters]\n{key} = {k}"
+    rows = n + (1 if fault == "shape" and draw(st.booleans()) else 0)
+    model = ["[model]", "f = [" + ", ".join(expr() for _ in range(rows)) + "]",
+             "A = [" + ", ".join("[" + ", ".join(expr() for _ in range(n)) + "]"
+                                 for _ in range(n)) + "]"]
+    m = len(inputs) + (1 if fault == "shape" and rows == n else 0)
+    model.append("B = [" + ", ".join("[" + ", ".join(expr() if draw(st.booleans()) else '"1"'
+                                                     for _ in range(m)) + "]"
+                                     for _ in range(n)) + "]")
+    if draw(st.booleans()):
+        model.append("b = [" + ", ".join(expr() for _ in range(n)) + "]")
+    sections["model"] = "\n".join(model)
+    domain = ["[domain]"]
+    for i, s in enumerate(states):
+        low = draw(st.sampled_from(["-1", "-2.5", "0", "0.5"]))
+        high = draw(st.sampled_from(["1", "2", "3.0", "0.75"]))
+        if fault == "domain" and i == 0:
+            low, high = draw(st.sampled_from([(low, o) for o in ODD_NUMBERS]
+                                             + [(o, high) for o in ODD_NUMBERS]
+                                             + [("2", "1")]))
+        domain.append(f"{_toml_string(s)} = [{low}, {high}]")
+    sections["domain"] = "\n".join(domain)
+    if fault == "weights" or draw(st.integers(0, 4)) == 0:
+        good = ["Q = " + json.dumps(np_eye(n)), "R = " + json.dumps(np_eye(len(inputs)))]
+        bad = ["R = [[0]]", "R = [[1e400]]", "Q = [[1]]", 'R = [["1"]]', "S = 1",
+               "R = [[nan]]", "Q = [[-1, 0], [0, 1]]"]
+        sections["weights"] = "[weights]\n" + draw(st.sampled_from(bad if fault == "weights"
+                                                                    else good))
+    if fault == "missing":
+        del sections[draw(st.sampled_from(sorted(sections)))]
+    if fault == "extra":
+        sections["extra"] = draw(st.sampled_from(["extra = 1", "[Model]\nf = 1",
+                                                  '"evil\\nverdict: pass" = 1']))
+    top = [sections.pop(k) for k in ("extra", "name", "states", "inputs") if k in sections]
+    text = "\n".join(top + list(sections.values())) + "\n"
+    if fault == "corrupt":
+        cut = draw(st.integers(0, len(text)))
+        text = text[:cut] + draw(st.sampled_from(["[", "\x00", '"', "]]", "é", "=\n"])) \
+            + text[cut:]
+    return text
+
+
+def np_eye(n: int) -> list[list[int]]:
+    """The n x n identity as nested lists."""
+    return [[int(i == j) for j in range(n)] for i in range(n)]
+
+
+# -- the property ---------------------------------------------------------------------------
+@given(doc=documents(), outputs=st.sampled_from(["none", "json", "both"]))
+@settings(max_examples=EXAMPLES, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture,
+                                 HealthCheck.too_slow, HealthCheck.data_too_large])
+def test_any_file_gives_a_clean_exit(doc, outputs, capfd):
+    with tempfile.TemporaryDirectory() as folder:
+        folder = Path(folder)
+        path = folder / "model.toml"
+        path.write_text(doc, encoding="utf-8")
+        named = {"none": [], "json": ["--json", folder / "out" / "r.json"],
+                 "both": ["--json", folder / "r.json", "--markdown", folder / "r.md"]}[outputs]
+        argv = ["check-sdc", str(path), "--time-limit", "8", "--samples", "3",
+                "--max-boxes", "100", *map(str, named)]
+        capfd.readouterr()
+        try:
+            code = main(argv)
+        except SystemExit as exc:
+            code = exc.code
+        out, err = capfd.readouterr()
+        event(f"exit {code}")
+        assert code in (0, 1, 2, 3), f"exit {code}\n{doc}\n--- stderr\n{err}\n--- stdout\n{out}"
+        assert "Traceback" not in err and "Traceback" not in out, f"{doc}\n{err}{out}"
+        if code == 2:
+            assert err.count("\n") <= 1, f"{doc}\n{err}"
+        else:
+            assert not err, f"{doc}\n{err}"
+        allowed = {path} | {Path(p) for p in named[1::2]}
+        allowed |= {p.parent for p in list(allowed)}
+        written = {p for p in folder.rglob("*")}
+        assert written <= allowed | {folder}, sorted(map(str, written - allowed))
