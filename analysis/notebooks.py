@@ -2,8 +2,8 @@
 
 ``notebooks/NAME.py`` (jupytext percent format) is the reviewed source;
 ``notebooks/NAME.ipynb`` is generated from it with outputs, for reading.  ``python -m
-vehicle_workbench.analysis.notebooks`` regenerates every ``.ipynb``; the tests execute every twin and check
-that the pair is in sync.
+vehicle_workbench.analysis.notebooks`` regenerates every ``.ipynb``; the tests execute
+every twin and check that the pair is in sync.
 """
 from __future__ import annotations
 

@@ -74,7 +74,7 @@ Q = [[10, 0], [0, 1]]
 R = [[0.1]]
 """
 model = loads_sdc(PENDULUM)
-model.A
+model.A  # noqa: B018
 
 # %% [markdown]
 # ## 2. Check it and read the report

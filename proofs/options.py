@@ -2,8 +2,8 @@
 
 The seed is a garbled extract: where it does not pin a choice down (a missing
 equation, an unstated parameter, a printed value at odds with physics) the choice is
-named.  Each one is an option here, grouped by section (``braking``, ``yaw``); every claim is computed under an explicit
-:class:`Interpretation`, and the ledger records which one.
+named.  Each one is an option here, grouped by section (``braking``, ``yaw``); every claim
+is computed under an explicit :class:`Interpretation`, and the ledger records which one.
 
 Examples
 --------

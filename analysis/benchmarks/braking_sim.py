@@ -67,7 +67,8 @@ def sdre_per_step():
     the 7x7 full solves many times slower, which would flatter NK."""
     out = per_step_measure()
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
-    code = ("import json; from vehicle_workbench.analysis.benchmarks.braking_sim import per_step_measure; "
+    code = ("import json; "
+            "from vehicle_workbench.analysis.benchmarks.braking_sim import per_step_measure; "
             "print(json.dumps(per_step_measure()))")
     single = json.loads(subprocess.run([sys.executable, "-c", code], check=True, env=env,
                                        capture_output=True, text=True).stdout)

@@ -37,9 +37,9 @@ def common_lyapunov_200():
 def margin_map_default():
     """The notebook's (lambda, V_x) margin map against pointwise LMI bisection.
 
-    Baseline: :func:`analysis.lmi._certificates.stabilizability_margin` (LMI bisection, 12 steps in a
-    Riccati bracket) at every 8th slip of one speed column, extrapolated per point to
-    the whole grid (running it on all 4235 points would take minutes).
+    Baseline: :func:`analysis.lmi._certificates.stabilizability_margin` (LMI bisection, 12
+    steps in a Riccati bracket) at every 8th slip of one speed column, extrapolated per
+    point to the whole grid (running it on all 4235 points would take minutes).
     """
     from vehicle_workbench.analysis.braking.margin_map import DEFAULT_SLIPS, margin_map, scaled_pair
     from vehicle_workbench.analysis.lmi import _certificates as lmi

@@ -19,7 +19,7 @@ import sys
 from vehicle_workbench.analysis.bench import benchmark
 from vehicle_workbench.proofs.parallel import WORKER_ENV
 
-_CHILD = r"""
+_CHILD = rf"""
 import json, sys, time
 from vehicle_workbench.proofs import parallel
 from vehicle_workbench.proofs.braking.envelope import envelope_certificate
@@ -27,7 +27,7 @@ kind, arg = sys.argv[1], sys.argv[2]
 if kind == "dask":
     from dask.distributed import LocalCluster
     cluster = LocalCluster(n_workers=int(arg), threads_per_worker=1, processes=True,
-                           dashboard_address=None, env=dict(%(env)r))
+                           dashboard_address=None, env=dict({WORKER_ENV!r}))
     ex = parallel.dask(cluster.scheduler_address)
 else:
     cluster, ex = None, parallel.local(int(arg))
@@ -37,9 +37,9 @@ with parallel.using(ex, close=True):
 seconds = time.perf_counter() - start
 if cluster is not None:
     cluster.close()
-print(json.dumps({"seconds": seconds, "fraction": cert.fraction, "boxes": cert.boxes,
-                  "counterexamples": len(cert.counterexamples)}))
-""" % {"env": WORKER_ENV}
+print(json.dumps({{"seconds": seconds, "fraction": cert.fraction, "boxes": cert.boxes,
+                  "counterexamples": len(cert.counterexamples)}}))
+"""
 
 
 def _machine() -> dict:

@@ -1,4 +1,4 @@
-r"""The stabilizability-margin map of the braking SDC pair over (λ, V_x) (issue 8).
+r"""The stabilizability-margin map of the braking SDC pair over (λ, V_x).
 
 At straight braking (:math:`V_y = \gamma = \delta = 0`, all three wheels at slip λ,
 :math:`e = \lambda - \lambda^*`) the margin :math:`\alpha^*` of
@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from vehicle_workbench.analysis.lmi._certificates import certify_margin, riccati_margin
 from vehicle_workbench.proofs.braking.parameters import (
@@ -95,7 +96,18 @@ class MarginMap:
 
 def margin_map(friction: str = "lambda_v", sdc_force: str = "chord", speeds=None,
                slips=None, certify_every: int = 4, slack: float = 0.01) -> MarginMap:
-    """Compute the map (see the module docstring); ``certify_every = 0`` skips the LMI."""
+    """Compute the map (see the module docstring); ``certify_every = 0`` skips the LMI.
+
+    BLAS runs single-threaded here: every solve is of a 7 x 7 or 11 x 11 matrix, where
+    threads only cost.  With OpenBLAS's default (one thread per core) on a loaded
+    2-core machine one Riccati point took 351 ms instead of 22 ms, and the map 227 s.
+    """
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _margin_map(friction, sdc_force, speeds, slips, certify_every, slack)
+
+
+def _margin_map(friction: str, sdc_force: str, speeds, slips, certify_every: int,
+                slack: float) -> MarginMap:
     fn = braking_functions(friction, sdc_force)
     speeds = DEFAULT_SPEEDS if speeds is None else np.asarray(speeds, dtype=float)
     slips = DEFAULT_SLIPS if slips is None else np.asarray(slips, dtype=float)

@@ -34,6 +34,7 @@ Examples
 """
 from __future__ import annotations
 
+from vehicle_workbench.analysis.sdc._assert import assert_sdc as assert_sdc
 from vehicle_workbench.analysis.sdc._checker import EXIT_CODES as EXIT_CODES
 from vehicle_workbench.analysis.sdc._checker import SDCReport as SDCReport
 from vehicle_workbench.analysis.sdc._checker import check_sdc as check_sdc
@@ -46,7 +47,6 @@ from vehicle_workbench.analysis.sdc._properties import (
     PROPERTY_STATUSES as PROPERTY_STATUSES,
 )
 from vehicle_workbench.analysis.sdc._properties import PropertyResult as PropertyResult
-from vehicle_workbench.analysis.sdc._assert import assert_sdc as assert_sdc
 from vehicle_workbench.proofs.errors import InvalidArgument as InvalidArgument
 from vehicle_workbench.proofs.errors import InvalidArgumentType as InvalidArgumentType
 from vehicle_workbench.proofs.errors import SDCAssertionError as SDCAssertionError

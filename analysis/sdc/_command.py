@@ -14,6 +14,7 @@ import argparse
 import math
 import sys
 import time
+import warnings
 from pathlib import Path
 
 from vehicle_workbench.analysis.sdc._arguments import MAX_BOXES, MAX_SAMPLES, MAX_WORKERS
@@ -30,15 +31,18 @@ file format (TOML):
   name = "pendulum"
   states = ["x1", "x2"]
   inputs = ["u"]
-  [parameters]                 # numbers only
+  [parameters]                 # numbers, or exact constants of numbers, pi, e
   g = 9.81
+  k = "5/7"
+  [definitions]                # optional: named sub-expressions, earlier ones usable
+  s = "sinc(x1)"               #   later; states and parameters only, no inputs
   [model]
   f = ["x2", "-g*sin(x1)"]     # drift, one expression per state
   B = [["0"], ["1"]]           # input matrix, n x m
-  A = [["0", "1"], ["-g*sinc(x1)", "0"]]   # the SDC matrix, n x n
+  A = [["0", "1"], ["-g*s", "0"]]   # the SDC matrix, n x n
   b = ["0", "0"]               # optional bias (default zeros)
-  [domain]                     # every state: [low, high]
-  x1 = [-3.0, 3.0]
+  [domain]                     # every state: [low, high], numbers or exact constants
+  x1 = ["-pi", "pi"]           #   exactly [-pi, pi]
   x2 = [-5.0, 5.0]
   [weights]                    # optional, default identity
   Q = [[1, 0], [0, 1]]
@@ -62,6 +66,11 @@ limits: the file is loaded and checked in a child process.  --time-limit SECONDS
   did not finish is unknown (time limit).  --memory-limit MB caps its address space
   (default: the smaller of 8192 MB and 3/4 of the RAM); what it stopped is unknown
   (memory limit).  Unfinished properties never let the verdict pass.
+
+names (states, inputs, parameters): plain identifiers in Unicode normal form (NFKC:
+  no fullwidth or superscript look-alikes), no control characters, not reserved: the
+  functions above, pi e E I inf nan, math numpy mpmath sympy, Python's keywords and
+  builtins.  The name field has no control characters either.
 
 options: --samples is at most 100000 and --max-boxes at most 10000000; --json and
   --markdown must be different files, neither the input, and writable (checked before
@@ -125,8 +134,10 @@ def add_parser(sub) -> argparse.ArgumentParser:
                         help="megabytes of address space for the check process (default: "
                              "the smaller of 8192 and 3/4 of the RAM)")
     parser.add_argument("--samples", type=_positive(int, MAX_SAMPLES), default=64, metavar="N",
-                        help=f"Sobol states for the Riccati property (default 64, at most "
-                             f"{MAX_SAMPLES})")
+                        help=f"deterministic sample size, plus the box centre (default 64, "
+                             f"at most {MAX_SAMPLES}): the scrambled-Sobol states of the "
+                             "riccati property, of the identity's 50-digit test where the "
+                             "symbolic zero test is inconclusive, and of the --lmi evidence")
     parser.add_argument("--lmi", action="store_true",
                         help="also report LMI evidence at the Riccati sample: the "
                              "stabilizability margin and a common Lyapunov function of the "
@@ -188,6 +199,9 @@ def run(args) -> int:
         print(f"workbench check-sdc: error: {_shown(args.file)}: "
               f"{_one_line(outcome.bad_input)}", file=sys.stderr)
         return 2
+    if outcome.internal_error is not None:  # one line, no report that reads "exit code 3"
+        print(_internal_error_line(outcome.internal_error), file=sys.stderr)
+        return EXIT_INTERNAL
     from vehicle_workbench.analysis.sdc._output import text, write_json, write_markdown
 
     report = outcome.report
@@ -201,8 +215,6 @@ def run(args) -> int:
         print(f"workbench check-sdc: error: cannot write a report: {_one_line(str(exc))}",
               file=sys.stderr)
         return 2
-    if outcome.internal_error is not None:
-        print(_internal_error_line(outcome.internal_error), file=sys.stderr)
     return outcome.exit_code
 
 
@@ -259,7 +271,11 @@ def run_command(args) -> int:
         if problem:
             print(f"workbench check-sdc: error: {problem}", file=sys.stderr)
             return 2
-        return run(args)
+        # numerical warnings (overflow in a solver's balancing, a failed QZ sweep) are
+        # not for the terminal: what they mean is in the properties' details
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return run(args)
     except KeyboardInterrupt:
         print("workbench check-sdc: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED

@@ -75,7 +75,10 @@ _UNARY = {ast.USub: "-", ast.UAdd: "+"}
 _HINTS = {ast.BitXor: " (use ** for powers)", ast.FloorDiv: "", ast.Mod: "",
           ast.MatMult: ""}
 _CONSTANTS = {"pi": sp.pi}
-_TOP_KEYS = {"name", "states", "inputs", "parameters", "model", "domain", "weights"}
+_TOP_KEYS = {"name", "states", "inputs", "parameters", "definitions", "model", "domain",
+             "weights"}
+#: Names a constant expression (a parameter, a domain bound) may use besides numbers.
+_EXACT = {"pi": sp.pi, "e": sp.E}
 _MODEL_KEYS = {"f", "B", "A", "b"}
 
 
@@ -357,7 +360,7 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
     try:
         doc = tomllib.loads(text, parse_float=Decimal)
     except tomllib.TOMLDecodeError as exc:
-        raise SDCFileError("file", f"not valid TOML ({exc})") from None
+        raise SDCFileError("file", f"not valid TOML ({exc}){_unicode_key_hint(text)}") from None
     except (ValueError, RecursionError, MemoryError, OverflowError) as exc:
         raise SDCFileError("file", f"not valid TOML ({type(exc).__name__}: "
                                    f"{str(exc)[:80]})") from None
@@ -377,9 +380,13 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
         raise SDCFileError("states", "names must be distinct")
     if len(set(inputs)) != len(inputs):
         raise SDCFileError("inputs", "names must be distinct")
-    values = {k: _param(v, f"parameters.{k}") for k, v in params.items()}
     symbols = {s: sp.Symbol(s, real=True) for s in (*states, *inputs)}
+    values = {}
+    for k, v in params.items():
+        values[k] = _constant(v, f"parameters.{k}", {**_EXACT, **values}, states)
     scope: dict[str, sp.Expr] = {**symbols, **values}
+    definitions = _get(doc, "definitions", "definitions", dict, required=False) or {}
+    scope.update(_definitions(definitions, scope, states, inputs))
     model = _get(doc, "model", "model", dict)
     extra = set(model) - _MODEL_KEYS
     if extra:
@@ -416,9 +423,95 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
                            "unknown key (expected Q, R)")
     st = [symbols[s] for s in states]
     return sdc_model(name, st, [symbols[u] for u in inputs], f=f, B=B, A=A, b=b,
-                     domain={k: _pair(v, f"domain.{field_key(k)}") for k, v in domain.items()},
+                     domain={k: _bounds(v, f"domain.{field_key(k)}", {**_EXACT, **values},
+                                        states) for k, v in domain.items()},
                      Q=_numbers(weights.get("Q"), "weights.Q"),
                      R=_numbers(weights.get("R"), "weights.R"), parameters=values)
+
+
+def _unicode_key_hint(text: str) -> str:
+    """A hint for the commonest TOML error of this format: a bare non-ASCII key."""
+    for line in text.splitlines():
+        key = line.split("=", 1)[0].strip() if "=" in line else ""
+        if key and key[0] not in "\"'#[" and not key.isascii():
+            return f'; quote non-ASCII keys: "{key}" = ...'
+    return ""
+
+
+def _names_used(text, field: str) -> set[str]:
+    """The names an expression's text mentions (its syntax tree read, not run)."""
+    if not isinstance(text, str):
+        return set()
+    tree = _syntax_tree(text, field)
+    return {node.id for node in ast.walk(tree) if isinstance(node, ast.Name)}
+
+
+def _definitions(table: Mapping, scope: Mapping[str, sp.Expr], states: list[str],
+                 inputs: list[str]) -> dict[str, sp.Expr]:
+    """The ``[definitions]`` table, in order, each expanded (earlier names substituted).
+
+    A definition may use states, parameters and earlier definitions; it may not use an
+    input, itself or a later definition (so there is no cycle)."""
+    names = list(table)
+    out: dict[str, sp.Expr] = {}
+    for i, key in enumerate(names):
+        field = f"definitions.{field_key(key)}"
+        check_name(key, field)
+        if key in scope:
+            raise SDCFileError(field, "is also a state, an input or a parameter")
+        text = table[key]
+        if isinstance(text, bool) or not isinstance(text, (str, int, Decimal)):
+            raise SDCFileError(field, f"expected an expression (a string), got "
+                                      f"{type(text).__name__}")
+        used = _names_used(text, field)
+        if key in used:
+            raise SDCFileError(field, "refers to itself (definitions cannot be recursive)")
+        for name in sorted(used):
+            if name in inputs:
+                raise SDCFileError(field, f"uses the input {name!r} (a definition is a "
+                                          "function of the states and parameters only)")
+            if name in names[i + 1:]:
+                path = _cycle(table, name, key, field)
+                raise SDCFileError(field, (f"is part of a cycle: {' -> '.join(path)}"
+                                           if path else f"uses {name!r}, defined later")
+                                   + " (a definition may use only earlier ones)")
+        out[key] = parse_expression(text, {**scope, **out}, field)
+    return out
+
+
+def _cycle(table: Mapping, start: str, goal: str, field: str) -> list[str] | None:
+    """A chain of definitions from ``goal`` through ``start`` back to ``goal``, if any."""
+    paths, seen = [[goal, start]], {start}
+    while paths:
+        path = paths.pop()
+        if not isinstance(table.get(path[-1]), str):
+            continue
+        for name in sorted(_names_used(table[path[-1]], field)):
+            if name == goal:
+                return [*path, goal]
+            if name in table and name not in seen:
+                seen.add(name)
+                paths.append([*path, name])
+    return None
+
+
+def _constant(value, field: str, names: Mapping[str, sp.Expr], states: list[str]) -> sp.Expr:
+    """A number, or an exact constant expression of numbers, pi, e (and, for a bound, the
+    parameters): ``"5/7"``, ``"pi/2"``; checked real and finite."""
+    if isinstance(value, str):
+        used = _names_used(value, field)
+        state = sorted(used & set(states))
+        if state:
+            raise SDCFileError(field, f"uses the state {state[0]!r}; it must be a constant "
+                                      "(numbers, pi, e and parameters)")
+        return check_constant(parse_expression(value, names, field), field)
+    return to_rational(value, field)
+
+
+def _bounds(value, field: str, names: Mapping[str, sp.Expr], states: list[str]):
+    if not isinstance(value, list) or len(value) != 2:
+        raise SDCFileError(field, "expected [low, high]")
+    return [_constant(v, field, names, states) for v in value]
 
 
 def _nested(field: str):

@@ -303,6 +303,40 @@ def to_rational(value, field: str) -> sp.Rational:
     return check_constant(r, field)
 
 
+def to_constant(value, field: str) -> sp.Expr:
+    """An exact, real, finite constant: a number (:func:`to_rational`) or a sympy constant
+    expression such as ``pi/2`` or ``sqrt(2)`` (no free symbols), kept exact.
+
+    Parameters
+    ----------
+    value : int, float, Decimal, Fraction or sympy.Expr
+        The constant.
+    field : str
+        Where it comes from, for the message.
+
+    Returns
+    -------
+    sympy.Expr
+        A :class:`sympy.Rational` for a number, else the exact expression.
+
+    Raises
+    ------
+    SDCFileError
+        Naming ``field``: not a number or constant, not real, not finite, too large.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> to_constant(0.5, "domain.x"), to_constant(-sp.pi, "domain.x")
+    (1/2, -pi)
+    """
+    if isinstance(value, sp.Basic) and not value.is_Number:
+        if not isinstance(value, sp.Expr) or value.free_symbols:
+            raise SDCFileError(field, f"expected a constant, got {_show(value)}")
+        return check_constant(value, field)
+    return to_rational(value, field)
+
+
 def float_box(domain: Sequence[tuple[sp.Rational, sp.Rational]]) -> list[tuple[float, float]]:
     """Floats enclosing each exact interval (rounded outward), for the interval engine."""
     out = []
@@ -595,7 +629,7 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
         check_name(key_name, f"parameters.{field_key(key_name)}")
         if key_name in by_name:
             raise SDCFileError(f"parameters.{key_name}", "is also a state or an input")
-        values[key_name] = to_rational(value, f"parameters.{key_name}")
+        values[key_name] = to_constant(value, f"parameters.{key_name}")
     allowed, input_set = set(sym_states), set(sym_inputs)
 
     def check(v, field):
@@ -616,8 +650,8 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
         if not isinstance(interval, (list, tuple)) or len(interval) != 2:
             raise SDCFileError(f"domain.{s.name}", f"expected [low, high], got "
                                                    f"{_show(interval)}")
-        lo = to_rational(interval[0], f"domain.{s.name}")
-        hi = to_rational(interval[1], f"domain.{s.name}")
+        lo = to_constant(interval[0], f"domain.{s.name}")
+        hi = to_constant(interval[1], f"domain.{s.name}")
         if lo > hi:
             raise SDCFileError(f"domain.{s.name}", f"low {lo} > high {hi}")
         box.append((lo, hi))

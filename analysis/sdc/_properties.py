@@ -63,7 +63,12 @@ from vehicle_workbench.proofs.controllability._structural import (
     StructuralCertificate,
     certify_structurally_controllable,
 )
-from vehicle_workbench.proofs.intervals._removable import is_identically_zero, regularize
+from vehicle_workbench.proofs.errors import WorkbenchError
+from vehicle_workbench.proofs.intervals._removable import (
+    is_identically_zero,
+    is_pythagorean_zero,
+    regularize,
+)
 from vehicle_workbench.sim.solvers import RiccatiFailure, care
 
 __all__ = ["PropertyResult", "PROPERTY_STATUSES", "PROPERTIES", "identity", "equilibrium",
@@ -188,10 +193,29 @@ def _out_of_time(budget: Budget | None) -> bool:
     return budget is not None and budget.out_of_time()
 
 
-def percent(fraction: float) -> str:
-    """A certified share for a report: never "100%" unless all of it is certified."""
+def percent(fraction: float, complete: bool = True) -> str:
+    """A certified share for a report: never "100%" unless all of it is certified.
+
+    Parameters
+    ----------
+    fraction : float
+        The share of the domain's volume certified, 0..1.
+    complete : bool
+        False where some piece is undecided or a counterexample was found: the share
+        then never reads "100%" (a volume of 1 left out a set of measure zero).
+
+    Returns
+    -------
+    str
+        For example ``"99.5000%"``.
+
+    Examples
+    --------
+    >>> percent(1.0), percent(1.0, complete=False), percent(0.995)
+    ('100%', '99.9999%', '99.5000%')
+    """
     if fraction >= 1.0:
-        return "100%"
+        return "100%" if complete else "99.9999%"
     if fraction <= 0.0:
         return "0%"
     text = f"{100 * fraction:.4f}"
@@ -211,6 +235,9 @@ def identity(model: SDCModel, samples: int = 64, budget: Budget | None = None
              ) -> PropertyResult:
     r""":math:`A(x)x + b(x) - f(x) \equiv 0`: symbolically, else by 50-digit sampling.
 
+    The symbolic test is sympy's rewriting, then, for a residual polynomial in sines and
+    cosines, its reduction modulo :math:`\sin^2 a + \cos^2 a - 1`
+    (:func:`~vehicle_workbench.proofs.intervals._removable.is_pythagorean_zero`).
     Refuted at a sample state where the residual's ball excludes 0, else unknown.  A
     row whose residual would grow past the bounds of
     :func:`~vehicle_workbench.analysis.sdc._growth.symbolic_cost` is not rewritten
@@ -223,7 +250,7 @@ def identity(model: SDCModel, samples: int = 64, budget: Budget | None = None
     # sinc(a) -> sin(a)/a: equal off a = 0, so an identity of the rewritten (continuous)
     # residual holds everywhere by continuity
     sincs = {s: sp.sin(s.args[0]) / s.args[0] for s in residual.atoms(sp.sinc)}
-    open_rows, too_large, untested = [], [], 0
+    open_rows, too_large, untested, pythagorean = [], [], 0, []
     for i in range(model.n):
         row = residual[i].xreplace(sincs)
         if _out_of_time(budget):
@@ -233,13 +260,19 @@ def identity(model: SDCModel, samples: int = 64, budget: Budget | None = None
         cost = symbolic_cost(row)
         if cost is not None:
             too_large.append(f"row {i}: {cost}")
-        if cost is not None or not is_identically_zero(row):
             open_rows.append(i)
+        elif not is_identically_zero(row):
+            if is_pythagorean_zero(row):
+                pythagorean.append(i)
+            else:
+                open_rows.append(i)
     skipped = ("" if not too_large else
                f" (not rewritten symbolically, {'; '.join(too_large)})")
     if not open_rows:
         return PropertyResult("identity", "proved", "A(x) x + b(x) - f(x) simplifies to 0 "
-                              "in every row", "symbolic identity (sympy)", None, 1.0)
+                              "in every row", "symbolic identity (sympy)" + (
+                                  f"; rows {pythagorean} by Groebner reduction modulo "
+                                  "sin^2 + cos^2 = 1" if pythagorean else ""), None, 1.0)
     if _out_of_time(budget):
         return not_finished("identity", TIME_LIMIT, f"rows {open_rows} not shown to "
                             f"simplify to 0{skipped}, and the sampling did not start before "
@@ -281,7 +314,7 @@ def identity(model: SDCModel, samples: int = 64, budget: Budget | None = None
         "inconclusive; 50-digit arb at Sobol states (evidence only)", None, 0.0)
 
 
-class _Undecided(Exception):
+class _Undecided(WorkbenchError):
     """A symbolic step not started: its expression is too large, or the deadline came."""
 
 
@@ -478,7 +511,8 @@ def _from_structure(cert: StructuralCertificate) -> PropertyResult:
 
 def _from_certificate(name: str, cert: RankCertificate) -> PropertyResult:
     rate = f" ({cert.boxes} boxes, {cert.boxes_per_second:.0f} boxes/s)" if cert.boxes else ""
-    detail = f"{cert.reason}; certified on {percent(cert.certified_fraction)}{rate}"
+    share = percent(cert.certified_fraction, complete=cert.status == "proved")
+    detail = f"{cert.reason}; certified on {share}{rate}"
     if cert.minors and cert.status != "proved":
         detail += f"; minors used: {len(cert.minors)}"
     extra = {"boxes": cert.boxes, "boxes_per_second": cert.boxes_per_second,
@@ -516,6 +550,9 @@ def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bo
     constant = _constant_pair_pbh(name, pair, mode_word)
     if constant is not None:
         return constant
+    sliced = _root_slices_pbh(name, pair, mode_word, budget)
+    if sliced is not None:
+        return sliced
     starts, notes = [], []
     if rank.status == "refuted":
         refuted, note, point = _pbh_at_rank_counterexample(name, rank, pair, word, mode_word)
@@ -545,7 +582,7 @@ def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bo
                 f"value): {local.how}", f"local minimisation of σ_min(K) + PBH at {DPS} "
                 "digits at the state", point, rank.certified_fraction,
                 exact_counterexample=exact)
-    notes.append(f"{word} is certified on {percent(rank.certified_fraction)} of the "
+    notes.append(f"{word} is certified on {percent(rank.certified_fraction, False)} of the "
                  "domain (which implies it there); no state with an unstable "
                  f"{mode_word} mode was found elsewhere")
     if budget.out_of_time():
@@ -561,8 +598,8 @@ def _minimised_gap(pair: PairEvaluator, starts: list[list[float]], budget: Budge
 
     From each start (at most 12), a bounded local minimisation of the scaled Kalman gap
     (its smallest singular value); at a minimum near 0, the state rounded to a short
-    rational and the float state itself are tested by the local PBH test at 50 digits
-    (exact where the entries are rational there), which alone confirms."""
+    rational and the float state itself are tested by the local PBH test; only its exact
+    verdict (rational entries at the state) confirms."""
     from scipy.optimize import minimize
 
     bounds = list(pair.domain)
@@ -581,8 +618,8 @@ def _minimised_gap(pair: PairEvaluator, starts: list[list[float]], budget: Budge
                        for v in snapped], [repr(float(v)) for v in x]):
             local = local_pbh(pair, point, exact_point=True)
             if local is not None and local.exact and local.refutes(unstable_only=True):
-                return (dict(zip(pair.names, (float(sp.Float(v)) for v in point))),
-                        dict(zip(pair.names, point)), local)
+                return (dict(zip(pair.names, (float(sp.Float(v)) for v in point), strict=True)),
+                        dict(zip(pair.names, point, strict=True)), local)
     return None
 
 
@@ -603,6 +640,90 @@ def _constant_pair_pbh(name: str, pair: PairEvaluator, mode_word: str
     centre = dict(zip(pair.names, (0.5 * (lo + hi) for lo, hi in pair.domain)))
     return PropertyResult(name, "refuted", text + ", which has a root with Re ≥ 0 "
                           "(at every state)", method, centre, 0.0)
+
+
+#: Seconds (at most) for the sign of one factor of the Kalman determinant in
+#: :func:`_root_slices_pbh`, and the most states of a pair it takes on.
+_FACTOR_SECONDS, _SLICE_MAX_STATES = 2.0, 4
+
+
+def _root_slices_pbh(name: str, pair: PairEvaluator, mode_word: str, budget: Budget
+                     ) -> PropertyResult | None:
+    r"""Stabilizability proved where the Kalman matrix is singular only on slices of one state.
+
+    With :math:`K = [B, AB, \dots, A^{n-1}B]` and :math:`g = \det K` (one input) or
+    :math:`\det KK^T` (several; by Cauchy-Binet the sum of the squared maximal minors),
+    the pair is controllable, hence stabilizable, wherever :math:`g \ne 0`.  The
+    numerator of :math:`g` is factored; when every factor is either proved of one sign
+    on the box (arb, :func:`~vehicle_workbench.proofs.intervals.certify_sign`) or a
+    polynomial in a single state :math:`x_j` whose real roots in the box are all
+    rational, the set where the rank can fail lies in the slices :math:`x_j = r`.  On
+    each slice the substituted pair must be constant (free of the other states) and
+    exactly stabilizable (:func:`exact_stabilizability`: Kalman decomposition,
+    Routh-Hurwitz); then the pair is stabilizable at every state of the box.  None
+    when any step does not apply (a denominator depending on the states, another
+    factor, an irrational root, a slice that still depends on states, an unstable
+    lost mode on a slice: the search decides that), or the deadline comes.
+    """
+    from vehicle_workbench.proofs.intervals._sign import certify_sign
+
+    A, B = pair.A, pair.B
+    n, m = B.shape
+    if n > _SLICE_MAX_STATES or budget.out_of_time():
+        return None
+    blocks = [B]
+    for _ in range(n - 1):
+        blocks.append(A * blocks[-1])
+    K = sp.Matrix.hstack(*blocks)
+    try:
+        _affordable(K, budget)
+        gram = K if m == 1 else K * K.T
+        _affordable(gram, budget)
+        num, den = sp.fraction(sp.together(gram.det(method="berkowitz")))
+        if den.free_symbols & set(pair.symbols):
+            return None
+        _affordable(num, budget)
+        _, factors = sp.factor_list(sp.expand(num))
+    except (_Undecided, sp.PolynomialError, RecursionError, ValueError, TypeError):
+        return None
+    slices: list[tuple[sp.Symbol, sp.Rational]] = []
+    for factor, _ in factors:
+        free = factor.free_symbols & set(pair.symbols)
+        if not free:
+            continue  # a nonzero constant (a zero one would make num == 0)
+        if len(free) == 1 and factor.is_polynomial(*free):
+            (x,) = free
+            j = pair.symbols.index(x)
+            lo, hi = (sp.Rational(v) for v in pair.domain[j])
+            roots = [r for r in sp.Poly(factor, x).real_roots() if lo <= r <= hi]
+            if not all(r.is_Rational for r in roots):
+                return None
+            slices += [(x, r) for r in roots]
+            continue
+        left = budget.remaining()
+        seconds = _FACTOR_SECONDS if left is None else min(_FACTOR_SECONDS, 0.1 * left)
+        if seconds <= 0:
+            return None
+        sign = certify_sign(factor, pair.symbols, pair.domain, max_boxes=2_000,
+                            time_limit=seconds).sign
+        if sign not in (1, -1):
+            return None
+    done = []
+    for x, r in slices:
+        A_r, B_r = A.subs(x, r), B.subs(x, r)
+        if A_r.free_symbols | B_r.free_symbols:
+            return None
+        decided = exact_stabilizability(A_r, B_r)
+        if decided is None or not decided[0]:
+            return None
+        done.append(f"{x} = {r} (the {mode_word} part has characteristic polynomial "
+                    f"{decided[1].as_expr()}, Hurwitz)")
+    where = ("; singular only on the slices " + "; ".join(done)) if done else ""
+    return PropertyResult(
+        name, "proved", "the Kalman matrix is nonsingular off slices of one state, where "
+        f"the pair is constant and exactly stabilizable{where}",
+        "factored Kalman determinant (arb signs of its factors) + exact Kalman "
+        "decomposition + Routh-Hurwitz on each slice", None, 1.0)
 
 
 def _pbh_at_rank_counterexample(name: str, rank: PropertyResult, pair: PairEvaluator,
@@ -760,9 +881,43 @@ def detectability(model: SDCModel, *, max_boxes: int = 20_000,
     result = _pbh_property("detectability", rank, pair, True, budget)
     if rank.status != "proved":
         result = dataclasses.replace(
-            result, detail=f"Q is singular (rank {C.rank()}); observability of (A, Q^½): "
-                           f"{rank.status}, {rank.detail}. {result.detail}")
+            result, detail=f"Q is singular (rank {C.rank()}); observability of (A, Q^½) "
+                           "(O = [Q^½; Q^½A; …] of rank n, tested as controllability of "
+                           f"the dual pair (Aᵀ, Q^½)): {rank.status}, "
+                           f"{dual_words(rank.detail)}. {dual_words(result.detail)}",
+            method=dual_words(result.method))
     return result
+
+
+_DUAL_WORDS = ((r"\buncontrollable\b", "unobservable"), (r"\bcontrollability\b", "observability"),
+               (r"\bcontrollable\b", "observable"), (r"\bdet K\b", "det O"),
+               (r"\bKalman matrix\b", "observability matrix O"),
+               (r"\bKalman gap\b", "observability gap"), (r"\bσ_min\(K\)", "σ_min(O)"))
+
+
+def dual_words(text: str) -> str:
+    r"""A controllability message about the dual pair :math:`(A^\top, Q^{1/2})`, told as
+    observability of :math:`(A, Q^{1/2})`: its Kalman matrix is their observability
+    matrix transposed, an uncontrollable mode of the one an unobservable mode of the other.
+
+    Parameters
+    ----------
+    text : str
+        A detail or method written for controllability.
+
+    Returns
+    -------
+    str
+        The same text in the words of observability.
+
+    Examples
+    --------
+    >>> dual_words("det K = x1: the mode 0 is uncontrollable (Kalman gap 0)")
+    'det O = x1: the mode 0 is unobservable (observability gap 0)'
+    """
+    for pattern, word in _DUAL_WORDS:
+        text = re.sub(pattern, word, text)
+    return text
 
 
 @_timed

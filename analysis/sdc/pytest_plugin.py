@@ -36,6 +36,8 @@ from pathlib import Path
 
 import pytest
 
+from vehicle_workbench.proofs.errors import SDCAssertionError
+
 __all__ = ["pytest_addoption", "pytest_collect_file", "SDCFile", "SDCItem"]
 
 SUFFIX = ".sdc.toml"
@@ -93,19 +95,16 @@ class SDCFile(pytest.File):
         return self._report, self._load_error
 
 
-class SDCFailure(Exception):
-    """Raised by an item whose property falls short; its text is the item's report."""
-
-
 class SDCItem(pytest.Item):
     """One property of one file (``arm.sdc.toml::controllability``)."""
 
     def runtest(self):
+        """Raise :class:`SDCAssertionError` when the property falls short."""
         from vehicle_workbench.analysis.sdc._assert import property_problem
 
         report, load_error = self.parent.report()
         if load_error is not None:
-            raise SDCFailure(f"{self.parent.path.name} cannot be loaded: {load_error}")
+            raise SDCAssertionError(f"{self.parent.path.name} cannot be loaded: {load_error}")
         result = report[self.name]
         self.user_properties.append((self.name, f"{result.status}: {result.detail}"))
         if (self.name == "controllability" and result.status != "proved"
@@ -114,10 +113,10 @@ class SDCItem(pytest.Item):
                         f"is proved on the whole domain")
         problem = property_problem(report, self.name)
         if problem:
-            raise SDCFailure(problem)
+            raise SDCAssertionError(problem)
 
     def repr_failure(self, excinfo, style=None):
-        if isinstance(excinfo.value, SDCFailure):
+        if isinstance(excinfo.value, SDCAssertionError):
             return f"{self.parent.path.name}::{self.name}\n{excinfo.value}"
         return super().repr_failure(excinfo, style)
 

@@ -93,13 +93,15 @@ def beta_within(interp: Interpretation, brief: bool = False) -> Finding:
               f"{lin.max_abs_difference:.4f} rad (t = {lin.t_max_difference:.3f} s, "
               f"{100 * lin.max_abs_difference / max(peak, 1e-12):.0f}% of the simulated peak): "
               f"the approximation the bound rests on is poor. Assumptions of (4.26) along the "
-              f"run (t >= 1; thresholds fixed in vehicle_workbench.analysis.yaw.sim_beta): {assumptions}; equal "
+              f"run (t >= 1; thresholds fixed in vehicle_workbench.analysis.yaw.sim_beta): "
+              f"{assumptions}; equal "
               f"side forces not evaluated. How much of this run lies outside the small-beta, "
               f"linear-tyre range (4.26) is derived for, with its slip angles, is "
               f"C4.beta_bound.assumptions.{_stopped(run)}" + _rho_note(interp))
     return Finding({"max_abs_beta_RSMC": peak, "bound": bound.value},
                    "reproduced" if inside else "differs",
-                   _method(interp) + " against the certified bound of vehicle_workbench.proofs.yaw.beta_bound (rigorous)",
+                   _method(interp) + (" against the certified bound of "
+                                      "vehicle_workbench.proofs.yaw.beta_bound (rigorous)"),
                    detail)
 
 
@@ -131,7 +133,8 @@ def detect(interp: Interpretation, brief: bool = False) -> Finding:
               f"a delay of {1e3 * delay:.3f} ms after the outage; false alarms: "
               f"{false or 'none'}. T{fault.wheel} was commanded {T_cmd:.2f} N m at the onset; a "
               f"constant command of that size would alarm after "
-              f"{1e3 * constant:.3f} ms (vehicle_workbench.proofs.yaw.fdd_observer.alarm_delay); the law "
+              f"{1e3 * constant:.3f} ms "
+              f"(vehicle_workbench.proofs.yaw.fdd_observer.alarm_delay); the law "
               f"{'lowers' if delay > constant else 'raises'} the commands as sigma leaves the "
               f"layer, and the simulated delay "
               f"equals that of a constant {_equivalent_torque(delay):.1f} N m, the seed's "
@@ -338,7 +341,8 @@ def residual(interp: Interpretation, brief: bool = False) -> Finding:
     detail = (f"RSMC switches at {t_switch:.6f} s; after it r{wheel} falls from {peak:.4f} to "
               f"{end:.3e} at t = {R.t[-1]:g} s ({100 * abs(end) / peak:.3f}% of its peak; "
               f"criterion <= {100 * RESIDUAL_SHARE:g}%): {'holds' if holds else 'fails'}. Mean "
-              f"decay rate {rate:.4f} 1/s, the observer gain a = {a:g} (vehicle_workbench.proofs.yaw.fdd_observer: "
+              f"decay rate {rate:.4f} 1/s, the observer gain a = {a:g} "
+              f"(vehicle_workbench.proofs.yaw.fdd_observer: "
               f"r' = (T_cmd - T_act)/J_w - a r, and T_cmd = T_act = 0 once T{wheel} is no longer "
               f"commanded). The SMC keeps commanding T{wheel}: its r{wheel}(10) = "
               f"{S.signals[f'r_{wheel}'][-1]:.3f}.{_stopped(R)}" + _rho_note(interp))

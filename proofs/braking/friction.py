@@ -153,7 +153,8 @@ class exp_moment(sp.Function):
         return sp.Float._new(val._mpf_, prec)
 
     def _arb_compile(self, compile_, index):
-        """The rigorous rule of :mod:`proofs.intervals._enclosure`: enclose φ_n over the argument's ball."""
+        """The rigorous rule of :mod:`proofs.intervals._enclosure`: enclose φ_n over the
+        argument's ball."""
         args = [compile_(a, index) for a in self.args]
         return lambda xs: _arb_exp_moment(*(a(xs) for a in args))
 
@@ -239,7 +240,8 @@ def force_slope(e, V, friction: str, sdc_force: str) -> sp.Expr:
 
 
 def zero_test(expr: sp.Expr) -> sp.Expr:
-    """Rewrite :class:`exp_moment` in exponentials, expand and ``cancel`` (0 proves ``expr`` = 0)."""
+    """Rewrite :class:`exp_moment` in exponentials, expand and ``cancel`` (0 proves
+    ``expr`` = 0)."""
     expr = sp.expand(expr.rewrite(sp.exp), power_exp=True)
     return sp.cancel(sp.expand(sp.powsimp(expr)))
 

@@ -306,7 +306,8 @@ def sdc_identity(friction_velocity: str = "lambda_v", sdc_force: str = "chord"
 
 def _force_residual(model: BrakingModel, a: int) -> sp.Expr:
     r"""Residual of :math:`F^0_\alpha + E_\alpha e_\alpha = \mu(\lambda_\alpha)F_{z\alpha}`
-    (divided by the load, which must cancel), reduced by :func:`proofs.braking.friction.zero_test`."""
+    (divided by the load, which must cancel), reduced by
+    :func:`proofs.braking.friction.zero_test`."""
     Fz = braking_symbols()[f"F_z{WHEELS[a]}"]
     lhs = model.explicit(model.F0[a] + model.E[a] * model.states[4 + a])
     per_load = sp.expand((lhs - model.force_values[model.F_x[a]]) / Fz)

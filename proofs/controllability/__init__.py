@@ -62,12 +62,6 @@ from vehicle_workbench.proofs.controllability._structural import (
     EntryClass as EntryClass,
 )
 from vehicle_workbench.proofs.controllability._structural import (
-    ThreeValuedPattern as ThreeValuedPattern,
-)
-from vehicle_workbench.proofs.controllability._structural import (
-    three_valued_pattern as three_valued_pattern,
-)
-from vehicle_workbench.proofs.controllability._structural import (
     Forcing as Forcing,
 )
 from vehicle_workbench.proofs.controllability._structural import (
@@ -77,13 +71,19 @@ from vehicle_workbench.proofs.controllability._structural import (
     StrongStructuralVerdict as StrongStructuralVerdict,
 )
 from vehicle_workbench.proofs.controllability._structural import (
-    strong_structural_controllability as strong_structural_controllability,
-)
-from vehicle_workbench.proofs.controllability._structural import (
     StructuralCertificate as StructuralCertificate,
 )
 from vehicle_workbench.proofs.controllability._structural import (
+    ThreeValuedPattern as ThreeValuedPattern,
+)
+from vehicle_workbench.proofs.controllability._structural import (
     certify_structurally_controllable as certify_structurally_controllable,
+)
+from vehicle_workbench.proofs.controllability._structural import (
+    strong_structural_controllability as strong_structural_controllability,
+)
+from vehicle_workbench.proofs.controllability._structural import (
+    three_valued_pattern as three_valued_pattern,
 )
 
 __all__ = [

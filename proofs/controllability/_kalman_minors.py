@@ -27,6 +27,7 @@ from sympy.polys.fields import FracElement
 from sympy.polys.matrices import DomainMatrix
 
 from vehicle_workbench.proofs.controllability._mode_search import PairEvaluator, float_kalman_gap
+from vehicle_workbench.proofs.intervals._removable import readable
 
 __all__ = ["Minor", "KalmanMinors", "subsets_at", "MAX_MINOR_TERMS"]
 
@@ -82,7 +83,8 @@ class Minor:
 
     def __str__(self) -> str:
         if not self.factors:
-            return f"det[{', '.join(self.columns)}] = {self.expression} (a nonzero constant)"
+            return (f"det[{', '.join(self.columns)}] = {readable(self.expression)} "
+                    "(a nonzero constant)")
         factors = " · ".join(f"({_short(f)})" for f in self.numerator_factors) or "const"
         den = " · ".join(f"({_short(f)})" for f in self.denominator_factors)
         return f"det[{', '.join(self.columns)}] = const · {factors}" + (
@@ -90,13 +92,13 @@ class Minor:
 
 
 def _short(expr: sp.Expr, width: int = 120) -> str:
-    text = str(expr)
+    text = readable(expr)
     return text if len(text) <= width else text[:width - 3] + "..."
 
 
 class KalmanMinors(PairEvaluator):
-    r"""The pair on its box (:class:`~proofs.controllability._mode_search.PairEvaluator`), plus its Kalman
-    columns computed exactly, lazily, and the minors of any ``n`` of them.
+    r"""The pair on its box (:class:`~proofs.controllability._mode_search.PairEvaluator`),
+    plus its Kalman columns computed exactly, lazily, and the minors of any ``n`` of them.
 
     Column ``index = level * m + j`` is :math:`A^{\text{level}} b_j`.  Every
     transcendental atom of :math:`A, B` (``sin x``, ``exp``, a fractional power, a

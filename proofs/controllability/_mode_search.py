@@ -1,4 +1,5 @@
-r"""Find a state where a mode of :math:`(A(x), B(x))` is uncontrollable, and confirm it at 50 digits.
+r"""Find a state where a mode of :math:`(A(x), B(x))` is uncontrollable, and confirm it at
+50 digits.
 
 :math:`(A, B)` loses controllability at :math:`x` iff some left eigenvector is
 orthogonal to :math:`B` (PBH): :math:`w^\top A(x) = \lambda w^\top`,
@@ -132,7 +133,8 @@ def float_matrix_function(M: sp.MatrixBase, symbols: Sequence[sp.Symbol]) -> Cal
         with np.errstate(all="ignore"):
             try:
                 return np.array(fn(*[float(v) for v in x]), dtype=float)
-            except (ZeroDivisionError, OverflowError, ValueError):
+            except (ZeroDivisionError, OverflowError, ValueError, TypeError):
+                # TypeError: a complex value (e.g. x**(1/3) at x < 0) cast to float
                 return np.full(M.shape, np.nan)
     return evaluate
 
@@ -238,9 +240,17 @@ class PairEvaluator:
             A, B = self.fA(x), self.fB(x)
             if not (np.all(np.isfinite(A)) and np.all(np.isfinite(B))):
                 continue
-            inputs = np.maximum(inputs, np.linalg.norm(B / rows[:, None], axis=0))
-            Ah = A * rows[None, :] / rows[:, None]
-            rate = max(rate, float(np.abs(np.linalg.eigvals(Ah)).max()) if self.n else 0.0,
+            with np.errstate(all="ignore"):
+                norms = np.linalg.norm(B / rows[:, None], axis=0)
+                Ah = A * rows[None, :] / rows[:, None]
+            if not (np.all(np.isfinite(norms)) and np.all(np.isfinite(Ah))):
+                continue  # entries near the float limit: this sample sets no scale
+            inputs = np.maximum(inputs, norms)
+            try:
+                radius = float(np.abs(np.linalg.eigvals(Ah)).max()) if self.n else 0.0
+            except np.linalg.LinAlgError:
+                radius = 0.0
+            rate = max(rate, radius if np.isfinite(radius) else 0.0,
                        float(np.abs(Ah).max()) if self.n else 0.0)
         inputs = np.where(inputs > 0, inputs, 1.0)
         return Scaling(tuple(map(float, rows)), tuple(map(float, inputs)),

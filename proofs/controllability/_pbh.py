@@ -11,11 +11,12 @@ Everything here evaluates the matrices with arb at ``dps`` digits
 fine) and decides ranks with singular values of *scaled* matrices in mpmath: the rank
 of :math:`K` is unchanged by :math:`D^{-1} K`, by scaling each input column and by
 :math:`A \to A/\rho`, which keeps the Krylov columns of one size (:class:`Scaling`:
-constants of the box, never of the state).  A relative singular value :math:`\sigma_n/\sigma_1` below
-:data:`RANK_TOL` at 50 digits is reported as rank deficiency *confirmed at high
-precision*; it is numerical evidence at a point that is itself a 50-digit number,
-not an interval proof (rank deficiency is not an open condition).  Where the entries
-at the point are exact rationals, :func:`exact_rank` decides it exactly.
+constants of the box, never of the state).  A relative singular value
+:math:`\sigma_n/\sigma_1` below :data:`RANK_TOL` at 50 digits is reported as rank
+deficiency *confirmed at high precision*; it is numerical evidence at a point that is
+itself a 50-digit number, not an interval proof (rank deficiency is not an open
+condition).  Where the entries at the point are exact rationals, :func:`exact_rank`
+decides it exactly.
 
 Examples
 --------
@@ -145,10 +146,11 @@ class Scaling:
     r"""Fixed scales for rank tests on one box: :math:`\hat A = D^{-1}AD/\rho`,
     :math:`\hat B = D^{-1}B\,\mathrm{diag}(1/\beta_j)`.
 
-    They are constants of the *box* (:class:`proofs.controllability._mode_search.PairEvaluator` takes
-    them from sample states), never of the state tested: normalising a column of B by
-    its own norm at a state where it vanishes would turn rounding noise into a unit
-    vector and hide the rank deficiency.
+    They are constants of the *box*
+    (:class:`proofs.controllability._mode_search.PairEvaluator` takes them from sample
+    states), never of the state tested: normalising a column of B by its own norm at a
+    state where it vanishes would turn rounding noise into a unit vector and hide the
+    rank deficiency.
 
     The rank is unchanged: :math:`[\hat B, \hat A\hat B, \dots] =
     D^{-1} K\,\mathrm{diag}(\rho^{-k}\beta_j^{-1})`, a product of :math:`K` with
@@ -436,7 +438,8 @@ def exact_rank(A: sp.MatrixBase, B: sp.MatrixBase, symbols: Sequence[sp.Symbol],
     subs = dict(zip(symbols, (sp.Rational(p) for p in point)))
     values = []
     for M in (A, B):
-        V = sp.Matrix(M.shape[0], M.shape[1], lambda i, j: regularize(M[i, j]).subs(subs))
+        V = sp.Matrix(M.shape[0], M.shape[1],
+                      lambda i, j, M=M: regularize(M[i, j]).subs(subs))
         if not all(v.is_Rational for v in V):
             return None
         values.append(V)

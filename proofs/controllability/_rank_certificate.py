@@ -1,4 +1,5 @@
-r"""Certify :math:`\operatorname{rank}[B, AB, \dots, A^{n-1}B] = n` over a box, or refute it at a state.
+r"""Certify :math:`\operatorname{rank}[B, AB, \dots, A^{n-1}B] = n` over a box, or refute it
+at a state.
 
 For a state-dependent pair :math:`(A(x), B(x))` on a box :math:`X`
 (``shared/spec/sdc-checker.md``, property 3), :func:`certify_controllable` works in
@@ -18,9 +19,10 @@ three steps.
 3. **Refutation.**  For m = 1 the determinant is the only minor: a certified sign
    change of a numerator factor (intermediate value theorem, both signs proved with
    arb) is a rank-deficient state.  For m > 1 rank deficiency means a mode of A whose
-   left eigenvector is orthogonal to B (PBH); :func:`proofs.controllability._mode_search.find_uncontrollable_mode`
-   solves those equations from the undecided pieces, refines the state to 60 digits and
-   confirms the rank deficiency at 50 digits (:func:`proofs.controllability._pbh.kalman_gap` below
+   left eigenvector is orthogonal to B (PBH);
+   :func:`proofs.controllability._mode_search.find_uncontrollable_mode` solves those
+   equations from the undecided pieces, refines the state to 60 digits and confirms the
+   rank deficiency at 50 digits (:func:`proofs.controllability._pbh.kalman_gap` below
    :data:`proofs.controllability._pbh.RANK_TOL`).
 
 A state that is neither proved nor refuted stays *unknown*.
@@ -63,6 +65,7 @@ from vehicle_workbench.proofs.controllability._mode_search import (
     float_matrix_function,
 )
 from vehicle_workbench.proofs.controllability._pbh import exact_rank, kalman_gap
+from vehicle_workbench.proofs.intervals._removable import readable
 from vehicle_workbench.proofs.intervals._sign import Box, SignCertificate, certify_sign
 
 __all__ = ["Minor", "RankCounterexample", "RankCertificate", "certify_controllable"]
@@ -445,14 +448,15 @@ def _refute_by_sign_change(run: _Run, minor: Minor, signs: _FactorSigns) -> Rank
             if factor in minor.denominator_factors:
                 poles.append(dict(zip(problem.names, map(float, point))))
                 continue
-            cex = _confirm_zero(problem, point, zero, factor)
+            cex = _confirm_zero(problem, point, zero, factor,
+                                _multiplicity(minor.expression, factor))
             if cex is not None:
                 return run.done("refuted", max(0.0, 1 - missing), [minor], cex,
-                                f"det K = {sp.factor(minor.expression)}: its factor "
-                                f"{factor} vanishes inside the domain", 1, poles)
+                                f"det K = {readable(sp.factor(minor.expression))}: its factor "
+                                f"{readable(factor)} vanishes inside the domain", 1, poles)
     reason = ("A or B has a pole inside the domain" if poles else
-              f"det K = {sp.factor(minor.expression)} not proved nonzero everywhere "
-              "(budget spent, no certified sign change)")
+              f"det K = {readable(sp.factor(minor.expression))} not proved nonzero "
+              "everywhere (budget spent, no certified sign change)")
     return run.done("unknown", max(0.0, 1 - missing), [minor], None, reason, 1, poles)
 
 
@@ -530,7 +534,21 @@ def _refine_bracket(factor: sp.Expr, symbols, bracket, dps: int = 60) -> list | 
         return [(p + q) / 2 for p, q in zip(a, b)]
 
 
-def _confirm_zero(problem: KalmanMinors, x: np.ndarray, zero, factor) -> RankCounterexample | None:
+def _multiplicity(expression: sp.Expr, factor: sp.Expr) -> int | None:
+    """How often ``factor`` (up to sign) divides the numerator of ``expression``
+    (None: not found among the factors sympy gives)."""
+    try:
+        _, factors = sp.factor_list(sp.numer(sp.together(expression)))
+    except (sp.PolynomialError, ValueError, TypeError, RecursionError):
+        return None
+    for base, power in factors:
+        if sp.expand(base - factor) == 0 or sp.expand(base + factor) == 0:
+            return int(power)
+    return None
+
+
+def _confirm_zero(problem: KalmanMinors, x: np.ndarray, zero, factor,
+                  multiplicity: int | None = None) -> RankCounterexample | None:
     point = {name: float(v) for name, v in zip(problem.names, x)}
     exact_point = {k: repr(v) for k, v in point.items()}
     if zero.bracket is not None:
@@ -544,9 +562,18 @@ def _confirm_zero(problem: KalmanMinors, x: np.ndarray, zero, factor) -> RankCou
     if A is None or B is None:
         return None
     gap = kalman_gap(A, B, problem.scaling)
-    how = ("det K changes sign across the state (two states 1 ulp apart with opposite signs "
-           "proved with arb: a zero lies between them, intermediate value theorem; bisected "
-           "to 50 digits)" if zero.bracket is not None else "det K is exactly 0 there (arb)")
+    across = ("(two states 1 ulp apart with opposite signs proved with arb: a zero lies "
+              "between them, intermediate value theorem; bisected to 50 digits)")
+    if zero.bracket is None:
+        how = "det K is exactly 0 there (arb)"
+    elif multiplicity is not None and multiplicity % 2 == 1:
+        how = f"det K changes sign across the state {across}"
+    elif multiplicity is not None:
+        how = (f"det K touches 0 at the state without changing sign: its factor "
+               f"{readable(factor)}, to the power {multiplicity} in det K, changes sign "
+               f"across it {across}")
+    else:
+        how = f"the factor {readable(factor)} of det K changes sign across the state {across}"
     return RankCounterexample(point, exact_point, float(gap), True,
                               how + f"; Kalman gap at the 50-digit state {float(gap):.2g}")
 

@@ -89,7 +89,11 @@ from fractions import Fraction
 import sympy as sp
 
 from vehicle_workbench.proofs.intervals._enclosure import ArbFunction
-from vehicle_workbench.proofs.intervals._removable import is_identically_zero, regularize
+from vehicle_workbench.proofs.intervals._removable import (
+    is_identically_zero,
+    readable,
+    regularize,
+)
 from vehicle_workbench.proofs.intervals._sign import Box, certify_sign
 
 __all__ = ["EntryClass", "ThreeValuedPattern", "three_valued_pattern", "Forcing",
@@ -219,22 +223,23 @@ def _classify_entry(expr: sp.Expr, states: tuple[sp.Symbol, ...],
         return ANY, "foreign", f"depends on {names}, which the box does not bound"
     if not free:
         if expr.is_Rational:
-            return NONZERO, "constant", f"{expr} is a nonzero constant"
+            return NONZERO, "constant", f"{readable(expr)} is a nonzero constant"
         ball = ArbFunction(regularize(expr), ())([])
         if ball.is_finite() and (ball > 0 or ball < 0):
-            return NONZERO, "constant", f"{expr} is a nonzero constant (arb {ball.str(5)})"
-        return ANY, "undecided", f"constant {expr} not proved nonzero"
+            return NONZERO, "constant", (f"{readable(expr)} is a nonzero constant "
+                                         f"(arb {ball.str(5)})")
+        return ANY, "undecided", f"constant {readable(expr)} not proved nonzero"
     own = [s for s in states if s in free]
     sub = [box[states.index(s)] for s in own]
     cert = certify_sign(regularize(expr), own, sub, max_boxes=max_boxes, min_width=1e-6,
                         time_limit=time_limit, max_zeros=1)
     if cert.sign is not None:
         word = "positive" if cert.sign > 0 else "negative"
-        return NONZERO, "sign", f"{expr} proved {word} on the box ({cert.boxes} boxes)"
+        return NONZERO, "sign", f"{readable(expr)} proved {word} on the box ({cert.boxes} boxes)"
     if cert.zeros:
-        return ANY, "undecided", f"{expr} vanishes at {cert.zeros[0].point}"
-    return ANY, "undecided", (f"{expr}: sign not proved ({cert.certified_fraction:.1%} of "
-                              f"the box in {cert.boxes} boxes)")
+        return ANY, "undecided", f"{readable(expr)} vanishes at {cert.zeros[0].point}"
+    return ANY, "undecided", (f"{readable(expr)}: sign not proved "
+                              f"({cert.certified_fraction:.1%} of the box in {cert.boxes} boxes)")
 
 
 def three_valued_pattern(a_matrix: sp.Matrix, b_matrix: sp.Matrix,

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from vehicle_workbench.proofs.budget import Budget
-from vehicle_workbench.proofs.intervals._removable import RemovableQuotient, regularize
+from vehicle_workbench.proofs.intervals._removable import RemovableQuotient, readable, regularize
 from vehicle_workbench.proofs.intervals._sign import certify_sign
 
 __all__ = ["Condition", "undefined_conditions"]
@@ -79,7 +79,7 @@ class Condition:
         need = "≠ 0" if self.kind in ("denominator", "tan") else "> 0"
         where = "" if self.point is None else " (it is 0 at " + ", ".join(
             f"{k}={v:.10g}" for k, v in self.point.items()) + ")"
-        return f"{self.kind}: {self.expr} {need} not proved on the domain{where}"
+        return f"{self.kind}: {readable(self.expr)} {need} not proved on the domain{where}"
 
 
 def _conditions(expr: sp.Expr) -> list[tuple[str, sp.Expr]]:

@@ -45,7 +45,15 @@ import math
 
 import sympy as sp
 
-__all__ = ["RemovableQuotient", "removable_quotient", "regularize", "is_identically_zero"]
+__all__ = ["RemovableQuotient", "removable_quotient", "regularize", "is_identically_zero",
+           "is_pythagorean_zero", "readable"]
+
+#: The most distinct sine/cosine arguments :func:`is_pythagorean_zero` reduces over.
+MAX_TRIG_ARGUMENTS = 8
+#: The most terms of the numerator polynomial :func:`is_pythagorean_zero` reduces.
+MAX_TRIG_TERMS = 2_000
+_IN_SIN_COS = {sp.tan: lambda a: sp.sin(a) / sp.cos(a), sp.cot: lambda a: sp.cos(a) / sp.sin(a),
+               sp.sec: lambda a: 1 / sp.cos(a), sp.csc: lambda a: 1 / sp.sin(a)}
 
 
 def is_identically_zero(expr: sp.Expr) -> bool:
@@ -94,6 +102,113 @@ def is_identically_zero(expr: sp.Expr) -> bool:
         return sp.count_ops(expr) <= 60 and sp.simplify(expr) == 0  # small: cannot hang
     except (sp.PolynomialError, RecursionError, ValueError, TypeError):  # pragma: no cover
         return False
+
+
+def is_pythagorean_zero(expr: sp.Expr) -> bool:
+    r"""Whether ``expr`` is 0 modulo :math:`\sin^2 a + \cos^2 a = 1` for each argument ``a``.
+
+    Each :math:`\sin a`, :math:`\cos a` of a distinct argument ``a`` is replaced by a
+    fresh symbol :math:`s_a`, :math:`c_a`; the numerator :math:`P` of the result (one
+    denominator) is a polynomial in the states, the :math:`s_a, c_a` and any other atom
+    taken as a free generator, and it is reduced by the Gröbner basis of the ideal
+    :math:`I = \langle s_a^2 + c_a^2 - 1 \rangle_a`.  A zero remainder means
+    :math:`P = \sum_a g_a (s_a^2 + c_a^2 - 1)` as polynomials, so substituting
+    :math:`s_a = \sin a`, :math:`c_a = \cos a` gives :math:`P \equiv 0` and the
+    expression is 0 wherever it is defined: a proof, whatever the arguments.  The
+    converse (completeness) holds for independent angles: the generators are in
+    disjoint variables, so :math:`I` is the prime, real-radical ideal of a product of
+    circles, and every polynomial vanishing on it lies in :math:`I`; for dependent
+    arguments (``a`` and ``2a``) a nonzero remainder only means *not proved*.
+
+    Parameters
+    ----------
+    expr : sympy.Expr
+        The expression (``tan``, ``cot``, ``sec``, ``csc`` are rewritten in ``sin`` and
+        ``cos`` first).
+
+    Returns
+    -------
+    bool
+        True when proved identically 0; False when not proved (no sine or cosine, more
+        than :data:`MAX_TRIG_ARGUMENTS` arguments or :data:`MAX_TRIG_TERMS` terms, a
+        denominator reducing to 0, a nonzero remainder).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x, t = sp.symbols("x t", real=True)
+    >>> is_pythagorean_zero(sp.expand(x * (sp.cos(t)**2 - 1 + sp.sin(t)**2) * (x + sp.cos(t))**3))
+    True
+    >>> is_pythagorean_zero(sp.cos(t)**2 - 1)
+    False
+    """
+    if expr.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+        return False
+    try:
+        expr = expr.replace(lambda e: isinstance(e, (sp.tan, sp.cot, sp.sec, sp.csc)),
+                            lambda e: _IN_SIN_COS[type(e)](e.args[0]))
+        args = sorted({t.args[0] for t in expr.atoms(sp.sin, sp.cos)}, key=sp.default_sort_key)
+        if not args or len(args) > MAX_TRIG_ARGUMENTS:
+            return False
+        s = [sp.Dummy(f"s{i}") for i in range(len(args))]
+        c = [sp.Dummy(f"c{i}") for i in range(len(args))]
+        repl = {}
+        for a, si, ci in zip(args, s, c):
+            repl[sp.sin(a)] = si
+            repl[sp.cos(a)] = ci
+        poly_expr = expr.xreplace(repl)
+        if poly_expr.has(sp.sin, sp.cos, sp.tan, sp.cot, sp.sec, sp.csc):
+            return False  # an argument itself trigonometric: left alone
+        num, den = sp.fraction(sp.together(poly_expr))
+        num = sp.expand(num)
+        if num == 0:
+            return True
+        if len(sp.Add.make_args(num)) > MAX_TRIG_TERMS:
+            return False
+        gens = s + c
+        relations = [si**2 + ci**2 - 1 for si, ci in zip(s, c)]
+        basis = list(sp.groebner(relations, *gens, order="grevlex"))
+        _, remainder = sp.reduced(num, basis, *gens, order="grevlex")
+        if sp.expand(remainder) != 0:
+            return False
+        den_rest = sp.reduced(sp.expand(den), basis, *gens, order="grevlex")[1]
+        return sp.expand(den_rest) != 0
+    except (sp.PolynomialError, sp.polys.polyerrors.PolificationFailed, RecursionError,
+            ValueError, TypeError, NotImplementedError):
+        return False
+
+
+def readable(expr) -> str:
+    """``expr`` as a reader writes it: each :class:`RemovableQuotient` as its quotient.
+
+    For messages only (the text is not the same function at the removed point, and is
+    never parsed back): ``RemovableQuotient(N, s, r, k)`` prints as ``N/(s - r)**k``.
+
+    Parameters
+    ----------
+    expr : sympy.Expr
+        Any expression (numbers and plain expressions print as ``str`` does).
+
+    Returns
+    -------
+    str
+        The text.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x", real=True)
+    >>> readable(-RemovableQuotient(sp.cos(x) - 1, x, 0, 2) ** 2)
+    '-(cos(x) - 1)**2/x**4'
+    >>> readable(3 * RemovableQuotient(sp.sin(x), x, 1, 1))
+    '3*sin(x)/(x - 1)'
+    """
+    expr = sp.sympify(expr)
+    if not isinstance(expr, sp.Basic) or not expr.has(RemovableQuotient):
+        return str(expr)
+    plain = expr.replace(lambda e: isinstance(e, RemovableQuotient),
+                         lambda e: e.args[0] / (e.args[1] - e.args[2]) ** e.args[3])
+    return str(plain)
 
 
 class RemovableQuotient(sp.Function):
@@ -206,7 +321,8 @@ class RemovableQuotient(sp.Function):
                 f"else ({printer._print(taylor)}))")
 
     def _arb_compile(self, compile_, index):
-        """The rigorous rule :mod:`proofs.intervals._enclosure` uses (Taylor form, see the module)."""
+        """The rigorous rule :mod:`proofs.intervals._enclosure` uses (Taylor form, see the
+        module)."""
         from vehicle_workbench.proofs.intervals._enclosure import hull, interval
 
         N, s, r, k = self.args

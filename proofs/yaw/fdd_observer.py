@@ -12,7 +12,8 @@ observer (4.27) uses the *commanded* one,
 The diagnosis :math:`\hat u = T_{cmd} - aJ_wr` has error :math:`e_u = \hat u - T_{act}`
 with :math:`\dot e_u = \dot{\Delta T} - a e_u`, hence
 
-.. math:: |e_u(t)| \le |e_u(t_0)|e^{-a(t-t_0)} + \frac{\sup|\dot{\Delta T}|}{a}\bigl(1 - e^{-a(t-t_0)}\bigr):
+.. math:: |e_u(t)| \le |e_u(t_0)|e^{-a(t-t_0)}
+          + \frac{\sup|\dot{\Delta T}|}{a}\bigl(1 - e^{-a(t-t_0)}\bigr):
 
 exactly exponential at rate a while ΔT is constant (an outage, a fixed degradation),
 but only ultimately bounded by :math:`\sup|\dot{\Delta T}|/a` for a time-varying fault.

@@ -11,7 +11,8 @@ With :math:`\varpi_1 = Bx - E(Bx - \arctan Bx)` (4.11), :math:`\varpi_2 = C\arct
 
 * ``percent_degree`` (Pacejka-89): :math:`f_x(\lambda) = \mathrm{MF}_x(100\lambda)`,
   :math:`f_y(\alpha) = \mathrm{MF}_y(180\alpha/\pi)` with α in rad;
-* ``ratio_radian``: :math:`f_x(\lambda) = \mathrm{MF}_x(\lambda)`, :math:`f_y = \mathrm{MF}_y(\alpha)`.
+* ``ratio_radian``: :math:`f_x(\lambda) = \mathrm{MF}_x(\lambda)`,
+  :math:`f_y = \mathrm{MF}_y(\alpha)`.
 
 So :math:`df_x/d\lambda = \kappa_x\,\mathrm{MF}_x'(\kappa_x\lambda)` with the unit scale
 :math:`\kappa_x \in \{100, 1\}` (and :math:`\kappa_y \in \{180/\pi, 1\}`).

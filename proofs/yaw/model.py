@@ -1,13 +1,16 @@
-r"""The 7-DOF yaw model of chapter 4 (the seed's model, completed where garbled), symbolic and cached.
+r"""The 7-DOF yaw model of chapter 4 (the seed's model, completed where garbled), symbolic
+and cached.
 
 State :math:`x = [V, \beta, \gamma, \omega_1, \dots, \omega_4]`, input
 :math:`u = [T_1, \dots, T_4]` (T > 0 brakes), known signals δ and δ̇; wheels 1 front-right,
 2 front-left, 3 rear-right, 4 rear-left; :math:`\delta_{1,2} = \delta`, :math:`\delta_{3,4} = 0`,
-lateral offsets :math:`l_x = (-l_t, l_t, -l_t, l_t)`, longitudinal :math:`l_y = (l_f, l_f, -l_r, -l_r)`.
+lateral offsets :math:`l_x = (-l_t, l_t, -l_t, l_t)`, longitudinal
+:math:`l_y = (l_f, l_f, -l_r, -l_r)`.
 
 .. math::
    m\dot V &= \textstyle\sum_i F_{xi}\cos(\delta_i - \beta) - f_{yi}\sin(\delta_i - \beta)\\
-   mV(\dot\beta + \gamma) &= \textstyle\sum_i F_{xi}\sin(\delta_i - \beta) + f_{yi}\cos(\delta_i - \beta)\\
+   mV(\dot\beta + \gamma) &= \textstyle\sum_i F_{xi}\sin(\delta_i - \beta)
+                             + f_{yi}\cos(\delta_i - \beta)\\
    J_v\dot\gamma &= \textstyle\sum_i M_{zi}, \qquad
    J_w\dot\omega_i = R_w f_{xi} - T_i \quad (4.2)
 
@@ -15,8 +18,10 @@ with :math:`F_{xi} = -f_{xi}`, :math:`f_{xi} = f_x(\lambda_i)`, :math:`f_{yi} = 
 the slip ratio (4.6) :math:`\lambda_i = (V - R_w\omega_i)/\max\{V, R_w\omega_i\}` and the
 slip angles (4.7) as printed.  The yaw moment follows the option ``mz_form``:
 
-* ``physical``: :math:`M_{zi} = l_{yi}(F_{xi}s\delta_i + f_{yi}c\delta_i) - l_{xi}(F_{xi}c\delta_i - f_{yi}s\delta_i)`;
-* ``printed`` (4.3): :math:`M_{zi} = l_{xi}(f_{xi}c\delta_i - f_{yi}s\delta_i) + l_{yi}(f_{xi}s\delta_i + f_{yi}c\delta_i)`.
+* ``physical``: :math:`M_{zi} = l_{yi}(F_{xi}s\delta_i + f_{yi}c\delta_i) -
+  l_{xi}(F_{xi}c\delta_i - f_{yi}s\delta_i)`;
+* ``printed`` (4.3): :math:`M_{zi} = l_{xi}(f_{xi}c\delta_i - f_{yi}s\delta_i) +
+  l_{yi}(f_{xi}s\delta_i + f_{yi}c\delta_i)`.
 
 The tyre forces are kept *abstract* (sympy functions ``f_x``, ``f_y`` whose derivatives
 are the functions ``f_x'``, ``f_y'``) so that differentiating along the dynamics stays

@@ -107,7 +107,8 @@ def evaluate_exact(expr: sp.Expr, point: Mapping[sp.Symbol, object], dps: int = 
     """Rigorous bounds of a concrete expression at an exact point.
 
     ``Piecewise`` conditions are decided exactly on the rational point first, then the
-    remaining expression is enclosed with arb (:func:`proofs.intervals._enclosure.high_precision_value`).
+    remaining expression is enclosed with arb
+    (:func:`proofs.intervals._enclosure.high_precision_value`).
     """
     resolved = expr.subs(rational_state(point))
     if resolved.has(sp.Piecewise):

@@ -17,10 +17,12 @@ gives :math:`\dot\sigma = \Delta - (\rho+\eta)\,\mathrm{sat}(\sigma/\varepsilon)
 :math:`G_HG_H^+ = 1`).  Under Assumption 4.1, :math:`|\Delta| \le \rho`:
 
 * outside the layer (:math:`|\sigma| \ge \varepsilon`, where sat = sgn), and everywhere
-  for the sgn law as printed, :math:`-\eta|\sigma| - \sigma\dot\sigma = |\sigma|(\rho - \mathrm{sgn}(\sigma)\Delta) \ge 0`,
+  for the sgn law as printed,
+  :math:`-\eta|\sigma| - \sigma\dot\sigma = |\sigma|(\rho - \mathrm{sgn}(\sigma)\Delta) \ge 0`,
   i.e. (4.25) :math:`\sigma\dot\sigma \le -\eta|\sigma|`;
-* inside (:math:`|\sigma| < \varepsilon`), :math:`\dot\sigma = \Delta - (\rho+\eta)\sigma/\varepsilon`
-  and only :math:`\sigma\dot\sigma \le |\sigma|\,(\rho - (\rho+\eta)|\sigma|/\varepsilon)` holds:
+* inside (:math:`|\sigma| < \varepsilon`),
+  :math:`\dot\sigma = \Delta - (\rho+\eta)\sigma/\varepsilon` and only
+  :math:`\sigma\dot\sigma \le |\sigma|\,(\rho - (\rho+\eta)|\sigma|/\varepsilon)` holds:
   (4.25) fails (e.g. :math:`\Delta = \rho`, :math:`\sigma = \varepsilon/2`); |σ| decreases
   while :math:`|\sigma| > \rho\varepsilon/(\rho+\eta)`, so the layer is positively invariant
   and :math:`|\sigma| \le \rho\varepsilon/(\rho+\eta)` is attractive, but σ = 0 is not reached.
@@ -180,8 +182,9 @@ class SlidingProof:
     inside_sigma_dot :
         σ̇ for σ = εs, |s| ≤ 1: :math:`\Delta - (\rho + \eta)s`.
     inside_bound :
-        Residuals (``0``) of :math:`\sigma\dot\sigma - |\sigma|(\rho - (\rho+\eta)|\sigma|/\varepsilon) = -\varepsilon|s|r`
-        for s ≥ 0 and s ≤ 0: the only inequality inside the layer.
+        Residuals (``0``) of
+        :math:`\sigma\dot\sigma - |\sigma|(\rho - (\rho+\eta)|\sigma|/\varepsilon) =
+        -\varepsilon|s|r` for s ≥ 0 and s ≤ 0: the only inequality inside the layer.
     ultimate_bound :
         :math:`\rho\varepsilon/(\rho+\eta)`: |σ| decreases while above it.
     """
@@ -205,8 +208,9 @@ class SlidingProof:
 def sliding_proof() -> SlidingProof:
     """Prove (4.25) outside the layer and the weaker in-layer bound (see the module doc).
 
-    The closed loop is :math:`\\dot\\sigma = \\Delta - (\\rho+\\eta)\\mathrm{sat}(\\sigma/\\varepsilon)`
-    for every split (:attr:`RsmcLaw.closed_loop`); the proofs here are in Δ.
+    The closed loop is
+    :math:`\\dot\\sigma = \\Delta - (\\rho+\\eta)\\mathrm{sat}(\\sigma/\\varepsilon)` for every
+    split (:attr:`RsmcLaw.closed_loop`); the proofs here are in Δ.
     """
     s = law_symbols()
     rho, eta, eps = s["rho"], s["eta"], s["epsilon"]

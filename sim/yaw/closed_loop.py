@@ -251,7 +251,8 @@ def _events(loop: _Loop, alarmed: set[int], g_min: float):
     for i in WHEELS:
         if i in alarmed:
             continue
-        ev = (lambda i: lambda t, z: abs(z[2 + i] - z[7 + i]) - ALARM_THRESHOLD)(i)
+        def ev(t, z, i=i):
+            return abs(z[2 + i] - z[7 + i]) - ALARM_THRESHOLD
         ev.terminal, ev.direction = True, 1
         out.append(ev)
         names.append(("alarm", i))

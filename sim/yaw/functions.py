@@ -1,9 +1,9 @@
 r"""Numeric 7-DOF yaw dynamics, φ and G, generated from :mod:`proofs.yaw.reldeg`.
 
 Every function here is ``sympy.lambdify(..., cse=True)`` of the proved expressions with
-the Magic Formula and the seed's parameters substituted (:meth:`proofs.yaw.model.YawModel.concrete`);
-nothing is typed in twice.  They take and return floats (``math`` module: about 10 µs
-per call, the simulator's hot loop); shapes are
+the Magic Formula and the seed's parameters substituted
+(:meth:`proofs.yaw.model.YawModel.concrete`); nothing is typed in twice.  They take and
+return floats (``math`` module: about 10 µs per call, the simulator's hot loop); shapes are
 
 * ``x``: (7,) ``[V, beta, gamma, omega_1..omega_4]``; ``u``: (4,) ``[T_1..T_4]`` (N m);
 * ``delta``, ``delta_dot``: steering angle (rad) and rate (rad/s), floats;

@@ -96,5 +96,6 @@ def reference_signals() -> ReferenceSignals:
     return ReferenceSignals(float(p[s["tau"]]), gen(gss, speed_symbol),
                             gen(sp.diff(gss, speed_symbol), speed_symbol),
                             steer.delta, steer.delta_dot,
-                            gen(disturbance(), time_symbol), gen(disturbance_integral(), time_symbol),
+                            gen(disturbance(), time_symbol),
+                            gen(disturbance_integral(), time_symbol),
                             tuple(pieces))

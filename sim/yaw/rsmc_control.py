@@ -1,4 +1,5 @@
-r"""Numeric reliable SMC law (4.24) and sliding rate (4.23), generated from :mod:`proofs.yaw.rsmc_law`.
+r"""Numeric reliable SMC law (4.24) and sliding rate (4.23), generated from
+:mod:`proofs.yaw.rsmc_law`.
 
 ``rsmc_control(H)`` returns the commanded torques of the healthy wheels; the faulty ones
 are not commanded by (4.24).  ``sliding_rate`` evaluates (4.23),

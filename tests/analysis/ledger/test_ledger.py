@@ -116,7 +116,8 @@ def test_json_matches_schema_and_report(tmp_path, capsys):
     ids = [c["id"] for c in doc["claims"]]
     assert ids == [c.id for c in select(["C4.gamma_ss", "C3.*"])]
     seed_ids = [i for i in ids if not CLAIMS[i].added]
-    assert seed_ids[-1] == "C4.gamma_ss" and all(i.startswith("C3.") for i in ids if i != "C4.gamma_ss")
+    assert seed_ids[-1] == "C4.gamma_ss" and all(
+        i.startswith("C3.") for i in ids if i != "C4.gamma_ss")
     assert ids.index("C4.gamma_ss") < min(ids.index(i) for i in ids if CLAIMS[i].added)
     gamma = doc["claims"][ids.index("C4.gamma_ss")]
     assert gamma["status"] == "reproduced" and gamma["value"] == 12.0

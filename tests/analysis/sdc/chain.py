@@ -73,6 +73,7 @@ def chain_toml(n: int, kl: float = 1.0, kc: float = 0.5, c: float = 0.2) -> str:
     eye = ",\n  ".join("[" + ", ".join("1" if i == j else "0" for j in range(n)) + "]"
                        for i in range(n))
     return (f'name = "chain{n}"\nstates = [{quoted(names)}]\ninputs = ["u"]\n\n'
-            f"[parameters]\nkl = {kl}\nkc = {kc}\nc = {c}\n\n[model]\nf = [{quoted(f)}]\nB = [{B}]\nA = [\n  {rows}]\n"
+            f"[parameters]\nkl = {kl}\nkc = {kc}\nc = {c}\n\n"
+            f"[model]\nf = [{quoted(f)}]\nB = [{B}]\nA = [\n  {rows}]\n"
             f"b = [{quoted(['0'] * n)}]\n\n[domain]\n{dom}\n\n"
             f"[weights]\nQ = [\n  {eye}]\nR = [[1]]\n")

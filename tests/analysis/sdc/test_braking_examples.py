@@ -42,7 +42,7 @@ def theirs(sdc_force: str):
 
 @pytest.mark.parametrize("sdc_force", FACTORISATIONS)
 def test_the_file_is_the_chapter3_model(sdc_force):
-    """Same f1, G1, A1, b as vehicle_workbench.proofs.braking.model (default options), entry by entry."""
+    """Same f1, G1, A1, b as proofs.braking.model (default options), entry by entry."""
     mine = load_sdc(EXAMPLES / f"braking_{sdc_force}.toml")
     model = theirs(sdc_force)
     rename = dict(zip(model.states, mine.states))
@@ -95,7 +95,8 @@ def test_secant_passes_and_chord_fails_as_the_chapter3_proofs_say():
 
 def test_chord_counterexample_sits_on_the_slope_zero_set():
     """At the checker's state, at least two slopes vanish (chapter 3's families need two),
-    each slip on the zero lambda_0(Vx) that vehicle_workbench.proofs.braking.chord_slope encloses to 50 digits."""
+    each slip on the zero lambda_0(Vx) that proofs.braking.chord_slope encloses to 50
+    digits."""
     from vehicle_workbench.proofs.braking.chord_slope import enclose_root
 
     result = report("chord")["controllability"]

@@ -36,3 +36,72 @@ def test_det_k_vanishing_at_a_single_point_refutes_stabilizability_there():
     pair = PairEvaluator(model.A, model.B, model.states, model.float_domain())
     local = local_pbh(pair, [point[k] for k in model.names], exact_point=True)
     assert local is not None and local.refutes(unstable_only=True)
+
+
+# f writes the mass-matrix determinant as 1 - sin(th)**2, A as cos(th)**2, expanded
+# beyond the size sympy.simplify is tried at
+_TH = "(x2 + cos(th))**3"
+PYTHAGORAS = f"""
+name = "pythagoras"
+states = ["x1", "x2", "th"]
+inputs = ["u"]
+[model]
+f = ["x1*(1 - sin(th)**2)*{_TH} + x2*sin(th)**2*cos(x1)**2", "x1 - x2", "-th"]
+B = [["0"], ["1"], ["0"]]
+A = [["cos(th)**2*{_TH}", "(1 - cos(th)**2)*(1 - sin(x1)**2)", "0"],
+     ["1", "-1", "0"], ["0", "0", "-1"]]
+b = ["0", "0", "0"]
+[domain]
+x1 = [-1.0, 1.0]
+x2 = [-1.0, 1.0]
+th = [-1.0, 1.0]
+[weights]
+Q = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+R = [[1]]
+"""
+
+
+def test_identity_needing_sin_squared_plus_cos_squared_is_proved():
+    import sympy as sp
+
+    from vehicle_workbench.analysis.sdc._properties import identity
+    from vehicle_workbench.proofs.intervals._removable import (
+        is_identically_zero,
+        is_pythagorean_zero,
+    )
+    model = loads_sdc(PYTHAGORAS)
+    residual = sp.expand((model.A * sp.Matrix(model.states) + model.b - model.f)[0])
+    assert not is_identically_zero(residual)  # sympy's rewriting alone misses it
+    assert is_pythagorean_zero(residual)
+    result = identity(model, samples=8)
+    assert result.status == "proved" and "Groebner" in result.method
+    # a residual that is not 0 is still not proved
+    wrong = sp.expand(residual + model.states[0] * sp.sin(model.states[2]) ** 3)
+    assert not is_pythagorean_zero(wrong)
+
+
+SLICE = """
+name = "slice"
+states = ["x1", "x2"]
+inputs = ["u"]
+[model]
+f = ["-x1 + x2**3", "0"]
+B = [["0"], ["1"]]
+A = [["-1", "x2**2"], ["0", "0"]]
+b = ["0", "0"]
+[domain]
+x1 = [-1.0, 1.0]
+x2 = [-1.0, 1.0]
+[weights]
+Q = [[1, 0], [0, 1]]
+R = [[1]]
+"""
+
+
+def test_uncontrollable_only_where_the_lost_mode_is_stable_proves_stabilizability():
+    model = loads_sdc(SLICE)
+    report = check_sdc(model, time_limit=60, samples=8)
+    assert report["controllability"].status != "proved"  # det K = -x2**2 vanishes at x2 = 0
+    stab = report["stabilizability"]
+    assert stab.status == "proved", stab.detail
+    assert "x2 = 0" in stab.detail

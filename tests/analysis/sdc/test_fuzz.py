@@ -10,8 +10,8 @@ Whatever the file:
 * stderr carries no traceback, and at most one line for exit code 2;
 * nothing is written in the folder but the outputs named on the command line.
 
-``FUZZ_EXAMPLES`` sets the number of files (small by default, for CI); ``make fuzz``
-runs many.
+``FUZZ_EXAMPLES`` sets the number of files (by default 30, the same ones every run, for
+CI); ``make fuzz`` runs many random ones.
 """
 from __future__ import annotations
 
@@ -20,12 +20,15 @@ import os
 import tempfile
 from pathlib import Path
 
-from hypothesis import HealthCheck, event, given, settings
+from hypothesis import HealthCheck, event, example, given, settings
 from hypothesis import strategies as st
 
 from vehicle_workbench.analysis.cli import main
 
-EXAMPLES = int(os.environ.get("FUZZ_EXAMPLES", "12"))
+#: Files per run: a few, and the same ones every run (derandomised), unless FUZZ_EXAMPLES
+#: asks for more; then they are random (``make fuzz``).
+EXAMPLES = int(os.environ.get("FUZZ_EXAMPLES", "30"))
+RANDOM = "FUZZ_EXAMPLES" in os.environ
 
 # -- expressions ---------------------------------------------------------------------------
 FUNCTIONS = ["sin", "cos", "tan", "exp", "log", "sqrt", "atan", "sinc", "abs", "sign", "tanh"]
@@ -145,8 +148,27 @@ def np_eye(n: int) -> list[list[int]]:
 
 
 # -- the property ---------------------------------------------------------------------------
+VALID = """name = "fuzz"
+states = ["x1", "x2"]
+inputs = ["u"]
+[parameters]
+k = 2
+[model]
+f = ["x2", "-k*sin(x1) - x2"]
+A = [["0", "1"], ["-k*sinc(x1)", "-1"]]
+B = [["0"], ["1"]]
+[domain]
+x1 = [-1, 1]
+x2 = [-2, 2]
+"""
+
+
 @given(doc=documents(), outputs=st.sampled_from(["none", "json", "both"]))
-@settings(max_examples=EXAMPLES, deadline=None,
+@example(doc=VALID, outputs="both")
+@example(doc=VALID.replace('"-1"]]', '"-1 + 0*x1"]]').replace("x2 = [-2, 2]", "x2 = [2, 3]"),
+         outputs="json")
+@example(doc=VALID.replace('"-k*sinc(x1)"', '"-k*sin(x1)"'), outputs="none")
+@settings(max_examples=EXAMPLES, deadline=None, derandomize=not RANDOM,
           suppress_health_check=[HealthCheck.function_scoped_fixture,
                                  HealthCheck.too_slow, HealthCheck.data_too_large])
 def test_any_file_gives_a_clean_exit(doc, outputs, capfd):

@@ -163,10 +163,20 @@ def test_api_bounds_and_weights_that_overflow():
 # -- 1. fractional powers: the pair's properties unknown, with the reason -----------------
 @pytest.mark.parametrize("A", ['"-1 + x**(1/3)"', '"-1 + (x**2)**(1/3) - x**(2/3)"'])
 def test_a_fractional_power_of_a_base_not_proved_positive_is_unknown(A, tmp_path, capsys):
-    code, out, err = _check_file(tmp_path, capsys, _file(f='"-x"', A=A))
+    f = json.dumps(f"({json.loads(A)})*x")  # the identity holds: only definedness is at stake
+    code, out, err = _check_file(tmp_path, capsys, _file(f=f, A=A))
     assert "Traceback" not in err and not err, err
     assert code == 3, out
     assert "power" in out and "not real and finite" in out
+
+
+def test_the_definedness_conditions_flag_fractional_powers_like_sqrt():
+    from vehicle_workbench.proofs.intervals._definedness import undefined_conditions
+
+    for expr in (X ** sp.Rational(1, 3), X ** sp.Rational(-2, 3), sp.sqrt(X)):
+        (cond,) = undefined_conditions([-1 + expr], (X,), [(-1.0, 1.0)], max_boxes=200)
+        assert cond.kind in ("power", "sqrt") and cond.expr == X
+    assert undefined_conditions([X ** sp.Rational(1, 3)], (X,), [(1.0, 2.0)]) == ()
 
 
 def test_a_fractional_power_of_a_positive_base_is_checked(tmp_path, capsys):

@@ -37,7 +37,8 @@ def test_constant_stable_pair_is_sampled_evidence(tmp_path):
 def test_lmi_never_changes_the_verdict_or_exit_code(tmp_path):
     from pathlib import Path
 
-    example = Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples" / "pendulum.toml"
+    root = Path(__file__).resolve().parents[3]
+    example = root / "analysis" / "sdc" / "examples" / "pendulum.toml"
     out = tmp_path / "p.json"
     plain = main(["check-sdc", str(example), "--samples", "8"])
     with_lmi = main(["check-sdc", str(example), "--samples", "8", "--lmi", "--json", str(out)])

@@ -349,7 +349,7 @@ def test_the_strategies_reach_both_outcomes():
     (_toml().replace("x2 = [-5.0, 5.0]", "x2 = [-inf, 5.0]"), "domain.x2"),
     (_toml().replace("x2 = [-5.0, 5.0]", "x2 = [-5.0, 5.0]\nx3 = [0, 1]"), "domain.x3"),
     (_toml().replace("g = 9.81", "g = nan"), "parameters.g"),
-    (_toml().replace("g = 9.81", 'g = "9.81"'), "parameters.g"),
+    (_toml().replace("g = 9.81", 'g = "9.81*x1"'), "parameters.g"),
     (_toml().replace("g = 9.81", "g = 1e999999999"), "parameters.g"),
     (_toml().replace("g = 9.81", "x1 = 1"), "parameters.x1"),
     (_toml().replace('states = ["x1", "x2"]', 'states = ["x1", "x1"]'), "states"),

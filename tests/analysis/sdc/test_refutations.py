@@ -267,8 +267,12 @@ def _numbers(model):
     report = check_sdc(model, samples=16, max_boxes=2000)
     names = model.names
     doc = as_json(report)
+    del doc["seconds"]
+    doc["domain"] = [doc["domain"][n] for n in names]
     for p in doc["properties"]:
         del p["seconds"]
+        if p["counterexample_exact"]:
+            p["counterexample_exact"] = [p["counterexample_exact"][n] for n in names]
         p["detail"] = re.sub(r"\d+ boxes/s", "", p["detail"])
         for i, name in enumerate(names):
             p["detail"] = re.sub(rf"(?<![\w.]){re.escape(name)}(?![\w.(])", f"<{i}>",

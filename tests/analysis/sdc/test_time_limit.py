@@ -124,10 +124,26 @@ def test_eight_nested_exp_end_within_the_limit(tmp_path, capsys):
     assert all(s in ("proved", "sampled", "unknown") for s, _ in _statuses(doc).values())
 
 
-def test_a_constant_chain_keeps_what_finished_before_the_deadline(tmp_path, capsys):
-    limit = 2 * LIMIT  # enough for the five cheap properties on a loaded machine
+def test_the_constant_30_state_chain_ends_within_the_limit(tmp_path, capsys):
+    # it used to run for minutes; the structural certificate and Bartels-Stewart
+    # Lyapunov solves now settle it well inside the limit
+    limit = 2 * LIMIT
     code, seconds, _, doc = _check(tmp_path, _chain(), "--time-limit", str(limit),
                                    name="chain")
+    capsys.readouterr()
+    assert seconds < limit + SLACK
+    assert code in (0, 3)
+    statuses = _statuses(doc)
+    assert statuses["identity"][0] == "proved"
+    assert all(s in ("proved", "sampled") or name in _stopped(doc)
+               for name, (s, _) in statuses.items())
+
+
+def test_what_finished_before_the_deadline_is_kept(tmp_path, capsys):
+    # far more Riccati samples than the limit allows: riccati cannot finish
+    limit = 2 * LIMIT
+    code, seconds, _, doc = _check(tmp_path, _chain(), "--time-limit", str(limit),
+                                   "--samples", "100000", name="chain")
     out = capsys.readouterr().out
     assert seconds < limit + SLACK
     assert code == 3 and doc["verdict"] == "unknown"

@@ -128,7 +128,8 @@ def test_a_gain_below_the_formula_fails_and_the_state_replays():
 @settings(max_examples=8)
 @given(point=reaching_points())
 def test_numeric_sigma_dot_is_the_proved_one(point):
-    """vehicle_workbench.sim.braking.ismc.sigma_dot (generated f1, G1) equals the derived sympy expression."""
+    """vehicle_workbench.sim.braking.ismc.sigma_dot (generated f1, G1) equals the derived sympy
+    expression."""
     x, sigma, u0, dG, d = point
     law = ismc_law(0.0)
     u1 = law.u1(law.DsG1(braking_functions().G1(x)[3:7]).T @ sigma, 100.0, 5e-3)

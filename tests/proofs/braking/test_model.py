@@ -65,7 +65,8 @@ def test_exp_moment_interval_contains_the_range(n, lo, width):
 def test_exp_moment_closed_form_and_derivative():
     assert exp_moment(0, 0) == 1 and exp_moment(2, 0) == sp.Rational(1, 3)
     assert sp.diff(exp_moment(0, x), x) == exp_moment(1, x)
-    assert sp.simplify(exp_moment(1, x).rewrite(sp.exp) - (x * sp.exp(x) - sp.exp(x) + 1) / x**2) == 0
+    assert sp.simplify(exp_moment(1, x).rewrite(sp.exp)
+                       - (x * sp.exp(x) - sp.exp(x) + 1) / x**2) == 0
     with pytest.raises(ValueError):
         exp_moment(-1, x)
 

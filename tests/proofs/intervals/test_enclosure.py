@@ -1,4 +1,5 @@
-"""The arb interval evaluator and the 1-D branch and bound (vehicle_workbench.proofs.intervals._enclosure)."""
+"""The arb interval evaluator and the 1-D branch and bound
+(vehicle_workbench.proofs.intervals._enclosure)."""
 from __future__ import annotations
 
 import math
@@ -34,7 +35,8 @@ def test_enclosure_contains_every_point_value(expr, a, b, ra, rb):
 def test_even_powers_are_tight():
     lo, _ = bounds(ArbFunction(x**2, (x,))([interval(-1, 1)]))
     assert lo >= -1e-8  # arb's own pow would give -1
-    assert bounds(ArbFunction(1 + x**4, (x,))([interval(-2, 1)]))[0] >= 1 - 1e-6  # radius kept to 30 bits
+    # radius kept to 30 bits
+    assert bounds(ArbFunction(1 + x**4, (x,))([interval(-2, 1)]))[0] >= 1 - 1e-6
 
 
 def test_rationals_are_exact_not_floats():

@@ -1,4 +1,5 @@
-"""The rigorous sign certifier (vehicle_workbench.proofs.intervals._sign) on families with known answers."""
+"""The rigorous sign certifier (vehicle_workbench.proofs.intervals._sign) on families with
+known answers."""
 from __future__ import annotations
 
 import sympy as sp

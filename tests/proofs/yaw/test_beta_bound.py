@@ -18,7 +18,7 @@ from vehicle_workbench.proofs.yaw.beta_bound import (
     lt_ratio_max,
     steering_response,
 )
-from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
+from vehicle_workbench.proofs.yaw.parameters import yaw_symbols
 from vehicle_workbench.sim.yaw.side_slip import beta_closed_form, simulate_side_slip
 
 WHICH = ["printed", "physical"]
@@ -30,7 +30,7 @@ def run(request):
 
 
 def test_physical_coefficients_match_the_textbook_single_track():
-    s, p = yaw_symbols(), yaw_parameters()
+    s = yaw_symbols()
     m, Cf, Cr, lf, lr = (s[k] for k in ("m", "C_f", "C_r", "l_f", "l_r"))
     V = sp.Symbol("V", real=True)
     expected = (-2 * (Cf + Cr) / (m * V), 2 * (lr * Cr - lf * Cf) / (m * V**2) - 1,

@@ -90,7 +90,8 @@ def test_wheel_speed_inverts_the_slip_ratio(V, slip):
 def test_model_structure_and_mz_forms():
     phys, printed = yaw_model("percent_degree", "physical"), yaw_model("percent_degree", "printed")
     # rear wheels (delta_i = 0) have identical yaw moments under both forms
-    assert [sp.simplify(a - b) for a, b in zip(phys.yaw_moment[2:], printed.yaw_moment[2:])] == [0, 0]
+    assert [sp.simplify(a - b)
+            for a, b in zip(phys.yaw_moment[2:], printed.yaw_moment[2:])] == [0, 0]
     # front wheels: the two cross terms l_x f_y sin(delta) and l_y f_x sin(delta) flip sign
     s = yaw_symbols()
     for i in (0, 1):

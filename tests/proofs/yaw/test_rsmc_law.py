@@ -75,7 +75,10 @@ def test_sliding_inequality_is_proved_outside_the_layer():
     assert proof.proved
 
 
-def _cases(theta, sigma_rel, splits=st.sampled_from(SPLITS)):
+_ANY_SPLIT = st.sampled_from(SPLITS)
+
+
+def _cases(theta, sigma_rel, splits=_ANY_SPLIT):
     """Strategy of :class:`SlidingCase` over the envelope; Δ = θρ, |σ| = σ_rel ε."""
     env = ENVELOPE
     return st.builds(

@@ -65,7 +65,8 @@ def test_fault_kinds_and_gains():
 
 
 def test_scenarios_are_the_specs():
-    times = {name: [(f.wheel, f.time, f.factor) for f in sc.faults] for name, sc in SCENARIOS.items()}
+    times = {name: [(f.wheel, f.time, f.factor) for f in sc.faults]
+             for name, sc in SCENARIOS.items()}
     assert times["one_fault"] == [(4, 2.5, 0.0)]
     assert times["two_staggered"] == [(4, 2.5, 0.0), (3, 3.5, 0.0)]
     assert times["three_staggered"] == [(4, 2.5, 0.0), (3, 3.5, 0.0), (2, 4.0, 0.0)]
@@ -142,7 +143,8 @@ def test_fused_loop_function_matches_sympy(options, x, delta, delta_dot, T):
     # the torques enter as -T_i/J_w (checked symbolically by loop_functions), here numerically
     full = m.concrete(list(m.rhs))
     point |= {u: sp.Float(v, 30) for u, v in zip(m.u, T)}
-    assert np.allclose(fns.with_torques(free, T), [float(e.xreplace(point).evalf(20)) for e in full],
+    assert np.allclose(fns.with_torques(free, T),
+                       [float(e.xreplace(point).evalf(20)) for e in full],
                        rtol=1e-9, atol=1e-9)
 
 
@@ -150,8 +152,9 @@ def test_fused_loop_function_matches_sympy(options, x, delta, delta_dot, T):
 
 @pytest.mark.parametrize("scheme", ["RSMC", "SMC"])
 def test_residuals_follow_the_proved_ode(scheme):
-    """r_i(t) = (1/J_w) ∫ e^{-a(t-s)} (T_cmd - T_act) ds (vehicle_workbench.proofs.yaw.fdd_observer), on a 0.5 ms
-    grid (the quadrature takes the torques linear between samples)."""
+    """r_i(t) = (1/J_w) ∫ e^{-a(t-s)} (T_cmd - T_act) ds
+    (vehicle_workbench.proofs.yaw.fdd_observer), on a 0.5 ms grid (the quadrature takes the
+    torques linear between samples)."""
     run = simulate("one_fault", YawConfig(scheme=scheme, t_end=3.0, dt_record=5e-4))
     T_cmd, T_act, r = run.wheels("T_cmd"), run.wheels("T_act"), run.wheels("r")
     for i in range(4):
@@ -185,14 +188,16 @@ def test_closed_loop_sigma_dot_is_the_proved_one(scenario, scheme):
     d + kD + Σ_H g (T_act − T_cmd) + Σ_F g (T_act − û), and σ̇ is the derivative of σ."""
     run = _run(scenario, scheme)
     s = run.signals
-    G, T_cmd, T_act, u_hat = run.wheels("G"), run.wheels("T_cmd"), run.wheels("T_act"), run.wheels("u_hat")
+    G, T_cmd, T_act, u_hat = (run.wheels("G"), run.wheels("T_cmd"), run.wheels("T_act"),
+                              run.wheels("u_hat"))
     used = np.where(run.commanded, T_cmd, u_hat)  # what the law counted on
     mismatch = s["d"] + s["damping"] * s["D"] + (G * (T_act - used)).sum(axis=1)
     sat = np.clip(s["sigma"] / GAINS["epsilon"], -1, 1)
     rho = run.config.rho
     scale = 1 + np.abs(s["phi"]) + np.abs(G * T_act).sum(axis=1)
     assert np.abs(s["Delta"] - mismatch).max() < 1e-9 * scale.max()
-    assert np.allclose(s["sigma_dot"], mismatch - (rho + GAINS["eta"]) * sat, atol=1e-9 * scale.max())
+    assert np.allclose(s["sigma_dot"], mismatch - (rho + GAINS["eta"]) * sat,
+                       atol=1e-9 * scale.max())
     # sigma_dot is the time derivative of the recorded sigma (central differences on the
     # uniform grid, away from the corners where sigma_dot jumps)
     dt = run.config.dt_record

@@ -1,0 +1,41 @@
+"""The ``analysis/sdc/examples/*.sdc.toml`` files give the verdict their top comment states."""
+from __future__ import annotations
+
+import functools
+from math import pi
+from pathlib import Path
+
+import pytest
+
+from vehicle_workbench.analysis.sdc import check_sdc, load_sdc
+
+EXAMPLES = Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples"
+
+
+@functools.cache
+def report(name: str):
+    return check_sdc(load_sdc(EXAMPLES / f"{name}.sdc.toml"), time_limit=60, samples=16)
+
+
+def status(rep, prop: str) -> str:
+    return next(p for p in rep.properties if p.name == prop).status
+
+
+def test_ball_and_beam_fails_at_th_pi():
+    rep = report("ball_and_beam")
+    assert rep.verdict == "fail"
+    assert status(rep, "identity") == "proved"
+    for prop in ("controllability", "stabilizability"):
+        result = next(p for p in rep.properties if p.name == prop)
+        assert result.status == "refuted"
+        state = result.counterexample
+        assert abs(abs(float(state["th"])) - pi) < 1e-6
+
+
+@pytest.mark.parametrize("name", ["cart_pole", "two_link_arm", "planar_quadrotor", "attitude"])
+def test_passes(name):
+    rep = report(name)
+    assert rep.verdict == "pass"
+    for prop in ("identity", "controllability", "stabilizability", "detectability"):
+        assert status(rep, prop) == "proved", prop
+    assert status(rep, "riccati") == "sampled"
