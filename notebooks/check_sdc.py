@@ -20,7 +20,7 @@
 # checks that *before* deployment and answers, per property, **proved** (symbolically or
 # by interval arithmetic over the whole domain), **refuted** (with a state you can plug
 # in), **unknown** (with the reason) or **sampled** (the Riccati equation, which is only
-# ever sampled).  The contract is `shared/spec/sdc-checker.md`.
+# ever sampled).
 #
 # This tutorial writes a factorisation, checks it, reads the report, breaks it and
 # repairs it.  Everything below calls the same functions as the command line.
@@ -192,7 +192,7 @@ assert report.verdict == "unknown" and report.exit_code == 3
 # ## 7. The chapter-3 braking factorisations
 #
 # `analysis/sdc/examples/braking_chord.toml` and `braking_secant.toml` are the seed's
-# antilock-braking model (`shared/spec/braking-model.md`) written as a user would write
+# antilock-braking model (chapter 3 of the seed) written as a user would write
 # them.  The chord factorisation's slopes $E_\alpha$ vanish on the far side of the
 # friction peak; where all three do (and the steering and yaw rate satisfy one more
 # equation), the $V_x$ mode $\lambda = 0$ is uncontrollable, so the pair is not even
@@ -213,3 +213,77 @@ for name in ("braking_secant", "braking_chord"):
     rep = check_sdc(load_sdc(examples / f"{name}.toml"), samples=16, max_boxes=6000)
     print(f"{name}: verdict {rep.verdict}; " + ", ".join(
         f"{p.name} {p.status}" for p in rep.properties))
+
+# %% [markdown]
+# ## 8. What the certificate covers: a picture of the domain
+#
+# A pair whose Kalman determinant has a zero curve inside the box:
+# $A(x) = \begin{pmatrix} 0 & g(x) \\ 0 & 0 \end{pmatrix}$, $B = e_2$, with
+# $g(x) = x_1 - x_2^2 + \tfrac15$, so $\det[B, AB] = -g(x)$.  The branch and bound proves
+# the sign of $g$ box by box; where $g = 0$ the matrix $A$ is $0$ and the mode
+# $\lambda = 0$ is uncontrollable, so the pair is not stabilizable there and the checker
+# refutes it at a concrete state.  The figure shows the boxes proved positive and
+# negative, the undecided slivers along the curve, and the refuting state.
+
+# %%
+import matplotlib.pyplot as plt  # noqa: E402
+import sympy as sp  # noqa: E402
+from matplotlib.patches import Rectangle  # noqa: E402
+
+from vehicle_workbench.proofs.intervals import certify_sign  # noqa: E402
+
+curve = loads_sdc("""
+name = "zero_curve"
+states = ["x1", "x2"]
+inputs = ["u"]
+[model]
+f = ["(x1 - x2**2 + 1/5)*x2", "0"]
+B = [["0"], ["1"]]
+A = [["0", "x1 - x2**2 + 1/5"], ["0", "0"]]
+[domain]
+x1 = [-1.0, 1.0]
+x2 = [-1.0, 1.0]
+""")
+curve_report = check_sdc(curve, samples=16, max_boxes=4000)
+x1, x2 = curve.states
+cert = certify_sign(x1 - x2**2 + sp.Rational(1, 5), (x1, x2), [(-1.0, 1.0), (-1.0, 1.0)],
+                    max_boxes=1500)
+fig, ax = plt.subplots(figsize=(6.4, 5.2), dpi=110, layout="constrained")
+colours = {1: "tab:blue", -1: "tab:red"}
+for box, sign in cert.proved_boxes:
+    ax.add_patch(Rectangle((box.lows[0], box.lows[1]), box.highs[0] - box.lows[0],
+                           box.highs[1] - box.lows[1], facecolor=colours[sign], alpha=0.35,
+                           edgecolor="white", linewidth=0.3))
+for box in cert.undecided:
+    ax.add_patch(Rectangle((box.lows[0], box.lows[1]), box.highs[0] - box.lows[0],
+                           box.highs[1] - box.lows[1], facecolor="0.6", edgecolor="none"))
+t = np.linspace(-1, 1, 400)
+ax.plot(t**2 - 0.2, t, "k--", linewidth=1, label=r"$g(x) = 0$: $\det[B, AB] = 0$")
+refuted = curve_report["stabilizability"]
+if refuted.counterexample:
+    ax.plot(refuted.counterexample["x1"], refuted.counterexample["x2"], "k*",
+            markersize=14, label="refuting state (replayed at 50 digits)")
+ax.add_patch(Rectangle((0, 0), 0, 0, facecolor="tab:blue", alpha=0.35, label="proved g > 0"))
+ax.add_patch(Rectangle((0, 0), 0, 0, facecolor="tab:red", alpha=0.35, label="proved g < 0"))
+ax.add_patch(Rectangle((0, 0), 0, 0, facecolor="0.6", label="undecided"))
+ax.set(xlim=(-1, 1), ylim=(-1, 1), xlabel=r"$x_1$ [state units]",
+       ylabel=r"$x_2$ [state units]",
+       title=f"sign certificate of det K: {len(cert.proved_boxes)} proved boxes, "
+             f"{cert.boxes} evaluated")
+ax.legend(loc="lower left", fontsize=8)
+print(f"verdict {curve_report.verdict}; stabilizability {refuted.status}: {refuted.detail}")
+
+# %% [markdown]
+# ## What a designer should take from this
+#
+# * Run the checker on every new factorisation before it ships, and keep the files under
+#   test: `pytest models/` collects every `*.sdc.toml` and fails on a refutation, printing
+#   the state and its 50-digit replay.
+# * A **proved** controllability on the whole box is what an SDRE needs; a refutation is a
+#   state to plug in, and the fix is in the factorisation, not the controller: move terms
+#   between $A(x)$ and $b(x)$, or use a factorisation whose slopes cannot vanish (the
+#   braking secant form instead of the chord form).
+# * A refuted controllability with a proved stabilizability is acceptable (the lost modes
+#   are stable); a refuted stabilizability is not, whatever the Riccati samples say.
+# * `riccati` is only ever **sampled**: it tells where the SDRE gain is computable, not
+#   that the closed loop is stable between samples.

@@ -30,7 +30,7 @@ import sympy as sp
 from scipy.optimize import brentq
 
 from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
-from vehicle_workbench.proofs.intervals import ArbFunction, bounds, enclose_max_1d, interval
+from vehicle_workbench.proofs.intervals import ArbFunction, bounds, enclose_max_1d
 from vehicle_workbench.proofs.yaw.beta_bound import (
     gamma_ss_at,
     lt_ratio_max,
@@ -38,9 +38,8 @@ from vehicle_workbench.proofs.yaw.beta_bound import (
     time_speed_symbols,
 )
 from vehicle_workbench.proofs.yaw.magic_formula import (
+    peak_slip_angle,
     tyre_coefficients,
-    unit_scales,
-    varpi,
 )
 from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 
@@ -163,38 +162,6 @@ def _max_abs_demand(expr: sp.Expr, tol: float):
     return best
 
 
-def _peak_angle(tyre_units: str, tol: float = 1e-14) -> tuple[tuple[float, float], sp.Expr]:
-    r"""Rigorous enclosure of the lateral peak slip angle (rad) and :math:`\varpi_1'`.
-
-    :math:`\varpi_1(x) = \tan(\pi/(2C_y))` is bracketed by arb sign evaluations and
-    bisected (intermediate value theorem; the root is unique since :math:`\varpi_1' > 0`);
-    the MF argument x is then divided by the unit scale :math:`\kappa_y` in arb.
-    """
-    p = yaw_parameters()
-    B, C, D, E = (p[c] for c in tyre_coefficients("y"))
-    x = sp.Symbol("x", real=True)
-    w1 = varpi(x, B, C, D, E)[0]
-    slope = sp.simplify(sp.diff(w1, x))
-    if not slope.is_positive:
-        raise ArithmeticError(f"varpi_1' = {slope} not provably positive")
-    h = ArbFunction(w1 - sp.tan(sp.pi / (2 * C)), (x,))
-    lo, hi = 0.0, 1000.0
-    if not (bounds(h([interval(lo, lo)]))[1] < 0 < bounds(h([interval(hi, hi)]))[0]):
-        raise ArithmeticError("no sign change of varpi_1 - tan(pi/2C) on [0, 1000]")
-    while hi - lo > tol * max(1.0, hi):
-        mid = (lo + hi) / 2
-        val_lo, val_hi = bounds(h([interval(mid, mid)]))
-        if val_hi < 0:
-            lo = mid
-        elif val_lo > 0:
-            hi = mid
-        else:
-            break
-    ky = unit_scales(tyre_units)[1]
-    angle = bounds(ArbFunction(x / ky, (x,))([interval(lo, hi)]))
-    return angle, slope
-
-
 def _time_above(expr: sp.Expr, level: float, samples: int = 4001) -> float:
     """Computed measure of {t in [1, 5] : |expr(t)| > level}: sign changes on a grid, Brent."""
     t = time_speed_symbols()[0]
@@ -248,7 +215,7 @@ def adhesion_facts(tyre_units: str = "percent_degree", tol: float = 1e-10) -> Ad
         raise ArithmeticError("V |gamma_d(5)| is not below the maximum on [1, 5]")
     lt = p[s["l_t"]]
     ratio_hi = lt_ratio_max(V)[1] * float(V) ** 2 / float(lt)
-    angle, slope = _peak_angle(tyre_units)
+    angle, slope = peak_slip_angle(tyre_units)
     Cy, Dy = (p[c] for c in tyre_coefficients("y")[1:3])
     # MF_y = D sin(C atan(varpi_1)) (magic_formula), at the varpi_1 where its slope vanishes
     peak = sp.simplify(Dy * sp.sin(Cy * sp.atan(sp.tan(sp.pi / (2 * Cy)))))

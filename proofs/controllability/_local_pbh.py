@@ -58,7 +58,12 @@ import flint
 import mpmath
 import sympy as sp
 
-from vehicle_workbench.proofs.controllability._pbh import DPS, exact_stabilizability
+from vehicle_workbench.proofs.controllability._pbh import (
+    DPS,
+    cluster_means,
+    eigenvalues,
+    exact_stabilizability,
+)
 from vehicle_workbench.proofs.intervals._enclosure import exact_ball
 from vehicle_workbench.proofs.intervals._removable import RemovableQuotient
 
@@ -352,22 +357,13 @@ def _modes(A: mpmath.matrix, B: mpmath.matrix, dps: int) -> list[LocalMode]:
     n, m = A.rows, B.cols
     size_a = mpmath.sqrt(sum(abs(v) ** 2 for v in A))
     size_b = mpmath.sqrt(sum(abs(v) ** 2 for v in B))
-    eig = mpmath.eig(A, left=False, right=False) if n > 1 else [A[0, 0]]
+    eig = eigenvalues(A)
     # relative to the spectral radius, not to the norm: a balanced A may still be far
     # from normal (a large coupling between two modes 1 and -1 must not merge them)
     radius = max([abs(e) for e in eig] + [mpmath.mpf(0)])
     tol = mpmath.mpf(10) ** (-(dps // 2)) * radius
-    near = mpmath.mpf(10) ** (-(dps // 5)) * radius
-    clusters: list[list] = []
-    for ev in sorted(eig, key=lambda z: (mpmath.re(z), mpmath.im(z))):
-        for cluster in clusters:
-            if abs(ev - cluster[0]) <= near:
-                cluster.append(ev)
-                break
-        else:
-            clusters.append([ev])
     modes = []
-    for ev in (sum(c) / len(c) for c in clusters):
+    for ev in cluster_means(eig, mpmath.mpf(10) ** (-(dps // 5)) * radius):
         M = mpmath.matrix(n, n + m)
         for i in range(n):
             for j in range(n):

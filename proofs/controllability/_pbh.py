@@ -325,6 +325,31 @@ class Mode:
                 f"{self.gap:.2g})")
 
 
+def eigenvalues(A: mpmath.matrix) -> list:
+    """The eigenvalues of a square mpmath matrix at the working precision (any size).
+
+    ``mpmath.eig`` returns a tuple for a 1 x 1 matrix whatever its flags say; this does not.
+    """
+    return list(mpmath.eig(A, left=False, right=False)) if A.rows > 1 else [A[0, 0]]
+
+
+def cluster_means(eig: Sequence, near) -> list:
+    """The means of the clusters of eigenvalues closer than ``near``, by real part.
+
+    A Jordan block of size k splits a multiple eigenvalue by about eps^(1/k): the mean of
+    each cluster is accurate to eps, its scattered members are not.
+    """
+    clusters: list[list] = []
+    for ev in sorted(eig, key=lambda z: (mpmath.re(z), mpmath.im(z))):
+        for cluster in clusters:
+            if abs(ev - cluster[0]) <= near:
+                cluster.append(ev)
+                break
+        else:
+            clusters.append([ev])
+    return [sum(c) / len(c) for c in clusters]
+
+
 def uncontrollable_modes(A: mpmath.matrix, B: mpmath.matrix, dps: int = DPS,
                          scaling: Scaling | None = None) -> list[Mode]:
     r"""Every eigenvalue of ``A`` with its PBH test :math:`\operatorname{rank}[A - \lambda I, B]`.
@@ -371,23 +396,11 @@ def uncontrollable_modes(A: mpmath.matrix, B: mpmath.matrix, dps: int = DPS,
         D = [mpmath.mpf(v) for v in scaling.rows]
         beta = [mpmath.mpf(v) for v in scaling.inputs]
         rate = mpmath.mpf(scaling.rate)
-        # mpmath.eig returns a tuple for a 1 x 1 matrix whatever left/right say
-        eig = mpmath.eig(A, left=False, right=False) if n > 1 else [A[0, 0]]
+        eig = eigenvalues(A)
         size = max([abs(e) for e in eig] + [mpmath.mpf(1)])
         tol = mpmath.mpf(10) ** (-(dps // 2)) * size
-        # a Jordan block of size k splits a multiple eigenvalue by ~eps^(1/k): test the
-        # mean of each cluster (accurate to eps), not its scattered members
-        near = mpmath.mpf(10) ** (-(dps // 5)) * size
-        clusters: list[list] = []
-        for ev in sorted(eig, key=lambda z: (mpmath.re(z), mpmath.im(z))):
-            for cluster in clusters:
-                if abs(ev - cluster[0]) <= near:
-                    cluster.append(ev)
-                    break
-            else:
-                clusters.append([ev])
         modes = []
-        for ev in (sum(c) / len(c) for c in clusters):
+        for ev in cluster_means(eig, mpmath.mpf(10) ** (-(dps // 5)) * size):
             M = mpmath.matrix(n, n + m)
             for i in range(n):
                 for j in range(n):

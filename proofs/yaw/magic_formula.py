@@ -48,6 +48,7 @@ __all__ = [
     "cornering_stiffness",
     "PeakSlip",
     "peak_slip",
+    "peak_slip_angle",
 ]
 
 TyreUnits = Literal["percent_degree", "ratio_radian"]
@@ -170,20 +171,21 @@ class PeakSlip:
         return (self.enclosure[0] + self.enclosure[1]) / 2
 
 
-@cache
-def peak_slip(tyre_units: TyreUnits = "percent_degree", tol: float = 1e-14) -> PeakSlip:
-    r"""Rigorous enclosure of the peak slip λ* where :math:`f_x'(\lambda) = 0`.
+def _peak_argument(direction: str, tol: float) -> tuple[float, float, sp.Expr, sp.Expr]:
+    r"""Enclose the Magic Formula argument x where :math:`\varpi_1(x) = \tan(\pi/(2C))`.
 
-    :math:`\mathrm{MF}'(x) = 0` iff :math:`\cos\varpi_2 = 0` (the other factors are positive
-    for E < 1), and :math:`|\varpi_2| < C\pi/2 < 3\pi/2` for :math:`C = 1.65`, so iff
-    :math:`\varpi_1(x) = \pm\tan(\pi/(2C))`.  :math:`\varpi_1` is strictly increasing
-    (its derivative is checked positive), so the root is unique; it is enclosed by
-    bisection with arb sign evaluations at the end points (intermediate value theorem).
+    ``direction`` ``"x"`` (longitudinal) or ``"y"`` (lateral) picks the coefficients.
+    :math:`\varpi_1` is strictly increasing (its derivative is checked positive), so the
+    root is unique; it is bisected with arb sign evaluations at the end points
+    (intermediate value theorem).  Returns ``(lo, hi, tan(pi/(2C)), varpi_1')``.
     """
     p = yaw_parameters()
-    B, C, D, E = (p[c] for c in tyre_coefficients("x"))
-    if not (0 <= E < 1 and 1 < C < 3):
-        raise ArithmeticError("peak-slip argument needs 0 <= E_x < 1 and 1 < C_x < 3")
+    B, C, D, E = (p[c] for c in tyre_coefficients(direction))
+    # C < 3 keeps |varpi_2| < 3 pi / 2, so MF' = 0 only where cos(varpi_2) = 0; E < 1
+    # (of either sign) keeps varpi_1 increasing, which the sympy check below confirms
+    if not (E < 1 and 1 < C < 3):
+        raise ArithmeticError(f"peak argument needs E_{direction} < 1 and "
+                              f"1 < C_{direction} < 3")
     x = sp.Symbol("x", real=True)
     w1 = varpi(x, B, C, D, E)[0]
     slope_w1 = sp.simplify(sp.diff(w1, x))
@@ -192,7 +194,6 @@ def peak_slip(tyre_units: TyreUnits = "percent_degree", tol: float = 1e-14) -> P
         raise ArithmeticError(f"varpi_1' = {slope_w1} not provably positive")
     target = sp.tan(sp.pi / (2 * C))
     h = ArbFunction(w1 - target, (x,))
-    kx = unit_scales(tyre_units)[0]
     lo, hi = 0.0, 1000.0
     if not (bounds(h([interval(lo, lo)]))[1] < 0 < bounds(h([interval(hi, hi)]))[0]):
         raise ArithmeticError("no sign change of varpi_1 - tan(pi/2C) on [0, 1000]")
@@ -205,6 +206,40 @@ def peak_slip(tyre_units: TyreUnits = "percent_degree", tol: float = 1e-14) -> P
             hi = mid
         else:  # the ball straddles zero: the enclosure cannot be tightened further
             break
+    return lo, hi, target, slope_w1
+
+
+def peak_slip_angle(tyre_units: TyreUnits = "percent_degree", tol: float = 1e-14
+                    ) -> tuple[tuple[float, float], sp.Expr]:
+    r"""Rigorous enclosure (rad) of the lateral peak slip angle, and :math:`\varpi_1'`.
+
+    The lateral twin of :func:`peak_slip`: the argument x of the lateral Magic Formula
+    where its slope vanishes, divided by the unit scale :math:`\kappa_y` in arb.
+
+    Examples
+    --------
+    >>> (lo, hi), _ = peak_slip_angle()
+    >>> round(lo, 4), hi - lo < 1e-12
+    (0.1956, True)
+    """
+    lo, hi, _, slope = _peak_argument("y", tol)
+    ky = unit_scales(tyre_units)[1]
+    x = sp.Symbol("x", real=True)
+    return bounds(ArbFunction(x / ky, (x,))([interval(lo, hi)])), slope
+
+
+@cache
+def peak_slip(tyre_units: TyreUnits = "percent_degree", tol: float = 1e-14) -> PeakSlip:
+    r"""Rigorous enclosure of the peak slip λ* where :math:`f_x'(\lambda) = 0`.
+
+    :math:`\mathrm{MF}'(x) = 0` iff :math:`\cos\varpi_2 = 0` (the other factors are positive
+    for E < 1), and :math:`|\varpi_2| < C\pi/2 < 3\pi/2` for :math:`C = 1.65`, so iff
+    :math:`\varpi_1(x) = \pm\tan(\pi/(2C))`.  :math:`\varpi_1` is strictly increasing
+    (its derivative is checked positive), so the root is unique; it is enclosed by
+    bisection with arb sign evaluations at the end points (intermediate value theorem).
+    """
+    lo, hi, target, slope_w1 = _peak_argument("x", tol)
+    kx = unit_scales(tyre_units)[0]
     scale = float(kx)  # 100 or 1: round the division outward to stay rigorous
     enclosure = (math.nextafter(lo / scale, -math.inf), math.nextafter(hi / scale, math.inf))
     return PeakSlip(tyre_units, enclosure, target, slope_w1)
