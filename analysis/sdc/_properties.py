@@ -65,8 +65,10 @@ from vehicle_workbench.proofs.controllability._structural import (
 )
 from vehicle_workbench.proofs.errors import WorkbenchError
 from vehicle_workbench.proofs.intervals._removable import (
+    RemovableQuotient,
     is_identically_zero,
     is_pythagorean_zero,
+    readable,
     regularize,
 )
 from vehicle_workbench.sim.solvers import RiccatiFailure, care
@@ -553,6 +555,9 @@ def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bo
     sliced = _root_slices_pbh(name, pair, mode_word, budget)
     if sliced is not None:
         return sliced
+    exact_root = _exact_slice_refutation(name, pair, mode_word, budget)
+    if exact_root is not None:
+        return exact_root
     starts, notes = [], []
     if rank.status == "refuted":
         refuted, note, point = _pbh_at_rank_counterexample(name, rank, pair, word, mode_word)
@@ -647,6 +652,97 @@ def _constant_pair_pbh(name: str, pair: PairEvaluator, mode_word: str
 _FACTOR_SECONDS, _SLICE_MAX_STATES = 2.0, 4
 
 
+def _kalman_factors(pair: PairEvaluator, budget: Budget
+                    ) -> tuple[sp.Expr, sp.Expr, list] | None:
+    r"""Numerator, denominator and factors of :math:`g = \det K` (one input) or
+    :math:`\det KK^T`, for pairs of at most :data:`_SLICE_MAX_STATES` states; None when
+    that is too large for the budget or sympy cannot factor it."""
+    A, B = pair.A, pair.B
+    n, m = B.shape
+    if n > _SLICE_MAX_STATES or budget.out_of_time():
+        return None
+    blocks = [B]
+    for _ in range(n - 1):
+        blocks.append(A * blocks[-1])
+    K = sp.Matrix.hstack(*blocks)
+    try:
+        _affordable(K, budget)
+        gram = K if m == 1 else K * K.T
+        _affordable(gram, budget)
+        num, den = sp.fraction(sp.together(gram.det(method="berkowitz")))
+        _affordable(num, budget)
+        _, factors = sp.factor_list(sp.expand(num))
+    except (_Undecided, sp.PolynomialError, RecursionError, ValueError, TypeError):
+        return None
+    return num, den, [f for f, _ in factors]
+
+
+#: the most exact roots of one factor that :func:`_exact_slice_refutation` substitutes
+_SLICE_MAX_ROOTS = 16
+
+
+def _exact_slice_refutation(name: str, pair: PairEvaluator, mode_word: str, budget: Budget
+                            ) -> PropertyResult | None:
+    r"""Refute at an exact state where :math:`\det K = 0` and a lost mode is unstable.
+
+    For a factor of the Kalman determinant's numerator in a single state :math:`x_j`,
+    sympy's ``solveset`` gives its exact roots in the box (e.g. :math:`x_2 = \pm 2\pi`
+    for :math:`1 - \cos x_2`, a zero without a sign change that no branch and bound can
+    certify).  At a root where the denominator does not vanish, the pair with
+    :math:`x_j` substituted must be constant; then its exact Kalman decomposition
+    (:func:`exact_stabilizability`) decides: an uncontrollable mode with
+    :math:`\operatorname{Re}\lambda \ge 0` refutes the property at that exact state
+    (any value of the other states; the box's point nearest 0 is reported).  None when
+    no such root is found.
+    """
+    kalman = _kalman_factors(pair, budget)
+    if kalman is None:
+        return None
+    _, den, factors = kalman
+    A, B = pair.A, pair.B
+    for factor in factors:
+        free = factor.free_symbols & set(pair.symbols)
+        if len(free) != 1 or budget.out_of_time():
+            continue
+        (x,) = free
+        j = pair.symbols.index(x)
+        lo, hi = (sp.Rational(v) for v in pair.domain[j])
+        # a removable quotient N/(x - r)^k vanishes where N does, but for x = r (where
+        # it is the Taylor coefficient): solve N = 0, then test every candidate on the
+        # factor itself
+        target = factor.args[0] if isinstance(factor, RemovableQuotient) else factor
+        try:
+            roots = sp.solveset(target, x, sp.Interval(lo, hi))
+        except (NotImplementedError, ValueError, TypeError, RecursionError):
+            continue
+        if not isinstance(roots, sp.FiniteSet) or len(roots) > _SLICE_MAX_ROOTS:
+            continue
+        for r in sorted(roots, key=lambda v: float(abs(v))):
+            if (not r.is_real or sp.simplify(factor.subs(x, r)) != 0
+                    or sp.simplify(den.subs(x, r)) == 0):
+                continue
+            A_r, B_r = sp.simplify(A.subs(x, r)), sp.simplify(B.subs(x, r))
+            if A_r.free_symbols | B_r.free_symbols:
+                continue
+            decided = exact_stabilizability(A_r, B_r)
+            if decided is None or decided[0]:
+                continue
+            state = {}
+            for k, (l_k, h_k) in enumerate(pair.domain):
+                value = r if k == j else sp.Rational(min(max(0.0, l_k), h_k))
+                state[pair.names[k]] = value
+            return PropertyResult(
+                name, "refuted", f"det K = 0 at the exact state {x} = {r} (a root of "
+                f"{readable(factor)} in the box), where the pair is constant and its {mode_word} "
+                f"part has characteristic polynomial {decided[1].as_expr()}, not Hurwitz: "
+                f"a lost mode with Re λ ≥ 0 (exact Kalman decomposition)",
+                "exact roots of a factor of det K (sympy solveset) + exact Kalman "
+                "decomposition + Routh-Hurwitz at the root",
+                {k: float(v) for k, v in state.items()}, 0.0,
+                exact_counterexample={k: str(sp.N(v, DPS)) for k, v in state.items()})
+    return None
+
+
 def _root_slices_pbh(name: str, pair: PairEvaluator, mode_word: str, budget: Budget
                      ) -> PropertyResult | None:
     r"""Stabilizability proved where the Kalman matrix is singular only on slices of one state.
@@ -668,26 +764,12 @@ def _root_slices_pbh(name: str, pair: PairEvaluator, mode_word: str, budget: Bud
     from vehicle_workbench.proofs.intervals._sign import certify_sign
 
     A, B = pair.A, pair.B
-    n, m = B.shape
-    if n > _SLICE_MAX_STATES or budget.out_of_time():
+    kalman = _kalman_factors(pair, budget)
+    if kalman is None or kalman[1].free_symbols & set(pair.symbols):
         return None
-    blocks = [B]
-    for _ in range(n - 1):
-        blocks.append(A * blocks[-1])
-    K = sp.Matrix.hstack(*blocks)
-    try:
-        _affordable(K, budget)
-        gram = K if m == 1 else K * K.T
-        _affordable(gram, budget)
-        num, den = sp.fraction(sp.together(gram.det(method="berkowitz")))
-        if den.free_symbols & set(pair.symbols):
-            return None
-        _affordable(num, budget)
-        _, factors = sp.factor_list(sp.expand(num))
-    except (_Undecided, sp.PolynomialError, RecursionError, ValueError, TypeError):
-        return None
+    factors = kalman[2]
     slices: list[tuple[sp.Symbol, sp.Rational]] = []
-    for factor, _ in factors:
+    for factor in factors:
         free = factor.free_symbols & set(pair.symbols)
         if not free:
             continue  # a nonzero constant (a zero one would make num == 0)

@@ -1,21 +1,14 @@
 """Chains of masses with hardening springs: controllability by the zero pattern."""
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import pytest
 
+from vehicle_workbench.analysis.benchmarks.chain import chain_toml  # noqa: E402
 from vehicle_workbench.analysis.sdc._checker import check_sdc
 from vehicle_workbench.analysis.sdc._loader import loads_sdc
 from vehicle_workbench.analysis.sdc._properties import controllability
 from vehicle_workbench.proofs.budget import Budget
 from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors
-
-_spec = importlib.util.spec_from_file_location("chain", Path(__file__).with_name("chain.py"))
-_chain = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(_chain)
-chain_toml = _chain.chain_toml
 
 
 @pytest.mark.parametrize("n", [10, 20, 50])

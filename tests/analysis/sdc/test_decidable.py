@@ -105,3 +105,43 @@ def test_uncontrollable_only_where_the_lost_mode_is_stable_proves_stabilizabilit
     stab = report["stabilizability"]
     assert stab.status == "proved", stab.detail
     assert "x2 = 0" in stab.detail
+
+
+NO_SIGN_CHANGE = """
+name = "no_sign_change"
+states = ["x1", "x2"]
+inputs = ["u"]
+[model]
+f = ["x1 + 2*(1 - cos(x2))/x2**2*x2", "0"]
+B = [["0"], ["1"]]
+A = [["1", "2*(1 - cos(x2))/x2**2"], ["0", "0"]]
+[domain]
+x1 = [-1.0, 1.0]
+x2 = [-7.0, 7.0]
+"""
+
+
+def test_a_zero_without_a_sign_change_is_refuted_at_its_exact_root():
+    # det K = -2(1 - cos x2)/x2**2 >= 0 touches 0 at x2 = +-2 pi without changing sign
+    # (no branch and bound can certify such a zero); there A = diag(1, 0) and the mode
+    # +1 is lost: not stabilizable
+    import math
+
+    import sympy as sp
+
+    model = loads_sdc(NO_SIGN_CHANGE)
+    report = check_sdc(model, time_limit=60, samples=8)
+    stab = report["stabilizability"]
+    assert stab.status == "refuted" and report.verdict == "fail"
+    assert abs(abs(stab.counterexample["x2"]) - 2 * math.pi) < 1e-12
+    # replayed independently: the pair at the 50-digit state has the eigenvalue 1 with a
+    # PBH gap below 1e-45
+    x1, x2 = model.states
+    point = {s: sp.Float(stab.exact_counterexample[s.name], 50) for s in model.states}
+    A = model.A.subs(point).evalf(50)
+    B = model.B.subs(point).evalf(50)
+    M = (A - sp.eye(2)).row_join(B)  # PBH at lambda = 1: rank M < 2 iff det(M M') = 0
+    assert abs((M * M.T).det()) < 1e-45
+    far = {**point, x2: sp.Float(1, 50)}  # and the test can fail: away from the root
+    M = (model.A.subs(far).evalf(50) - sp.eye(2)).row_join(model.B.subs(far).evalf(50))
+    assert abs((M * M.T).det()) > 1e-3

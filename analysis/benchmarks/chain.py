@@ -1,4 +1,6 @@
-"""A chain of unit masses with hardening springs, as ``check-sdc`` TOML text.
+"""``make bench``: check-sdc on a chain of masses, n = 6 to 50 states, as a growth table.
+
+A chain of unit masses with hardening springs, as ``check-sdc`` TOML text.
 
 ``k`` masses on a line, each joined to the next by a spring with force
 :math:`k_l d + k_c d^3` (:math:`d` the stretch) and a damper :math:`c` on every velocity,
@@ -12,7 +14,16 @@ True
 """
 from __future__ import annotations
 
-__all__ = ["chain_toml"]
+import time
+
+from vehicle_workbench.analysis.bench import benchmark
+
+__all__ = ["chain_toml", "growth_table", "SIZES", "TARGETS"]
+
+#: state counts of the growth table
+SIZES = (6, 8, 10, 20, 30, 50)
+#: wall-time targets (s) on a 2-core machine
+TARGETS = {10: 10.0, 20: 10.0, 50: 60.0}
 
 
 def chain_toml(n: int, kl: float = 1.0, kc: float = 0.5, c: float = 0.2) -> str:
@@ -77,3 +88,49 @@ def chain_toml(n: int, kl: float = 1.0, kc: float = 0.5, c: float = 0.2) -> str:
             f"[model]\nf = [{quoted(f)}]\nB = [{B}]\nA = [\n  {rows}]\n"
             f"b = [{quoted(['0'] * n)}]\n\n[domain]\n{dom}\n\n"
             f"[weights]\nQ = [\n  {eye}]\nR = [[1]]\n")
+
+
+def growth_table(sizes=SIZES, samples: int = 64) -> list[dict]:
+    """Run the checker on the chain of each size; one row per size.
+
+    Parameters
+    ----------
+    sizes : sequence of int
+        Even state counts.
+    samples : int
+        Riccati samples of each check.
+
+    Returns
+    -------
+    list of dict
+        ``n``, ``seconds``, ``verdict``, the ``method`` that proved controllability,
+        its ``boxes``, and ``within_target`` where a target is set.
+    """
+    from vehicle_workbench.analysis.sdc import check_sdc, loads_sdc
+
+    rows = []
+    for n in sizes:
+        start = time.perf_counter()
+        report = check_sdc(loads_sdc(chain_toml(n)), samples=samples)
+        seconds = time.perf_counter() - start
+        ctrl = report["controllability"]
+        row = {"n": n, "seconds": seconds, "verdict": report.verdict,
+               "controllability": ctrl.status, "method": ctrl.method,
+               "boxes": ctrl.extra.get("boxes", 0)}
+        if n in TARGETS:
+            row["target_seconds"] = TARGETS[n]
+            row["within_target"] = seconds <= TARGETS[n]
+        rows.append(row)
+    return rows
+
+
+@benchmark("check_sdc.chain_growth")
+def chain_growth():
+    """The growth table; the baseline is the 6-state chain (ratios: seconds / seconds(6))."""
+    rows = growth_table()
+    base = rows[0]["seconds"]
+    for row in rows:
+        row["ratio_to_n6"] = row["seconds"] / base
+    return {"seconds": sum(r["seconds"] for r in rows), "baseline_seconds": base,
+            "ratio": base / max(r["seconds"] for r in rows), "rows": rows,
+            "baseline": "the 6-state chain of the same run"}
