@@ -53,3 +53,13 @@ def test_the_wheel_installs_one_top_level_name(tmp_path):
     assert f"{NAMESPACE}/analysis/sdc/examples/pendulum.toml" in names
     assert f"{NAMESPACE}/analysis/ledger/claims.schema.json" in names
     assert not any(n.startswith(f"{NAMESPACE}/__init__") for n in names)
+
+
+def test_importing_the_sim_package_loads_no_sympy():
+    # a fresh interpreter: this test process has sympy loaded already
+    code = ("import sys, vehicle_workbench.sim, vehicle_workbench.sim.braking, "
+            "vehicle_workbench.sim.yaw, vehicle_workbench.proofs, vehicle_workbench.analysis; "
+            "print('sympy' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    assert out == "False"

@@ -681,6 +681,26 @@ def _kalman_factors(pair: PairEvaluator, budget: Budget
 _SLICE_MAX_ROOTS = 16
 
 
+#: the largest factor (sympy operation count) handed to ``solveset``, whose run time
+#: cannot be bounded once started
+_SOLVE_MAX_OPS = 40
+
+
+def _solvable_exactly(target: sp.Expr, x: sp.Symbol) -> bool:
+    """Whether ``solveset`` may be tried on ``target``: small, and a polynomial in ``x`` or
+    in sin/cos/tan of arguments linear in ``x`` (whose roots sympy finds in closed form
+    quickly); anything else (``exp``, nested functions) is not tried."""
+    if sp.count_ops(target) > _SOLVE_MAX_OPS:
+        return False
+    for fn in target.atoms(sp.Function):
+        if not isinstance(fn, (sp.sin, sp.cos, sp.tan)):
+            return False
+        arg = fn.args[0]
+        if not (arg.is_polynomial(x) and sp.Poly(arg, x).degree() <= 1):
+            return False
+    return True
+
+
 def _exact_slice_refutation(name: str, pair: PairEvaluator, mode_word: str, budget: Budget
                             ) -> PropertyResult | None:
     r"""Refute at an exact state where :math:`\det K = 0` and a lost mode is unstable.
@@ -711,6 +731,8 @@ def _exact_slice_refutation(name: str, pair: PairEvaluator, mode_word: str, budg
         # it is the Taylor coefficient): solve N = 0, then test every candidate on the
         # factor itself
         target = factor.args[0] if isinstance(factor, RemovableQuotient) else factor
+        if not _solvable_exactly(target, x):
+            continue
         try:
             roots = sp.solveset(target, x, sp.Interval(lo, hi))
         except (NotImplementedError, ValueError, TypeError, RecursionError):
