@@ -31,6 +31,7 @@ from vehicle_workbench.analysis.sdc._checker import SDCReport, check_sdc
 from vehicle_workbench.analysis.sdc._loader import load_sdc
 from vehicle_workbench.analysis.sdc._model import SDCModel
 from vehicle_workbench.analysis.sdc._properties import PROPERTIES, PropertyResult
+from vehicle_workbench.proofs.controllability import uncontrollable_modes
 from vehicle_workbench.proofs.errors import SDCAssertionError, SDCFileError
 
 __all__ = ["assert_sdc", "property_problem", "replay"]
@@ -50,8 +51,8 @@ def replay(model: SDCModel, result: PropertyResult) -> str:
     """What fails at a refuting state, recomputed there at 50 digits.
 
     ``identity``: the residual :math:`A(x)x + b(x) - f(x)`; the other properties: the
-    eigenvalues :math:`\\lambda` of :math:`A(x)` with the PBH gap
-    :math:`\\sigma_{\\min}[A(x) - \\lambda I, B(x)]` of each (near 0: :math:`\\lambda` is
+    eigenvalues :math:`\\lambda` of :math:`A(x)`, each with its PBH gap
+    (:func:`~proofs.controllability.uncontrollable_modes`; near 0: :math:`\\lambda` is
     uncontrollable there).
 
     Parameters
@@ -92,19 +93,7 @@ def replay(model: SDCModel, result: PropertyResult) -> str:
                            for row in model.A.tolist()])
         B = mpmath.matrix([[mpmath.mpf(str(_at(e, model, state))) for e in row]
                            for row in model.B.tolist()])
-        n = A.rows
-        eigenvalues = mpmath.eig(A)[0] if n > 1 else [A[0, 0]]
-        lines = []
-        for lam in eigenvalues:
-            M = mpmath.matrix(n, n + B.cols)
-            for i in range(n):
-                for j in range(n):
-                    M[i, j] = A[i, j] - (lam if i == j else 0)
-                for j in range(B.cols):
-                    M[i, n + j] = B[i, j]
-            gap = min(mpmath.svd_c(M, compute_uv=False))
-            lines.append(f"eigenvalue {mpmath.nstr(lam, 12)}: PBH gap "
-                         f"sigma_min[A - lambda I, B] = {mpmath.nstr(gap, 6)}")
+        lines = [mode.describe() for mode in uncontrollable_modes(A, B, dps=DPS)]
     return f"at {where} (50 digits): " + "; ".join(lines)
 
 
