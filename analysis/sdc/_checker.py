@@ -350,7 +350,10 @@ def _check(model, time_limit, samples, max_boxes, lmi, on_progress, on_result) -
                   budget=budget.share(CHECK_IDENTITY, floor=MIN_SECONDS)))
     done(equilibrium(model, budget=budget))
     defined = budget.share(CHECK_DEFINEDNESS, floor=MIN_SECONDS)
-    undefined = undefined_conditions(list(model.A) + list(model.B), model.states,
+    # the entries, and the partial parts of the model as written that folding may have
+    # erased from them (``0*log(x - 5)``): the pair exists only where all are defined
+    undefined = undefined_conditions(list(model.A) + list(model.B) + list(model.guards),
+                                     model.states,
                                      model.float_domain(), budget=defined)
     if undefined:  # the pair does not exist at some states: nothing about it is proved
         conditions = "; ".join(c.describe() for c in undefined[:3])

@@ -40,7 +40,7 @@ import ast
 import os
 import tomllib
 import warnings
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from decimal import Decimal
 from pathlib import Path
 from typing import Any
@@ -181,8 +181,16 @@ def _power(base: sp.Expr, exponent: sp.Expr, field: str) -> sp.Expr:
 
 
 def parse_expression(text: str | int | Decimal, names: Mapping[str, sp.Expr],
-                     field: str) -> sp.Expr:
+                     field: str, witnesses: list[sp.Expr] | None = None,
+                     witnesses_of: Mapping[str, Sequence[sp.Expr]] | None = None) -> sp.Expr:
     """Build a sympy expression from a file's text by walking its syntax tree.
+
+    sympy folds while it builds: ``log(x - 5) - log(x - 5)`` becomes 0 and
+    ``sqrt(x - 5)**2/(x - 5)`` becomes 1, erasing parts that are undefined on the whole
+    box.  So every partial operation of the text (a quotient, a power that is not a
+    non-negative integer, ``log``, ``sqrt``, ``tan``) is also appended, as built, to
+    ``witnesses``: the checker proves each real and finite on the domain before it
+    proves anything about the pair (``SDCModel.guards``).
 
     Parameters
     ----------
@@ -192,6 +200,11 @@ def parse_expression(text: str | int | Decimal, names: Mapping[str, sp.Expr],
         What each allowed name means (a state symbol or a parameter's rational value).
     field : str
         Where the text comes from, for the error message.
+    witnesses : list of sympy.Expr, optional
+        Where the partial sub-expressions (with free symbols) are appended.
+    witnesses_of : Mapping[str, sequence of sympy.Expr], optional
+        The witnesses of each name that stands for a definition: a use of the name
+        appends them too.
 
     Returns
     -------
@@ -216,8 +229,21 @@ def parse_expression(text: str | int | Decimal, names: Mapping[str, sp.Expr],
             stack.append((node, True))
             stack.extend((c, False) for c in reversed(children))
             continue
-        results[id(node)] = _guard(_build(node, results, names, field), field)
+        value = _guard(_build(node, results, names, field), field)
+        results[id(node)] = value
+        if witnesses is not None:
+            if isinstance(node, ast.Name) and witnesses_of and node.id in witnesses_of:
+                witnesses.extend(witnesses_of[node.id])
+            elif _partial(node) and value.free_symbols:
+                witnesses.append(value)
     return results[id(tree.body)]
+
+
+def _partial(node: ast.AST) -> bool:
+    """Whether the operation at ``node`` is defined only on part of the reals."""
+    if isinstance(node, ast.BinOp):
+        return isinstance(node.op, (ast.Div, ast.Pow))
+    return isinstance(node, ast.Call) and node.func.id in ("log", "sqrt", "tan")
 
 
 def _children(node: ast.AST, field: str) -> list[ast.AST]:
@@ -386,7 +412,9 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
         values[k] = _constant(v, f"parameters.{k}", {**_EXACT, **values}, states)
     scope: dict[str, sp.Expr] = {**symbols, **values}
     definitions = _get(doc, "definitions", "definitions", dict, required=False) or {}
-    scope.update(_definitions(definitions, scope, states, inputs))
+    defined: dict[str, tuple[sp.Expr, ...]] = {}
+    scope.update(_definitions(definitions, scope, states, inputs, defined))
+    guards: list[sp.Expr] = []
     model = _get(doc, "model", "model", dict)
     extra = set(model) - _MODEL_KEYS
     if extra:
@@ -397,7 +425,7 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
         value = _get(model, key, f"model.{key}", list, required)
         if value is None:
             return None
-        return [parse_expression(v, scope, f"model.{key}[{i}]")
+        return [parse_expression(v, scope, f"model.{key}[{i}]", guards, defined)
                 if not isinstance(v, list) else _nested(f"model.{key}[{i}]")
                 for i, v in enumerate(value)]
 
@@ -407,7 +435,7 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
         for i, row in enumerate(value):
             if not isinstance(row, list):
                 raise SDCFileError(f"model.{key}[{i}]", "expected a row (a list)")
-            rows.append([parse_expression(v, scope, f"model.{key}[{i}][{j}]")
+            rows.append([parse_expression(v, scope, f"model.{key}[{i}][{j}]", guards, defined)
                          for j, v in enumerate(row)])
         return rows
 
@@ -426,7 +454,8 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
                      domain={k: _bounds(v, f"domain.{field_key(k)}", {**_EXACT, **values},
                                         states) for k, v in domain.items()},
                      Q=_numbers(weights.get("Q"), "weights.Q"),
-                     R=_numbers(weights.get("R"), "weights.R"), parameters=values)
+                     R=_numbers(weights.get("R"), "weights.R"), parameters=values,
+                     guards=guards)
 
 
 def _unicode_key_hint(text: str) -> str:
@@ -447,13 +476,16 @@ def _names_used(text, field: str) -> set[str]:
 
 
 def _definitions(table: Mapping, scope: Mapping[str, sp.Expr], states: list[str],
-                 inputs: list[str]) -> dict[str, sp.Expr]:
+                 inputs: list[str], witnesses_of: dict[str, tuple[sp.Expr, ...]] | None = None
+                 ) -> dict[str, sp.Expr]:
     """The ``[definitions]`` table, in order, each expanded (earlier names substituted).
 
     A definition may use states, parameters and earlier definitions; it may not use an
     input, itself or a later definition (so there is no cycle)."""
     names = list(table)
     out: dict[str, sp.Expr] = {}
+    if witnesses_of is None:
+        witnesses_of = {}
     for i, key in enumerate(names):
         field = f"definitions.{field_key(key)}"
         check_name(key, field)
@@ -475,7 +507,9 @@ def _definitions(table: Mapping, scope: Mapping[str, sp.Expr], states: list[str]
                 raise SDCFileError(field, (f"is part of a cycle: {' -> '.join(path)}"
                                            if path else f"uses {name!r}, defined later")
                                    + " (a definition may use only earlier ones)")
-        out[key] = parse_expression(text, {**scope, **out}, field)
+        own: list[sp.Expr] = []
+        out[key] = parse_expression(text, {**scope, **out}, field, own, witnesses_of)
+        witnesses_of[key] = tuple(own)
     return out
 
 

@@ -48,6 +48,7 @@ from fractions import Fraction
 import sympy as sp
 
 from vehicle_workbench.proofs.errors import SDCFileError
+from vehicle_workbench.proofs.intervals._constants import constant_sign
 
 __all__ = ["SDCFileError", "SDCModel", "sdc_model", "FUNCTIONS", "RESERVED", "to_rational",
            "float_box", "check_name", "check_constant", "field_key"]
@@ -374,6 +375,11 @@ class SDCModel:
         Constant rational weights, :math:`Q = Q^\top \succeq 0`, :math:`R = R^\top \succ 0`.
     parameters : Mapping[str, sympy.Rational]
         The numbers substituted for the parameter names (for the report).
+    guards : tuple of sympy.Expr
+        Partial sub-expressions of the model as written (quotients, fractional powers,
+        ``log``, ``sqrt``, ``tan``) that sympy's folding may have erased from the entries
+        (``0*log(x - 5)`` is 0): the checker proves them real and finite on the domain,
+        with the entries of A and B, before it proves anything about the pair.
 
     Examples
     --------
@@ -397,6 +403,7 @@ class SDCModel:
     Q: sp.ImmutableMatrix
     R: sp.ImmutableMatrix
     parameters: Mapping[str, sp.Rational]
+    guards: tuple[sp.Expr, ...] = ()
 
     @property
     def n(self) -> int:
@@ -489,7 +496,24 @@ def _check_expr(expr: sp.Expr, field: str, allowed: set[sp.Symbol],
     unknown = expr.free_symbols - allowed
     if unknown:
         raise SDCFileError(field, f"undeclared name {_show(sorted(map(str, unknown))[0])}")
-    return expr
+    return _zero_constants(expr)
+
+
+def _zero_constants(expr: sp.Expr) -> sp.Expr:
+    r"""``expr`` with each constant sub-expression that is exactly 0 replaced by 0.
+
+    sympy keeps :math:`\log 6 - \log 2 - \log 3` as a sum of three atoms, which later
+    steps (a factorisation over the atoms) would treat as independent; a constant is
+    zero or not by :func:`~vehicle_workbench.proofs.intervals.constant_sign` (arb, or
+    an exact rewriting), never by assumption.  Undecided constants stay as they are.
+    """
+    zeros = {}
+    for node in sp.preorder_traversal(expr):
+        if (isinstance(node, sp.Expr) and node.is_number and not node.is_Rational
+                and not isinstance(node, sp.NumberSymbol) and node not in zeros):
+            if constant_sign(node) == 0:
+                zeros[node] = sp.Integer(0)
+    return expr.xreplace(zeros) if zeros else expr
 
 
 def _matrix(rows, shape: tuple[int, int], field: str, check) -> sp.ImmutableMatrix:
@@ -539,7 +563,7 @@ def _weights(Q, R, n: int, m: int) -> tuple[sp.ImmutableMatrix, sp.ImmutableMatr
 
 def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol], *,
               f, B, A, domain: Mapping, b=None, Q=None, R=None,
-              parameters: Mapping | None = None) -> SDCModel:
+              parameters: Mapping | None = None, guards=None) -> SDCModel:
     r"""Validate a factorisation given as sympy objects (the Python API of ``check-sdc``).
 
     The plant is :math:`\dot x = f(x) + B(x)u` and the factorisation
@@ -570,6 +594,9 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
         (default identities).
     parameters : Mapping, optional
         ``{symbol or name: number}`` substituted (exactly) into every expression.
+    guards : sequence of sympy.Expr, optional
+        Expressions that must be real and finite on the domain besides the entries
+        (:attr:`SDCModel.guards`; the loader passes the partial parts of the text).
 
     Returns
     -------
@@ -659,9 +686,10 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
     if extra:
         raise SDCFileError(f"domain.{field_key(sorted(map(str, extra))[0])}", "not a state")
     Q_m, R_m = _weights(Q, R, n, m)
+    kept = tuple(dict.fromkeys(check(g, "guards") for g in (guards or ())))
     return SDCModel(name, sym_states, sym_inputs, sp.ImmutableMatrix(f_m),
                     sp.ImmutableMatrix(B_m), sp.ImmutableMatrix(A_m), sp.ImmutableMatrix(b_m),
-                    tuple(box), Q_m, R_m, values)
+                    tuple(box), Q_m, R_m, values, kept)
 
 
 def _symbols(items, field: str) -> tuple[sp.Symbol, ...]:

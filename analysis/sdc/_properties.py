@@ -64,6 +64,7 @@ from vehicle_workbench.proofs.controllability._structural import (
     certify_structurally_controllable,
 )
 from vehicle_workbench.proofs.errors import WorkbenchError
+from vehicle_workbench.proofs.intervals._constants import constant_sign
 from vehicle_workbench.proofs.intervals._removable import (
     RemovableQuotient,
     is_identically_zero,
@@ -789,12 +790,22 @@ def _root_slices_pbh(name: str, pair: PairEvaluator, mode_word: str, budget: Bud
     kalman = _kalman_factors(pair, budget)
     if kalman is None or kalman[1].free_symbols & set(pair.symbols):
         return None
-    factors = kalman[2]
+    num, den, factors = kalman
+    # premise: g is not identically 0 (else there are no slices: the rank fails
+    # everywhere, and the zero set is the whole box).  An exact nonzero numerator has
+    # a nonzero content; one with constant atoms (log 2, ...) is decided by arb.
+    if num == 0 or is_identically_zero(num) or constant_sign(den) == 0:
+        return None
+    content = sp.factor_list(sp.expand(num))[0]
+    if constant_sign(content) not in (1, -1):
+        return None
     slices: list[tuple[sp.Symbol, sp.Rational]] = []
     for factor in factors:
         free = factor.free_symbols & set(pair.symbols)
         if not free:
-            continue  # a nonzero constant (a zero one would make num == 0)
+            if constant_sign(factor) not in (1, -1):
+                return None  # a constant factor not proved nonzero
+            continue
         if len(free) == 1 and factor.is_polynomial(*free):
             (x,) = free
             j = pair.symbols.index(x)

@@ -27,6 +27,7 @@ from sympy.polys.fields import FracElement
 from sympy.polys.matrices import DomainMatrix
 
 from vehicle_workbench.proofs.controllability._mode_search import PairEvaluator, float_kalman_gap
+from vehicle_workbench.proofs.intervals._constants import constant_sign
 from vehicle_workbench.proofs.intervals._removable import readable
 
 __all__ = ["Minor", "KalmanMinors", "subsets_at", "MAX_MINOR_TERMS"]
@@ -316,11 +317,23 @@ class KalmanMinors(PairEvaluator):
         num, den = sp.fraction(expr)
         parts = []
         for part in (num, den):
-            _, pieces = sp.factor_list(part)
+            constant, pieces = sp.factor_list(part)
             kept = []
-            for piece, _mult in pieces:
-                piece = _tidy(piece.xreplace(self.back))
+            # the atoms stood for independent symbols: a piece (or the content) that is
+            # a number once they are put back (log 6 - log 2 - log 3) is decided, never
+            # assumed nonzero; one not proved nonzero stays a factor, whose enclosure
+            # then proves nothing
+            for piece in [constant, *(p for p, _mult in pieces)]:
+                piece = _tidy(sp.sympify(piece).xreplace(self.back))
                 if not piece.is_number:
+                    kept.append(piece)
+                    continue
+                sign = constant_sign(piece)
+                if sign == 0:
+                    if part is den:
+                        return None  # not a determinant at all: a pole everywhere
+                    return None  # the determinant is exactly 0
+                if sign is None:
                     kept.append(piece)
             parts.append(tuple(kept))
         return Minor(tuple(self.label(c) for c in columns),

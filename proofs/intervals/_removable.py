@@ -412,13 +412,38 @@ def _linear_root(base: sp.Expr) -> tuple[sp.Symbol, sp.Rational, sp.Rational] | 
 
 def _vanishing_order(N: sp.Expr, s: sp.Symbol, r: sp.Rational, k: int) -> int:
     """Largest j <= k with d^i N/ds^i (s=r) == 0 identically for i < j (proved)."""
-    if N.has(sp.Abs, sp.sign):
-        return 0  # Taylor's theorem needs N smooth in s
+    if not _smooth_in(N, s):
+        return 0  # Taylor's theorem needs N smooth (C^k) in s
     j, current = 0, N
     while j < k and is_identically_zero(current.subs(s, r)):
         j += 1
         current = sp.diff(current, s)
     return j
+
+
+def _smooth_in(N: sp.Expr, s: sp.Symbol) -> bool:
+    r"""Whether ``N`` is built from functions analytic in ``s`` everywhere.
+
+    Taylor's theorem with the Lagrange remainder (the module docstring) needs
+    :math:`\partial_s^k N` continuous on the whole hull, so a numerator with ``Abs``,
+    ``sign``, a fractional or negative power, ``log`` or ``tan`` of an argument in ``s``
+    is not accepted: :math:`\sqrt{s^2 + s^4}/s = \operatorname{sign}(s)\sqrt{1 + s^2}`
+    vanishes at 0 to order 1 in value but jumps there.  Polynomials, ``sin``, ``cos``,
+    ``exp``, ``atan``, ``tanh``, ``sinc`` and powers with non-negative integer
+    exponents are analytic; a sub-expression free of ``s`` is a constant in ``s``.
+    """
+    for node in sp.preorder_traversal(N):
+        if not (isinstance(node, sp.Basic) and s in node.free_symbols):
+            continue
+        if isinstance(node, (sp.Abs, sp.sign, sp.log, sp.tan, sp.Piecewise)):
+            return False
+        if node.is_Pow and not (node.exp.is_Integer and node.exp >= 0):
+            return False
+        if isinstance(node, sp.Function) and not isinstance(
+                node, (sp.sin, sp.cos, sp.exp, sp.atan, sp.tanh, sp.sinc,
+                       RemovableQuotient)):
+            return False
+    return True
 
 
 def _regularize_mul(expr: sp.Expr) -> sp.Expr:
