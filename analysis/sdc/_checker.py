@@ -47,6 +47,7 @@ from vehicle_workbench.analysis.sdc._properties import (
     riccati,
     stabilizability,
 )
+from vehicle_workbench.analysis.sdc._recheck import gate
 from vehicle_workbench.proofs import parallel
 from vehicle_workbench.proofs.budget import (
     CHECK_CONTROLLABILITY,
@@ -335,7 +336,12 @@ def _check(model, time_limit, samples, max_boxes, lmi, on_progress, on_result) -
     budget = Budget(time_limit)  # the whole check; each step below takes a share of it
     results: list[PropertyResult] = []
 
+    certificates: dict = {}
+
     def done(result: PropertyResult) -> PropertyResult:
+        # no proved leaves unrechecked: certificate, recheck apart from the prover, exact
+        # cross-check at rational states (a contradiction refutes; a failed recheck raises)
+        result = gate(result, model, certificates)
         result = respect_implications(result, results)
         results.append(result)
         if on_result is not None:

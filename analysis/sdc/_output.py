@@ -206,6 +206,8 @@ def as_json(report: SDCReport) -> dict[str, Any]:
                             "counterexample_exact": _exact_state(p),
                             "certified_fraction": _share(p.certified_fraction,
                                                       p.status == "proved"),
+                            "certificate": p.extra.get("certificate_json"),
+                            **({"defect": p.extra["defect"]} if "defect" in p.extra else {}),
                             "seconds": round(p.seconds, 3)}
                            for p in report.properties]}
 

@@ -531,6 +531,8 @@ def _from_certificate(name: str, cert: RankCertificate) -> PropertyResult:
         return PropertyResult(name, "refuted", detail, method, cex.point,
                               cert.certified_fraction, boxes=cert.boxes,
                               exact_counterexample=exact, extra=extra)
+    if cert.status == "proved":
+        extra["path"] = "minors"
     return PropertyResult(name, cert.status, detail,
                           "symbolic minors + arb branch and bound", None,
                           cert.certified_fraction if cert.status != "proved" else 1.0,
@@ -544,8 +546,14 @@ def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bo
     word = "observability" if dual else "controllability"
     mode_word = "unobservable" if dual else "uncontrollable"
     if rank.status == "proved":
+        # the rank certificate itself is the proof: controllability implies
+        # stabilizability; for the dual pair, observability is its controllability
+        path = ("dual-" + rank.extra.get("path", "minors")) if dual else "implication"
         return PropertyResult(name, "proved", f"{word} is proved on the whole domain, which "
-                              "implies it", rank.method, None, 1.0)
+                              "implies it", rank.method, None, 1.0,
+                              extra={"path": path,
+                                     **({"certificate": rank.extra["certificate"]}
+                                        if dual and "certificate" in rank.extra else {})})
     if budget.out_of_time():
         return not_finished(name, TIME_LIMIT, f"{word} is {rank.status} and the PBH test "
                             "did not start before the deadline", "PBH (not started)",
@@ -642,7 +650,8 @@ def _constant_pair_pbh(name: str, pair: PairEvaluator, mode_word: str
     text = (f"the pair is constant; its {mode_word} part has characteristic "
             f"polynomial {poly.as_expr()}")
     if ok:
-        return PropertyResult(name, "proved", text + ", which is Hurwitz", method, None, 1.0)
+        return PropertyResult(name, "proved", text + ", which is Hurwitz", method, None, 1.0,
+                              extra={"path": "constant-pair"})
     centre = dict(zip(pair.names, (0.5 * (lo + hi) for lo, hi in pair.domain)))
     return PropertyResult(name, "refuted", text + ", which has a root with Re ≥ 0 "
                           "(at every state)", method, centre, 0.0)
@@ -838,7 +847,7 @@ def _root_slices_pbh(name: str, pair: PairEvaluator, mode_word: str, budget: Bud
         name, "proved", "the Kalman matrix is nonsingular off slices of one state, where "
         f"the pair is constant and exactly stabilizable{where}",
         "factored Kalman determinant (arb signs of its factors) + exact Kalman "
-        "decomposition + Routh-Hurwitz on each slice", None, 1.0)
+        "decomposition + Routh-Hurwitz on each slice", None, 1.0, extra={"path": "slices"})
 
 
 def _pbh_at_rank_counterexample(name: str, rank: PropertyResult, pair: PairEvaluator,
@@ -982,7 +991,7 @@ def detectability(model: SDCModel, *, max_boxes: int = 20_000,
     if C.rank() == model.n:
         return PropertyResult("detectability", "proved", "Q ≻ 0, so Q^½ is invertible and "
                               "(A, Q^½) is observable at every state", "exact rank of Q",
-                              None, 1.0)
+                              None, 1.0, extra={"path": "positive-definite-Q"})
     if budget is None:
         budget = Budget(time_limit, max_boxes=max_boxes)
     if budget.out_of_time():

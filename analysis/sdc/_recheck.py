@@ -1,0 +1,763 @@
+r"""Proof-carrying results: every ``proved`` is rechecked, and cross-checked exactly.
+
+The provers of :mod:`analysis.sdc._properties` (structural controllability, Kalman
+minors and covers, slices of the Kalman determinant, exact decompositions of constant
+pairs) are long and clever; a bug in one of them once read "stabilizability proved"
+for :math:`\dot x_1 = x_1` with no input reaching it.  So no ``proved`` leaves the
+checker on the prover's word.  :func:`gate` runs on every result, in report order,
+before it is reported:
+
+1. **A certificate** (:class:`Certificate`): what the proof used (the path, the theorem,
+   the data a recheck needs), built from the result.
+2. **A recheck** (:meth:`Certificate.recheck`), written apart from the provers: it shares
+   sympy, arb (:class:`~vehicle_workbench.proofs.intervals.ArbFunction`,
+   :func:`~vehicle_workbench.proofs.intervals.certify_sign` for the sign of one
+   expression on a box) and nothing else with them.  Per path:
+
+   ``identity``
+       the residual :math:`A x + b - f` recomputed; each row zero by sympy's
+       ``simplify`` (after ``sinc`` to ``sin(a)/a`` and trigonometric functions to
+       exponentials), else, for a row too large to rewrite, 0 within 50-digit arb at
+       the corners, the centre and 16 Sobol states (a necessary condition, said so).
+   ``structural``
+       the pattern of :math:`(A(x), B(x))` read again: an entry is ``0`` only where
+       ``simplify`` gives 0, ``*`` only where ``certify_sign`` proves it nonzero on the
+       box, ``?`` otherwise; then the colour change (zero forcing) run again on
+       :math:`[P_A\ P_B]` and :math:`[P_A^\times\ P_B]` by its own code (the lemma and
+       theorem of :mod:`proofs.controllability._structural`: Hershkowitz-Schneider;
+       Jarczyk-Svaricek-Alt).  A reading more conservative than the prover's can only
+       fail the recheck, never pass a false one.
+   ``minors``
+       each minor the prover used recomputed as a plain sympy determinant of the named
+       Kalman columns; the quotient of its numerator by the prover's factors (to their
+       multiplicities, found by division) must be a constant proved nonzero; then the
+       box is covered (its own bisection) by pieces on each of which every factor of
+       one minor is proved nonzero by arb.
+   ``constant-pair``, ``slices``
+       exact algebra of its own: the uncontrollable part's characteristic polynomial
+       from the *left* null space of :math:`K` (:math:`LA = \bar A L`), strict
+       Hurwitz by the Hurwitz determinants (not the Routh array of the prover); for
+       slices, :math:`g = \det K` (or :math:`\det KK^\top`) recomputed, shown not
+       identically 0 by its exact value at a rational state, factored, every factor of
+       constant sign on the box or a polynomial in one state whose real roots in the
+       box (counted by Sturm sequences) are the rational slices, each slice constant
+       and exactly stabilizable.
+   ``implication``
+       stabilizability from controllability: the controllability result's own recheck.
+   ``positive-definite-Q``
+       Sylvester's criterion on :math:`Q` (every leading principal minor > 0), exactly.
+   ``dual-…``
+       detectability: the same rechecks on the dual pair :math:`(A^\top, C^\top)`,
+       :math:`C` a rational basis of the row space of :math:`Q` (rank checked).
+
+   A recheck that fails makes the check an internal error (:class:`RecheckFailed`,
+   exit 4, one line): a prover bug is never a proof.
+3. **An exact cross-check** (:func:`cross_check`): before a ``proved``
+   controllability, stabilizability or detectability is reported, the property is
+   decided exactly at a deterministic set of rational states of the box (the corners,
+   the centre, the quarter points and integers of each side, a rational Sobol set, and
+   the states the prover found hardest, snapped to short rationals), wherever the
+   entries there are rational: exact Kalman rank over :math:`\mathbb Q`, the exact
+   stabilizability above.  A state that contradicts the proof turns the property into
+   ``refuted`` at that exact state, with the contradiction logged as a defect
+   (``extra["defect"]``).
+
+Examples
+--------
+>>> import sympy as sp
+>>> from vehicle_workbench.analysis.sdc._model import sdc_model
+>>> x1, x2, u = sp.symbols("x1 x2 u", real=True)
+>>> A = sp.Matrix([[1, 0], [x1, -1]]); B = sp.Matrix([[0], [1]])
+>>> model = sdc_model("unreached", [x1, x2], [u], f=A * sp.Matrix([x1, x2]), B=B, A=A,
+...                   domain={x1: (-2, 2), x2: (-2, 2)})
+>>> cross_check(model, "stabilizability")         # x1' = x1 is lost everywhere
+{'x1': '-2', 'x2': '-2'}
+>>> exact_stabilizable(sp.Matrix([[0, 0], [0, -1]]), sp.Matrix([[0], [1]]))   # λ = 0 lost
+False
+"""
+from __future__ import annotations
+
+import itertools
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import sympy as sp
+from sympy.polys.matrices import DomainMatrix
+
+from vehicle_workbench.proofs.errors import WorkbenchError
+from vehicle_workbench.proofs.intervals import ArbFunction, certify_sign, regularize
+from vehicle_workbench.proofs.intervals._constants import constant_sign
+
+__all__ = ["Certificate", "RecheckFailed", "certificate_of", "cross_check", "gate",
+           "exact_stabilizable", "exact_controllable"]
+
+#: The most rational states of the cross-check (fewer for large pairs: see
+#: :func:`cross_check_states`).
+CROSS_CHECK_STATES = 256
+#: Pieces of the recheck's own cover of the box by minors.
+RECHECK_PIECES = 4096
+#: Boxes of one sign proof in a recheck.
+RECHECK_BOXES = 4000
+#: The largest expression (sympy operations) a recheck rewrites symbolically; larger
+#: ones are compared by 50-digit arb at rational states instead (said so).
+REWRITE_OPS = 120
+
+
+class RecheckFailed(WorkbenchError):
+    """A certificate did not recheck: a bug of the prover, reported as an internal error."""
+
+
+# -- exact algebra, independent of proofs.controllability ------------------------------------
+
+def _rational(M: sp.MatrixBase) -> DomainMatrix | None:
+    if not all(sp.sympify(v).is_Rational for v in M):
+        return None
+    return DomainMatrix.from_Matrix(sp.Matrix(M)).convert_to(sp.QQ)
+
+
+def _kalman(A: DomainMatrix, B: DomainMatrix) -> DomainMatrix:
+    n = A.shape[0]
+    blocks, current = [B], B
+    for _ in range(n - 1):
+        current = A * current
+        blocks.append(current)
+    return DomainMatrix.hstack(*blocks) if B.shape[1] else DomainMatrix.zeros((n, 0), sp.QQ)
+
+
+def exact_controllable(A: sp.MatrixBase, B: sp.MatrixBase) -> bool | None:
+    """Exact Kalman rank test over the rationals; None when an entry is not rational.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> exact_controllable(sp.Matrix([[0, 1], [0, 0]]), sp.Matrix([[0], [1]]))
+    True
+    """
+    a, b = _rational(A), _rational(B)
+    if a is None or b is None:
+        return None
+    return b.shape[1] > 0 and _kalman(a, b).rank() == a.shape[0]
+
+
+def _hurwitz(coeffs: list) -> bool:
+    """Strict Hurwitz test by the Hurwitz determinants (leading coefficient made > 0)."""
+    c = [sp.Rational(v) for v in coeffs]
+    while c and c[0] == 0:
+        c.pop(0)
+    if len(c) <= 1:
+        return True
+    if c[0] < 0:
+        c = [-v for v in c]
+    if any(v <= 0 for v in c):
+        return False  # a strictly Hurwitz real polynomial has positive coefficients
+    d = len(c) - 1
+
+    def a(k):
+        return c[k] if 0 <= k <= d else sp.Integer(0)
+    H = sp.Matrix(d, d, lambda i, j: a(2 * j - i + 1))
+    return all(H[:k, :k].det() > 0 for k in range(1, d + 1))
+
+
+def exact_stabilizable(A: sp.MatrixBase, B: sp.MatrixBase) -> bool | None:
+    r"""Exact stabilizability of a rational pair from the left null space of K.
+
+    With :math:`L` a basis of :math:`\{w : w^\top K = 0\}` (rows), :math:`LA = \bar A L`
+    has a unique solution (the left null space is A-invariant, Cayley-Hamilton) and
+    :math:`\chi_{\bar A}` is the uncontrollable part's characteristic polynomial; the
+    pair is stabilizable iff it is strictly Hurwitz (a root at 0 or on the imaginary
+    axis counts as lost).  None when an entry is not rational.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> exact_stabilizable(sp.Matrix([[1, 0], [0, -1]]), sp.Matrix([[0], [1]]))
+    False
+    >>> exact_stabilizable(sp.Matrix([[-1, 0], [0, 2]]), sp.Matrix([[0], [1]]))
+    True
+    """
+    a, b = _rational(A), _rational(B)
+    if a is None or b is None:
+        return None
+    n = a.shape[0]
+    K = _kalman(a, b)
+    left = K.transpose().nullspace()  # rows w with w K = 0 ... as rows of K^T's null space
+    if left.shape[0] == 0 or (K.shape[1] and K.rank() == n):
+        return True
+    L = left.to_Matrix()
+    Lt = L.T
+    Abar = L * A * Lt * (L * Lt).inv()
+    if L * A != Abar * L:
+        raise RecheckFailed("the left null space of K is not A-invariant")
+    s = sp.Dummy("s")
+    return _hurwitz(sp.Poly(Abar.charpoly(s).as_expr(), s).all_coeffs())
+
+
+def _output_rows(Q: sp.MatrixBase) -> sp.Matrix:
+    rows = sp.Matrix(Q).rowspace()
+    return sp.Matrix.vstack(*rows) if rows else sp.zeros(0, Q.shape[0])
+
+
+def _exact_property(name: str, A: sp.MatrixBase, B: sp.MatrixBase, Q: sp.MatrixBase
+                    ) -> bool | None:
+    if name == "controllability":
+        return exact_controllable(A, B)
+    if name == "stabilizability":
+        return exact_stabilizable(A, B)
+    C = _output_rows(Q)
+    if C.shape[0] == 0:  # nothing observed: detectable iff A is Hurwitz
+        a = _rational(A)
+        if a is None:
+            return None
+        s = sp.Dummy("s")
+        return _hurwitz(sp.Poly(sp.Matrix(A).charpoly(s).as_expr(), s).all_coeffs())
+    return exact_stabilizable(sp.Matrix(A).T, C.T)
+
+
+# -- the cross-check -------------------------------------------------------------------------
+
+def _short_rational(value: float, lo: sp.Expr, hi: sp.Expr) -> sp.Rational | None:
+    try:
+        r = sp.nsimplify(value, tolerance=1e-9, rational=True)
+    except (ValueError, TypeError):
+        return None
+    return r if r.is_Rational and bool(lo <= r) and bool(r <= hi) else None
+
+
+def _side_values(lo: sp.Expr, hi: sp.Expr) -> list[sp.Expr]:
+    values = [lo, hi, (lo + hi) / 2, (3 * lo + hi) / 4, (lo + 3 * hi) / 4]
+    flo, fhi = float(lo), float(hi)
+    if fhi - flo <= 8:
+        values += [sp.Integer(k) for k in range(int(sp.ceiling(lo)), int(sp.floor(hi)) + 1)]
+    out: list[sp.Expr] = []
+    for v in values:
+        v = sp.nsimplify(v) if not v.is_Rational else v
+        if v not in out:
+            out.append(v)
+    return out
+
+
+def cross_check_states(model, hard: Sequence[dict[str, float]] = ()) -> list[tuple]:
+    """The deterministic exact states of the cross-check (module docstring, item 3).
+
+    The product of each side's corners, centre, quarter points and integers when it is
+    small, else the corners (at most 64), the centre and the same grid along each axis
+    through the centre; then 16 rational Sobol states and the ``hard`` states snapped
+    to short rationals.  At most ``max(16, CROSS_CHECK_STATES // n)`` states in all.
+    """
+    n = model.n
+    cap = max(16, CROSS_CHECK_STATES // max(1, n))
+    sides = [_side_values(lo, hi) for lo, hi in model.domain]
+    centre = tuple((lo + hi) / 2 for lo, hi in model.domain)
+    states: list[tuple] = []
+
+    def add(state):
+        if state not in states and len(states) < cap:
+            states.append(state)
+    size = 1
+    for s in sides:
+        size *= len(s)
+    if size <= cap:
+        for state in itertools.product(*sides):
+            add(tuple(state))
+    else:
+        for corner in itertools.islice(itertools.product(*[(lo, hi) for lo, hi in model.domain]),
+                                       64):
+            add(tuple(corner))
+        add(centre)
+        for k, side in enumerate(sides):
+            for v in side:
+                add(centre[:k] + (v,) + centre[k + 1:])
+    from scipy.stats import qmc
+
+    unit = qmc.Sobol(d=n, scramble=False).random_base2(4)  # dyadic rationals, exact
+    for u in unit:
+        add(tuple(lo + (hi - lo) * sp.Rational(float(q)) for q, (lo, hi)
+                  in zip(u, model.domain)))
+    for point in hard:
+        snapped = []
+        for name, (lo, hi) in zip(model.names, model.domain):
+            r = _short_rational(float(point[name]), lo, hi)
+            if r is None:
+                break
+            snapped.append(r)
+        else:
+            add(tuple(snapped))
+    return states
+
+
+def cross_check(model, name: str, hard: Sequence[dict[str, float]] = ()
+                ) -> dict[str, str] | None:
+    """The first exact state of :func:`cross_check_states` where ``name`` fails, or None.
+
+    Parameters
+    ----------
+    model : SDCModel
+        The model.
+    name : str
+        ``"controllability"``, ``"stabilizability"`` or ``"detectability"``.
+    hard : sequence of dict
+        States the prover found hardest (floats by state name).
+
+    Returns
+    -------
+    dict of str to str or None
+        The state (exact, as sympy prints it: ``'-2'``, ``'1/2'``, ``'pi/2'``), or None
+        when the property holds exactly at every state whose entries are rational.
+    """
+    for state in cross_check_states(model, hard):
+        subs = dict(zip(model.states, state))
+        A = sp.Matrix(model.A.shape[0], model.A.shape[1],
+                      lambda i, j, subs=subs: regularize(model.A[i, j]).subs(subs))
+        B = sp.Matrix(model.B.shape[0], model.B.shape[1],
+                      lambda i, j, subs=subs: regularize(model.B[i, j]).subs(subs))
+        if not all(v.is_Rational for v in (*A, *B)):
+            continue
+        holds = _exact_property(name, A, B, model.Q)
+        if holds is False:
+            return {k: str(v) for k, v in zip(model.names, state)}
+    return None
+
+
+# -- certificates ----------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Certificate:
+    """What a proof used: its path, the theorem, and the data its recheck needs.
+
+    Attributes
+    ----------
+    property : str
+        The property proved.
+    path : str
+        ``identity``, ``structural``, ``minors``, ``constant-pair``, ``slices``,
+        ``implication``, ``positive-definite-Q`` (``dual-`` before the pair's paths of
+        detectability).
+    theorem : str
+        The theorem applied, in words.
+    data : dict
+        JSON-able data (minor columns and factors, slices, ...).
+    rechecked : str
+        How the recheck confirmed it (set by :meth:`recheck`).
+    """
+
+    property: str
+    path: str
+    theorem: str
+    data: dict[str, Any] = field(default_factory=dict)
+    rechecked: str = ""
+
+    def to_json(self) -> dict[str, Any]:
+        """The certificate as the JSON of a property (``certificate``)."""
+        return {"path": self.path, "theorem": self.theorem,
+                "data": {k: v for k, v in self.data.items()
+                         if not k.startswith("_") and k != "pattern"},
+                "rechecked": self.rechecked}
+
+    def recheck(self, model, earlier: dict[str, Certificate]) -> Certificate:
+        """Recheck the proof apart from the prover; raise :class:`RecheckFailed` if not.
+
+        Parameters
+        ----------
+        model : SDCModel
+            The model the proof is about.
+        earlier : dict of str to Certificate
+            Rechecked certificates of the properties before it (an implication reads
+            its premise's).
+
+        Returns
+        -------
+        Certificate
+            This certificate with ``rechecked`` saying how.
+        """
+        how = _RECHECKS[self.path.removeprefix("dual-")](self, model, earlier)
+        return Certificate(self.property, self.path, self.theorem, self.data, how)
+
+
+_THEOREMS = {
+    "identity": "A(x) x + b(x) - f(x) is the zero expression",
+    "structural": "strong structural controllability of the zero pattern (colour change; "
+                  "Jarczyk-Svaricek-Alt 2011): every realisation is controllable",
+    "minors": "rank K(x) = n where a maximal minor of K is nonzero; its factors are "
+              "nonzero on (pieces covering) the box",
+    "constant-pair": "PBH via the Kalman decomposition: stabilizable iff the "
+                     "uncontrollable part is Hurwitz",
+    "slices": "controllable where det K != 0; the zero set of det K lies in slices "
+              "x_j = r, on each of which the pair is constant and stabilizable",
+    "implication": "controllable at every state implies stabilizable at every state",
+    "positive-definite-Q": "Q positive definite: (A, Q^1/2) observable, hence detectable",
+}
+
+
+def _pair(model, dual: bool) -> tuple[sp.Matrix, sp.Matrix]:
+    if not dual:
+        return sp.Matrix(model.A), sp.Matrix(model.B)
+    return sp.Matrix(model.A).T, _output_rows(model.Q).T
+
+
+def certificate_of(result, model) -> Certificate:
+    """The certificate of a ``proved`` result, from what its prover recorded.
+
+    Raises
+    ------
+    RecheckFailed
+        When the result does not say how it was proved (no path is known for it).
+    """
+    name, extra = result.name, result.extra
+    if name == "identity":
+        return Certificate(name, "identity", _THEOREMS["identity"], {"rows": model.n})
+    dual = name == "detectability"
+    path = extra.get("path")
+    if path is None and name == "controllability":
+        path = "minors"
+    if path is None and "implies it" in result.detail:
+        path = "implication"
+    if path is None:
+        raise RecheckFailed(f"{name} reads proved without a certificate path")
+    data: dict[str, Any] = {}
+    core = path.removeprefix("dual-")
+    if core == "minors":
+        cert = extra.get("certificate")
+        if cert is None or not cert.minors:
+            raise RecheckFailed(f"{name}: proved by minors without minors")
+        data["minors"] = [{"columns": list(m.columns),
+                           "factors": [str(f) for f in m.factors]} for m in cert.minors]
+        data["_minors"] = cert.minors
+    if core == "structural":
+        data["pattern"] = extra.get("structural")
+    if dual and core not in ("positive-definite-Q",):
+        path = "dual-" + core if not path.startswith("dual-") else path
+    return Certificate(name, path, _THEOREMS[core], data)
+
+
+# -- the rechecks ----------------------------------------------------------------------------
+
+def _rewrite_zero(expr: sp.Expr) -> bool:
+    expr = expr.xreplace({s: sp.sin(s.args[0]) / s.args[0] for s in expr.atoms(sp.sinc)})
+    if sp.count_ops(expr) > REWRITE_OPS:
+        return False
+    for form in (expr, expr.rewrite(sp.exp)):
+        try:
+            if sp.simplify(form) == 0:
+                return True
+        except (TypeError, ValueError, NotImplementedError, RecursionError):
+            continue
+    return False
+
+
+def _evaluation_states(model) -> list[list]:
+    corners = list(itertools.islice(itertools.product(*model.domain), 32))
+    centre = [tuple((lo + hi) / 2 for lo, hi in model.domain)]
+    from scipy.stats import qmc
+
+    unit = qmc.Sobol(d=model.n, scramble=False).random_base2(4)
+    sobol = [tuple(lo + (hi - lo) * sp.Rational(float(q)) for q, (lo, hi)
+                   in zip(u, model.domain)) for u in unit]
+    return [list(s) for s in corners + centre + sobol]
+
+
+def _recheck_identity(cert, model, earlier) -> str:
+    residual = sp.Matrix(model.A) * sp.Matrix(model.states) + sp.Matrix(model.b) \
+        - sp.Matrix(model.f)
+    rewritten, evaluated = 0, 0
+    for i in range(model.n):
+        row = residual[i]
+        if row == 0 or _rewrite_zero(row):
+            rewritten += 1
+            continue
+        fn = ArbFunction(regularize(row), tuple(model.states))
+        import flint
+
+        old = flint.ctx.prec
+        flint.ctx.prec = 170
+        try:
+            for state in _evaluation_states(model):
+                balls = [flint.arb(sp.N(v, 60).__str__()) for v in state]
+                ball = fn(balls)
+                if ball.is_finite() and not ball.contains(0):
+                    raise RecheckFailed(f"identity: row {i} is {ball.str(5)} at {state}, "
+                                        "not 0")
+        finally:
+            flint.ctx.prec = old
+        evaluated += 1
+    if evaluated:
+        return (f"{rewritten} rows simplify to 0 again; {evaluated} rows too large to "
+                "rewrite are 0 within 50-digit arb at the corners, centre and 16 Sobol "
+                "states (a necessary condition)")
+    return f"all {rewritten} rows simplify to 0 again (sympy simplify, exp rewriting)"
+
+
+def _proved_nonzero(expr: sp.Expr, model, box=None) -> bool:
+    expr = regularize(sp.sympify(expr))
+    if expr.is_number:
+        return constant_sign(expr) in (1, -1)
+    own = [s for s in model.states if s in expr.free_symbols]
+    domain = box if box is not None else model.float_domain()
+    sub = [domain[list(model.states).index(s)] for s in own]
+    cert = certify_sign(expr, own, sub, max_boxes=RECHECK_BOXES, min_width=1e-9)
+    return cert.sign in (1, -1)
+
+
+def _colour_change(P: list[list[str]]) -> bool:
+    """Whether zero forcing blackens every row of the pattern ``P`` (rows x columns)."""
+    rows = len(P)
+    white = set(range(rows))
+    changed = True
+    while changed and white:
+        changed = False
+        for j in range(len(P[0]) if P else 0):
+            hits = [i for i in white if P[i][j] != "0"]
+            if len(hits) == 1 and P[hits[0]][j] == "*":
+                white.discard(hits[0])
+                changed = True
+    return not white
+
+
+def _recheck_structural(cert, model, earlier) -> str:
+    dual = cert.path.startswith("dual-")
+    A, B = _pair(model, dual)
+    n = A.shape[0]
+
+    def read(e):
+        e = sp.sympify(e)
+        if e == 0 or (sp.count_ops(e) <= 400 and sp.simplify(e) == 0):
+            return "0"
+        return "*" if _proved_nonzero(e, model) else "?"
+    PA = [[read(A[i, j]) for j in range(n)] for i in range(n)]
+    PB = [[read(B[i, j]) for j in range(B.shape[1])] for i in range(n)]
+    flip = {"0": "*", "*": "?", "?": "?"}
+    PAx = [[flip[PA[i][j]] if i == j else PA[i][j] for j in range(n)] for i in range(n)]
+    if not (_colour_change([PA[i] + PB[i] for i in range(n)])
+            and _colour_change([PAx[i] + PB[i] for i in range(n)])):
+        raise RecheckFailed(f"{cert.property}: the zero pattern read again is not strongly "
+                            "structurally controllable")
+    stars = sum(v == "*" for row in PA + PB for v in row)
+    return (f"pattern read again ({stars} entries proved nonzero by arb, zeros by "
+            "simplify); colour change blackens every row of [A B] and [A^x B]")
+
+
+_LABEL = re.compile(r"^(?:A(?:\^(\d+))? )?B\[:,(\d+)\]$")
+
+
+def _column(A: sp.Matrix, B: sp.Matrix, label: str) -> sp.Matrix:
+    m = _LABEL.match(label)
+    if m is None:
+        raise RecheckFailed(f"unknown Kalman column {label!r}")
+    level = 0 if m.group(0).startswith("B") else int(m.group(1) or 1)
+    col = B[:, int(m.group(2))]
+    for _ in range(level):
+        col = A * col
+    return col
+
+
+def _multiplicity_quotient(num: sp.Expr, factors: Sequence[sp.Expr]) -> sp.Expr:
+    rest = num
+    for f in factors:
+        for _ in range(64):
+            q = sp.cancel(rest / f)
+            if sp.fraction(q)[1].free_symbols & f.free_symbols and sp.fraction(q)[1] != 1:
+                break
+            if sp.fraction(sp.cancel(rest / f))[1] != 1:
+                break
+            rest = q
+    return rest
+
+
+def _recheck_minors(cert, model, earlier) -> str:
+    dual = cert.path.startswith("dual-")
+    A, B = _pair(model, dual)
+    minors = cert.data["_minors"]
+    checked, symbolic = [], 0
+    for minor in minors:
+        M = sp.Matrix.hstack(*[_column(A, B, c) for c in minor.columns])
+        if sum(sp.count_ops(v) for v in M) <= REWRITE_OPS:
+            det = M.det(method="berkowitz")
+            num, den = sp.fraction(sp.cancel(sp.together(det)))
+            factors = [sp.fraction(sp.together(f))[0] for f in minor.numerator_factors]
+            rest = _multiplicity_quotient(sp.expand(num), factors)
+            if rest.free_symbols & set(model.states) or constant_sign(rest) not in (1, -1):
+                raise RecheckFailed(f"{cert.property}: the minor "
+                                    f"det[{', '.join(minor.columns)}] is not a nonzero "
+                                    "constant times its factors")
+            symbolic += 1
+        else:
+            _same_value(M, minor.expression, model, cert.property)
+        checked.append((minor, None))
+    # cover the box by pieces on which every factor of one minor is proved nonzero
+    box = [tuple(iv) for iv in model.float_domain()]
+    queue, pieces = [box], 0
+    while queue:
+        piece = queue.pop()
+        pieces += 1
+        if pieces > RECHECK_PIECES:
+            raise RecheckFailed(f"{cert.property}: the recheck's cover by the prover's "
+                                f"minors did not close in {RECHECK_PIECES} pieces")
+        if any(all(_proved_nonzero(f, model, piece) for f in minor.factors)
+               for minor, _ in checked):
+            continue
+        k = max(range(len(piece)), key=lambda i: piece[i][1] - piece[i][0])
+        lo, hi = piece[k]
+        if hi - lo < 1e-6:
+            raise RecheckFailed(f"{cert.property}: no minor is proved nonzero near "
+                                f"{[(a + b) / 2 for a, b in piece]}")
+        mid = 0.5 * (lo + hi)
+        queue += [piece[:k] + [(lo, mid)] + piece[k + 1:],
+                  piece[:k] + [(mid, hi)] + piece[k + 1:]]
+    large = len(checked) - symbolic
+    return (f"{symbolic} minor(s) recomputed as plain determinants, equal to a nonzero "
+            "constant times their factors"
+            + (f"; {large} too large to expand, their determinants equal to the prover's "
+               "expression within 50-digit arb at the corners, centre and 16 Sobol states "
+               "(a necessary condition)" if large else "")
+            + f"; the box covered by {pieces} piece(s) on which one minor's factors are "
+            "proved nonzero by arb")
+
+
+def _same_value(M: sp.Matrix, expression: sp.Expr, model, name: str) -> None:
+    """The determinant of ``M`` (by arb, unexpanded) and ``expression`` agree at the
+    evaluation states wherever both are finite: a necessary condition."""
+    import flint
+
+    symbols = tuple(model.states)
+    entries = [[ArbFunction(regularize(M[i, j]), symbols) for j in range(M.shape[1])]
+               for i in range(M.shape[0])]
+    value = ArbFunction(regularize(expression), symbols)
+    old = flint.ctx.prec
+    flint.ctx.prec = 170
+    try:
+        for state in _evaluation_states(model):
+            balls = [flint.arb(str(sp.N(v, 60))) for v in state]
+            det = flint.arb_mat([[e(balls) for e in row] for row in entries]).det()
+            ref = value(balls)
+            if det.is_finite() and ref.is_finite() and not (det - ref).contains(0):
+                raise RecheckFailed(f"{name}: the prover's minor {expression} is not the "
+                                    f"determinant of its columns at {state}")
+    finally:
+        flint.ctx.prec = old
+
+
+def _recheck_constant(cert, model, earlier) -> str:
+    A, B = _pair(model, cert.path.startswith("dual-"))
+    if A.free_symbols or B.free_symbols:
+        raise RecheckFailed(f"{cert.property}: the pair is not constant")
+    ok = exact_stabilizable(A, B)
+    if ok is not True:
+        raise RecheckFailed(f"{cert.property}: the constant pair is not exactly "
+                            "stabilizable (left null space, Hurwitz determinants)")
+    return "exact: uncontrollable part from the left null space of K, Hurwitz determinants"
+
+
+def _recheck_slices(cert, model, earlier) -> str:
+    A, B = _pair(model, cert.path.startswith("dual-"))
+    n, m = B.shape
+    K = sp.Matrix.hstack(*[A ** k * B for k in range(n)])
+    g = (K if m == 1 else K * K.T).det(method="berkowitz")
+    num, den = sp.fraction(sp.cancel(sp.together(g)))
+    if den.free_symbols & set(model.states):
+        raise RecheckFailed(f"{cert.property}: det K has a state-dependent denominator")
+    centre = {s: (lo + hi) / 2 for s, (lo, hi) in zip(model.states, model.domain)}
+    probe = [centre] + [dict(zip(model.states, st)) for st in cross_check_states(model)[:8]]
+    if all(constant_sign(num.subs(p)) in (0, None) for p in probe):
+        raise RecheckFailed(f"{cert.property}: det K vanishes at every probe state: no "
+                            "proof that it is not identically 0")
+    content, factors = sp.factor_list(sp.expand(num))
+    slices = []
+    for f, _ in factors:
+        free = f.free_symbols & set(model.states)
+        if not free:
+            if constant_sign(f) not in (1, -1):
+                raise RecheckFailed(f"{cert.property}: a constant factor is not nonzero")
+            continue
+        if len(free) == 1 and f.is_polynomial(*free):
+            (x,) = free
+            lo, hi = model.domain[list(model.states).index(x)]
+            poly = sp.Poly(f, x)
+            roots = [r for r in poly.real_roots() if bool(lo <= r) and bool(r <= hi)]
+            if poly.count_roots(lo, hi) != len(set(roots)) or not all(
+                    r.is_Rational for r in roots):
+                raise RecheckFailed(f"{cert.property}: a factor's roots are not rational")
+            slices += [(x, r) for r in set(roots)]
+            continue
+        if not _proved_nonzero(f, model):
+            raise RecheckFailed(f"{cert.property}: factor {f} not proved of one sign")
+    for x, r in slices:
+        ok = exact_stabilizable(A.subs(x, r), B.subs(x, r))
+        if ok is not True:
+            raise RecheckFailed(f"{cert.property}: the slice {x} = {r} is not constant and "
+                                "exactly stabilizable")
+    return (f"det K recomputed, not identically 0, zero only on {len(slices)} slice(s), "
+            "each constant and exactly stabilizable (left null space, Hurwitz determinants)")
+
+
+def _recheck_implication(cert, model, earlier) -> str:
+    premise = "controllability" if cert.property == "stabilizability" else "observability"
+    if premise == "observability":
+        raise RecheckFailed("detectability by implication needs the observability certificate")
+    if premise not in earlier:
+        raise RecheckFailed(f"{cert.property}: implied by {premise}, which was not proved")
+    return f"implied by controllability, whose certificate rechecked: {earlier[premise].rechecked}"
+
+
+def _recheck_q(cert, model, earlier) -> str:
+    Q = sp.Matrix(model.Q)
+    if Q != Q.T or not all(Q[:k, :k].det() > 0 for k in range(1, Q.shape[0] + 1)):
+        raise RecheckFailed("detectability: Q is not positive definite (Sylvester)")
+    return "Q positive definite by Sylvester's criterion (exact leading principal minors)"
+
+
+_RECHECKS = {"identity": _recheck_identity, "structural": _recheck_structural,
+             "minors": _recheck_minors, "constant-pair": _recheck_constant,
+             "slices": _recheck_slices, "implication": _recheck_implication,
+             "positive-definite-Q": _recheck_q}
+
+
+def gate(result, model, earlier: dict[str, Certificate]):
+    """The result as it may be reported: rechecked, cross-checked, with its certificate.
+
+    A ``proved`` result gets its :class:`Certificate`, rechecked (a failure raises
+    :class:`RecheckFailed`); for controllability, stabilizability and detectability the
+    exact cross-check then runs, and a contradicting state makes the result ``refuted``
+    there (``extra["defect"]`` says so).  Other statuses pass unchanged.
+
+    Parameters
+    ----------
+    result : PropertyResult
+        The property as its prover finished it.
+    model : SDCModel
+        The model.
+    earlier : dict of str to Certificate
+        The rechecked certificates so far; a new one is added.
+
+    Returns
+    -------
+    PropertyResult
+        ``result`` with ``extra["certificate"]``, or its refuted form.
+    """
+    import dataclasses
+
+    if result.status != "proved" or result.name not in (
+            "identity", "controllability", "stabilizability", "detectability"):
+        return result
+    cert = certificate_of(result, model).recheck(model, earlier)
+    # identity needs no state; Q > 0 holds at every state; an implication's premise
+    # (controllability) was cross-checked itself, and implies the property state by state
+    if cert.path not in ("identity", "positive-definite-Q", "implication"):
+        rank = result.extra.get("certificate")
+        hard = getattr(rank, "hard_states", ()) if rank is not None else ()
+        state = cross_check(model, result.name, hard)
+        if state is not None:
+            floats = {k: float(sp.sympify(v)) for k, v in state.items()}
+            where = ", ".join(f"{k} = {v}" for k, v in state.items())
+            return dataclasses.replace(
+                result, status="refuted", counterexample=floats,
+                exact_counterexample=state, certified_fraction=0.0,
+                detail=f"the exact test at the rational state {where} contradicts the proof "
+                       f"({result.detail}): {result.name} fails there (exact arithmetic)",
+                method="exact cross-check at rational states (Kalman rank / left null "
+                       "space + Hurwitz determinants over Q)",
+                extra={**result.extra, "defect": f"the {cert.path} proof of {result.name} "
+                       f"was contradicted by the exact test at {where}"})
+    earlier[result.name] = cert
+    return dataclasses.replace(result, extra={**result.extra, "certificate_object": cert,
+                                              "certificate_json": cert.to_json()})
