@@ -190,8 +190,7 @@ def exact_stabilizable(A: sp.MatrixBase, B: sp.MatrixBase) -> bool | None:
     Abar = L * A * Lt * (L * Lt).inv()
     if L * A != Abar * L:
         raise RecheckFailed("the left null space of K is not A-invariant")
-    s = sp.Dummy("s")
-    return _hurwitz(sp.Poly(Abar.charpoly(s).as_expr(), s).all_coeffs())
+    return _hurwitz(Abar.charpoly().all_coeffs())
 
 
 def _output_rows(Q: sp.MatrixBase) -> sp.Matrix:
@@ -210,8 +209,7 @@ def _exact_property(name: str, A: sp.MatrixBase, B: sp.MatrixBase, Q: sp.MatrixB
         a = _rational(A)
         if a is None:
             return None
-        s = sp.Dummy("s")
-        return _hurwitz(sp.Poly(sp.Matrix(A).charpoly(s).as_expr(), s).all_coeffs())
+        return _hurwitz(sp.Matrix(A).charpoly().all_coeffs())
     return exact_stabilizable(sp.Matrix(A).T, C.T)
 
 
@@ -419,8 +417,11 @@ def certificate_of(result, model) -> Certificate:
     core = path.removeprefix("dual-")
     if core == "minors":
         cert = extra.get("certificate")
-        if cert is None or not cert.minors:
-            raise RecheckFailed(f"{name}: proved by minors without minors")
+        if cert is None:
+            raise RecheckFailed(f"{name}: proved by minors without a rank certificate")
+        if not cert.minors:  # a constant pair, decided at once
+            return Certificate(name, ("dual-" if dual else "") + "constant-rank",
+                               "a constant pair: rank K = n, exactly", {})
         data["minors"] = [{"columns": list(m.columns),
                            "factors": [str(f) for f in m.factors]} for m in cert.minors]
         data["_minors"] = cert.minors
@@ -637,6 +638,19 @@ def _same_value(M: sp.Matrix, expression: sp.Expr, model, name: str) -> None:
         flint.ctx.prec = old
 
 
+def _recheck_constant_rank(cert, model, earlier) -> str:
+    A, B = _pair(model, cert.path.startswith("dual-"))
+    if A.free_symbols or B.free_symbols:
+        raise RecheckFailed(f"{cert.property}: the pair is not constant")
+    ok = exact_controllable(A, B)
+    if ok is None:  # irrational constants: det K K^T, a constant, decided by arb
+        K = sp.Matrix.hstack(*[A ** k * B for k in range(A.shape[0])])
+        ok = constant_sign((K * K.T).det(method="berkowitz")) in (1, -1)
+    if not ok:
+        raise RecheckFailed(f"{cert.property}: the constant pair is not controllable")
+    return "a constant pair: the Kalman rank recomputed (exact, or det KKᵀ by arb)"
+
+
 def _recheck_constant(cert, model, earlier) -> str:
     A, B = _pair(model, cert.path.startswith("dual-"))
     if A.free_symbols or B.free_symbols:
@@ -707,6 +721,7 @@ def _recheck_q(cert, model, earlier) -> str:
 
 
 _RECHECKS = {"identity": _recheck_identity, "structural": _recheck_structural,
+             "constant-rank": _recheck_constant_rank,
              "minors": _recheck_minors, "constant-pair": _recheck_constant,
              "slices": _recheck_slices, "implication": _recheck_implication,
              "positive-definite-Q": _recheck_q}

@@ -48,6 +48,14 @@ SCHEMA = {
                 "counterexample_exact": {"oneOf": [{"type": "null"}, {
                     "type": "object", "additionalProperties": {"type": "string"}}]},
                 "certified_fraction": {"type": "number", "minimum": 0, "maximum": 1},
+                "certificate": {"oneOf": [{"type": "null"}, {
+                    "type": "object", "additionalProperties": False,
+                    "required": ["path", "theorem", "data", "rechecked"],
+                    "properties": {"path": {"type": "string", "minLength": 1},
+                                   "theorem": {"type": "string", "minLength": 1},
+                                   "data": {"type": "object"},
+                                   "rechecked": {"type": "string", "minLength": 1}}}]},
+                "defect": {"type": "string"},
                 "seconds": {"type": "number", "minimum": 0}}}}}}
 
 UNKNOWN_FILE = """

@@ -194,12 +194,15 @@ def test_an_input_gain_that_vanishes_still_refutes():
 
 @pytest.mark.slow
 def test_braking_chord_still_fails_at_the_same_state():
+    # The refuting state comes from a float search, whose last bits (and the free
+    # coordinates Vy, gamma, delta) move with the BLAS kernels (seen: Vx 9.24300 and
+    # 9.24332, Vy -1.691 and 1.176 on two machines): what holds everywhere is the
+    # verdict, the chord slopes' common zero near Vx = 9.243 m/s, and the replay.
     report = check_sdc(load_sdc(EXAMPLES / "braking_chord.toml"))
     assert report.verdict == "fail" and report["stabilizability"].status == "refuted"
-    assert report["stabilizability"].counterexample == {
-        "Vx": 9.242996694557103, "Vy": -1.6912090252032932, "gamma": -4.812384779544411e-07,
-        "delta": 4.0124567930134237e-07, "e5": 0.011313741947778365,
-        "e6": 0.011313741947778365, "e7": 0.011313741947778365}
+    point = report["stabilizability"].counterexample
+    assert abs(point["Vx"] - 9.243) < 2e-3
+    assert point["e5"] == point["e6"] == point["e7"] and abs(point["e5"] - 0.011313) < 1e-5
     _replay(report.model, report["stabilizability"])
 
 
