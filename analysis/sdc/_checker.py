@@ -338,15 +338,18 @@ def _check(model, time_limit, samples, max_boxes, lmi, on_progress, on_result) -
 
     certificates: dict = {}
 
-    def done(result: PropertyResult) -> PropertyResult:
+    def done(found: PropertyResult) -> PropertyResult:
         # no proved leaves unrechecked: certificate, recheck apart from the prover, exact
-        # cross-check at rational states (a contradiction refutes; a failed recheck raises)
-        result = gate(result, model, certificates)
+        # cross-check at rational states (a contradiction refutes; a failed recheck
+        # raises); a refutation moves to an exact state where one is found
+        result = gate(found, model, certificates)
         result = respect_implications(result, results)
         results.append(result)
         if on_result is not None:
             on_result(result)
-        return result
+        # the next prover starts from the search's own (float) states
+        return result if result.status != found.status or result.status != "refuted" \
+            else found
 
     def progress(name):
         if on_progress is None:

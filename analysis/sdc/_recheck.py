@@ -91,7 +91,8 @@ from vehicle_workbench.proofs.intervals import ArbFunction, certify_sign, regula
 from vehicle_workbench.proofs.intervals._constants import constant_sign
 
 __all__ = ["Certificate", "RecheckFailed", "certificate_of", "cross_check", "gate",
-           "exact_stabilizable", "exact_controllable"]
+           "exact_stabilizable", "exact_controllable", "canonical_refutation",
+           "exact_rank_deficient_state"]
 
 #: The most rational states of the cross-check (fewer for large pairs: see
 #: :func:`cross_check_states`).
@@ -751,6 +752,8 @@ def gate(result, model, earlier: dict[str, Certificate]):
     """
     import dataclasses
 
+    if result.status == "refuted":
+        return canonical_refutation(result, model)
     if result.status != "proved" or result.name not in (
             "identity", "controllability", "stabilizability", "detectability"):
         return result
@@ -776,3 +779,112 @@ def gate(result, model, earlier: dict[str, Certificate]):
     earlier[result.name] = cert
     return dataclasses.replace(result, extra={**result.extra, "certificate_object": cert,
                                               "certificate_json": cert.to_json()})
+
+
+# -- canonical counterexamples ---------------------------------------------------------------
+
+def _kalman_g(A: sp.Matrix, B: sp.Matrix) -> sp.Expr:
+    n, m = B.shape
+    K = sp.Matrix.hstack(*[A ** k * B for k in range(n)])
+    return (K if m == 1 else K * K.T).det(method="berkowitz")
+
+
+def exact_rank_deficient_state(model, name: str, point: dict[str, float]
+                               ) -> dict[str, sp.Expr] | None:
+    r"""An exact state near ``point`` where the pair of ``name`` loses rank, or None.
+
+    The other coordinates are snapped to short rationals and, along each coordinate
+    :math:`x_j` in turn, the numerator of :math:`g = \det K` (one input) or
+    :math:`\det KK^\top` is a polynomial with rational coefficients: its real root in
+    the box nearest ``point`` (a rational, or sympy's exact ``CRootOf``) is a state
+    where :math:`\operatorname{rank} K < n` exactly (:math:`g = 0` there, and
+    :math:`KK^\top \succeq 0`).  For detectability the pair is the dual one.
+    """
+    A, B = _pair(model, name == "detectability")
+    if B.shape[1] == 0:
+        return None
+    names, states = model.names, list(model.states)
+    snapped = {}
+    for s, (lo, hi) in zip(states, model.domain):
+        r = _short_rational(float(point[str(s)]), lo, hi)
+        if r is None:
+            return None
+        snapped[s] = r
+    candidates = [dict(snapped)]
+    for j, x in enumerate(states):
+        others = {s: v for s, v in snapped.items() if s != x}
+        try:
+            Aj = A.subs(others).applyfunc(regularize)
+            Bj = B.subs(others).applyfunc(regularize)
+            if (Aj.free_symbols | Bj.free_symbols) - {x}:
+                continue
+            g = sp.cancel(sp.together(_kalman_g(Aj, Bj)))
+            num = sp.fraction(g)[0]
+            if not num.is_polynomial(x) or not all(
+                    c.is_Rational for c in sp.Poly(num, x).all_coeffs()):
+                continue
+            lo, hi = model.domain[j]
+            roots = [r for r in sp.Poly(num, x).real_roots()
+                     if bool(lo <= r) and bool(r <= hi)]
+        except (sp.PolynomialError, NotImplementedError, ValueError, TypeError):
+            continue
+        if roots:
+            best = min(roots, key=lambda r: abs(float(r) - float(point[names[j]])))
+            if abs(float(best) - float(point[names[j]])) < 1e-6:
+                candidates.append({**others, x: best})
+    for state in candidates:
+        A_s = A.subs(state).applyfunc(regularize)
+        B_s = B.subs(state).applyfunc(regularize)
+        if A_s.free_symbols or B_s.free_symbols:
+            continue
+        if all(v.is_Rational for v in (*A_s, *B_s)):
+            if exact_controllable(A_s, B_s) is False:
+                return state
+            continue
+        # an algebraic coordinate: g vanishes there by construction of the root
+        return state
+    return None
+
+
+def canonical_refutation(result, model):
+    """A refuted controllability, stabilizability or detectability moved to an exact state.
+
+    Where the prover's state is a float or 50-digit search point, the state of
+    :func:`exact_rank_deficient_state` replaces it when the property still fails there:
+    exactly (rational entries: the exact tests above), or, at an algebraic coordinate,
+    rank-deficient exactly with the lost mode's sign as the prover found it.  The
+    result is unchanged when no such state is found.
+    """
+    import dataclasses
+
+    if result.status != "refuted" or result.name not in (
+            "controllability", "stabilizability", "detectability"):
+        return result
+    exact = result.exact_counterexample or {k: repr(v) for k, v in
+                                            result.counterexample.items()}
+    try:
+        state_now = {s: sp.Rational(exact[str(s)]) for s in model.states}
+    except (TypeError, ValueError):
+        state_now = None
+    if state_now is not None:
+        A_s = model.A.subs(state_now).applyfunc(regularize)
+        B_s = model.B.subs(state_now).applyfunc(regularize)
+        if all(v.is_Rational for v in (*A_s, *B_s)) and _exact_property(
+                result.name, A_s, B_s, model.Q) is False:
+            return result  # already exact
+    state = exact_rank_deficient_state(model, result.name, result.counterexample)
+    if state is None:
+        return result
+    A_s = model.A.subs(state).applyfunc(regularize)
+    B_s = model.B.subs(state).applyfunc(regularize)
+    rational = all(v.is_Rational for v in (*A_s, *B_s))
+    if rational and _exact_property(result.name, A_s, B_s, model.Q) is not False:
+        return result
+    text = {str(s): str(v) for s, v in state.items()}
+    how = ("exact: the property fails there over the rationals" if rational else
+           "exact rank deficiency at an algebraic state (a root of det K)")
+    return dataclasses.replace(
+        result, counterexample={str(k): float(v) for k, v in state.items()},
+        exact_counterexample=text,
+        detail=f"{result.detail}; at the exact state "
+               + ", ".join(f"{k} = {v}" for k, v in text.items()) + f" ({how})")

@@ -188,6 +188,8 @@ def care_residual(A, B, Q, R, P, Rinv=None) -> float:
     quad = PB @ Rinv @ PB.T
     res = AtP + AtP.T - quad + Q
     scale = 2 * _fro(AtP) + _fro(quad) + _fro(Q)
+    if not scale > 0:  # P = 0 and Q = 0: the residual is 0 exactly, relative 0
+        return 0.0 if not _fro(res) > 0 else float("inf")
     return float(_fro(res) / scale)
 
 
