@@ -33,6 +33,13 @@ FUZZ_EXAMPLES ?= 1000
 fuzz: setup
 	FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(PY) -m pytest -p no:cacheprovider -q tests/analysis/sdc/test_fuzz.py
 
+## make soundness: check-sdc against an exact oracle on many random models
+## (SOUNDNESS_MODELS, default 2000) -> out/soundness.json; exit 1 on any false proof
+SOUNDNESS_MODELS ?= 2000
+.PHONY: soundness
+soundness: setup
+	$(PY) tests/soundness/run.py --models $(SOUNDNESS_MODELS) --out $(OUT)/soundness.json
+
 ## make lint: ruff, configured in pyproject.toml
 lint: setup
 	$(VENV)/bin/ruff check .
