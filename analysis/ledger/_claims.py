@@ -178,6 +178,16 @@ _TABLE = [
     Claim("C4.beta_bound.assumptions", 4, "§4.3.1, eq. (4.26)",
           "along the simulated RSMC run the assumptions of (4.26) hold: small beta, "
           "slip angles inside the tyres' linear range", added=True),
+    # the falsification campaign (issue 26): pending until its checks land
+    Claim("C4.falsify.beta_bound", 4, "§4.3.1",
+          "over the fault envelope (up to three faults, onsets in [1, 8] s, kappa in "
+          "[0, 1.2]) no run exceeds max|beta| = 0.3678", added=True),
+    Claim("C4.falsify.tracking", 4, "§4.3",
+          "after any single fault RSMC keeps |gamma - gamma_d| within the "
+          "C4.sim.multi_fault limit", added=True),
+    Claim("C3.falsify.slip_tracking", 3, "§3.3",
+          "SDRE+ISMC keeps every wheel's slip within 0.05 of its target until Vx < 5 m/s, "
+          "adhesion scaled by [0.6, 1.0], initial speed in [20, 35] m/s", added=True),
 ]
 
 CLAIMS: Mapping[str, Claim] = MappingProxyType({c.id: c for c in _TABLE})

@@ -207,6 +207,8 @@ def as_json(report: SDCReport) -> dict[str, Any]:
                             "certified_fraction": _share(p.certified_fraction,
                                                       p.status == "proved"),
                             "certificate": p.extra.get("certificate_json"),
+                            **({"counterexample_canonical": p.extra["exact_state"]}
+                               if "exact_state" in p.extra else {}),
                             **({"defect": p.extra["defect"]} if "defect" in p.extra else {}),
                             "seconds": round(p.seconds, 3)}
                            for p in report.properties]}

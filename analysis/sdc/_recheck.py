@@ -882,9 +882,13 @@ def canonical_refutation(result, model):
         return result
     text = {str(s): str(v) for s, v in state.items()}
     how = ("exact: the property fails there over the rationals" if rational else
-           "exact rank deficiency at an algebraic state (a root of det K)")
+           "exact rank deficiency at an algebraic state, a real root of the rank condition")
+    # exact_counterexample stays decimal (50 digits: what the replays read); the exact
+    # state itself is extra["exact_state"] and the JSON's counterexample_canonical
     return dataclasses.replace(
         result, counterexample={str(k): float(v) for k, v in state.items()},
-        exact_counterexample=text,
+        exact_counterexample={str(k): str(sp.N(v, 50)) if not v.is_Integer else str(v)
+                              for k, v in state.items()},
+        extra={**result.extra, "exact_state": text},
         detail=f"{result.detail}; at the exact state "
                + ", ".join(f"{k} = {v}" for k, v in text.items()) + f" ({how})")

@@ -91,6 +91,9 @@ def reported_state(model: SoundnessModel, result) -> dict | None:
     floats read exactly as their decimal ``repr``.
     """
     by_name = {s.name: s for s in model.states}
+    canonical = result.extra.get("exact_state") if result.extra else None
+    if canonical:  # the exact state the checker moved the refutation to
+        return {by_name[k]: sp.sympify(v, rational=True) for k, v in canonical.items()}
     if result.exact_counterexample:
         return {by_name[k]: sp.sympify(v, rational=True)
                 for k, v in result.exact_counterexample.items()}

@@ -56,6 +56,8 @@ SCHEMA = {
                                    "data": {"type": "object"},
                                    "rechecked": {"type": "string", "minLength": 1}}}]},
                 "defect": {"type": "string"},
+                "counterexample_canonical": {"type": "object",
+                                             "additionalProperties": {"type": "string"}},
                 "seconds": {"type": "number", "minimum": 0}}}}}}
 
 UNKNOWN_FILE = """
