@@ -487,7 +487,8 @@ def _recheck_identity(cert, model, earlier) -> str:
         return (f"{rewritten} rows simplify to 0 again; {evaluated} rows too large to "
                 "rewrite are 0 within 50-digit arb at the corners, centre and 16 Sobol "
                 "states (a necessary condition)")
-    return f"all {rewritten} rows simplify to 0 again (sympy simplify, exp rewriting)"
+    return (f"all {rewritten} rows simplify to 0 again (sympy simplify; trigonometric "
+            "functions as exponentials)")
 
 
 def _proved_nonzero(expr: sp.Expr, model, box=None) -> bool:

@@ -41,7 +41,14 @@ if str(HERE) not in sys.path:
     sys.path.insert(0, str(HERE))
 
 from models import SoundnessModel, grid_points, random_model  # noqa: E402
-from oracle import controllable, detectable, exact_state_values, stabilizable  # noqa: E402
+from oracle import (  # noqa: E402
+    controllable,
+    detectable,
+    exact_state_values,
+    row_space_basis,
+    stabilizable,
+    uncontrollable_polynomial,
+)
 
 #: The properties judged by the oracle.
 JUDGED = ("controllability", "stabilizability", "detectability")
@@ -167,6 +174,14 @@ def _how_near(model: SoundnessModel, prop: str, point: dict, A, B) -> str:
     if prop == "controllability" and det_k_changes_sign(model, point):
         return APPROXIMATE
     gap = _gram_gap(prop, A, B, sp.Matrix(model.Q))
+    if gap == 0:        # the rank drops here, and every lost mode is stable
+        pair = (A, B) if prop == "stabilizability" else (A.T, row_space_basis(model.Q).T)
+        lost = uncontrollable_polynomial(*pair)
+        poly = sp.Poly([sp.Rational(c.numerator, c.denominator) for c in lost], sp.Symbol("s"))
+        roots = ", ".join(str(sp.N(r, 3)) for r in poly.nroots(n=60))
+        return (f"the rank drops here, but only for stable modes: lost part {poly.as_expr()} "
+                f"(roots {roots}); the unstable mode the checker names is not lost at this "
+                f"state (at most near one where it is)")
     if gap < sp.Rational(1, 10**40):
         return (f"near-singular: det(K K^T) = {sp.Float(gap, 3)} exactly at the state (the "
                 f"rank drops nearby, if anywhere; not at the state given)")
@@ -395,6 +410,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--start", type=int, default=0, help="index of the first model")
     args = parser.parse_args(argv)
 
+    checker = _checker_version()        # before the run: the checker may change meanwhile
     start = time.perf_counter()
     records = []
     last = start
@@ -414,7 +430,7 @@ def main(argv: list[str] | None = None) -> int:
                       f" {bad} unsound, {crashes} crashes", file=sys.stderr, flush=True)
     summary = summarise(records, time.perf_counter() - start)
     summary["seed"] = args.seed
-    summary["checker"] = _checker_version()
+    summary["checker"] = checker
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(summary, indent=1))
     print(f"[soundness] {len(summary['false_proofs'])} false proofs, "

@@ -91,7 +91,7 @@ def _fake_report(**statuses):
 
     return SimpleNamespace(verdict="?", properties=tuple(
         SimpleNamespace(name=name, status=status, counterexample=cex,
-                        exact_counterexample=None, detail="fake")
+                        exact_counterexample=None, detail="fake", extra={})
         for name, (status, cex) in statuses.items()))
 
 

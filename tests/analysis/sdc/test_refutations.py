@@ -282,6 +282,13 @@ def _numbers(model):
                                  p["detail"])
         if p["counterexample"]:
             p["counterexample"] = [p["counterexample"][n] for n in names]
+        if p.get("counterexample_canonical"):
+            p["counterexample_canonical"] = [p["counterexample_canonical"][n] for n in names]
+        if p.get("certificate"):
+            text = json.dumps(p["certificate"], sort_keys=True)
+            for i, name in enumerate(names):
+                text = re.sub(rf"(?<![\w.]){re.escape(name)}(?![\w.(])", f"<{i}>", text)
+            p["certificate"] = text
     pair = PairEvaluator(model.A, model.B, model.states, model.float_domain())
     extra = dict(report["riccati"].extra)
     extra["where"] = list(extra["where"].values())
