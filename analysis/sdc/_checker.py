@@ -342,7 +342,9 @@ def _check(model, time_limit, samples, max_boxes, lmi, on_progress, on_result) -
         # no proved leaves unrechecked: certificate, recheck apart from the prover, exact
         # cross-check at rational states (a contradiction refutes; a failed recheck
         # raises); a refutation moves to an exact state where one is found
-        result = gate(found, model, certificates)
+        left = budget.remaining()
+        result = gate(found, model, certificates,
+                      seconds=5.0 if left is None else max(0.0, min(5.0, 0.5 * left)))
         result = respect_implications(result, results)
         results.append(result)
         if on_result is not None:

@@ -729,7 +729,7 @@ _RECHECKS = {"identity": _recheck_identity, "structural": _recheck_structural,
              "positive-definite-Q": _recheck_q}
 
 
-def gate(result, model, earlier: dict[str, Certificate]):
+def gate(result, model, earlier: dict[str, Certificate], seconds: float = 5.0):
     """The result as it may be reported: rechecked, cross-checked, with its certificate.
 
     A ``proved`` result gets its :class:`Certificate`, rechecked (a failure raises
@@ -745,6 +745,8 @@ def gate(result, model, earlier: dict[str, Certificate]):
         The model.
     earlier : dict of str to Certificate
         The rechecked certificates so far; a new one is added.
+    seconds : float
+        Time for moving a refutation to an exact state (:func:`canonical_refutation`).
 
     Returns
     -------
@@ -754,7 +756,7 @@ def gate(result, model, earlier: dict[str, Certificate]):
     import dataclasses
 
     if result.status == "refuted":
-        return canonical_refutation(result, model)
+        return canonical_refutation(result, model, seconds)
     if result.status != "proved" or result.name not in (
             "identity", "controllability", "stabilizability", "detectability"):
         return result
@@ -790,8 +792,8 @@ def _kalman_g(A: sp.Matrix, B: sp.Matrix) -> sp.Expr:
     return (K if m == 1 else K * K.T).det(method="berkowitz")
 
 
-def exact_rank_deficient_state(model, name: str, point: dict[str, float]
-                               ) -> dict[str, sp.Expr] | None:
+def exact_rank_deficient_state(model, name: str, point: dict[str, float],
+                               seconds: float = 5.0) -> dict[str, sp.Expr] | None:
     r"""An exact state near ``point`` where the pair of ``name`` loses rank, or None.
 
     The other coordinates are snapped to short rationals and, along each coordinate
@@ -800,19 +802,28 @@ def exact_rank_deficient_state(model, name: str, point: dict[str, float]
     the box nearest ``point`` (a rational, or sympy's exact ``CRootOf``) is a state
     where :math:`\operatorname{rank} K < n` exactly (:math:`g = 0` there, and
     :math:`KK^\top \succeq 0`).  For detectability the pair is the dual one.
+    The search stops after about ``seconds`` (checked between its sympy steps).
     """
+    import time
+
+    deadline = time.monotonic() + seconds
     A, B = _pair(model, name == "detectability")
     if B.shape[1] == 0:
         return None
     names, states = model.names, list(model.states)
     snapped = {}
     for s, (lo, hi) in zip(states, model.domain):
-        r = _short_rational(float(point[str(s)]), lo, hi)
-        if r is None:
-            return None
+        value = float(point[str(s)])
+        r = _short_rational(value, lo, hi)
+        if r is None:  # not a short rational: the nearest with a denominator <= 10^6
+            r = sp.Rational(value).limit_denominator(10 ** 6)
+            if not (bool(lo <= r) and bool(r <= hi)):
+                return None
         snapped[s] = r
     candidates = [dict(snapped)]
     for j, x in enumerate(states):
+        if time.monotonic() > deadline:
+            break
         others = {s: v for s, v in snapped.items() if s != x}
         try:
             Aj = A.subs(others).applyfunc(regularize)
@@ -831,8 +842,15 @@ def exact_rank_deficient_state(model, name: str, point: dict[str, float]
             continue
         if roots:
             best = min(roots, key=lambda r: abs(float(r) - float(point[names[j]])))
-            if abs(float(best) - float(point[names[j]])) < 1e-6:
+            if abs(float(best) - float(point[names[j]])) < _NEAR:
                 candidates.append({**others, x: best})
+    if len(candidates) == 1 and B.shape[1] > 1:
+        # several inputs: the rank drops where all maximal minors vanish, a set of
+        # codimension 2 at least, which no line through the snapped state meets
+        two = (_two_coordinate_zero(A, B, model, snapped, point, deadline)
+               if time.monotonic() < deadline else None)
+        if two is not None:
+            candidates.append(two)
     for state in candidates:
         A_s = A.subs(state).applyfunc(regularize)
         B_s = B.subs(state).applyfunc(regularize)
@@ -847,7 +865,98 @@ def exact_rank_deficient_state(model, name: str, point: dict[str, float]
     return None
 
 
-def canonical_refutation(result, model):
+#: How far (in each coordinate) an exact state may be from the prover's.
+_NEAR = 1e-4
+#: Bounds of the exact common-zero solve of :func:`_two_coordinate_zero`.
+_MAX_MINORS, _MAX_DEGREE = 36, 8
+
+
+def _two_coordinate_zero(A, B, model, snapped, point, deadline: float) -> dict | None:
+    r"""An exact state where every maximal minor of K vanishes, in two free coordinates.
+
+    The other coordinates keep their short rationals; the maximal minors' numerators
+    are then polynomials in :math:`(x_i, x_j)` with rational coefficients, and a lex
+    Groebner basis of them triangularises their common zeros, solved exactly
+    (``solve_poly_system``): a real solution in the box within :math:`10^{-6}` of
+    ``point`` is a state where :math:`\operatorname{rank} K < n` exactly.  None when
+    the polynomials are too large (:data:`_MAX_MINORS`, :data:`_MAX_DEGREE`) or nothing
+    is found.
+    """
+    states = list(model.states)
+    n = A.shape[0]
+    near = {s: float(point[str(s)]) for s in states}
+    import time
+
+    for xi, xj in itertools.combinations(states, 2):
+        if time.monotonic() > deadline:
+            return None
+        others = {s: v for s, v in snapped.items() if s not in (xi, xj)}
+        try:
+            Ak = A.subs(others).applyfunc(regularize)
+            Bk = B.subs(others).applyfunc(regularize)
+            if (Ak.free_symbols | Bk.free_symbols) - {xi, xj}:
+                continue
+            K = sp.Matrix.hstack(*[Ak ** k * Bk for k in range(n)])
+            subsets = list(itertools.islice(itertools.combinations(range(K.shape[1]), n),
+                                            _MAX_MINORS + 1))
+            if len(subsets) > _MAX_MINORS:
+                continue
+            polys = []
+            for cols in subsets:
+                if time.monotonic() > deadline:
+                    return None
+                num = sp.fraction(sp.cancel(sp.together(K[:, list(cols)].det())))[0]
+                num = sp.expand(num)
+                if num == 0:
+                    continue
+                poly = sp.Poly(num, xi, xj)
+                if poly.total_degree() > _MAX_DEGREE or not all(
+                        c.is_Rational for c in poly.coeffs()):
+                    polys = None
+                    break
+                polys.append(poly.as_expr())
+            if not polys:
+                continue
+            basis = sp.groebner(polys, xi, xj, order="lex")
+            if list(basis) == [1]:
+                continue
+            solutions = sp.solve_poly_system(list(basis), xi, xj) or []
+        except (sp.PolynomialError, NotImplementedError, ValueError, TypeError,
+                sp.polys.polyerrors.CoercionFailed):
+            continue
+        best = None
+        for vi, vj in solutions:
+            if not (vi.is_real and vj.is_real):
+                continue
+            (li, hi_), (lj, hj) = (model.domain[states.index(xi)],
+                                   model.domain[states.index(xj)])
+            if not (bool(li <= vi <= hi_) and bool(lj <= vj <= hj)):
+                continue
+            dist = max(abs(float(vi) - near[xi]), abs(float(vj) - near[xj]))
+            if dist < _NEAR and (best is None or dist < best[0]):
+                best = (dist, vi, vj)
+        if best is not None:
+            return {**others, xi: best[1], xj: best[2]}
+    return None
+
+
+#: A lost mode with |Re λ| below this (at 50 digits) is marginal: its sign is decided
+#: exactly, or the refutation is not made.
+MARGINAL = 1e-30
+
+
+def _unconfirmed(result, why: str):
+    """A 50-digit refutation that exact arithmetic does not confirm: ``unknown``."""
+    import dataclasses
+
+    return dataclasses.replace(
+        result, status="unknown", counterexample=None, exact_counterexample=None,
+        detail=f"not refuted: the 50-digit search found {result.detail}; but {why}",
+        method=result.method + "; not confirmed exactly",
+        extra={**result.extra, "withdrawn": result.detail})
+
+
+def canonical_refutation(result, model, seconds: float = 5.0):
     """A refuted controllability, stabilizability or detectability moved to an exact state.
 
     Where the prover's state is a float or 50-digit search point, the state of
@@ -873,14 +982,33 @@ def canonical_refutation(result, model):
         if all(v.is_Rational for v in (*A_s, *B_s)) and _exact_property(
                 result.name, A_s, B_s, model.Q) is False:
             return result  # already exact
-    state = exact_rank_deficient_state(model, result.name, result.counterexample)
+    # first the fixed exact states of the cross-check (and the prover's, snapped):
+    # where the property fails exactly at one of them, that is the counterexample
+    grid = cross_check(model, result.name, [result.counterexample]) if seconds > 0 else None
+    if grid is not None:
+        state = {s: sp.sympify(grid[str(s)], rational=True) for s in model.states}
+    else:
+        state = (exact_rank_deficient_state(model, result.name, result.counterexample,
+                                            seconds) if seconds > 0 else None)
+    eigenvalue = result.extra.get("eigenvalue")
+    marginal = eigenvalue is not None and abs(complex(eigenvalue).real) < MARGINAL
     if state is None:
+        if marginal and result.name != "controllability":
+            return _unconfirmed(result, f"its lost mode λ = {complex(eigenvalue):.3g} is "
+                                "marginal to 50 digits and no exact state confirms it")
         return result
     A_s = model.A.subs(state).applyfunc(regularize)
     B_s = model.B.subs(state).applyfunc(regularize)
     rational = all(v.is_Rational for v in (*A_s, *B_s))
     if rational and _exact_property(result.name, A_s, B_s, model.Q) is not False:
-        return result
+        if result.name == "controllability":
+            return result
+        where = ", ".join(f"{k} = {v}" for k, v in state.items())
+        return _unconfirmed(result, f"at the nearest exact state where the rank drops "
+                            f"({where}) every lost mode is stable, exactly")
+    if not rational and marginal and result.name != "controllability":
+        return _unconfirmed(result, f"its lost mode λ = {complex(eigenvalue):.3g} is "
+                            "marginal to 50 digits and the exact state found is algebraic")
     text = {str(s): str(v) for s, v in state.items()}
     how = ("exact: the property fails there over the rationals" if rational else
            "exact rank deficiency at an algebraic state, a real root of the rank condition")
