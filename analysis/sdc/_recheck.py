@@ -667,6 +667,8 @@ def _recheck_constant(cert, model, earlier) -> str:
 def _recheck_slices(cert, model, earlier) -> str:
     A, B = _pair(model, cert.path.startswith("dual-"))
     n, m = B.shape
+    if _symbolic_size(A, B) > 20 * CANONICAL_OPS:
+        raise RecheckFailed(f"{cert.property}: the pair is too large for the slices recheck")
     K = sp.Matrix.hstack(*[A ** k * B for k in range(n)])
     g = (K if m == 1 else K * K.T).det(method="berkowitz")
     num, den = sp.fraction(sp.cancel(sp.together(g)))
@@ -808,8 +810,8 @@ def exact_rank_deficient_state(model, name: str, point: dict[str, float],
 
     deadline = time.monotonic() + seconds
     A, B = _pair(model, name == "detectability")
-    if B.shape[1] == 0:
-        return None
+    if B.shape[1] == 0 or _symbolic_size(A, B) > CANONICAL_OPS:
+        return None  # sympy's steps cannot be interrupted: only small pairs
     names, states = model.names, list(model.states)
     snapped = {}
     for s, (lo, hi) in zip(states, model.domain):
@@ -863,6 +865,15 @@ def exact_rank_deficient_state(model, name: str, point: dict[str, float],
         # an algebraic coordinate: g vanishes there by construction of the root
         return state
     return None
+
+
+#: The largest pair (sympy operations in A and B, times n) whose refuting state is
+#: moved to an exact root symbolically.
+CANONICAL_OPS = 400
+
+
+def _symbolic_size(A: sp.Matrix, B: sp.Matrix) -> int:
+    return A.shape[0] * sum(sp.count_ops(v) for v in (*A, *B))
 
 
 #: How far (in each coordinate) an exact state may be from the prover's.
