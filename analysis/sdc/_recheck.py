@@ -967,6 +967,31 @@ def _unconfirmed(result, why: str):
         extra={**result.extra, "withdrawn": result.detail})
 
 
+def _exact_constants_state(model, name: str, point: dict[str, float]) -> dict | None:
+    """The state with each coordinate recognised as a short exact constant (a rational
+    or a rational multiple of pi, or a quadratic surd, to 1e-12), where the property
+    fails exactly (rational entries there), else None."""
+    state = []
+    for s, (lo, hi) in zip(model.states, model.domain):
+        value = float(point[str(s)])
+        try:
+            exact = sp.nsimplify(value, [sp.pi], tolerance=1e-12)
+        except (ValueError, TypeError):
+            return None
+        if not (exact.is_real and abs(float(exact) - value) < 1e-9):
+            return None
+        exact = sp.Max(lo, sp.Min(hi, exact)) if not (bool(lo <= exact <= hi)) else exact
+        state.append(exact)
+    subs = dict(zip(model.states, state))
+    A = model.A.subs(subs).applyfunc(regularize)
+    B = model.B.subs(subs).applyfunc(regularize)
+    if not all(v.is_Rational for v in (*A, *B)):
+        return None
+    if _exact_property(name, A, B, model.Q) is False:
+        return {k: str(v) for k, v in zip(model.names, state)}
+    return None
+
+
 def canonical_refutation(result, model, seconds: float = 5.0):
     """A refuted controllability, stabilizability or detectability moved to an exact state.
 
@@ -996,13 +1021,19 @@ def canonical_refutation(result, model, seconds: float = 5.0):
     # first the fixed exact states of the cross-check (and the prover's, snapped):
     # where the property fails exactly at one of them, that is the counterexample
     grid = cross_check(model, result.name, [result.counterexample]) if seconds > 0 else None
+    if grid is None:  # the prover's state read as exact constants (pi/2, sqrt(2)/3, ...)
+        grid = _exact_constants_state(model, result.name, result.counterexample)
     if grid is not None:
         state = {s: sp.sympify(grid[str(s)], rational=True) for s in model.states}
     else:
         state = (exact_rank_deficient_state(model, result.name, result.counterexample,
                                             seconds) if seconds > 0 else None)
     eigenvalue = result.extra.get("eigenvalue")
-    marginal = eigenvalue is not None and abs(complex(eigenvalue).real) < MARGINAL
+    # a marginal mode is decided exactly where exact arithmetic can reach the pair; on a
+    # pair too large for it the 50-digit confirmation stands (the detail says so)
+    small = _symbolic_size(*_pair(model, result.name == "detectability")) <= CANONICAL_OPS
+    marginal = (small and eigenvalue is not None
+                and abs(complex(eigenvalue).real) < MARGINAL)
     if state is None:
         if marginal and result.name != "controllability":
             return _unconfirmed(result, f"its lost mode λ = {complex(eigenvalue):.3g} is "
