@@ -36,7 +36,7 @@ from __future__ import annotations
 
 __all__ = ["WorkbenchError", "OptionError", "SDCFileError", "InvalidArgument",
            "InvalidArgumentType", "LedgerError", "RiccatiFailure", "IntegrationFailure",
-           "SDCAssertionError"]
+           "SDCAssertionError", "RecheckFailed"]
 
 
 class WorkbenchError(Exception):
@@ -211,5 +211,18 @@ class SDCAssertionError(WorkbenchError, AssertionError):
     Examples
     --------
     >>> issubclass(SDCAssertionError, AssertionError)
+    True
+    """
+
+
+class RecheckFailed(WorkbenchError, RuntimeError):
+    """A proof's certificate did not recheck apart from its prover: a prover bug.
+
+    Raised by ``analysis.sdc._recheck`` before a ``proved`` would be reported; the CLI
+    reports it as an internal error (exit 4, one line), never as a proof.
+
+    Examples
+    --------
+    >>> issubclass(RecheckFailed, RuntimeError)
     True
     """

@@ -86,7 +86,7 @@ from typing import Any
 import sympy as sp
 from sympy.polys.matrices import DomainMatrix
 
-from vehicle_workbench.proofs.errors import WorkbenchError
+from vehicle_workbench.proofs.errors import RecheckFailed
 from vehicle_workbench.proofs.intervals import ArbFunction, certify_sign, regularize
 from vehicle_workbench.proofs.intervals._constants import constant_sign
 
@@ -104,10 +104,6 @@ RECHECK_BOXES = 4000
 #: The largest expression (sympy operations) a recheck rewrites symbolically; larger
 #: ones are compared by 50-digit arb at rational states instead (said so).
 REWRITE_OPS = 120
-
-
-class RecheckFailed(WorkbenchError):
-    """A certificate did not recheck: a bug of the prover, reported as an internal error."""
 
 
 # -- exact algebra, independent of proofs.controllability ------------------------------------

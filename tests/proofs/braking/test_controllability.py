@@ -211,8 +211,15 @@ def test_uncontrollable_at_the_target_slip_at_v_critical():
     A, B = fn.pair(x)
     assert np.abs(A[0]).max() < 1e-12 * np.abs(A).max()  # the V_x row vanishes
     Q, R = (np.array(m, dtype=float) for m in seed_weights())
-    P, poles, _ = control.care(A, B, Q, R)  # sampled evidence: the Riccati solver
-    assert max(poles.real) > -1e-12 and np.linalg.eigvalsh(P).max() > 1e12  # blows up
+    # sampled evidence: the Riccati solver has no stabilizing solution to give.  Which
+    # way it says so depends on the BLAS kernels (seen: a blown-up P on one machine,
+    # SlycotArithmeticError on another); both mean the same
+    try:
+        P, poles, _ = control.care(A, B, Q, R)
+    except ArithmeticError:  # slycot's SlycotArithmeticError is one
+        pass
+    else:
+        assert max(poles.real) > -1e-12 and np.linalg.eigvalsh(P).max() > 1e12  # blows up
     secant = braking_functions("lambda_v", "secant")
     assert ctrb_rank(secant, x) == 7
     assert ctrb_rank_of(*secant.pair(np.r_[x, 1.0], "augment")) == 7
