@@ -344,7 +344,8 @@ def _check(model, time_limit, samples, max_boxes, lmi, on_progress, on_result) -
         # raises); a refutation moves to an exact state where one is found
         left = budget.remaining()
         result = gate(found, model, certificates,
-                      seconds=5.0 if left is None else max(0.0, min(5.0, 0.5 * left)))
+                      seconds=5.0 if left is None else max(0.0, min(5.0, 0.5 * left)),
+                      recheck_seconds=None if left is None else max(1.0, left))
         result = respect_implications(result, results)
         results.append(result)
         if on_result is not None:

@@ -487,6 +487,25 @@ def _recheck_identity(cert, model, earlier) -> str:
             "functions as exponentials)")
 
 
+class RecheckTimeout(Exception):
+    """The recheck ran out of its time (the property is then not reported proved)."""
+
+
+#: The deadline (``time.monotonic()``) of the recheck running now, or None.
+_DEADLINE: list[float | None] = [None]
+
+
+def _left() -> float | None:
+    import time
+
+    if _DEADLINE[0] is None:
+        return None
+    left = _DEADLINE[0] - time.monotonic()
+    if left <= 0:
+        raise RecheckTimeout
+    return left
+
+
 def _proved_nonzero(expr: sp.Expr, model, box=None) -> bool:
     expr = regularize(sp.sympify(expr))
     if expr.is_number:
@@ -494,7 +513,10 @@ def _proved_nonzero(expr: sp.Expr, model, box=None) -> bool:
     own = [s for s in model.states if s in expr.free_symbols]
     domain = box if box is not None else model.float_domain()
     sub = [domain[list(model.states).index(s)] for s in own]
-    cert = certify_sign(expr, own, sub, max_boxes=RECHECK_BOXES, min_width=1e-9)
+    cert = certify_sign(expr, own, sub, max_boxes=RECHECK_BOXES, min_width=1e-9,
+                        time_limit=_left())
+    if cert.sign not in (1, -1):
+        _left()  # a sign proof stopped by the deadline is no disproof
     return cert.sign in (1, -1)
 
 
@@ -587,6 +609,7 @@ def _recheck_minors(cert, model, earlier) -> str:
     box = [tuple(iv) for iv in model.float_domain()]
     queue, pieces = [box], 0
     while queue:
+        _left()
         piece = queue.pop()
         pieces += 1
         if pieces > RECHECK_PIECES:
@@ -727,7 +750,8 @@ _RECHECKS = {"identity": _recheck_identity, "structural": _recheck_structural,
              "positive-definite-Q": _recheck_q}
 
 
-def gate(result, model, earlier: dict[str, Certificate], seconds: float = 5.0):
+def gate(result, model, earlier: dict[str, Certificate], seconds: float = 5.0,
+         recheck_seconds: float | None = None):
     """The result as it may be reported: rechecked, cross-checked, with its certificate.
 
     A ``proved`` result gets its :class:`Certificate`, rechecked (a failure raises
@@ -745,6 +769,9 @@ def gate(result, model, earlier: dict[str, Certificate], seconds: float = 5.0):
         The rechecked certificates so far; a new one is added.
     seconds : float
         Time for moving a refutation to an exact state (:func:`canonical_refutation`).
+    recheck_seconds : float or None
+        Time for the recheck (None: no limit); a recheck stopped by it leaves the
+        property ``unknown`` (time limit), never ``proved``.
 
     Returns
     -------
@@ -758,7 +785,18 @@ def gate(result, model, earlier: dict[str, Certificate], seconds: float = 5.0):
     if result.status != "proved" or result.name not in (
             "identity", "controllability", "stabilizability", "detectability"):
         return result
-    cert = certificate_of(result, model).recheck(model, earlier)
+    import time
+
+    _DEADLINE[0] = None if recheck_seconds is None else time.monotonic() + recheck_seconds
+    try:
+        cert = certificate_of(result, model).recheck(model, earlier)
+    except RecheckTimeout:
+        return dataclasses.replace(
+            result, status="unknown", certified_fraction=0.0,
+            detail=f"time limit: the proof ({result.detail}) was not rechecked before the "
+                   "deadline, so it is not reported", extra={**result.extra})
+    finally:
+        _DEADLINE[0] = None
     # identity needs no state; Q > 0 holds at every state; an implication's premise
     # (controllability) was cross-checked itself, and implies the property state by state
     if cert.path not in ("identity", "positive-definite-Q", "implication"):
