@@ -86,7 +86,7 @@ from typing import Any
 import sympy as sp
 from sympy.polys.matrices import DomainMatrix
 
-from vehicle_workbench.proofs.errors import RecheckFailed
+from vehicle_workbench.proofs.errors import RecheckFailed, WorkbenchError
 from vehicle_workbench.proofs.intervals import ArbFunction, certify_sign, regularize
 from vehicle_workbench.proofs.intervals._constants import constant_sign
 
@@ -487,7 +487,7 @@ def _recheck_identity(cert, model, earlier) -> str:
             "functions as exponentials)")
 
 
-class RecheckTimeout(Exception):
+class _RecheckTimeout(WorkbenchError):
     """The recheck ran out of its time (the property is then not reported proved)."""
 
 
@@ -502,7 +502,7 @@ def _left() -> float | None:
         return None
     left = _DEADLINE[0] - time.monotonic()
     if left <= 0:
-        raise RecheckTimeout
+        raise _RecheckTimeout
     return left
 
 
@@ -790,7 +790,7 @@ def gate(result, model, earlier: dict[str, Certificate], seconds: float = 5.0,
     _DEADLINE[0] = None if recheck_seconds is None else time.monotonic() + recheck_seconds
     try:
         cert = certificate_of(result, model).recheck(model, earlier)
-    except RecheckTimeout:
+    except _RecheckTimeout:
         return dataclasses.replace(
             result, status="unknown", certified_fraction=0.0,
             detail=f"time limit: the proof ({result.detail}) was not rechecked before the "
@@ -1072,6 +1072,14 @@ def canonical_refutation(result, model, seconds: float = 5.0):
         if marginal and result.name != "controllability":
             return _unconfirmed(result, f"its lost mode λ = {complex(eigenvalue):.3g} is "
                                 "marginal to 50 digits and no exact state confirms it")
+        rank = result.extra.get("certificate")
+        certified = getattr(getattr(rank, "counterexample", None), "certified", False)
+        if small and not (result.name == "controllability" and certified):
+            # exact arithmetic reaches this pair, and found no state where the property
+            # fails: a 50-digit search point is evidence, not a counterexample
+            return _unconfirmed(result, "no exact state where it fails was found near the "
+                                "50-digit one (exact cross-check states, exact constants, "
+                                "exact roots in one or two coordinates)")
         return result
     A_s = model.A.subs(state).applyfunc(regularize)
     B_s = model.B.subs(state).applyfunc(regularize)
