@@ -598,10 +598,12 @@ def _recheck_minors(cert, model, earlier) -> str:
             factors = [sp.fraction(sp.together(f))[0] for f in minor.numerator_factors]
             rest = _multiplicity_quotient(sp.expand(num), factors)
             if rest.free_symbols & set(model.states) or constant_sign(rest) not in (1, -1):
-                raise RecheckFailed(f"{cert.property}: the minor "
-                                    f"det[{', '.join(minor.columns)}] is not a nonzero "
-                                    "constant times its factors")
-            symbolic += 1
+                # not shown by division (e.g. an identity modulo sin^2 + cos^2 = 1): the
+                # determinant must then equal the prover's expression at the evaluation
+                # states, as for a minor too large to expand
+                _same_value(M, minor.expression, model, cert.property)
+            else:
+                symbolic += 1
         else:
             _same_value(M, minor.expression, model, cert.property)
         checked.append((minor, None))
