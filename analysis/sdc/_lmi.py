@@ -51,7 +51,7 @@ def lmi_evidence(model: SDCModel, samples: int = 64, budget: Budget | None = Non
 
     def out_of_time() -> bool:
         return budget is not None and budget.out_of_time()
-    pair = PairEvaluator(model.A, model.B, model.states, model.float_domain())
+    pair = PairEvaluator(model.A, model.B, model.states, model.float_domain(), model.domain)
     Q = np.array(model.Q.tolist(), dtype=float)
     R = np.array(model.R.tolist(), dtype=float)
     Rinv = np.linalg.inv(R)

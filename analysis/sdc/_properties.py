@@ -44,6 +44,7 @@ import sympy as sp
 from vehicle_workbench.analysis.sdc._growth import symbolic_cost
 from vehicle_workbench.analysis.sdc._model import SDCModel
 from vehicle_workbench.proofs.budget import OBSERVABILITY_RANK, Budget
+from vehicle_workbench.proofs.controllability._kalman_minors import kalman_gram_det
 from vehicle_workbench.proofs.controllability._local_pbh import LocalPBH, local_pbh
 from vehicle_workbench.proofs.controllability._mode_search import (
     PairEvaluator,
@@ -280,7 +281,7 @@ def identity(model: SDCModel, samples: int = 64, budget: Budget | None = None
         return not_finished("identity", TIME_LIMIT, f"rows {open_rows} not shown to "
                             f"simplify to 0{skipped}, and the sampling did not start before "
                             "the deadline", "symbolic test (stopped at the deadline)")
-    pair = PairEvaluator(model.A, model.B, model.states, model.float_domain())
+    pair = PairEvaluator(model.A, model.B, model.states, model.float_domain(), model.domain)
     at = MatrixAtPoint(sp.Matrix([residual[i] for i in open_rows]), model.states)
     worst, points, evaluated = None, pair.sample_points(samples), 0
     for x in points:
@@ -677,9 +678,7 @@ def _kalman_factors(pair: PairEvaluator, budget: Budget
     K = sp.Matrix.hstack(*blocks)
     try:
         _affordable(K, budget)
-        gram = K if m == 1 else K * K.T
-        _affordable(gram, budget)
-        num, den = sp.fraction(sp.together(gram.det(method="berkowitz")))
+        num, den = sp.fraction(sp.together(kalman_gram_det(A, B)))
         _affordable(num, budget)
         _, factors = sp.factor_list(sp.expand(num))
     except (_Undecided, sp.PolynomialError, RecursionError, ValueError, TypeError):
@@ -931,7 +930,7 @@ def stabilizability(model: SDCModel, rank: PropertyResult,
     """
     if budget is None:
         budget = Budget(time_limit)
-    pair = PairEvaluator(model.A, model.B, model.states, model.float_domain())
+    pair = PairEvaluator(model.A, model.B, model.states, model.float_domain(), model.domain)
     return _pbh_property("stabilizability", rank, pair, False, budget)
 
 
@@ -1001,7 +1000,7 @@ def detectability(model: SDCModel, *, max_boxes: int = 20_000,
                                 budget=budget.share(OBSERVABILITY_RANK),
                                 on_progress=on_progress)
     rank = _from_certificate("observability", cert)
-    pair = PairEvaluator(model.A.T, C.T, model.states, model.float_domain())
+    pair = PairEvaluator(model.A.T, C.T, model.states, model.float_domain(), model.domain)
     result = _pbh_property("detectability", rank, pair, True, budget)
     if rank.status != "proved":
         result = dataclasses.replace(
@@ -1053,7 +1052,7 @@ def riccati(model: SDCModel, samples: int = 64, budget: Budget | None = None
     sampling (``unknown`` with reason :data:`TIME_LIMIT`, unless a state already failed,
     which is then examined by PBH as long as time is left).
     """
-    pair = PairEvaluator(model.A, model.B, model.states, model.float_domain())
+    pair = PairEvaluator(model.A, model.B, model.states, model.float_domain(), model.domain)
     Q = np.array(model.Q.tolist(), dtype=float)
     R = np.array(model.R.tolist(), dtype=float)
     Rinv = np.linalg.inv(R)

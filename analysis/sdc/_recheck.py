@@ -86,8 +86,14 @@ from typing import Any
 import sympy as sp
 from sympy.polys.matrices import DomainMatrix
 
+from vehicle_workbench.proofs.controllability import kalman_gram_det
 from vehicle_workbench.proofs.errors import RecheckFailed, WorkbenchError
-from vehicle_workbench.proofs.intervals import ArbFunction, certify_sign, regularize
+from vehicle_workbench.proofs.intervals import (
+    ArbFunction,
+    certify_sign,
+    inward_rational,
+    regularize,
+)
 from vehicle_workbench.proofs.intervals._constants import constant_sign
 
 __all__ = ["Certificate", "RecheckFailed", "certificate_of", "cross_check", "gate",
@@ -783,6 +789,9 @@ def gate(result, model, earlier: dict[str, Certificate], seconds: float = 5.0,
     import dataclasses
 
     if result.status == "refuted":
+        outside = _outside_domain(result, model)
+        if outside is not None:
+            return _unconfirmed(result, outside)
         return canonical_refutation(result, model, seconds)
     if result.status != "proved" or result.name not in (
             "identity", "controllability", "stabilizability", "detectability"):
@@ -824,10 +833,29 @@ def gate(result, model, earlier: dict[str, Certificate], seconds: float = 5.0,
 
 # -- canonical counterexamples ---------------------------------------------------------------
 
-def _kalman_g(A: sp.Matrix, B: sp.Matrix) -> sp.Expr:
-    n, m = B.shape
-    K = sp.Matrix.hstack(*[A ** k * B for k in range(n)])
-    return (K if m == 1 else K * K.T).det(method="berkowitz")
+def _outside_domain(result, model) -> str | None:
+    """Why the refuting state (as tested) lies outside the exact domain, or None.
+
+    A state reached through the floats' outward-rounded box (``-pi`` as a float lies
+    outside ``[-pi, pi]``) refutes nothing about the domain; such a refutation is
+    withdrawn, never reported.
+    """
+    if result.counterexample is None:
+        return None
+    exact = result.exact_counterexample or {}
+    for name, (lo, hi) in zip(model.names, model.domain):
+        if name not in result.counterexample:
+            continue
+        text = exact.get(name, repr(float(result.counterexample[name])))
+        try:
+            value = sp.Rational(text) if not isinstance(text, sp.Expr) else text
+        except (TypeError, ValueError):
+            value = sp.sympify(text, rational=True)
+        if bool(value < lo) or bool(value > hi):
+            return f"its state {name} = {text} lies outside the domain [{lo}, {hi}]"
+    return None
+
+
 
 
 def exact_rank_deficient_state(model, name: str, point: dict[str, float],
@@ -855,8 +883,10 @@ def exact_rank_deficient_state(model, name: str, point: dict[str, float],
         r = _short_rational(value, lo, hi)
         if r is None:  # not a short rational: the nearest with a denominator <= 10^6
             r = sp.Rational(value).limit_denominator(10 ** 6)
-            if not (bool(lo <= r) and bool(r <= hi)):
-                return None
+            if bool(r < lo):    # past a bound by the floats' rounding: just inside it
+                r = inward_rational(lo, +1)
+            elif bool(r > hi):
+                r = inward_rational(hi, -1)
         snapped[s] = r
     candidates = [dict(snapped)]
     for j, x in enumerate(states):
@@ -868,7 +898,7 @@ def exact_rank_deficient_state(model, name: str, point: dict[str, float],
             Bj = B.subs(others).applyfunc(regularize)
             if (Aj.free_symbols | Bj.free_symbols) - {x}:
                 continue
-            g = sp.cancel(sp.together(_kalman_g(Aj, Bj)))
+            g = sp.cancel(sp.together(kalman_gram_det(Aj, Bj)))
             num = sp.fraction(g)[0]
             if not num.is_polynomial(x) or not all(
                     c.is_Rational for c in sp.Poly(num, x).all_coeffs()):
@@ -916,6 +946,40 @@ def _symbolic_size(A: sp.Matrix, B: sp.Matrix) -> int:
 _NEAR = 1e-4
 #: Bounds of the exact common-zero solve of :func:`_two_coordinate_zero`.
 _MAX_MINORS, _MAX_DEGREE = 36, 8
+
+
+def _shape_solutions(basis: list, xi: sp.Symbol, xj: sp.Symbol, near: dict,
+                     deadline: float) -> list[tuple]:
+    r"""The real common zeros of a lex Groebner basis in shape position, near ``near``.
+
+    The basis' polynomial in :math:`x_j` alone gives the candidates :math:`x_j` (its
+    real roots, exact: rationals or ``CRootOf``, within :data:`_NEAR` of ``near``); a
+    basis polynomial :math:`c\,x_i - h(x_j)` with a nonzero constant :math:`c` gives
+    :math:`x_i = h(x_j)/c`, and every basis polynomial must vanish there (decided
+    exactly).  Bases not in shape position give nothing: sympy's general solver
+    (radicals, ``simplify``) can take minutes and cannot be interrupted.
+    """
+    import time
+
+    univariate = [sp.Poly(g, xj) for g in basis if not g.has(xi) and g.has(xj)]
+    linear = [g for g in basis if sp.Poly(g, xi).degree() == 1
+              and sp.Poly(g, xi).LC().is_Rational]
+    if not univariate or not linear:
+        return []
+    out = []
+    for vj in univariate[0].real_roots():
+        if time.monotonic() > deadline:
+            break
+        if abs(float(vj) - near[xj]) >= _NEAR:
+            continue
+        c = sp.Poly(linear[0], xi)
+        vi = -c.nth(0).subs(xj, vj) / c.LC()
+        vi = sp.nsimplify(vi) if vj.is_Rational else vi
+        if abs(float(vi) - near[xi]) >= _NEAR:
+            continue
+        if all(constant_sign(sp.expand(g.subs({xi: vi, xj: vj}))) == 0 for g in basis):
+            out.append((vi, vj))
+    return out
 
 
 def _two_coordinate_zero(A, B, model, snapped, point, deadline: float) -> dict | None:
@@ -967,7 +1031,7 @@ def _two_coordinate_zero(A, B, model, snapped, point, deadline: float) -> dict |
             basis = sp.groebner(polys, xi, xj, order="lex")
             if list(basis) == [1]:
                 continue
-            solutions = sp.solve_poly_system(list(basis), xi, xj) or []
+            solutions = _shape_solutions(list(basis), xi, xj, near, deadline)
         except (sp.PolynomialError, NotImplementedError, ValueError, TypeError,
                 sp.polys.polyerrors.CoercionFailed):
             continue

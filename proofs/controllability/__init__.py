@@ -26,6 +26,9 @@ from vehicle_workbench.proofs.controllability._hurwitz import (
 )
 from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors as KalmanMinors
 from vehicle_workbench.proofs.controllability._kalman_minors import Minor as Minor
+from vehicle_workbench.proofs.controllability._kalman_minors import (
+    kalman_gram_det as kalman_gram_det,
+)
 from vehicle_workbench.proofs.controllability._minor_cover import Budget as Budget
 from vehicle_workbench.proofs.controllability._minor_cover import Cover as Cover
 from vehicle_workbench.proofs.controllability._minor_cover import cover as cover
@@ -94,6 +97,7 @@ __all__ = [
     "is_hurwitz_polynomial",
     "Minor",
     "KalmanMinors",
+    "kalman_gram_det",
     "Budget",
     "Cover",
     "cover",

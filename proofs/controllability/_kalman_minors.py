@@ -30,7 +30,7 @@ from vehicle_workbench.proofs.controllability._mode_search import PairEvaluator,
 from vehicle_workbench.proofs.intervals._constants import constant_sign
 from vehicle_workbench.proofs.intervals._removable import readable
 
-__all__ = ["Minor", "KalmanMinors", "subsets_at", "MAX_MINOR_TERMS"]
+__all__ = ["Minor", "KalmanMinors", "subsets_at", "kalman_gram_det", "MAX_MINOR_TERMS"]
 
 #: Most monomials the numerator of one exact minor may have, by the a-priori bound of
 #: :meth:`KalmanMinors.minor_cost`, before it is computed: ``DomainMatrix.det`` cannot be
@@ -397,3 +397,48 @@ def subsets_at(problem: KalmanMinors, x, columns: int | None) -> tuple[int, ...]
     if abs(R[problem.n - 1, problem.n - 1]) <= 1e-10 * abs(R[0, 0]):
         return None
     return tuple(sorted(int(p) for p in piv[:problem.n]))
+
+
+def kalman_gram_det(A: sp.MatrixBase, B: sp.MatrixBase) -> sp.Expr:
+    r""":math:`\det K` (one input) or :math:`\det KK^\top` of the Kalman matrix, exactly.
+
+    Computed in a polynomial fraction field (``DomainMatrix``), every transcendental atom
+    (``sin(x1)``, ``sqrt(x2)``) a generator of its own: the determinant is a polynomial
+    in the matrix entries, so this is the same function as sympy's expression
+    determinant, which expands with ``dotprodsimp`` and takes minutes where this takes
+    milliseconds.  The atoms are put back in the result.
+
+    Parameters
+    ----------
+    A, B : sympy.Matrix
+        ``n x n`` and ``n x m``.
+
+    Returns
+    -------
+    sympy.Expr
+        The determinant as a quotient of polynomials in the states and atoms.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x", real=True)
+    >>> kalman_gram_det(sp.Matrix([[0, 1], [0, 0]]), sp.Matrix([[0], [sp.cos(x)]]))
+    -cos(x)**2
+    """
+    atoms: dict[sp.Expr, sp.Dummy] = {}
+    for expr in list(A) + list(B):
+        for node in sp.preorder_traversal(expr):
+            if (isinstance(node, sp.Function) or (node.is_Pow and not node.exp.is_Integer)) \
+                    and node not in atoms:
+                atoms[node] = sp.Dummy(f"g{len(atoms)}")
+    n, m = B.shape
+    joint = DomainMatrix.from_Matrix(sp.Matrix(A).row_join(sp.Matrix(B)).xreplace(atoms)
+                                     ).to_field()
+    dA = joint.extract(list(range(n)), list(range(n)))
+    blocks = [joint.extract(list(range(n)), list(range(n, n + m)))]
+    for _ in range(n - 1):
+        blocks.append(dA * blocks[-1])
+    K = DomainMatrix.hstack(*blocks)
+    gram = K if m == 1 else K * K.transpose()
+    det = gram.domain.to_sympy(gram.det())
+    return det.xreplace({d: a for a, d in atoms.items()})

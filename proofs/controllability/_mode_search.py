@@ -57,7 +57,7 @@ from vehicle_workbench.proofs.controllability._pbh import (
     kalman_gap,
     uncontrollable_modes,
 )
-from vehicle_workbench.proofs.intervals._removable import regularize
+from vehicle_workbench.proofs.intervals import inward_rational, regularize
 
 __all__ = ["PairEvaluator", "UncontrollableMode", "find_uncontrollable_mode",
            "float_matrix_function", "float_kalman_gap", "private_symbols"]
@@ -190,6 +190,12 @@ class PairEvaluator:
         State and input dimensions.
     lows, highs : numpy.ndarray
         The corners of the box.
+    inner : list of (sympy.Rational, sympy.Rational)
+        Each side's bounds as rationals ``p/10^k`` of at most ``DPS`` significant digits,
+        rounded
+        into the exact box (``exact_domain``, else ``domain``): the 50-digit states of a
+        refutation are clamped to them, so a reported state never lies outside the box
+        by the floats' outward rounding (-pi as a float, for example).
     scale : numpy.ndarray
         The width of each state (``max(|low|, 1)`` for a degenerate one).
     fA, fB : callable
@@ -214,7 +220,8 @@ class PairEvaluator:
     """
 
     def __init__(self, A: sp.MatrixBase, B: sp.MatrixBase, symbols: Sequence[sp.Symbol],
-                 domain: Sequence[tuple[float, float]]):
+                 domain: Sequence[tuple[float, float]],
+                 exact_domain: Sequence[tuple[sp.Expr, sp.Expr]] | None = None):
         self.symbols = tuple(symbols)
         self.names = tuple(str(s) for s in self.symbols)
         self.A = sp.Matrix(A).applyfunc(regularize)
@@ -225,6 +232,8 @@ class PairEvaluator:
         self.highs = np.array([hi for _, hi in self.domain])
         widths = self.highs - self.lows
         self.scale = np.where(widths > 0, widths, np.maximum(np.abs(self.lows), 1.0))
+        self.inner = [(inward_rational(lo, +1, DPS), inward_rational(hi, -1, DPS)) for lo, hi in
+                      (exact_domain if exact_domain is not None else self.domain)]
         self.fA = float_matrix_function(self.A, self.symbols)
         self.fB = float_matrix_function(self.B, self.symbols)
         self.A_at = MatrixAtPoint(self.A, self.symbols)
@@ -540,7 +549,9 @@ def _refine(pair: PairEvaluator, form, x, p, free, min_real):
         D = [mpmath.mpf(v) for v in pair.scaling.rows]
         rate = mpmath.mpf(pair.scaling.rate)
         beta = [mpmath.mpf(v) for v in pair.scaling.inputs]
-        xs = [mpmath.mpf(float(v)) for v in x]
+        inner = [(mpmath.mpf(lo.p) / lo.q, mpmath.mpf(hi.p) / hi.q) for lo, hi in pair.inner]
+        # inside the exact box, not only the floats' (outward) one
+        xs = [min(max(mpmath.mpf(float(v)), lo), hi) for v, (lo, hi) in zip(x, inner)]
         z = [mpmath.mpf(float(v)) for v in p]
 
         def residual(xv, zv):
@@ -580,7 +591,7 @@ def _refine(pair: PairEvaluator, form, x, p, free, min_real):
                 xt, zt = list(xs), list(z)
                 for col, (kind, i) in enumerate(unknowns):
                     if kind == "x":
-                        lo, hi = mpmath.mpf(pair.lows[i]), mpmath.mpf(pair.highs[i])
+                        lo, hi = inner[i]
                         xt[i] = min(max(xs[i] - damping * dz[col], lo), hi)
                     else:
                         zt[i] = z[i] - damping * dz[col]

@@ -11,6 +11,8 @@ singularities such as ``sin(x)/x`` stay removable (:func:`removable_quotient`,
 """
 from __future__ import annotations
 
+from vehicle_workbench.proofs.intervals._constants import constant_sign as constant_sign
+from vehicle_workbench.proofs.intervals._constants import inward_rational as inward_rational
 from vehicle_workbench.proofs.intervals._definedness import Condition as Condition
 from vehicle_workbench.proofs.intervals._definedness import (
     undefined_conditions as undefined_conditions,
@@ -37,6 +39,8 @@ from vehicle_workbench.proofs.intervals._sign import Zero as Zero
 from vehicle_workbench.proofs.intervals._sign import certify_sign as certify_sign
 
 __all__ = [
+    "constant_sign",
+    "inward_rational",
     "exact_ball",
     "ArbFunction",
     "interval",

@@ -26,10 +26,12 @@ Examples
 """
 from __future__ import annotations
 
+import math
+
 import flint
 import sympy as sp
 
-__all__ = ["constant_sign", "MAX_BITS"]
+__all__ = ["constant_sign", "inward_rational", "MAX_BITS"]
 
 #: The highest arb precision (bits) tried before a constant is called undecided.
 MAX_BITS = 1024
@@ -105,3 +107,38 @@ def constant_sign(expr) -> int | None:
             return 1 if ball > 0 else -1
         bits *= 4
     return 0 if _exactly_zero(expr) else None
+
+
+def inward_rational(bound, direction: int, digits: int = 50) -> sp.Rational:
+    r"""``bound`` rounded into a box: a decimal of at most ``digits`` significant digits.
+
+    Parameters
+    ----------
+    bound : sympy.Expr or float or int
+        An exact real bound (``-pi``, ``5/7``) or a float (taken at its exact value).
+    direction : int
+        +1 for a lower bound (rounded up), -1 for an upper bound (rounded down).
+    digits : int
+        Significant digits (the 50-digit states of a refutation print exactly).
+
+    Returns
+    -------
+    sympy.Rational
+        ``p / 10^k`` on the inner side of ``bound`` (``bound`` itself when it is such a
+        decimal already).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> lo = inward_rational(-sp.pi, +1, 10); lo, bool(lo > -sp.pi)
+    (-3141592653/1000000000, True)
+    >>> inward_rational(-2, +1), inward_rational(sp.Rational(5, 2), -1)
+    (-2, 5/2)
+    """
+    value = sp.Rational(bound) if isinstance(bound, (float, int)) else sp.sympify(bound)
+    size = abs(float(value))
+    magnitude = math.floor(math.log10(size)) + 1 if size > 0 else 1
+    places = max(digits - max(magnitude, 1), 0)
+    scaled = value * sp.Integer(10) ** places
+    step = sp.ceiling(scaled) if direction > 0 else sp.floor(scaled)
+    return sp.Rational(step, sp.Integer(10) ** places)

@@ -149,3 +149,34 @@ def test_a_false_structural_certificate_does_not_recheck():
     cert = Certificate("controllability", "structural", "forged", {})
     with pytest.raises(RecheckFailed):
         cert.recheck(model, {})
+
+
+def _inside(model, state):
+    values = {s: sp.sympify(state[s.name], rational=True) for s in model.states}
+    return all(bool(lo <= values[s]) and bool(values[s] <= hi)
+               for s, (lo, hi) in zip(model.states, model.domain))
+
+
+@pytest.mark.parametrize("bound", [sp.pi, sp.sqrt(2), sp.Rational(7, 3)])
+def test_a_refuting_state_lies_inside_the_exact_domain_when_a_bound_is_irrational(bound):
+    # once: x2 at the float of -pi, outside [-pi, pi] by 3e-16, reported as the refutation
+    model = _model([[x1 - 1, 0], [x1 ** 2, 0]], [[0], [-3]], Q=[[0, 0], [0, 0]],
+                   box={x1: (-2, 2), x2: (-bound, bound)})
+    stab = _check(model)["stabilizability"]
+    assert stab.status == "refuted"
+    exact = stab.extra.get("exact_state") or stab.exact_counterexample
+    assert _inside(model, exact)
+    assert _exactly_not_stabilizable_at(model, exact)
+
+
+def test_a_refutation_outside_the_domain_is_withdrawn():
+    from vehicle_workbench.analysis.sdc._properties import PropertyResult
+
+    model = _model([[1, 0], [x1, -1]], [[0], [1]], box={x1: (-2, 2), x2: (-sp.pi, sp.pi)})
+    outside = PropertyResult("stabilizability", "refuted", "lost mode", "search",
+                             {"x1": 0.0, "x2": float(-sp.pi) - 1e-15},
+                             exact_counterexample={"x1": "0",
+                                                   "x2": str(sp.N(-sp.pi - 1e-15, 50))})
+    result = gate(outside, model, {})
+    assert result.status == "unknown" and result.counterexample is None
+    assert "outside the domain" in result.detail
