@@ -49,8 +49,10 @@ reproduce: setup
 	$(VENV)/bin/workbench verify --report $(OUT)/ --json $(OUT)/claims.json
 
 ## make bench: benchmarks as ratios against a baseline of the same run -> out/bench.json
+## (QUICK=1: every benchmark on small sizes, one repetition; CI runs it so none rots)
+QUICK ?=
 bench: setup
-	$(PY) -m vehicle_workbench.analysis.bench --out $(OUT)/bench.json
+	$(PY) -m vehicle_workbench.analysis.bench --out $(OUT)/bench.json $(if $(QUICK),--quick,)
 
 ## make notebooks: regenerate notebooks/*.ipynb (executed) from their jupytext twins
 notebooks: setup

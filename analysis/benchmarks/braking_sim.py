@@ -12,7 +12,7 @@ import time
 import numpy as np
 import scipy.linalg
 
-from vehicle_workbench.analysis.bench import benchmark
+from vehicle_workbench.analysis.bench import benchmark, pick
 from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, sdc_pair, simulate, weights
 from vehicle_workbench.sim.braking.loop_functions import loop_functions
 from vehicle_workbench.sim.braking.scenarios import CASES
@@ -24,6 +24,7 @@ BASELINE_S = 0.3
 
 def _pairs(config: BrakingConfig, n: int = TICKS) -> list[tuple[np.ndarray, np.ndarray]]:
     """The (A, B) the SDRE met at the first n ticks of the SDRE+ISMC run."""
+    n = pick(n, 100)
     run = simulate("SDRE+ISMC", config.with_(t_end=n * config.hold))
     lf = loop_functions(config.friction_velocity, config.sdc_force)
     return [sdc_pair(lf, x, t, config.bias)[:2] for t, x in zip(run.t, run.x)]
@@ -66,8 +67,10 @@ def sdre_per_step():
     BLAS (``OPENBLAS_NUM_THREADS=1``): on a busy machine multi-threaded OpenBLAS makes
     the 7x7 full solves many times slower, which would flatter NK."""
     out = per_step_measure()
-    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
-    code = ("import json; "
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
+           **pick({}, {"WORKBENCH_BENCH_QUICK": "1"})}
+    code = ("import json, os; from vehicle_workbench.analysis import bench; "
+            "bench._QUICK[0] = bool(os.environ.get('WORKBENCH_BENCH_QUICK')); "
             "from vehicle_workbench.analysis.benchmarks.braking_sim import per_step_measure; "
             "print(json.dumps(per_step_measure()))")
     single = json.loads(subprocess.run([sys.executable, "-c", code], check=True, env=env,
@@ -85,13 +88,15 @@ def three_cases():
     at every tick instead of the warm start, timed on the first BASELINE_S seconds of the
     three cases; ratio = per-tick time of the baseline / of the warm-started runs."""
     config = BrakingConfig()
+    config = pick(config, config.with_(t_end=0.5))
     loop_functions(config.friction_velocity, config.sdc_force)
     simulate("SDRE0", config.with_(t_end=0.002))            # warm the caches
     start = time.perf_counter()
     runs = {c: simulate(c, config) for c in CASES}
     seconds = time.perf_counter() - start
     start = time.perf_counter()
-    full = {c: simulate(c, config.with_(riccati="full", t_end=BASELINE_S)) for c in CASES}
+    full = {c: simulate(c, config.with_(riccati="full", t_end=pick(BASELINE_S, 0.05)))
+            for c in CASES}
     baseline = time.perf_counter() - start
     ticks = sum(len(r.t) for r in runs.values())
     per_tick = baseline / sum(len(r.t) for r in full.values())

@@ -10,11 +10,14 @@ import time
 
 import numpy as np
 
-from vehicle_workbench.analysis.bench import benchmark, timed
+from vehicle_workbench.analysis.bench import benchmark, pick, timed
 
 OPTIONS = [(f, s) for f in ("lambda_v", "v") for s in ("chord", "secant")]
-_PIPELINE = ("from vehicle_workbench.proofs.braking.controllability import chapter3_symbolic\n"
-             f"for f, s in {OPTIONS!r}:\n    chapter3_symbolic(f, s)\n")
+
+
+def _pipeline() -> str:
+    return ("from vehicle_workbench.proofs.braking.controllability import chapter3_symbolic\n"
+            f"for f, s in {pick(OPTIONS, OPTIONS[:1])!r}:\n    chapter3_symbolic(f, s)\n")
 
 
 def _run_python(code: str, env: dict) -> float:
@@ -30,12 +33,12 @@ def pipeline_cold_and_warm():
     cold run; ratio = cold / warm."""
     with tempfile.TemporaryDirectory() as tmp:
         env = {"XDG_CACHE_HOME": tmp}
-        cold = _run_python(_PIPELINE, env)
-        warm = min(_run_python(_PIPELINE, env) for _ in range(2))
+        cold = _run_python(_pipeline(), env)
+        warm = min(_run_python(_pipeline(), env) for _ in range(pick(2, 1)))
     import_only = _run_python("import vehicle_workbench.proofs.braking.controllability", {})
     return {"seconds": warm, "baseline_seconds": cold, "ratio": cold / warm,
             "cold_seconds": cold, "warm_seconds": warm, "import_seconds": import_only,
-            "options": len(OPTIONS),
+            "options": len(pick(OPTIONS, OPTIONS[:1])),
             "baseline": "the same pipeline with an empty cache (fresh interpreter)"}
 
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import time
 
-from vehicle_workbench.analysis.bench import benchmark
+from vehicle_workbench.analysis.bench import benchmark, pick
 
 __all__ = ["chain_toml", "growth_table", "SIZES", "TARGETS"]
 
@@ -127,7 +127,7 @@ def growth_table(sizes=SIZES, samples: int = 64) -> list[dict]:
 @benchmark("check_sdc.chain_growth")
 def chain_growth():
     """The growth table; the baseline is the 6-state chain (ratios: seconds / seconds(6))."""
-    rows = growth_table()
+    rows = growth_table(pick(SIZES, SIZES[:2]), samples=pick(64, 8))
     base = rows[0]["seconds"]
     for row in rows:
         row["ratio_to_n6"] = row["seconds"] / base

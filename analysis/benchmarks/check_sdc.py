@@ -10,9 +10,9 @@ from pathlib import Path
 
 import numpy as np
 
-from vehicle_workbench.analysis.bench import benchmark, timed
+from vehicle_workbench.analysis.bench import benchmark, pick, timed
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[1] / "sdc" / "examples"
 TARGETS = {"pendulum": 5.0, "braking_chord": 60.0, "braking_secant": 60.0}
 
 
@@ -33,8 +33,9 @@ def _run(name: str) -> dict:
     from vehicle_workbench.analysis.sdc._loader import load_sdc
 
     model = load_sdc(EXAMPLES / f"{name}.toml")
-    measured, report = timed(lambda: check_sdc(model), repeat=1)
-    baseline, deficient = timed(lambda: _sampled_rank(model), repeat=1)
+    options = pick({}, {"samples": 8, "max_boxes": 200, "time_limit": 20})
+    measured, report = timed(lambda: check_sdc(model, **options), repeat=1)
+    baseline, deficient = timed(lambda: _sampled_rank(model, pick(1024, 64)), repeat=1)
     ctrl = report["controllability"]
     return {"seconds": measured, "baseline_seconds": baseline,
             "ratio": baseline / measured, "target_seconds": TARGETS[name],

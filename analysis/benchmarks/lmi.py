@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from vehicle_workbench.analysis.bench import benchmark, timed
+from vehicle_workbench.analysis.bench import benchmark, pick, timed
 
 
 def _family(count: int = 200, n: int = 7, seed: int = 0) -> list[np.ndarray]:
@@ -19,12 +19,13 @@ def _family(count: int = 200, n: int = 7, seed: int = 0) -> list[np.ndarray]:
 def common_lyapunov_200():
     from vehicle_workbench.analysis.lmi import _certificates as lmi
 
-    mats = _family()
-    measured, res = timed(lambda: lmi.common_lyapunov(mats, iters=20), repeat=1)
+    mats = _family(pick(200, 10))
+    iters = pick(20, 4)
+    measured, res = timed(lambda: lmi.common_lyapunov(mats, iters=iters), repeat=1)
     old = lmi._SOLVERS
     try:
         lmi._SOLVERS = ("SCS",)
-        baseline, base_res = timed(lambda: lmi.common_lyapunov(mats, iters=20), repeat=1)
+        baseline, base_res = timed(lambda: lmi.common_lyapunov(mats, iters=iters), repeat=1)
     finally:
         lmi._SOLVERS = old
     return {"seconds": measured, "baseline_seconds": baseline, "ratio": baseline / measured,
@@ -41,13 +42,19 @@ def margin_map_default():
     steps in a Riccati bracket) at every 8th slip of one speed column, extrapolated per
     point to the whole grid (running it on all 4235 points would take minutes).
     """
-    from vehicle_workbench.analysis.braking.margin_map import DEFAULT_SLIPS, margin_map, scaled_pair
+    from vehicle_workbench.analysis.braking.margin_map import (
+        DEFAULT_SLIPS,
+        DEFAULT_SPEEDS,
+        margin_map,
+        scaled_pair,
+    )
     from vehicle_workbench.analysis.lmi import _certificates as lmi
     from vehicle_workbench.sim.braking.functions import braking_functions
 
-    measured, m = timed(lambda: margin_map(), repeat=1)
+    grid = pick({}, {"speeds": DEFAULT_SPEEDS[::7], "slips": DEFAULT_SLIPS[::20]})
+    measured, m = timed(lambda: margin_map(**grid), repeat=1)
     fn = braking_functions("lambda_v", "chord")
-    pairs = [scaled_pair(fn, 20.0, lam) for lam in DEFAULT_SLIPS[::8]]
+    pairs = [scaled_pair(fn, 20.0, lam) for lam in DEFAULT_SLIPS[::pick(8, 40)]]
     per_point, _ = timed(lambda: [lmi.stabilizability_margin(A, B) for A, B in pairs],
                          repeat=1)
     baseline = per_point / len(pairs) * m.alpha.size

@@ -16,14 +16,14 @@ import os
 import subprocess
 import sys
 
-from vehicle_workbench.analysis.bench import benchmark
+from vehicle_workbench.analysis.bench import benchmark, pick
 from vehicle_workbench.proofs.parallel import WORKER_ENV
 
 _CHILD = rf"""
 import json, sys, time
 from vehicle_workbench.proofs import parallel
 from vehicle_workbench.proofs.braking.envelope import envelope_certificate
-kind, arg = sys.argv[1], sys.argv[2]
+kind, arg, boxes = sys.argv[1], sys.argv[2], int(sys.argv[3])
 if kind == "dask":
     from dask.distributed import LocalCluster
     cluster = LocalCluster(n_workers=int(arg), threads_per_worker=1, processes=True,
@@ -33,7 +33,7 @@ else:
     cluster, ex = None, parallel.local(int(arg))
 start = time.perf_counter()
 with parallel.using(ex, close=True):
-    cert = envelope_certificate("lambda_v", "chord", 20000)
+    cert = envelope_certificate("lambda_v", "chord", boxes)
 seconds = time.perf_counter() - start
 if cluster is not None:
     cluster.close()
@@ -50,7 +50,8 @@ def _machine() -> dict:
 def _run(kind: str, arg: int) -> dict:
     before = _machine()
     env = {**os.environ, **WORKER_ENV}
-    done = subprocess.run([sys.executable, "-c", _CHILD, kind, str(arg)], env=env,
+    done = subprocess.run([sys.executable, "-c", _CHILD, kind, str(arg),
+                           str(pick(20000, 500))], env=env,
                           capture_output=True, text=True, timeout=1800, check=True)
     return {**json.loads(done.stdout.strip().splitlines()[-1]), **before}
 

@@ -23,6 +23,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from vehicle_workbench.analysis.ledger import _family as perturbation
 from vehicle_workbench.proofs.options import Interpretation
 from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, simulate, weights
 from vehicle_workbench.sim.braking.ismc import ismc_law, seed_delta_G
@@ -55,11 +56,25 @@ def braking_run(case: str, config: BrakingConfig) -> BrakingRun:
     """
     if not CASES[case].ismc:
         config = config.with_(eps=BrakingConfig.eps, ds_coupling=0.0)
-    return _run(case, config)
+    member = perturbation.current()
+    return _run(case, perturbed(config, member), member)
+
+
+def perturbed(config: BrakingConfig, member: str) -> BrakingConfig:
+    """The configuration of a member of the ledger's perturbation family
+    (:mod:`analysis.ledger._family`): ``finer integration`` halves the largest step
+    inside the hold and divides the tolerance by 10; ``other CARE backend`` makes the
+    full CARE solves try scipy before slycot; the others change nothing here (``one BLAS
+    thread`` acts on the process, and is a key of the cache)."""
+    if member == "finer integration":
+        return config.with_(max_step=config.max_step / 2, rtol=config.rtol / 10)
+    if member == "other CARE backend":
+        return config.with_(care_backends=("scipy", "slycot"))
+    return config
 
 
 @cache
-def _run(case: str, config: BrakingConfig) -> BrakingRun:
+def _run(case: str, config: BrakingConfig, member: str) -> BrakingRun:
     return simulate(case, config)
 
 

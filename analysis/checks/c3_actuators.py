@@ -244,7 +244,7 @@ def actuator_detail(facts: ActuatorFacts) -> str:
     return head + "; ".join(parts) + "." + tail
 
 
-@check("C3.sim.actuators")
+@check("C3.sim.actuators", perturbed=True)
 def actuators_check(ctx: CheckContext) -> Finding:
     facts = actuator_facts(ctx.interpretation)
     return Finding(facts.value, actuator_status(facts), METHOD_ACTUATORS,
@@ -386,7 +386,7 @@ def saturated_detail(facts: SaturatedFacts) -> str:
             f"T / (c1 Fz Rw) with ideal actuators (f, rr, rl): {need}.")
 
 
-@check("C3.sim.saturated")
+@check("C3.sim.saturated", perturbed=True)
 def saturated_check(ctx: CheckContext) -> Finding:
     facts = saturated_facts(ctx.interpretation)
     return Finding(facts.value, saturated_status(facts), METHOD_SATURATED,

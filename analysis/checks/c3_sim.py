@@ -69,7 +69,7 @@ def _register(claim_id: str) -> None:
 
     run.__name__ = run.__qualname__ = "check_" + claim_id.replace(".", "_")
     run.__doc__ = evaluate.__doc__
-    check(claim_id)(run)
+    check(claim_id, perturbed=True)(run)
 
 
 for _id in SIM_CLAIMS:

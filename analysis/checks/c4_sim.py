@@ -36,7 +36,7 @@ def _with_figures(found: Finding, ctx: CheckContext, makers) -> Finding:
     return found
 
 
-@check("C4.sim.beta_within")
+@check("C4.sim.beta_within", perturbed=True)
 def beta_within(ctx: CheckContext) -> Finding:
     found = claims.beta_within(ctx.interpretation)
     which = ctx.interpretation["yaw"]["beta_coeffs"]
@@ -45,13 +45,13 @@ def beta_within(ctx: CheckContext) -> Finding:
         R, linear_comparison(R, which).beta_linear, beta_bound(which, 30).value, which)})
 
 
-@check("C4.sim.detect")
+@check("C4.sim.detect", perturbed=True)
 def detect(ctx: CheckContext) -> Finding:
     return _with_figures(claims.detect(ctx.interpretation), ctx,
                          {"c4_sim_fig4_4ab": lambda: figs.fig_4_4_residuals(*_pair(ctx))})
 
 
-@check("C4.sim.speed")
+@check("C4.sim.speed", perturbed=True)
 def speed(ctx: CheckContext) -> Finding:
     found = claims.speed(ctx.interpretation)
     which = ctx.interpretation["yaw"]["beta_coeffs"]
@@ -71,24 +71,24 @@ def speed(ctx: CheckContext) -> Finding:
     return _with_figures(found, ctx, makers)
 
 
-@check("C4.sim.sigma")
+@check("C4.sim.sigma", perturbed=True)
 def sigma(ctx: CheckContext) -> Finding:
     return _with_figures(claims.sigma(ctx.interpretation), ctx,
                          {"c4_sim_fig4_5": lambda: figs.fig_4_5(*_pair(ctx))})
 
 
-@check("C4.sim.residual")
+@check("C4.sim.residual", perturbed=True)
 def residual(ctx: CheckContext) -> Finding:
     return claims.residual(ctx.interpretation)
 
 
-@check("C4.sim.controls_after_5")
+@check("C4.sim.controls_after_5", perturbed=True)
 def controls_after_5(ctx: CheckContext) -> Finding:
     return _with_figures(claims.controls_after_5(ctx.interpretation), ctx,
                          {"c4_sim_fig4_4cd": lambda: figs.fig_4_4_torques(*_pair(ctx))})
 
 
-@check("C4.sim.multi_fault")
+@check("C4.sim.multi_fault", perturbed=True)
 def multi_fault(ctx: CheckContext) -> Finding:
     interp = ctx.interpretation
     found = claims.multi_fault(interp)

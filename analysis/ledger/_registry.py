@@ -184,9 +184,11 @@ class CheckContext:
 
 CheckFn = Callable[[CheckContext], Finding]
 _CHECKS: dict[str, CheckFn] = {}
+#: Claim ids whose check simulates: evaluated under the perturbation family.
+_PERTURBED: set[str] = set()
 
 
-def check(claim_id: str) -> Callable[[CheckFn], CheckFn]:
+def check(claim_id: str, perturbed: bool = False) -> Callable[[CheckFn], CheckFn]:
     """A decorator registering ``fn`` as the check of ``claim_id``.
 
     Used as ``@check("C4.reldeg")`` above ``def reldeg(ctx: CheckContext) -> Finding``
@@ -196,6 +198,10 @@ def check(claim_id: str) -> Callable[[CheckFn], CheckFn]:
     ----------
     claim_id : str
         An id of :data:`CLAIMS`.
+    perturbed : bool
+        The check simulates: :func:`run_claims` evaluates it under every member of the
+        perturbation family (:mod:`analysis.ledger._family`) and reports the
+        combination, with only the digits all members agree on.
 
     Returns
     -------
@@ -222,8 +228,33 @@ def check(claim_id: str) -> Callable[[CheckFn], CheckFn]:
         if claim_id in _CHECKS and _CHECKS[claim_id] is not fn:
             raise LedgerError(f"two checks for {claim_id}: {_CHECKS[claim_id]} and {fn}")
         _CHECKS[claim_id] = fn
+        if perturbed:
+            _PERTURBED.add(claim_id)
         return fn
     return register
+
+
+def _evaluate(claim_id: str, fn: CheckFn, ctx: CheckContext) -> Finding:
+    """The check's finding; for a perturbed claim the family's combination (figures from
+    the nominal member only)."""
+    if claim_id not in _PERTURBED:
+        return _finding(fn(ctx))
+    from dataclasses import replace
+
+    from vehicle_workbench.analysis.ledger._family import FAMILY, NOMINAL, combine, under
+
+    found = {}
+    for member in FAMILY:
+        with under(member):
+            found[member] = _finding(fn(ctx if member == NOMINAL else
+                                        replace(ctx, report_dir=None)))
+    return combine(found)
+
+
+def _finding(found) -> Finding:
+    if not isinstance(found, Finding):
+        raise TypeError(f"check returned {type(found).__name__}, not Finding")
+    return found
 
 
 def discover() -> None:
@@ -333,9 +364,7 @@ def run_claims(claims: Iterable[Claim], ctx: CheckContext,
             result = Result(claim, None, "pending", "", "no check implemented yet", 0.0)
         else:
             try:
-                found = fn(ctx)
-                if not isinstance(found, Finding):
-                    raise TypeError(f"check returned {type(found).__name__}, not Finding")
+                found = _evaluate(claim.id, fn, ctx)
                 result = Result(claim, found.value, found.status, found.method,
                                 found.detail, time.perf_counter() - start,
                                 list(found.figures))

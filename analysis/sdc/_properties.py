@@ -514,7 +514,8 @@ def _from_structure(cert: StructuralCertificate) -> PropertyResult:
 
 
 def _from_certificate(name: str, cert: RankCertificate) -> PropertyResult:
-    rate = f" ({cert.boxes} boxes, {cert.boxes_per_second:.0f} boxes/s)" if cert.boxes else ""
+    # the rate (boxes/s) is a timing: in extra and the benchmarks, never in the detail
+    rate = f" ({cert.boxes} boxes)" if cert.boxes else ""
     share = percent(cert.certified_fraction, complete=cert.status == "proved")
     detail = f"{cert.reason}; certified on {share}{rate}"
     if cert.minors and cert.status != "proved":
@@ -1086,7 +1087,9 @@ def riccati(model: SDCModel, samples: int = 64, budget: Budget | None = None
             bad.append(f"closed loop not Hurwitz (max Re λ = {-margin:.3g})")
         if bad:
             failures.append((point, "; ".join(bad)))
-        elif worst is None or margin < worst[0]:
+        elif worst is None or margin < worst[0] * (1 - 1e-6):
+            # the first of the sample states within 1e-6 of the least margin: a near
+            # tie between two states never picks another one on another machine
             worst = (margin, point, pmin)
     n_ok = len(points) - len(failures)
     method = (f"sampled: verified CARE (python-control/slycot, else scipy) at {len(points)} "
@@ -1103,9 +1106,37 @@ def riccati(model: SDCModel, samples: int = 64, budget: Budget | None = None
     return PropertyResult(
         "riccati", "sampled",
         f"held at all {n_ok} sample states (P ≻ 0, A - BR⁻¹BᵀP Hurwitz); worst closed-loop "
-        f"margin -max Re λ = {margin:.6g} at {_fmt_state(point)}", method, None, 0.0,
+        f"margin -max Re λ = {_margin_text(pair, point, margin, Q, R)} at "
+        f"{_fmt_state(point)}", method, None, 0.0,
         extra={"worst_margin": margin, "where": point, "min_eig_P": pmin,
                "samples": len(points)})
+
+
+def _closed_loop_margin(A, B, P, R) -> float:
+    return float(-np.linalg.eigvals(A - B @ np.linalg.solve(R, B.T @ P)).real.max())
+
+
+def _margin_text(pair: PairEvaluator, point: dict[str, float], margin: float,
+                 Q: np.ndarray, R: np.ndarray) -> str:
+    """The margin with the digits that survive the other CARE algorithm (scipy's QZ for
+    slycot's Schur) and single-threaded BLAS at the same state
+    (:func:`~vehicle_workbench.analysis.digits.agreed`): the digits another machine
+    prints too."""
+    from threadpoolctl import threadpool_limits
+
+    from vehicle_workbench.analysis.digits import agreed
+
+    x = [point[name] for name in pair.names]
+    A, B = pair.fA(x), pair.fB(x)
+    family = [margin]
+    for order in (("scipy", "slycot"), ("slycot", "scipy")):
+        try:
+            with threadpool_limits(limits=1, user_api="blas"):
+                family.append(_closed_loop_margin(A, B, care(A, B, Q, R, backends=order).P,
+                                                  R))
+        except RiccatiFailure:
+            continue
+    return agreed(family)
 
 
 def _riccati_failed(model: SDCModel, pair: PairEvaluator,

@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from functools import cache
 
+from vehicle_workbench.analysis.ledger import _family as perturbation
 from vehicle_workbench.proofs.options import Interpretation
 from vehicle_workbench.sim.yaw.closed_loop import YawConfig, simulate
 from vehicle_workbench.sim.yaw.run import YawRun
@@ -55,10 +56,26 @@ class RunKey:
         return base.refined(refine) if refine != 1.0 else base
 
 
-@cache
 def closed_loop_run(key: RunKey, refine: float = 1.0, record: bool = True) -> YawRun:
-    """The run of ``key`` (tolerances divided by ``refine``), cached for the process."""
+    """The run of ``key`` (tolerances divided by ``refine``), cached for the process.
+
+    Under the ledger's perturbation family (:mod:`analysis.ledger._family`) the member
+    ``finer integration`` divides the tolerances by 10 more; the others change nothing
+    in this loop (no Riccati solve; ``one BLAS thread`` acts on the process), and each
+    member is a key of the cache.
+    """
+    member = perturbation.current()
+    if member == "finer integration":
+        refine *= 10.0
+    return _closed_loop_run(key, refine, record, member)
+
+
+@cache
+def _closed_loop_run(key: RunKey, refine: float, record: bool, member: str) -> YawRun:
     return simulate(SCENARIOS[key.scenario], key.config(refine, record))
+
+
+closed_loop_run.cache_clear = _closed_loop_run.cache_clear  # type: ignore[attr-defined]
 
 
 def run_for(interpretation: Interpretation, scenario: str, scheme: str,

@@ -432,8 +432,9 @@ def kalman_gram_det(A: sp.MatrixBase, B: sp.MatrixBase) -> sp.Expr:
                     and node not in atoms:
                 atoms[node] = sp.Dummy(f"g{len(atoms)}")
     n, m = B.shape
-    joint = DomainMatrix.from_Matrix(sp.Matrix(A).row_join(sp.Matrix(B)).xreplace(atoms)
-                                     ).to_field()
+    # a polynomial ring where the entries are polynomials (fraction-free Bareiss), the
+    # fraction field only where they are not: gcds in the field cost more than Bareiss
+    joint = DomainMatrix.from_Matrix(sp.Matrix(A).row_join(sp.Matrix(B)).xreplace(atoms))
     dA = joint.extract(list(range(n)), list(range(n)))
     blocks = [joint.extract(list(range(n)), list(range(n, n + m)))]
     for _ in range(n - 1):

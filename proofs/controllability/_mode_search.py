@@ -39,6 +39,7 @@ Examples
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -60,6 +61,7 @@ from vehicle_workbench.proofs.controllability._pbh import (
 from vehicle_workbench.proofs.intervals import inward_rational, regularize
 
 __all__ = ["PairEvaluator", "UncontrollableMode", "find_uncontrollable_mode",
+           "canonical_mode",
            "float_matrix_function", "float_kalman_gap", "private_symbols"]
 
 
@@ -477,7 +479,7 @@ def find_uncontrollable_mode(pair: PairEvaluator, starts: Sequence, *,
                 return None
             found = _solve(pair, form, x0, min_real)
             if found is not None:
-                return found
+                return canonical_mode(pair, found, min_real=min_real, deadline=deadline)
     return None
 
 
@@ -531,6 +533,19 @@ def _solve(pair: PairEvaluator, form, x0: np.ndarray, min_real):
     return _refine(pair, form, x, sol.x[len(free):], free, min_real)
 
 
+def _to_mpf(v) -> mpmath.mpf:
+    """A coordinate at the working precision: an mpf, a decimal string, a sympy
+    rational exactly (to the precision), a float at its exact value."""
+    if isinstance(v, mpmath.mpf):
+        return +v
+    if isinstance(v, sp.Rational):
+        return mpmath.mpf(v.p) / v.q
+    if isinstance(v, str):
+        r = sp.Rational(v)
+        return mpmath.mpf(r.p) / r.q
+    return mpmath.mpf(float(v))
+
+
 def _pinv_step(J: mpmath.matrix, r: list) -> mpmath.matrix:
     """Minimum-norm least-squares solution of J dz = r (singular values below 1e-12 of the
     largest dropped: the solutions form a manifold, tangent directions are free)."""
@@ -542,20 +557,22 @@ def _pinv_step(J: mpmath.matrix, r: list) -> mpmath.matrix:
                           for col in range(J.cols)])
 
 
-def _refine(pair: PairEvaluator, form, x, p, free, min_real):
-    """Gauss-Newton at 60 digits on (x[free], p); then the 50-digit confirmation."""
+def _refine(pair: PairEvaluator, form, x, p, free, min_real, *, dps: int = 60,
+            tol: str = "1e-45", iterations: int = 14):
+    """Gauss-Newton at ``dps`` digits on (x[free], p) to a residual below ``tol``; then
+    the 50-digit confirmation."""
     n, m = pair.n, pair.m
-    with mpmath.workdps(60):
+    with mpmath.workdps(dps):
         D = [mpmath.mpf(v) for v in pair.scaling.rows]
         rate = mpmath.mpf(pair.scaling.rate)
         beta = [mpmath.mpf(v) for v in pair.scaling.inputs]
         inner = [(mpmath.mpf(lo.p) / lo.q, mpmath.mpf(hi.p) / hi.q) for lo, hi in pair.inner]
         # inside the exact box, not only the floats' (outward) one
-        xs = [min(max(mpmath.mpf(float(v)), lo), hi) for v, (lo, hi) in zip(x, inner)]
-        z = [mpmath.mpf(float(v)) for v in p]
+        xs = [min(max(_to_mpf(v), lo), hi) for v, (lo, hi) in zip(x, inner)]
+        z = [_to_mpf(v) for v in p]
 
         def residual(xv, zv):
-            A, B = pair.A_at(xv, dps=70), pair.B_at(xv, dps=70)
+            A, B = pair.A_at(xv, dps=dps + 10), pair.B_at(xv, dps=dps + 10)
             if A is None or B is None:
                 return None
             Ah = [[A[i, j] * D[j] / D[i] / rate for j in range(n)] for i in range(n)]
@@ -565,13 +582,13 @@ def _refine(pair: PairEvaluator, form, x, p, free, min_real):
         def size(r):
             return mpmath.sqrt(sum(v * v for v in r))
         r = residual(xs, z)
-        for _ in range(14):
+        for _ in range(iterations):
             if r is None:
                 return None
             norm = size(r)
-            if norm < mpmath.mpf("1e-45"):
+            if norm < mpmath.mpf(tol):
                 break
-            h = mpmath.mpf("1e-28")
+            h = mpmath.mpf(10) ** (-(dps // 2) + 2)
             unknowns = [("x", i) for i in free] + [("z", i) for i in range(len(z))]
             J = mpmath.matrix(len(r), len(unknowns))
             for col, (kind, i) in enumerate(unknowns):
@@ -601,7 +618,7 @@ def _refine(pair: PairEvaluator, form, x, p, free, min_real):
                     break
             else:
                 return None
-        if r is None or size(r) >= mpmath.mpf("1e-45"):
+        if r is None or size(r) >= mpmath.mpf(tol):
             return None
         A, B = pair.A_at(xs), pair.B_at(xs)
         if A is None or B is None:
@@ -628,6 +645,106 @@ def _refine(pair: PairEvaluator, form, x, p, free, min_real):
         f"Kalman gap {float(gap):.2g} and PBH gap {mode.gap:.2g} at the {DPS}-digit state "
         f"(Gauss-Newton refined; a numerical confirmation at {DPS} digits, not an interval "
         "proof)")
+
+
+def canonical_mode(pair: PairEvaluator, mode: UncontrollableMode, *,
+                   min_real: float | None = None, deadline: float | None = None
+                   ) -> UncontrollableMode:
+    r"""The state of ``mode`` moved to one that depends on the model only.
+
+    The search's state lies on a manifold of rank-deficient states; where on it depends
+    on the floating point (another BLAS kernel, another path of the least-squares
+    solver).  Here each coordinate in turn is set to a value fixed by the box (0 when
+    the box holds it, else the centre) and the others re-solved (Gauss-Newton on the
+    Kalman form :math:`w^\top A^kB = 0` at 60 digits, in mpmath and arb only: no BLAS,
+    so the same on every machine); a move is kept when the lost mode is confirmed
+    there (:func:`local_pbh`).  The coordinates that cannot be moved are those the rank
+    condition fixes: they are then a root of it, polished at 100 digits and printed to
+    50, so the same digits come out wherever the search started near that root.
+
+    Parameters
+    ----------
+    pair : PairEvaluator
+        The pair.
+    mode : UncontrollableMode
+        A confirmed state of the search.
+    min_real : float or None
+        As for :func:`find_uncontrollable_mode` (0: only unstable modes count).
+    deadline : float or None
+        ``time.perf_counter()`` past which no further coordinate is tried.
+
+    Returns
+    -------
+    UncontrollableMode
+        The moved state (``mode`` itself when no coordinate can be moved and the polish
+        does not converge); its ``how`` names the coordinates fixed by the box.
+    """
+    names = list(pair.names)
+    x: list = [mode.exact[name] for name in names]
+    free = [i for i in range(pair.n) if pair.highs[i] > pair.lows[i]]
+    fixed_by_box: list[str] = []
+    current = mode
+    for i in list(free):
+        if deadline is not None and time.perf_counter() > deadline:
+            break
+        lo, hi = pair.inner[i]
+        centre = (lo + hi) / 2
+        target = sp.Integer(0) if lo <= 0 <= hi else centre
+        if sp.Rational(x[i]) == target:
+            free.remove(i)
+            fixed_by_box.append(names[i])
+            continue
+        trial = list(x)
+        trial[i] = target
+        w = _left_null_vector(pair, trial)
+        if w is None:
+            continue
+        rest = [j for j in free if j != i]
+        moved = _refine(pair, _Krylov(pair.n, np.ones(pair.n)), trial, w, rest, min_real,
+                        iterations=20)
+        if moved is not None:
+            x = [moved.exact[name] for name in names]
+            free, current = rest, moved
+            fixed_by_box.append(names[i])
+    w = _left_null_vector(pair, x)
+    polished = (_refine(pair, _Krylov(pair.n, np.ones(pair.n)), x, w, free, min_real,
+                        dps=110, tol="1e-95", iterations=8) if w is not None else None)
+    if polished is not None:
+        current = polished
+    if current is mode:
+        return mode
+    moved_to = ", ".join(fixed_by_box) if fixed_by_box else "none"
+    return dataclasses.replace(
+        current, how=current.how + f"; moved to the canonical state (set by the box: "
+        f"{moved_to}; the rest a root of the rank condition, polished at 110 digits)")
+
+
+def _left_null_vector(pair: PairEvaluator, x) -> list | None:
+    """The left singular vector of the scaled Kalman matrix at ``x`` for its least
+    singular value (mpmath, 60 digits), or None where A or B is not finite."""
+    with mpmath.workdps(60):
+        A, B = pair.A_at(x, dps=70), pair.B_at(x, dps=70)
+        if A is None or B is None:
+            return None
+        n, m = pair.n, pair.m
+        D = [mpmath.mpf(v) for v in pair.scaling.rows]
+        rate = mpmath.mpf(pair.scaling.rate)
+        beta = [mpmath.mpf(v) for v in pair.scaling.inputs]
+        Ah = mpmath.matrix([[A[i, j] * D[j] / D[i] / rate for j in range(n)]
+                            for i in range(n)])
+        block = mpmath.matrix([[B[i, j] / D[i] / beta[j] for j in range(m)]
+                               for i in range(n)])
+        columns = []
+        for _ in range(n):
+            columns += [[block[i, j] for i in range(n)] for j in range(m)]
+            block = Ah * block
+        K = mpmath.matrix([[col[i] for col in columns] for i in range(n)])
+        U, S, _ = mpmath.svd_r(K, full_matrices=True)
+        k = min(range(len(S)), key=lambda j: S[j]) if len(S) == n else n - 1
+        w = [U[i, k] for i in range(n)]
+        if w[max(range(n), key=lambda i: abs(w[i]))] < 0:   # a fixed sign: deterministic
+            w = [-v for v in w]
+        return w
 
 
 def _fmt(z: complex) -> str:

@@ -96,7 +96,9 @@ class BrakingConfig:
     :func:`actuator_limits`); the rest is the simulation set-up of §3.3.3: horizon, hold,
     the integrator's tolerance and largest step, the stop speed, the Riccati solver
     (``nk``: warm-started Newton–Kleinman; ``full``: a full verified solve every tick, the
-    benchmark's baseline) and an initial state other than the seed's (``e1_0``).
+    benchmark's baseline), an initial state other than the seed's (``e1_0``) and the
+    order of the full CARE solver's backends (``care_backends``, None: slycot, then
+    scipy; the ledger's perturbation family tries scipy first).
     """
 
     friction_velocity: str = "lambda_v"
@@ -112,6 +114,7 @@ class BrakingConfig:
     v_stop: float = 0.5
     riccati: str = "nk"
     e1_0: tuple[float, ...] | None = None
+    care_backends: tuple[str, ...] | None = None
 
     @classmethod
     def from_interpretation(cls, interp: Interpretation, **setup) -> BrakingConfig:
@@ -280,7 +283,7 @@ class _Controller:
         n = 8 if config.bias == "augment" else 7
         Qc = np.zeros((n, n))
         Qc[:7, :7] = Q
-        self.solver = NewtonKleinmanCare(Qc, self.R)
+        self.solver = NewtonKleinmanCare(Qc, self.R, backends=config.care_backends)
         self.gain_actual = np.eye(4) + (seed_delta_G() if scenario.uncertain else 0.0)
         self.Dinv = np.linalg.inv(self.law.D)
         if config.actuators not in ACTUATORS:

@@ -40,7 +40,7 @@ True
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cache
 from typing import NamedTuple
@@ -321,7 +321,8 @@ def _not_semidefinite(P: np.ndarray) -> str:
     return ""
 
 
-def care(A, B, Q, R, rtol: float = 1e-10) -> CareSolution:
+def care(A, B, Q, R, rtol: float = 1e-10, backends: Sequence[str] | None = None
+         ) -> CareSolution:
     r"""The stabilizing solution of the continuous algebraic Riccati equation, verified.
 
     Solves
@@ -351,6 +352,9 @@ def care(A, B, Q, R, rtol: float = 1e-10) -> CareSolution:
         The m x m input weight (symmetric positive definite).
     rtol : float
         The largest accepted relative residual.
+    backends : sequence of str or None
+        The backends to try, in order (``"slycot"``, ``"scipy"``); None: both, slycot
+        first.  The other order measures how much an answer depends on the algorithm.
 
     Returns
     -------
@@ -376,7 +380,8 @@ def care(A, B, Q, R, rtol: float = 1e-10) -> CareSolution:
     vehicle_workbench.proofs.errors.RiccatiFailure: slycot: ...; scipy: ...
     """
     reasons = []
-    for name, backend in _BACKENDS.items():
+    for name in (_BACKENDS if backends is None else backends):
+        backend = _BACKENDS[name]
         try:
             P0 = np.asarray(backend(A, B, Q, R), dtype=float)
             if P0.shape != np.shape(A):
@@ -456,6 +461,8 @@ class NewtonKleinmanCare:
         Accept a P when :func:`care_residual` is at most ``rtol`` and A - BK is Hurwitz.
     max_iter : int
         Newton iterations before falling back to a full solve (:func:`care`).
+    backends : sequence of str or None
+        The full solve's backends in order (:func:`care`; None: slycot, then scipy).
 
     Notes
     -----
@@ -473,7 +480,9 @@ class NewtonKleinmanCare:
     ({'slycot': 1}, 1, True)
     """
 
-    def __init__(self, Q, R, rtol: float = 1e-10, max_iter: int = 8):
+    def __init__(self, Q, R, rtol: float = 1e-10, max_iter: int = 8,
+                 backends: Sequence[str] | None = None):
+        self.backends = None if backends is None else tuple(backends)
         self.Q = np.asarray(Q, dtype=float)
         self.R = np.asarray(R, dtype=float)
         self.Rinv = np.linalg.inv(self.R)
@@ -520,7 +529,8 @@ class NewtonKleinmanCare:
                 why.append(reason)
             self.stats.fallbacks += 1
             self.stats.fallback_log.append((self._step - 1, "; ".join(why)))
-        P, name, self.abscissa = care(A, B, self.Q, self.R, rtol=self.rtol)
+        P, name, self.abscissa = care(A, B, self.Q, self.R, rtol=self.rtol,
+                                      backends=self.backends)
         self.stats.full_solves += 1
         self.stats.solvers[name] = self.stats.solvers.get(name, 0) + 1
         self._P_before, self.P = None, P

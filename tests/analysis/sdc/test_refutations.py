@@ -193,16 +193,23 @@ def test_an_input_gain_that_vanishes_still_refutes():
 
 
 @pytest.mark.slow
-def test_braking_chord_still_fails_at_the_same_state():
-    # The refuting state comes from a float search, whose last bits (and the free
-    # coordinates Vy, gamma, delta) move with the BLAS kernels (seen: Vx 9.24300 and
-    # 9.24332, Vy -1.691 and 1.176 on two machines): what holds everywhere is the
-    # verdict, the chord slopes' common zero near Vx = 9.243 m/s, and the replay.
+def test_braking_chord_fails_at_its_canonical_state():
+    # The search's state moves with the BLAS kernel (seen: Vx 9.24300 and 9.24332, Vy
+    # -1.691 and 1.176 on two machines); the reported one is moved to the canonical
+    # state, a property of the model: the coordinates the rank condition leaves free
+    # at the box's value (0, else the centre), the slips the common root of the chord
+    # slopes at that speed, to 50 digits.
+    from vehicle_workbench.proofs.braking.chord_slope import enclose_root
+
     report = check_sdc(load_sdc(EXAMPLES / "braking_chord.toml"))
     assert report.verdict == "fail" and report["stabilizability"].status == "refuted"
-    point = report["stabilizability"].counterexample
-    assert abs(point["Vx"] - 9.243) < 2e-3
-    assert point["e5"] == point["e6"] == point["e7"] and abs(point["e5"] - 0.011313) < 1e-5
+    exact = report["stabilizability"].exact_counterexample
+    assert [sp.Rational(exact[k]) for k in ("Vx", "Vy", "gamma", "delta")] == [
+        sp.Rational(71, 4), 0, 0, 0]
+    assert exact["e5"] == exact["e6"] == exact["e7"]
+    root = enclose_root("lambda_v", sp.Rational(exact["Vx"]))
+    assert abs(float(sp.Rational(exact["e5"]) + sp.Rational(3, 20)) - root.mid) < 1e-12
+    assert report["controllability"].exact_counterexample == exact
     _replay(report.model, report["stabilizability"])
 
 
