@@ -12,16 +12,18 @@ evaluated once per member of :data:`FAMILY` in the same run, and its row is the
 * **status**: the members' common status; where they disagree, ``differs``, and the
   detail lists each member's status (the claim is not robust);
 * **value**: each number with the significant digits on which all members agree
-  (:func:`~vehicle_workbench.analysis.digits.agreed`; integers are exact or a range);
-  where not one digit agrees, the range ``"[low, high]"`` over the family (the value
-  is chaotic under these perturbations);
-* **detail**: the nominal text with every number replaced the same way, when the
-  members' texts differ in their numbers only; otherwise the nominal text with a note
-  that its wording depends on the perturbation.
+  (:func:`~vehicle_workbench.analysis.digits.agreed`; integers exact, else their
+  range); where not one digit agrees the value is ``"chaotic"``: a few perturbed runs
+  of a chattering loop sample a distribution, and their extremes are no more a
+  property of the model than one run is;
+* **detail**: the nominal text with every number replaced the same way (a chaotic one
+  by ``chaotic (low to high over the family)``, the range labelled as this machine's),
+  when the members' texts differ in their numbers only; otherwise the nominal text with
+  a note that its wording depends on the perturbation.
 
 The members are set by a context (:func:`under`); the simulations read it
 (:func:`current`) and change their own configuration (the thesis's run caches key on
-it).  ``one BLAS thread`` runs the member under :func:`threadpoolctl.threadpool_limits`.
+it).
 
 Examples
 --------
@@ -46,17 +48,22 @@ from typing import Any
 
 from vehicle_workbench.analysis.digits import agreed, agreed_digits
 
-__all__ = ["FAMILY", "NOMINAL", "current", "under", "combine"]
+__all__ = ["FAMILY", "NOMINAL", "CHAOTIC", "current", "describe", "under", "combine"]
 
 NOMINAL = "nominal"
+#: The value of a number none of whose digits the family agrees on.
+CHAOTIC = "chaotic"
 #: The members, nominal first: what each changes is said in :func:`describe`.
-FAMILY = (NOMINAL, "finer integration", "other CARE backend", "one BLAS thread")
+#: BLAS thread counts are not a member: OpenBLAS computes the 7 x 7 and 11 x 11 products
+#: of these loops on one thread whatever the limit (one and two threads give the same
+#: bits, which tests/analysis/braking/test_sim_claims.py checks), so a member would
+#: only repeat the nominal runs.
+FAMILY = (NOMINAL, "finer integration", "other CARE backend")
 
 _DESCRIPTION = {
     NOMINAL: "the interpretation's set-up",
     "finer integration": "largest integration step halved and tolerances / 10",
     "other CARE backend": "full CARE solves by scipy's QZ before slycot's Schur method",
-    "one BLAS thread": "BLAS limited to one thread",
 }
 
 _CURRENT: contextvars.ContextVar[str] = contextvars.ContextVar("perturbation",
@@ -80,13 +87,7 @@ def under(member: str) -> Iterator[None]:
         raise ValueError(f"unknown perturbation {member!r}; expected one of {FAMILY}")
     token = _CURRENT.set(member)
     try:
-        if member == "one BLAS thread":
-            from threadpoolctl import threadpool_limits
-
-            with threadpool_limits(limits=1, user_api="blas"):
-                yield
-        else:
-            yield
+        yield
     finally:
         _CURRENT.reset(token)
 
@@ -108,7 +109,7 @@ def _number(values: list[float]) -> Any:
     if all(isinstance(v, int) and not isinstance(v, bool) for v in values):
         return f"[{min(values)}, {max(values)}]"
     k = agreed_digits([float(v) for v in values])
-    return float(f"{float(values[0]):.{k}g}") if k else agreed([float(v) for v in values])
+    return float(f"{float(values[0]):.{k}g}") if k else CHAOTIC
 
 
 def _value(values: list[Any]) -> Any:
@@ -131,7 +132,12 @@ def _token(texts: list[str]) -> str:
     if all(_is_integer_text(t) for t in texts):
         values = sorted(int(t) for t in texts)
         return f"[{values[0]}, {values[-1]}]"
-    return agreed([float(t) for t in texts])
+    floats = [float(t) for t in texts]
+    if agreed_digits(floats):
+        return agreed(floats)
+    # no digit agrees, so agreed() gives the outward-rounded range "[low, high]"
+    low, high = agreed([min(floats), max(floats)], 3)[1:-1].split(", ")
+    return f"{CHAOTIC} ({low} to {high} over the family)"
 
 
 def _detail(details: list[str]) -> str:

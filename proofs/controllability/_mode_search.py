@@ -647,6 +647,12 @@ def _refine(pair: PairEvaluator, form, x, p, free, min_real, *, dps: int = 60,
         "proof)")
 
 
+#: The most states of a pair whose refuting state :func:`canonical_mode` moves: each
+#: coordinate costs a 60-digit Gauss-Newton solve whose Jacobian has n + free columns
+#: (about a second at 7 states, minutes at 20); a larger pair keeps the search's state.
+CANONICAL_MAX_STATES = 10
+
+
 def canonical_mode(pair: PairEvaluator, mode: UncontrollableMode, *,
                    min_real: float | None = None, deadline: float | None = None
                    ) -> UncontrollableMode:
@@ -677,9 +683,12 @@ def canonical_mode(pair: PairEvaluator, mode: UncontrollableMode, *,
     -------
     UncontrollableMode
         The moved state (``mode`` itself when no coordinate can be moved and the polish
-        does not converge); its ``how`` names the coordinates fixed by the box.
+        does not converge, or the pair has more than :data:`CANONICAL_MAX_STATES`
+        states); its ``how`` names the coordinates fixed by the box.
     """
     names = list(pair.names)
+    if pair.n > CANONICAL_MAX_STATES:
+        return mode
     x: list = [mode.exact[name] for name in names]
     free = [i for i in range(pair.n) if pair.highs[i] > pair.lows[i]]
     fixed_by_box: list[str] = []

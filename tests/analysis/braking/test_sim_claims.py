@@ -3,7 +3,9 @@ default interpretation, and that the statuses are computed (they move with the d
 from __future__ import annotations
 
 import json
+import sys
 from dataclasses import replace
+from pathlib import Path
 
 import pytest
 
@@ -16,12 +18,54 @@ from vehicle_workbench.sim.braking.closed_loop import BrakingConfig
 IDS = ["C3.reaching", "C3.sim.*", "C3.J", "C3.J.order", "C3.coupled"]
 
 
+LEDGER_TESTS = Path(__file__).resolve().parents[1] / "ledger"
+if str(LEDGER_TESTS) not in sys.path:
+    sys.path.insert(0, str(LEDGER_TESTS))
+
+from golden_ledger import GOLDEN, perturbed_claims, printed  # noqa: E402
+
+
 @pytest.fixture(scope="module")
-def rows():
+def all_rows():
+    """Every simulated claim (chapters 3 and 4, each under the perturbation family) and
+    C3.reaching: one run of them for this module (the suite distributes by module)."""
+    claims = [*perturbed_claims(), CLAIMS["C3.reaching"]]
+    return {r.claim.id: r for r in run_claims(claims, CheckContext(default_interpretation()))}
+
+
+@pytest.fixture(scope="module")
+def rows(all_rows):
     # the seed's own statements; the added C3.sim.actuators/saturated are tested apart
-    claims = [c for c in select(IDS) if not c.added]
-    results = run_claims(claims, CheckContext(default_interpretation()))
-    return {r.claim.id: r for r in results}
+    return {c.id: all_rows[c.id] for c in select(IDS) if not c.added}
+
+
+def test_every_simulated_claim_is_in_the_golden_file():
+    assert {c.id for c in perturbed_claims()} == set(json.loads(GOLDEN.read_text()))
+
+
+def test_statuses_and_printed_values_are_the_golden_ones(all_rows):
+    # the same on every machine: each value carries only the digits the perturbation
+    # family agrees on (a difference elsewhere is a reproducibility bug)
+    golden = json.loads(GOLDEN.read_text())
+    got = printed([all_rows[k] for k in golden])
+    wrong = [f"{k}: golden {golden[k]} != {v}" for k, v in got.items() if golden[k] != v]
+    assert not wrong, "\n".join(wrong)
+
+
+def test_blas_threads_change_no_simulated_value():
+    # why one BLAS thread is no member of the family: the loops' small products run on
+    # one thread whatever the limit, so one and two threads give the same bits
+    from threadpoolctl import threadpool_limits
+
+    from vehicle_workbench.analysis.braking.sim_runs import _run, perturbed
+
+    config = bsc.BrakingConfig()                 # to the stop: chaotic after 2.5 s
+    values = []
+    for threads in (1, 2):
+        with threadpool_limits(limits=threads, user_api="blas"):
+            run = _run.__wrapped__("SDRE+ISMC", perturbed(config, "nominal"), "nominal")
+        values.append((run.J_cmd, run.x[-1].tolist()))
+    assert values[0] == values[1]
 
 
 def test_every_claim_has_a_computed_status_and_json_value(rows):
