@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-__all__ = ["agreed", "agreed_digits"]
+__all__ = ["agreed", "agreed_digits", "robust_digits", "robust"]
 
 
 def agreed_digits(values: Sequence[float], max_digits: int = 6) -> int:
@@ -94,3 +94,68 @@ def _outward(value: float, direction: int) -> str:
     step = 10.0 ** exponent
     rounded = (math.floor if direction < 0 else math.ceil)(value / step) * step
     return f"{rounded:.3g}"
+
+
+#: Relative spreads of a family and the significant digits printed for them: a spread
+#: at most 1e-6 (a deterministic computation: tolerances, rounding) prints 5 digits, at
+#: most 1e-4 prints 3; a larger one (a chaotic trajectory) prints none.  Each class
+#: prints at a resolution ten times its largest spread, and the classes are decades
+#: apart, so another machine, whose run moves as the family does, prints the same.
+#: (Measured: the braking runs' smooth quantities spread by about 1e-9 over the family,
+#: the yaw runs' by about 1e-7 (LSODA at rtol 1e-8 against 1e-9), the chattering ones
+#: by 1e-3 to 1.)
+SPREAD_CLASSES = ((1e-6, 5), (1e-4, 3))
+
+
+def robust_digits(values: Sequence[float]) -> int:
+    """The significant digits to print for a family's values (:data:`SPREAD_CLASSES`).
+
+    Parameters
+    ----------
+    values : sequence of float
+        The nominal value first, then its perturbations.
+
+    Returns
+    -------
+    int
+        5, 3, or 0 (chaotic, or not finite).
+
+    Examples
+    --------
+    >>> robust_digits([24.535408607, 24.535408611]), robust_digits([1747632.0, 1747507.0])
+    (5, 3)
+    >>> robust_digits([78.9, 79.8, 44.4]), robust_digits([0.0, 0.0])
+    (0, 5)
+    """
+    if not values or not all(math.isfinite(v) for v in values):
+        return 0
+    size = max(abs(v) for v in values)
+    if size == 0:
+        return max_digits_of(SPREAD_CLASSES)
+    spread = (max(values) - min(values)) / size
+    for limit, digits in SPREAD_CLASSES:
+        if spread <= limit:
+            return digits
+    return 0
+
+
+def max_digits_of(classes) -> int:
+    """The most digits any class prints."""
+    return max(d for _, d in classes)
+
+
+def robust(values: Sequence[float]) -> str | None:
+    """The nominal value to :func:`robust_digits` digits, or None where it is chaotic.
+
+    Examples
+    --------
+    >>> robust([2.717369, 2.717312]), robust([583.2, 583.21]), robust([2.717, 2.712])
+    ('2.72', '583', None)
+    """
+    k = robust_digits(values)
+    if not k:
+        return None
+    text = f"{values[0]:.{k}g}"
+    if "e+" in text and abs(values[0]) < 1e6:
+        text = f"{float(text):.0f}"
+    return text

@@ -251,15 +251,22 @@ plt.show()
 
 # %% [markdown]
 # ## The ledger rows under the default interpretation
+#
+# As `workbench verify` reports them: each claim evaluated under the perturbation family
+# (nominal, finer integration, the other CARE backend), its status the members' common
+# one and each number with only the digits they all agree on; `chaotic` where none
+# does (the chattering after the layer exit).  These are the numbers that come out the
+# same on every machine; the trajectories' numbers printed elsewhere in this notebook
+# are the nominal run's on the machine that executed it, and after t = 2.5 s they differ
+# from one machine to another.
 
 # %%
-rows = {cid: claim(CONFIG) for cid, claim in SIM_CLAIMS.items()}
+from vehicle_workbench.analysis.ledger import CLAIMS, format_value, run_claims  # noqa: E402
+
+rows = {r.claim.id: r for r in run_claims([CLAIMS[cid] for cid in SIM_CLAIMS],
+                                          CheckContext(default_interpretation()))}
 table = ["| claim | status | value |", "|---|---|---|"]
-for cid, f in rows.items():
-    value = ", ".join(f"{k}={v:.5g}" if isinstance(v, float) else
-                      f"{k}=[{', '.join(f'{e:.4g}' for e in v)}]" if isinstance(v, list) else
-                      f"{k}={v}" for k, v in f.value.items())
-    table.append(f"| {cid} | {f.status} | {value} |")
+table += [f"| {cid} | {r.status} | {format_value(r.value)} |" for cid, r in rows.items()]
 display(Markdown("\n".join(table)))
 
 # %% [markdown]
@@ -310,7 +317,10 @@ display(Markdown("\n".join(lines)))
 #
 # The same runs with the largest step inside the hold halved and the tolerance divided
 # by 100 (the `slow` test `test_halving_the_integration_step_changes_no_ledger_status`
-# asserts the statuses and these agreements):
+# asserts the statuses and these agreements).  The figures here are single trajectories
+# printed to many digits on purpose, to show where they part: before the layer exit
+# they agree to about 1e-9, after it they do not, and another machine prints other
+# digits after it too.
 
 # %%
 from vehicle_workbench.analysis.braking.sim_runs import refined  # noqa: E402
@@ -326,7 +336,9 @@ print(f"SDRE+ISMC until its layer map turns unstable (t < {ismc.t[kr]:.3f} s): m
       f"{np.abs(ismc.x[:kr] - fine['SDRE+ISMC'].x[:kr]).max():.2e}")
 for cid in rows:
     kwargs = {"convergence": False} if cid == "C3.sim.vx_to_zero" else {}
-    assert SIM_CLAIMS[cid](refined(CONFIG), **kwargs).status == rows[cid].status
+    # a refined run alone gives the family's status, or NOT ROBUST made it differs
+    alone = SIM_CLAIMS[cid](refined(CONFIG), **kwargs).status
+    assert alone == rows[cid].status or "NOT ROBUST" in rows[cid].detail, cid
 
 # %%
 print(rows["C3.sim.vx_to_zero"].detail)
@@ -345,7 +357,8 @@ for f, b in combos:
 
 # %%
 summary = {
-    "J: SDRE0 / SDRE1 / SDRE+ISMC": " / ".join(f"{runs[c].J_cmd:.5g}" for c in runs),
+    "J: SDRE0 / SDRE1 / SDRE+ISMC (the ledger's digits)": " / ".join(
+        str(rows["C3.J"].value[c]) for c in runs),
     "SDRE+ISMC leaves its layer at": f"t = {t_exit:.3f} s, V_x = {v_exit:.3f} m/s",
     "exit speed against the hold": f"~ h^{study.exponent:.2f}",
     "seed's premise (P3) with the coupled D_s": str(seed_premises(sp.Rational(1, 2)).p3),

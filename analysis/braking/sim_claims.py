@@ -193,9 +193,13 @@ def claim_in_layer(config: BrakingConfig) -> Finding:
     k = first_exit(ismc)
     radius = layer_radius(ismc)
     unstable = np.nonzero(radius > 1)[0]
+    # the exit is an event at a tick of the chattering loop: it moves by a few ticks
+    # (ms) under any perturbation of the run (another BLAS kernel, step or CARE
+    # backend), so its time is given to 10 ms, its speed to 0.1 m/s, the share to 0.01
     value = {"max_w_over_eps": float(ratio.max()) if ratio.size else float("nan"),
-             "first_exit_s": None if k is None else float(ismc.t[k]),
-             "share_of_ticks_in_layer": float(np.mean(ratio <= 1)) if ratio.size else 0.0}
+             "first_exit_s": None if k is None else round(float(ismc.t[k]), 2),
+             "share_of_ticks_in_layer": round(float(np.mean(ratio <= 1)), 2)
+             if ratio.size else 0.0}
     status, failed = _status(k is None, [ismc])
     why = ""
     if k is not None:
@@ -209,12 +213,12 @@ def claim_in_layer(config: BrakingConfig) -> Finding:
                 f"controller." if unstable.size else ".")
         study = hold_study(config)
         value["hold_study"] = {"holds_s": list(study.holds),
-                               "exit_speed": list(study.exit_speed),
-                               "exponent": study.exponent}
+                               "exit_speed": [round(v, 1) for v in study.exit_speed],
+                               "exponent": round(study.exponent, 1)}
         why += (" Hold study (the same run with shorter holds): the layer is left at V_x = "
-                + ", ".join(f"{v:.3g} m/s (h = {h * 1e3:g} ms)"
+                + ", ".join(f"{v:.1f} m/s (h = {h * 1e3:g} ms)"
                             for h, v in zip(study.holds, study.exit_speed))
-                + f", an exit speed proportional to h^{study.exponent:.2f} (the held-layer "
+                + f", an exit speed proportional to h^{study.exponent:.1f} (the held-layer "
                   "map predicts h^0.5): the loss shrinks with the hold, so it is the "
                   "sampling's, not the continuous-time law's.")
     return Finding(value, status, _method(config),

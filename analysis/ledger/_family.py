@@ -11,11 +11,11 @@ evaluated once per member of :data:`FAMILY` in the same run, and its row is the
 
 * **status**: the members' common status; where they disagree, ``differs``, and the
   detail lists each member's status (the claim is not robust);
-* **value**: each number with the significant digits on which all members agree
-  (:func:`~vehicle_workbench.analysis.digits.agreed`; integers exact, else their
-  range); where not one digit agrees the value is ``"chaotic"``: a few perturbed runs
-  of a chattering loop sample a distribution, and their extremes are no more a
-  property of the model than one run is;
+* **value**: each number to the digits its relative spread over the family allows
+  (:func:`~vehicle_workbench.analysis.digits.robust`: 6 for a spread up to 1e-7, 3 up
+  to 1e-4; integers exact, else their range); beyond, the value is ``"chaotic"``: a
+  few perturbed runs of a chattering loop sample a distribution, and their extremes
+  are no more a property of the model than one run is;
 * **detail**: the nominal text with every number replaced the same way (a chaotic one
   by ``chaotic (low to high over the family)``, the range labelled as this machine's),
   when the members' texts differ in their numbers only; otherwise the nominal text with
@@ -32,7 +32,7 @@ Examples
 >>> b = Finding({"J": 1747507.0, "n": 3}, "reproduced", "sim", "J = 1747507 after 3 runs")
 >>> row = combine({"nominal": a, "finer integration": b})
 >>> row.value, row.status
-({'J': 1748000.0, 'n': 3}, 'reproduced')
+({'J': 1750000.0, 'n': 3}, 'reproduced')
 >>> row.detail.split(" Perturbation")[0]
 'J = [1747507, 1747632] after 3 runs'
 """
@@ -46,7 +46,7 @@ from collections.abc import Iterator, Mapping
 from dataclasses import replace
 from typing import Any
 
-from vehicle_workbench.analysis.digits import agreed, agreed_digits
+from vehicle_workbench.analysis.digits import robust
 
 __all__ = ["FAMILY", "NOMINAL", "CHAOTIC", "current", "describe", "under", "combine"]
 
@@ -103,13 +103,13 @@ def _is_integer_text(text: str) -> bool:
 
 
 def _number(values: list[float]) -> Any:
-    """The combined number: exact when all agree, else the agreed digits, else a range."""
+    """The combined number: exact when all agree, else to its robust digits, else chaotic."""
     if all(v == values[0] for v in values):
         return values[0]
     if all(isinstance(v, int) and not isinstance(v, bool) for v in values):
         return f"[{min(values)}, {max(values)}]"
-    k = agreed_digits([float(v) for v in values])
-    return float(f"{float(values[0]):.{k}g}") if k else CHAOTIC
+    text = robust([float(v) for v in values])
+    return CHAOTIC if text is None else float(text)
 
 
 def _value(values: list[Any]) -> Any:
@@ -133,11 +133,10 @@ def _token(texts: list[str]) -> str:
         values = sorted(int(t) for t in texts)
         return f"[{values[0]}, {values[-1]}]"
     floats = [float(t) for t in texts]
-    if agreed_digits(floats):
-        return agreed(floats)
-    # no digit agrees, so agreed() gives the outward-rounded range "[low, high]"
-    low, high = agreed([min(floats), max(floats)], 3)[1:-1].split(", ")
-    return f"{CHAOTIC} ({low} to {high} over the family)"
+    text = robust(floats)
+    if text is not None:
+        return text
+    return f"{CHAOTIC} ({min(floats):.3g} to {max(floats):.3g} over the family)"
 
 
 def _detail(details: list[str]) -> str:
@@ -178,6 +177,6 @@ def combine(findings: Mapping[str, Any]):
         note = ("NOT ROBUST, so differs: " + ", ".join(
             f"{m} {s}" for m, s in zip(members, statuses)))
     detail = (_detail([r.detail for r in rows]) + f" Perturbation family ({', '.join(members)}"
-              f"; numbers carry only the digits all members agree on): {note}.")
+              f"; numbers carry only the digits their spread over the members allows): {note}.")
     return replace(nominal, value=_value([r.value for r in rows]), status=status,
                    detail=detail)

@@ -1120,11 +1120,11 @@ def _margin_text(pair: PairEvaluator, point: dict[str, float], margin: float,
                  Q: np.ndarray, R: np.ndarray) -> str:
     """The margin with the digits that survive the other CARE algorithm (scipy's QZ for
     slycot's Schur) and single-threaded BLAS at the same state
-    (:func:`~vehicle_workbench.analysis.digits.agreed`): the digits another machine
+    (:func:`~vehicle_workbench.analysis.digits.robust`): the digits another machine
     prints too."""
     from threadpoolctl import threadpool_limits
 
-    from vehicle_workbench.analysis.digits import agreed
+    from vehicle_workbench.analysis.digits import agreed, robust
 
     x = [point[name] for name in pair.names]
     A, B = pair.fA(x), pair.fB(x)
@@ -1136,7 +1136,8 @@ def _margin_text(pair: PairEvaluator, point: dict[str, float], margin: float,
                                                   R))
         except RiccatiFailure:
             continue
-    return agreed(family)
+    # 6 digits where the solves agree to 1e-7, 3 to 1e-4, else the range of the three
+    return robust(family) or agreed(family)
 
 
 def _riccati_failed(model: SDCModel, pair: PairEvaluator,
