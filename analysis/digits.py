@@ -97,14 +97,14 @@ def _outward(value: float, direction: int) -> str:
 
 
 #: Relative spreads of a family and the significant digits printed for them: a spread
-#: at most 1e-6 (a deterministic computation: tolerances, rounding) prints 5 digits, at
-#: most 1e-4 prints 3; a larger one (a chaotic trajectory) prints none.  Each class
-#: prints at a resolution ten times its largest spread, and the classes are decades
-#: apart, so another machine, whose run moves as the family does, prints the same.
-#: (Measured: the braking runs' smooth quantities spread by about 1e-9 over the family,
-#: the yaw runs' by about 1e-7 (LSODA at rtol 1e-8 against 1e-9), the chattering ones
-#: by 1e-3 to 1.)
-SPREAD_CLASSES = ((1e-6, 5), (1e-4, 3))
+#: at most 1e-4 prints 3 digits, a larger one (a chaotic trajectory) none.  Measured:
+#: the smooth quantities of the braking and yaw runs spread by 1e-9 to 1e-6 over the
+#: family (integration error: the finer member's tolerance is 10 times tighter), the
+#: chattering ones by 1e-3 to 1.  At 3 digits the resolution is 1000 times the smooth
+#: spreads, so another machine, whose runs move as the family's do, prints the same
+#: digits; finer classes were tried and moved between machines (a max over ticks
+#: spreading by 1e-6 printed 0.23546 on one and 0.235 on another).
+SPREAD_CLASSES = ((1e-4, 3),)
 
 
 def robust_digits(values: Sequence[float]) -> int:
@@ -118,14 +118,14 @@ def robust_digits(values: Sequence[float]) -> int:
     Returns
     -------
     int
-        5, 3, or 0 (chaotic, or not finite).
+        3, or 0 (chaotic, or not finite).
 
     Examples
     --------
     >>> robust_digits([24.535408607, 24.535408611]), robust_digits([1747632.0, 1747507.0])
-    (5, 3)
+    (3, 3)
     >>> robust_digits([78.9, 79.8, 44.4]), robust_digits([0.0, 0.0])
-    (0, 5)
+    (0, 3)
     """
     if not values or not all(math.isfinite(v) for v in values):
         return 0

@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from vehicle_workbench.analysis.bench import benchmark, pick, timed
+from vehicle_workbench.analysis.bench import benchmark, pick, quick, timed
 
 OPTIONS = [(f, s) for f in ("lambda_v", "v") for s in ("chord", "secant")]
 
@@ -67,6 +67,8 @@ def structured_vs_naive():
         return ok, sp.count_ops(det)
 
     seconds, det = timed(structured, repeat=1)
+    if quick():   # the naive simplify takes minutes: the quick run times the structured one
+        return {"seconds": seconds, "structured_det_ops": int(sp.count_ops(det))}
     baseline, (ok, naive_ops) = timed(naive, repeat=1)
     return {"seconds": seconds, "baseline_seconds": baseline, "ratio": baseline / seconds,
             "naive_identity_proved": ok, "structured_det_ops": int(sp.count_ops(det)),
@@ -88,8 +90,9 @@ def envelope():
     cs._arb.cache_clear()
     be._envelope_certificate.cache_clear()
     start = time.perf_counter()
-    chord = be.envelope_certificate("lambda_v", "chord")
-    secant = be.envelope_certificate("lambda_v", "secant")
+    boxes = pick(20_000, 500)
+    chord = be.envelope_certificate("lambda_v", "chord", boxes)
+    secant = be.envelope_certificate("lambda_v", "secant", boxes)
     seconds = time.perf_counter() - start
     slope = sp.lambdify((cs.slip_symbol(), sp.Symbol("V_x", positive=True)),
                         cs.slope_function("lambda_v", "chord"), [NUMPY_FUNCTIONS, "numpy"])

@@ -11,9 +11,9 @@ evaluated once per member of :data:`FAMILY` in the same run, and its row is the
 
 * **status**: the members' common status; where they disagree, ``differs``, and the
   detail lists each member's status (the claim is not robust);
-* **value**: each number to the digits its relative spread over the family allows
-  (:func:`~vehicle_workbench.analysis.digits.robust`: 6 for a spread up to 1e-7, 3 up
-  to 1e-4; integers exact, else their range); beyond, the value is ``"chaotic"``: a
+* **value**: each float to the digits its relative spread over the family allows
+  (:func:`~vehicle_workbench.analysis.digits.robust`: 3 for a spread up to 1e-4;
+  integers exact, else their range); beyond, the value is ``"chaotic"``: a
   few perturbed runs of a chattering loop sample a distribution, and their extremes
   are no more a property of the model than one run is;
 * **detail**: the nominal text with every number replaced the same way (a chaotic one
@@ -103,11 +103,11 @@ def _is_integer_text(text: str) -> bool:
 
 
 def _number(values: list[float]) -> Any:
-    """The combined number: exact when all agree, else to its robust digits, else chaotic."""
-    if all(v == values[0] for v in values):
-        return values[0]
+    """The combined number: an integer exact (else its range); a float to its robust
+    digits even where the members agree exactly (another machine moves it where they do
+    not), else chaotic."""
     if all(isinstance(v, int) and not isinstance(v, bool) for v in values):
-        return f"[{min(values)}, {max(values)}]"
+        return values[0] if min(values) == max(values) else f"[{min(values)}, {max(values)}]"
     text = robust([float(v) for v in values])
     return CHAOTIC if text is None else float(text)
 
