@@ -23,7 +23,7 @@ setup: $(STAMP)
 
 ## make test: the verification suite (hypothesis profile "ci" when CI is set)
 test: setup
-	$(PY) -m pytest -n $(WORKERS) --dist loadscope
+	$(PY) -m pytest -n $(WORKERS) --dist loadscope --durations=15
 
 ## make test-fast: skip the slow markers
 test-fast: setup

@@ -185,6 +185,9 @@ class PairEvaluator:
         The state variables.
     domain : sequence of (float, float)
         The box, ``[(low, high), ...]`` per symbol.
+    exact_domain : sequence of (sympy.Expr, sympy.Expr) or None
+        The exact box (``-pi``, ``5/7``) that ``domain`` rounds outward; a refuting
+        state is kept inside it (``inner``).  None: ``domain`` is exact.
 
     Attributes
     ----------

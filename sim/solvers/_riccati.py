@@ -250,10 +250,15 @@ def newton_kleinman(A, B, Q, R, P0, rtol: float = 1e-10, max_iter: int = 8, Rinv
         res = care_residual(A, B, Q, R, P, Rinv)
         K = Rinv @ B.T @ P
         if res <= rtol:
-            top = hurwitz_abscissa(A - B @ K)
-            if not top < 0:
-                return (None, f"converged in {it} but A - BK not Hurwitz (max Re {top:.3g})",
-                        it, math.nan)
+            closed = A - B @ K
+            top = hurwitz_abscissa(closed)
+            # Hurwitz beyond the eigenvalues' rounding (about eps * ||A - BK||): at an
+            # exactly unstabilizable state one BLAS kernel's rounding gave a "verified"
+            # P of norm 3e15 with abscissa -4e-21, where another's raised
+            margin = HURWITZ_MARGIN * max(1.0, float(np.abs(closed).max()))
+            if not top < -margin:
+                return (None, f"converged in {it} but A - BK not Hurwitz beyond rounding "
+                        f"(max Re {top:.3g}, margin {margin:.3g})", it, math.nan)
             return P, "", it, top
         if not np.isfinite(res):
             return None, f"non-finite iterate at iteration {it}", it, math.nan
@@ -297,6 +302,10 @@ def _scipy(A, B, Q, R) -> np.ndarray:
     """``scipy.linalg.solve_continuous_are``: balanced QZ on the Hamiltonian pencil."""
     return scipy.linalg.solve_continuous_are(A, B, Q, R)
 
+
+#: A closed loop counts as Hurwitz when its abscissa is below -HURWITZ_MARGIN times its
+#: largest entry: 10^4 times the eigenvalues' rounding, so no kernel's rounding decides.
+HURWITZ_MARGIN = 1e-12
 
 #: The backends :func:`care` tries, in this order (the name is reported).
 _BACKENDS: dict[str, Callable[..., np.ndarray]] = {"slycot": _slycot, "scipy": _scipy}

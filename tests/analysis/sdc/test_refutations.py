@@ -192,25 +192,31 @@ def test_an_input_gain_that_vanishes_still_refutes():
     _replay(model, report["stabilizability"])
 
 
-@pytest.mark.slow
 def test_braking_chord_fails_at_its_canonical_state():
     # The search's state moves with the BLAS kernel (seen: Vx 9.24300 and 9.24332, Vy
     # -1.691 and 1.176 on two machines); the reported one is moved to the canonical
     # state, a property of the model: the coordinates the rank condition leaves free
     # at the box's value (0, else the centre), the slips the common root of the chord
-    # slopes at that speed, to 50 digits.
+    # slopes at that speed, to 50 digits.  Read from the golden report, which
+    # test_golden.py checks the CLI still writes (one run of the example for both).
     from vehicle_workbench.proofs.braking.chord_slope import enclose_root
 
-    report = check_sdc(load_sdc(EXAMPLES / "braking_chord.toml"))
-    assert report.verdict == "fail" and report["stabilizability"].status == "refuted"
-    exact = report["stabilizability"].exact_counterexample
+    doc = json.loads((Path(__file__).resolve().parent / "golden" / "braking_chord.json"
+                      ).read_text())
+    props = {p["name"]: p for p in doc["properties"]}
+    assert doc["verdict"] == "fail" and props["stabilizability"]["status"] == "refuted"
+    exact = props["stabilizability"]["counterexample_exact"]
     assert [sp.Rational(exact[k]) for k in ("Vx", "Vy", "gamma", "delta")] == [
         sp.Rational(71, 4), 0, 0, 0]
     assert exact["e5"] == exact["e6"] == exact["e7"]
     root = enclose_root("lambda_v", sp.Rational(exact["Vx"]))
     assert abs(float(sp.Rational(exact["e5"]) + sp.Rational(3, 20)) - root.mid) < 1e-12
-    assert report["controllability"].exact_counterexample == exact
-    _replay(report.model, report["stabilizability"])
+    assert props["controllability"]["counterexample_exact"] == exact
+    model = load_sdc(EXAMPLES / "braking_chord.toml")
+    result = PropertyResult("stabilizability", "refuted", "", "", {
+        k: float(v) for k, v in props["stabilizability"]["counterexample"].items()},
+        exact_counterexample=exact)
+    _replay(model, result)
 
 
 # ------------------------------------------------------------------ implications
