@@ -8,9 +8,9 @@ OUT    := out
 
 .PHONY: setup test test-fast lint reproduce bench notebooks lock clean
 
-# pytest-xdist workers: one per core (2 on the CI machine); tests go to the workers by
-# module (--dist loadscope), so a module's expensive fixture (the simulated claims under
-# the perturbation family) is computed once
+# pytest-xdist workers: one per core (2 on the CI machine); tests marked with an
+# xdist_group go to one worker (--dist loadgroup), so a group's expensive fixture (the
+# simulated claims under the perturbation family) is computed once
 WORKERS ?= auto
 
 $(STAMP): requirements.lock pyproject.toml
@@ -23,11 +23,11 @@ setup: $(STAMP)
 
 ## make test: the verification suite (hypothesis profile "ci" when CI is set)
 test: setup
-	$(PY) -m pytest -n $(WORKERS) --dist loadscope --durations=15
+	$(PY) -m pytest -n $(WORKERS) --dist loadgroup --durations=15
 
 ## make test-fast: skip the slow markers
 test-fast: setup
-	$(PY) -m pytest -n $(WORKERS) --dist loadscope -m "not slow"
+	$(PY) -m pytest -n $(WORKERS) --dist loadgroup -m "not slow"
 
 ## make fuzz: the check-sdc fuzzer with many random files (FUZZ_EXAMPLES, default 1000)
 FUZZ_EXAMPLES ?= 1000

@@ -17,6 +17,10 @@ from vehicle_workbench.sim.braking.closed_loop import BrakingConfig
 
 IDS = ["C3.reaching", "C3.sim.*", "C3.J", "C3.J.order", "C3.coupled"]
 
+# every test of this module on one worker (make test: --dist loadgroup): the simulated
+# claims under the perturbation family are computed once
+pytestmark = pytest.mark.xdist_group("simulated_claims")
+
 
 LEDGER_TESTS = Path(__file__).resolve().parents[1] / "ledger"
 if str(LEDGER_TESTS) not in sys.path:
@@ -28,7 +32,7 @@ from golden_ledger import GOLDEN, perturbed_claims, printed  # noqa: E402
 @pytest.fixture(scope="module")
 def all_rows():
     """Every simulated claim (chapters 3 and 4, each under the perturbation family) and
-    C3.reaching: one run of them for this module (the suite distributes by module)."""
+    C3.reaching: one run of them for this module (its tests share one xdist group)."""
     claims = [*perturbed_claims(), CLAIMS["C3.reaching"]]
     return {r.claim.id: r for r in run_claims(claims, CheckContext(default_interpretation()))}
 

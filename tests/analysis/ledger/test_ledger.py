@@ -108,13 +108,16 @@ def test_set_changes_the_interpretation():
 
 def test_json_matches_schema_and_report(tmp_path, capsys):
     out = tmp_path / "x.json"
-    code = main(["verify", "--only", "C4.gamma_ss", "--only", "C3.*", "--json", str(out),
+    # seed claims of both chapters and an added one, none simulated (those are the
+    # golden ledger's, tests/analysis/braking/test_sim_claims.py)
+    only = ["C4.gamma_ss", "C3.M*", "C3.critical_speed"]
+    code = main(["verify", *[a for o in only for a in ("--only", o)], "--json", str(out),
                  "--report", str(tmp_path / "rep")])
     assert code == 0
     doc = json.loads(out.read_text())
     jsonschema.validate(doc, SCHEMA)
     ids = [c["id"] for c in doc["claims"]]
-    assert ids == [c.id for c in select(["C4.gamma_ss", "C3.*"])]
+    assert ids == [c.id for c in select(only)] and "C3.critical_speed" in ids
     seed_ids = [i for i in ids if not CLAIMS[i].added]
     assert seed_ids[-1] == "C4.gamma_ss" and all(
         i.startswith("C3.") for i in ids if i != "C4.gamma_ss")
