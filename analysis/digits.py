@@ -76,10 +76,7 @@ def agreed(values: Sequence[float], max_digits: int = 6) -> str:
     """
     k = agreed_digits(values, max_digits)
     if k:
-        text = f"{values[0]:.{k}g}"
-        if "e+" in text and abs(values[0]) < 1e6:   # 5.8e+02 reads 580
-            text = f"{float(text):.0f}"
-        return text
+        return _significant(values[0], k)
     if not all(math.isfinite(v) for v in values):
         return "[nan, nan]"
     lo, hi = min(values), max(values)
@@ -131,17 +128,12 @@ def robust_digits(values: Sequence[float]) -> int:
         return 0
     size = max(abs(v) for v in values)
     if size == 0:
-        return max_digits_of(SPREAD_CLASSES)
+        return max(d for _, d in SPREAD_CLASSES)
     spread = (max(values) - min(values)) / size
     for limit, digits in SPREAD_CLASSES:
         if spread <= limit:
             return digits
     return 0
-
-
-def max_digits_of(classes) -> int:
-    """The most digits any class prints."""
-    return max(d for _, d in classes)
 
 
 def robust(values: Sequence[float]) -> str | None:
@@ -155,7 +147,11 @@ def robust(values: Sequence[float]) -> str | None:
     k = robust_digits(values)
     if not k:
         return None
-    text = f"{values[0]:.{k}g}"
-    if "e+" in text and abs(values[0]) < 1e6:
-        text = f"{float(text):.0f}"
-    return text
+    return _significant(values[0], k)
+
+
+def _significant(value: float, k: int) -> str:
+    """``value`` to ``k`` significant digits; below a million without an exponent (5.8e+02
+    reads 580)."""
+    text = f"{value:.{k}g}"
+    return f"{float(text):.0f}" if "e+" in text and abs(value) < 1e6 else text
