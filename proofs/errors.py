@@ -104,6 +104,9 @@ class SDCFileError(WorkbenchError, ValueError):
         self.message = message
         super().__init__(f"{field}: {message}")
 
+    def __reduce__(self):  # pickled (sent from a check process) with both parts
+        return type(self), (self.field, self.message)
+
 
 class InvalidArgument(WorkbenchError, ValueError):
     """An argument of a workbench function with a value the function does not accept.
@@ -137,6 +140,9 @@ class InvalidArgument(WorkbenchError, ValueError):
         self.argument = argument
         self.message = message
         super().__init__(f"{argument}: {message}")
+
+    def __reduce__(self):  # pickled (sent from a check process) with both parts
+        return type(self), (self.argument, self.message)
 
 
 class InvalidArgumentType(InvalidArgument, TypeError):

@@ -44,13 +44,23 @@ import sys
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any, Protocol
 
+from vehicle_workbench.proofs.errors import InvalidArgument
+
 __all__ = ["Executor", "MIN_PARALLEL_ITEMS", "WORKER_ENV", "serial", "processes", "dask",
-           "local", "current", "using", "chunks"]
+           "local", "current", "using", "chunks", "die_with_parent", "offloads",
+           "DaskUnreachable", "CONNECT_SECONDS", "address_problem"]
 
 #: The branch and bound evaluates a batch of fewer boxes than this in process.
 MIN_PARALLEL_ITEMS = 64
+#: Seconds to reach a Dask scheduler before giving up (:func:`dask`).
+CONNECT_SECONDS = 5.0
 #: Environment of worker processes: one BLAS/OpenMP thread each.
 WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
+class DaskUnreachable(InvalidArgument):
+    """A ``scheduler`` that is not the address of a reachable Dask scheduler with workers
+    (an :class:`~vehicle_workbench.proofs.errors.InvalidArgument`: exit code 2)."""
 
 
 class Executor(Protocol):
@@ -85,7 +95,60 @@ class _Serial:
         return "serial()"
 
 
-def _init_worker() -> None:
+_PR_SET_PDEATHSIG = 1
+_WATCH_SECONDS = 0.5
+
+
+def die_with_parent(parent: int) -> None:
+    """End this process (SIGKILL) as soon as its parent process ``parent`` ends.
+
+    A worker process must never outlive the run it works for: when the parent is
+    killed (SIGKILL from a CI job's timeout or the out-of-memory killer, or SIGINT and
+    SIGTERM that stop it before it can stop its children), nothing else would stop this
+    one, and it would run on at full CPU with nobody to report to.  On Linux the kernel
+    does it (``prctl(PR_SET_PDEATHSIG, SIGKILL)``, through :mod:`ctypes`: the standard
+    library has no binding); elsewhere a daemon thread polls :func:`os.getppid` every
+    half second.  Called first thing in every child process the workbench starts (the
+    check process of ``check-sdc``, the branch and bound's pool workers), so a chain of
+    them ends together.
+
+    Parameters
+    ----------
+    parent : int
+        The pid of the parent, read by the parent before it started this process: if
+        it has already ended (this process was re-parented), this one ends at once.
+
+    Examples
+    --------
+    >>> die_with_parent(os.getppid())   # the parent is alive: nothing happens
+    """
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+            import signal
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+            watch = False
+        except (OSError, AttributeError):  # no prctl here: watch instead
+            watch = True
+    else:
+        watch = True
+    if os.getppid() != parent:  # the parent ended before the signal was armed
+        os._exit(1)
+    if watch:
+        import threading
+        import time
+
+        def _watch():
+            while os.getppid() == parent:
+                time.sleep(_WATCH_SECONDS)
+            os._exit(1)
+        threading.Thread(target=_watch, name="die-with-parent", daemon=True).start()
+
+
+def _init_worker(parent: int) -> None:
+    die_with_parent(parent)
     os.environ.update(WORKER_ENV)
 
 
@@ -100,7 +163,7 @@ class _Processes:
             method = "fork" if "fork" in methods and sys.platform != "darwin" else "spawn"
             self._pool = concurrent.futures.ProcessPoolExecutor(
                 self.workers, mp_context=multiprocessing.get_context(method),
-                initializer=_init_worker)
+                initializer=_init_worker, initargs=(os.getpid(),))
         return self._pool
 
     def map(self, fn, items, timeout=None):
@@ -127,32 +190,39 @@ class _Processes:
 
 
 class _Dask:
+    """The workers of a Dask cluster, connected at construction (so that a scheduler
+    that cannot be reached is an error before any work, not a silent serial run)."""
+
     def __init__(self, address: str):
+        from dask.distributed import Client
+
         self.address = address
-        self._client = None
-        self.workers = 1
-
-    def _connect(self):
-        if self._client is None:
-            from dask.distributed import Client
-
-            self._client = Client(self.address, set_as_default=False)
-            self.workers = max(1, sum(w.get("nthreads", 1) for w in
-                                      self._client.scheduler_info()["workers"].values()))
-        return self._client
+        try:
+            self._client = Client(address, set_as_default=False,
+                                  timeout=f"{CONNECT_SECONDS}s")
+            threads = [w.get("nthreads", 1) for w in
+                       self._client.scheduler_info()["workers"].values()]
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise DaskUnreachable("scheduler", f"cannot reach a Dask scheduler at "
+                                  f"{address!r} within {CONNECT_SECONDS:g} s "
+                                  f"({type(exc).__name__}: {str(exc)[:120]})") from None
+        if not threads:
+            self._client.close()
+            raise DaskUnreachable("scheduler", f"the Dask scheduler at {address!r} has no "
+                                  "workers")
+        self.workers = max(1, sum(threads))
 
     def map(self, fn, items, timeout=None):
         from dask.distributed import as_completed
 
-        client = self._connect()
-        futures = client.map(fn, list(items), pure=False)
+        futures = self._client.map(fn, list(items), pure=False)
         try:
-            for _ in as_completed(futures, timeout=timeout, loop=client.loop):
+            for _ in as_completed(futures, timeout=timeout, loop=self._client.loop):
                 pass
         except TimeoutError:
             pass
         out = [f.result() if f.status == "finished" else None for f in futures]
-        client.cancel([f for f in futures if f.status != "finished"])
+        self._client.cancel([f for f in futures if f.status != "finished"])
         return out
 
     def close(self):
@@ -162,6 +232,18 @@ class _Dask:
 
     def __repr__(self):
         return f"dask({self.address!r})"
+
+
+def offloads(executor: Executor) -> bool:
+    """Whether ``executor.map`` sends work away from this process: a pool of more than
+    one process, or a Dask cluster (of any size: ``--scheduler`` means the cluster).
+
+    Examples
+    --------
+    >>> offloads(serial()), offloads(processes(2))
+    (False, True)
+    """
+    return executor.workers > 1 or isinstance(executor, _Dask)
 
 
 def serial() -> Executor:
@@ -211,13 +293,21 @@ def dask(address: str) -> Executor:
     Parameters
     ----------
     address : str
-        The scheduler's address, e.g. ``"tcp://127.0.0.1:8786"``; ``dask.distributed``
-        is imported and the client connected at the first ``map``.
+        The scheduler's address, ``scheme://host:port`` (:func:`address_problem`), e.g.
+        ``"tcp://127.0.0.1:8786"``; ``dask.distributed`` is imported and the client
+        connected here, within :data:`CONNECT_SECONDS`.
 
     Returns
     -------
     Executor
-        Close it to disconnect the client (the cluster stays up).
+        Its ``workers`` is the cluster's number of worker threads; close it to
+        disconnect the client (the cluster stays up).
+
+    Raises
+    ------
+    DaskUnreachable
+        A malformed address, no scheduler there within :data:`CONNECT_SECONDS`, or a
+        scheduler without workers.
 
     Examples
     --------
@@ -229,7 +319,56 @@ def dask(address: str) -> Executor:
     >>> out
     [1, 2]
     """
-    return _Dask(str(address))
+    problem = address_problem(address)
+    if problem:
+        raise DaskUnreachable("scheduler", problem)
+    return _Dask(address)
+
+
+_SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+
+
+def address_problem(address) -> str | None:
+    """Why ``address`` is not a Dask scheduler address ``scheme://host:port``, or None.
+
+    ``inproc://...`` (a cluster in this very process, ``LocalCluster(processes=False)``)
+    is accepted as well.
+
+    Checked before any connection (and by the command line's parser), so that ``foo``
+    or ``"not a url at all"`` is a usage error at once instead of a connection attempt.
+
+    Parameters
+    ----------
+    address : object
+        The address given.
+
+    Returns
+    -------
+    str or None
+        The problem, or ``None`` for a well-formed address.
+
+    Examples
+    --------
+    >>> address_problem("tcp://127.0.0.1:8786") is None
+    True
+    >>> address_problem("foo").endswith("got 'foo'")
+    True
+    """
+    shown = repr(address) if len(repr(address)) <= 60 else repr(address)[:57] + "..."
+    expected = ("expected a Dask scheduler address scheme://host:port (scheme "
+                + ", ".join(_SCHEMES[:-1]) + f" or {_SCHEMES[-1]}), got {shown}")
+    if not isinstance(address, str) or not address.isprintable() \
+            or any(c.isspace() for c in address):
+        return expected
+    scheme, sep, rest = address.partition("://")
+    if scheme == "inproc" and sep and rest:  # a cluster in this process (tests, notebooks)
+        return None
+    host, colon, port = rest.rpartition(":")
+    if not sep or scheme not in _SCHEMES or not colon or not host or "/" in rest:
+        return expected
+    if not port.isdigit() or not 1 <= int(port) <= 65535:
+        return f"the port of {shown} is not a number in 1..65535"
+    return None
 
 
 def local(workers: int | None = None, scheduler: str | None = None) -> Executor:

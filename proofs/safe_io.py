@@ -6,7 +6,9 @@ Two rules, shared by every reader and writer of the workbench:
   ``fstat``), at most ``limit`` bytes: a FIFO, a device such as ``/dev/zero`` or a
   symbolic link is refused at once instead of blocking or filling memory.
 * :func:`atomic_write_bytes` / :func:`atomic_write_text` write a temporary file in the
-  target's folder and rename it over the target, so an interrupted run never leaves a
+  target's folder and rename it over the target (a symbolic link is written through, to
+  its target, and stays a link; nothing under /dev, /proc or /sys is written), so an
+  interrupted run never leaves a
   complete-looking but truncated output; :func:`output_problem` says, before a long run,
   why such a write would fail.
 
@@ -27,8 +29,8 @@ import stat
 import tempfile
 from pathlib import Path
 
-__all__ = ["read_regular", "regular_file_problem", "output_problem", "atomic_write_bytes",
-           "atomic_write_text"]
+__all__ = ["read_regular", "regular_file_problem", "output_problem", "output_target",
+           "atomic_write_bytes", "atomic_write_text", "SYSTEM_ROOTS"]
 
 
 def regular_file_problem(path: Path, limit: int) -> str | None:
@@ -92,14 +94,51 @@ def read_regular(path: Path, limit: int) -> bytes | None:
         os.close(fd)
 
 
+#: Folders whose entries are devices or kernel interfaces, never an output's place.
+SYSTEM_ROOTS = ("/dev", "/proc", "/sys")
+
+
+def _under_system(path: Path) -> bool:
+    text = os.path.abspath(path)
+    return any(text == root or text.startswith(root + os.sep) for root in SYSTEM_ROOTS)
+
+
+def output_target(path: Path) -> Path:
+    """The file an output named ``path`` is written to: ``path`` with every symbolic
+    link followed (a link is written *through*, never replaced).
+
+    Parameters
+    ----------
+    path : Path
+        The output as named.
+
+    Returns
+    -------
+    Path
+        The resolved target (it need not exist yet).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> (folder / "link.json").symlink_to(folder / "real.json")
+    >>> output_target(folder / "link.json") == (folder / "real.json").resolve()
+    True
+    """
+    return Path(os.path.realpath(path))
+
+
 def output_problem(path: Path, directory: bool = False) -> str | None:
     """Why ``path`` (a file, or a folder with ``directory``) cannot be written, or ``None``.
 
     Outputs are written through a temporary file in the target's folder
     (:func:`atomic_write_bytes`), so that folder (or, where it does not exist yet, its
     nearest existing ancestor) must take a new file: a probe file is made there and
-    removed at once.  An existing target must be a regular file (or a folder with
-    ``directory``): a device, a FIFO or a folder is never written over.
+    removed at once.  A symbolic link is followed to its target
+    (:func:`output_target`); the target, if it exists, must be a regular file (or a
+    folder with ``directory``): a device, a FIFO or a folder is never written over, and
+    nothing under ``/dev``, ``/proc`` or ``/sys`` is written at all (``/dev/stdout``
+    with stdout redirected is a link to the redirect's file).
 
     Parameters
     ----------
@@ -122,14 +161,22 @@ def output_problem(path: Path, directory: bool = False) -> str | None:
     True
     >>> output_problem(folder)
     'exists and is not a regular file'
+    >>> output_problem(pathlib.Path("/dev/stdout"))
+    'is a device or system path (under /dev, /proc or /sys); name a regular file'
     """
     path = Path(path)
-    if path.exists():
-        if directory and not path.is_dir():
+    target = output_target(path)
+    if _under_system(path) or _under_system(target):
+        return ("is a device or system path (under " + ", ".join(SYSTEM_ROOTS[:-1])
+                + f" or {SYSTEM_ROOTS[-1]}); name a regular file")
+    if path.is_symlink() and not target.exists() and not target.parent.is_dir():
+        return f"is a link to {target}, whose folder does not exist"
+    if target.exists():
+        if directory and not target.is_dir():
             return "exists and is not a folder"
-        if not directory and not path.is_file():
+        if not directory and not target.is_file():
             return "exists and is not a regular file"
-    folder = path if directory else path.parent
+    folder = target if directory else target.parent
     while not folder.exists() and folder != folder.parent:
         folder = folder.parent
     if not folder.is_dir():
@@ -142,27 +189,48 @@ def output_problem(path: Path, directory: bool = False) -> str | None:
     return None
 
 
-def atomic_write_bytes(path: Path, data: bytes) -> None:
+def _new_file_mode(target: Path) -> int:
+    """The mode a written output gets: that of the file it replaces, else what the umask
+    gives a new file (``mkstemp`` makes 0600)."""
+    try:
+        return stat.S_IMODE(os.stat(target).st_mode)
+    except OSError:
+        mask = os.umask(0)
+        os.umask(mask)
+        return 0o666 & ~mask
+
+
+def atomic_write_bytes(path: Path, data: bytes, *, follow_links: bool = True) -> None:
     """Write ``data`` to ``path`` through a temporary file and a rename.
 
     Parameters
     ----------
     path : Path
-        The target; its folder is created if missing.
+        The target, symbolic links followed (the link stays, its target is written);
+        its folder is created if missing.  A new file gets the mode the umask gives,
+        a replaced one keeps its own.
     data : bytes
         The whole content.
+    follow_links : bool
+        ``False``: a link at ``path`` is replaced by the file instead.
 
     Raises
     ------
     OSError
         When the folder cannot be made or written; no partial target is left.
     """
-    path = Path(path)
+    # through links (a user's output link is never replaced), unless told otherwise (a
+    # cache entry that is a link is replaced: the cache never writes outside its folder)
+    path = output_target(Path(path)) if follow_links else Path(path)
+    if _under_system(path):
+        raise OSError(f"{path}: is a device or system path; name a regular file")
     path.parent.mkdir(parents=True, exist_ok=True)
+    mode = _new_file_mode(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
+        os.chmod(tmp, mode)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

@@ -133,7 +133,7 @@ def _store(path: Path, key: str, secret: bytes, value) -> None:
     """Write atomically (temporary file + rename); a failure leaves no partial entry."""
     try:
         payload = pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
-        atomic_write_bytes(path, _tag(secret, key, payload) + payload)
+        atomic_write_bytes(path, _tag(secret, key, payload) + payload, follow_links=False)
     except Exception:  # noqa: BLE001 - read-only or full disk: the result is still returned
         pass
 

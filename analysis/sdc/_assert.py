@@ -7,7 +7,8 @@ A controller repository keeps its factorisations under test like any other code:
     def test_arm_factorisation():
         assert_sdc("models/arm.sdc.toml", time_limit=120)
 
-:func:`assert_sdc` runs :func:`~analysis.sdc._checker.check_sdc` and raises
+:func:`assert_sdc` runs :func:`~analysis.sdc._checker.check_sdc` (in a child process,
+loading included, under a time limit) and raises
 :class:`~vehicle_workbench.proofs.errors.SDCAssertionError` (an ``AssertionError``) when a
 property the verdict needs is not established, with every refuting state and its
 :func:`replay`: the pair re-evaluated at that state with 50-digit arithmetic, so that the
@@ -21,20 +22,37 @@ controllability with a proved stabilizability is reported, not a failure), and
 """
 from __future__ import annotations
 
+import os
 from collections.abc import Iterable
 from pathlib import Path
 
 import mpmath
 import sympy as sp
 
-from vehicle_workbench.analysis.sdc._checker import SDCReport, check_sdc
-from vehicle_workbench.analysis.sdc._loader import load_sdc
+from vehicle_workbench.analysis.sdc._arguments import (
+    MAX_BOXES,
+    MAX_SAMPLES,
+    _show,
+    check_count,
+    check_seconds,
+)
+from vehicle_workbench.analysis.sdc._checker import SDCReport
+from vehicle_workbench.analysis.sdc._isolated import run_isolated
 from vehicle_workbench.analysis.sdc._model import SDCModel
 from vehicle_workbench.analysis.sdc._properties import PROPERTIES, PropertyResult
 from vehicle_workbench.proofs.controllability import uncontrollable_modes
-from vehicle_workbench.proofs.errors import SDCAssertionError, SDCFileError
+from vehicle_workbench.proofs.errors import (
+    InvalidArgument,
+    InvalidArgumentType,
+    SDCAssertionError,
+    SDCFileError,
+)
 
-__all__ = ["assert_sdc", "property_problem", "replay"]
+__all__ = ["assert_sdc", "property_problem", "replay", "DEFAULT_TIME_LIMIT"]
+
+#: Seconds of an ``assert_sdc`` (and of each file under the pytest plugin) when none is
+#: given: loading and checking are always bounded.
+DEFAULT_TIME_LIMIT = 300.0
 
 #: the best status of each property the verdict needs (None: never required)
 REQUIRED = {"identity": "proved", "equilibrium": None, "controllability": "proved",
@@ -119,6 +137,7 @@ def property_problem(report: SDCReport, name: str) -> str | None:
     >>> from vehicle_workbench.analysis.sdc._model import sdc_model
     >>> x, u = sp.symbols("x u", real=True)
     >>> m = sdc_model("ok", [x], [u], f=[-x], B=[[1]], A=[[-1]], domain={x: (-1, 1)})
+    >>> from vehicle_workbench.analysis.sdc._checker import check_sdc
     >>> property_problem(check_sdc(m, samples=4, max_boxes=50), "riccati") is None
     True
     """
@@ -138,20 +157,27 @@ def property_problem(report: SDCReport, name: str) -> str | None:
     return text
 
 
-def assert_sdc(model_or_path: SDCModel | str | Path, *,
-               properties: Iterable[str] | None = None, time_limit: float | None = 300.0,
-               samples: int = 64, max_boxes: int = 20_000) -> SDCReport:
+def assert_sdc(model_or_path: SDCModel | str | os.PathLike, *,
+               properties: Iterable[str] | None = None,
+               time_limit: float | None = DEFAULT_TIME_LIMIT, samples: int = 64,
+               max_boxes: int = 20_000) -> SDCReport:
     """Check a factorisation and raise with the counterexamples unless it passes.
+
+    The file is loaded, and the model checked, in a child process
+    (:func:`~analysis.sdc._isolated.run_isolated`): loading counts against
+    ``time_limit``, and neither a file that would take forever to load nor a check that
+    overruns can hold the test up past it.
 
     Parameters
     ----------
-    model_or_path : SDCModel or str or Path
+    model_or_path : SDCModel or str or os.PathLike
         A model from :func:`~analysis.sdc._model.sdc_model`, or a ``.toml`` file.
     properties : iterable of str, optional
-        The properties that must hold (default: all that the verdict needs).
+        The properties that must hold (default: all that the verdict needs), among
+        :data:`~analysis.sdc._properties.PROPERTIES`.
     time_limit : float or None
-        Seconds for the whole check, loading included (in a child process, killed at
-        the limit); ``None`` for no limit.
+        Seconds for the whole check, loading included (the child is killed at the
+        limit); default :data:`DEFAULT_TIME_LIMIT`; ``None`` for no limit.
     samples : int
         Sobol states of the Riccati property.
     max_boxes : int
@@ -168,6 +194,11 @@ def assert_sdc(model_or_path: SDCModel | str | Path, *,
         Listing each property that is not, with its detail, counterexample and replay.
     SDCFileError
         For a file that cannot be loaded (its message names the field).
+    InvalidArgument
+        For an argument the check cannot run with (``properties`` naming no property,
+        a non-positive ``time_limit``, ...), before any work; an
+        :class:`~vehicle_workbench.proofs.errors.InvalidArgumentType` (also a
+        :class:`TypeError`) for a wrong type.
 
     Examples
     --------
@@ -183,19 +214,46 @@ def assert_sdc(model_or_path: SDCModel | str | Path, *,
     ...
     vehicle_workbench.proofs.errors.SDCAssertionError: typo: identity: refuted ...
     """
-    names = list(PROPERTIES if properties is None else properties)
-    unknown = [n for n in names if n not in PROPERTIES]
-    if unknown:
-        raise SDCFileError(f"properties: {unknown} are not among {list(PROPERTIES)}")
-    model = model_or_path
-    if isinstance(model_or_path, (str, Path)):
-        model = load_sdc(Path(model_or_path))
-    if not isinstance(model, SDCModel):
-        raise SDCFileError(f"model_or_path: expected an SDCModel or a path, got "
-                           f"{type(model_or_path).__name__}")
-    report = check_sdc(model, time_limit=time_limit, samples=samples, max_boxes=max_boxes,
-                       isolate=time_limit is not None)
+    __tracebackhide__ = True  # a failing test shows the properties, not this function
+    names = _property_names(properties)
+    if isinstance(model_or_path, (str, os.PathLike)) and not isinstance(model_or_path, bytes):
+        source = Path(model_or_path)
+    elif isinstance(model_or_path, SDCModel):
+        source = model_or_path
+    else:
+        raise InvalidArgumentType("model_or_path", "expected an SDCModel or the path of a "
+                                  f"model file, got {type(model_or_path).__name__} "
+                                  f"{_show(model_or_path)}")
+    check_seconds(time_limit, "time_limit")
+    check_count(samples, "samples", MAX_SAMPLES)
+    check_count(max_boxes, "max_boxes", MAX_BOXES)
+    outcome = run_isolated(source, time_limit=time_limit, samples=samples,
+                           max_boxes=max_boxes)
+    if outcome.bad_input is not None:
+        raise outcome.error if outcome.error is not None else SDCFileError(
+            "file", outcome.bad_input)
+    if outcome.internal_error is not None:
+        raise RuntimeError(f"internal error of the checker: {outcome.internal_error} "
+                           "(please report)")
+    report = outcome.report
     problems = [p for p in (property_problem(report, n) for n in names) if p]
     if problems:
-        raise SDCAssertionError(f"{model.name}: " + "\n".join(problems))
+        raise SDCAssertionError(f"{report.model.name}: " + "\n".join(problems))
     return report
+
+
+def _property_names(properties) -> list[str]:
+    """The property names of ``assert_sdc``'s argument, checked (None: all)."""
+    if properties is None:
+        return list(PROPERTIES)
+    if isinstance(properties, str) or not isinstance(properties, Iterable):
+        raise InvalidArgumentType("properties", f"expected a list of property names among "
+                                  f"{', '.join(PROPERTIES)}, got "
+                                  f"{type(properties).__name__} {_show(properties)}")
+    names = list(properties)
+    unknown = [n for n in names if not isinstance(n, str) or n not in PROPERTIES]
+    if unknown or not names:
+        raise InvalidArgument("properties", (f"{_show(unknown[0])} is not a property"
+                                             if unknown else "no property named")
+                              + f" (the properties: {', '.join(PROPERTIES)})")
+    return names

@@ -33,7 +33,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from vehicle_workbench.analysis.sdc._arguments import MAX_WORKERS, check_arguments, check_count
-from vehicle_workbench.analysis.sdc._model import SDCModel
+from vehicle_workbench.analysis.sdc._model import SDCModel, validated
 from vehicle_workbench.analysis.sdc._properties import (
     PROPERTIES,
     REFUTED_BY_UNCONTROLLABLE_MODE,
@@ -282,8 +282,11 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
         search with fewer than :data:`~vehicle_workbench.proofs.parallel.MIN_PARALLEL_ITEMS`
         boxes ahead runs in process, and no process is started for a small problem.
     scheduler : str or None
-        The address of a Dask scheduler: the branch and bound runs on that cluster's
-        workers instead (``workers`` is then ignored).
+        The address of a Dask scheduler, ``scheme://host:port``: the branch and bound
+        sends its batches of boxes to that cluster's workers instead (``workers`` is
+        then ignored).  A malformed address, or one where no scheduler with workers
+        answers within :data:`~vehicle_workbench.proofs.parallel.CONNECT_SECONDS`, is
+        an :class:`InvalidArgument` before any work.
 
     Returns
     -------
@@ -298,6 +301,10 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
         positive finite number, ``samples`` not an integer in 1..100000, ``max_boxes``
         not one in 1..10**7 (:mod:`analysis.sdc._arguments`); an
         :class:`InvalidArgumentType` (also a :class:`TypeError`) for a wrong type.
+    SDCFileError
+        For a model that :func:`~analysis.sdc._model.sdc_model` did not build and would
+        not accept (built directly from the dataclass, or changed with
+        :func:`dataclasses.replace`; :func:`~analysis.sdc._model.validated`).
 
     Examples
     --------
@@ -315,11 +322,11 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
     check_arguments(model, time_limit=time_limit, samples=samples, max_boxes=max_boxes,
                     lmi=lmi, on_progress=on_progress, on_result=on_result,
                     memory_limit=memory_limit)
+    model = validated(model)  # a model not from sdc_model is validated as one would be
     if workers is not None:
         workers = check_count(workers, "workers", MAX_WORKERS)
-    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
-        raise InvalidArgument("scheduler", "must be the address of a Dask scheduler, e.g. "
-                              f"'tcp://127.0.0.1:8786', got {scheduler!r}")
+    if scheduler is not None and parallel.address_problem(scheduler):
+        raise InvalidArgument("scheduler", parallel.address_problem(scheduler))
     if isolate:
         from vehicle_workbench.analysis.sdc._isolated import run_isolated
 

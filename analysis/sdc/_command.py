@@ -5,26 +5,35 @@
 overwrite the input or each other, or cannot be written), then :func:`run`, with every
 exception mapped to an exit code.  Exit codes: 0 pass, 1 fail (something refuted), 2
 bad input (file or usage), 3 unknown (nothing refuted, something unproved), 4 internal
-error (one line; never 1, which is a refutation), 130 interrupted.  Every message is
+error (one line; never 1, which is a refutation), 130 interrupted (Ctrl-C), 143 and 129
+terminated (SIGTERM, SIGHUP).  However the run is stopped (those signals, the time
+limit, an exception, or SIGKILL of this process), no process it started is left behind
+(:func:`~vehicle_workbench.proofs.parallel.die_with_parent`).  Every message is
 one line, and what comes from the user (a path) is printed escaped.
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
+import signal
 import sys
+import threading
 import time
 import warnings
 from pathlib import Path
 
 from vehicle_workbench.analysis.sdc._arguments import MAX_BOXES, MAX_SAMPLES, MAX_WORKERS
 
-__all__ = ["add_parser", "run", "run_command", "EPILOG", "EXIT_INTERNAL", "EXIT_INTERRUPTED"]
+__all__ = ["add_parser", "run", "run_command", "EPILOG", "EXIT_INTERNAL", "EXIT_INTERRUPTED",
+           "DEFAULT_TIME_LIMIT"]
 
 #: Exit code of an unexpected exception (a bug: one line on stderr, never a traceback).
 EXIT_INTERNAL = 4
 #: Exit code of Ctrl-C.
 EXIT_INTERRUPTED = 130
+#: ``--time-limit`` when none is given: no file loads or checks for ever.
+DEFAULT_TIME_LIMIT = 600.0
 
 EPILOG = """\
 file format (TOML):
@@ -62,8 +71,8 @@ properties: identity, equilibrium (information), controllability, stabilizabilit
   sampled; unknown otherwise.
 
 limits: the file is loaded and checked in a child process.  --time-limit SECONDS
-  bounds the whole run, loading included (the process is stopped 2 s after it); what
-  did not finish is unknown (time limit).  --memory-limit MB caps its address space
+  (default 600) bounds the whole run, loading included (the process is stopped 2 s
+  after it); what did not finish is unknown (time limit).  --memory-limit MB caps its address space
   (default: the smaller of 8192 MB and 3/4 of the RAM); what it stopped is unknown
   (memory limit).  Unfinished properties never let the verdict pass.
 
@@ -78,7 +87,8 @@ options: --samples is at most 100000 and --max-boxes at most 10000000; --json an
 
 exit codes: 0 pass, 1 fail, 2 bad input (file or usage), 3 unknown, 4 internal error
   (fail: something refuted; unknown: nothing refuted, something not proved; internal
-  error: a bug, reported in one line -- please report it); 130 interrupted.
+  error: a bug, reported in one line -- please report it); 130 interrupted; 143 terminated
+  (SIGTERM; 129 SIGHUP).
 """
 
 
@@ -128,8 +138,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
     parser.add_argument("--markdown", type=Path, metavar="FILE",
                         help="write a Markdown report")
     parser.add_argument("--time-limit", type=_positive(float), metavar="SECONDS",
-                        help="seconds for the whole check (default: no limit; the box "
-                             "budget bounds it)")
+                        default=DEFAULT_TIME_LIMIT,
+                        help="seconds for the whole check, loading included (default "
+                             f"{DEFAULT_TIME_LIMIT:g})")
     parser.add_argument("--memory-limit", type=_positive(float), metavar="MB",
                         help="megabytes of address space for the check process (default: "
                              "the smaller of 8192 and 3/4 of the RAM)")
@@ -151,14 +162,20 @@ def add_parser(sub) -> argparse.ArgumentParser:
                                           "1: none); the report does not depend on it")
     parser.add_argument("--scheduler", type=_address, default=None, metavar="ADDRESS",
                         help="run the branch and bound on the Dask cluster whose scheduler "
-                             "is at ADDRESS (e.g. tcp://127.0.0.1:8786)")
+                             "is at ADDRESS, scheme://host:port (e.g. tcp://127.0.0.1:8786); "
+                             "exit 2 if none with workers answers within 5 s")
     return parser
 
 
 def _address(text: str) -> str:
-    """An argparse type: a non-empty scheduler address without spaces."""
-    if not text.strip() or any(c.isspace() for c in text):
-        raise argparse.ArgumentTypeError(f"expected a scheduler address, got {_shown(text)}")
+    """An argparse type: a scheduler address ``scheme://host:port``
+    (:func:`~vehicle_workbench.proofs.parallel.address_problem`); whether a scheduler
+    answers there is checked by the check process, within a few seconds."""
+    from vehicle_workbench.proofs.parallel import address_problem
+
+    problem = address_problem(text)
+    if problem:
+        raise argparse.ArgumentTypeError(problem)
     return text
 
 
@@ -248,6 +265,36 @@ def _output_problems(args) -> str | None:
     return None
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP, raised in the main thread like Ctrl-C so that the ``finally``
+    blocks stop the check process before this one exits (exit code 128 + signal)."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+@contextlib.contextmanager
+def _termination_as_interrupt():
+    """SIGTERM and SIGHUP raise :class:`Terminated` inside the block (main thread only;
+    the handlers before are put back after)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    def handler(signum, frame):
+        raise Terminated(signum)
+    saved = {}
+    for name in ("SIGTERM", "SIGHUP"):
+        number = getattr(signal, name, None)
+        if number is not None:
+            saved[number] = signal.signal(number, handler)
+    try:
+        yield
+    finally:
+        for number, previous in saved.items():
+            signal.signal(number, previous)
+
+
 def run_command(args) -> int:
     """``check-sdc``: the usage checks, :func:`run`, and every exception as an exit code.
 
@@ -273,9 +320,13 @@ def run_command(args) -> int:
             return 2
         # numerical warnings (overflow in a solver's balancing, a failed QZ sweep) are
         # not for the terminal: what they mean is in the properties' details
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(), _termination_as_interrupt():
             warnings.simplefilter("ignore")
             return run(args)
+    except Terminated as exc:
+        print(f"workbench check-sdc: terminated ({signal.Signals(exc.signum).name})",
+              file=sys.stderr)
+        return 128 + exc.signum
     except KeyboardInterrupt:
         print("workbench check-sdc: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED

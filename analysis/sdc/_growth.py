@@ -40,11 +40,13 @@ True
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import sympy as sp
 
-__all__ = ["MAX_EXPANDED_TERMS", "MAX_EXP_NESTING", "expanded_terms", "exp_nesting",
-           "symbolic_cost"]
+__all__ = ["MAX_EXPANDED_TERMS", "MAX_EXP_NESTING", "MAX_TREE_NODES", "MAX_MODEL_NODES",
+           "MAX_EXPRESSION_DEPTH", "Shape", "shape", "shape_problem", "expanded_terms",
+           "exp_nesting", "symbolic_cost"]
 
 #: Most terms an expression may expand to before its symbolic rewriting is skipped.
 #: sympy's ``expand`` and the zero test after it take about a millisecond a term, so the
@@ -54,6 +56,132 @@ MAX_EXPANDED_TERMS = 2_000
 #: evaluated by sympy at high precision: ``exp`` four deep of a number near 1 is about
 #: :math:`10^{78}`, five deep needs that many digits.
 MAX_EXP_NESTING = 3
+#: Most nodes one entry of a model may have as a tree, a shared sub-expression counted at
+#: each of its uses (what every tree walk of sympy visits).  The largest entry of the
+#: example gallery has 129; a definition squared and added to itself 40 times over has
+#: :math:`2^{40}`, in a 1 kB file.
+MAX_TREE_NODES = 20_000
+#: Most tree nodes of all the entries of a model together.
+MAX_MODEL_NODES = 200_000
+#: Deepest nesting of operations in one entry.  sympy's recursive algorithms
+#: (``diff``, ``xreplace``, ``expand``) take five to ten interpreter frames a level, and
+#: the interpreter stops at 1000; the gallery's deepest entry has 10 levels.
+MAX_EXPRESSION_DEPTH = 60
+
+
+@dataclass(frozen=True)
+class Shape:
+    """What tree walks of an expression will meet, measured once on its DAG.
+
+    Attributes
+    ----------
+    nodes : int
+        Nodes of the expression as a tree (a shared sub-expression counted at each use),
+        capped at :data:`MAX_MODEL_NODES` + 1.
+    depth : int
+        Levels of nesting (an atom is 1).
+    free : bool
+        Whether a symbol occurs in it.
+    nonfinite : bool
+        Whether ``zoo``, ``nan``, ``oo`` or ``-oo`` occurs in it.
+    imaginary : bool
+        Whether the imaginary unit occurs in it.
+    """
+
+    nodes: int
+    depth: int
+    free: bool
+    nonfinite: bool
+    imaginary: bool
+
+
+_NONFINITE = (sp.zoo, sp.nan, sp.oo, sp.S.NegativeInfinity)
+
+
+def shape(expr: sp.Basic, memo: dict | None = None) -> Shape:
+    """The :class:`Shape` of ``expr``, each distinct sub-expression visited once.
+
+    A walk over the DAG with an explicit stack: its cost is the number of *distinct*
+    nodes (those not already in ``memo``), however often they are shared and however
+    deep they nest, where a tree walk (``free_symbols``, ``has``, ``xreplace``) costs
+    :attr:`Shape.nodes` and recurses :attr:`Shape.depth` deep.
+
+    Parameters
+    ----------
+    expr : sympy.Basic
+        The expression (not modified).
+    memo : dict, optional
+        Shapes already measured (shared across the expressions of one model, so that
+        measuring every entry costs the model's DAG once).
+
+    Returns
+    -------
+    Shape
+        Its tree size, depth and the flags.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x", real=True)
+    >>> d = x
+    >>> for _ in range(60):
+    ...     d = d**2 + d
+    >>> s = shape(d)
+    >>> s.nodes > 10**6, s.depth, s.free
+    (True, 121, True)
+    """
+    memo = {} if memo is None else memo
+    cap = MAX_MODEL_NODES + 1
+    stack = [(expr, False)]
+    while stack:
+        node, ready = stack.pop()
+        if node in memo:
+            continue
+        if not ready:
+            stack.append((node, True))
+            stack.extend((a, False) for a in node.args if a not in memo)
+            continue
+        parts = [memo[a] for a in node.args]
+        memo[node] = Shape(
+            nodes=min(cap, 1 + sum(p.nodes for p in parts)),
+            depth=1 + max((p.depth for p in parts), default=0),
+            free=isinstance(node, sp.Symbol) or any(p.free for p in parts),
+            nonfinite=any(node is c for c in _NONFINITE) or any(p.nonfinite for p in parts),
+            imaginary=node is sp.I or any(p.imaginary for p in parts))
+    return memo[expr]
+
+
+def shape_problem(measured: Shape) -> str | None:
+    """Why an entry of this shape is too large for the checker's tree walks, or None.
+
+    Parameters
+    ----------
+    measured : Shape
+        From :func:`shape`.
+
+    Returns
+    -------
+    str or None
+        The bound exceeded (:data:`MAX_TREE_NODES`, :data:`MAX_EXPRESSION_DEPTH`).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x", real=True)
+    >>> shape_problem(shape(sp.sin(x) + x)) is None
+    True
+    >>> e = x
+    >>> for _ in range(70):
+    ...     e = sp.sin(e)
+    >>> shape_problem(shape(e))
+    'it is nested 71 levels deep (at most 60)'
+    """
+    if measured.depth > MAX_EXPRESSION_DEPTH:
+        return f"it is nested {measured.depth} levels deep (at most {MAX_EXPRESSION_DEPTH})"
+    if measured.nodes > MAX_TREE_NODES:
+        return (f"it has more than {MAX_TREE_NODES} parts as a tree (a definition counts "
+                "once at each use)")
+    return None
 
 
 def _terms(expr: sp.Basic, cap: int, memo: dict) -> tuple[int, int]:

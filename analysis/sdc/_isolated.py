@@ -126,6 +126,9 @@ class IsolatedRun:
     stopped : str or None
         Why the child did not finish: ``"time limit"``, ``"memory limit"`` or a crash;
         ``None`` when it did.
+    error : SDCFileError or InvalidArgument or None
+        With ``bad_input``: the error itself (its field or argument and message), to be
+        raised again by a Python front end.
 
     Examples
     --------
@@ -137,6 +140,7 @@ class IsolatedRun:
     bad_input: str | None
     internal_error: str | None
     stopped: str | None
+    error: Exception | None = None
 
     @property
     def exit_code(self) -> int:
@@ -211,11 +215,14 @@ def _send(conn, message: tuple) -> None:
 
 
 def _child(conn, source, options: dict, start: float, memory_limit: float | None,
-           progress: bool) -> None:
+           progress: bool, parent: int) -> None:
     """The child process: load (a path), check, stream every result to ``conn``."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     failure = None
     try:
+        from vehicle_workbench.proofs.parallel import die_with_parent
+
+        die_with_parent(parent)  # a killed parent takes this process (and its pool) along
         _limit_address_space(memory_limit)
         # kept back so that, at the memory limit, there is room to report it
         reserve = bytearray(_RESERVE_BYTES)
@@ -227,7 +234,7 @@ def _child(conn, source, options: dict, start: float, memory_limit: float | None
             try:
                 model = load_sdc(source)
             except (SDCFileError, InvalidArgument) as exc:
-                _send(conn, ("bad-input", str(exc)))
+                _send(conn, ("bad-input", exc))
                 return
         else:
             model = source
@@ -244,8 +251,8 @@ def _child(conn, source, options: dict, start: float, memory_limit: float | None
         try:
             check_sdc(model, time_limit=left, on_progress=on_progress if progress else None,
                       on_result=lambda result: _send(conn, ("result", result)), **options)
-        except InvalidArgument as exc:  # the arguments, checked before any work
-            _send(conn, ("bad-input", str(exc)))
+        except (InvalidArgument, SDCFileError) as exc:  # checked before any work
+            _send(conn, ("bad-input", exc))
             return
         _send(conn, ("done",))
     except MemoryError:
@@ -341,7 +348,7 @@ def run_isolated(source, *, time_limit: float | None = None,
     # stopped in the ``finally`` below whatever happens here
     child = ctx.Process(target=_child, name="check-sdc", daemon=False,
                         args=(sender, source, options, start, memory_limit,
-                              on_progress is not None))
+                              on_progress is not None, os.getpid()))
     try:
         child.start()
     except (OSError, AssertionError):  # no child possible here (inside a daemon process)
@@ -356,6 +363,7 @@ def run_isolated(source, *, time_limit: float | None = None,
     hard = None if time_limit is None else start + time_limit + GRACE_SECONDS
     model, results = None, []
     outcome: tuple = ("crash",)
+    said = False  # whether the loop ended by itself (not by Ctrl-C or an exception here)
     try:
         while True:
             wait = _POLL_SECONDS if hard is None else min(_POLL_SECONDS,
@@ -384,15 +392,16 @@ def run_isolated(source, *, time_limit: float | None = None,
             else:
                 outcome = message
                 break
+        said = True
     finally:
-        if outcome[0] != "time":
+        if said and outcome[0] != "time":
             child.join(timeout=1.0)  # it has said its last word and is exiting
         if child.is_alive():
             child.kill()
         child.join()
         receiver.close()
     if outcome[0] == "bad-input":
-        return IsolatedRun(None, outcome[1], None, None)
+        return IsolatedRun(None, str(outcome[1]), None, None, error=outcome[1])
     return _assemble(source, model, results, outcome, child.exitcode, time_limit,
                      memory_limit, lmi, start)
 
@@ -449,7 +458,7 @@ def _in_process(source, options: dict, start: float, on_progress, on_result
         try:
             source = load_sdc(source)
         except SDCFileError as exc:
-            return IsolatedRun(None, str(exc), None, None)
+            return IsolatedRun(None, str(exc), None, None, error=exc)
     limit = options.pop("time_limit")
     left = _left(limit, start)
     report = check_sdc(source, time_limit=left, on_progress=on_progress,

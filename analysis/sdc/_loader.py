@@ -47,6 +47,7 @@ from typing import Any
 
 import sympy as sp
 
+from vehicle_workbench.analysis.sdc._growth import Shape, shape, shape_problem
 from vehicle_workbench.analysis.sdc._model import (
     FUNCTIONS,
     MAX_BITS,
@@ -147,8 +148,18 @@ def _number(value: Any, field: str) -> sp.Expr:
     return to_rational(value, field)
 
 
-def _guard(value: sp.Expr, field: str) -> sp.Expr:
-    if not value.free_symbols:  # a constant part: real, finite, a float's magnitude
+def _guard(value: sp.Expr, field: str, measured: Shape) -> sp.Expr:
+    """``value`` if it is a real, finite expression of bounded size, else the error.
+
+    The flags come from ``measured`` (:func:`~analysis.sdc._growth.shape`, one walk of
+    the DAG for the whole file), never from a tree walk: a definition used twice in
+    each of 40 others is a tree of :math:`2^{40}` nodes, and ``free_symbols`` or
+    ``has`` on it would never return."""
+    problem = shape_problem(measured)
+    if problem:
+        raise SDCFileError(field, f"too large for the checker's symbolic steps: {problem}, "
+                                  "with the definitions it uses substituted")
+    if not measured.free:  # a constant part: real, finite, a float's magnitude
         check_constant(value, field)
     if value.is_Number:
         if not value.is_finite or value is sp.nan:
@@ -156,9 +167,9 @@ def _guard(value: sp.Expr, field: str) -> sp.Expr:
         if value.is_Rational and max(int(value.p).bit_length(),
                                      int(value.q).bit_length()) > MAX_BITS:
             raise SDCFileError(field, "number too large")
-    elif value.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+    elif measured.nonfinite:
         raise SDCFileError(field, "division by zero or a non-finite number")
-    if value.has(sp.I):
+    if measured.imaginary:
         raise SDCFileError(field, "the expression is not real (e.g. sqrt or log of a "
                                   "negative number)")
     return value
@@ -182,7 +193,8 @@ def _power(base: sp.Expr, exponent: sp.Expr, field: str) -> sp.Expr:
 
 def parse_expression(text: str | int | Decimal, names: Mapping[str, sp.Expr],
                      field: str, witnesses: list[sp.Expr] | None = None,
-                     witnesses_of: Mapping[str, Sequence[sp.Expr]] | None = None) -> sp.Expr:
+                     witnesses_of: Mapping[str, Sequence[sp.Expr]] | None = None,
+                     shapes: dict | None = None) -> sp.Expr:
     """Build a sympy expression from a file's text by walking its syntax tree.
 
     sympy folds while it builds: ``log(x - 5) - log(x - 5)`` becomes 0 and
@@ -205,6 +217,11 @@ def parse_expression(text: str | int | Decimal, names: Mapping[str, sp.Expr],
     witnesses_of : Mapping[str, sequence of sympy.Expr], optional
         The witnesses of each name that stands for a definition: a use of the name
         appends them too.
+    shapes : dict, optional
+        The memo of :func:`~analysis.sdc._growth.shape`, shared by the expressions of
+        one file: every value built is measured on the DAG (its tree size and depth,
+        definitions substituted, bounded by :data:`~analysis.sdc._growth.MAX_TREE_NODES`
+        and :data:`~analysis.sdc._growth.MAX_EXPRESSION_DEPTH`) before anything walks it.
 
     Returns
     -------
@@ -219,9 +236,11 @@ def parse_expression(text: str | int | Decimal, names: Mapping[str, sp.Expr],
     if isinstance(text, Decimal) or (isinstance(text, int) and not isinstance(text, bool)):
         return to_rational(text, field)
     tree = _syntax_tree(text, field)
+    shapes = {} if shapes is None else shapes
     # post-order walk with an explicit stack: no recursion on user input
     results: dict[int, sp.Expr] = {}
     stack: list[tuple[ast.AST, bool]] = [(tree.body, False)]
+    used: set[str] = set()  # definitions whose witnesses are appended already
     while stack:
         node, ready = stack.pop()
         if not ready:
@@ -229,12 +248,16 @@ def parse_expression(text: str | int | Decimal, names: Mapping[str, sp.Expr],
             stack.append((node, True))
             stack.extend((c, False) for c in reversed(children))
             continue
-        value = _guard(_build(node, results, names, field), field)
+        value = _build(node, results, names, field)
+        measured = shape(value, shapes)
+        value = _guard(value, field, measured)
         results[id(node)] = value
         if witnesses is not None:
             if isinstance(node, ast.Name) and witnesses_of and node.id in witnesses_of:
-                witnesses.extend(witnesses_of[node.id])
-            elif _partial(node) and value.free_symbols:
+                if node.id not in used:
+                    used.add(node.id)
+                    witnesses.extend(witnesses_of[node.id])
+            elif _partial(node) and measured.free:
                 witnesses.append(value)
     return results[id(tree.body)]
 
@@ -350,6 +373,16 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
     SDCFileError
         Naming the field, for anything that is not a valid model; no other exception
         is raised for any text.
+
+    Notes
+    -----
+    The work is bounded by the size of the expressions measured on their DAG (each
+    definition counted at each use, :data:`~analysis.sdc._growth.MAX_TREE_NODES`, and
+    :data:`~analysis.sdc._growth.MAX_EXPRESSION_DEPTH` levels), not by time: sympy's own
+    evaluation as it builds (the sign queries of a sum raised to a negative power) can
+    take minutes on a nest of quotients well inside those bounds.  Every front end
+    (``workbench check-sdc``, :func:`~analysis.sdc._assert.assert_sdc`, the pytest
+    plugin) therefore loads in the check process, under the time limit.
     InvalidArgumentType
         When ``text`` or ``default_name`` is not a str.
 
@@ -381,6 +414,17 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
     if not isinstance(default_name, str):
         raise InvalidArgumentType("default_name", f"expected a str, got "
                                                   f"{type(default_name).__name__}")
+    try:
+        return _loads(text, default_name)
+    except RecursionError:  # a bound above was missed: still the loader's own error
+        raise SDCFileError("file", "nested too deeply to be read (the interpreter's "
+                                   "recursion limit)") from None
+    except MemoryError:
+        raise SDCFileError("file", "too large to be read in the memory available") from None
+
+
+def _loads(text: str, default_name: str) -> SDCModel:
+    """The body of :func:`loads_sdc`, its argument types checked."""
     if len(text) > _MAX_FILE:
         raise SDCFileError("file", f"larger than {_MAX_FILE} characters")
     try:
@@ -413,7 +457,8 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
     scope: dict[str, sp.Expr] = {**symbols, **values}
     definitions = _get(doc, "definitions", "definitions", dict, required=False) or {}
     defined: dict[str, tuple[sp.Expr, ...]] = {}
-    scope.update(_definitions(definitions, scope, states, inputs, defined))
+    shapes: dict = {}  # one DAG measure for the whole file (parse_expression)
+    scope.update(_definitions(definitions, scope, states, inputs, defined, shapes))
     guards: list[sp.Expr] = []
     model = _get(doc, "model", "model", dict)
     extra = set(model) - _MODEL_KEYS
@@ -425,7 +470,8 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
         value = _get(model, key, f"model.{key}", list, required)
         if value is None:
             return None
-        return [parse_expression(v, scope, f"model.{key}[{i}]", guards, defined)
+        return [parse_expression(v, scope, f"model.{key}[{i}]", guards, defined,
+                                 shapes)
                 if not isinstance(v, list) else _nested(f"model.{key}[{i}]")
                 for i, v in enumerate(value)]
 
@@ -435,7 +481,8 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
         for i, row in enumerate(value):
             if not isinstance(row, list):
                 raise SDCFileError(f"model.{key}[{i}]", "expected a row (a list)")
-            rows.append([parse_expression(v, scope, f"model.{key}[{i}][{j}]", guards, defined)
+            rows.append([parse_expression(v, scope, f"model.{key}[{i}][{j}]", guards,
+                                          defined, shapes)
                          for j, v in enumerate(row)])
         return rows
 
@@ -455,7 +502,7 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
                                         states) for k, v in domain.items()},
                      Q=_numbers(weights.get("Q"), "weights.Q"),
                      R=_numbers(weights.get("R"), "weights.R"), parameters=values,
-                     guards=guards)
+                     guards=list(dict.fromkeys(guards)))
 
 
 def _unicode_key_hint(text: str) -> str:
@@ -476,16 +523,22 @@ def _names_used(text, field: str) -> set[str]:
 
 
 def _definitions(table: Mapping, scope: Mapping[str, sp.Expr], states: list[str],
-                 inputs: list[str], witnesses_of: dict[str, tuple[sp.Expr, ...]] | None = None
-                 ) -> dict[str, sp.Expr]:
+                 inputs: list[str], witnesses_of: dict[str, tuple[sp.Expr, ...]] | None = None,
+                 shapes: dict | None = None) -> dict[str, sp.Expr]:
     """The ``[definitions]`` table, in order, each expanded (earlier names substituted).
 
     A definition may use states, parameters and earlier definitions; it may not use an
-    input, itself or a later definition (so there is no cycle)."""
+    input, itself or a later definition (so there is no cycle).  The work is linear in
+    the table: one scope grows as the definitions are read, the witnesses of each are
+    kept once (a definition used twice in each of the next would double them), and the
+    size of what a definition stands for is measured on the DAG (``shapes``)."""
     names = list(table)
+    position = {name: i for i, name in enumerate(names)}
     out: dict[str, sp.Expr] = {}
+    visible = dict(scope)
     if witnesses_of is None:
         witnesses_of = {}
+    shapes = {} if shapes is None else shapes
     for i, key in enumerate(names):
         field = f"definitions.{field_key(key)}"
         check_name(key, field)
@@ -502,14 +555,15 @@ def _definitions(table: Mapping, scope: Mapping[str, sp.Expr], states: list[str]
             if name in inputs:
                 raise SDCFileError(field, f"uses the input {name!r} (a definition is a "
                                           "function of the states and parameters only)")
-            if name in names[i + 1:]:
+            if position.get(name, -1) > i:
                 path = _cycle(table, name, key, field)
                 raise SDCFileError(field, (f"is part of a cycle: {' -> '.join(path)}"
                                            if path else f"uses {name!r}, defined later")
                                    + " (a definition may use only earlier ones)")
         own: list[sp.Expr] = []
-        out[key] = parse_expression(text, {**scope, **out}, field, own, witnesses_of)
-        witnesses_of[key] = tuple(own)
+        out[key] = visible[key] = parse_expression(text, visible, field, own, witnesses_of,
+                                                   shapes)
+        witnesses_of[key] = tuple(dict.fromkeys(own))
     return out
 
 

@@ -41,17 +41,18 @@ import numbers
 import sys
 import unicodedata
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from decimal import Decimal
 from fractions import Fraction
 
 import sympy as sp
 
+from vehicle_workbench.analysis.sdc._growth import MAX_MODEL_NODES, shape, shape_problem
 from vehicle_workbench.proofs.errors import SDCFileError
 from vehicle_workbench.proofs.intervals._constants import constant_sign
 
-__all__ = ["SDCFileError", "SDCModel", "sdc_model", "FUNCTIONS", "RESERVED", "to_rational",
-           "float_box", "check_name", "check_constant", "field_key"]
+__all__ = ["SDCFileError", "SDCModel", "sdc_model", "validated", "FUNCTIONS", "RESERVED",
+           "to_rational", "float_box", "check_name", "check_constant", "field_key"]
 
 #: The functions a factorisation may use, by their name in a model file.
 FUNCTIONS: Mapping[str, type] = {
@@ -404,6 +405,9 @@ class SDCModel:
     R: sp.ImmutableMatrix
     parameters: Mapping[str, sp.Rational]
     guards: tuple[sp.Expr, ...] = ()
+    #: Set by :func:`sdc_model` only: a model built directly (``SDCModel(...)``,
+    #: ``dataclasses.replace``) is validated again by :func:`validated` before a check.
+    _validated: bool = field(default=False, init=False, repr=False, compare=False)
 
     @property
     def n(self) -> int:
@@ -658,8 +662,20 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
             raise SDCFileError(f"parameters.{key_name}", "is also a state or an input")
         values[key_name] = to_constant(value, f"parameters.{key_name}")
     allowed, input_set = set(sym_states), set(sym_inputs)
+    shapes: dict = {}  # one DAG measure for the whole model
+    total = [0]
 
     def check(v, field):
+        if isinstance(v, sp.Basic):  # bounded before any tree walk (analysis.sdc._growth)
+            measured = shape(v, shapes)
+            problem = shape_problem(measured)
+            total[0] += measured.nodes
+            if problem is None and total[0] > MAX_MODEL_NODES:
+                problem = (f"the model's expressions have more than {MAX_MODEL_NODES} "
+                           "parts in all (as trees)")
+            if problem:
+                raise SDCFileError(field, f"too large for the checker's symbolic steps: "
+                                          f"{problem}")
         v = _as_expr(v, field)
         renamed = {s: values.get(s.name, by_name.get(s.name, s)) for s in v.free_symbols}
         return _check_expr(v.xreplace(renamed), field, allowed, input_set)
@@ -687,9 +703,59 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
         raise SDCFileError(f"domain.{field_key(sorted(map(str, extra))[0])}", "not a state")
     Q_m, R_m = _weights(Q, R, n, m)
     kept = tuple(dict.fromkeys(check(g, "guards") for g in (guards or ())))
-    return SDCModel(name, sym_states, sym_inputs, sp.ImmutableMatrix(f_m),
-                    sp.ImmutableMatrix(B_m), sp.ImmutableMatrix(A_m), sp.ImmutableMatrix(b_m),
-                    tuple(box), Q_m, R_m, values, kept)
+    model = SDCModel(name, sym_states, sym_inputs, sp.ImmutableMatrix(f_m),
+                     sp.ImmutableMatrix(B_m), sp.ImmutableMatrix(A_m), sp.ImmutableMatrix(b_m),
+                     tuple(box), Q_m, R_m, values, kept)
+    object.__setattr__(model, "_validated", True)
+    return model
+
+
+def validated(model: SDCModel) -> SDCModel:
+    r"""``model`` if :func:`sdc_model` built it, else the model :func:`sdc_model` builds
+    from its fields (or the error that says why it is not one).
+
+    The checker's verdicts rest on the validation (a domain with ``low <= high``,
+    :math:`R \succ 0`, the whitelist of functions, bounded size); a model built
+    directly from the dataclass, or changed with :func:`dataclasses.replace`, has not
+    had it.
+
+    Parameters
+    ----------
+    model : SDCModel
+        The model.
+
+    Returns
+    -------
+    SDCModel
+        A validated model with the same content.
+
+    Raises
+    ------
+    SDCFileError
+        As :func:`sdc_model`, naming the field.
+
+    Examples
+    --------
+    >>> import dataclasses, sympy as sp
+    >>> x, u = sp.symbols("x u", real=True)
+    >>> model = sdc_model("m", [x], [u], f=[-x], B=[[1]], A=[[-1]], domain={x: (-1, 1)})
+    >>> validated(model) is model
+    True
+    >>> validated(dataclasses.replace(model, domain=((1, -1),)))
+    Traceback (most recent call last):
+    ...
+    vehicle_workbench.proofs.errors.SDCFileError: domain.x: low 1 > high -1
+    """
+    if getattr(model, "_validated", False):
+        return model
+    try:
+        domain = {s: tuple(bounds) for s, bounds in zip(model.states, model.domain,
+                                                         strict=True)}
+    except (TypeError, ValueError):
+        raise SDCFileError("domain", "expected one [low, high] per state") from None
+    return sdc_model(model.name, model.states, model.inputs, f=model.f, B=model.B,
+                     A=model.A, b=model.b, domain=domain, Q=model.Q, R=model.R,
+                     parameters=model.parameters, guards=model.guards)
 
 
 def _symbols(items, field: str) -> tuple[sp.Symbol, ...]:

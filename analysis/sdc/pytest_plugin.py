@@ -9,8 +9,10 @@ has ``vehicle-sdre-workbench`` in its test environment gets, with no glue::
     models/arm.sdc.toml::stabilizability FAILED
     ...
 
-Each file is loaded and checked once (in a child process bounded by
-``--sdc-time-limit`` seconds, loading included); its items then report the properties:
+Each file is loaded and checked once, in a child process bounded by
+``--sdc-time-limit`` seconds (default 300), loading included: collection only names the
+items, so no file can hold the session up.  The first item, ``load``, passes when the
+file loads; the others report the properties:
 
 * ``identity``, ``stabilizability``, ``detectability`` pass when proved, ``riccati``
   when sampled (it can never be proved), and fail otherwise, printing the status, the
@@ -20,8 +22,9 @@ Each file is loaded and checked once (in a child process bounded by
 * ``equilibrium`` is information: it passes, and its finding is shown with ``-rA``.
 
 A file that cannot be loaded is one failing item, ``FILE::load``, with the loader's
-message (the field it names).  Options: ``--sdc-time-limit SECONDS`` (default 300),
-``--sdc-samples N`` (default 64), ``--sdc-max-boxes N`` (default 20000).
+message (the field it names); its property items are skipped.  Options:
+``--sdc-time-limit SECONDS`` (default 300), ``--sdc-samples N`` (default 64),
+``--sdc-max-boxes N`` (default 20000); a value out of range is a usage error.
 
 In CI, add the workbench to the test requirements and point pytest at the models::
 
@@ -32,26 +35,58 @@ In CI, add the workbench to the test requirements and point pytest at the models
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import pytest
 
 from vehicle_workbench.proofs.errors import SDCAssertionError
 
-__all__ = ["pytest_addoption", "pytest_collect_file", "SDCFile", "SDCItem"]
+__all__ = ["pytest_addoption", "pytest_collect_file", "SDCFile", "SDCItem", "ITEMS"]
 
 SUFFIX = ".sdc.toml"
+#: As :data:`~analysis.sdc._assert.DEFAULT_TIME_LIMIT` (not imported: that would load
+#: the checker into every pytest session).
+DEFAULT_TIME_LIMIT = 300.0
+
+
+def _bounded(kind: str, low_name: str):
+    """An argparse type: a positive finite number (``"seconds"``) or an integer in
+    1..the checker's bound (``"samples"``, ``"boxes"``); its limits are imported only
+    when the option is given, so that the plugin costs a pytest session nothing."""
+    def parse(text: str):
+        import argparse
+
+        from vehicle_workbench.analysis.sdc._arguments import MAX_BOXES, MAX_SAMPLES
+
+        try:
+            value = float(text) if kind == "seconds" else int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected {low_name}, got {text!r}") from None
+        high = {"samples": MAX_SAMPLES, "boxes": MAX_BOXES}.get(kind)
+        if kind == "seconds" and not (math.isfinite(value) and value > 0):
+            raise argparse.ArgumentTypeError(f"expected {low_name}, got {text!r}")
+        if high is not None and not 1 <= value <= high:
+            raise argparse.ArgumentTypeError(f"expected {low_name} (1..{high}), got {text!r}")
+        return value
+    parse.__name__ = kind
+    return parse
 
 
 def pytest_addoption(parser):
     """Add ``--sdc-time-limit``, ``--sdc-samples`` and ``--sdc-max-boxes``."""
     group = parser.getgroup("sdc", "SDC factorisation files (*.sdc.toml)")
-    group.addoption("--sdc-time-limit", type=float, default=300.0, metavar="SECONDS",
-                    help="bound on each *.sdc.toml file's check, loading included")
-    group.addoption("--sdc-samples", type=int, default=64, metavar="N",
+    group.addoption("--sdc-time-limit", type=_bounded("seconds", "a positive, finite number "
+                                                                "of seconds"),
+                    default=DEFAULT_TIME_LIMIT, metavar="SECONDS",
+                    help="bound on each *.sdc.toml file's check, loading included "
+                         f"(default {DEFAULT_TIME_LIMIT:g})")
+    group.addoption("--sdc-samples", type=_bounded("samples", "an integer"), default=64,
+                    metavar="N",
                     help="Sobol states of the Riccati property (and identity sampling)")
-    group.addoption("--sdc-max-boxes", type=int, default=20_000, metavar="N",
-                    help="box budget of each branch and bound")
+    group.addoption("--sdc-max-boxes", type=_bounded("boxes", "an integer"), default=20_000,
+                    metavar="N", help="box budget of each branch and bound")
 
 
 def pytest_collect_file(parent, file_path: Path):
@@ -61,50 +96,59 @@ def pytest_collect_file(parent, file_path: Path):
     return None
 
 
-class SDCFile(pytest.File):
-    """One factorisation file: loads and checks it once, on the first item that runs."""
+#: The items of a file: ``load``, then one per property (what the checker reports).
+ITEMS = ("load", "identity", "equilibrium", "controllability", "stabilizability",
+         "detectability", "riccati")
 
-    _model = None
-    _report = None
-    _load_error: str | None = None
+
+class SDCFile(pytest.File):
+    """One factorisation file: loaded and checked once, in a child process, on the first
+    item that runs (never during collection, which has no time limit)."""
+
+    _outcome = None
 
     def collect(self):
-        from vehicle_workbench.analysis.sdc._loader import load_sdc
-        from vehicle_workbench.analysis.sdc._properties import PROPERTIES
-        from vehicle_workbench.proofs.errors import WorkbenchError
-
-        try:
-            self._model = load_sdc(self.path)
-        except WorkbenchError as exc:
-            self._load_error = str(exc)
-            yield SDCItem.from_parent(self, name="load")
-            return
-        for name in PROPERTIES:
+        for name in ITEMS:
             yield SDCItem.from_parent(self, name=name)
 
-    def report(self):
-        """The check's report (or the load error), computed once per file."""
-        if self._report is None and self._model is not None:
-            from vehicle_workbench.analysis.sdc._checker import check_sdc
+    def outcome(self):
+        """The isolated run (the report, or the loader's message), computed once."""
+        if self._outcome is None:
+            from vehicle_workbench.analysis.sdc._isolated import run_isolated
 
             config = self.config
-            self._report = check_sdc(
-                self._model, time_limit=config.getoption("sdc_time_limit"),
+            self._outcome = run_isolated(
+                self.path, time_limit=config.getoption("sdc_time_limit"),
                 samples=config.getoption("sdc_samples"),
-                max_boxes=config.getoption("sdc_max_boxes"), isolate=True)
-        return self._report, self._load_error
+                max_boxes=config.getoption("sdc_max_boxes"))
+        return self._outcome
 
 
 class SDCItem(pytest.Item):
-    """One property of one file (``arm.sdc.toml::controllability``)."""
+    """One property of one file (``arm.sdc.toml::controllability``), or its ``load``."""
 
     def runtest(self):
         """Raise :class:`SDCAssertionError` when the property falls short."""
         from vehicle_workbench.analysis.sdc._assert import property_problem
 
-        report, load_error = self.parent.report()
-        if load_error is not None:
-            raise SDCAssertionError(f"{self.parent.path.name} cannot be loaded: {load_error}")
+        outcome = self.parent.outcome()
+        if outcome.bad_input is not None:
+            if self.name == "load":
+                raise SDCAssertionError(f"{self.parent.path.name} cannot be loaded: "
+                                        f"{outcome.bad_input}")
+            pytest.skip("not checked: the file cannot be loaded (see its load item)")
+        if outcome.internal_error is not None:
+            raise SDCAssertionError(f"internal error of the checker: "
+                                    f"{outcome.internal_error} (please report)")
+        report = outcome.report
+        loaded = bool(report.model.names)  # else the stand-in of a file not loaded in time
+        if self.name == "load":
+            if not loaded:
+                raise SDCAssertionError(f"{self.parent.path.name} did not load: "
+                                        f"{report['identity'].detail}")
+            return
+        if not loaded:
+            pytest.skip("not checked: the file did not finish loading (see its load item)")
         result = report[self.name]
         self.user_properties.append((self.name, f"{result.status}: {result.detail}"))
         if (self.name == "controllability" and result.status != "proved"

@@ -516,7 +516,7 @@ class _Search:
                 self.complete = False
                 self.leaves.extend(b for _, _, b in self.heap)
                 break
-            if not ahead and executor.workers > 1:
+            if not ahead and parallel.offloads(executor):
                 ahead = self._ahead(enc, executor, max_boxes - self.boxes, start, time_limit)
             _, counter, box = heapq.heappop(self.heap)
             self._examine(enc, box, min_width, ahead.pop(counter, None))

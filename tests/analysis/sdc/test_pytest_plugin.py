@@ -31,7 +31,7 @@ def test_a_passing_and_a_failing_file(pytester):
     result = pytester.runpytest_subprocess("-p", "no:cacheprovider", "-rA",
                                            "--sdc-time-limit", "120", "--sdc-samples", "8")
     assert result.ret == 1
-    result.assert_outcomes(passed=11, failed=1)  # only the typo's identity
+    result.assert_outcomes(passed=13, failed=1)  # two loads; only the typo's identity fails
     out = result.stdout.str()
     assert "typo.sdc.toml::identity" in out and "FAILED" in out
     assert "replay at x1 = " in out and "residual of A x + b - f" in out
@@ -42,7 +42,7 @@ def test_a_file_that_cannot_be_loaded_is_one_failing_item(pytester):
     pytester.makefile(".sdc.toml", broken='name = "x"\nstates = ["x1"]\n')
     result = pytester.runpytest_subprocess("-p", "no:cacheprovider")
     assert result.ret == 1
-    result.assert_outcomes(failed=1)
+    result.assert_outcomes(failed=1, skipped=6)  # the load; the properties not checked
     assert "broken.sdc.toml::load" in result.stdout.str()
 
 
