@@ -1,5 +1,5 @@
 """Parallel branch and bound: the chapter-3 envelope certificate on 1 and 2 local workers
-and on a Dask ``LocalCluster``.
+and on a Dask ``LocalCluster``, and ``check_sdc --scheduler`` on that cluster.
 
 Each configuration runs in a fresh interpreter (the certificate and its slope zero set
 are memoised per process), with ``OMP_NUM_THREADS=OPENBLAS_NUM_THREADS=1`` in its
@@ -76,3 +76,76 @@ def two_workers():
 @benchmark("parallel.envelope_dask_local_cluster")
 def dask_cluster():
     return _compare("dask", 2)
+
+
+#: A model whose controllability search sends batches of boxes (the Kalman determinant
+#: is the square of x1^2 - 2 x1 x2 + x2^2 + 1e-5, which intervals see only by splitting).
+SEARCHED = """
+states = ["x1", "x2"]
+inputs = ["u"]
+[model]
+f = ["x2", "0"]
+B = [["0"], ["x1**2 - 2*x1*x2 + x2**2 + 1e-5"]]
+A = [["0", "1"], ["0", "0"]]
+[domain]
+x1 = [-2, 2]
+x2 = [-2, 2]
+"""
+
+_CHECK_CHILD = rf"""
+import json, sys, time
+from vehicle_workbench.analysis.sdc._checker import check_sdc
+from vehicle_workbench.analysis.sdc._loader import loads_sdc
+from vehicle_workbench.analysis.sdc._output import as_json
+kind, arg, boxes = sys.argv[1], sys.argv[2], int(sys.argv[3])
+model = loads_sdc({SEARCHED!r})
+cluster, tasks = None, None
+if kind == "dask":
+    from dask.distributed import LocalCluster
+    from distributed.diagnostics.plugin import SchedulerPlugin
+    class Finished(SchedulerPlugin):
+        count = 0
+        def transition(self, key, start, finish, *args, **kwargs):
+            if finish == "memory":
+                Finished.count += 1
+    cluster = LocalCluster(n_workers=int(arg), threads_per_worker=1, processes=True,
+                           dashboard_address=None, env=dict({WORKER_ENV!r}))
+    cluster.scheduler.add_plugin(Finished())
+    options = {{"scheduler": cluster.scheduler_address}}
+else:
+    options = {{"workers": int(arg)}}
+start = time.perf_counter()
+report = check_sdc(model, max_boxes=boxes, samples=8, **options)
+seconds = time.perf_counter() - start
+if cluster is not None:
+    tasks = Finished.count
+    cluster.close()
+doc = as_json(report)
+for p in doc["properties"]:
+    p.pop("seconds", None)
+doc.pop("seconds", None)
+print(json.dumps({{"seconds": seconds, "report": json.dumps(doc, sort_keys=True),
+                  "tasks": tasks}}))
+"""
+
+
+def _run_check(kind: str, arg: int) -> dict:
+    before = _machine()
+    env = {**os.environ, **WORKER_ENV}
+    done = subprocess.run([sys.executable, "-c", _CHECK_CHILD, kind, str(arg),
+                           str(pick(20000, 2000))], env=env,
+                          capture_output=True, text=True, timeout=1800, check=True)
+    return {**json.loads(done.stdout.strip().splitlines()[-1]), **before}
+
+
+@benchmark("parallel.check_sdc_dask_local_cluster")
+def check_sdc_cluster():
+    one = _run_check("local", 1)
+    other = _run_check("dask", 2)
+    return {"seconds": other["seconds"], "baseline_seconds": one["seconds"],
+            "ratio": one["seconds"] / other["seconds"],
+            "same_result": one["report"] == other["report"],
+            "tasks_on_the_cluster": other["tasks"],
+            "cpu_count": os.cpu_count(), "loadavg_baseline": one["loadavg"],
+            "loadavg": other["loadavg"], "blas_threads": json.dumps(WORKER_ENV),
+            "baseline": "check_sdc with one worker (in process), same model and budget"}

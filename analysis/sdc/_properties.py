@@ -1071,7 +1071,7 @@ def riccati(model: SDCModel, samples: int = 64, budget: Budget | None = None
         try:
             P = care(A, B, Q, R).P
         except RiccatiFailure as exc:
-            failures.append((point, f"no solution: {exc}"))
+            failures.append((point, "no solution: " + " ".join(str(exc).split())))
             continue
         P = 0.5 * (P + P.T)
         residual = A.T @ P + P @ A - P @ B @ Rinv @ B.T @ P + Q

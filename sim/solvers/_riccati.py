@@ -246,7 +246,7 @@ def newton_kleinman(A, B, Q, R, P0, rtol: float = 1e-10, max_iter: int = 8, Rinv
         try:
             P = lyap(A - B @ K, Q + K.T @ R @ K)
         except np.linalg.LinAlgError as exc:
-            return None, f"Lyapunov solve failed at iteration {it}: {exc}", it, math.nan
+            return None, f"Lyapunov solve failed at iteration {it}: " + " ".join(str(exc).split()), it, math.nan
         res = care_residual(A, B, Q, R, P, Rinv)
         K = Rinv @ B.T @ P
         if res <= rtol:
@@ -396,7 +396,7 @@ def care(A, B, Q, R, rtol: float = 1e-10, backends: Sequence[str] | None = None
             if P0.shape != np.shape(A):
                 raise ValueError(f"P of shape {P0.shape}, not {np.shape(A)}")
         except Exception as exc:  # any solver error is a reason to try the next one
-            reasons.append(f"{name}: {type(exc).__name__}: {exc}")
+            reasons.append(f"{name}: {type(exc).__name__}: " + " ".join(str(exc).split()))
             continue
         # an overflow in polishing a bad P0 is caught by the verification, not raised
         with np.errstate(all="ignore"):

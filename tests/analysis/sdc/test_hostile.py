@@ -508,3 +508,113 @@ def test_nothing_is_evaluated_from_a_name(tmp_path, capsys):
     doc = _file(states='["x", "copysign"]', f='"-x", "-copysign"', A='"-1"')
     with pytest.raises(SDCFileError, match="'copysign' is reserved"):
         loads_sdc(doc)
+
+
+# -- round three: links, devices, outputs of verify, argument checks, weights -------------
+def test_an_output_through_a_link_writes_its_target_and_keeps_the_link(tmp_path, capsys):
+    target = tmp_path / "reports" / "real.json"
+    target.parent.mkdir()
+    target.write_text("old")
+    link = tmp_path / "link.json"
+    link.symlink_to(target)
+    dangling = tmp_path / "new.md"
+    dangling.symlink_to(tmp_path / "reports" / "new-target.md")
+    code, out, err = _run([EXAMPLES / "pendulum.toml", "--samples", "4", "--json", link,
+                           "--markdown", dangling], capsys)
+    assert code == 0 and not err
+    assert link.is_symlink() and dangling.is_symlink()
+    assert json.loads(target.read_text())["verdict"] == "pass"
+    assert (tmp_path / "reports" / "new-target.md").read_text().startswith("#")
+    assert sorted(p.name for p in tmp_path.rglob("*")) == sorted(
+        ["reports", "real.json", "new-target.md", "link.json", "new.md"])
+
+
+def test_a_written_output_honours_the_umask(tmp_path, capsys):
+    old = os.umask(0o022)
+    try:
+        code, _, _ = _run([EXAMPLES / "pendulum.toml", "--samples", "4", "--json",
+                           tmp_path / "r.json"], capsys)
+    finally:
+        os.umask(old)
+    assert code == 0 and (tmp_path / "r.json").stat().st_mode & 0o777 == 0o644
+
+
+@pytest.mark.parametrize("device", ["/dev/stdout", "/dev/null", "/dev/stderr", "/proc/self/fd/1",
+                                    "link-to-null"])
+def test_device_and_system_paths_are_never_outputs(device, tmp_path, capsys):
+    if device == "link-to-null":
+        device = tmp_path / "out.json"
+        device.symlink_to("/dev/null")
+    code, out, err = _run([EXAMPLES / "pendulum.toml", "--json", device], capsys)
+    assert code == 2 and not out
+    _bad_input(err, "device or system path")
+    assert Path("/dev/null").exists() and not Path("/dev/null").is_file()
+
+
+@pytest.mark.parametrize("json_inside", [".", "report.md", "sub/claims.json"])
+def test_verify_refuses_a_json_file_in_its_report_folder(json_inside, tmp_path, capsys):
+    folder = tmp_path / "out"
+    code = main(["verify", "--only", "C3.J", "--report", str(folder),
+                 "--json", str(folder / json_inside)])
+    out, err = capsys.readouterr()
+    assert code == 2 and "Traceback" not in err and err.count("\n") == 1
+    assert "report folder" in err and not folder.exists()
+
+
+@pytest.mark.parametrize(("kwargs", "argument", "error"), [
+    ({"model_or_path": 12345}, "model_or_path", TypeError),
+    ({"model_or_path": b"model.toml"}, "model_or_path", TypeError),
+    ({"properties": ["bogus"]}, "properties", ValueError),
+    ({"properties": "identity"}, "properties", TypeError),
+    ({"properties": []}, "properties", ValueError),
+    ({"time_limit": 0}, "time_limit", ValueError),
+    ({"time_limit": float("nan")}, "time_limit", ValueError),
+    ({"samples": 0}, "samples", ValueError),
+    ({"max_boxes": 2.5}, "max_boxes", TypeError),
+])
+def test_assert_sdc_names_the_argument(kwargs, argument, error):
+    from vehicle_workbench.analysis.sdc import assert_sdc
+    from vehicle_workbench.proofs.errors import InvalidArgument
+
+    kwargs = {"model_or_path": EXAMPLES / "pendulum.toml", **kwargs}
+    with pytest.raises(InvalidArgument) as err:
+        assert_sdc(**kwargs)
+    assert err.value.argument == argument and isinstance(err.value, error)
+
+
+def test_assert_sdc_raises_the_loaders_error_naming_the_field(tmp_path):
+    from vehicle_workbench.analysis.sdc import assert_sdc
+    from vehicle_workbench.proofs.errors import SDCFileError
+
+    path = tmp_path / "bad.sdc.toml"
+    path.write_text((EXAMPLES / "pendulum.toml").read_text().replace('"-g/l*sin(x1)"',
+                                                                     '"-g/l*sin(x1"'))
+    with pytest.raises(SDCFileError) as err:
+        assert_sdc(path, time_limit=60)
+    assert err.value.field == "model.f[1]"
+
+
+@pytest.mark.parametrize("option", [["--sdc-time-limit", "0"], ["--sdc-time-limit", "-1"],
+                                    ["--sdc-time-limit", "nan"], ["--sdc-time-limit", "inf"],
+                                    ["--sdc-samples", "0"], ["--sdc-max-boxes", "-5"],
+                                    ["--sdc-samples", "many"]])
+def test_plugin_options_out_of_range_are_usage_errors(option, tmp_path):
+    import subprocess
+    import sys
+
+    (tmp_path / "m.sdc.toml").write_text((EXAMPLES / "pendulum.toml").read_text())
+    done = subprocess.run([sys.executable, "-m", "pytest", "-p", "no:cacheprovider", *option],
+                          cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert done.returncode == pytest.ExitCode.USAGE_ERROR
+    assert option[0] in done.stderr and "Traceback" not in done.stderr + done.stdout
+
+
+@pytest.mark.parametrize("weights", [
+    "Q = [[0, 0], [0, 0]]", "Q = [[1e-300, 0], [0, 1e-300]]", "Q = [[1e300, 0], [0, 1e300]]",
+    "R = [[1e-300]]", "R = [[1e300]]", "Q = [[0, 0], [0, 0]]\nR = [[1e300]]"])
+def test_extreme_weights_are_never_an_internal_error(weights, tmp_path, capsys):
+    doc = (EXAMPLES / "pendulum.toml").read_text()
+    doc = doc.split("[weights]")[0] + "[weights]\n" + weights + "\n"
+    code, out, err = _check_file(tmp_path, capsys, doc)
+    assert code in (0, 1, 3) and not err, (code, err)
+    assert "\\n" not in out  # solver messages are one line in the report

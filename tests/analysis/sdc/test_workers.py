@@ -62,12 +62,70 @@ def test_check_sdc_rejects_bad_workers_and_scheduler():
         check_sdc(model, scheduler="  ")
 
 
-def test_dask_scheduler_same_verdict(tmp_path):
-    from dask.distributed import LocalCluster
+#: A model whose controllability search has batches of boxes to send: the Kalman
+#: determinant is the square of x1^2 - 2 x1 x2 + x2^2 + 1e-5, which interval arithmetic
+#: cannot see is positive, so the search splits along the diagonal.
+SEARCHED = """\
+states = ["x1", "x2"]
+inputs = ["u"]
+[model]
+f = ["x2", "0"]
+B = [["0"], ["x1**2 - 2*x1*x2 + x2**2 + 1e-5"]]
+A = [["0", "1"], ["0", "0"]]
+[domain]
+x1 = [-2, 2]
+x2 = [-2, 2]
+"""
 
-    rc1, one = _check(tmp_path, "pendulum", "--workers", "1")
-    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+
+def _run_file(path, out, *options):
+    done = subprocess.run([WORKBENCH, "check-sdc", str(path), "--json", str(out), *options],
+                          capture_output=True, text=True, timeout=600)
+    return done, json.loads(out.read_text()) if out.exists() else None
+
+
+def test_the_scheduler_runs_the_branch_and_bound_with_the_same_report(tmp_path):
+    from dask.distributed import LocalCluster
+    from distributed.diagnostics.plugin import SchedulerPlugin
+
+    class Finished(SchedulerPlugin):
+        """Counts the tasks the scheduler saw finish."""
+
+        def __init__(self):
+            self.count = 0
+
+        def transition(self, key, start, finish, *args, **kwargs):
+            if finish == "memory":
+                self.count += 1
+    path = tmp_path / "searched.toml"
+    path.write_text(SEARCHED)
+    serial, one = _run_file(path, tmp_path / "one.json", "--workers", "1", "--max-boxes",
+                            "3000")
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None) as cluster:
-        rc, report = _check(tmp_path, "pendulum", "--scheduler", cluster.scheduler_address)
-    assert rc == rc1 == 0
+        finished = Finished()
+        cluster.scheduler.add_plugin(finished)
+        remote, report = _run_file(path, tmp_path / "cluster.json", "--scheduler",
+                                   cluster.scheduler_address, "--max-boxes", "3000")
+    assert remote.returncode == serial.returncode == 3, (remote.stderr, serial.stderr)
+    assert finished.count > 0  # the work reached the cluster
     assert _stripped(report) == _stripped(one)
+
+
+@pytest.mark.parametrize("address", ["foo", "not a url at all", "tcp://127.0.0.1",
+                                     "tcp://127.0.0.1:99999", "http://127.0.0.1:8786"])
+def test_a_malformed_scheduler_address_is_a_usage_error(address):
+    done = subprocess.run([WORKBENCH, "check-sdc", str(EXAMPLES / "pendulum.toml"),
+                           "--scheduler", address], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 2 and "--scheduler" in done.stderr
+    assert done.stderr.count("\n") == 1 and not done.stdout
+
+
+def test_an_unreachable_scheduler_is_exit_2_in_one_line():
+    # nothing listens on port 1; the connection gives up after CONNECT_SECONDS
+    done = subprocess.run([WORKBENCH, "check-sdc", str(EXAMPLES / "pendulum.toml"),
+                           "--scheduler", "tcp://127.0.0.1:1"], capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 2 and "cannot reach a Dask scheduler" in done.stderr
+    assert done.stderr.count("\n") == 1 and not done.stdout
