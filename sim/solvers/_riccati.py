@@ -246,7 +246,8 @@ def newton_kleinman(A, B, Q, R, P0, rtol: float = 1e-10, max_iter: int = 8, Rinv
         try:
             P = lyap(A - B @ K, Q + K.T @ R @ K)
         except np.linalg.LinAlgError as exc:
-            return None, f"Lyapunov solve failed at iteration {it}: " + " ".join(str(exc).split()), it, math.nan
+            why = " ".join(str(exc).split())  # one line: LAPACK's messages carry newlines
+            return None, f"Lyapunov solve failed at iteration {it}: {why}", it, math.nan
         res = care_residual(A, B, Q, R, P, Rinv)
         K = Rinv @ B.T @ P
         if res <= rtol:
