@@ -79,6 +79,7 @@ def _check_outputs(args) -> str | None:
     The JSON file may not be the report folder, nor any file inside it (the report
     writes ``report.md`` there and figures may follow): either would be lost or fail
     after minutes of work."""
+    from vehicle_workbench.analysis.sdc._command import _shown
     from vehicle_workbench.proofs.safe_io import output_target
 
     for flag, path, directory in (("--json", args.json, False),
@@ -86,12 +87,13 @@ def _check_outputs(args) -> str | None:
         if path is not None:
             problem = _output_problem(path, directory)
             if problem:
-                return f"{flag} {path}: {problem}"
+                return f"{flag} {_shown(path)}: {_shown(problem)}"
     if args.json is not None and args.report is not None:
         json_file, folder = output_target(args.json), output_target(args.report)
         if json_file == folder or folder in json_file.parents:
-            return (f"--json {args.json}: is the --report folder {args.report} or inside "
-                    "it; name a file outside the report folder")
+            return (f"--json {_shown(args.json)}: is the --report folder "
+                    f"{_shown(args.report)} or inside it; name a file outside the report "
+                    "folder")
     return None
 
 

@@ -431,7 +431,12 @@ def _loads(text: str, default_name: str) -> SDCModel:
         doc = tomllib.loads(text, parse_float=Decimal)
     except tomllib.TOMLDecodeError as exc:
         raise SDCFileError("file", f"not valid TOML ({exc}){_unicode_key_hint(text)}") from None
-    except (ValueError, RecursionError, MemoryError, OverflowError) as exc:
+    except ValueError as exc:
+        if "integer string conversion" in str(exc):  # Python's int-digits limit
+            raise SDCFileError("file", "a number has more than 4300 digits") from None
+        raise SDCFileError("file", f"not valid TOML ({type(exc).__name__}: "
+                                   f"{str(exc)[:80]})") from None
+    except (RecursionError, MemoryError, OverflowError) as exc:
         raise SDCFileError("file", f"not valid TOML ({type(exc).__name__}: "
                                    f"{str(exc)[:80]})") from None
     extra = set(doc) - _TOP_KEYS
@@ -674,7 +679,7 @@ def load_sdc(path: str | Path) -> SDCModel:
                        else "it changed while being read")
         raise SDCFileError("file", f"cannot read it: {problem}")
     try:
-        text = raw.decode("utf-8")
+        text = raw.decode("utf-8-sig")  # a byte-order mark, as some editors write, is fine
     except UnicodeDecodeError:
         raise SDCFileError("file", "not UTF-8 text") from None
     stem = path.stem

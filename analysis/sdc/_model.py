@@ -281,8 +281,15 @@ def to_rational(value, field: str) -> sp.Rational:
     if isinstance(value, Decimal):
         if not value.is_finite():
             raise SDCFileError(field, f"{value} is not a finite number")
-        if abs(value.adjusted()) > 300 or len(value.as_tuple().digits) > 100:
-            raise SDCFileError(field, f"{_show(value)} is too large or too long a number")
+        if len(value.as_tuple().digits) > 100:
+            raise SDCFileError(field, f"{_show(str(value))} has more than 100 significant digits")
+        if value.adjusted() > 300:
+            raise SDCFileError(field, f"{value} is too large (the magnitude must fit "
+                                      "a float: at most about 1e300)")
+        if value and value.adjusted() < -300:
+            raise SDCFileError(field, f"{value} is too small (a non-zero magnitude "
+                                      "must be at least about 1e-300, a float's normal "
+                                      "range; write 0 for zero)")
         return sp.Rational(str(value))
     if not isinstance(value, (int, float, Fraction, sp.Basic)):
         if isinstance(value, numbers.Integral):

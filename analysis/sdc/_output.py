@@ -214,9 +214,25 @@ def as_json(report: SDCReport) -> dict[str, Any]:
                            for p in report.properties]}
 
 
+def _count(k: int, noun: str) -> str:
+    return f"{k} {noun}" if k == 1 else f"{k} {noun}s"
+
+
+def _bound(v) -> str:
+    """A domain bound as it is: a decimal that is the rational exactly (``2.5``), else
+    the fraction (``355/113``, not its six-digit rounding, which would read as pi), else
+    a long fraction's 17 digits marked as approximate; a constant by name (``pi/2``)."""
+    if not v.is_Rational:
+        return printable(v)
+    decimal = repr(float(v))
+    if sp.Rational(decimal) == v and len(decimal) <= 20:
+        return decimal.removesuffix(".0")
+    fraction = f"{v.p}/{v.q}"
+    return fraction if len(fraction) <= 30 else f"≈{float(v):.17g}"
+
+
 def _domain(report: SDCReport) -> str:
-    def bound(v):
-        return f"{float(v):g}" if v.is_Rational else printable(v)
+    bound = _bound
     return ", ".join(f"{printable(name)} ∈ [{bound(lo)}, {bound(hi)}]"
                      for name, (lo, hi) in zip(report.model.names, report.model.domain,
                                                strict=False))
@@ -262,7 +278,8 @@ def label(p) -> str:
 def text(report: SDCReport) -> str:
     """One line per property (status, share certified, detail), counterexamples, verdict."""
     model = report.model
-    lines = [f"check-sdc {printable(model.name)}: {model.n} states, {model.m} inputs, "
+    lines = [f"check-sdc {printable(model.name)}: {_count(model.n, 'state')}, "
+             f"{_count(model.m, 'input')}, "
              "domain " + _domain(report)]
     for p in report.properties:
         share = f"{percent(p.certified_fraction, p.status == 'proved'):>9} certified"
@@ -287,8 +304,9 @@ def markdown(report: SDCReport) -> str:
     out = [f"# check-sdc: {_md(model.name)}", "",
            f"**Verdict: {report.verdict}** ({_why(report)}); exit code {report.exit_code}; "
            f"{report.seconds:.1f} s.", "",
-           f"Plant ẋ = f(x) + B(x)u with {model.n} states ({', '.join(map(_md, model.names))}) "
-           f"and {model.m} inputs ({', '.join(map(_md, model.inputs))}); domain "
+           f"Plant ẋ = f(x) + B(x)u with {_count(model.n, 'state')} "
+           f"({', '.join(map(_md, model.names))}) "
+           f"and {_count(model.m, 'input')} ({', '.join(map(_md, model.inputs))}); domain "
            f"{_domain(report)}.",
            "", "| property | status | certified | seconds | method |",
            "|---|---|---|---|---|"]

@@ -36,6 +36,7 @@ import re
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from fractions import Fraction
 from typing import Any
 
 import numpy as np
@@ -151,6 +152,22 @@ class PropertyResult:
             raise ValueError("a refuted property needs a counterexample")
         if self.status == "proved" and self.certified_fraction < 1.0:
             raise ValueError("proved means certified on the whole domain")
+        if self.counterexample and self.exact_counterexample:
+            # one state, two precisions: the floats are those of the state tested
+            floats = dict(self.counterexample)
+            for k, text in self.exact_counterexample.items():
+                value = _float_of(text)
+                if k in floats and value is not None:
+                    floats[k] = value
+            object.__setattr__(self, "counterexample", floats)
+
+
+def _float_of(text: str) -> float | None:
+    """The float nearest a decimal or ``p/q`` string, or None for any other text."""
+    try:
+        return float(Fraction(str(text).strip()))
+    except (ValueError, ZeroDivisionError, OverflowError):
+        return None
 
 
 def _timed(fn):
@@ -378,7 +395,14 @@ def _equilibrium(model: SDCModel, budget: Budget | None) -> PropertyResult:
     if f0 is None:
         return PropertyResult("equilibrium", "unknown", f"f is not defined at the origin ({note})",
                               "symbolic (sympy)")
-    jac = at_origin(model.f.jacobian(model.states))
+    derivative = model.f.jacobian(model.states)
+    if derivative.has(sp.sign, sp.DiracDelta, sp.Heaviside, sp.Derivative, sp.Subs):
+        # abs and sign are not differentiable where their argument vanishes: sympy's
+        # d|x|/dx = sign(x) would read 0 at the origin, a derivative that does not exist
+        return PropertyResult("equilibrium", "unknown", "f uses abs or sign, so Df(0) may "
+                              f"not exist; not compared with A(0) ({note})",
+                              "symbolic (sympy)")
+    jac = at_origin(derivative)
     A0 = at_origin(model.A)
     where = "" if inside else " (the origin is outside the domain)"
     if any(not _zero(v, budget) for v in f0):

@@ -134,7 +134,7 @@ class SDCItem(pytest.Item):
         outcome = self.parent.outcome()
         if outcome.bad_input is not None:
             if self.name == "load":
-                raise SDCAssertionError(f"{self.parent.path.name} cannot be loaded: "
+                raise SDCAssertionError(f"{_escaped(self.parent.path.name)} cannot be loaded: "
                                         f"{outcome.bad_input}")
             pytest.skip("not checked: the file cannot be loaded (see its load item)")
         if outcome.internal_error is not None:
@@ -144,7 +144,7 @@ class SDCItem(pytest.Item):
         loaded = bool(report.model.names)  # else the stand-in of a file not loaded in time
         if self.name == "load":
             if not loaded:
-                raise SDCAssertionError(f"{self.parent.path.name} did not load: "
+                raise SDCAssertionError(f"{_escaped(self.parent.path.name)} did not load: "
                                         f"{report['identity'].detail}")
             return
         if not loaded:
@@ -161,8 +161,13 @@ class SDCItem(pytest.Item):
 
     def repr_failure(self, excinfo, style=None):
         if isinstance(excinfo.value, SDCAssertionError):
-            return f"{self.parent.path.name}::{self.name}\n{excinfo.value}"
+            return f"{_escaped(self.parent.path.name)}::{self.name}\n{excinfo.value}"
         return super().repr_failure(excinfo, style)
 
     def reportinfo(self):
-        return self.path, None, f"{self.path.name}::{self.name}"
+        return self.path, None, f"{_escaped(self.path.name)}::{self.name}"
+
+
+def _escaped(text: str) -> str:
+    """A file name for a one-line report: control characters (a newline) escaped."""
+    return text if text.isprintable() else text.encode("unicode_escape").decode("ascii")

@@ -85,8 +85,8 @@ def is_identically_zero(expr: sp.Expr) -> bool:
     >>> is_identically_zero(sp.sin(x))
     False
     """
-    if expr.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
-        return False
+    if expr.has(sp.zoo, sp.nan, sp.oo, -sp.oo, sp.DiracDelta, sp.Heaviside):
+        return False  # not a real function's value everywhere: never "identically zero"
     expr = sp.expand(expr)
     if expr == 0:
         return True
@@ -94,7 +94,7 @@ def is_identically_zero(expr: sp.Expr) -> bool:
     for k in (1, 2):  # a value far from 0 at a rational point settles it quickly
         point = {s: sp.Rational(7 * k + i, 13 + 2 * i) for i, s in enumerate(free)}
         value = expr.xreplace(point).evalf(30)
-        if value.is_number and value.is_finite and abs(value) > 1e-20:
+        if value.is_number and value.is_finite and (abs(value) > 1e-20) is sp.true:
             return False
     try:
         if sp.expand(sp.numer(sp.together(expr))) == 0:

@@ -1,15 +1,20 @@
 """Messages a reader understands: readable expressions, exact wording, honest shares."""
 from __future__ import annotations
 
+from pathlib import Path
+
+import pytest
 import sympy as sp
 
 from vehicle_workbench.analysis.cli import main
 from vehicle_workbench.analysis.sdc._checker import check_sdc
+from vehicle_workbench.analysis.sdc._loader import load_sdc, loads_sdc
 from vehicle_workbench.analysis.sdc._model import sdc_model
 from vehicle_workbench.analysis.sdc._output import markdown, text
-from vehicle_workbench.analysis.sdc._properties import percent
+from vehicle_workbench.analysis.sdc._properties import PropertyResult, percent
 from vehicle_workbench.proofs.budget import Budget
 from vehicle_workbench.proofs.controllability._rank_certificate import certify_controllable
+from vehicle_workbench.proofs.errors import SDCFileError
 
 x1, x2, u = sp.symbols("x1 x2 u", real=True)
 
@@ -73,3 +78,60 @@ def test_samples_help_names_everything_it_controls(capsys):
     start = out.index("--samples N deterministic")
     help_text = out[start:start + 400]
     assert "riccati" in help_text and "identity" in help_text and "--lmi" in help_text
+
+
+# -- round three of hostile inputs: messages that say what is wrong -----------------------
+PENDULUM = Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples" / "pendulum.toml"
+
+
+def test_a_byte_order_mark_is_accepted(tmp_path):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + PENDULUM.read_bytes())
+    assert load_sdc(path).names == ("x1", "x2")
+
+
+@pytest.mark.parametrize(("value", "needle"), [
+    ("1e-320", "too small"), ("-1e-310", "too small"), ("1e400", "too large"),
+    ("9" * 5000, "more than 4300 digits"),
+    ("1." + "3" * 200, "more than 100 significant digits")])
+def test_numbers_out_of_range_say_which_way(value, needle):
+    with pytest.raises(SDCFileError) as err:
+        loads_sdc(PENDULUM.read_text().replace("g = 9.81", f"g = {value}"))
+    assert needle in str(err.value)
+    assert "sys." not in str(err.value) and "set_int_max_str_digits" not in str(err.value)
+
+
+def test_the_header_prints_each_bound_as_it_is():
+    model = loads_sdc(PENDULUM.read_text().replace("x1 = [-3.0, 3.0]",
+                                                   'x1 = ["-355/113", "pi"]'))
+    report = check_sdc(model, samples=2, max_boxes=50)
+    header = text(report).splitlines()[0]
+    assert "x1 ∈ [-355/113, pi]" in header and "x2 ∈ [-5, 5]" in header
+    assert "2 states, 1 input," in header
+
+
+def test_abs_or_sign_in_f_leaves_the_equilibrium_unknown_not_an_internal_error(tmp_path,
+                                                                               capsys):
+    doc = PENDULUM.read_text().replace('"-g/l*sin(x1)"', '"-g/l*sin(x1) - sign(x2)"').replace(
+        '["-g/l*sinc(x1)", "0"]', '["-g/l*sinc(x1)", "-sign(x2)/x2"]')
+    path = tmp_path / "coulomb.toml"
+    path.write_text(doc)
+    code = main(["check-sdc", str(path), "--samples", "4", "--max-boxes", "200"])
+    out, err = capsys.readouterr()
+    assert code in (0, 1, 3) and not err
+    assert "equilibrium      unknown" in out and "abs or sign" in out
+
+
+def test_a_counterexample_prints_the_floats_of_the_state_tested():
+    result = PropertyResult("controllability", "refuted", "rank drops", "exact",
+                            {"x1": 0.1, "x2": 0.2},
+                            exact_counterexample={"x1": "1/3", "x2": "0.25"})
+    assert result.counterexample == {"x1": 1 / 3, "x2": 0.25}
+
+
+def test_a_path_with_a_newline_prints_on_one_line(tmp_path, capsys):
+    path = tmp_path / "bad\nname.toml"
+    path.write_text("states = [")
+    assert main(["check-sdc", str(path)]) == 2
+    _, err = capsys.readouterr()
+    assert err.count("\n") == 1 and "bad\\nname.toml" in err
