@@ -169,6 +169,16 @@ def _verify(args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The ``workbench`` command: its exit code (Ctrl-C at any moment, even while the
+    parser imports its modules, is exit 130 in one line, never a traceback)."""
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        print("workbench: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _main(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "verify":
         try:

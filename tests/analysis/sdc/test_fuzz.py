@@ -17,13 +17,24 @@ from __future__ import annotations
 
 import json
 import os
+import signal
+import subprocess
+import sys
 import tempfile
+import time
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, event, example, given, settings
 from hypothesis import strategies as st
 
 from vehicle_workbench.analysis.cli import main
+
+HERE = Path(__file__).resolve().parent
+if str(HERE) not in sys.path:
+    sys.path.insert(0, str(HERE))
+
+import processes  # noqa: E402
 
 #: Files per run: a few, and the same ones every run (derandomised), unless FUZZ_EXAMPLES
 #: asks for more; then they are random (``make fuzz``).
@@ -70,7 +81,13 @@ ODD_NUMBERS = ["1e400", "-1e400", "nan", "inf", "-inf", '"1e308*10"', "1e308", "
 #: What a document may get wrong (at most one per document, so that each is reached
 #: past the others); None: nothing.
 FAULTS = [None, None, None, None, "name", "state", "missing", "extra", "parameter",
-          "forbidden", "shape", "domain", "weights", "corrupt"]
+          "forbidden", "shape", "domain", "weights", "corrupt", "dag", "deep"]
+#: Definitions built on the previous one: used twice (the tree doubles, "dag") or nested
+#: once (the depth grows, "deep").
+DAG_FORMS = ["{p}*{p} + {p}", "({p} + x1)*{p}", "sin({p})*{p}", "{p}**2 - {p}",
+             "{p}*{p}*{p}"]
+DEEP_FORMS = ["sin({p})", "x1*({p} + 1)", "({p} + 1)**2", "exp({p}/3)", "tanh({p}) + x1",
+              "atan({p})", "cos({p})*x1", "1 + {p}**3"]
 
 
 def _toml_string(text: str) -> str:
@@ -128,12 +145,24 @@ def documents(draw) -> str:
                "R = [[nan]]", "Q = [[-1, 0], [0, 1]]"]
         sections["weights"] = "[weights]\n" + draw(st.sampled_from(bad if fault == "weights"
                                                                     else good))
+    if fault in ("dag", "deep"):
+        forms = draw(st.lists(st.sampled_from(DAG_FORMS if fault == "dag" else DEEP_FORMS),
+                              min_size=1, max_size=draw(st.sampled_from([8, 40, 200]))))
+        chain = ["[definitions]", 'd0 = "x1"'] + [
+            f'd{i} = "{form.format(p=f"d{i - 1}")}"' for i, form in enumerate(forms, 1)]
+        sections["definitions"] = "\n".join(chain)
+        last = f"d{len(forms)}"
+        sections["model"] = sections["model"].replace('f = ["', f'f = ["{last}*0 + ', 1) \
+            .replace('A = [["', f'A = [["{last} + ', 1)
     if fault == "missing":
         del sections[draw(st.sampled_from(sorted(sections)))]
     if fault == "extra":
         sections["extra"] = draw(st.sampled_from(["extra = 1", "[Model]\nf = 1",
                                                   '"evil\\nverdict: pass" = 1']))
     top = [sections.pop(k) for k in ("extra", "name", "states", "inputs") if k in sections]
+    if "definitions" in sections:  # after the parameters, before the model
+        order = ["parameters", "definitions", "model", "domain", "weights"]
+        sections = {k: sections[k] for k in order if k in sections}
     text = "\n".join(top + list(sections.values())) + "\n"
     if fault == "corrupt":
         cut = draw(st.integers(0, len(text)))
@@ -163,8 +192,15 @@ x2 = [-2, 2]
 """
 
 
-@given(doc=documents(), outputs=st.sampled_from(["none", "json", "both"]))
+@given(doc=documents(), outputs=st.sampled_from(["none", "json", "both", "link",
+                                                 "dangling link"]))
 @example(doc=VALID, outputs="both")
+@example(doc=VALID.replace("[model]", "[definitions]\nd0 = \"x1\"\n" + "\n".join(
+    f'd{i} = "d{i - 1}*d{i - 1} + d{i - 1}"' for i in range(1, 41)) + "\n[model]").replace(
+    '"-k*sinc(x1)"', '"-k*sinc(x1) + 0*d40"'), outputs="link")
+@example(doc=VALID.replace("[model]", "[definitions]\nd0 = \"x1\"\n" + "\n".join(
+    f'd{i} = "sin(d{i - 1})"' for i in range(1, 1001)) + "\n[model]").replace(
+    '"-k*sinc(x1)"', '"-k*sinc(x1) + 0*d1000"'), outputs="dangling link")
 @example(doc=VALID.replace('"-1"]]', '"-1 + 0*x1"]]').replace("x2 = [-2, 2]", "x2 = [2, 3]"),
          outputs="json")
 @example(doc=VALID.replace('"-k*sinc(x1)"', '"-k*sin(x1)"'), outputs="none")
@@ -177,7 +213,18 @@ def test_any_file_gives_a_clean_exit(doc, outputs, capfd):
         path = folder / "model.toml"
         path.write_text(doc, encoding="utf-8")
         named = {"none": [], "json": ["--json", folder / "out" / "r.json"],
-                 "both": ["--json", folder / "r.json", "--markdown", folder / "r.md"]}[outputs]
+                 "both": ["--json", folder / "r.json", "--markdown", folder / "r.md"],
+                 "link": ["--json", folder / "link.json"],
+                 "dangling link": ["--markdown", folder / "link.md"]}.get(outputs)
+        targets = {}
+        if outputs in ("link", "dangling link"):  # written through, the link kept
+            link = named[1]
+            target = folder / "targets" / ("t.json" if outputs == "link" else "t.md")
+            target.parent.mkdir()
+            if outputs == "link":
+                target.write_text("old")
+            link.symlink_to(target)
+            targets[link] = target
         argv = ["check-sdc", str(path), "--time-limit", "8", "--samples", "3",
                 "--max-boxes", "100", *map(str, named)]
         capfd.readouterr()
@@ -193,7 +240,51 @@ def test_any_file_gives_a_clean_exit(doc, outputs, capfd):
             assert err.count("\n") <= 1, f"{doc}\n{err}"
         else:
             assert not err, f"{doc}\n{err}"
-        allowed = {path} | {Path(p) for p in named[1::2]}
+        for link, target in targets.items():
+            assert link.is_symlink(), f"the link {link.name} was replaced\n{doc}"
+            if code in (0, 1, 3):
+                assert target.read_text() != "old", f"the link's target was not written\n{doc}"
+        allowed = {path} | {Path(p) for p in named[1::2]} | set(targets.values())
         allowed |= {p.parent for p in list(allowed)}
         written = {p for p in folder.rglob("*")}
         assert written <= allowed | {folder}, sorted(map(str, written - allowed))
+
+
+# -- stopping a run at a random moment --------------------------------------------------
+#: Runs stopped per test run (the same ones every run unless FUZZ_EXAMPLES is set).
+STOPS = int(os.environ.get("FUZZ_STOPS", "4"))
+#: A model whose search keeps two workers busy well past any of the delays below.
+BUSY = VALID.replace('B = [["0"], ["1"]]', 'B = [["0"], ["x1**2 - 2*x1*x2 + x2**2 + 1e-9"]]')
+
+
+@pytest.mark.skipif(not processes.AVAILABLE, reason="processes are listed through /proc")
+@given(doc=st.one_of(st.just(BUSY), documents()),
+       signum=st.sampled_from([signal.SIGINT, signal.SIGTERM, signal.SIGKILL]),
+       delay=st.floats(0.0, 4.0), workers=st.sampled_from(["1", "2"]))
+@settings(max_examples=STOPS, deadline=None, derandomize=not RANDOM,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+def test_a_run_stopped_at_any_moment_leaves_no_process(doc, signum, delay, workers):
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "model.toml"
+        path.write_text(doc, encoding="utf-8")
+        with processes.Watch() as watch:
+            proc = subprocess.Popen(
+                [sys.executable, "-m", "vehicle_workbench.analysis.cli", "check-sdc",
+                 str(path), "--workers", workers, "--time-limit", "60"],
+                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                preexec_fn=processes.default_sigint)
+            end = time.monotonic() + delay
+            while time.monotonic() < end and proc.poll() is None:
+                watch.poll()
+                time.sleep(0.05)
+            if proc.poll() is None:
+                proc.send_signal(signum)
+            out, err = proc.communicate(timeout=90)
+            left = watch.orphans()
+        event(f"exit {proc.returncode}")
+        assert not left, f"left running after {signal.Signals(signum).name}: {left}\n{doc}"
+        # a verdict, bad input, unknown; the signal handled (130, 143); or the process
+        # ended by the signal itself (before its handlers were installed, or SIGKILL)
+        assert proc.returncode in (0, 1, 2, 3, 130, 143, -signal.SIGINT, -signal.SIGTERM,
+                                   -signal.SIGKILL), (proc.returncode, err)
+        assert "Traceback" not in err, err

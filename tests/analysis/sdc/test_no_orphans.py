@@ -18,8 +18,13 @@ from pathlib import Path
 
 import pytest
 
-pytestmark = pytest.mark.skipif(not Path("/proc/self/stat").exists(),
-                                reason="processes are listed through /proc")
+HERE = Path(__file__).resolve().parent
+if str(HERE) not in sys.path:
+    sys.path.insert(0, str(HERE))
+
+from processes import AVAILABLE, default_sigint, descendants, left_after  # noqa: E402
+
+pytestmark = pytest.mark.skipif(not AVAILABLE, reason="processes are listed through /proc")
 
 #: A model whose controllability search keeps a pool of workers busy for minutes: the
 #: Kalman determinant is the square of x1^2 - 2 x1 x2 + x2^2 + 1e-9, written so that
@@ -37,38 +42,6 @@ x2 = [-2, 2]
 """
 
 
-def _stat(pid: int) -> list[str] | None:
-    try:
-        text = Path(f"/proc/{pid}/stat").read_text()
-    except OSError:
-        return None
-    return text.rsplit(")", 1)[1].split()
-
-
-def _descendants(root: int) -> list[int]:
-    children: dict[int, list[int]] = {}
-    for entry in os.listdir("/proc"):
-        if entry.isdigit():
-            fields = _stat(int(entry))
-            if fields is not None:
-                children.setdefault(int(fields[1]), []).append(int(entry))
-    found, todo = [], [root]
-    while todo:
-        for child in children.get(todo.pop(), []):
-            found.append(child)
-            todo.append(child)
-    return found
-
-
-def _alive(pid: int) -> bool:
-    fields = _stat(pid)
-    return fields is not None and fields[0] != "Z"  # a zombie has ended
-
-
-def _default_sigint():
-    signal.signal(signal.SIGINT, signal.SIG_DFL)  # not ignored, as in a terminal
-
-
 def _start(tmp_path: Path, *extra: str) -> tuple[subprocess.Popen, list[int]]:
     path = tmp_path / "slow.toml"
     path.write_text(SLOW)
@@ -76,26 +49,16 @@ def _start(tmp_path: Path, *extra: str) -> tuple[subprocess.Popen, list[int]]:
         [sys.executable, "-m", "vehicle_workbench.analysis.cli", "check-sdc", str(path),
          "--workers", "2", "--max-boxes", "10000000", *extra],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-        preexec_fn=_default_sigint)
+        preexec_fn=default_sigint)
     deadline = time.monotonic() + 120
     tree: list[int] = []
     while time.monotonic() < deadline and len(tree) < 3:  # check process + 2 workers
         time.sleep(0.2)
-        tree = _descendants(proc.pid)
+        tree = descendants(proc.pid)
         if proc.poll() is not None:
             break
     assert len(tree) >= 3, f"the pool did not start: {tree}, {proc.communicate()}"
     return proc, tree
-
-
-def _gone(pids: list[int], seconds: float = 15.0) -> list[int]:
-    deadline = time.monotonic() + seconds
-    while time.monotonic() < deadline:
-        left = [p for p in pids if _alive(p)]
-        if not left:
-            return []
-        time.sleep(0.1)
-    return [p for p in pids if _alive(p)]
 
 
 @pytest.mark.parametrize(("signum", "code", "message"), [
@@ -110,9 +73,7 @@ def test_a_signal_to_the_command_ends_every_process_it_started(signum, code, mes
     try:
         out, err = proc.communicate(timeout=30)
     finally:
-        left = _gone(tree)
-        for pid in left:  # the test must not leave them either
-            os.kill(pid, signal.SIGKILL)
+        left = left_after(tree)
     assert not left, f"still running after {signal.Signals(signum).name}: {left}"
     assert proc.returncode == code
     if message is not None:
@@ -124,8 +85,6 @@ def test_the_time_limit_ends_every_process_it_started(tmp_path):
     try:
         out, err = proc.communicate(timeout=60)
     finally:
-        left = _gone(tree)
-        for pid in left:
-            os.kill(pid, signal.SIGKILL)
+        left = left_after(tree)
     assert not left, f"still running after the time limit: {left}"
     assert proc.returncode == 3 and "time limit" in out and not err
