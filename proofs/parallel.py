@@ -48,7 +48,7 @@ from vehicle_workbench.proofs.errors import InvalidArgument
 
 __all__ = ["Executor", "MIN_PARALLEL_ITEMS", "WORKER_ENV", "serial", "processes", "dask",
            "local", "current", "using", "chunks", "die_with_parent", "offloads",
-           "DaskUnreachable", "CONNECT_SECONDS", "address_problem"]
+           "CONNECT_SECONDS", "address_problem"]
 
 #: The branch and bound evaluates a batch of fewer boxes than this in process.
 MIN_PARALLEL_ITEMS = 64
@@ -56,11 +56,6 @@ MIN_PARALLEL_ITEMS = 64
 CONNECT_SECONDS = 5.0
 #: Environment of worker processes: one BLAS/OpenMP thread each.
 WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
-
-
-class DaskUnreachable(InvalidArgument):
-    """A ``scheduler`` that is not the address of a reachable Dask scheduler with workers
-    (an :class:`~vehicle_workbench.proofs.errors.InvalidArgument`: exit code 2)."""
 
 
 class Executor(Protocol):
@@ -203,12 +198,12 @@ class _Dask:
             threads = [w.get("nthreads", 1) for w in
                        self._client.scheduler_info()["workers"].values()]
         except (OSError, TimeoutError, ValueError) as exc:
-            raise DaskUnreachable("scheduler", f"cannot reach a Dask scheduler at "
+            raise InvalidArgument("scheduler", f"cannot reach a Dask scheduler at "
                                   f"{address!r} within {CONNECT_SECONDS:g} s "
                                   f"({type(exc).__name__}: {str(exc)[:120]})") from None
         if not threads:
             self._client.close()
-            raise DaskUnreachable("scheduler", f"the Dask scheduler at {address!r} has no "
+            raise InvalidArgument("scheduler", f"the Dask scheduler at {address!r} has no "
                                   "workers")
         self.workers = max(1, sum(threads))
 
@@ -305,9 +300,10 @@ def dask(address: str) -> Executor:
 
     Raises
     ------
-    DaskUnreachable
-        A malformed address, no scheduler there within :data:`CONNECT_SECONDS`, or a
-        scheduler without workers.
+    InvalidArgument
+        Naming ``scheduler`` (exit code 2 of the command line): a malformed address,
+        no scheduler there within :data:`CONNECT_SECONDS`, or a scheduler without
+        workers.
 
     Examples
     --------
@@ -321,7 +317,7 @@ def dask(address: str) -> Executor:
     """
     problem = address_problem(address)
     if problem:
-        raise DaskUnreachable("scheduler", problem)
+        raise InvalidArgument("scheduler", problem)
     return _Dask(address)
 
 

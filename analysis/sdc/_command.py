@@ -265,25 +265,23 @@ def _output_problems(args) -> str | None:
     return None
 
 
-class Terminated(KeyboardInterrupt):
-    """SIGTERM or SIGHUP, raised in the main thread like Ctrl-C so that the ``finally``
-    blocks stop the check process before this one exits (exit code 128 + signal)."""
-
-    def __init__(self, signum: int):
-        super().__init__(signum)
-        self.signum = signum
+#: The signal that ended the run, when it was SIGTERM or SIGHUP (set by the handler).
+_TERMINATED_BY: list[int] = []
 
 
 @contextlib.contextmanager
 def _termination_as_interrupt():
-    """SIGTERM and SIGHUP raise :class:`Terminated` inside the block (main thread only;
-    the handlers before are put back after)."""
+    """SIGTERM and SIGHUP unwind the block as Ctrl-C does, so that its ``finally`` blocks
+    stop the check process before this one exits (exit code 128 + signal); main thread
+    only, the handlers before are put back after."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
     def handler(signum, frame):
-        raise Terminated(signum)
+        _TERMINATED_BY[:] = [signum]
+        raise KeyboardInterrupt  # unwinds like Ctrl-C: the finally blocks stop the child
     saved = {}
+    _TERMINATED_BY.clear()
     for name in ("SIGTERM", "SIGHUP"):
         number = getattr(signal, name, None)
         if number is not None:
@@ -323,11 +321,12 @@ def run_command(args) -> int:
         with warnings.catch_warnings(), _termination_as_interrupt():
             warnings.simplefilter("ignore")
             return run(args)
-    except Terminated as exc:
-        print(f"workbench check-sdc: terminated ({signal.Signals(exc.signum).name})",
-              file=sys.stderr)
-        return 128 + exc.signum
     except KeyboardInterrupt:
+        if _TERMINATED_BY:
+            signum = _TERMINATED_BY.pop()
+            print(f"workbench check-sdc: terminated ({signal.Signals(signum).name})",
+                  file=sys.stderr)
+            return 128 + signum
         print("workbench check-sdc: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except (SDCFileError, InvalidArgument) as exc:

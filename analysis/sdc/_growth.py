@@ -127,7 +127,7 @@ def shape(expr: sp.Basic, memo: dict | None = None) -> Shape:
     >>> for _ in range(60):
     ...     d = d**2 + d
     >>> s = shape(d)
-    >>> s.nodes > 10**6, s.depth, s.free
+    >>> s.nodes > MAX_TREE_NODES, s.depth, s.free      # 2**60 nodes, counted up to a cap
     (True, 121, True)
     """
     memo = {} if memo is None else memo

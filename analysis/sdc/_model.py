@@ -388,6 +388,10 @@ class SDCModel:
         ``log``, ``sqrt``, ``tan``) that sympy's folding may have erased from the entries
         (``0*log(x - 5)`` is 0): the checker proves them real and finite on the domain,
         with the entries of A and B, before it proves anything about the pair.
+    _validated : bool
+        Whether :func:`sdc_model` built it (not an argument: a model built directly,
+        or changed with :func:`dataclasses.replace`, is ``False`` and is validated
+        again by :func:`validated` before a check).
 
     Examples
     --------

@@ -105,7 +105,7 @@ def test_pendulum_passes_with_json_and_markdown(tmp_path, capsys):
     jsonschema.validate(doc, SCHEMA)
     assert doc["verdict"] == "pass" and doc["name"] == "pendulum"
     assert [p["status"] for p in doc["properties"]] == ["proved"] * 5 + ["sampled"]
-    assert doc["exit_code"] == 0 and doc["time_limit"] is None and doc["seconds"] > 0
+    assert doc["exit_code"] == 0 and doc["time_limit"] == 600 and doc["seconds"] > 0
     assert doc["domain"] == {"x1": [-3, 3], "x2": [-5, 5]}
     assert doc["parameters"] == {"g": 9.81, "l": 1, "m": 1}
     assert doc["version"]["package"] == importlib.metadata.version("vehicle-sdre-workbench")
