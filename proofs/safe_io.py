@@ -169,6 +169,8 @@ def output_problem(path: Path, directory: bool = False) -> str | None:
     if _under_system(path) or _under_system(target):
         return ("is a device or system path (under " + ", ".join(SYSTEM_ROOTS[:-1])
                 + f" or {SYSTEM_ROOTS[-1]}); name a regular file")
+    if target.is_symlink():  # resolution stopped on a link: a loop of links
+        return "is a symbolic link that does not resolve (a loop of links)"
     if path.is_symlink() and not target.exists() and not target.parent.is_dir():
         return f"is a link to {target}, whose folder does not exist"
     if target.exists():
@@ -224,6 +226,8 @@ def atomic_write_bytes(path: Path, data: bytes, *, follow_links: bool = True) ->
     path = output_target(Path(path)) if follow_links else Path(path)
     if _under_system(path):
         raise OSError(f"{path}: is a device or system path; name a regular file")
+    if follow_links and path.is_symlink():
+        raise OSError(f"{path}: is a symbolic link that does not resolve (a loop of links)")
     path.parent.mkdir(parents=True, exist_ok=True)
     mode = _new_file_mode(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")

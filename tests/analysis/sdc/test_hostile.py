@@ -618,3 +618,14 @@ def test_extreme_weights_are_never_an_internal_error(weights, tmp_path, capsys):
     code, out, err = _check_file(tmp_path, capsys, doc)
     assert code in (0, 1, 3) and not err, (code, err)
     assert "\\n" not in out  # solver messages are one line in the report
+
+
+def test_a_loop_of_links_is_refused_and_left_alone(tmp_path, capsys):
+    one, two = tmp_path / "one.json", tmp_path / "two.json"
+    one.symlink_to(two)
+    two.symlink_to(one)
+    code, out, err = _run([EXAMPLES / "pendulum.toml", "--json", one], capsys)
+    assert code == 2 and not out
+    _bad_input(err, "loop of links")
+    assert one.is_symlink() and two.is_symlink()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["one.json", "two.json"]
