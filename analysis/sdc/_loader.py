@@ -59,6 +59,7 @@ from vehicle_workbench.analysis.sdc._model import (
     field_key,
     sdc_model,
     to_rational,
+    walk_checked,
 )
 from vehicle_workbench.proofs.errors import InvalidArgumentType
 from vehicle_workbench.proofs.safe_io import read_regular, regular_file_problem
@@ -544,6 +545,7 @@ def _definitions(table: Mapping, scope: Mapping[str, sp.Expr], states: list[str]
     if witnesses_of is None:
         witnesses_of = {}
     shapes = {} if shapes is None else shapes
+    checked: dict = {}  # walk_checked's memo, shared by the definitions
     for i, key in enumerate(names):
         field = f"definitions.{field_key(key)}"
         check_name(key, field)
@@ -568,6 +570,7 @@ def _definitions(table: Mapping, scope: Mapping[str, sp.Expr], states: list[str]
         own: list[sp.Expr] = []
         out[key] = visible[key] = parse_expression(text, visible, field, own, witnesses_of,
                                                    shapes)
+        walk_checked(out[key], field, checked)  # what sdc_model refuses, named here
         witnesses_of[key] = tuple(dict.fromkeys(own))
     return out
 

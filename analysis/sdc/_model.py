@@ -52,7 +52,8 @@ from vehicle_workbench.proofs.errors import SDCFileError
 from vehicle_workbench.proofs.intervals._constants import constant_sign
 
 __all__ = ["SDCFileError", "SDCModel", "sdc_model", "validated", "FUNCTIONS", "RESERVED",
-           "to_rational", "float_box", "check_name", "check_constant", "field_key"]
+           "to_rational", "float_box", "check_name", "check_constant", "field_key",
+           "walk_checked"]
 
 #: The functions a factorisation may use, by their name in a model file.
 FUNCTIONS: Mapping[str, type] = {
@@ -468,9 +469,13 @@ def _node_problem(node: sp.Basic) -> str | None:
             "states, + - * / ** and the functions " + " ".join(FUNCTIONS) + ")")
 
 
-def _walk_checked(expr: sp.Expr, field: str) -> None:
-    """Every node of ``expr``, children first: the whitelist, exponents, constants."""
-    constant: dict[sp.Basic, bool] = {}
+def walk_checked(expr: sp.Expr, field: str, memo: dict | None = None) -> None:
+    """Every node of ``expr``, children first: the whitelist, exponents, constants.
+
+    ``memo`` (the nodes already checked, each with whether it is constant) may be shared
+    across the expressions of one model: the loader checks each definition as it is
+    read, so that a problem is named by the definition, not by the entry using it."""
+    constant: dict[sp.Basic, bool] = {} if memo is None else memo
     stack: list[tuple[sp.Basic, bool]] = [(expr, False)]
     while stack:
         node, ready = stack.pop()
@@ -507,7 +512,7 @@ def _check_expr(expr: sp.Expr, field: str, allowed: set[sp.Symbol],
     if used_inputs:
         raise SDCFileError(field, f"uses the input {sorted(map(str, used_inputs))[0]}; f, A, b "
                                   "and B depend on the states only")
-    _walk_checked(expr, field)
+    walk_checked(expr, field)
     unknown = expr.free_symbols - allowed
     if unknown:
         raise SDCFileError(field, f"undeclared name {_show(sorted(map(str, unknown))[0])}")

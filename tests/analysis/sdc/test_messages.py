@@ -135,3 +135,15 @@ def test_a_path_with_a_newline_prints_on_one_line(tmp_path, capsys):
     assert main(["check-sdc", str(path)]) == 2
     _, err = capsys.readouterr()
     assert err.count("\n") == 1 and "bad\\nname.toml" in err
+
+
+@pytest.mark.parametrize("definition", ["(3 - pi)**x1", "(1 - E)**(x1**2)",
+                                        "(sqrt(2) - 2)**sin(x1)"])
+@pytest.mark.parametrize("use", ["d", "0*d", "x2*d"])
+def test_a_definition_the_whitelist_refuses_is_named_by_the_definition(definition, use):
+    text = PENDULUM.read_text().replace(
+        "[model]", f'[definitions]\nd = "{definition}"\n[model]').replace(
+        '"-g/l*sin(x1)"', f'"-g/l*sin(x1) + {use}"')
+    with pytest.raises(SDCFileError) as err:
+        loads_sdc(text.replace("E)", "e)"))
+    assert err.value.field == "definitions.d", str(err.value)
