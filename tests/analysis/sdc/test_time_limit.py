@@ -178,12 +178,12 @@ def test_the_memory_limit_stops_a_growing_expansion_promptly(tmp_path):
 # -- the shipped examples -----------------------------------------------------------------
 
 
-@pytest.mark.parametrize("limit", [None, "120"])
 @pytest.mark.parametrize(("name", "expected"), [("pendulum", 0), ("braking_secant", 0),
                                                 ("braking_chord", 1)])
-def test_the_examples_keep_their_verdicts(name, expected, limit, capsys):
-    argv = ["check-sdc", str(EXAMPLES / f"{name}.toml")]
-    assert main(argv + ([] if limit is None else ["--time-limit", limit])) == expected
+def test_the_examples_keep_their_verdicts_under_a_tighter_limit(name, expected, capsys):
+    # under the default limit (600 s) the reports are the golden ones (test_golden)
+    argv = ["check-sdc", str(EXAMPLES / f"{name}.toml"), "--time-limit", "120"]
+    assert main(argv) == expected
     capsys.readouterr()
 
 

@@ -7,6 +7,10 @@ from pathlib import Path
 
 import pytest
 
+HERE = Path(__file__).resolve().parent
+if str(HERE) not in sys.path:
+    sys.path.insert(0, str(HERE))
+
 WORKBENCH = str(Path(sys.executable).parent / "workbench")
 EXAMPLES = Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples"
 
@@ -31,15 +35,15 @@ def _check(tmp_path, name, *options):
 
 
 @pytest.mark.parametrize("name, code", [("pendulum", 0), ("braking_chord", 1)])
-def test_one_or_two_workers_same_report(tmp_path, name, code):
-    rc1, one = _check(tmp_path, name, "--workers", "1")
-    rc2, two = _check(tmp_path, name, "--workers", "2")
-    assert rc1 == rc2 == code
-    assert _stripped(one) == _stripped(two)
-    if code == 1:
-        refuted = [p for p in one["properties"] if p["status"] == "refuted"]
-        assert refuted and refuted[0]["counterexample"] == [
-            p for p in two["properties"] if p["status"] == "refuted"][0]["counterexample"]
+def test_one_worker_gives_the_golden_report(tmp_path, name, code):
+    # the golden file is the report with the default workers (one per core: two here),
+    # compared by test_golden; one worker must give it too, field by field
+    from golden_files import GOLDEN, differences, without_timings
+
+    rc, one = _check(tmp_path, name, "--workers", "1")
+    assert rc == code
+    golden = json.loads((GOLDEN / f"{name}.json").read_text())
+    assert not differences(golden, without_timings(one))
 
 
 @pytest.mark.parametrize("value", ["0", "257", "two", "-1"])
