@@ -7,7 +7,7 @@ import math
 import mpmath
 import pytest
 import sympy as sp
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, bounds, interval
@@ -113,12 +113,29 @@ def test_derivatives_follow_the_quotient(ev, speed):
         assert abs(val - fd) <= 1e-4 * max(1.0, abs(fd))
 
 
+def _exact_value(expr, ev: float, speed: float) -> float:
+    """Oracle: the quotient at the rational point, by sympy's adaptive-precision evalf
+    (it raises the working precision until 30 digits are right, whatever cancels); at
+    the chord's root, its limit, the slope of MU there."""
+    point = {e: sp.Rational(ev), y: sp.Rational(speed)}
+    if expr is CHORD and ev == 0:
+        return float(sp.diff(MU, x).subs({x: sp.Rational(3, 20), y: point[y]}).evalf(30))
+    return float(expr.xreplace(point).evalf(30, maxn=4000))
+
+
 @given(st.floats(-0.149, 0.85), st.floats(0.5, 35))
+@example(1.0340780925685874e-206, 1.0)
+@example(1.1634464903845456e-11, 1.0)  # arb's ball is ±1e-5 wide there: its midpoint is
+@example(0.0, 1.0)                     # no oracle, the 40-digit limit is
 def test_float_code_agrees_with_arb(ev, speed):
     for expr in (CHORD, SECANT):
         _, arb, f = _compiled(expr, (e, y))
-        exact = float(arb([interval(ev, ev), interval(speed, speed)]).mid())
-        assert abs(f(ev, speed) - exact) <= 1e-6 * max(1.0, abs(exact))
+        exact = _exact_value(expr, ev, speed)
+        got = f(ev, speed)
+        assert abs(got - exact) <= 1e-6 * max(1.0, abs(exact))
+        # and arb's rigorous enclosure holds the value (its width is not the error)
+        lo, hi = bounds(arb([interval(ev, ev), interval(speed, speed)]))
+        assert lo <= exact <= hi
     assert _compiled(CHORD, (e, y))[2](0.0, 1.0) == pytest.approx(
         float(sp.diff(MU, x).subs({x: sp.Rational(3, 20), y: 1})), rel=1e-9)
 
