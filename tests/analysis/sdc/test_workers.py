@@ -7,6 +7,9 @@ from pathlib import Path
 
 import pytest
 
+# the benchmark's model whose controllability search has batches of boxes to send
+from vehicle_workbench.analysis.benchmarks.parallel import SEARCHED
+
 HERE = Path(__file__).resolve().parent
 if str(HERE) not in sys.path:
     sys.path.insert(0, str(HERE))
@@ -66,20 +69,6 @@ def test_check_sdc_rejects_bad_workers_and_scheduler():
         check_sdc(model, scheduler="  ")
 
 
-#: A model whose controllability search has batches of boxes to send: the Kalman
-#: determinant is the square of x1^2 - 2 x1 x2 + x2^2 + 1e-5, which interval arithmetic
-#: cannot see is positive, so the search splits along the diagonal.
-SEARCHED = """\
-states = ["x1", "x2"]
-inputs = ["u"]
-[model]
-f = ["x2", "0"]
-B = [["0"], ["x1**2 - 2*x1*x2 + x2**2 + 1e-5"]]
-A = [["0", "1"], ["0", "0"]]
-[domain]
-x1 = [-2, 2]
-x2 = [-2, 2]
-"""
 
 
 def _run_file(path, out, *options):
