@@ -47,12 +47,14 @@ def _machine() -> dict:
             "blas_threads": dict(WORKER_ENV)}
 
 
-def _run(kind: str, arg: int) -> dict:
+def _run(kind: str, arg: int, child: str = _CHILD, boxes: int | None = None) -> dict:
+    """One configuration in a fresh interpreter (``child``'s code, default: the envelope
+    certificate): its JSON line, with the machine's state before it."""
     before = _machine()
     env = {**os.environ, **WORKER_ENV}
-    done = subprocess.run([sys.executable, "-c", _CHILD, kind, str(arg),
-                           str(pick(20000, 500))], env=env,
-                          capture_output=True, text=True, timeout=1800, check=True)
+    boxes = pick(20000, 500) if boxes is None else boxes
+    done = subprocess.run([sys.executable, "-c", child, kind, str(arg), str(boxes)],
+                          env=env, capture_output=True, text=True, timeout=1800, check=True)
     return {**json.loads(done.stdout.strip().splitlines()[-1]), **before}
 
 
@@ -129,19 +131,10 @@ print(json.dumps({{"seconds": seconds, "report": json.dumps(doc, sort_keys=True)
 """
 
 
-def _run_check(kind: str, arg: int) -> dict:
-    before = _machine()
-    env = {**os.environ, **WORKER_ENV}
-    done = subprocess.run([sys.executable, "-c", _CHECK_CHILD, kind, str(arg),
-                           str(pick(20000, 2000))], env=env,
-                          capture_output=True, text=True, timeout=1800, check=True)
-    return {**json.loads(done.stdout.strip().splitlines()[-1]), **before}
-
-
 @benchmark("parallel.check_sdc_dask_local_cluster")
 def check_sdc_cluster():
-    one = _run_check("local", 1)
-    other = _run_check("dask", 2)
+    one = _run("local", 1, _CHECK_CHILD, pick(20000, 2000))
+    other = _run("dask", 2, _CHECK_CHILD, pick(20000, 2000))
     return {"seconds": other["seconds"], "baseline_seconds": one["seconds"],
             "ratio": one["seconds"] / other["seconds"],
             "same_result": one["report"] == other["report"],
