@@ -13,8 +13,10 @@ without a ``RecursionError``.  The Python API applies the same bounds, and a mod
 from __future__ import annotations
 
 import dataclasses
+import multiprocessing
 import subprocess
 import sys
+import time
 
 import pytest
 import sympy as sp
@@ -75,18 +77,71 @@ def test_deep_chains_are_refused_naming_the_definition(form, n, use):
     assert int(err.value.field.removeprefix("definitions.d")) <= MAX_EXPRESSION_DEPTH
 
 
+#: Seconds a load may take in the property below before the front end's bound is asked
+#: for instead (the size bounds do not bound sympy's evaluation as it builds, e.g.
+#: ``sin`` of a large sum asks its sign, which expands ``tanh`` parts as complex numbers).
+LOAD_SECONDS = 10.0
+#: The time limit given to the front end for a load that took longer.
+FRONT_END_LIMIT = 5.0
+
+
+def _load_and_tell(text: str, channel) -> None:
+    try:
+        model = loads_sdc(text)
+    except SDCFileError as exc:
+        channel.send(("bad input", exc.field))
+    except BaseException as exc:  # noqa: BLE001 - the property is that none escapes
+        channel.send(("escaped", f"{type(exc).__name__}: {exc}"[:300]))
+    else:
+        channel.send(("model", model.n))
+
+
+def _load_in_child(text: str, seconds: float):
+    """``loads_sdc(text)`` in a forked child: its outcome, or ``None`` after ``seconds``.
+
+    A child, because an evaluation cut short by a signal could leave sympy's caches of
+    this worker half-filled for the tests after it.
+    """
+    context = multiprocessing.get_context("fork")
+    receiver, sender = context.Pipe(duplex=False)
+    child = context.Process(target=_load_and_tell, args=(text, sender), daemon=True)
+    child.start()
+    sender.close()
+    outcome = receiver.recv() if receiver.poll(seconds) else None
+    child.kill()
+    child.join()
+    return outcome
+
+
+@pytest.mark.skipif("fork" not in multiprocessing.get_all_start_methods(),
+                    reason="each load runs in a forked child")
 @settings(max_examples=30, deadline=None)
 @given(forms=st.lists(st.sampled_from(DOUBLING + DEEP), min_size=1, max_size=300))
-def test_loads_sdc_raises_only_its_own_error_on_any_chain(forms):
+def test_loads_sdc_raises_only_its_own_error_on_any_chain(forms, tmp_path_factory):
+    """Any chain loads to a model or is refused with :class:`SDCFileError`; one whose
+    load outlasts :data:`LOAD_SECONDS` ends under the front end's time limit instead."""
     lines = ['states = ["x"]', 'inputs = ["u"]', "[definitions]", 'd0 = "x"']
     lines += [f'd{i} = "{form.format(p=f"d{i - 1}")}"' for i, form in enumerate(forms, 1)]
     lines += ["[model]", f'f = ["x*d{len(forms)}"]', 'B = [["1"]]',
               f'A = [["d{len(forms)}"]]', "[domain]", "x = [1, 2]"]
-    try:
-        model = loads_sdc("\n".join(lines) + "\n")
-    except SDCFileError:
+    text = "\n".join(lines) + "\n"
+    outcome = _load_in_child(text, LOAD_SECONDS)
+    if outcome is not None:
+        kind, value = outcome
+        assert kind in ("model", "bad input"), value
+        if kind == "model":
+            assert value == 1
+        else:
+            assert value.startswith(("definitions.", "model.")), value
         return
-    assert model.n == 1
+    path = tmp_path_factory.mktemp("slow") / "chain.toml"
+    path.write_text(text)
+    start = time.monotonic()
+    run = _isolated.run_isolated(path, time_limit=FRONT_END_LIMIT, samples=3,
+                                 max_boxes=200, workers=1)
+    assert time.monotonic() - start < FRONT_END_LIMIT + 10
+    assert run.internal_error is None and run.exit_code in (2, 3), run
+    assert run.bad_input is not None or run.stopped == "time limit", run
 
 
 @pytest.mark.parametrize(("form", "needle"), [(DOUBLING[0], "parts as a tree"),

@@ -472,7 +472,7 @@ def test_an_unexpected_exception_is_exit_4_in_one_line(capsys, monkeypatch):
                    "the second line (please report)\n")
 
 
-def test_an_exception_inside_the_check_is_exit_4_in_one_line(capsys, monkeypatch):
+def test_an_exception_inside_the_check_is_exit_4_in_one_line(capsys, monkeypatch, forked):
     from vehicle_workbench.analysis.sdc import _checker
 
     def broken(*args, **kwargs):

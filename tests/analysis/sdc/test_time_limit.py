@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import faulthandler
 import json
-import multiprocessing
 import os
 import signal
 import subprocess
@@ -213,18 +212,6 @@ def test_a_deadline_before_anything_finished_is_never_pass():
                for p in report.properties if p.status != "proved")
 
 
-needs_fork = pytest.mark.skipif("fork" not in multiprocessing.get_all_start_methods(),
-                                reason="the planted failures reach the child by fork")
-
-
-@pytest.fixture
-def forked(monkeypatch):
-    """The planted failures (monkeypatched into this process) reach the child only by
-    fork: the start method is fixed to it, whatever threads an earlier test in this
-    worker left running (the choice is made when the test runs, not at collection)."""
-    monkeypatch.setattr(_isolated, "_context", lambda: multiprocessing.get_context("fork"))
-
-
 def _abort(*args, **kwargs):
     faulthandler.disable()  # no dump of the planted crash in the test's output
     os.kill(os.getpid(), signal.SIGSEGV)
@@ -238,7 +225,6 @@ def _bug(*args, **kwargs):
     raise TypeError("planted\nsecond line")
 
 
-@needs_fork
 def test_a_crash_of_the_child_is_unknown_with_the_reason(monkeypatch, forked):
     monkeypatch.setattr(_checker, "riccati", _abort)
     outcome = _isolated.run_isolated(_pendulum(), samples=4, max_boxes=700, time_limit=60)
@@ -248,14 +234,12 @@ def test_a_crash_of_the_child_is_unknown_with_the_reason(monkeypatch, forked):
     assert report["riccati"].status == "unknown" and "SIGSEGV" in report["riccati"].detail
 
 
-@needs_fork
 def test_a_memory_error_in_the_child_is_unknown_memory_limit(monkeypatch, forked):
     monkeypatch.setattr(_checker, "riccati", _no_memory)
     report = _isolated.run_isolated(_pendulum(), samples=4, max_boxes=700).report
     assert report["riccati"].detail.startswith("memory limit") and report.verdict == "unknown"
 
 
-@needs_fork
 def test_an_internal_error_is_exit_4_in_one_line(monkeypatch, tmp_path, capsys, forked):
     monkeypatch.setattr(_checker, "riccati", _bug)
     code = main(["check-sdc", str(EXAMPLES / "pendulum.toml"), "--samples", "4"])
