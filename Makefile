@@ -42,9 +42,15 @@ SOUNDNESS_MODELS ?= 2000
 soundness: setup
 	$(PY) tests/soundness/run.py --models $(SOUNDNESS_MODELS) --out $(OUT)/soundness.json
 
-## make lint: ruff, configured in pyproject.toml
+## make lint: ruff, then mypy on the generic engines (both configured in pyproject.toml).
+## mypy reads the three folders as the packages they install as (vehicle_workbench.*)
+## through a tree of links in .venv, since the editable install maps folders to names.
+TYPED := $(VENV)/typed
 lint: setup
 	$(VENV)/bin/ruff check .
+	mkdir -p $(TYPED)/vehicle_workbench
+	for d in proofs sim analysis; do ln -sfn "$(CURDIR)/$$d" "$(TYPED)/vehicle_workbench/$$d"; done
+	MYPYPATH=$(TYPED) $(VENV)/bin/mypy
 
 ## make reproduce: run the claims ledger and write out/report.md and out/claims.json
 reproduce: setup

@@ -1,7 +1,7 @@
 """The ``workbench`` command.
 
 ``workbench verify`` runs the claims ledger (``--option-matrix`` then re-runs the quick
-claims under each alternative interpretation option, :mod:`analysis.ledger._matrix`).
+claims under each alternative interpretation option, :func:`analysis.ledger.option_matrix`).
 Exit codes: 0 every check ran (whatever the statuses), 1 a check raised (status
 ``error``) or the option matrix failed, 2 bad usage (unknown option or
 ``--set`` key/value, an ``--only`` that matches nothing, a ``--json`` or ``--report``
@@ -57,7 +57,7 @@ def _parser() -> argparse.ArgumentParser:
                              "alternative value of its chapter's options (braking -> C3, "
                              "yaw -> C4), print the status changes and write the claim x "
                              "option matrix into the report (slower; off by default)")
-    from vehicle_workbench.analysis.sdc._command import add_parser as add_check_sdc
+    from vehicle_workbench.analysis.sdc import add_parser as add_check_sdc
 
     add_check_sdc(sub)
     return parser
@@ -79,38 +79,42 @@ def _check_outputs(args) -> str | None:
     The JSON file may not be the report folder, nor any file inside it (the report
     writes ``report.md`` there and figures may follow): either would be lost or fail
     after minutes of work."""
-    from vehicle_workbench.analysis.sdc._command import _shown
-    from vehicle_workbench.proofs.safe_io import output_target
+    from vehicle_workbench.proofs.safe_io import output_target, shown
 
     for flag, path, directory in (("--json", args.json, False),
                                   ("--report", args.report, True)):
         if path is not None:
             problem = _output_problem(path, directory)
             if problem:
-                return f"{flag} {_shown(path)}: {_shown(problem)}"
+                return f"{flag} {shown(path)}: {shown(problem)}"
     if args.json is not None and args.report is not None:
         json_file, folder = output_target(args.json), output_target(args.report)
         if json_file == folder or folder in json_file.parents:
-            return (f"--json {_shown(args.json)}: is the --report folder "
-                    f"{_shown(args.report)} or inside it; name a file outside the report "
+            return (f"--json {shown(args.json)}: is the --report folder "
+                    f"{shown(args.report)} or inside it; name a file outside the report "
                     "folder")
     return None
 
 
 def _verify(args) -> int:
-    from vehicle_workbench.analysis.ledger._registry import CheckContext, run_claims, select
-    from vehicle_workbench.analysis.ledger._report import summary, table, write_json, write_markdown
+    from vehicle_workbench.analysis.checks import LEDGER
+    from vehicle_workbench.analysis.ledger import (
+        CheckContext,
+        summary,
+        table,
+        write_json,
+        write_markdown,
+    )
     from vehicle_workbench.proofs.errors import LedgerError, OptionError
-    from vehicle_workbench.proofs.options import default_interpretation
 
     if args.list_options:
         print(_list_options())
         return EXIT_OK
     try:
-        interp = default_interpretation()
+        interp = LEDGER.default_interpretation()
         for setting in args.settings:
             interp = interp.with_setting(setting)
-        claims = select(args.only)
+        claims = LEDGER.select(args.only)
     except (OptionError, LedgerError) as exc:
         print(f"workbench: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
@@ -131,9 +135,9 @@ def _verify(args) -> int:
             progress.set_postfix_str(result.claim.id)
             progress.update()
         if args.report is not None:
-            write_markdown(args.report, done, interp, total=len(claims))
+            write_markdown(LEDGER, args.report, done, interp, total=len(claims))
 
-    results = run_claims(claims, ctx, on_result)
+    results = LEDGER.run(claims, ctx, on_result)
     if progress is not None:
         progress.close()
     print(table(results))
@@ -144,10 +148,10 @@ def _verify(args) -> int:
         print(f"JSON written to {args.json}")
     matrix, failed = None, False
     if args.option_matrix:
-        from vehicle_workbench.analysis.ledger._matrix import option_matrix
+        from vehicle_workbench.analysis.ledger import option_matrix
 
         try:
-            matrix = option_matrix(results, interp)
+            matrix = option_matrix(LEDGER, results, interp)
         except Exception as exc:  # the ledger's report must not be lost to the extra study
             print(f"workbench: error: the option matrix failed ({type(exc).__name__}: {exc})",
                   file=sys.stderr)
@@ -160,7 +164,7 @@ def _verify(args) -> int:
                   + "".join(f"\n  {cid}: {old} -> {new} under {setting}"
                             for cid, setting, old, new in changes))
     if args.report is not None:
-        path = write_markdown(args.report, results, interp, matrix=matrix)
+        path = write_markdown(LEDGER, args.report, results, interp, matrix=matrix)
         print(f"report written to {path}")
     errors = [r for r in results if r.status == "error"]
     for r in errors:
@@ -187,7 +191,7 @@ def _main(argv: list[str] | None) -> int:
             print("workbench: interrupted", file=sys.stderr)
             return EXIT_INTERRUPTED
     if args.command == "check-sdc":
-        from vehicle_workbench.analysis.sdc._command import run_command
+        from vehicle_workbench.analysis.sdc import run_command
 
         return run_command(args)
     raise AssertionError(args.command)  # argparse enforces the choices

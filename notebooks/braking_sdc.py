@@ -56,7 +56,7 @@ from vehicle_workbench.analysis.braking.figures import (
     nominal_margins,
 )
 from vehicle_workbench.analysis.braking.margin_map import margin_map, scaled_pair
-from vehicle_workbench.analysis.lmi._certificates import riccati_margin
+from vehicle_workbench.analysis.lmi import riccati_margin
 from vehicle_workbench.analysis.notation import equation, latex
 from vehicle_workbench.proofs.braking.chord_slope import enclose_root, zero_set
 from vehicle_workbench.proofs.braking.controllability import chapter3_symbolic, seed_bracket_delta0

@@ -60,7 +60,7 @@ from vehicle_workbench.analysis.braking.sim_runs import (
     three_runs,
 )
 from vehicle_workbench.analysis.checks.c3_reaching import reaching
-from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.analysis.ledger import CheckContext
 from vehicle_workbench.analysis.notation import equation, latex
 from vehicle_workbench.proofs.braking.ismc_reaching import (
     COUPLING,
@@ -261,9 +261,10 @@ plt.show()
 # from one machine to another.
 
 # %%
-from vehicle_workbench.analysis.ledger import CLAIMS, format_value, run_claims  # noqa: E402
+from vehicle_workbench.analysis.checks import LEDGER  # noqa: E402
+from vehicle_workbench.analysis.ledger import format_value  # noqa: E402
 
-rows = {r.claim.id: r for r in run_claims([CLAIMS[cid] for cid in SIM_CLAIMS],
+rows = {r.claim.id: r for r in LEDGER.run([LEDGER.claims[cid] for cid in SIM_CLAIMS],
                                           CheckContext(default_interpretation()))}
 table = ["| claim | status | value |", "|---|---|---|"]
 table += [f"| {cid} | {r.status} | {format_value(r.value)} |" for cid, r in rows.items()]

@@ -28,10 +28,9 @@
 # %%
 import numpy as np
 
-from vehicle_workbench.analysis.sdc._checker import check_sdc
-from vehicle_workbench.analysis.sdc._loader import loads_sdc
+from vehicle_workbench.analysis.sdc import check_sdc, loads_sdc
 from vehicle_workbench.analysis.sdc._output import as_json, text
-from vehicle_workbench.proofs.controllability._pbh import (
+from vehicle_workbench.proofs.controllability import (
     MatrixAtPoint,
     kalman_gap,
     uncontrollable_modes,
@@ -206,7 +205,7 @@ assert report.verdict == "unknown" and report.exit_code == 3
 
 # %%
 from vehicle_workbench.analysis.notebooks import NOTEBOOK_DIR  # noqa: E402
-from vehicle_workbench.analysis.sdc._loader import load_sdc  # noqa: E402
+from vehicle_workbench.analysis.sdc import load_sdc  # noqa: E402
 
 examples = NOTEBOOK_DIR.parent / "analysis" / "sdc" / "examples"
 for name in ("braking_secant", "braking_chord"):

@@ -53,7 +53,7 @@ import sympy as sp
 from IPython.display import Markdown, Math, display
 
 from vehicle_workbench.analysis.checks import c4_proofs
-from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.analysis.ledger import CheckContext
 from vehicle_workbench.analysis.notation import equation, latex
 from vehicle_workbench.analysis.yaw.sim_figures import fig_4_1_vehicle, fig_gain_zero_set
 from vehicle_workbench.proofs.options import default_interpretation

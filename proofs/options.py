@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any
 
 from vehicle_workbench.proofs.errors import OptionError
+from vehicle_workbench.proofs.interpretation import Interpretation, Option, valid_keys
 
-__all__ = ["Option", "OPTIONS", "Interpretation", "OptionError", "default_interpretation"]
+__all__ = ["Option", "OPTIONS", "Interpretation", "OptionError", "default_interpretation",
+           "valid_keys"]
 
 
 def _positive_float(text: str) -> float:
@@ -45,40 +45,6 @@ def _unit_interval_open(text: str) -> float:
     if not math.isfinite(value) or not 0 <= value < 1:
         raise ValueError("must be a number in [0, 1)")
     return value
-
-
-@dataclass(frozen=True)
-class Option:
-    """One interpretation option.
-
-    Parameters
-    ----------
-    default :
-        The value used when nothing is set.
-    choices :
-        The allowed string values, or ``None`` for a numeric option.
-    parse :
-        For a numeric option, converts the text of ``--set`` to a value (raises
-        ``ValueError`` with the rule on a bad value).
-    rule :
-        Human-readable statement of the allowed values, for error messages.
-    doc :
-        What the option means and where the seed is silent.
-    """
-
-    default: Any
-    choices: tuple[str, ...] | None
-    parse: Callable[[str], Any] | None
-    rule: str
-    doc: str
-
-    def convert(self, text: str) -> Any:
-        if self.choices is not None:
-            if text not in self.choices:
-                raise ValueError(f"must be one of {', '.join(self.choices)}")
-            return text
-        assert self.parse is not None
-        return self.parse(text)
 
 
 def _choice(default: str, choices: tuple[str, ...], doc: str) -> Option:
@@ -139,83 +105,6 @@ OPTIONS: Mapping[str, Mapping[str, Option]] = MappingProxyType({
 })
 
 
-class Interpretation(Mapping[str, Mapping[str, Any]]):
-    """An immutable, hashable choice of every option (usable as a cache key)."""
-
-    def __init__(self, values: Mapping[str, Mapping[str, Any]]):
-        frozen = {}
-        for section, options in OPTIONS.items():
-            given = dict(values.get(section, {}))
-            unknown = set(given) - set(options)
-            if unknown:
-                raise OptionError(_unknown_key_message(f"{section}.{sorted(unknown)[0]}"))
-            frozen[section] = MappingProxyType(
-                {name: given.get(name, opt.default) for name, opt in options.items()})
-        unknown_sections = set(values) - set(OPTIONS)
-        if unknown_sections:
-            raise OptionError(_unknown_key_message(sorted(unknown_sections)[0]))
-        self._values = MappingProxyType(frozen)
-
-    def __getitem__(self, section: str) -> Mapping[str, Any]:
-        return self._values[section]
-
-    def __iter__(self):
-        return iter(self._values)
-
-    def __len__(self) -> int:
-        return len(self._values)
-
-    def _key(self) -> tuple:
-        return tuple((s, tuple(sorted(v.items()))) for s, v in self._values.items())
-
-    def __hash__(self) -> int:
-        return hash(self._key())
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, Interpretation) and self._key() == other._key()
-
-    def __repr__(self) -> str:
-        return f"Interpretation({self.as_dict()!r})"
-
-    def as_dict(self) -> dict[str, dict[str, Any]]:
-        """Plain nested dict (the JSON ``interpretation`` field)."""
-        return {s: dict(v) for s, v in self._values.items()}
-
-    def with_setting(self, setting: str) -> Interpretation:
-        """Return a copy with one ``section.option=value`` setting applied.
-
-        Raises
-        ------
-        OptionError
-            With one line naming the valid keys or values.
-        """
-        key, sep, text = setting.partition("=")
-        if not sep:
-            raise OptionError(f"--set expects section.option=value, got {setting!r}; "
-                              f"valid keys: {', '.join(valid_keys())}")
-        section, dot, name = key.strip().partition(".")
-        if not dot or section not in OPTIONS or name not in OPTIONS[section]:
-            raise OptionError(_unknown_key_message(key.strip()))
-        option = OPTIONS[section][name]
-        try:
-            value = option.convert(text.strip())
-        except ValueError as exc:
-            raise OptionError(f"invalid value {text.strip()!r} for {section}.{name}: "
-                              f"{option.rule}") from exc
-        values = self.as_dict()
-        values[section][name] = value
-        return Interpretation(values)
-
-
-def valid_keys() -> list[str]:
-    """All ``section.option`` keys, sorted."""
-    return sorted(f"{s}.{n}" for s, opts in OPTIONS.items() for n in opts)
-
-
-def _unknown_key_message(key: str) -> str:
-    return f"unknown option {key!r}; valid keys: {', '.join(valid_keys())}"
-
-
 def default_interpretation() -> Interpretation:
     """Every option at its default."""
-    return Interpretation({})
+    return Interpretation({}, OPTIONS)

@@ -30,7 +30,7 @@ import tempfile
 from pathlib import Path
 
 __all__ = ["read_regular", "regular_file_problem", "output_problem", "output_target",
-           "atomic_write_bytes", "atomic_write_text", "SYSTEM_ROOTS"]
+           "atomic_write_bytes", "atomic_write_text", "SYSTEM_ROOTS", "shown"]
 
 
 def regular_file_problem(path: Path, limit: int) -> str | None:
@@ -253,3 +253,17 @@ def atomic_write_text(path: Path, text: str) -> None:
         The whole content.
     """
     atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def shown(value) -> str:
+    r"""A user's text or path for a one-line message: control characters escaped.
+
+    Examples
+    --------
+    >>> shown("model.toml"), shown("a\nb")
+    ('model.toml', 'a\\nb')
+    """
+    text = str(value)
+    if text.isprintable():
+        return text
+    return text.encode("unicode_escape", "backslashreplace").decode("ascii")

@@ -47,12 +47,12 @@ def test_the_walk_finds_every_layer_and_examples():
 
 
 def test_each_module_is_imported_once():
-    from vehicle_workbench.analysis.ledger import _registry
+    from vehicle_workbench.analysis.checks import LEDGER
 
-    before = dict(_registry.registered())
+    before = LEDGER.registered()
     for name in module_names():
         importlib.import_module(name)
-    assert _registry.registered() == before
+    assert LEDGER.registered() == before
 
 
 @pytest.mark.parametrize("test", DOCTESTS, ids=lambda t: t.name)

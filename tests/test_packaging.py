@@ -63,3 +63,25 @@ def test_importing_the_sim_package_loads_no_sympy():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.strip()
     assert out == "False"
+
+
+def _layout_paths() -> set[str]:
+    """The backticked paths of the README's layout table (``proofs/intervals/``, ...)."""
+    import re
+
+    text = (ROOT / "README.md").read_text()
+    section = text.split("\n## Layout\n", 1)[1].split("\n## ", 1)[0]
+    rows = [line for line in section.splitlines() if line.startswith("| `")]
+    return {path for row in rows for path in re.findall(r"`([\w./*]+)`", row.split(" | ")[0])}
+
+
+def test_the_readme_layout_table_is_the_folder_tree():
+    listed = _layout_paths()
+    subpackages = {".".join(p.split(".")[1:]).replace(".", "/") + "/"
+                   for p in folder_packages() if p.count(".") == 2}
+    assert subpackages <= listed, f"not in the README's layout: {sorted(subpackages - listed)}"
+    for path in listed:
+        if path.endswith("*.py"):
+            assert list((ROOT / path[:-len("*.py")]).glob("*.py")), path
+        else:
+            assert (ROOT / path).is_dir(), f"the README's layout lists {path}, not in the tree"

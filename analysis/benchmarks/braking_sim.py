@@ -16,7 +16,7 @@ from vehicle_workbench.analysis.bench import benchmark, pick
 from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, sdc_pair, simulate, weights
 from vehicle_workbench.sim.braking.loop_functions import loop_functions
 from vehicle_workbench.sim.braking.scenarios import CASES
-from vehicle_workbench.sim.solvers._riccati import NewtonKleinmanCare, care_residual
+from vehicle_workbench.sim.solvers import NewtonKleinmanCare, care_residual
 
 TICKS = 1500
 BASELINE_S = 0.3

@@ -17,7 +17,7 @@ TARGETS = {"pendulum": 5.0, "braking_chord": 60.0, "braking_secant": 60.0}
 
 
 def _sampled_rank(model, count: int = 1024) -> int:
-    from vehicle_workbench.proofs.controllability._mode_search import PairEvaluator
+    from vehicle_workbench.proofs.controllability import PairEvaluator
 
     pair = PairEvaluator(model.A, model.B, model.states, model.float_domain())
     deficient = 0
@@ -29,8 +29,7 @@ def _sampled_rank(model, count: int = 1024) -> int:
 
 
 def _run(name: str) -> dict:
-    from vehicle_workbench.analysis.sdc._checker import check_sdc
-    from vehicle_workbench.analysis.sdc._loader import load_sdc
+    from vehicle_workbench.analysis.sdc import check_sdc, load_sdc
 
     model = load_sdc(EXAMPLES / f"{name}.toml")
     options = pick({}, {"samples": 8, "max_boxes": 200, "time_limit": 20})

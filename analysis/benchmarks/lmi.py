@@ -17,17 +17,13 @@ def _family(count: int = 200, n: int = 7, seed: int = 0) -> list[np.ndarray]:
 
 @benchmark("lmi.common_lyapunov_200x7")
 def common_lyapunov_200():
-    from vehicle_workbench.analysis.lmi import _certificates as lmi
+    from vehicle_workbench.analysis import lmi
 
     mats = _family(pick(200, 10))
     iters = pick(20, 4)
     measured, res = timed(lambda: lmi.common_lyapunov(mats, iters=iters), repeat=1)
-    old = lmi._SOLVERS
-    try:
-        lmi._SOLVERS = ("SCS",)
+    with lmi.solvers(("SCS",)):
         baseline, base_res = timed(lambda: lmi.common_lyapunov(mats, iters=iters), repeat=1)
-    finally:
-        lmi._SOLVERS = old
     return {"seconds": measured, "baseline_seconds": baseline, "ratio": baseline / measured,
             "baseline": "the same bisection with SCS instead of Clarabel",
             "status": res.status, "alpha": res.alpha, "alpha_scs": base_res.alpha,
@@ -42,13 +38,13 @@ def margin_map_default():
     steps in a Riccati bracket) at every 8th slip of one speed column, extrapolated per
     point to the whole grid (running it on all 4235 points would take minutes).
     """
+    from vehicle_workbench.analysis import lmi
     from vehicle_workbench.analysis.braking.margin_map import (
         DEFAULT_SLIPS,
         DEFAULT_SPEEDS,
         margin_map,
         scaled_pair,
     )
-    from vehicle_workbench.analysis.lmi import _certificates as lmi
     from vehicle_workbench.sim.braking.functions import braking_functions
 
     grid = pick({}, {"speeds": DEFAULT_SPEEDS[::7], "slips": DEFAULT_SLIPS[::20]})

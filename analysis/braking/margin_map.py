@@ -29,7 +29,7 @@ from functools import cache
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from vehicle_workbench.analysis.lmi._certificates import certify_margin, riccati_margin
+from vehicle_workbench.analysis.lmi import certify_margin, riccati_margin
 from vehicle_workbench.proofs.braking.parameters import (
     ENVELOPE,
     braking_parameters,

@@ -1,7 +1,7 @@
 """The C3.sim.*, C3.J, C3.J.order and C3.coupled claims as functions of a configuration.
 
 Each ``claim_*`` takes a :class:`sim.braking.closed_loop.BrakingConfig` and returns the
-:class:`analysis.ledger._registry.Finding`; the ledger checks (:mod:`analysis.checks.c3_sim`)
+:class:`analysis.ledger.Finding`; the ledger checks (:mod:`analysis.checks.c3_sim`)
 call them with the interpretation's configuration, the convergence study and the
 notebook's interpretations table with others.  Statuses follow the criteria of
 :data:`analysis.braking.sim_runs.CRITERIA`, fixed before any run was looked at; every
@@ -26,9 +26,8 @@ from vehicle_workbench.analysis.braking.sim_runs import (
     three_runs,
     window_note,
 )
-from vehicle_workbench.analysis.ledger._claims import CLAIMS
-from vehicle_workbench.analysis.ledger._registry import Finding
-from vehicle_workbench.analysis.ledger._tolerance import agrees, deviation
+from vehicle_workbench.analysis.checks.claims import CLAIMS
+from vehicle_workbench.analysis.ledger import Finding, agrees, deviation
 from vehicle_workbench.proofs.braking.friction import v_critical
 from vehicle_workbench.proofs.braking.ismc_reaching import COUPLING, seed_premises
 from vehicle_workbench.proofs.braking.parameters import braking_parameters

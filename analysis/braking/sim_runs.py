@@ -23,7 +23,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from vehicle_workbench.analysis.ledger import _family as perturbation
+from vehicle_workbench.analysis.ledger import perturbation
 from vehicle_workbench.proofs.options import Interpretation
 from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, simulate, weights
 from vehicle_workbench.sim.braking.ismc import ismc_law, seed_delta_G
@@ -62,7 +62,7 @@ def braking_run(case: str, config: BrakingConfig) -> BrakingRun:
 
 def perturbed(config: BrakingConfig, member: str) -> BrakingConfig:
     """The configuration of a member of the ledger's perturbation family
-    (:mod:`analysis.ledger._family`): ``finer integration`` halves the largest step
+    (:mod:`analysis.ledger.perturbation`): ``finer integration`` halves the largest step
     inside the hold and divides the tolerance by 10; ``other CARE backend`` makes the
     full CARE solves try scipy before slycot; the others change nothing here (``one BLAS
     thread`` acts on the process, and is a key of the cache)."""

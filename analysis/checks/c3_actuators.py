@@ -34,7 +34,8 @@ import numpy as np
 
 from vehicle_workbench.analysis.braking.sim_claims import SIM_CLAIMS, claim_vx_to_zero
 from vehicle_workbench.analysis.braking.sim_runs import config_for, three_runs
-from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.analysis.checks._ledger import check
+from vehicle_workbench.analysis.ledger import CheckContext, Finding
 from vehicle_workbench.proofs.braking.parameters import braking_parameters, braking_symbols
 from vehicle_workbench.proofs.options import Interpretation
 from vehicle_workbench.sim.braking.closed_loop import BRAKE_CAPACITY, actuator_limits

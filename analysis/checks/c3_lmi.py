@@ -13,8 +13,9 @@ from functools import cache
 import numpy as np
 
 from vehicle_workbench.analysis.braking.margin_map import scaled_pair
-from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
-from vehicle_workbench.analysis.lmi._certificates import (
+from vehicle_workbench.analysis.checks._ledger import check
+from vehicle_workbench.analysis.ledger import CheckContext, Finding
+from vehicle_workbench.analysis.lmi import (
     LMIResult,
     common_lyapunov,
     convex_combination_witness,
@@ -27,7 +28,7 @@ from vehicle_workbench.proofs.braking.parameters import (
     braking_symbols,
     seed_weights,
 )
-from vehicle_workbench.proofs.controllability._hurwitz import is_hurwitz
+from vehicle_workbench.proofs.controllability import is_hurwitz
 from vehicle_workbench.sim.braking.functions import braking_functions
 
 #: Sobol sample of (Vx, delta, lambda_f, lambda_rr, lambda_rl), 2**7 - 1 points

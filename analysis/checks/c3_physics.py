@@ -20,7 +20,8 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.analysis.checks._ledger import check
+from vehicle_workbench.analysis.ledger import CheckContext, Finding
 from vehicle_workbench.proofs.braking.oversteer import (
     critical_speed,
     lateral_eigenvalues,

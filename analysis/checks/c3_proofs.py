@@ -15,8 +15,9 @@ from dataclasses import dataclass
 import sympy as sp
 
 from vehicle_workbench.analysis.braking.figures import envelope_figure
-from vehicle_workbench.analysis.ledger._claims import CLAIMS
-from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.analysis.checks._ledger import check
+from vehicle_workbench.analysis.checks.claims import CLAIMS
+from vehicle_workbench.analysis.ledger import CheckContext, Finding
 from vehicle_workbench.proofs.braking.chord_slope import RootEnclosure, ZeroSet, zero_set
 from vehicle_workbench.proofs.braking.controllability import (
     StabilizabilityStructure,

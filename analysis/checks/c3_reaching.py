@@ -17,7 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.analysis.checks._ledger import check
+from vehicle_workbench.analysis.ledger import CheckContext, Finding
 from vehicle_workbench.proofs.braking.ismc_reaching import (
     Premises,
     ReachingProof,

@@ -18,7 +18,8 @@ from vehicle_workbench.analysis.braking.sim_figures import (
     states_figure,
 )
 from vehicle_workbench.analysis.braking.sim_runs import braking_run, config_for, three_runs
-from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.analysis.checks._ledger import check
+from vehicle_workbench.analysis.ledger import CheckContext, Finding
 from vehicle_workbench.proofs.braking.ismc_reaching import COUPLING
 
 

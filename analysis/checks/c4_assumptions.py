@@ -34,7 +34,8 @@ import numpy as np
 import sympy as sp
 from scipy.optimize import brentq
 
-from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.analysis.checks._ledger import check
+from vehicle_workbench.analysis.ledger import CheckContext, Finding
 from vehicle_workbench.analysis.yaw.sim_beta import SMALL_BETA
 from vehicle_workbench.analysis.yaw.sim_runs import run_for
 from vehicle_workbench.proofs.options import Interpretation

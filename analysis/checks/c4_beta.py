@@ -12,9 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from vehicle_workbench.analysis.ledger._claims import CLAIMS
-from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
-from vehicle_workbench.analysis.ledger._tolerance import agrees, deviation, half_unit
+from vehicle_workbench.analysis.checks._ledger import check
+from vehicle_workbench.analysis.checks.claims import CLAIMS
+from vehicle_workbench.analysis.ledger import CheckContext, Finding, agrees, deviation, half_unit
 from vehicle_workbench.proofs.yaw.beta_bound import (
     beta_bound,
     beta_coefficients,

@@ -29,7 +29,8 @@ import numpy as np
 import sympy as sp
 from scipy.optimize import brentq
 
-from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.analysis.checks._ledger import check
+from vehicle_workbench.analysis.ledger import CheckContext, Finding
 from vehicle_workbench.proofs.intervals import ArbFunction, bounds, enclose_max_1d
 from vehicle_workbench.proofs.yaw.beta_bound import (
     gamma_ss_at,

@@ -8,7 +8,8 @@ about 15 s more).
 """
 from __future__ import annotations
 
-from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, check
+from vehicle_workbench.analysis.checks._ledger import check
+from vehicle_workbench.analysis.ledger import CheckContext, Finding
 from vehicle_workbench.analysis.yaw import sim_claims as claims
 from vehicle_workbench.analysis.yaw import sim_figures as figs
 from vehicle_workbench.analysis.yaw.calibration import calibration

@@ -52,13 +52,13 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from vehicle_workbench.analysis.ledger._registry import LEDGER_STATUSES, Result
-from vehicle_workbench.proofs.options import OPTIONS, Interpretation
+from vehicle_workbench.analysis.ledger._registry import LEDGER_STATUSES, Ledger, Result
+from vehicle_workbench.proofs.interpretation import Interpretation
 
 if TYPE_CHECKING:
     from vehicle_workbench.analysis.ledger._matrix import OptionMatrix
 
-__all__ = ["STATUS_MEANING", "METHOD_CLASSES", "NOTEBOOKS", "method_class",
+__all__ = ["STATUS_MEANING", "METHOD_CLASSES", "method_class",
            "relative_deviation", "why_status", "github_anchor", "provenance",
            "render_markdown"]
 
@@ -97,45 +97,8 @@ METHOD_CLASSES = {
 }
 _CLASS_ORDER = ("simulated", "sampled", "proved")  # the weakest evidence named decides
 
-#: The notebooks (``notebooks/NAME.ipynb``): what each shows and the claims it covers.
-NOTEBOOKS = {
-    "braking_sdc": ("Chapter 3: the SDC factorisation, M and det(M12), where (A1, G1) is "
-                    "controllable over the envelope (the controllability map), the "
-                    "stabilizability margin map over (lambda, V_x), chord against secant",
-                    ("C3.identity", "C3.M.zero_block", "C3.M21", "C3.detM12",
-                     "C3.detM12.delta0", "C3.E_nonzero", "C3.controllable",
-                     "C3.stabilizable", "C3.critical_speed", "C3.lmi.common_lyapunov")),
-    "braking_sim": ("Chapter 3 re-simulated: SDRE0, SDRE1 and SDRE+ISMC under the degraded "
-                    "rear-left brake, the reaching condition and the boundary layer, "
-                    "convergence in the step, each claim's status under friction_velocity "
-                    "x bias",
-                    ("C3.reaching", "C3.sim.vx_to_zero", "C3.sim.sdre1_lateral",
-                     "C3.sim.sdre1_lambda_rl", "C3.sim.in_layer", "C3.sim.eps_trend",
-                     "C3.sim.trl_actual", "C3.sim.deltaS", "C3.J", "C3.J.order",
-                     "C3.coupled", "C3.sim.actuators", "C3.sim.saturated")),
-    "check_sdc": ("Tutorial of `workbench check-sdc`: checking an SDC factorisation before "
-                  "it ships (proved / refuted / unknown / sampled), ending with the "
-                  "chapter-3 braking factorisations",
-                  ("C3.identity", "C3.controllable", "C3.stabilizable")),
-    "yaw_rsmc": ("Chapter 4 by machine: the Magic Formula data against Cf = Cr, relative "
-                 "degree 2 and where it is lost, the law (4.24), the sliding inequality "
-                 "(4.25), the fault observer (4.27)-(4.28)",
-                 ("C4.reldeg", "C4.pinv", "C4.sliding", "C4.fdd", "C4.tyre_consistency")),
-    "beta_bound": ("The side-slip bound of section 4.3.1 re-derived: gamma_ss, the "
-                   "coefficients of (4.26), its closed form and the certified maximum",
-                   ("C4.gamma_ss", "C4.lt_ratio", "C4.beta_coeffs", "C4.beta_bound",
-                    "C4.lmi.beta_peak", "C4.scenario.adhesion")),
-    "yaw_sim": ("Chapter 4 simulated: SMC against reliable SMC with fault detection, the "
-                "side slip against (4.26), the calibration of rho, two and three faults, "
-                "which claims hold under which reading of the open options",
-                ("C4.sim.beta_within", "C4.sim.detect", "C4.sim.speed", "C4.sim.sigma",
-                 "C4.sim.residual", "C4.sim.controls_after_5", "C4.sim.multi_fault",
-                 "C4.beta_bound.assumptions")),
-}
-
 #: The statuses the summary lists claim by claim, worst first.
 FINDING_STATUSES = ("contradicted", "gap", "differs")
-_CHAPTER_TITLES = {3: "Braking, chapter 3 (SDRE + ISMC)", 4: "Yaw, chapter 4 (reliable SMC)"}
 _PACKAGES = (("the workbench", "vehicle-sdre-workbench"), ("sympy", "sympy"),
              ("numpy", "numpy"), ("scipy", "scipy"), ("control", "control"),
              ("cvxpy", "cvxpy"), ("python-flint", "python-flint"))
@@ -229,8 +192,13 @@ def relative_deviation(printed: Any, value: Any) -> float | dict[str, float] | N
     if isinstance(printed, Mapping) and isinstance(value, Mapping):
         if set(printed) != set(value):
             return None
-        out = {k: _one_deviation(printed[k], value[k]) for k in printed}
-        return None if any(d is None for d in out.values()) else out
+        out: dict[str, float] = {}
+        for k in printed:
+            d = _one_deviation(printed[k], value[k])
+            if d is None:
+                return None
+            out[k] = d
+        return out
     if isinstance(printed, Mapping) or isinstance(value, Mapping):
         return None
     return _one_deviation(printed, value)
@@ -588,7 +556,8 @@ def _short_cell(text: str, link: str) -> str:
         return _cell(text)
     if _is_formula(text):
         return f"[formula ↓]({link})"
-    parts, kept = text.split(", "), []
+    parts = text.split(", ")
+    kept: list[str] = []
     for part in parts:
         if len(", ".join([*kept, part])) > _CELL - 2:
             break
@@ -611,8 +580,8 @@ def _status_agrees(result: Result) -> bool:
              if isinstance(printed, Mapping) and isinstance(value, Mapping)
              and set(printed) == set(value) else [(printed, value)])
     try:
-        return all(_number(p) is not None and _number(v) is not None
-                   and agrees(_number(v), str(p)) for p, v in pairs)
+        return all(_number(p) is not None and (number := _number(v)) is not None
+                   and agrees(number, str(p)) for p, v in pairs)
     except (ValueError, ArithmeticError):
         return False
 
@@ -658,15 +627,15 @@ def _key(result: Result) -> str:
     return "claim:" + result.claim.id
 
 
-def _notebook_dir(report_dir: Path | None) -> str:
-    nb = Path(__file__).resolve().parents[2] / "notebooks"
-    if report_dir is None or not nb.is_dir():
+def _notebook_dir(ledger: Ledger, report_dir: Path | None) -> str:
+    nb = ledger.notebook_dir
+    if report_dir is None or nb is None or not nb.is_dir():
         return "../notebooks"
     return Path(os.path.relpath(nb, Path(report_dir).resolve())).as_posix()
 
 
-def _notebooks_of(claim_id: str) -> list[str]:
-    return [name for name, (_, ids) in NOTEBOOKS.items() if claim_id in ids]
+def _notebooks_of(ledger: Ledger, claim_id: str) -> list[str]:
+    return [name for name, (_, ids) in ledger.notebooks.items() if claim_id in ids]
 
 
 # --- sections ------------------------------------------------------------------------------
@@ -740,7 +709,7 @@ def _provenance(doc: _Doc, interpretation: Interpretation, argv: list[str] | Non
             "Interpretation options (every claim is computed under these; "
             "`workbench verify --list-options` explains each, `--set section.option=value` "
             "switches one):", "", "| option | value | default |", "|---|---|---|")
-    for section, options in OPTIONS.items():
+    for section, options in interpretation.table.items():
         for name, opt in options.items():
             value = interpretation[section][name]
             mark = "" if value == opt.default else " **(changed)**"
@@ -772,6 +741,7 @@ def _value_block(label: str, value: Any, printed: Any = None) -> list[str]:
     """``label`` and the value: inline when short, a code (and maths) block when long."""
     if isinstance(value, Mapping):
         dev = relative_deviation(printed, value)
+        assert not isinstance(dev, float)  # a mapping value gets one deviation per name
         head = "| name | value |" + (" the seed prints | rel. dev. |" if dev else "")
         out = [f"{label}:", "", head, "|---|---|" + ("---|---|" if dev else "")]
         for k, v in value.items():
@@ -801,9 +771,10 @@ def _caption(result: Result, path: str) -> str:
         m = re.fullmatch(r"fig(\d)(\d*)([a-z]*)", words[i])
         if m:
             chapter, number, panels = m.groups()
-            if not number and i + 1 < len(words) and re.fullmatch(r"\d+[a-z]*", words[i + 1]):
+            if (not number and i + 1 < len(words)
+                    and (tail := re.fullmatch(r"(\d+)([a-z]*)", words[i + 1]))):
                 i += 1
-                number, panels = re.fullmatch(r"(\d+)([a-z]*)", words[i]).groups()
+                number, panels = tail.groups()
             label = f"Fig. {chapter}.{number}" if number else f"Fig. {chapter}"
             seed_figures.append(label + ("(" + ", ".join(panels) + ")" if panels else ""))
         elif words[i] != "sim":
@@ -824,9 +795,10 @@ def _caption(result: Result, path: str) -> str:
             f"**{result.status}**, for the reason given above.")
 
 
-def _claim_section(doc: _Doc, r: Result, figure_no: list[int], notebook_dir: str) -> None:
+def _claim_section(doc: _Doc, ledger: Ledger, r: Result, figure_no: list[int],
+                   notebook_dir: str) -> None:
     doc.heading(3, f"{r.claim.id}: {r.status}", _key(r))
-    notebooks = _notebooks_of(r.claim.id)
+    notebooks = _notebooks_of(ledger, r.claim.id)
     meta = [f"*{_esc(r.claim.source)}*", f"method: **{method_class(r.method)}**",
             f"{r.seconds:.2f} s"]
     if notebooks:
@@ -861,18 +833,18 @@ def _claim_section(doc: _Doc, r: Result, figure_no: list[int], notebook_dir: str
                 *_wrap(f"**Figure {figure_no[0]}** ({_code(Path(path).name)}). {caption}"), "")
 
 
-def _matrix(doc: _Doc, results: list[Result], matrix: OptionMatrix | None) -> None:
-    from vehicle_workbench.analysis.ledger._matrix import SECTION_CHAPTER
-
+def _matrix(doc: _Doc, ledger: Ledger, results: list[Result],
+            matrix: OptionMatrix | None) -> None:
     doc.heading(2, "Statuses under other interpretation options", "matrix")
     if matrix is None:
         doc.add("The claim × option matrix was not computed in this run "
                 "(`workbench verify --option-matrix` computes it).", "")
         return
-    chapter_section = {c: s for s, c in SECTION_CHAPTER.items()}
+    chapter_section = {c: s for s, c in ledger.section_chapter.items()}
+    which = ", ".join(f"{s} options for chapter {c}" for s, c in ledger.section_chapter.items())
     doc.add(*_wrap(f"Each claim whose check took at most {matrix.max_seconds:g} s in this run "
                    "was re-run with one option of its chapter's section switched at a time "
-                   "(braking options for chapter 3, yaw options for chapter 4), each option "
+                   f"({which}), each option "
                    f"value within a budget of {matrix.budget:g} s. `·` = the status of this "
                    "run; a status in bold = it changes; *n/r* = not re-run under that value "
                    "(its budget was spent)."), "")
@@ -909,19 +881,19 @@ def _matrix(doc: _Doc, results: list[Result], matrix: OptionMatrix | None) -> No
                                            for cid, why in matrix.skipped.items()) + ".", "")
 
 
-def _notebooks(doc: _Doc, results: list[Result], notebook_dir: str) -> None:
+def _notebooks(doc: _Doc, ledger: Ledger, results: list[Result], notebook_dir: str) -> None:
     doc.heading(2, "Notebooks", "notebooks")
     doc.add("The maps and studies behind the claims, with the same functions the ledger "
             "runs (`make notebooks` re-executes them):", "")
     present = {r.claim.id: r for r in results}
-    for name, (what, ids) in NOTEBOOKS.items():
+    for name, (what, ids) in ledger.notebooks.items():
         covered = [f"[{cid}]({doc.link('claim:' + cid)})" for cid in ids if cid in present]
         doc.add(*_wrap(f"- [{name}]({notebook_dir}/{name}.ipynb): {_esc(what)}."
                        + (f" Claims: {', '.join(covered)}." if covered else ""), "  "))
     doc.add("")
 
 
-def render_markdown(results: Iterable[Result], interpretation: Interpretation,
+def render_markdown(ledger: Ledger, results: Iterable[Result], interpretation: Interpretation,
                     total: int | None = None, matrix: OptionMatrix | None = None,
                     report_dir: Path | None = None,
                     argv: list[str] | None = None) -> str:
@@ -929,6 +901,8 @@ def render_markdown(results: Iterable[Result], interpretation: Interpretation,
 
     Parameters
     ----------
+    ledger : Ledger
+        The ledger of the run (its introduction, chapters and notebooks).
     results : iterable of Result
         The rows so far, in ledger order.
     interpretation : Interpretation
@@ -950,24 +924,22 @@ def render_markdown(results: Iterable[Result], interpretation: Interpretation,
     Examples
     --------
     >>> from vehicle_workbench.analysis.ledger import Claim
-    >>> from vehicle_workbench.proofs.options import default_interpretation
     >>> claim = Claim("C4.demo", 4, "§4", "x is 1", "1.0")
-    >>> text = render_markdown([Result(claim, 1.2, "differs", "exact evaluation",
-    ...                                "x = 1.2, not 1.", 0.1)], default_interpretation())
+    >>> demo = Ledger("a demo", {claim.id: claim}, "no.such.package", {})
+    >>> text = render_markdown(demo, [Result(claim, 1.2, "differs", "exact evaluation",
+    ...                                      "x = 1.2, not 1.", 0.1)],
+    ...                        demo.default_interpretation())
     >>> "| [C4.demo](#c4demo-differs) |" in text, "| 20% |" in text
     (True, True)
     """
     results = list(results)
     doc = _Doc()
-    notebook_dir = _notebook_dir(report_dir)
+    notebook_dir = _notebook_dir(ledger, report_dir)
     doc.add("# Claims ledger report", "")
     if total is not None and len(results) < total:
         doc.add(f"*In progress: {len(results)} of {total} claims done.*", "")
-    doc.add(*_wrap("The workbench re-derives, re-checks and re-simulates the claims of the "
-                   "thesis (the seed) on its two controllers: the SDRE + integral sliding "
-                   "mode braking controller (chapter 3) and the reliable sliding mode yaw "
-                   "controller (chapter 4). Each claim below has a status computed by its "
-                   "check; its section says what was found, why, and how."), "")
+    if ledger.introduction:
+        doc.add(*_wrap(ledger.introduction), "")
     _summary(doc, results)
     _legend(doc)
     _provenance(doc, interpretation, argv)
@@ -978,12 +950,12 @@ def render_markdown(results: Iterable[Result], interpretation: Interpretation,
     figure_no = [0]
     for chapter in sorted({r.claim.chapter for r in seed}):
         rows = [r for r in seed if r.claim.chapter == chapter]
-        doc.heading(2, _CHAPTER_TITLES.get(chapter, f"Chapter {chapter}"), f"ch{chapter}")
+        doc.heading(2, ledger.chapters.get(chapter, f"Chapter {chapter}"), f"ch{chapter}")
         doc.add(f"The seed's claims of chapter {chapter}: "
                 + ", ".join(f"{n} {s}" for s, n in _counts(rows)) + ".", "")
         _table(doc, rows)
         for r in rows:
-            _claim_section(doc, r, figure_no, notebook_dir)
+            _claim_section(doc, ledger, r, figure_no, notebook_dir)
     if added:
         doc.heading(2, "Added by the workbench", "added")
         doc.add(*_wrap("Findings beyond the seed's own statements: the seed does not make "
@@ -993,9 +965,9 @@ def render_markdown(results: Iterable[Result], interpretation: Interpretation,
                        + ", ".join(f"{n} {s}" for s, n in _counts(added)) + "."), "")
         _table(doc, added)
         for r in added:
-            _claim_section(doc, r, figure_no, notebook_dir)
-    _matrix(doc, results, matrix)
-    _notebooks(doc, results, notebook_dir)
+            _claim_section(doc, ledger, r, figure_no, notebook_dir)
+    _matrix(doc, ledger, results, matrix)
+    _notebooks(doc, ledger, results, notebook_dir)
     return doc.render()
 
 

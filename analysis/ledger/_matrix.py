@@ -1,10 +1,11 @@
 """The claim × option matrix: which statuses change under which interpretation option.
 
 :func:`option_matrix` re-runs claims under every alternative value of the options of
-their chapter's section (``braking`` options for the chapter-3 claims, ``yaw`` options
-for the chapter-4 claims, one option switched at a time away from the run's
-interpretation) and records each status.  ``workbench verify --option-matrix`` calls it
-after the ledger run and writes the matrix into ``report.md``.
+their chapter's section (the ledger's ``section_chapter``: for the thesis ``braking``
+options for the chapter-3 claims, ``yaw`` options for the chapter-4 claims), one option
+switched at a time away from the run's interpretation, and records each status.
+``workbench verify --option-matrix`` calls it after the ledger run and writes the matrix
+into ``report.md``.
 
 Which claims are re-run (the cost rule): a claim whose check took at most
 ``max_seconds`` (5 s by default) in the run being reported.  The slow ones (long
@@ -19,14 +20,19 @@ the defaults the whole ledger's matrix takes a few minutes (the braking option v
 under a minute each, the yaw ones seconds), which is why it is off by default.
 
 Alternative values: every other choice of a choice option; for a numeric option the
-values of :data:`NUMERIC_ALTERNATIVES` (the option's default where the run already uses
-that value).  A numeric option without an entry there is not varied.
+values of the ledger's ``numeric_alternatives`` (the option's default where the run
+already uses that value).  A numeric option without an entry there is not varied.
 
 Examples
 --------
->>> from vehicle_workbench.proofs.options import default_interpretation
->>> [s for s in alternatives(default_interpretation()) if s.startswith(("yaw.mz", "yaw.rho"))]
-['yaw.mz_form=printed', 'yaw.rho=2']
+>>> from vehicle_workbench.analysis.ledger import Ledger
+>>> from vehicle_workbench.proofs.interpretation import Option
+>>> table = {"loop": {"form": Option("a", ("a", "b"), None, "a or b", "the form"),
+...                   "gain": Option(1.0, None, float, "a number", "the gain")}}
+>>> demo = Ledger("a demo", {}, "no.such.package", table, section_chapter={"loop": 1},
+...               numeric_alternatives={"loop.gain": (2.0,)})
+>>> alternatives(demo, demo.default_interpretation())
+['loop.form=b', 'loop.gain=2']
 """
 from __future__ import annotations
 
@@ -35,20 +41,11 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 from vehicle_workbench.analysis.ledger._claims import Claim
-from vehicle_workbench.analysis.ledger._registry import Result
-from vehicle_workbench.proofs.options import OPTIONS, Interpretation
+from vehicle_workbench.analysis.ledger._registry import CheckContext, Ledger, Result
+from vehicle_workbench.proofs.interpretation import Interpretation
 
-__all__ = ["SECTION_CHAPTER", "NUMERIC_ALTERNATIVES", "DEFAULT_MAX_SECONDS", "DEFAULT_BUDGET",
-           "OptionMatrix", "alternatives", "option_matrix"]
-
-#: The chapter whose claims an option section can change.
-SECTION_CHAPTER = {"braking": 3, "yaw": 4}
-
-#: The alternative value of each numeric option: the coupled sliding matrix of the seed's
-#: Figs. 3.6-3.9 (c = 0.5), a boundary layer twice as wide, and the switching gain at
-#: about the disturbance bound (the rho of the chapter-4 sensitivity study).
-NUMERIC_ALTERNATIVES = {"braking.ds_coupling": (0.5,), "braking.eps": (1e-2,),
-                        "yaw.rho": (2.0,)}
+__all__ = ["DEFAULT_MAX_SECONDS", "DEFAULT_BUDGET", "OptionMatrix", "alternatives",
+           "option_matrix"]
 
 #: Claims whose check took longer than this (seconds) in the reported run are not re-run.
 DEFAULT_MAX_SECONDS = 5.0
@@ -109,29 +106,24 @@ class OptionMatrix:
                 if status != self.baseline[cid]]
 
 
-def alternatives(interpretation: Interpretation) -> list[str]:
+def alternatives(ledger: Ledger, interpretation: Interpretation) -> list[str]:
     """Every one-option-away setting of ``interpretation``, as ``section.option=value``.
 
     Parameters
     ----------
+    ledger : Ledger
+        The ledger (its ``numeric_alternatives``).
     interpretation : Interpretation
         The interpretation of the reported run.
 
     Returns
     -------
     list of str
-        In the order of :data:`OPTIONS`; numeric options without an entry in
-        :data:`NUMERIC_ALTERNATIVES` are left out.
-
-    Examples
-    --------
-    >>> from vehicle_workbench.proofs.options import default_interpretation
-    >>> interp = default_interpretation().with_setting("yaw.rho=2")
-    >>> [s for s in alternatives(interp) if s.startswith(("braking.eps", "yaw.rho"))]
-    ['braking.eps=0.01', 'yaw.rho=7']
+        In the order of the option table; numeric options without an entry in the
+        ledger's ``numeric_alternatives`` are left out.
     """
     out = []
-    for section, options in OPTIONS.items():
+    for section, options in interpretation.table.items():
         for name, opt in options.items():
             current = interpretation[section][name]
             key = f"{section}.{name}"
@@ -139,19 +131,13 @@ def alternatives(interpretation: Interpretation) -> list[str]:
                 values = [c for c in opt.choices if c != current]
             else:
                 values = [v if v != current else opt.default
-                          for v in NUMERIC_ALTERNATIVES.get(key, ())]
+                          for v in ledger.numeric_alternatives.get(key, ())]
                 values = [v for v in values if v != current]
             out += [f"{key}={v:g}" if isinstance(v, float) else f"{key}={v}" for v in values]
     return out
 
 
-def _default_run(claims: list[Claim], interpretation: Interpretation) -> list[Result]:
-    from vehicle_workbench.analysis.ledger._registry import CheckContext, run_claims
-
-    return run_claims(claims, CheckContext(interpretation))
-
-
-def option_matrix(results: Iterable[Result], interpretation: Interpretation,
+def option_matrix(ledger: Ledger, results: Iterable[Result], interpretation: Interpretation,
                   max_seconds: float = DEFAULT_MAX_SECONDS,
                   run: Callable[[list[Claim], Interpretation], list[Result]] | None = None,
                   on_setting: Callable[[str, float], None] | None = None,
@@ -160,6 +146,8 @@ def option_matrix(results: Iterable[Result], interpretation: Interpretation,
 
     Parameters
     ----------
+    ledger : Ledger
+        The ledger whose claims are re-run (its ``section_chapter`` and checks).
     results : iterable of Result
         The reported run (its statuses are the baseline, its seconds the cost rule's).
     interpretation : Interpretation
@@ -182,18 +170,23 @@ def option_matrix(results: Iterable[Result], interpretation: Interpretation,
     Examples
     --------
     >>> from vehicle_workbench.analysis.ledger import Claim
-    >>> from vehicle_workbench.proofs.options import default_interpretation
+    >>> from vehicle_workbench.proofs.interpretation import Option
     >>> claim = Claim("C4.demo", 4, "§0", "a statement")
+    >>> table = {"yaw": {"rho": Option(7.0, None, float, "a number", "the gain")}}
+    >>> demo = Ledger("a demo", {claim.id: claim}, "no.such.package", table,
+    ...               section_chapter={"yaw": 4}, numeric_alternatives={"yaw.rho": (2.0,)})
     >>> def fake(claims, interp):
     ...     status = "differs" if interp["yaw"]["rho"] == 2 else "reproduced"
     ...     return [Result(c, 1, status, "", "", 0.0) for c in claims]
-    >>> m = option_matrix([Result(claim, 1, "reproduced", "", "", 0.1)],
-    ...                   default_interpretation(), run=fake)
+    >>> m = option_matrix(demo, [Result(claim, 1, "reproduced", "", "", 0.1)],
+    ...                   demo.default_interpretation(), run=fake)
     >>> m.changes()
     [('C4.demo', 'yaw.rho=2', 'reproduced', 'differs')]
     """
     results = list(results)
-    run = run or _default_run
+    if run is None:
+        def run(claims: list[Claim], interpretation: Interpretation) -> list[Result]:
+            return ledger.run(claims, CheckContext(interpretation))
     matrix = OptionMatrix({}, {r.claim.id: r.status for r in results}, {},
                           max_seconds=max_seconds, budget=budget)
     chosen: dict[int, list[Claim]] = {}
@@ -205,12 +198,13 @@ def option_matrix(results: Iterable[Result], interpretation: Interpretation,
             matrix.skipped[r.claim.id] = f"took {r.seconds:.1f} s > {max_seconds:g} s"
         else:
             chosen.setdefault(r.claim.chapter, []).append(r.claim)
-    for setting in alternatives(interpretation):
+    section_chapter = ledger.section_chapter
+    for setting in alternatives(ledger, interpretation):
         section = setting.split(".", 1)[0]
-        claims = chosen.get(SECTION_CHAPTER.get(section, -1), [])
+        claims = chosen.get(section_chapter.get(section, -1), [])
         if not claims:
             continue
-        matrix.settings.setdefault(SECTION_CHAPTER[section], []).append(setting)
+        matrix.settings.setdefault(section_chapter[section], []).append(setting)
         alternative = interpretation.with_setting(setting)
         start = time.perf_counter()
         for claim in claims:

@@ -1,9 +1,12 @@
-"""The claims ledger: a registry of checks keyed by claim id, and the runner.
+"""The claims ledger: a project's claims, the registry of their checks, and the runner.
 
-A check is a function ``check(ctx) -> Finding`` registered with ``@check("C4.x")``
-in a module of :mod:`analysis.checks` (modules there are discovered, so a new check
-is a new file).  Its status is *computed* from its result; the runner only adds
-``pending`` for ids without a check and ``error`` for a check that raised.
+A project hands the engine one :class:`Ledger`: its claims table, the package whose
+modules hold its checks (discovered, so a new check is a new file), its option table,
+and what its report says about chapters and notebooks.  A check is a function
+``check(ctx) -> Finding`` registered with ``@ledger.check("C4.x")``.  Its status is
+*computed* from its result; the runner only adds ``pending`` for ids without a check and
+``error`` for a check that raised.  The engine knows no project: the thesis's ledger is
+:data:`analysis.checks.LEDGER`.
 """
 from __future__ import annotations
 
@@ -12,17 +15,16 @@ import importlib
 import pkgutil
 import time
 import traceback
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from vehicle_workbench.analysis.ledger._claims import CLAIMS, Claim
+from vehicle_workbench.analysis.ledger._claims import Claim
 from vehicle_workbench.proofs.errors import LedgerError
-from vehicle_workbench.proofs.options import Interpretation
+from vehicle_workbench.proofs.interpretation import Interpretation, Option
 
-__all__ = ["LEDGER_STATUSES", "Finding", "Result", "CheckContext", "check", "registered",
-           "discover", "select", "run_claims", "LedgerError"]
+__all__ = ["LEDGER_STATUSES", "Finding", "Result", "CheckContext", "Ledger", "LedgerError"]
 
 #: The ledger's status words (``pending``: no check exists yet; ``error``: the check raised).
 LEDGER_STATUSES = ("reproduced", "differs", "contradicted", "gap", "not-checkable", "error",
@@ -154,10 +156,10 @@ class CheckContext:
 
     Examples
     --------
-    >>> from vehicle_workbench.proofs.options import default_interpretation
-    >>> ctx = CheckContext(default_interpretation())
-    >>> ctx.report_dir is None, ctx.interpretation["braking"]["sdc_force"]
-    (True, 'chord')
+    >>> table = {"loop": {"gain": Option(1.0, None, float, "a number", "the gain")}}
+    >>> ctx = CheckContext(Interpretation({}, table))
+    >>> ctx.report_dir is None, ctx.interpretation["loop"]["gain"]
+    (True, 1.0)
     """
 
     interpretation: Interpretation
@@ -183,196 +185,229 @@ class CheckContext:
 
 
 CheckFn = Callable[[CheckContext], Finding]
-_CHECKS: dict[str, CheckFn] = {}
-#: Claim ids whose check simulates: evaluated under the perturbation family.
-_PERTURBED: set[str] = set()
 
 
-def check(claim_id: str, perturbed: bool = False) -> Callable[[CheckFn], CheckFn]:
-    """A decorator registering ``fn`` as the check of ``claim_id``.
-
-    Used as ``@check("C4.reldeg")`` above ``def reldeg(ctx: CheckContext) -> Finding``
-    in a module of :mod:`analysis.checks`.
+@dataclass(eq=False)
+class Ledger:
+    """One project's claims ledger: what the engine is handed, and its check registry.
 
     Parameters
     ----------
-    claim_id : str
-        An id of :data:`CLAIMS`.
-    perturbed : bool
-        The check simulates: :func:`run_claims` evaluates it under every member of the
-        perturbation family (:mod:`analysis.ledger._family`) and reports the
-        combination, with only the digits all members agree on.
-
-    Returns
-    -------
-    callable
-        The decorator; it returns ``fn`` unchanged.
-
-    Raises
-    ------
-    LedgerError
-        If ``claim_id`` is not in the table, or (from the decorator) a different
-        function is already registered for it.
+    name : str
+        What the claims are of, for messages ("the thesis").
+    claims : mapping of str to Claim
+        The claims table, in report order; ids are a fixed interface.
+    checks : str
+        The package whose modules register the checks (:meth:`discover` imports each).
+    options : mapping of str to mapping of str to Option
+        The option table every claim is computed under (``section -> name -> Option``).
+    introduction : str
+        The report's opening paragraph: what the claims are of.
+    chapters : mapping of int to str
+        Chapter -> the title of its section of the report.
+    section_chapter : mapping of str to int
+        Option section -> the chapter whose claims it can change (the option matrix).
+    numeric_alternatives : mapping of str to tuple
+        ``section.option`` -> the values a numeric option is varied to in the matrix.
+    notebooks : mapping of str to (str, tuple of str)
+        Notebook name -> (what it shows, the claim ids it covers).
+    notebook_dir : pathlib.Path or None
+        Where the notebooks are (report links are relative to it); ``None``: none.
 
     Examples
     --------
-    >>> check("C9.nope")
+    >>> table = {"loop": {"gain": Option(1.0, None, float, "a number", "the gain")}}
+    >>> demo = Ledger("a demo", {"X.one": Claim("X.one", 1, "§1", "one is one", "1")},
+    ...               "no.such.package", table)
+    >>> @demo.check("X.one")
+    ... def one(ctx):
+    ...     return Finding(1.0, "reproduced", "exact", "1 = 1")
+    >>> [(r.claim.id, r.status) for r in demo.run(demo.select(None), demo.context())]
+    [('X.one', 'reproduced')]
+    >>> demo.check("X.two")
     Traceback (most recent call last):
     ...
-    vehicle_workbench.proofs.errors.LedgerError: no claim 'C9.nope' in ...
+    vehicle_workbench.proofs.errors.LedgerError: no claim 'X.two' in the claims of a demo
     """
-    if claim_id not in CLAIMS:
-        raise LedgerError(f"no claim {claim_id!r} in vehicle_workbench.analysis.ledger._claims")
 
-    def register(fn: CheckFn) -> CheckFn:
-        if claim_id in _CHECKS and _CHECKS[claim_id] is not fn:
-            raise LedgerError(f"two checks for {claim_id}: {_CHECKS[claim_id]} and {fn}")
-        _CHECKS[claim_id] = fn
-        if perturbed:
-            _PERTURBED.add(claim_id)
-        return fn
-    return register
+    name: str
+    claims: Mapping[str, Claim]
+    checks: str
+    options: Mapping[str, Mapping[str, Option]]
+    introduction: str = ""
+    chapters: Mapping[int, str] = field(default_factory=dict)
+    section_chapter: Mapping[str, int] = field(default_factory=dict)
+    numeric_alternatives: Mapping[str, tuple] = field(default_factory=dict)
+    notebooks: Mapping[str, tuple[str, tuple[str, ...]]] = field(default_factory=dict)
+    notebook_dir: Path | None = None
+    _registry: dict[str, CheckFn] = field(default_factory=dict, init=False, repr=False)
+    #: Claim ids whose check simulates: evaluated under the perturbation family.
+    _perturbed: set[str] = field(default_factory=set, init=False, repr=False)
 
+    def default_interpretation(self) -> Interpretation:
+        """Every option of :attr:`options` at its default."""
+        return Interpretation({}, self.options)
 
-def _evaluate(claim_id: str, fn: CheckFn, ctx: CheckContext) -> Finding:
-    """The check's finding; for a perturbed claim the family's combination (figures from
-    the nominal member only)."""
-    if claim_id not in _PERTURBED:
-        return _finding(fn(ctx))
-    from dataclasses import replace
+    def context(self, interpretation: Interpretation | None = None,
+                report_dir: Path | None = None) -> CheckContext:
+        """A :class:`CheckContext` (the default interpretation for ``None``)."""
+        return CheckContext(interpretation if interpretation is not None
+                            else self.default_interpretation(), report_dir)
 
-    from vehicle_workbench.analysis.ledger._family import FAMILY, NOMINAL, combine, under
+    def check(self, claim_id: str, perturbed: bool = False) -> Callable[[CheckFn], CheckFn]:
+        """A decorator registering ``fn`` as the check of ``claim_id``.
 
-    found = {}
-    for member in FAMILY:
-        with under(member):
-            found[member] = _finding(fn(ctx if member == NOMINAL else
-                                        replace(ctx, report_dir=None)))
-    return combine(found)
+        Used as ``@check("C4.reldeg")`` above ``def reldeg(ctx: CheckContext) -> Finding``
+        in a module of the :attr:`checks` package.
+
+        Parameters
+        ----------
+        claim_id : str
+            An id of :attr:`claims`.
+        perturbed : bool
+            The check simulates: :meth:`run` evaluates it under every member of the
+            perturbation family (:mod:`analysis.ledger.perturbation`) and reports the
+            combination, with only the digits all members agree on.
+
+        Returns
+        -------
+        callable
+            The decorator; it returns ``fn`` unchanged.
+
+        Raises
+        ------
+        LedgerError
+            If ``claim_id`` is not in the table, or (from the decorator) a different
+            function is already registered for it.
+        """
+        if claim_id not in self.claims:
+            raise LedgerError(f"no claim {claim_id!r} in the claims of {self.name}")
+
+        def register(fn: CheckFn) -> CheckFn:
+            if claim_id in self._registry and self._registry[claim_id] is not fn:
+                raise LedgerError(f"two checks for {claim_id}: {self._registry[claim_id]} "
+                                  f"and {fn}")
+            self._registry[claim_id] = fn
+            if perturbed:
+                self._perturbed.add(claim_id)
+            return fn
+        return register
+
+    def discover(self) -> None:
+        """Import every module of the :attr:`checks` package (each registers its checks).
+
+        Importing a module twice does nothing, so calling this again is cheap; a package
+        that does not exist has no checks.
+        """
+        try:
+            pkg = importlib.import_module(self.checks)
+        except ModuleNotFoundError as exc:
+            if exc.name is not None and self.checks.startswith(exc.name):
+                return
+            raise
+        for info in pkgutil.iter_modules(getattr(pkg, "__path__", [])):
+            importlib.import_module(f"{pkg.__name__}.{info.name}")
+
+    def registered(self) -> dict[str, CheckFn]:
+        """Claim id -> check function, after discovery (a copy; ids without a check are
+        absent)."""
+        self.discover()
+        return dict(self._registry)
+
+    def perturbed(self) -> frozenset[str]:
+        """The ids registered with ``perturbed=True``, after discovery."""
+        self.discover()
+        return frozenset(self._perturbed)
+
+    def select(self, patterns: Iterable[str] | None) -> list[Claim]:
+        """Claims whose id matches any glob (all claims for ``None``), in table order.
+
+        Parameters
+        ----------
+        patterns : iterable of str or None
+            ``fnmatch`` globs on the claim ids (case-sensitive), e.g. ``C4.sim.*``.
+
+        Returns
+        -------
+        list of Claim
+            The matching claims in the order of :attr:`claims`.
+
+        Raises
+        ------
+        LedgerError
+            If some patterns are given and none matches.
+        """
+        claims = list(self.claims.values())
+        if not patterns:
+            return claims
+        patterns = list(patterns)
+        chosen = [c for c in claims if any(fnmatch.fnmatchcase(c.id, p) for p in patterns)]
+        if not chosen:
+            raise LedgerError(f"--only {' '.join(patterns)} matches no claim; valid ids: "
+                              + ", ".join(self.claims))
+        return chosen
+
+    def run(self, claims: Iterable[Claim], ctx: CheckContext,
+            on_result: Callable[[Result], None] | None = None) -> list[Result]:
+        """Run the checks of ``claims`` in order; ``on_result`` sees each row as it comes.
+
+        A claim without a check is ``pending``; a check that raises is an ``error`` row
+        with the exception in ``detail`` (never hidden, never fatal to the run).
+
+        Parameters
+        ----------
+        claims : iterable of Claim
+            The claims to run (e.g. from :meth:`select`).
+        ctx : CheckContext
+            What each check gets.
+        on_result : callable or None
+            Called with each :class:`Result` as soon as it is made.
+
+        Returns
+        -------
+        list of Result
+            One row per claim, in order.
+        """
+        checks = self.registered()
+        results = []
+        for claim in claims:
+            start = time.perf_counter()
+            fn = checks.get(claim.id)
+            if fn is None:
+                result = Result(claim, None, "pending", "", "no check implemented yet", 0.0)
+            else:
+                try:
+                    found = self._evaluate(claim.id, fn, ctx)
+                    result = Result(claim, found.value, found.status, found.method,
+                                    found.detail, time.perf_counter() - start,
+                                    list(found.figures))
+                except Exception as exc:  # a failing check is a bug: show it, never hide
+                    tb = traceback.format_exception_only(type(exc), exc)[-1].strip()
+                    result = Result(claim, None, "error", "", f"check raised {tb}",
+                                    time.perf_counter() - start)
+            results.append(result)
+            if on_result is not None:
+                on_result(result)
+        return results
+
+    def _evaluate(self, claim_id: str, fn: CheckFn, ctx: CheckContext) -> Finding:
+        """The check's finding; for a perturbed claim the family's combination (figures
+        from the nominal member only)."""
+        if claim_id not in self._perturbed:
+            return _finding(fn(ctx))
+        from dataclasses import replace
+
+        from vehicle_workbench.analysis.ledger.perturbation import FAMILY, NOMINAL, combine, under
+
+        found = {}
+        for member in FAMILY:
+            with under(member):
+                found[member] = _finding(fn(ctx if member == NOMINAL else
+                                            replace(ctx, report_dir=None)))
+        return combine(found)
 
 
 def _finding(found) -> Finding:
     if not isinstance(found, Finding):
         raise TypeError(f"check returned {type(found).__name__}, not Finding")
     return found
-
-
-def discover() -> None:
-    """Import every module of :mod:`analysis.checks` (each registers its checks).
-
-    Importing a module twice does nothing, so calling this again is cheap.
-
-    Examples
-    --------
-    >>> discover()
-    >>> "C4.reldeg" in registered()
-    True
-    """
-    import vehicle_workbench.analysis.checks as pkg
-
-    for info in pkgutil.iter_modules(pkg.__path__):
-        importlib.import_module(f"{pkg.__name__}.{info.name}")
-
-
-def registered() -> dict[str, CheckFn]:
-    """Claim id -> check function, after discovery.
-
-    Returns
-    -------
-    dict of str to callable
-        A copy of the registry; ids without a check are absent.
-
-    Examples
-    --------
-    >>> checks = registered()
-    >>> checks["C4.reldeg"].__module__
-    'vehicle_workbench.analysis.checks.c4_proofs'
-    """
-    discover()
-    return dict(_CHECKS)
-
-
-def select(patterns: Iterable[str] | None) -> list[Claim]:
-    """Claims whose id matches any glob (all claims for ``None``), in table order.
-
-    Parameters
-    ----------
-    patterns : iterable of str or None
-        ``fnmatch`` globs on the claim ids (case-sensitive), e.g. ``C4.sim.*``.
-
-    Returns
-    -------
-    list of Claim
-        The matching claims in the order of :data:`CLAIMS`.
-
-    Raises
-    ------
-    LedgerError
-        If some patterns are given and none matches.
-
-    Examples
-    --------
-    >>> [c.id for c in select(["C3.detM12*"])]
-    ['C3.detM12', 'C3.detM12.delta0']
-    """
-    claims = list(CLAIMS.values())
-    if not patterns:
-        return claims
-    patterns = list(patterns)
-    chosen = [c for c in claims if any(fnmatch.fnmatchcase(c.id, p) for p in patterns)]
-    if not chosen:
-        raise LedgerError(f"--only {' '.join(patterns)} matches no claim; valid ids: "
-                          + ", ".join(CLAIMS))
-    return chosen
-
-
-def run_claims(claims: Iterable[Claim], ctx: CheckContext,
-               on_result: Callable[[Result], None] | None = None) -> list[Result]:
-    """Run the checks of ``claims`` in order; ``on_result`` sees each row as it comes.
-
-    A claim without a check is ``pending``; a check that raises is an ``error`` row
-    with the exception in ``detail`` (never hidden, never fatal to the run).
-
-    Parameters
-    ----------
-    claims : iterable of Claim
-        The claims to run (e.g. from :func:`select`).
-    ctx : CheckContext
-        What each check gets.
-    on_result : callable or None
-        Called with each :class:`Result` as soon as it is made.
-
-    Returns
-    -------
-    list of Result
-        One row per claim, in order.
-
-    Examples
-    --------
-    >>> from vehicle_workbench.proofs.options import default_interpretation
-    >>> claim = Claim("X.demo", 3, "§0", "a claim nobody checks")
-    >>> rows = run_claims([claim], CheckContext(default_interpretation()))
-    >>> rows[0].status, rows[0].detail
-    ('pending', 'no check implemented yet')
-    """
-    checks = registered()
-    results = []
-    for claim in claims:
-        start = time.perf_counter()
-        fn = checks.get(claim.id)
-        if fn is None:
-            result = Result(claim, None, "pending", "", "no check implemented yet", 0.0)
-        else:
-            try:
-                found = _evaluate(claim.id, fn, ctx)
-                result = Result(claim, found.value, found.status, found.method,
-                                found.detail, time.perf_counter() - start,
-                                list(found.figures))
-            except Exception as exc:  # a failing check is a bug: show it, never hide
-                tb = traceback.format_exception_only(type(exc), exc)[-1].strip()
-                result = Result(claim, None, "error", "", f"check raised {tb}",
-                                time.perf_counter() - start)
-        results.append(result)
-        if on_result is not None:
-            on_result(result)
-    return results

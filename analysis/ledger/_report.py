@@ -16,8 +16,8 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from vehicle_workbench.analysis.ledger._registry import LEDGER_STATUSES, Result
-from vehicle_workbench.proofs.options import Interpretation
+from vehicle_workbench.analysis.ledger._registry import LEDGER_STATUSES, Ledger, Result
+from vehicle_workbench.proofs.interpretation import Interpretation
 from vehicle_workbench.proofs.safe_io import atomic_write_text
 
 __all__ = ["format_value", "table", "summary", "to_json", "write_json", "write_markdown"]
@@ -179,12 +179,13 @@ def to_json(results: Iterable[Result], interpretation: Interpretation) -> dict[s
 
     Examples
     --------
-    >>> from vehicle_workbench.proofs.options import default_interpretation
     >>> from vehicle_workbench.analysis.ledger import Claim
+    >>> from vehicle_workbench.proofs.interpretation import Interpretation, Option
+    >>> table = {"loop": {"gain": Option(1.0, None, float, "a number", "the gain")}}
     >>> claim = Claim("X.demo", 3, "§0", "a statement")
-    >>> doc = to_json([Result(claim, 2.0, "gap", "", "", 0.1)], default_interpretation())
-    >>> doc["schema"], sorted(doc["interpretation"]), doc["claims"][0]["status"]
-    (1, ['braking', 'yaw'], 'gap')
+    >>> doc = to_json([Result(claim, 2.0, "gap", "", "", 0.1)], Interpretation({}, table))
+    >>> doc["schema"], doc["interpretation"], doc["claims"][0]["status"]
+    (1, {'loop': {'gain': 1.0}}, 'gap')
     """
     return {"schema": SCHEMA_VERSION, "interpretation": interpretation.as_dict(),
             "claims": [r.as_json() for r in results]}
@@ -217,13 +218,13 @@ def write_json(path: Path, results: Iterable[Result], interpretation: Interpreta
     --------
     >>> import json, tempfile
     >>> from pathlib import Path
-    >>> from vehicle_workbench.proofs.options import default_interpretation
     >>> from vehicle_workbench.analysis.ledger import Claim
+    >>> from vehicle_workbench.proofs.interpretation import Interpretation
     >>> claim = Claim("X.demo", 3, "§0", "a statement")
     >>> with tempfile.TemporaryDirectory() as tmp:
     ...     write_json(Path(tmp) / "out" / "claims.json",
     ...                [Result(claim, float("nan"), "gap", "", "", 0.1)],
-    ...                default_interpretation())
+    ...                Interpretation({}, {}))
     ...     json.loads((Path(tmp) / "out" / "claims.json").read_text())["claims"][0]["value"]
     'nan'
     """
@@ -231,8 +232,9 @@ def write_json(path: Path, results: Iterable[Result], interpretation: Interpreta
                                              indent=1, allow_nan=False) + "\n")
 
 
-def write_markdown(report_dir: Path, results: list[Result], interpretation: Interpretation,
-                   total: int | None = None, matrix: Any = None) -> Path:
+def write_markdown(ledger: Ledger, report_dir: Path, results: list[Result],
+                   interpretation: Interpretation, total: int | None = None,
+                   matrix: Any = None) -> Path:
     """Write ``report.md`` for a reader who never opens the code.
 
     The layout (:mod:`analysis.ledger._markdown`): a summary of the findings, a legend
@@ -245,6 +247,8 @@ def write_markdown(report_dir: Path, results: list[Result], interpretation: Inte
 
     Parameters
     ----------
+    ledger : Ledger
+        The ledger of the run (its introduction, chapters and notebooks).
     report_dir : pathlib.Path or str
         The report directory (made if missing); figures are relative to it.
     results : list of Result
@@ -265,12 +269,12 @@ def write_markdown(report_dir: Path, results: list[Result], interpretation: Inte
     Examples
     --------
     >>> import tempfile
-    >>> from vehicle_workbench.proofs.options import default_interpretation
     >>> from vehicle_workbench.analysis.ledger import Claim
     >>> claim = Claim("X.demo", 3, "§0", "a statement")
+    >>> demo = Ledger("a demo", {claim.id: claim}, "no.such.package", {})
     >>> with tempfile.TemporaryDirectory() as tmp:
-    ...     path = write_markdown(tmp, [Result(claim, 1, "reproduced", "", "ok", 0.1)],
-    ...                           default_interpretation(), total=2)
+    ...     path = write_markdown(demo, tmp, [Result(claim, 1, "reproduced", "", "ok", 0.1)],
+    ...                           demo.default_interpretation(), total=2)
     ...     path.read_text().splitlines()[2]
     '*In progress: 1 of 2 claims done.*'
     """
@@ -279,6 +283,6 @@ def write_markdown(report_dir: Path, results: list[Result], interpretation: Inte
     report_dir = Path(report_dir)
     report_dir.mkdir(parents=True, exist_ok=True)
     path = report_dir / "report.md"
-    atomic_write_text(path, render_markdown(results, interpretation, total, matrix,
+    atomic_write_text(path, render_markdown(ledger, results, interpretation, total, matrix,
                                             report_dir))
     return path

@@ -37,11 +37,13 @@ from vehicle_workbench.analysis.lmi._certificates import (
 )
 from vehicle_workbench.analysis.lmi._certificates import peak_bound as peak_bound
 from vehicle_workbench.analysis.lmi._certificates import riccati_margin as riccati_margin
+from vehicle_workbench.analysis.lmi._certificates import solvers as solvers
 from vehicle_workbench.analysis.lmi._certificates import (
     stabilizability_margin as stabilizability_margin,
 )
 
 __all__ = [
+    "solvers",
     "LMIResult",
     "common_lyapunov",
     "convex_combination_witness",

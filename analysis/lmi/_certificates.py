@@ -24,18 +24,36 @@ Examples
 """
 from __future__ import annotations
 
+import contextlib
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TypeVar
 
 import numpy as np
 
 __all__ = ["LMIResult", "common_lyapunov", "convex_combination_witness",
            "stabilizability_margin", "riccati_margin", "certify_margin", "PeakBound",
-           "peak_bound"]
+           "peak_bound", "solvers"]
 
-_SOLVERS = ("CLARABEL", "SCS")
+_SOLVERS: tuple[str, ...] = ("CLARABEL", "SCS")
+
+
+@contextlib.contextmanager
+def solvers(names: Sequence[str]) -> Iterator[None]:
+    """Use only the cvxpy solvers ``names``, in order, inside the ``with`` block.
+
+    The default is CLARABEL, then SCS where CLARABEL fails; the benchmarks time SCS
+    alone against it.
+    """
+    global _SOLVERS
+    old = _SOLVERS
+    _SOLVERS = tuple(names)
+    try:
+        yield
+    finally:
+        _SOLVERS = old
 
 
 @dataclass(frozen=True)
@@ -102,7 +120,11 @@ def _sym(M):
     return (M + M.T) / 2
 
 
-def _bisect(feasible, lo: float, hi: float, iters: int) -> tuple[float | None, object]:
+_Cert = TypeVar("_Cert")
+
+
+def _bisect(feasible: Callable[[float], _Cert | None], lo: float, hi: float,
+            iters: int) -> tuple[float | None, _Cert | None]:
     """Largest α in [lo, hi] with ``feasible(α)`` returning a certificate (or None)."""
     best = feasible(lo)
     if best is None:
@@ -181,7 +203,7 @@ def common_lyapunov(matrices: Sequence[np.ndarray], iters: int = 30,
     cons += [_sym(A.T @ P + P @ A + 2 * alpha_p * P) << -tol * np.eye(n) for A in mats]
     prob = cp.Problem(cp.Minimize(0), cons)
 
-    def feasible(alpha):
+    def feasible(alpha: float) -> tuple[np.ndarray, float] | None:
         alpha_p.value = alpha
         if not _accept(_solve(prob), failures):
             return None
@@ -197,6 +219,7 @@ def common_lyapunov(matrices: Sequence[np.ndarray], iters: int = 30,
         status = "solver_failed" if failures else "infeasible"
         return LMIResult(status, None, None, None, None,
                          "; ".join(failures) or "no P >= I with A_i'P + P A_i < 0 for all i")
+    assert cert is not None  # _bisect pairs a found alpha with its certificate
     Pv, margin = cert
     return LMIResult("feasible", alpha, Pv, float(np.linalg.cond(Pv)), float(margin),
                      f"{len(mats)} matrices of size {n}; bisection on alpha in "

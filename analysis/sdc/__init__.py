@@ -38,6 +38,8 @@ from vehicle_workbench.analysis.sdc._assert import assert_sdc as assert_sdc
 from vehicle_workbench.analysis.sdc._checker import EXIT_CODES as EXIT_CODES
 from vehicle_workbench.analysis.sdc._checker import SDCReport as SDCReport
 from vehicle_workbench.analysis.sdc._checker import check_sdc as check_sdc
+from vehicle_workbench.analysis.sdc._command import add_parser as add_parser
+from vehicle_workbench.analysis.sdc._command import run_command as run_command
 from vehicle_workbench.analysis.sdc._loader import load_sdc as load_sdc
 from vehicle_workbench.analysis.sdc._loader import loads_sdc as loads_sdc
 from vehicle_workbench.analysis.sdc._model import SDCModel as SDCModel
@@ -68,4 +70,6 @@ __all__ = [
     "EXIT_CODES",
     "assert_sdc",
     "SDCAssertionError",
+    "add_parser",
+    "run_command",
 ]

@@ -73,9 +73,10 @@ def check_count(value, argument: str, high: int) -> int:
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise InvalidArgumentType(argument, f"expected an integer in 1..{high}, got "
                                             f"{type(value).__name__} {_show(value)}")
-    if not 1 <= value <= high:
+    count = int(value)  # an Integral is its int (numpy integers included)
+    if not 1 <= count <= high:
         raise InvalidArgument(argument, f"must be an integer in 1..{high}, got {value}")
-    return int(value)
+    return count
 
 
 def check_seconds(value, argument: str, unit: str = "seconds") -> float | None:

@@ -23,7 +23,7 @@ controllability with a proved stabilizability is reported, not a failure), and
 from __future__ import annotations
 
 import os
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 import mpmath
@@ -60,7 +60,7 @@ REQUIRED = {"identity": "proved", "equilibrium": None, "controllability": "prove
 DPS = 50
 
 
-def _at(expr: sp.Expr, model: SDCModel, state: dict[str, str | float]) -> mpmath.mpf:
+def _at(expr: sp.Expr, model: SDCModel, state: Mapping[str, str | float]) -> mpmath.mpf:
     point = {s: sp.Float(str(state[s.name]), DPS) for s in model.states}
     return expr.xreplace(point).evalf(DPS)
 
@@ -97,7 +97,8 @@ def replay(model: SDCModel, result: PropertyResult) -> str:
     """
     if result.status != "refuted" or not result.counterexample:
         return ""
-    state = dict(result.counterexample)
+    # the floats, each replaced by its exact (decimal string) form where there is one
+    state: dict[str, str | float] = dict(result.counterexample)
     if result.exact_counterexample:
         state.update(result.exact_counterexample)
     where = ", ".join(f"{k} = {state[k]}" for k in state)
@@ -216,6 +217,7 @@ def assert_sdc(model_or_path: SDCModel | str | os.PathLike, *,
     """
     __tracebackhide__ = True  # a failing test shows the properties, not this function
     names = _property_names(properties)
+    source: Path | SDCModel
     if isinstance(model_or_path, (str, os.PathLike)) and not isinstance(model_or_path, bytes):
         source = Path(model_or_path)
     elif isinstance(model_or_path, SDCModel):

@@ -60,7 +60,7 @@ from vehicle_workbench.proofs.budget import (
     Budget,
 )
 from vehicle_workbench.proofs.errors import InvalidArgument
-from vehicle_workbench.proofs.intervals._definedness import undefined_conditions
+from vehicle_workbench.proofs.intervals import undefined_conditions
 
 __all__ = ["SDCReport", "check_sdc", "verdict", "respect_implications", "EXIT_CODES",
            "IMPLICATIONS"]
@@ -160,6 +160,7 @@ def respect_implications(result: PropertyResult, earlier: Sequence[PropertyResul
         if name != result.name or not proved.issuperset(premises) or (
                 cause is not None and result.extra.get("cause") != cause):
             continue
+        assert result.counterexample is not None  # refuted: PropertyResult requires one
         where = ", ".join(f"{k}={v:.10g}" for k, v in result.counterexample.items())
         claim = result.detail.split("; solver: ")[0]
         solver = result.extra.get("solver")
@@ -325,8 +326,8 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
     model = validated(model)  # a model not from sdc_model is validated as one would be
     if workers is not None:
         workers = check_count(workers, "workers", MAX_WORKERS)
-    if scheduler is not None and parallel.address_problem(scheduler):
-        raise InvalidArgument("scheduler", parallel.address_problem(scheduler))
+    if scheduler is not None and (problem := parallel.address_problem(scheduler)):
+        raise InvalidArgument("scheduler", problem)
     if isolate:
         from vehicle_workbench.analysis.sdc._isolated import run_isolated
 

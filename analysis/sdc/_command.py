@@ -22,8 +22,13 @@ import threading
 import time
 import warnings
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from vehicle_workbench.analysis.sdc._arguments import MAX_BOXES, MAX_SAMPLES, MAX_WORKERS
+from vehicle_workbench.proofs.safe_io import shown
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
 
 __all__ = ["add_parser", "run", "run_command", "EPILOG", "EXIT_INTERNAL", "EXIT_INTERRUPTED",
            "DEFAULT_TIME_LIMIT"]
@@ -99,27 +104,19 @@ def _positive(kind, high=None):
             value = kind(text)
         except (ValueError, OverflowError):
             what = "an integer" if kind is int else "a number"
-            raise argparse.ArgumentTypeError(f"expected {what}, got {_shown(text)}") from None
+            raise argparse.ArgumentTypeError(f"expected {what}, got {shown(text)}") from None
         if not (value > 0 and math.isfinite(value)):
             raise argparse.ArgumentTypeError(f"must be a finite number > 0, got "
-                                             f"{_shown(text)}")
+                                             f"{shown(text)}")
         if high is not None and value > high:
-            raise argparse.ArgumentTypeError(f"must be at most {high}, got {_shown(text)}")
+            raise argparse.ArgumentTypeError(f"must be at most {high}, got {shown(text)}")
         return value
     parse.__name__ = kind.__name__
     return parse
 
 
-def _shown(value) -> str:
-    """A user's text or path for a one-line message: control characters escaped."""
-    text = str(value)
-    if text.isprintable():
-        return text
-    return text.encode("unicode_escape", "backslashreplace").decode("ascii")
-
-
 def _one_line(text: str, limit: int = 500) -> str:
-    text = _shown(" ".join(str(text).split()))
+    text = shown(" ".join(str(text).split()))
     return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
@@ -190,7 +187,7 @@ def run(args) -> int:
     start = time.monotonic()
     from vehicle_workbench.analysis.sdc._isolated import run_isolated
 
-    bars: dict[str, object] = {}
+    bars: dict[str, tqdm] = {}
     on_progress = None
     if sys.stderr.isatty():
         from tqdm import tqdm
@@ -213,7 +210,7 @@ def run(args) -> int:
         for bar in bars.values():
             bar.close()
     if outcome.bad_input is not None:
-        print(f"workbench check-sdc: error: {_shown(args.file)}: "
+        print(f"workbench check-sdc: error: {shown(args.file)}: "
               f"{_one_line(outcome.bad_input)}", file=sys.stderr)
         return 2
     if outcome.internal_error is not None:  # one line, no report that reads "exit code 3"
@@ -254,14 +251,14 @@ def _output_problems(args) -> str | None:
                if path is not None]
     for flag, path in outputs:
         if real(path) == source:
-            return f"{flag} {_shown(path)}: is the input file; it would be overwritten"
+            return f"{flag} {shown(path)}: is the input file; it would be overwritten"
     if len(outputs) == 2 and real(outputs[0][1]) == real(outputs[1][1]):
-        return (f"--json {_shown(outputs[0][1])} and --markdown {_shown(outputs[1][1])} are "
+        return (f"--json {shown(outputs[0][1])} and --markdown {shown(outputs[1][1])} are "
                 "the same file; give two")
     for flag, path in outputs:
         problem = output_problem(path)
         if problem:
-            return f"{flag} {_shown(path)}: {_one_line(problem)}"
+            return f"{flag} {shown(path)}: {_one_line(problem)}"
     return None
 
 
@@ -330,7 +327,7 @@ def run_command(args) -> int:
         print("workbench check-sdc: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except (SDCFileError, InvalidArgument) as exc:
-        print(f"workbench check-sdc: error: {_shown(args.file)}: {_one_line(str(exc))}",
+        print(f"workbench check-sdc: error: {shown(args.file)}: {_one_line(str(exc))}",
               file=sys.stderr)
         return 2
     except Exception as exc:  # noqa: BLE001 - a bug, reported in one line

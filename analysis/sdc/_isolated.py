@@ -225,7 +225,7 @@ def _child(conn, source, options: dict, start: float, memory_limit: float | None
         die_with_parent(parent)  # a killed parent takes this process (and its pool) along
         _limit_address_space(memory_limit)
         # kept back so that, at the memory limit, there is room to report it
-        reserve = bytearray(_RESERVE_BYTES)
+        reserve: bytearray | None = bytearray(_RESERVE_BYTES)
         from vehicle_workbench.analysis.sdc._checker import check_sdc
         from vehicle_workbench.analysis.sdc._loader import load_sdc
         from vehicle_workbench.proofs.errors import InvalidArgument, SDCFileError
@@ -419,6 +419,8 @@ def _assemble(source, model, results: list, outcome: tuple, exitcode: int | None
 
     kind = outcome[0]
     stopped = internal = None
+    # "done": the child sent every result, unless sending one failed (_send drops it)
+    what = "the check process finished but did not send this result"
     if kind == "time":
         stopped, what = TIME_LIMIT, (f"not finished within the {time_limit:g} s limit "
                                      "(the check process was stopped)")
@@ -440,7 +442,8 @@ def _assemble(source, model, results: list, outcome: tuple, exitcode: int | None
                     "(the check process was stopped)")
     names = PROPERTIES + (("lmi",) if lmi else ())
     have = {r.name: r for r in results}
-    ordered = tuple(have[n] if n in have else not_finished(n, stopped, what, "not finished")
+    reason = "internal error" if stopped is None else stopped  # None: "done", see above
+    ordered = tuple(have[n] if n in have else not_finished(n, reason, what, "not finished")
                     for n in names)
     decided = verdict({r.name: r.status for r in ordered if r.name in PROPERTIES})
     report = SDCReport(model, ordered, decided, time.monotonic() - start, time_limit)

@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from vehicle_workbench.analysis.lmi._certificates import (
+from vehicle_workbench.analysis.lmi import (
     common_lyapunov,
     convex_combination_witness,
     stabilizability_margin,
@@ -33,8 +33,7 @@ from vehicle_workbench.analysis.sdc._properties import (
     not_finished,
 )
 from vehicle_workbench.proofs.budget import Budget
-from vehicle_workbench.proofs.controllability._hurwitz import is_hurwitz
-from vehicle_workbench.proofs.controllability._mode_search import PairEvaluator
+from vehicle_workbench.proofs.controllability import PairEvaluator, is_hurwitz
 from vehicle_workbench.sim.solvers import RiccatiFailure, care, hurwitz_abscissa
 
 __all__ = ["lmi_evidence"]
@@ -81,7 +80,7 @@ def lmi_evidence(model: SDCModel, samples: int = 64, budget: Budget | None = Non
     where_text = lambda x: _fmt_state(state(x))  # noqa: E731
     known = [(a, x) for a, x in margins if a is not None]
     worst_margin, where = min(known, key=lambda m: m[0]) if known else (None, None)
-    extra = {"min_stabilizability_margin": worst_margin, "samples": samples,
+    extra: dict[str, object] = {"min_stabilizability_margin": worst_margin, "samples": samples,
              "closed_loops": len(loops)}
     text_margin = ("no margin could be computed" if worst_margin is None else
                    f"smallest stabilizability margin {worst_margin:.4g} at {where_text(where)}")

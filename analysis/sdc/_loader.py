@@ -96,7 +96,7 @@ def _describe(node: ast.AST) -> str:
             ast.Slice: "slices"}.get(type(node), type(node).__name__)
 
 
-def _syntax_tree(text: str, field: str) -> ast.Expression:
+def _syntax_tree(text: object, field: str) -> ast.Expression:
     if not isinstance(text, str):
         raise SDCFileError(field, f"expected an expression string or a number, got "
                                   f"{type(text).__name__}")
@@ -267,7 +267,9 @@ def _partial(node: ast.AST) -> bool:
     """Whether the operation at ``node`` is defined only on part of the reals."""
     if isinstance(node, ast.BinOp):
         return isinstance(node.op, (ast.Div, ast.Pow))
-    return isinstance(node, ast.Call) and node.func.id in ("log", "sqrt", "tan")
+    # _children let through only calls of a name
+    return (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+            and node.func.id in ("log", "sqrt", "tan"))
 
 
 def _children(node: ast.AST, field: str) -> list[ast.AST]:
@@ -328,7 +330,7 @@ def _build(node: ast.AST, results: dict[int, sp.Expr], names: Mapping[str, sp.Ex
                 raise SDCFileError(field, "division by zero")
             return left / right
         return _power(left, right, field)
-    assert isinstance(node, ast.Call)
+    assert isinstance(node, ast.Call) and isinstance(node.func, ast.Name)  # see _children
     return FUNCTIONS[node.func.id](results[id(node.args[0])])
 
 
@@ -457,7 +459,7 @@ def _loads(text: str, default_name: str) -> SDCModel:
     if len(set(inputs)) != len(inputs):
         raise SDCFileError("inputs", "names must be distinct")
     symbols = {s: sp.Symbol(s, real=True) for s in (*states, *inputs)}
-    values = {}
+    values: dict[str, sp.Expr] = {}
     for k, v in params.items():
         values[k] = _constant(v, f"parameters.{k}", {**_EXACT, **values}, states)
     scope: dict[str, sp.Expr] = {**symbols, **values}
@@ -635,12 +637,12 @@ def _numbers(value, field: str):
             for i, row in enumerate(value)]
 
 
-def load_sdc(path: str | Path) -> SDCModel:
+def load_sdc(path: str | os.PathLike[str]) -> SDCModel:
     """Read and parse a check-sdc TOML file (see :func:`loads_sdc`).
 
     Parameters
     ----------
-    path : str or pathlib.Path
+    path : str or os.PathLike (e.g. pathlib.Path)
         The file: UTF-8 text of at most 2 000 000 bytes.
 
     Returns

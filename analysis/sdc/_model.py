@@ -49,7 +49,7 @@ import sympy as sp
 
 from vehicle_workbench.analysis.sdc._growth import MAX_MODEL_NODES, shape, shape_problem
 from vehicle_workbench.proofs.errors import SDCFileError
-from vehicle_workbench.proofs.intervals._constants import constant_sign
+from vehicle_workbench.proofs.intervals import constant_sign
 
 __all__ = ["SDCFileError", "SDCModel", "sdc_model", "validated", "FUNCTIONS", "RESERVED",
            "to_rational", "float_box", "check_name", "check_constant", "field_key",

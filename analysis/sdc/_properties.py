@@ -45,30 +45,25 @@ import sympy as sp
 from vehicle_workbench.analysis.sdc._growth import symbolic_cost
 from vehicle_workbench.analysis.sdc._model import SDCModel
 from vehicle_workbench.proofs.budget import OBSERVABILITY_RANK, Budget
-from vehicle_workbench.proofs.controllability._kalman_minors import kalman_gram_det
-from vehicle_workbench.proofs.controllability._local_pbh import LocalPBH, local_pbh
-from vehicle_workbench.proofs.controllability._mode_search import (
-    PairEvaluator,
-    find_uncontrollable_mode,
-)
-from vehicle_workbench.proofs.controllability._pbh import (
+from vehicle_workbench.proofs.controllability import (
     DPS,
+    LocalPBH,
     MatrixAtPoint,
+    PairEvaluator,
+    RankCertificate,
+    StructuralCertificate,
+    certify_controllable,
+    certify_structurally_controllable,
     exact_stabilizability,
+    find_uncontrollable_mode,
+    kalman_gram_det,
+    local_pbh,
     uncontrollable_modes,
 )
-from vehicle_workbench.proofs.controllability._rank_certificate import (
-    RankCertificate,
-    certify_controllable,
-)
-from vehicle_workbench.proofs.controllability._structural import (
-    StructuralCertificate,
-    certify_structurally_controllable,
-)
 from vehicle_workbench.proofs.errors import WorkbenchError
-from vehicle_workbench.proofs.intervals._constants import constant_sign
-from vehicle_workbench.proofs.intervals._removable import (
+from vehicle_workbench.proofs.intervals import (
     RemovableQuotient,
+    constant_sign,
     is_identically_zero,
     is_pythagorean_zero,
     readable,
@@ -548,6 +543,7 @@ def _from_certificate(name: str, cert: RankCertificate) -> PropertyResult:
              "undecided": cert.undecided, "certificate": cert}
     cex = cert.counterexample
     if cert.status == "refuted":
+        assert cex is not None  # a refuted rank certificate always carries its state
         detail += f". {cex.how}"
         method = ("arb branch and bound + " + ("certified zero (intermediate value theorem)"
                                                if cex.certified else
@@ -593,13 +589,16 @@ def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bo
     exact_root = _exact_slice_refutation(name, pair, mode_word, budget)
     if exact_root is not None:
         return exact_root
-    starts, notes = [], []
+    # the rank counterexample as tested (decimal strings), then the hard states (floats)
+    starts: list[list[str] | list[float]] = []
+    notes: list[str] = []
     if rank.status == "refuted":
-        refuted, note, point = _pbh_at_rank_counterexample(name, rank, pair, word, mode_word)
+        refuted, note, tested = _pbh_at_rank_counterexample(name, rank, pair, word,
+                                                            mode_word)
         if refuted is not None:
             return refuted
         notes.append(note)
-        starts.append(point)
+        starts.append(tested)
     cert: RankCertificate | None = rank.extra.get("certificate")
     if cert is not None:
         starts += [[s[n] for n in pair.names] for s in cert.hard_states]
@@ -817,7 +816,7 @@ def _root_slices_pbh(name: str, pair: PairEvaluator, mode_word: str, budget: Bud
     factor, an irrational root, a slice that still depends on states, an unstable
     lost mode on a slice: the search decides that), or the deadline comes.
     """
-    from vehicle_workbench.proofs.intervals._sign import certify_sign
+    from vehicle_workbench.proofs.intervals import certify_sign
 
     A, B = pair.A, pair.B
     kalman = _kalman_factors(pair, budget)
@@ -879,6 +878,7 @@ def _pbh_at_rank_counterexample(name: str, rank: PropertyResult, pair: PairEvalu
                                 ) -> tuple[PropertyResult | None, str, list[str]]:
     """PBH at the state where the rank fails: refuted if an unstable mode is lost there;
     else a note on the modes lost and the state (as tested) to start the search from."""
+    assert rank.counterexample is not None  # rank is refuted: PropertyResult requires one
     exact = rank.exact_counterexample or {k: repr(v) for k, v in rank.counterexample.items()}
     point = [exact[n] for n in pair.names]
     A, B = pair.A_at(point), pair.B_at(point)
@@ -1081,7 +1081,9 @@ def riccati(model: SDCModel, samples: int = 64, budget: Budget | None = None
     Q = np.array(model.Q.tolist(), dtype=float)
     R = np.array(model.R.tolist(), dtype=float)
     Rinv = np.linalg.inv(R)
-    worst, failures, solved = None, [], 0
+    worst: tuple[float, dict[str, float], float] | None = None  # margin, state, min eig P
+    failures: list[tuple[dict[str, float], str]] = []
+    solved = 0
     points = pair.sample_points(samples)
     for x in points:
         if _out_of_time(budget):
@@ -1126,6 +1128,8 @@ def riccati(model: SDCModel, samples: int = 64, budget: Budget | None = None
         return not_finished("riccati", TIME_LIMIT, f"the CARE held at the {solved} of "
                             f"{len(points)} sample states solved before the deadline{done}",
                             method + " (stopped at the deadline)")
+    # every state (the centre at least) was solved and none failed: each set or kept worst
+    assert worst is not None
     margin, point, pmin = worst
     return PropertyResult(
         "riccati", "sampled",

@@ -91,10 +91,10 @@ from vehicle_workbench.proofs.errors import RecheckFailed, WorkbenchError
 from vehicle_workbench.proofs.intervals import (
     ArbFunction,
     certify_sign,
+    constant_sign,
     inward_rational,
     regularize,
 )
-from vehicle_workbench.proofs.intervals._constants import constant_sign
 
 __all__ = ["Certificate", "RecheckFailed", "certificate_of", "cross_check", "gate",
            "exact_stabilizable", "exact_controllable", "canonical_refutation",
@@ -859,7 +859,7 @@ def _outside_domain(result, model) -> str | None:
 
 
 def exact_rank_deficient_state(model, name: str, point: dict[str, float],
-                               seconds: float = 5.0) -> dict[str, sp.Expr] | None:
+                               seconds: float = 5.0) -> dict[sp.Symbol, sp.Expr] | None:
     r"""An exact state near ``point`` where the pair of ``name`` loses rank, or None.
 
     The other coordinates are snapped to short rationals and, along each coordinate
@@ -1012,7 +1012,8 @@ def _two_coordinate_zero(A, B, model, snapped, point, deadline: float) -> dict |
                                             _MAX_MINORS + 1))
             if len(subsets) > _MAX_MINORS:
                 continue
-            polys = []
+            polys: list[sp.Expr] = []
+            too_large = False
             for cols in subsets:
                 if time.monotonic() > deadline:
                     return None
@@ -1023,10 +1024,10 @@ def _two_coordinate_zero(A, B, model, snapped, point, deadline: float) -> dict |
                 poly = sp.Poly(num, xi, xj)
                 if poly.total_degree() > _MAX_DEGREE or not all(
                         c.is_Rational for c in poly.coeffs()):
-                    polys = None
+                    too_large = True
                     break
                 polys.append(poly.as_expr())
-            if not polys:
+            if too_large or not polys:
                 continue
             basis = sp.groebner(polys, xi, xj, order="lex")
             if list(basis) == [1]:
@@ -1123,6 +1124,7 @@ def canonical_refutation(result, model, seconds: float = 5.0):
     grid = cross_check(model, result.name, [result.counterexample]) if seconds > 0 else None
     if grid is None:  # the prover's state read as exact constants (pi/2, sqrt(2)/3, ...)
         grid = _exact_constants_state(model, result.name, result.counterexample)
+    state: dict[sp.Symbol, sp.Expr] | None
     if grid is not None:
         state = {s: sp.sympify(grid[str(s)], rational=True) for s in model.states}
     else:

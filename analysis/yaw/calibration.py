@@ -27,7 +27,7 @@ from functools import cache
 
 import numpy as np
 
-from vehicle_workbench.analysis.ledger._claims import CLAIMS
+from vehicle_workbench.analysis.checks.claims import CLAIMS
 from vehicle_workbench.analysis.yaw.sim_runs import RunKey, closed_loop_run
 from vehicle_workbench.proofs.yaw.disturbance import disturbance_proof
 from vehicle_workbench.sim.yaw.run import YawRun

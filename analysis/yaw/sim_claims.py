@@ -1,7 +1,7 @@
 r"""The C4.sim.* claims computed from the closed-loop runs (statuses, values, details).
 
 Each function takes an :class:`proofs.options.Interpretation` and returns a
-:class:`analysis.ledger._registry.Finding` without figures (the checks in
+:class:`analysis.ledger.Finding` without figures (the checks in
 :mod:`analysis.checks.c4_sim` add them), so the sensitivity study can ask for the
 status of every claim under any reading; ``brief=True`` leaves out what only the
 detail needs (C4.sim.speed's convergence runs and ρ study, the SMC comparison runs of
@@ -25,9 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vehicle_workbench.analysis.ledger._claims import CLAIMS
-from vehicle_workbench.analysis.ledger._registry import Finding
-from vehicle_workbench.analysis.ledger._tolerance import agrees, deviation, half_unit
+from vehicle_workbench.analysis.checks.claims import CLAIMS
+from vehicle_workbench.analysis.ledger import Finding, agrees, deviation, half_unit
 from vehicle_workbench.analysis.yaw.calibration import calibration, disturbance_rho
 from vehicle_workbench.analysis.yaw.sim_beta import check_assumptions, linear_comparison
 from vehicle_workbench.analysis.yaw.sim_runs import REFINEMENT, RunKey, run_for

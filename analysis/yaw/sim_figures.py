@@ -2,7 +2,7 @@ r"""Figures of chapter 4, in the layout of the seed's Figs. 4.1-4.5 and its mult
 
 Each function returns a matplotlib figure in the house style of
 :mod:`analysis.figure_style`; the checks save them into the report with
-:meth:`analysis.ledger._registry.CheckContext.save_figure`, the notebooks show them.
+:meth:`analysis.ledger.CheckContext.save_figure`, the notebooks show them.
 
 **Figure numbers.**  Titles follow the seed's captions.  Its body text of §4.3.1 refers
 to the same figures differently: "Figs. 1(c) and 1(d)" are Fig. 4.2(c), (d), and
@@ -360,7 +360,7 @@ def fig_multi_fault(runs: dict[str, tuple[YawRun, YawRun | None]], bound: float 
 
 def fig_calibration(study):
     """V(10 s) of both schemes and the alarm time against ρ, printed values dotted."""
-    from vehicle_workbench.analysis.ledger._claims import CLAIMS
+    from vehicle_workbench.analysis.checks.claims import CLAIMS
 
     printed = CLAIMS["C4.sim.speed"].printed
     rho = [r.rho for r in study.rows]

@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from functools import cache
 
-from vehicle_workbench.analysis.ledger import _family as perturbation
+from vehicle_workbench.analysis.ledger import perturbation
 from vehicle_workbench.proofs.options import Interpretation
 from vehicle_workbench.sim.yaw.closed_loop import YawConfig, simulate
 from vehicle_workbench.sim.yaw.run import YawRun
@@ -59,7 +59,7 @@ class RunKey:
 def closed_loop_run(key: RunKey, refine: float = 1.0, record: bool = True) -> YawRun:
     """The run of ``key`` (tolerances divided by ``refine``), cached for the process.
 
-    Under the ledger's perturbation family (:mod:`analysis.ledger._family`) the member
+    Under the ledger's perturbation family (:mod:`analysis.ledger.perturbation`) the member
     ``finer integration`` divides the tolerances by 10 more; the others change nothing
     in this loop (no Riccati solve; ``one BLAS thread`` acts on the process), and each
     member is a key of the cache.

@@ -48,8 +48,13 @@ from vehicle_workbench.proofs.braking.parameters import (
     braking_parameters,
     braking_symbols,
 )
-from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, bounds, interval
-from vehicle_workbench.proofs.intervals._sign import SignCertificate, certify_sign
+from vehicle_workbench.proofs.intervals import (
+    ArbFunction,
+    SignCertificate,
+    bounds,
+    certify_sign,
+    interval,
+)
 
 __all__ = ["slip_symbol", "slope_function", "RootEnclosure", "enclose_root", "ZeroSet",
            "zero_set", "REFERENCE_SPEEDS"]

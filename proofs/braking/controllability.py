@@ -41,7 +41,7 @@ from vehicle_workbench.proofs.braking.parameters import (
     braking_symbols,
     seed_weights,
 )
-from vehicle_workbench.proofs.intervals._enclosure import ArbFunction
+from vehicle_workbench.proofs.intervals import ArbFunction
 from vehicle_workbench.proofs.symbolic_cache import disk_cache
 
 __all__ = ["MStructure", "m_structure", "Delta0Construction", "delta0_construction",

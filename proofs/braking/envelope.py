@@ -62,8 +62,7 @@ from vehicle_workbench.proofs.braking.parameters import (
     braking_parameters,
     braking_symbols,
 )
-from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, bounds
-from vehicle_workbench.proofs.intervals._sign import SignCertificate, certify_sign
+from vehicle_workbench.proofs.intervals import ArbFunction, SignCertificate, bounds, certify_sign
 
 __all__ = ["FactorCertificate", "Counterexample", "EnvelopeCertificate",
            "envelope_certificate", "certify_on_envelope", "replay_counterexample",

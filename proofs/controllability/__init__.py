@@ -29,6 +29,8 @@ from vehicle_workbench.proofs.controllability._kalman_minors import Minor as Min
 from vehicle_workbench.proofs.controllability._kalman_minors import (
     kalman_gram_det as kalman_gram_det,
 )
+from vehicle_workbench.proofs.controllability._local_pbh import LocalPBH as LocalPBH
+from vehicle_workbench.proofs.controllability._local_pbh import local_pbh as local_pbh
 from vehicle_workbench.proofs.controllability._minor_cover import Budget as Budget
 from vehicle_workbench.proofs.controllability._minor_cover import Cover as Cover
 from vehicle_workbench.proofs.controllability._minor_cover import cover as cover
@@ -125,4 +127,6 @@ __all__ = [
     "strong_structural_controllability",
     "StructuralCertificate",
     "certify_structurally_controllable",
+    "LocalPBH",
+    "local_pbh",
 ]

@@ -25,10 +25,10 @@ import numpy as np
 import sympy as sp
 from sympy.polys.fields import FracElement
 from sympy.polys.matrices import DomainMatrix
+from sympy.polys.rings import PolyElement
 
 from vehicle_workbench.proofs.controllability._mode_search import PairEvaluator, float_kalman_gap
-from vehicle_workbench.proofs.intervals._constants import constant_sign
-from vehicle_workbench.proofs.intervals._removable import readable
+from vehicle_workbench.proofs.intervals import constant_sign, readable
 
 __all__ = ["Minor", "KalmanMinors", "subsets_at", "kalman_gram_det", "MAX_MINOR_TERMS"]
 
@@ -345,7 +345,7 @@ class KalmanMinors(PairEvaluator):
         return len(self.symbols)
 
 
-def _element_terms(e) -> tuple[int, object]:
+def _element_terms(e) -> tuple[int, PolyElement | None]:
     """``(terms of the numerator, the denominator or None)`` of a field element."""
     if not isinstance(e, FracElement):
         return (0 if not e else 1), None

@@ -64,8 +64,7 @@ from vehicle_workbench.proofs.controllability._pbh import (
     eigenvalues,
     exact_stabilizability,
 )
-from vehicle_workbench.proofs.intervals._enclosure import exact_ball
-from vehicle_workbench.proofs.intervals._removable import RemovableQuotient
+from vehicle_workbench.proofs.intervals import RemovableQuotient, exact_ball
 
 __all__ = ["LOCAL_TOL", "STATE_DIGITS", "LocalMode", "LocalPBH", "local_pbh", "balance"]
 

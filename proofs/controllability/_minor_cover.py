@@ -36,7 +36,7 @@ import sympy as sp
 
 from vehicle_workbench.proofs.budget import Budget
 from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors, Minor, subsets_at
-from vehicle_workbench.proofs.intervals._sign import Box, Enclosure
+from vehicle_workbench.proofs.intervals import Box, Enclosure
 
 # Budget: the type of cover's budget, re-exported (the package imports it from here)
 __all__ = ["Budget", "FactorEnclosure", "Cover", "cover"]
@@ -57,13 +57,14 @@ class FactorEnclosure:
         self.enc = Enclosure(factor, tuple(own), mean_value=True) if own else None
         self._cache: dict = {}
         self._smear: dict = {}
-        self.constant = None
+        self.constant: tuple[float, float] | None = None
         if not own:
-            from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, bounds
+            from vehicle_workbench.proofs.intervals import ArbFunction, bounds
             self.constant = bounds(ArbFunction(factor, ())([]))
 
     def bounds(self, box: Box) -> tuple[float, float]:
         if self.enc is None:
+            assert self.constant is not None  # no variables of its own: set in __init__
             return self.constant
         key = (tuple(box.lows[i] for i in self.index), tuple(box.highs[i] for i in self.index))
         if key not in self._cache:  # boxes split along other states share this projection
@@ -246,7 +247,10 @@ class _Pieces:
             self.push(box, depth + 1)
             return False
         else:
-            for child in box.split(_split_scale(self.problem, box, failing)):
+            # failing is None only while there is no minor yet (cover() given none):
+            # then split by the widths relative to the state scale
+            scales = _split_scale(self.problem, box, () if failing is None else failing)
+            for child in box.split(scales):
                 self.push(child, depth + 1)
         return True
 

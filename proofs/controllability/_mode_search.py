@@ -474,7 +474,8 @@ def find_uncontrollable_mode(pair: PairEvaluator, starts: Sequence, *,
         order = sorted(range(len(vals)), key=lambda k: (
             min_real is not None and vals[k].real < -1e-6, score[k]))
         scaled_min = None if min_real is None else min_real / pair.scaling.rate
-        forms = [_PBH(pair.n, vals[k], vecs[:, k], scaled_min) for k in order[:modes_per_start]]
+        forms: list[_PBH | _Krylov] = [_PBH(pair.n, vals[k], vecs[:, k], scaled_min)
+                                       for k in order[:modes_per_start]]
         K0 = float_kalman(A0, B0, pair.scaling)
         forms.append(_Krylov(pair.n, np.linalg.svd(K0)[0][:, pair.n - 1]))
         for form in forms:

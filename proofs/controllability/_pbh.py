@@ -39,8 +39,7 @@ import mpmath
 import sympy as sp
 
 from vehicle_workbench.proofs.controllability._hurwitz import is_hurwitz_polynomial
-from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, exact_ball
-from vehicle_workbench.proofs.intervals._removable import regularize
+from vehicle_workbench.proofs.intervals import ArbFunction, exact_ball, regularize
 
 __all__ = ["RANK_TOL", "MatrixAtPoint", "Scaling", "to_mpf", "kalman_gap", "scaled_krylov",
            "Mode", "uncontrollable_modes", "exact_rank", "DPS", "exact_stabilizability"]

@@ -65,8 +65,7 @@ from vehicle_workbench.proofs.controllability._mode_search import (
     float_matrix_function,
 )
 from vehicle_workbench.proofs.controllability._pbh import exact_rank, kalman_gap
-from vehicle_workbench.proofs.intervals._removable import readable
-from vehicle_workbench.proofs.intervals._sign import Box, SignCertificate, certify_sign
+from vehicle_workbench.proofs.intervals import Box, SignCertificate, certify_sign, readable
 
 __all__ = ["Minor", "RankCounterexample", "RankCertificate", "certify_controllable"]
 
@@ -509,7 +508,7 @@ def _refine_bracket(factor: sp.Expr, symbols, bracket, dps: int = 60) -> list | 
     """Bisect the segment between two states where ``factor`` has certified opposite
     signs, in arb at ``dps`` digits, down to a ``dps``-digit state (the zero the
     intermediate value theorem puts there lies within 10**-dps of it)."""
-    from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, exact_ball
+    from vehicle_workbench.proofs.intervals import ArbFunction, exact_ball
 
     names = [str(s) for s in symbols]
     with flint.ctx.workdps(dps + 10):

@@ -88,13 +88,14 @@ from fractions import Fraction
 
 import sympy as sp
 
-from vehicle_workbench.proofs.intervals._enclosure import ArbFunction
-from vehicle_workbench.proofs.intervals._removable import (
+from vehicle_workbench.proofs.intervals import (
+    ArbFunction,
+    Box,
+    certify_sign,
     is_identically_zero,
     readable,
     regularize,
 )
-from vehicle_workbench.proofs.intervals._sign import Box, certify_sign
 
 __all__ = ["EntryClass", "ThreeValuedPattern", "three_valued_pattern", "Forcing",
            "PatternWitness", "StrongStructuralVerdict", "strong_structural_controllability",
@@ -294,7 +295,8 @@ def three_valued_pattern(a_matrix: sp.Matrix, b_matrix: sp.Matrix,
     if a_matrix.shape != (n, n) or b_matrix.shape[0] != n:
         raise ValueError(f"A is {a_matrix.shape} and B is {b_matrix.shape}")
     memo: dict[sp.Expr, tuple[str, str, str]] = {}
-    entries, rows = [], {"A": [], "B": []}
+    entries: list[EntryClass] = []
+    rows: dict[str, list[str]] = {"A": [], "B": []}
     for name, matrix in (("A", a_matrix), ("B", b_matrix)):
         for i in range(n):
             text = []
@@ -487,13 +489,13 @@ def _solve_column(kinds: list[str]) -> list[Fraction] | None:
     """
     ok = {_FREE_NONZERO: lambda v: v != 0, _NOT_MINUS_ONE: lambda v: v != -1,
           _FREE_ANY: lambda v: True}
-    fixed = sum(Fraction(-1) for k in kinds if k == _FIXED)
+    fixed = sum((Fraction(-1) for k in kinds if k == _FIXED), Fraction(0))
     free = [k for k in kinds if k != _FIXED]
     if not free:
         return [Fraction(-1)] * len(kinds) if fixed == 0 else None
     for t in range(1, len(free) + 4):
         values = [Fraction(t)] * (len(free) - 1)
-        values.append(-(fixed + sum(values)))
+        values.append(-(fixed + sum(values, Fraction(0))))
         if all(ok[k](v) for k, v in zip(free, values, strict=True)):
             it = iter(values)
             return [Fraction(-1) if k == _FIXED else next(it) for k in kinds]

@@ -30,6 +30,8 @@ from vehicle_workbench.proofs.intervals._enclosure import interval as interval
 from vehicle_workbench.proofs.intervals._enclosure import mean_value_form as mean_value_form
 from vehicle_workbench.proofs.intervals._removable import RemovableQuotient as RemovableQuotient
 from vehicle_workbench.proofs.intervals._removable import is_identically_zero as is_identically_zero
+from vehicle_workbench.proofs.intervals._removable import is_pythagorean_zero as is_pythagorean_zero
+from vehicle_workbench.proofs.intervals._removable import readable as readable
 from vehicle_workbench.proofs.intervals._removable import regularize as regularize
 from vehicle_workbench.proofs.intervals._removable import removable_quotient as removable_quotient
 from vehicle_workbench.proofs.intervals._sign import Box as Box
@@ -61,4 +63,6 @@ __all__ = [
     "is_identically_zero",
     "Condition",
     "undefined_conditions",
+    "is_pythagorean_zero",
+    "readable",
 ]

@@ -41,7 +41,7 @@ from typing import Literal
 
 import sympy as sp
 
-from vehicle_workbench.proofs.intervals._enclosure import (
+from vehicle_workbench.proofs.intervals import (
     ArbFunction,
     MaxEnclosure,
     bounds,

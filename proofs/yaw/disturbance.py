@@ -30,7 +30,7 @@ from functools import cache
 
 import sympy as sp
 
-from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, enclose_max_1d
+from vehicle_workbench.proofs.intervals import ArbFunction, enclose_max_1d
 
 __all__ = ["DISTURBANCE_TERMS", "time_symbol", "disturbance", "disturbance_integral",
            "DisturbanceProof", "disturbance_proof"]

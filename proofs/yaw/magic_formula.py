@@ -31,7 +31,7 @@ from typing import Literal
 
 import sympy as sp
 
-from vehicle_workbench.proofs.intervals._enclosure import ArbFunction, bounds, interval
+from vehicle_workbench.proofs.intervals import ArbFunction, bounds, interval
 from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 
 __all__ = [

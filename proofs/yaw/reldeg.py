@@ -40,7 +40,7 @@ from types import MappingProxyType
 
 import sympy as sp
 
-from vehicle_workbench.proofs.intervals._enclosure import (
+from vehicle_workbench.proofs.intervals import (
     ArbFunction,
     bounds,
     high_precision_value,

@@ -66,8 +66,14 @@ from vehicle_workbench.sim.braking.ismc import disturbance_spec, ismc_law, seed_
 from vehicle_workbench.sim.braking.loop_functions import loop_functions
 from vehicle_workbench.sim.braking.run import BLOW_UP, STATE_NAMES, BrakingRun
 from vehicle_workbench.sim.braking.scenarios import CASES, BrakingScenario
-from vehicle_workbench.sim.solvers._dopri5 import Counter, IntegrationFailure, hold
-from vehicle_workbench.sim.solvers._riccati import NewtonKleinmanCare, RiccatiFailure, care
+from vehicle_workbench.sim.solvers import (
+    Counter,
+    IntegrationFailure,
+    NewtonKleinmanCare,
+    RiccatiFailure,
+    care,
+    hold,
+)
 from vehicle_workbench.sim.stop import Stop
 
 __all__ = ["BrakingConfig", "simulate", "sdc_pair", "sdre_law", "sdre_u0", "x0", "weights",

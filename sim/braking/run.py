@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from vehicle_workbench.sim.braking.scenarios import BrakingScenario
-from vehicle_workbench.sim.solvers._riccati import CareStats
+from vehicle_workbench.sim.solvers import CareStats
 from vehicle_workbench.sim.stop import Stop
 
 __all__ = ["BrakingRun", "BLOW_UP", "STATE_NAMES", "INPUT_NAMES"]

@@ -6,14 +6,14 @@ import json
 import pytest
 
 from vehicle_workbench.analysis import cli
-from vehicle_workbench.analysis.ledger import _registry
+from vehicle_workbench.analysis.checks import LEDGER
 
 
 @pytest.fixture
 def no_claims_may_run(monkeypatch):
     def refuse(*args, **kwargs):
         raise AssertionError("a claim ran before the outputs were checked")
-    monkeypatch.setattr(_registry, "run_claims", refuse)
+    monkeypatch.setattr(LEDGER, "run", refuse)
 
 
 @pytest.mark.parametrize("flag, target, needle", [
@@ -35,7 +35,7 @@ def test_unwritable_outputs_are_usage_errors_before_any_claim(
 def test_ctrl_c_is_one_line_and_exit_130(monkeypatch, tmp_path, capsys):
     def interrupt(*args, **kwargs):
         raise KeyboardInterrupt
-    monkeypatch.setattr(_registry, "run_claims", interrupt)
+    monkeypatch.setattr(LEDGER, "run", interrupt)
     out = tmp_path / "claims.json"
     assert cli.main(["verify", "--only", "C4.gamma_ss", "--json", str(out)]) == 130
     err = capsys.readouterr().err

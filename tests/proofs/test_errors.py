@@ -103,7 +103,7 @@ def test_errors_lists_every_public_exception():
 
 
 def test_the_old_homes_still_export_them():
-    from vehicle_workbench.analysis.ledger._registry import LedgerError
+    from vehicle_workbench.analysis.ledger import LedgerError
     from vehicle_workbench.analysis.sdc._model import SDCFileError
     from vehicle_workbench.proofs.options import OptionError
     from vehicle_workbench.sim.solvers._dopri5 import IntegrationFailure

@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 from vehicle_workbench.analysis.braking import sim_claims as bsc
-from vehicle_workbench.analysis.ledger._claims import CLAIMS
-from vehicle_workbench.analysis.ledger._registry import CheckContext, run_claims, select
+from vehicle_workbench.analysis.checks import CLAIMS, LEDGER
+from vehicle_workbench.analysis.ledger import CheckContext
 from vehicle_workbench.proofs.options import default_interpretation
 from vehicle_workbench.sim.braking.closed_loop import BrakingConfig
 
@@ -34,13 +34,13 @@ def all_rows():
     """Every simulated claim (chapters 3 and 4, each under the perturbation family) and
     C3.reaching: one run of them for this module (its tests share one xdist group)."""
     claims = [*perturbed_claims(), CLAIMS["C3.reaching"]]
-    return {r.claim.id: r for r in run_claims(claims, CheckContext(default_interpretation()))}
+    return {r.claim.id: r for r in LEDGER.run(claims, CheckContext(default_interpretation()))}
 
 
 @pytest.fixture(scope="module")
 def rows(all_rows):
     # the seed's own statements; the added C3.sim.actuators/saturated are tested apart
-    return {c.id: all_rows[c.id] for c in select(IDS) if not c.added}
+    return {c.id: all_rows[c.id] for c in LEDGER.select(IDS) if not c.added}
 
 
 def test_every_simulated_claim_is_in_the_golden_file():
@@ -73,7 +73,7 @@ def test_blas_threads_change_no_simulated_value():
 
 
 def test_every_claim_has_a_computed_status_and_json_value(rows):
-    assert set(rows) == {c.id for c in select(IDS) if not c.added}
+    assert set(rows) == {c.id for c in LEDGER.select(IDS) if not c.added}
     for claim_id, row in rows.items():
         assert row.status not in ("error", "pending"), (claim_id, row.detail)
         json.dumps(row.as_json(), allow_nan=True)

@@ -8,7 +8,7 @@ import pytest
 from vehicle_workbench.analysis.braking.sim_claims import SIM_CLAIMS
 from vehicle_workbench.analysis.braking.sim_runs import config_for
 from vehicle_workbench.analysis.checks import c3_actuators as ca
-from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.analysis.ledger import CheckContext
 from vehicle_workbench.proofs.options import default_interpretation
 
 SATURATED = default_interpretation().with_setting("braking.actuators=saturated")

@@ -12,7 +12,7 @@ from vehicle_workbench.analysis.checks.c3_lmi import (
     envelope_sample,
     frozen_loops,
 )
-from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.analysis.ledger import CheckContext
 from vehicle_workbench.analysis.lmi._certificates import convex_combination_witness
 from vehicle_workbench.proofs.braking.parameters import ENVELOPE
 from vehicle_workbench.proofs.controllability._hurwitz import is_hurwitz

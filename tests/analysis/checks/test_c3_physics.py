@@ -84,8 +84,7 @@ def test_the_verdict_follows_the_facts_not_the_text(facts):
 
 
 def test_ledger_row():
-    from vehicle_workbench.analysis.ledger._registry import CheckContext, run_claims, select
-    from vehicle_workbench.proofs.options import default_interpretation
+    from vehicle_workbench.analysis.checks import LEDGER
 
-    (row,) = run_claims(select(["C3.critical_speed"]), CheckContext(default_interpretation()))
+    (row,) = LEDGER.run(LEDGER.select(["C3.critical_speed"]), LEDGER.context())
     assert row.status == "gap" and row.value["start_speed"] == 30.0

@@ -76,9 +76,8 @@ def test_the_verdict_follows_the_facts_not_the_text(facts):
 
 
 def test_ledger_row():
-    from vehicle_workbench.analysis.ledger._registry import CheckContext, run_claims, select
-    from vehicle_workbench.proofs.options import default_interpretation
+    from vehicle_workbench.analysis.checks import LEDGER
 
-    (row,) = run_claims(select(["C4.scenario.adhesion"]), CheckContext(default_interpretation()))
+    (row,) = LEDGER.run(LEDGER.select(["C4.scenario.adhesion"]), LEDGER.context())
     assert row.status == "gap"
     assert row.value["adhesion_limit"] < row.value["max_lateral_accel_demand"]

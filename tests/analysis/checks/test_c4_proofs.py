@@ -4,7 +4,7 @@ from __future__ import annotations
 import pytest
 
 from vehicle_workbench.analysis.checks import c4_proofs
-from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.analysis.ledger import CheckContext
 from vehicle_workbench.proofs.options import default_interpretation
 
 

@@ -2,7 +2,7 @@
 ``tests/analysis/braking/test_sim_claims.py``).
 
 Every claim whose check simulates is evaluated under the perturbation family
-(:mod:`analysis.ledger._family`: finer integration, the other CARE backend, one BLAS
+(:mod:`analysis.ledger.perturbation`: finer integration, the other CARE backend, one BLAS
 thread) and reported with only the digits all members agree on; so its status and
 printed value are the same under another BLAS kernel, which moves a run less than the
 family does.  ``golden/simulated.json`` holds them (status and the value as the ledger
@@ -24,25 +24,24 @@ GOLDEN = Path(__file__).resolve().parent / "golden" / "simulated.json"
 
 def perturbed_claims() -> list:
     """The claims whose check simulates (registered ``perturbed=True``), in table order."""
-    from vehicle_workbench.analysis.ledger._registry import _PERTURBED, discover, select
+    from vehicle_workbench.analysis.checks import LEDGER
 
-    discover()
-    return [c for c in select(["C3.*", "C4.*"]) if c.id in _PERTURBED]
+    perturbed = LEDGER.perturbed()
+    return [c for c in LEDGER.select(["C3.*", "C4.*"]) if c.id in perturbed]
 
 
 def printed(rows) -> dict[str, dict]:
     """Status and value as the ledger prints it (:func:`format_value`), by claim id."""
-    from vehicle_workbench.analysis.ledger._report import format_value
+    from vehicle_workbench.analysis.ledger import format_value
 
     return {r.claim.id: {"status": r.status, "value": format_value(r.value)} for r in rows}
 
 
 def simulated_rows() -> dict[str, dict]:
     """:func:`printed` of every perturbed claim under the default interpretation."""
-    from vehicle_workbench.analysis.ledger._registry import CheckContext, run_claims
-    from vehicle_workbench.proofs.options import default_interpretation
+    from vehicle_workbench.analysis.checks import LEDGER
 
-    return printed(run_claims(perturbed_claims(), CheckContext(default_interpretation())))
+    return printed(LEDGER.run(perturbed_claims(), LEDGER.context()))
 
 
 if __name__ == "__main__":

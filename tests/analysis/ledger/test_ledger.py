@@ -3,16 +3,15 @@ from __future__ import annotations
 
 import json
 import re
+import sys
 from pathlib import Path
 
 import jsonschema
 import pytest
 
+from vehicle_workbench.analysis.checks import CLAIMS, LEDGER
 from vehicle_workbench.analysis.cli import main
-from vehicle_workbench.analysis.ledger import _registry as ledger
-from vehicle_workbench.analysis.ledger._claims import CLAIMS
-from vehicle_workbench.analysis.ledger._registry import CheckContext, Finding, run_claims, select
-from vehicle_workbench.analysis.ledger._tolerance import agrees, half_unit
+from vehicle_workbench.analysis.ledger import CheckContext, Finding, LedgerError, agrees, half_unit
 from vehicle_workbench.proofs.options import OptionError, default_interpretation
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -44,7 +43,7 @@ def test_spec_order_is_kept():
 
 
 def test_registered_checks_name_real_claims():
-    checks = ledger.registered()
+    checks = LEDGER.registered()
     assert set(checks) <= set(CLAIMS)
     assert {"C4.beta_bound", "C4.beta_coeffs", "C4.gamma_ss", "C4.lt_ratio"} <= set(checks)
 
@@ -58,23 +57,23 @@ def test_a_check_cannot_type_in_pending_or_error():
 def test_missing_check_is_pending_and_raising_check_is_error(monkeypatch):
     def boom(ctx):
         raise ZeroDivisionError("on purpose")
-    monkeypatch.setattr(ledger, "registered", lambda: {"C3.J": boom})
-    rows = run_claims([CLAIMS["C3.J"], CLAIMS["C3.M21"]], CheckContext(default_interpretation()))
+    monkeypatch.setattr(LEDGER, "registered", lambda: {"C3.J": boom})
+    rows = LEDGER.run([CLAIMS["C3.J"], CLAIMS["C3.M21"]], CheckContext(default_interpretation()))
     assert [r.status for r in rows] == ["error", "pending"]
     assert "ZeroDivisionError" in rows[0].detail
 
 
 def test_error_makes_exit_code_1(monkeypatch, capsys):
-    monkeypatch.setattr(ledger, "registered", lambda: {"C3.J": lambda ctx: 1 / 0})
+    monkeypatch.setattr(LEDGER, "registered", lambda: {"C3.J": lambda ctx: 1 / 0})
     assert main(["verify", "--only", "C3.J"]) == 1
     assert "error in C3.J" in capsys.readouterr().err
 
 
 def test_select_globs():
-    assert [c.id for c in select(["C4.beta_*"])] == ["C4.beta_coeffs", "C4.beta_bound",
+    assert [c.id for c in LEDGER.select(["C4.beta_*"])] == ["C4.beta_coeffs", "C4.beta_bound",
                                                      "C4.beta_bound.assumptions"]
-    with pytest.raises(ledger.LedgerError, match="valid ids"):
-        select(["nothing*"])
+    with pytest.raises(LedgerError, match="valid ids"):
+        LEDGER.select(["nothing*"])
 
 
 @pytest.mark.parametrize("argv, needle", [
@@ -117,7 +116,7 @@ def test_json_matches_schema_and_report(tmp_path, capsys):
     doc = json.loads(out.read_text())
     jsonschema.validate(doc, SCHEMA)
     ids = [c["id"] for c in doc["claims"]]
-    assert ids == [c.id for c in select(only)] and "C3.critical_speed" in ids
+    assert ids == [c.id for c in LEDGER.select(only)] and "C3.critical_speed" in ids
     seed_ids = [i for i in ids if not CLAIMS[i].added]
     assert seed_ids[-1] == "C4.gamma_ss" and all(
         i.startswith("C3.") for i in ids if i != "C4.gamma_ss")
@@ -152,8 +151,71 @@ def test_agrees_is_a_closed_band():
 
 
 def test_values_never_round_to_a_misleading_integer():
-    from vehicle_workbench.analysis.ledger._report import format_value
+    from vehicle_workbench.analysis.ledger import format_value
 
     assert format_value(0.99999981) == "0.99999981"  # a certified fraction below 1
     assert format_value(1.0) == "1" and format_value(0.367821) == "0.367821"
     assert format_value({"x": 2.0, "y": None}) == "x=2, y=-"
+
+
+# -- the engine knows no project ----------------------------------------------------------
+
+def _demo_project(tmp_path, monkeypatch):
+    """A project of its own: two claims, a checks package with one module, an option."""
+    from vehicle_workbench.analysis.ledger import Claim, Ledger
+    from vehicle_workbench.proofs.interpretation import Option
+
+    claims = {"P1.gain": Claim("P1.gain", 1, "eq. (1)", "the gain is 2", "2"),
+              "P1.open": Claim("P1.open", 1, "eq. (2)", "nobody checks this")}
+    table = {"plant": {"gain": Option(2.0, None, float, "a number", "the gain"),
+                       "form": Option("a", ("a", "b"), None, "a or b", "the form")}}
+    demo = Ledger("the demo plant", claims, "demo_checks", table,
+                  introduction="The claims of a demo plant.",
+                  chapters={1: "The plant, chapter 1"}, section_chapter={"plant": 1},
+                  numeric_alternatives={"plant.gain": (3.0,)},
+                  notebooks={"plant_nb": ("the plant by hand", ("P1.gain",))})
+    package = tmp_path / "demo_checks"
+    package.mkdir()
+    (package / "__init__.py").write_text("")
+    (package / "gain.py").write_text(
+        "from vehicle_workbench.analysis.ledger import Finding\n"
+        "from demo_ledger_holder import DEMO\n\n"
+        "@DEMO.check('P1.gain')\n"
+        "def gain(ctx):\n"
+        "    value = ctx.interpretation['plant']['gain']\n"
+        "    return Finding(value, 'reproduced' if value == 2 else 'differs', 'exact',\n"
+        "                   f'the gain is {value}')\n")
+    holder = type(sys)("demo_ledger_holder")
+    holder.DEMO = demo
+    monkeypatch.setitem(sys.modules, "demo_ledger_holder", holder)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    return demo
+
+
+def test_a_project_of_its_own_runs_reports_and_varies_options(tmp_path, monkeypatch):
+    from vehicle_workbench.analysis.ledger import option_matrix, to_json, write_markdown
+
+    demo = _demo_project(tmp_path, monkeypatch)
+    rows = demo.run(demo.select(None), demo.context())
+    assert [(r.claim.id, r.status) for r in rows] == [("P1.gain", "reproduced"),
+                                                      ("P1.open", "pending")]
+    assert set(demo.registered()) == {"P1.gain"} and not set(demo.registered()) & set(CLAIMS)
+    matrix = option_matrix(demo, rows, demo.default_interpretation())
+    assert matrix.changes() == [("P1.gain", "plant.gain=3", "reproduced", "differs")]
+    assert to_json(rows, demo.default_interpretation())["interpretation"] == {
+        "plant": {"gain": 2.0, "form": "a"}}
+    text = write_markdown(demo, tmp_path / "report", rows, demo.default_interpretation(),
+                          matrix=matrix).read_text()
+    assert "The claims of a demo plant." in text and "## The plant, chapter 1" in text
+    assert "plant options for chapter 1" in text and "[plant_nb](" in text
+    for word in ("thesis", "braking", "yaw", "SDRE", "ISMC", "chapter 3", "chapter 4"):
+        assert not re.search(rf"\b{word}\b", text, flags=re.IGNORECASE), word
+
+
+def test_the_thesis_ledger_and_a_project_keep_their_checks_apart(tmp_path, monkeypatch):
+    demo = _demo_project(tmp_path, monkeypatch)
+    with pytest.raises(LedgerError, match="the demo plant"):
+        demo.check("C4.reldeg")
+    with pytest.raises(LedgerError, match="the thesis"):
+        LEDGER.check("P1.gain")
+    assert "P1.gain" not in LEDGER.registered()

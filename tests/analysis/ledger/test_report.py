@@ -6,7 +6,17 @@ import re
 
 import pytest
 
-from vehicle_workbench.analysis.ledger._claims import Claim
+from vehicle_workbench.analysis.checks import LEDGER
+from vehicle_workbench.analysis.ledger import (
+    LEDGER_STATUSES,
+    Claim,
+    Finding,
+    OptionMatrix,
+    Result,
+    alternatives,
+    option_matrix,
+    write_markdown,
+)
 from vehicle_workbench.analysis.ledger._markdown import (
     METHOD_CLASSES,
     STATUS_MEANING,
@@ -14,9 +24,6 @@ from vehicle_workbench.analysis.ledger._markdown import (
     relative_deviation,
     why_status,
 )
-from vehicle_workbench.analysis.ledger._matrix import OptionMatrix, alternatives, option_matrix
-from vehicle_workbench.analysis.ledger._registry import LEDGER_STATUSES, Finding, Result
-from vehicle_workbench.analysis.ledger._report import write_markdown
 from vehicle_workbench.proofs.options import default_interpretation
 
 RELDEG = Claim("C4.reldeg", 4, "§4.2.1, eq. (4.10)", "y = gamma has relative degree 2", "0")
@@ -80,7 +87,7 @@ def _slug(text: str) -> str:
 @pytest.fixture(scope="module")
 def report(tmp_path_factory) -> str:
     folder = tmp_path_factory.mktemp("report")
-    return write_markdown(folder, _rows(), default_interpretation()).read_text()
+    return write_markdown(LEDGER, folder, _rows(), default_interpretation()).read_text()
 
 
 def _flat(text: str) -> str:
@@ -226,7 +233,7 @@ def test_notebook_links_are_relative_to_out(tmp_path):
     from vehicle_workbench.analysis.ledger import _markdown
 
     out = _markdown.Path(_markdown.__file__).resolve().parents[2] / "out"
-    assert _markdown._notebook_dir(out) == "../notebooks"
+    assert _markdown._notebook_dir(LEDGER, out) == "../notebooks"
 
 
 def test_option_matrix_not_computed_is_one_line(report):
@@ -246,7 +253,8 @@ def test_option_matrix_in_the_report(tmp_path):
                                     "yaw.rho=2": "reproduced"}},
         skipped={"C4.sim.speed": "took 12.4 s > 5 s"},
         seconds={"yaw.tyre_units=ratio_radian": 3.0, "yaw.rho=2": 2.5})
-    text = write_markdown(tmp_path, rows, default_interpretation(), matrix=matrix).read_text()
+    text = write_markdown(LEDGER, tmp_path, rows, default_interpretation(),
+                          matrix=matrix).read_text()
     section = _section(text, "## Statuses under other interpretation options")
     assert "not computed" not in section
     assert "| claim | this run | `tyre_units=ratio_radian` | `rho=2` |" in section
@@ -266,10 +274,10 @@ def test_option_matrix_reruns_quick_claims_of_the_section():
         return [Result(c, None, "reproduced" if flip else next(
             r.status for r in rows if r.claim is c), "", "", 0.0) for c in claims]
 
-    m = option_matrix(rows, default_interpretation(), run=fake)
-    assert m.settings == {3: [s for s in alternatives(default_interpretation())
+    m = option_matrix(LEDGER, rows, default_interpretation(), run=fake)
+    assert m.settings == {3: [s for s in alternatives(LEDGER, default_interpretation())
                               if s.startswith("braking.")],
-                          4: [s for s in alternatives(default_interpretation())
+                          4: [s for s in alternatives(LEDGER, default_interpretation())
                               if s.startswith("yaw.")]}
     assert m.skipped == {"C4.sim.speed": "took 12.4 s > 5 s",
                          "C4.beta_bound.assumptions": "no check to re-run"}
@@ -286,11 +294,11 @@ def test_option_matrix_budget_cuts_the_rest_of_an_option_value(tmp_path):
     def fake(claims, interp):
         return [Result(c, None, "reproduced", "", "", 0.0) for c in claims]
 
-    m = option_matrix(rows, default_interpretation(), run=fake, budget=-1.0)
+    m = option_matrix(LEDGER, rows, default_interpretation(), run=fake, budget=-1.0)
     assert m.statuses == {} and m.cut["yaw.rho=2"] == ["C4.reldeg", "C4.sliding",
                                                       "C4.beta_bound", "C4.scenario.adhesion"]
     m.statuses = {"C4.reldeg": {"yaw.mz_form=printed": "gap"}}
-    text = write_markdown(tmp_path, rows, default_interpretation(), matrix=m).read_text()
+    text = write_markdown(LEDGER, tmp_path, rows, default_interpretation(), matrix=m).read_text()
     assert "| [C4.reldeg](#c4reldeg-gap) | gap | *n/r* | · |" in text
     assert "Budget spent under `yaw.rho=2`: not re-run C4.reldeg, C4.sliding" in text
 

@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from vehicle_workbench.analysis.checks.c4_lmi import beta_peak
-from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.analysis.ledger import CheckContext
 from vehicle_workbench.analysis.lmi import _certificates as lmi
 from vehicle_workbench.proofs.options import default_interpretation
 

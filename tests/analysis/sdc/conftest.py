@@ -7,10 +7,6 @@ import pytest
 
 from vehicle_workbench.analysis.sdc import _isolated
 
-#: Skip a test whose planted failure reaches the check's child process only by fork.
-needs_fork = pytest.mark.skipif("fork" not in multiprocessing.get_all_start_methods(),
-                                reason="the planted failures reach the child by fork")
-
 
 @pytest.fixture
 def forked(monkeypatch):

@@ -7,10 +7,8 @@ import math
 
 import pytest
 
-from vehicle_workbench.analysis.checks import c4_sim
-from vehicle_workbench.analysis.ledger._claims import CLAIMS
-from vehicle_workbench.analysis.ledger._registry import CheckContext
-from vehicle_workbench.analysis.ledger._tolerance import agrees
+from vehicle_workbench.analysis.checks import CLAIMS, c4_sim
+from vehicle_workbench.analysis.ledger import CheckContext, agrees
 from vehicle_workbench.analysis.yaw import sim_claims
 from vehicle_workbench.analysis.yaw.calibration import calibration, disturbance_rho
 from vehicle_workbench.analysis.yaw.sensitivity import format_table, one_at_a_time, sensitivity

@@ -8,7 +8,7 @@ import pytest
 import sympy as sp
 
 from vehicle_workbench.analysis.checks import c3_proofs
-from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.analysis.ledger import CheckContext
 from vehicle_workbench.proofs.braking.chord_slope import (
     enclose_root,
     slip_symbol,

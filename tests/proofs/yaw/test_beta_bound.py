@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from vehicle_workbench.analysis.checks import c4_beta
-from vehicle_workbench.analysis.ledger._registry import CheckContext
+from vehicle_workbench.analysis.ledger import CheckContext
 from vehicle_workbench.proofs.options import default_interpretation
 from vehicle_workbench.proofs.yaw.beta_bound import (
     beta_bound,
