@@ -672,8 +672,10 @@ def controllable_detail(facts: ControllabilityFacts) -> str:
         f"{cert.fraction_seed:.7f} (all three slopes nonzero, delta != 0; delta = 0 by the "
         f"delta = 0 construction, which needs E2 E3 != 0 and a speed polynomial proved "
         f"{speed_sign}); all four constructions certify {cert.fraction:.9f}. Slope "
-        f"certificate: {cert.slope.certificate.boxes} boxes; total {cert.boxes} boxes in "
-        f"{cert.seconds:.1f} s. States where the seed's det(M12) = 0 but another M proves "
+        # the run time is the row's own ``seconds``: a detail holds only what every
+        # machine computes alike
+        f"certificate: {cert.slope.certificate.boxes} boxes; total {cert.boxes} boxes. "
+        f"States where the seed's det(M12) = 0 but another M proves "
         f"controllability: {det_zero}. Certified counterexamples ({n}): "
         f"{_cex_text(cert) or 'none'}.{transient} {verdict}")
 

@@ -121,6 +121,16 @@ def alternatives(ledger: Ledger, interpretation: Interpretation) -> list[str]:
     list of str
         In the order of the option table; numeric options without an entry in the
         ledger's ``numeric_alternatives`` are left out.
+
+    Examples
+    --------
+    >>> from vehicle_workbench.analysis.ledger import Ledger
+    >>> from vehicle_workbench.proofs.interpretation import Option
+    >>> table = {"loop": {"gain": Option(1.0, None, float, "a number", "the gain")}}
+    >>> demo = Ledger("a demo", {}, "no.such.package", table,
+    ...               numeric_alternatives={"loop.gain": (1.0, 2.0)})
+    >>> alternatives(demo, demo.default_interpretation().with_setting("loop.gain=2"))
+    ['loop.gain=1']
     """
     out = []
     for section, options in interpretation.table.items():
@@ -133,6 +143,7 @@ def alternatives(ledger: Ledger, interpretation: Interpretation) -> list[str]:
                 values = [v if v != current else opt.default
                           for v in ledger.numeric_alternatives.get(key, ())]
                 values = [v for v in values if v != current]
+            values = list(dict.fromkeys(values))  # the default may stand in twice
             out += [f"{key}={v:g}" if isinstance(v, float) else f"{key}={v}" for v in values]
     return out
 

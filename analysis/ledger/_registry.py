@@ -214,6 +214,14 @@ class Ledger:
     notebook_dir : pathlib.Path or None
         Where the notebooks are (report links are relative to it); ``None``: none.
 
+    Attributes
+    ----------
+    _registry : dict of str to callable
+        Claim id -> its check, filled by :meth:`check` (private: read
+        :meth:`registered`).
+    _perturbed : set of str
+        The ids registered with ``perturbed=True`` (private: read :meth:`perturbed`).
+
     Examples
     --------
     >>> table = {"loop": {"gain": Option(1.0, None, float, "a number", "the gain")}}

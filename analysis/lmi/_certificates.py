@@ -46,6 +46,27 @@ def solvers(names: Sequence[str]) -> Iterator[None]:
 
     The default is CLARABEL, then SCS where CLARABEL fails; the benchmarks time SCS
     alone against it.
+
+    Parameters
+    ----------
+    names : sequence of str
+        cvxpy solver names, tried in this order.
+
+    Yields
+    ------
+    None
+        The previous solvers are back when the block ends.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> with solvers(("SCS",)):
+    ...     result = common_lyapunov([np.diag([-1.0, -2.0])], iters=4)
+    >>> result.status
+    'feasible'
+    >>> from vehicle_workbench.analysis.lmi import _certificates
+    >>> _certificates._SOLVERS          # the default again after the block
+    ('CLARABEL', 'SCS')
     """
     global _SOLVERS
     old = _SOLVERS

@@ -121,7 +121,27 @@ def _one_line(text: str, limit: int = 500) -> str:
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
-    """Add ``check-sdc`` to the subparsers of the ``workbench`` parser."""
+    """Add ``check-sdc`` to the subparsers of the ``workbench`` parser.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        What ``parser.add_subparsers()`` returned for the ``workbench`` parser.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``check-sdc`` parser (its arguments, help and epilog of exit codes).
+
+    Examples
+    --------
+    >>> import argparse
+    >>> top = argparse.ArgumentParser(prog="workbench")
+    >>> parser = add_parser(top.add_subparsers(dest="command"))
+    >>> args = top.parse_args(["check-sdc", "model.toml", "--samples", "8"])
+    >>> args.command, str(args.file), args.samples, args.time_limit
+    ('check-sdc', 'model.toml', 8, 600.0)
+    """
     parser = sub.add_parser(
         "check-sdc", help="check an SDC factorisation file before it is deployed",
         description="Check a state-dependent-coefficient factorisation f(x) = A(x)x + b(x)\n"
@@ -305,6 +325,18 @@ def run_command(args) -> int:
         unexpected exception (one line on stderr: ``workbench check-sdc: internal
         error: <type>: <message> (please report)``; never a traceback, never 1), 130
         interrupted.
+
+    Examples
+    --------
+    >>> import argparse, contextlib, io
+    >>> top = argparse.ArgumentParser(prog="workbench")
+    >>> _ = add_parser(top.add_subparsers(dest="command"))
+    >>> args = top.parse_args(["check-sdc", "no-such-file.toml"])
+    >>> err = io.StringIO()
+    >>> with contextlib.redirect_stderr(err):
+    ...     code = run_command(args)
+    >>> code, err.getvalue().startswith("workbench check-sdc: error: ")
+    (2, True)
     """
     from vehicle_workbench.proofs.errors import InvalidArgument, SDCFileError
 

@@ -2,7 +2,7 @@ r"""Load and check in a child process: a hard deadline and a memory limit, whate
 
 The checker's own time limit is cooperative: every step of :func:`check_sdc` looks at
 its :class:`~vehicle_workbench.proofs.budget.Budget` between units of work, and sympy's
-rewriting is bounded before it starts (:mod:`analysis.sdc._growth`).  A single unit can
+rewriting is bounded before it starts (:mod:`proofs.growth`).  A single unit can
 still overrun it (one large Riccati or SDP solve, a loader step), and nothing
 cooperative bounds memory.  :func:`run_isolated` gives the hard guarantee:
 

@@ -47,7 +47,6 @@ from typing import Any
 
 import sympy as sp
 
-from vehicle_workbench.analysis.sdc._growth import Shape, shape, shape_problem
 from vehicle_workbench.analysis.sdc._model import (
     FUNCTIONS,
     MAX_BITS,
@@ -62,6 +61,7 @@ from vehicle_workbench.analysis.sdc._model import (
     walk_checked,
 )
 from vehicle_workbench.proofs.errors import InvalidArgumentType
+from vehicle_workbench.proofs.growth import Shape, shape, shape_problem
 from vehicle_workbench.proofs.safe_io import read_regular, regular_file_problem
 
 __all__ = ["load_sdc", "loads_sdc", "parse_expression", "MAX_TEXT", "MAX_NODES", "MAX_DEPTH"]
@@ -152,7 +152,7 @@ def _number(value: Any, field: str) -> sp.Expr:
 def _guard(value: sp.Expr, field: str, measured: Shape) -> sp.Expr:
     """``value`` if it is a real, finite expression of bounded size, else the error.
 
-    The flags come from ``measured`` (:func:`~analysis.sdc._growth.shape`, one walk of
+    The flags come from ``measured`` (:func:`~proofs.growth.shape`, one walk of
     the DAG for the whole file), never from a tree walk: a definition used twice in
     each of 40 others is a tree of :math:`2^{40}` nodes, and ``free_symbols`` or
     ``has`` on it would never return."""
@@ -219,10 +219,10 @@ def parse_expression(text: str | int | Decimal, names: Mapping[str, sp.Expr],
         The witnesses of each name that stands for a definition: a use of the name
         appends them too.
     shapes : dict, optional
-        The memo of :func:`~analysis.sdc._growth.shape`, shared by the expressions of
+        The memo of :func:`~proofs.growth.shape`, shared by the expressions of
         one file: every value built is measured on the DAG (its tree size and depth,
-        definitions substituted, bounded by :data:`~analysis.sdc._growth.MAX_TREE_NODES`
-        and :data:`~analysis.sdc._growth.MAX_EXPRESSION_DEPTH`) before anything walks it.
+        definitions substituted, bounded by :data:`~proofs.growth.MAX_TREE_NODES`
+        and :data:`~proofs.growth.MAX_EXPRESSION_DEPTH`) before anything walks it.
 
     Returns
     -------
@@ -380,8 +380,8 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
     Notes
     -----
     The work is bounded by the size of the expressions measured on their DAG (each
-    definition counted at each use, :data:`~analysis.sdc._growth.MAX_TREE_NODES`, and
-    :data:`~analysis.sdc._growth.MAX_EXPRESSION_DEPTH` levels), not by time: sympy's own
+    definition counted at each use, :data:`~proofs.growth.MAX_TREE_NODES`, and
+    :data:`~proofs.growth.MAX_EXPRESSION_DEPTH` levels), not by time: sympy's own
     evaluation as it builds (the sign queries of a sum raised to a negative power) can
     take minutes on a nest of quotients well inside those bounds.  Every front end
     (``workbench check-sdc``, :func:`~analysis.sdc._assert.assert_sdc`, the pytest

@@ -47,8 +47,8 @@ from fractions import Fraction
 
 import sympy as sp
 
-from vehicle_workbench.analysis.sdc._growth import MAX_MODEL_NODES, shape, shape_problem
 from vehicle_workbench.proofs.errors import SDCFileError
+from vehicle_workbench.proofs.growth import MAX_MODEL_NODES, shape, shape_problem
 from vehicle_workbench.proofs.intervals import constant_sign
 
 __all__ = ["SDCFileError", "SDCModel", "sdc_model", "validated", "FUNCTIONS", "RESERVED",
@@ -682,7 +682,7 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
     total = [0]
 
     def check(v, field):
-        if isinstance(v, sp.Basic):  # bounded before any tree walk (analysis.sdc._growth)
+        if isinstance(v, sp.Basic):  # bounded before any tree walk (proofs.growth)
             measured = shape(v, shapes)
             problem = shape_problem(measured)
             total[0] += measured.nodes

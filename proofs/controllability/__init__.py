@@ -63,6 +63,9 @@ from vehicle_workbench.proofs.controllability._rank_certificate import (
 from vehicle_workbench.proofs.controllability._rank_certificate import (
     certify_controllable as certify_controllable,
 )
+from vehicle_workbench.proofs.controllability._stabilizability import PBHDecision as PBHDecision
+from vehicle_workbench.proofs.controllability._stabilizability import RankFacts as RankFacts
+from vehicle_workbench.proofs.controllability._stabilizability import pbh_cascade as pbh_cascade
 from vehicle_workbench.proofs.controllability._structural import (
     EntryClass as EntryClass,
 )
@@ -129,4 +132,7 @@ __all__ = [
     "certify_structurally_controllable",
     "LocalPBH",
     "local_pbh",
+    "RankFacts",
+    "PBHDecision",
+    "pbh_cascade",
 ]

@@ -4,9 +4,9 @@ A 1 kB file of definitions ``d_i = d_{i-1}*d_{i-1} + d_{i-1}`` stands for a tree
 :math:`2^{40}` nodes; a chain of 1000 ``sin`` is 1000 levels deep.  Every tree walk
 (sympy's ``free_symbols``, ``xreplace``, ``diff``) would never end on the first and
 overflows the interpreter's stack on the second.  The loader measures each value it
-builds on its DAG (:func:`~analysis.sdc._growth.shape`) and refuses, naming the
-definition, what exceeds :data:`~analysis.sdc._growth.MAX_TREE_NODES` or
-:data:`~analysis.sdc._growth.MAX_EXPRESSION_DEPTH`; what is inside the bounds is checked
+builds on its DAG (:func:`~proofs.growth.shape`) and refuses, naming the
+definition, what exceeds :data:`~proofs.growth.MAX_TREE_NODES` or
+:data:`~proofs.growth.MAX_EXPRESSION_DEPTH`; what is inside the bounds is checked
 without a ``RecursionError``.  The Python API applies the same bounds, and a model that
 :func:`~analysis.sdc._model.sdc_model` did not build is validated before a check.
 """
@@ -26,10 +26,10 @@ from hypothesis import strategies as st
 from vehicle_workbench.analysis.cli import main
 from vehicle_workbench.analysis.sdc import _isolated
 from vehicle_workbench.analysis.sdc._checker import check_sdc
-from vehicle_workbench.analysis.sdc._growth import MAX_EXPRESSION_DEPTH, MAX_TREE_NODES
 from vehicle_workbench.analysis.sdc._loader import loads_sdc
 from vehicle_workbench.analysis.sdc._model import SDCModel, sdc_model
 from vehicle_workbench.proofs.errors import SDCFileError
+from vehicle_workbench.proofs.growth import MAX_EXPRESSION_DEPTH, MAX_TREE_NODES
 
 #: Definitions that use the previous one twice: the tree doubles at each.
 DOUBLING = ["{p}*{p} + {p}", "({p} + x)*{p}", "sin({p})*{p} + {p}", "{p}**2*x - {p}"]

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from vehicle_workbench.analysis.sdc import _checker, _properties
+from vehicle_workbench.analysis.sdc import _checker
 from vehicle_workbench.analysis.sdc._checker import check_sdc, respect_implications
 from vehicle_workbench.analysis.sdc._loader import load_sdc, loads_sdc
 from vehicle_workbench.analysis.sdc._model import sdc_model
@@ -29,7 +29,7 @@ from vehicle_workbench.analysis.sdc._properties import (
     riccati,
     stabilizability,
 )
-from vehicle_workbench.proofs.controllability import _mode_search
+from vehicle_workbench.proofs.controllability import _mode_search, _stabilizability
 from vehicle_workbench.proofs.controllability._local_pbh import LOCAL_TOL, balance, local_pbh
 from vehicle_workbench.proofs.controllability._mode_search import (
     PairEvaluator,
@@ -167,7 +167,7 @@ def test_the_rank_counterexample_needs_the_local_confirmation(monkeypatch):
 
         def refutes(self, unstable_only):
             return True
-    monkeypatch.setattr(_properties, "local_pbh", lambda *a, **k: Anything())
+    monkeypatch.setattr(_stabilizability, "local_pbh", lambda *a, **k: Anything())
     assert stabilizability(model, rank, time_limit=60).status == "refuted"  # not vacuous
 
 

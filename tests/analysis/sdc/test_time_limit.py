@@ -23,7 +23,6 @@ import sympy as sp
 
 from vehicle_workbench.analysis.cli import main
 from vehicle_workbench.analysis.sdc import _checker, _isolated
-from vehicle_workbench.analysis.sdc._growth import MAX_EXPANDED_TERMS, symbolic_cost
 from vehicle_workbench.analysis.sdc._loader import loads_sdc
 from vehicle_workbench.analysis.sdc._model import sdc_model
 from vehicle_workbench.analysis.sdc._properties import (
@@ -33,6 +32,7 @@ from vehicle_workbench.analysis.sdc._properties import (
     riccati,
 )
 from vehicle_workbench.proofs.budget import Budget
+from vehicle_workbench.proofs.growth import MAX_EXPANDED_TERMS, symbolic_cost
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples"
 LIMIT = 5.0
