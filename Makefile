@@ -42,12 +42,16 @@ SOUNDNESS_MODELS ?= 2000
 soundness: setup
 	$(PY) tests/soundness/run.py --models $(SOUNDNESS_MODELS) --out $(OUT)/soundness.json
 
-## make lint: ruff, then mypy on the generic engines (both configured in pyproject.toml).
+## make lint: ruff's linter, its formatter (checked on the generic engines) and mypy on
+## the generic engines (all configured in pyproject.toml).
 ## mypy reads the three folders as the packages they install as (vehicle_workbench.*)
 ## through a tree of links in .venv, since the editable install maps folders to names.
 TYPED := $(VENV)/typed
+GENERIC := proofs/intervals proofs/controllability proofs/interpretation.py proofs/growth.py \
+           sim/solvers analysis/sdc analysis/lmi analysis/ledger
 lint: setup
 	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check $(GENERIC)
 	mkdir -p $(TYPED)/vehicle_workbench
 	for d in proofs sim analysis; do ln -sfn "$(CURDIR)/$$d" "$(TYPED)/vehicle_workbench/$$d"; done
 	MYPYPATH=$(TYPED) $(VENV)/bin/mypy

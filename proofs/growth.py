@@ -37,6 +37,7 @@ True
 >>> symbolic_cost(sp.exp(sp.exp(sp.exp(sp.exp(x1)))))
 'it nests exp 4 deep (more than 3)'
 """
+
 from __future__ import annotations
 
 import math
@@ -44,9 +45,19 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-__all__ = ["MAX_EXPANDED_TERMS", "MAX_EXP_NESTING", "MAX_TREE_NODES", "MAX_MODEL_NODES",
-           "MAX_EXPRESSION_DEPTH", "Shape", "shape", "shape_problem", "expanded_terms",
-           "exp_nesting", "symbolic_cost"]
+__all__ = [
+    "MAX_EXPANDED_TERMS",
+    "MAX_EXP_NESTING",
+    "MAX_TREE_NODES",
+    "MAX_MODEL_NODES",
+    "MAX_EXPRESSION_DEPTH",
+    "Shape",
+    "shape",
+    "shape_problem",
+    "expanded_terms",
+    "exp_nesting",
+    "symbolic_cost",
+]
 
 #: Most terms an expression may expand to before its symbolic rewriting is skipped.
 #: sympy's ``expand`` and the zero test after it take about a millisecond a term, so the
@@ -147,7 +158,8 @@ def shape(expr: sp.Basic, memo: dict | None = None) -> Shape:
             depth=1 + max((p.depth for p in parts), default=0),
             free=isinstance(node, sp.Symbol) or any(p.free for p in parts),
             nonfinite=any(node is c for c in _NONFINITE) or any(p.nonfinite for p in parts),
-            imaginary=node is sp.I or any(p.imaginary for p in parts))
+            imaginary=node is sp.I or any(p.imaginary for p in parts),
+        )
     return memo[expr]
 
 
@@ -179,8 +191,10 @@ def shape_problem(measured: Shape) -> str | None:
     if measured.depth > MAX_EXPRESSION_DEPTH:
         return f"it is nested {measured.depth} levels deep (at most {MAX_EXPRESSION_DEPTH})"
     if measured.nodes > MAX_TREE_NODES:
-        return (f"it has more than {MAX_TREE_NODES} parts as a tree (a definition counts "
-                "once at each use)")
+        return (
+            f"it has more than {MAX_TREE_NODES} parts as a tree (a definition counts "
+            "once at each use)"
+        )
     return None
 
 

@@ -6,6 +6,7 @@ an :class:`Interpretation` is an immutable, hashable choice of every option of a
 so that every result can be computed under, and keyed by, an explicit one.  The tables
 themselves belong to the models that have them (the thesis's: :mod:`proofs.options`).
 """
+
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
@@ -52,7 +53,6 @@ class Option:
         return self.parse(text)
 
 
-
 class Interpretation(Mapping[str, Mapping[str, Any]]):
     """An immutable, hashable choice of every option of a table (usable as a cache key).
 
@@ -78,18 +78,19 @@ class Interpretation(Mapping[str, Mapping[str, Any]]):
     2.0
     """
 
-    def __init__(self, values: Mapping[str, Mapping[str, Any]],
-                 table: Mapping[str, Mapping[str, Option]]):
+    def __init__(
+        self, values: Mapping[str, Mapping[str, Any]], table: Mapping[str, Mapping[str, Option]]
+    ):
         self._table = table
         frozen = {}
         for section, options in table.items():
             given = dict(values.get(section, {}))
             unknown = set(given) - set(options)
             if unknown:
-                raise OptionError(_unknown_key_message(f"{section}.{sorted(unknown)[0]}",
-                                                       table))
+                raise OptionError(_unknown_key_message(f"{section}.{sorted(unknown)[0]}", table))
             frozen[section] = MappingProxyType(
-                {name: given.get(name, opt.default) for name, opt in options.items()})
+                {name: given.get(name, opt.default) for name, opt in options.items()}
+            )
         unknown_sections = set(values) - set(table)
         if unknown_sections:
             raise OptionError(_unknown_key_message(sorted(unknown_sections)[0], table))
@@ -135,8 +136,10 @@ class Interpretation(Mapping[str, Mapping[str, Any]]):
         """
         key, sep, text = setting.partition("=")
         if not sep:
-            raise OptionError(f"--set expects section.option=value, got {setting!r}; "
-                              f"valid keys: {', '.join(valid_keys(self._table))}")
+            raise OptionError(
+                f"--set expects section.option=value, got {setting!r}; "
+                f"valid keys: {', '.join(valid_keys(self._table))}"
+            )
         section, dot, name = key.strip().partition(".")
         if not dot or section not in self._table or name not in self._table[section]:
             raise OptionError(_unknown_key_message(key.strip(), self._table))
@@ -144,8 +147,9 @@ class Interpretation(Mapping[str, Mapping[str, Any]]):
         try:
             value = option.convert(text.strip())
         except ValueError as exc:
-            raise OptionError(f"invalid value {text.strip()!r} for {section}.{name}: "
-                              f"{option.rule}") from exc
+            raise OptionError(
+                f"invalid value {text.strip()!r} for {section}.{name}: {option.rule}"
+            ) from exc
         values = self.as_dict()
         values[section][name] = value
         return Interpretation(values, self._table)

@@ -83,7 +83,7 @@ def claim_vx_to_zero(config: BrakingConfig, convergence: bool = True) -> Finding
              for c, r in runs.items()]
     return Finding(value, status, _method(config),
                    "; ".join(parts) + "." + failed + " " + _factorisation_note(config)
-                   + (" " + _convergence_note(config) if convergence else ""))
+                   + (" " + _convergence_note(config) if convergence else ""), evidence="simulated")
 
 
 def _convergence_note(config: BrakingConfig) -> str:
@@ -141,7 +141,7 @@ def claim_sdre1_lateral(config: BrakingConfig) -> Finding:
     return Finding(value, status, _method(config),
                    f"criterion: 'much larger' = ratio of maxima >= {CRITERIA['much_larger']:g}; "
                    + ", ".join(f"max|{n}| SDRE1/{o} = {q:.3g}" for n, o, q in ratios) + "."
-                   + failed)
+                   + failed, evidence="simulated")
 
 
 def claim_sdre1_lambda_rl(config: BrakingConfig) -> Finding:
@@ -173,7 +173,8 @@ def claim_sdre1_lambda_rl(config: BrakingConfig) -> Finding:
                    f"{_ratio(err['SDRE1'], err['SDRE0']):.3g}, SDRE1/ISMC = "
                    f"{_ratio(err['SDRE1'], err['SDRE+ISMC']):.3g}; SDRE1's mean e7 "
                    f"{np.mean(e7) if e7.size else float('nan'):.4g}; the dominant frequency of "
-                   f"its oscillation is {freq:.3g} rad/s (d: 20 rad/s)." + pre + failed)
+                   f"its oscillation is {freq:.3g} rad/s (d: 20 rad/s)." + pre + failed,
+                   evidence="simulated")
 
 
 def _dominant_frequency(signal: np.ndarray, h: float) -> float:
@@ -223,7 +224,7 @@ def claim_in_layer(config: BrakingConfig) -> Finding:
     return Finding(value, status, _method(config),
                    f"criterion: ||(Ds G1)' sigma|| <= eps = {config.eps:g} at every tick "
                    f"({len(ratio)} ticks, sigma(0) = 0 so there is no reaching phase)." + why
-                   + failed)
+                   + failed, evidence="simulated")
 
 
 def claim_eps_trend(config: BrakingConfig) -> Finding:
@@ -250,7 +251,7 @@ def claim_eps_trend(config: BrakingConfig) -> Finding:
         + f". Over the first {n_pre * config.hold:.3f} s (before any of these runs leaves "
         f"its layer) the distances are {', '.join(f'{d:.4g}' for d in pre)} "
         f"({'decreasing' if all(b < a for a, b in zip(pre, pre[1:])) else 'not decreasing'})."
-        + failed)
+        + failed, evidence="simulated")
 
 
 def claim_trl_actual(config: BrakingConfig) -> Finding:
@@ -276,7 +277,7 @@ def claim_trl_actual(config: BrakingConfig) -> Finding:
         f"{diff1:.4g} N m; before the ISMC run leaves its layer ({m * config.hold:.3f} s) "
         f"the difference is {pre:.4g} N m ({_ratio(pre, rms(ref.u_actual[:m, 3])):.1%}). "
         f"Mean commanded Trl: ISMC {cmd[0]:.4g}, SDRE1 {cmd[1]:.4g} N m (the seed: ISMC a "
-        f"little larger)." + failed)
+        f"little larger)." + failed, evidence="simulated")
 
 
 def claim_deltaS(config: BrakingConfig) -> Finding:
@@ -289,7 +290,7 @@ def claim_deltaS(config: BrakingConfig) -> Finding:
     status, failed = _status(q >= CRITERIA["much_larger"], runs.values())
     return Finding(value, status, _method(config),
                    f"criterion: max|delta_S| SDRE1 / ISMC >= {CRITERIA['much_larger']:g}; found "
-                   f"{q:.3g} (SDRE0: {peak['SDRE0']:.3g} rad)." + failed)
+                   f"{q:.3g} (SDRE0: {peak['SDRE0']:.3g} rad)." + failed, evidence="simulated")
 
 
 def claim_J(config: BrakingConfig) -> Finding:
@@ -313,7 +314,8 @@ def claim_J(config: BrakingConfig) -> Finding:
     return Finding(value, status, _method(config),
                    f"J = int e1'Q e1 + u'R u dt to the end of each run; printed {printed}; "
                    + "; ".join(parts) + ". Simulated order (commanded): "
-                   + " < ".join(f"J_{c}" for c in order) + "." + tail + failed)
+                   + " < ".join(f"J_{c}" for c in order) + "." + tail + failed,
+                   evidence="simulated")
 
 
 def _partial_cost(run, k: int) -> float:
@@ -346,7 +348,7 @@ def claim_J_order(config: BrakingConfig) -> Finding:
         f"printed: {CLAIMS['C3.J.order'].printed}; with the printed values " + "; ".join(pairs)
         + f". The printed numbers are ordered {actual}, the reverse of the printed chain"
         f"{'' if not holds else ' (no contradiction)'}. The simulated costs satisfy the printed "
-        f"chain: commanded {sim_holds}, actual torque {sim_act}.")
+        f"chain: commanded {sim_holds}, actual torque {sim_act}.", evidence="simulated")
 
 
 def _u1_share(run, n: int | None = None) -> float:
@@ -385,7 +387,7 @@ def claim_coupled(config: BrakingConfig) -> Finding:
         f"give the same u1 as the decoupled Ds (Tf, Trr uncorrected): the coupling acts only "
         f"through sigma's transients. Premise (P3) ||Ds d|| <= rho_d of the reaching proof "
         f"{'holds' if prem.p3 else 'FAILS'} for this D: max ||Ds d|| = {prem.max_Ds_d} = "
-        f"{float(prem.max_Ds_d):.4g} vs rho_d = {prem.rho_d}." + failed)
+        f"{float(prem.max_Ds_d):.4g} vs rho_d = {prem.rho_d}." + failed, evidence="simulated")
 
 
 #: claim id -> evaluator

@@ -249,7 +249,7 @@ def actuator_detail(facts: ActuatorFacts) -> str:
 def actuators_check(ctx: CheckContext) -> Finding:
     facts = actuator_facts(ctx.interpretation)
     return Finding(facts.value, actuator_status(facts), METHOD_ACTUATORS,
-                   actuator_detail(facts))
+                   actuator_detail(facts), evidence="simulated")
 
 
 @dataclass(frozen=True)
@@ -391,4 +391,4 @@ def saturated_detail(facts: SaturatedFacts) -> str:
 def saturated_check(ctx: CheckContext) -> Finding:
     facts = saturated_facts(ctx.interpretation)
     return Finding(facts.value, saturated_status(facts), METHOD_SATURATED,
-                   saturated_detail(facts))
+                   saturated_detail(facts), evidence="simulated")

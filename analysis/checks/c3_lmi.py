@@ -264,4 +264,4 @@ def common_lyapunov_detail(facts: CommonLyapunovFacts) -> str:
 def common_lyapunov_claim(ctx: CheckContext) -> Finding:
     facts = common_lyapunov_facts(ctx.interpretation)
     return Finding(facts.value, common_lyapunov_status(facts), common_lyapunov_method(facts),
-                   common_lyapunov_detail(facts))
+                   common_lyapunov_detail(facts), evidence="sampled")

@@ -194,4 +194,4 @@ def critical_speed_check(ctx: CheckContext) -> Finding:
     b = ctx.interpretation["braking"]
     facts = critical_speed_facts(b["friction_velocity"], b["sdc_force"])
     return Finding(facts.value, critical_speed_status(facts), METHOD_CRITICAL_SPEED,
-                   critical_speed_detail(facts))
+                   critical_speed_detail(facts), evidence="proved")

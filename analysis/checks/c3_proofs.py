@@ -140,7 +140,8 @@ def identity_detail(facts: IdentityFacts) -> str:
 @check("C3.identity")
 def identity(ctx: CheckContext) -> Finding:
     facts = identity_facts(*_options(ctx))
-    return Finding(facts.value, identity_status(facts), METHOD_IDENTITY, identity_detail(facts))
+    return Finding(facts.value, identity_status(facts), METHOD_IDENTITY, identity_detail(facts),
+                   evidence="proved")
 
 
 # --- C3.M.zero_block --------------------------------------------------------------------
@@ -192,7 +193,7 @@ def zero_block_detail(facts: ZeroBlockFacts) -> str:
 def zero_block(ctx: CheckContext) -> Finding:
     facts = zero_block_facts(*_options(ctx))
     return Finding(facts.value, zero_block_status(facts), METHOD_ZERO_BLOCK,
-                   zero_block_detail(facts))
+                   zero_block_detail(facts), evidence="proved")
 
 
 # --- C3.M21 -----------------------------------------------------------------------------
@@ -247,7 +248,7 @@ def m21_detail(facts: M21Facts) -> str:
 @check("C3.M21")
 def m21(ctx: CheckContext) -> Finding:
     facts = m21_facts(*_options(ctx))
-    return Finding(facts.value, m21_status(facts), METHOD_M21, m21_detail(facts))
+    return Finding(facts.value, m21_status(facts), METHOD_M21, m21_detail(facts), evidence="proved")
 
 
 # --- C3.detM12 --------------------------------------------------------------------------
@@ -321,7 +322,8 @@ def det_m12_detail(facts: DetM12Facts) -> str:
 @check("C3.detM12")
 def det_m12(ctx: CheckContext) -> Finding:
     facts = det_m12_facts(*_options(ctx))
-    return Finding(facts.value, det_m12_status(facts), METHOD_DET_M12, det_m12_detail(facts))
+    return Finding(facts.value, det_m12_status(facts), METHOD_DET_M12, det_m12_detail(facts),
+                   evidence="proved")
 
 
 # --- C3.detM12.delta0 -------------------------------------------------------------------
@@ -426,7 +428,7 @@ def det_delta0_detail(facts: DetDelta0Facts) -> str:
 def det_delta0(ctx: CheckContext) -> Finding:
     facts = det_delta0_facts(*_options(ctx))
     return Finding(facts.value, det_delta0_status(facts), METHOD_DET_DELTA0,
-                   det_delta0_detail(facts))
+                   det_delta0_detail(facts), evidence="proved")
 
 
 # --- C3.E_nonzero -----------------------------------------------------------------------
@@ -541,7 +543,7 @@ def e_nonzero_detail(facts: ENonzeroFacts) -> str:
 def e_nonzero(ctx: CheckContext) -> Finding:
     facts = e_nonzero_facts(*_options(ctx))
     return Finding(facts.value, e_nonzero_status(facts), METHOD_E_NONZERO,
-                   e_nonzero_detail(facts))
+                   e_nonzero_detail(facts), evidence="proved")
 
 
 # --- C3.controllable --------------------------------------------------------------------
@@ -690,7 +692,7 @@ def controllable(ctx: CheckContext) -> Finding:
         path = ctx.save_figure(envelope_figure(facts.chord, facts.secant), "c3_envelope")
         figures = [path] if path else []
     return Finding(facts.value, controllable_status(facts), METHOD_CONTROLLABLE,
-                   controllable_detail(facts), figures)
+                   controllable_detail(facts), figures, evidence="proved")
 
 
 # --- C3.stabilizable --------------------------------------------------------------------
@@ -821,4 +823,4 @@ def stabilizable(ctx: CheckContext) -> Finding:
     friction, force = _options(ctx)
     facts = stabilizable_facts(friction, force, ctx.interpretation["braking"]["bias"])
     return Finding(stabilizable_value(facts), stabilizable_status(facts), METHOD_STABILIZABLE,
-                   stabilizable_detail(facts))
+                   stabilizable_detail(facts), evidence="proved")

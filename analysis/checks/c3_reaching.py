@@ -207,4 +207,4 @@ def reaching_detail(facts: ReachingFacts) -> str:
 def reaching(ctx: CheckContext) -> Finding:
     facts = reaching_facts(BrakingConfig.from_interpretation(ctx.interpretation))
     return Finding(facts.value, reaching_status(facts), reaching_method(facts),
-                   reaching_detail(facts))
+                   reaching_detail(facts), evidence="sampled")

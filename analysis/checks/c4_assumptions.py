@@ -257,4 +257,5 @@ def assumption_detail(facts: AssumptionFacts) -> str:
 @check("C4.beta_bound.assumptions")
 def assumptions_check(ctx: CheckContext) -> Finding:
     facts = assumption_facts(ctx.interpretation)
-    return Finding(facts.value, assumption_status(facts), METHOD, assumption_detail(facts))
+    return Finding(facts.value, assumption_status(facts), METHOD, assumption_detail(facts),
+                   evidence="simulated")

@@ -108,7 +108,8 @@ def gamma_ss_detail(facts: GammaSsFacts) -> str:
 @check("C4.gamma_ss")
 def gamma_ss(ctx: CheckContext) -> Finding:
     facts = gamma_ss_facts()
-    return Finding(facts.value, gamma_ss_status(facts), METHOD_GAMMA_SS, gamma_ss_detail(facts))
+    return Finding(facts.value, gamma_ss_status(facts), METHOD_GAMMA_SS, gamma_ss_detail(facts),
+                   evidence="computed")
 
 
 # --- C4.lt_ratio ------------------------------------------------------------------------
@@ -164,7 +165,8 @@ def lt_ratio_detail(facts: LtRatioFacts) -> str:
 @check("C4.lt_ratio")
 def lt_ratio(ctx: CheckContext) -> Finding:
     facts = lt_ratio_facts()
-    return Finding(facts.value, lt_ratio_status(facts), METHOD_LT_RATIO, lt_ratio_detail(facts))
+    return Finding(facts.value, lt_ratio_status(facts), METHOD_LT_RATIO, lt_ratio_detail(facts),
+                   evidence="proved")
 
 
 # --- C4.beta_coeffs ---------------------------------------------------------------------
@@ -244,7 +246,7 @@ def beta_coeffs_detail(facts: BetaCoeffsFacts) -> str:
 def beta_coeffs(ctx: CheckContext) -> Finding:
     facts = beta_coeffs_facts()
     return Finding(facts.value, beta_coeffs_status(facts), METHOD_BETA_COEFFS,
-                   beta_coeffs_detail(facts))
+                   beta_coeffs_detail(facts), evidence="computed")
 
 
 # --- C4.beta_bound ----------------------------------------------------------------------
@@ -378,4 +380,4 @@ def beta_bound_detail(facts: BetaBoundFacts) -> str:
 def beta_bound_claim(ctx: CheckContext) -> Finding:
     facts = beta_bound_facts(ctx.interpretation["yaw"]["beta_coeffs"])
     return Finding(facts.value, beta_bound_status(facts), METHOD_BETA_BOUND,
-                   beta_bound_detail(facts), _bound_figure(ctx))
+                   beta_bound_detail(facts), _bound_figure(ctx), evidence="proved")

@@ -124,4 +124,5 @@ def beta_peak_detail(facts: BetaPeakFacts) -> str:
 @check("C4.lmi.beta_peak")
 def beta_peak(ctx: CheckContext) -> Finding:
     facts = beta_peak_facts(ctx.interpretation["yaw"]["beta_coeffs"])
-    return Finding(facts.value, beta_peak_status(facts), METHOD, beta_peak_detail(facts))
+    return Finding(facts.value, beta_peak_status(facts), METHOD, beta_peak_detail(facts),
+                   evidence="computed")

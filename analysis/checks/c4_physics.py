@@ -303,4 +303,5 @@ def adhesion_detail(facts: AdhesionFacts) -> str:
 @check("C4.scenario.adhesion")
 def adhesion(ctx: CheckContext) -> Finding:
     facts = adhesion_facts(ctx.interpretation["yaw"]["tyre_units"])
-    return Finding(facts.value, adhesion_status(facts), METHOD_ADHESION, adhesion_detail(facts))
+    return Finding(facts.value, adhesion_status(facts), METHOD_ADHESION, adhesion_detail(facts),
+                   evidence="proved")

@@ -186,7 +186,7 @@ def reldeg(ctx: CheckContext) -> Finding:
     units, mz = _options(ctx)
     facts = reldeg_facts(units, mz)
     return Finding(facts.value, reldeg_status(facts), METHOD_RELDEG, reldeg_detail(facts),
-                   _gain_figure(ctx, units, mz))
+                   _gain_figure(ctx, units, mz), evidence="proved")
 
 
 def _gain_figure(ctx: CheckContext, units: str, mz: str) -> list[str]:
@@ -289,7 +289,8 @@ def pinv_detail(facts: PinvFacts) -> str:
 @check("C4.pinv")
 def pinv(ctx: CheckContext) -> Finding:
     facts = pinv_facts(*_options(ctx))
-    return Finding(facts.value, pinv_status(facts), METHOD_PINV, pinv_detail(facts))
+    return Finding(facts.value, pinv_status(facts), METHOD_PINV, pinv_detail(facts),
+                   evidence="proved")
 
 
 def _sample(functions, rho: float, n: int, seed: int, theta=(-1.0, 1.0),
@@ -436,7 +437,7 @@ def sliding(ctx: CheckContext) -> Finding:
     units, mz = _options(ctx)
     facts = sliding_facts(units, mz, float(ctx.interpretation["yaw"]["rho"]))
     return Finding(facts.value, sliding_status(facts), METHOD_SLIDING, sliding_detail(facts),
-                   _layer_figure(ctx, facts.rho, facts.eta, facts.epsilon))
+                   _layer_figure(ctx, facts.rho, facts.eta, facts.epsilon), evidence="sampled")
 
 
 def _layer_figure(ctx: CheckContext, rho: float, eta: float, eps: float) -> list[str]:
@@ -531,7 +532,7 @@ def fdd_detail(facts: FddFacts) -> str:
 @check("C4.fdd")
 def fdd(ctx: CheckContext) -> Finding:
     facts = fdd_facts()
-    return Finding(facts.value, fdd_status(facts), METHOD_FDD, fdd_detail(facts))
+    return Finding(facts.value, fdd_status(facts), METHOD_FDD, fdd_detail(facts), evidence="proved")
 
 
 # --- C4.tyre_consistency ----------------------------------------------------------------
@@ -614,4 +615,4 @@ def tyre_consistency_detail(facts: TyreConsistencyFacts) -> str:
 def tyre_consistency(ctx: CheckContext) -> Finding:
     facts = tyre_consistency_facts(ctx.interpretation["yaw"]["tyre_units"])
     return Finding(facts.value, tyre_consistency_status(facts), METHOD_TYRE,
-                   tyre_consistency_detail(facts))
+                   tyre_consistency_detail(facts), evidence="computed")

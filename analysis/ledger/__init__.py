@@ -15,8 +15,9 @@ Public surface
 --------------
 :class:`Ledger`, :class:`Claim`, :data:`LEDGER_STATUSES`
     A project's ledger, its claims and the status words.
-:class:`Finding`, :class:`CheckContext`, :class:`Result`
-    What a check returns, what it gets, and a row of the run.
+:class:`Finding`, :data:`EVIDENCE`, :class:`CheckContext`, :class:`Result`
+    What a check returns (with the evidence class it declares), what it gets, and a
+    row of the run.
 :func:`half_unit`, :func:`agrees`, :func:`deviation`
     The tolerance of "reproduced".
 :func:`table`, :func:`summary`, :func:`format_value`, :func:`to_json`,
@@ -33,17 +34,19 @@ Examples
 >>> demo = Ledger("a demo", {claim.id: claim}, "no.such.package", {})
 >>> @demo.check("X.zero")
 ... def zero(ctx):
-...     return Finding(0.0, "reproduced", "exact", "0 = 0")
+...     return Finding(0.0, "reproduced", "exact", "0 = 0", evidence="proved")
 >>> rows = demo.run(demo.select(["X.*"]), demo.context())
 >>> rows[0].status, agrees(rows[0].value, claim.printed), summary(rows)
 ('reproduced', True, '1 claims: 1 reproduced')
 """
+
 from __future__ import annotations
 
 from vehicle_workbench.analysis.ledger._claims import Claim as Claim
 from vehicle_workbench.analysis.ledger._matrix import OptionMatrix as OptionMatrix
 from vehicle_workbench.analysis.ledger._matrix import alternatives as alternatives
 from vehicle_workbench.analysis.ledger._matrix import option_matrix as option_matrix
+from vehicle_workbench.analysis.ledger._registry import EVIDENCE as EVIDENCE
 from vehicle_workbench.analysis.ledger._registry import LEDGER_STATUSES as LEDGER_STATUSES
 from vehicle_workbench.analysis.ledger._registry import CheckContext as CheckContext
 from vehicle_workbench.analysis.ledger._registry import Finding as Finding
@@ -64,6 +67,7 @@ __all__ = [
     "Ledger",
     "Claim",
     "LEDGER_STATUSES",
+    "EVIDENCE",
     "Finding",
     "Result",
     "CheckContext",

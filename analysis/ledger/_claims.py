@@ -5,6 +5,7 @@ hands the engine; the thesis's is :data:`analysis.checks.CLAIMS`.  ``printed`` k
 source's digits as text, because the tolerance of "reproduced" is half a unit of the
 last printed digit.
 """
+
 from __future__ import annotations
 
 from collections.abc import Mapping

@@ -10,12 +10,11 @@ claim × option matrix (or one line saying it was not computed), and the noteboo
 
 Everything in it is computed from the :class:`Result` rows: nothing is typed in.
 
-* **Method class** (:func:`method_class`): from the method text, the weakest kind of
-  evidence it names decides -- *simulated* (a closed-loop simulation), else *sampled*
-  (sampled states, Sobol points, Hypothesis, grids), else *proved* (symbolic identity,
-  derivation or substitution; arb/interval enclosure; certificate), else *computed*
-  (an exact evaluation at given values, or a numerical solve such as an LMI).  A
-  ``cross-checked by ...`` clause is ignored: it backs the result, it is not its basis.
+* **Method class**: the evidence class each check declares (``Finding.evidence``, one
+  of :data:`~analysis.ledger.EVIDENCE`), never read from the method text.
+  :func:`method_class` reads the class a method text names (the weakest: *simulated*,
+  else *sampled*, else *proved*, else *computed*; a ``cross-checked by ...`` clause
+  ignored); the suite uses it only to hold each declaration against its check's words.
 * **Relative deviation** (:func:`relative_deviation`): ``|value - printed| / |printed|``
   when the printed value and the value are both single numbers, or named numbers with
   the same names (one deviation per name; the table shows the largest).
@@ -34,6 +33,7 @@ Examples
 >>> relative_deviation({"a": "2.0", "b": "4"}, {"a": 2.5, "b": 4.0})
 {'a': 0.25, 'b': 0.0}
 """
+
 from __future__ import annotations
 
 import functools
@@ -58,19 +58,25 @@ from vehicle_workbench.proofs.interpretation import Interpretation
 if TYPE_CHECKING:
     from vehicle_workbench.analysis.ledger._matrix import OptionMatrix
 
-__all__ = ["STATUS_MEANING", "METHOD_CLASSES", "method_class",
-           "relative_deviation", "why_status", "github_anchor", "provenance",
-           "render_markdown"]
+__all__ = [
+    "STATUS_MEANING",
+    "METHOD_CLASSES",
+    "method_class",
+    "relative_deviation",
+    "why_status",
+    "github_anchor",
+    "provenance",
+    "render_markdown",
+]
 
 #: What each status word means (the legend), in the order of ``LEDGER_STATUSES``.
 STATUS_MEANING = {
     "reproduced": "the workbench's own result agrees with the seed (a printed number within "
-                  "half a unit of its last printed digit, unless the claim says otherwise)",
+    "half a unit of its last printed digit, unless the claim says otherwise)",
     "differs": "under the documented interpretation the result is different; the section "
-               "says by how much",
+    "says by how much",
     "contradicted": "the seed is inconsistent with itself here; the section says how",
-    "gap": "the seed's argument misses a case that the workbench found; the section gives "
-           "the case",
+    "gap": "the seed's argument misses a case that the workbench found; the section gives the case",
     "not-checkable": "the seed lacks what a check needs; the section says what",
     "error": "the check itself failed to run (a bug in the workbench, shown, never hidden)",
     "pending": "no check is implemented yet",
@@ -79,33 +85,61 @@ assert tuple(STATUS_MEANING) == LEDGER_STATUSES
 
 #: The method classes: what each means and the words of the method text that select it.
 METHOD_CLASSES = {
-    "proved": ("a symbolic identity, derivation or substitution (sympy), or a rigorous "
-               "enclosure (arb interval arithmetic, branch and bound, certificates): holds "
-               "for every state it covers",
-               ("symbolic", "identity", "derivation", "substitution", "proved", "proof",
-                "rigorous", "certified", "certificate", "arb", "interval", "enclosure",
-                "branch and bound", "sign argument")),
-    "sampled": ("evidence at finitely many states: Hypothesis, deterministic samples, Sobol "
-                "points or grids; a counterexample is real, a pass is not a proof",
-                ("sampled", "sample", "sobol", "hypothesis", "grid", "monte carlo")),
-    "simulated": ("a re-simulation of the seed's scenario (numerical integration); its "
-                  "criteria for the seed's qualitative words are stated in the section",
-                  ("simulation", "simulated", "closed-loop", "integration")),
-    "computed": ("an exact evaluation at the given values (sympy), or a numerical solve "
-                 "(an LMI, a root): a number, no statement over a set",
-                 ()),
+    "proved": (
+        "a symbolic identity, derivation or substitution (sympy), or a rigorous "
+        "enclosure (arb interval arithmetic, branch and bound, certificates): holds "
+        "for every state it covers",
+        (
+            "symbolic",
+            "identity",
+            "derivation",
+            "substitution",
+            "proved",
+            "proof",
+            "rigorous",
+            "certified",
+            "certificate",
+            "arb",
+            "interval",
+            "enclosure",
+            "branch and bound",
+            "sign argument",
+        ),
+    ),
+    "sampled": (
+        "evidence at finitely many states: Hypothesis, deterministic samples, Sobol "
+        "points or grids; a counterexample is real, a pass is not a proof",
+        ("sampled", "sample", "sobol", "hypothesis", "grid", "monte carlo"),
+    ),
+    "simulated": (
+        "a re-simulation of the seed's scenario (numerical integration); its "
+        "criteria for the seed's qualitative words are stated in the section",
+        ("simulation", "simulated", "closed-loop", "integration"),
+    ),
+    "computed": (
+        "an exact evaluation at the given values (sympy), or a numerical solve "
+        "(an LMI, a root): a number, no statement over a set",
+        (),
+    ),
 }
 _CLASS_ORDER = ("simulated", "sampled", "proved")  # the weakest evidence named decides
 
 #: The statuses the summary lists claim by claim, worst first.
 FINDING_STATUSES = ("contradicted", "gap", "differs")
-_PACKAGES = (("the workbench", "vehicle-sdre-workbench"), ("sympy", "sympy"),
-             ("numpy", "numpy"), ("scipy", "scipy"), ("control", "control"),
-             ("cvxpy", "cvxpy"), ("python-flint", "python-flint"))
+_PACKAGES = (
+    ("the workbench", "vehicle-sdre-workbench"),
+    ("sympy", "sympy"),
+    ("numpy", "numpy"),
+    ("scipy", "scipy"),
+    ("control", "control"),
+    ("cvxpy", "cvxpy"),
+    ("python-flint", "python-flint"),
+)
 _CELL = 36  # characters of a table cell before it moves into the section
 
 
 # --- classification, deviation, why --------------------------------------------------------
+
 
 def method_class(method: str) -> str:
     """The class of a method text: ``proved``, ``sampled``, ``simulated`` or ``computed``.
@@ -212,19 +246,25 @@ def _deviation_cell(dev: float | dict[str, float] | None) -> str:
     if dev is None:
         return ""
     if isinstance(dev, dict):
-        return "max " + _percent(max(dev.values())) if len(dev) > 1 else _percent(
-            next(iter(dev.values())))
+        return (
+            "max " + _percent(max(dev.values()))
+            if len(dev) > 1
+            else _percent(next(iter(dev.values())))
+        )
     return _percent(dev)
 
 
-_ABBREV = re.compile(r"(?:\b(?:e\.g|i\.e|eqs?|figs?|cf|vs|approx|resp|no|ref|sec|al)|\.\.)$",
-                     re.IGNORECASE)
+_ABBREV = re.compile(
+    r"(?:\b(?:e\.g|i\.e|eqs?|figs?|cf|vs|approx|resp|no|ref|sec|al)|\.\.)$", re.IGNORECASE
+)
 #: A sentence stating a failure, a missing case or an inconsistency (strong, then weak).
 _FAILURE = re.compile(
     r"\b(fails?|failing|does not|do not|did not|is not|are not|was not|cannot|not every|"
     r"not (?:defined|reached|achieved|guaranteed|stabilizable|controllable|hold|bound)|"
     r"counterexamples?|contradict\w*|inconsistent|unless|incomplete|violates?|exceeds?|"
-    r"neither|reverse|no common|differs?)\b", re.IGNORECASE)
+    r"neither|reverse|no common|differs?)\b",
+    re.IGNORECASE,
+)
 _WEAK = re.compile(r"\b(lost|leaves|beyond|unstable|only)\b", re.IGNORECASE)
 _DIFFERENCE = re.compile(r"[+-]\d[\d.]*%|\bdiffers?\b")
 _CRITERION = re.compile(r"\bcriterion\b")
@@ -236,9 +276,9 @@ _DEFINITION = re.compile(r"\b(criterion|criteria|rule|limits?|thresholds?)\s*:",
 def _sentences(text: str) -> list[str]:
     out, start = [], 0
     for m in re.finditer(r"[.!?]\)?(?=\s+\S)", text):
-        if _ABBREV.search(text[start:m.start()]):
+        if _ABBREV.search(text[start : m.start()]):
             continue
-        out.append(text[start:m.end()].strip())
+        out.append(text[start : m.end()].strip())
         start = m.end()
     rest = text[start:].strip()
     return [s for s in [*out, rest] if s]
@@ -321,17 +361,23 @@ def why_status(result: Result, limit: int = 400) -> str:
 
 # --- provenance ----------------------------------------------------------------------------
 
+
 @functools.lru_cache(maxsize=1)
 def _git() -> tuple[str, bool]:
     here = Path(__file__).resolve().parent
     try:
-        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True,
-                              text=True, timeout=10)
+        head = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=10
+        )
         if head.returncode != 0:
             return "unknown", False
-        dirty = subprocess.run(["git", "--no-optional-locks", "status", "--porcelain",
-                                "--untracked-files=no"], cwd=here, capture_output=True,
-                               text=True, timeout=20)
+        dirty = subprocess.run(
+            ["git", "--no-optional-locks", "status", "--porcelain", "--untracked-files=no"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=20,
+        )
         return head.stdout.strip() or "unknown", bool(dirty.stdout.strip())
     except (OSError, subprocess.SubprocessError):
         return "unknown", False
@@ -371,12 +417,17 @@ def provenance(argv: list[str] | None = None) -> dict[str, Any]:
     commit, dirty = _git()
     versions = {"python": platform.python_version()}
     versions.update({label: _version(dist) for label, dist in _PACKAGES})
-    return {"commit": commit, "dirty": dirty,
-            "date": datetime.now(UTC).isoformat(timespec="seconds"),
-            "versions": versions, "command": shlex.join(argv)}
+    return {
+        "commit": commit,
+        "dirty": dirty,
+        "date": datetime.now(UTC).isoformat(timespec="seconds"),
+        "versions": versions,
+        "command": shlex.join(argv),
+    }
 
 
 # --- markdown pieces -----------------------------------------------------------------------
+
 
 def github_anchor(text: str, used: dict[str, int] | None = None) -> str:
     """The anchor GitHub gives a heading, unique within ``used`` (updated).
@@ -456,11 +507,11 @@ def _prose(text: str) -> str:
             continue
         floor = spans[-1][1] + 2 if spans else 0
         a = b = i
-        while _depth("".join(words[a:b + 1]))[1] < 0 and a - 2 >= floor and i - a < 80:
+        while _depth("".join(words[a : b + 1]))[1] < 0 and a - 2 >= floor and i - a < 80:
             a -= 2
-        while _depth("".join(words[a:b + 1]))[0] > 0 and b + 2 < len(words) and b - i < 80:
+        while _depth("".join(words[a : b + 1]))[0] > 0 and b + 2 < len(words) and b - i < 80:
             b += 2
-        core = _balanced_core("".join(words[a:b + 1]))
+        core = _balanced_core("".join(words[a : b + 1]))
         if core:
             spans.append((a, b, core))
             i = b + 1
@@ -470,8 +521,8 @@ def _prose(text: str) -> str:
     out, k = [], 0
     for a, b, core in spans:
         out.append(_esc("".join(words[k:a])))
-        run = "".join(words[a:b + 1])
-        out.append(_code(core) + _esc(run[len(core):]) if core else _esc(run))
+        run = "".join(words[a : b + 1])
+        out.append(_code(core) + _esc(run[len(core) :]) if core else _esc(run))
         k = b + 1
     out.append(_esc("".join(words[k:])))
     return "".join(out)
@@ -488,8 +539,9 @@ def _code(text: str) -> str:
 
 def _wrap(text: str, indent: str = "") -> list[str]:
     """Wrap prose at 100 characters without starting a line with markdown syntax."""
-    lines = textwrap.wrap(text, 100, break_long_words=False, break_on_hyphens=False,
-                          subsequent_indent=indent)
+    lines = textwrap.wrap(
+        text, 100, break_long_words=False, break_on_hyphens=False, subsequent_indent=indent
+    )
     out: list[str] = []
     for line in lines:
         if out and re.match(r"\s*(?:[-+*>#=]|\d+[.)])(?:\s|$)", line):
@@ -504,13 +556,30 @@ def _wrap(text: str, indent: str = "") -> list[str]:
 
 _PROSE = re.compile(r"[A-Za-z]{2,}[,;:]?\s+[A-Za-z]{2,}")
 _FORMULA = re.compile(r"^[\w\s.*+\-/^(),=]+$")
-_SYMPY_FUNCTIONS = ("sin", "cos", "tan", "exp", "log", "sqrt", "atan", "Abs", "diag", "Eq",
-                    "Derivative", "Integral", "Matrix")
+_SYMPY_FUNCTIONS = (
+    "sin",
+    "cos",
+    "tan",
+    "exp",
+    "log",
+    "sqrt",
+    "atan",
+    "Abs",
+    "diag",
+    "Eq",
+    "Derivative",
+    "Integral",
+    "Matrix",
+)
 
 
 def _is_formula(text: str) -> bool:
-    return (bool(_FORMULA.match(text)) and not _PROSE.search(text)
-            and bool(re.search(r"[A-Za-z]", text)) and bool(re.search(r"[*/^(]", text)))
+    return (
+        bool(_FORMULA.match(text))
+        and not _PROSE.search(text)
+        and bool(re.search(r"[A-Za-z]", text))
+        and bool(re.search(r"[*/^(]", text))
+    )
 
 
 @functools.lru_cache(maxsize=256)
@@ -576,12 +645,18 @@ def _status_agrees(result: Result) -> bool:
     printed, value = result.claim.printed, result.value
     from vehicle_workbench.analysis.ledger._tolerance import agrees
 
-    pairs = ([(printed[k], value[k]) for k in printed]
-             if isinstance(printed, Mapping) and isinstance(value, Mapping)
-             and set(printed) == set(value) else [(printed, value)])
+    pairs = (
+        [(printed[k], value[k]) for k in printed]
+        if isinstance(printed, Mapping)
+        and isinstance(value, Mapping)
+        and set(printed) == set(value)
+        else [(printed, value)]
+    )
     try:
-        return all(_number(p) is not None and (number := _number(v)) is not None
-                   and agrees(number, str(p)) for p, v in pairs)
+        return all(
+            _number(p) is not None and (number := _number(v)) is not None and agrees(number, str(p))
+            for p, v in pairs
+        )
     except (ValueError, ArithmeticError):
         return False
 
@@ -607,16 +682,23 @@ class _Doc:
     def render(self) -> str:
         used: dict[str, int] = {}
         anchors = {key: github_anchor(text, used) for _, text, key in self.headings}
-        toc = [f"{'  ' * (level - 2)}- [{text}]({self.link(key)})"
-               for level, text, key in self.headings if level == 2 and key != "toc"]
+        toc = [
+            f"{'  ' * (level - 2)}- [{text}]({self.link(key)})"
+            for level, text, key in self.headings
+            if level == 2 and key != "toc"
+        ]
         text = "\n".join(self.lines).replace("\x00TOC\x00", "\n".join(toc))
         text = re.sub(r"#\x00(.*?)\x00", lambda m: "#" + anchors.get(m.group(1), ""), text)
         out, fence = [], False
         for line in text.split("\n"):  # prose at 100 columns; tables, code, headings as is
             if line.startswith("```"):
                 fence = not fence
-            if fence or line.startswith("```") or len(line) <= 100 or line.startswith(
-                    ("|", "#", "![")):
+            if (
+                fence
+                or line.startswith("```")
+                or len(line) <= 100
+                or line.startswith(("|", "#", "!["))
+            ):
                 out.append(line)
             else:
                 out += _wrap(line, "  " if line.startswith("- ") else "")
@@ -640,6 +722,7 @@ def _notebooks_of(ledger: Ledger, claim_id: str) -> list[str]:
 
 # --- sections ------------------------------------------------------------------------------
 
+
 def _summary(doc: _Doc, results: list[Result]) -> None:
     from vehicle_workbench.analysis.ledger._report import summary
 
@@ -651,21 +734,36 @@ def _summary(doc: _Doc, results: list[Result]) -> None:
     shown = [s for s in FINDING_STATUSES if s in by_status]
     if shown:
         names = [f"**{s}**" for s in shown]
-        doc.add("What a designer must know: every claim whose status is "
-                + (", ".join(names[:-1]) + " or " if len(names) > 1 else "") + names[-1]
-                + ", worst first, with the seed's statement, what the workbench finds and "
-                  "why.", "")
+        doc.add(
+            "What a designer must know: every claim whose status is "
+            + (", ".join(names[:-1]) + " or " if len(names) > 1 else "")
+            + names[-1]
+            + ", worst first, with the seed's statement, what the workbench finds and "
+            "why.",
+            "",
+        )
     else:
-        doc.add("No claim of this run is " + ", ".join(FINDING_STATUSES[:-1]) + " or "
-                + FINDING_STATUSES[-1] + ".", "")
+        doc.add(
+            "No claim of this run is "
+            + ", ".join(FINDING_STATUSES[:-1])
+            + " or "
+            + FINDING_STATUSES[-1]
+            + ".",
+            "",
+        )
     for status in shown:
         rows = by_status[status]
         doc.add(f"**{status}** ({len(rows)}) — {STATUS_MEANING[status]}:", "")
         for r in rows:
             value = _clip(_fmt(r.value), 90)
-            doc.add(*_wrap(f"- [{r.claim.id}]({doc.link(_key(r))}): "
-                           f"{_prose(r.claim.statement)}. Found: {_code(value)}. "
-                           f"*Why:* {_prose(why_status(r, 300))}", "  "))
+            doc.add(
+                *_wrap(
+                    f"- [{r.claim.id}]({doc.link(_key(r))}): "
+                    f"{_prose(r.claim.statement)}. Found: {_code(value)}. "
+                    f"*Why:* {_prose(why_status(r, 300))}",
+                    "  ",
+                )
+            )
         doc.add("")
     for status in ("not-checkable", "error", "pending"):
         rows = by_status.get(status, [])
@@ -676,65 +774,90 @@ def _summary(doc: _Doc, results: list[Result]) -> None:
 
 def _legend(doc: _Doc) -> None:
     doc.heading(2, "Legend", "legend")
-    doc.add("Status words (each is computed by the claim's check, never typed in):", "",
-            "| status | meaning |", "|---|---|")
+    doc.add(
+        "Status words (each is computed by the claim's check, never typed in):",
+        "",
+        "| status | meaning |",
+        "|---|---|",
+    )
     doc.add(*[f"| **{s}** | {_cell(m)} |" for s, m in STATUS_MEANING.items()])
-    doc.add("", "Method classes (column *method*), from the check's method text: the "
-                "weakest evidence it names decides — simulated, then sampled, then proved; "
-                "a method naming none of them is computed (a `cross-checked by …` clause "
-                "does not count).", "",
-            "| class | what it means | words of the method text that select it |",
-            "|---|---|---|")
-    for name, (meaning, words) in METHOD_CLASSES.items():
-        doc.add(f"| **{name}** | {_cell(meaning)} | "
-                + (", ".join(_code(w) for w in words) or "none of the above") + " |")
-    doc.add("", "Columns: *the seed prints* is the seed's printed value (— where it prints "
-                "none; the statement is then the claim); *rel. dev.* is |value − printed| / "
-                "|printed| when both are single numbers or named numbers with the same "
-                "names (the largest over the names; per name in the section); a cell too "
-                "long for the table links (↓) to the claim's section, which has it in full. "
-                "**†** marks a row whose value agrees with the printed one although its "
-                "status is a finding: the status comes from something else the check "
-                "found (its section says what, under *Why this status*).", "")
+    doc.add(
+        "",
+        "Method classes (column *method*): the evidence each check declares for its "
+        "finding, the weakest kind its status rests on (a proof only cross-checked by "
+        "sampling is proved; a proof whose premises are only sampled is sampled); "
+        "— where no check ran.",
+        "",
+        "| class | what it means |",
+        "|---|---|",
+    )
+    for name, (meaning, _) in METHOD_CLASSES.items():
+        doc.add(f"| **{name}** | {_cell(meaning)} |")
+    doc.add(
+        "",
+        "Columns: *the seed prints* is the seed's printed value (— where it prints "
+        "none; the statement is then the claim); *rel. dev.* is |value − printed| / "
+        "|printed| when both are single numbers or named numbers with the same "
+        "names (the largest over the names; per name in the section); a cell too "
+        "long for the table links (↓) to the claim's section, which has it in full. "
+        "**†** marks a row whose value agrees with the printed one although its "
+        "status is a finding: the status comes from something else the check "
+        "found (its section says what, under *Why this status*).",
+        "",
+    )
 
 
 def _provenance(doc: _Doc, interpretation: Interpretation, argv: list[str] | None) -> None:
     info = provenance(argv)
     doc.heading(2, "Provenance", "provenance")
-    commit = info["commit"] + (" (with uncommitted changes to tracked files)"
-                               if info["dirty"] else "")
-    doc.add(f"- Commit: {_code(commit)}", f"- Written: {info['date']}",
-            f"- Command: {_code(info['command'])}",
-            "- Versions: " + ", ".join(f"{k} {v}" for k, v in info["versions"].items()), "",
-            "Interpretation options (every claim is computed under these; "
-            "`workbench verify --list-options` explains each, `--set section.option=value` "
-            "switches one):", "", "| option | value | default |", "|---|---|---|")
+    commit = info["commit"] + (
+        " (with uncommitted changes to tracked files)" if info["dirty"] else ""
+    )
+    doc.add(
+        f"- Commit: {_code(commit)}",
+        f"- Written: {info['date']}",
+        f"- Command: {_code(info['command'])}",
+        "- Versions: " + ", ".join(f"{k} {v}" for k, v in info["versions"].items()),
+        "",
+        "Interpretation options (every claim is computed under these; "
+        "`workbench verify --list-options` explains each, `--set section.option=value` "
+        "switches one):",
+        "",
+        "| option | value | default |",
+        "|---|---|---|",
+    )
     for section, options in interpretation.table.items():
         for name, opt in options.items():
             value = interpretation[section][name]
             mark = "" if value == opt.default else " **(changed)**"
-            doc.add(f"| {section}.{name} | {_code(str(value))}{mark} | "
-                    f"{_code(str(opt.default))} |")
+            doc.add(f"| {section}.{name} | {_code(str(value))}{mark} | {_code(str(opt.default))} |")
     doc.add("")
 
 
 def _table(doc: _Doc, rows: list[Result]) -> None:
-    doc.add("| id | claim | the seed prints | the workbench finds | rel. dev. | status "
-            "| method | s |", "|---|---|---|---|---|---|---|---:|")
+    doc.add(
+        "| id | claim | the seed prints | the workbench finds | rel. dev. | status | method | s |",
+        "|---|---|---|---|---|---|---|---:|",
+    )
     marked = False
     for r in rows:
         link = doc.link(_key(r))
         dagger = " †" if _status_agrees(r) else ""
         marked |= bool(dagger)
-        doc.add(f"| [{r.claim.id}]({link}) | {_cell(_clip(r.claim.statement, 48))} | "
-                f"{_short_cell(_printed_text(r.claim.printed), link)} | "
-                f"{_short_cell(_fmt(r.value) if r.value is not None else '', link)} | "
-                f"{_deviation_cell(relative_deviation(r.claim.printed, r.value))} | "
-                f"**{r.status}**{dagger} | {method_class(r.method)} | {r.seconds:.2f} |")
+        doc.add(
+            f"| [{r.claim.id}]({link}) | {_cell(_clip(r.claim.statement, 48))} | "
+            f"{_short_cell(_printed_text(r.claim.printed), link)} | "
+            f"{_short_cell(_fmt(r.value) if r.value is not None else '', link)} | "
+            f"{_deviation_cell(relative_deviation(r.claim.printed, r.value))} | "
+            f"**{r.status}**{dagger} | {r.evidence or '—'} | {r.seconds:.2f} |"
+        )
     doc.add("")
     if marked:
-        doc.add("† the value agrees with the printed one; the status comes from something "
-                "else the check found (see *Why this status* in the section).", "")
+        doc.add(
+            "† the value agrees with the printed one; the status comes from something "
+            "else the check found (see *Why this status* in the section).",
+            "",
+        )
 
 
 def _value_block(label: str, value: Any, printed: Any = None) -> list[str]:
@@ -755,8 +878,7 @@ def _value_block(label: str, value: Any, printed: Any = None) -> list[str]:
         return [f"{label}: {_code(text)}", ""]
     if not _is_formula(text):
         return [f"{label}:", "", *[f"> {line}" for line in _wrap(_prose(text))], ""]
-    out = [f"{label}:", "", "```text", *textwrap.wrap(text, 96, break_on_hyphens=False),
-           "```", ""]
+    out = [f"{label}:", "", "```text", *textwrap.wrap(text, 96, break_on_hyphens=False), "```", ""]
     latex = _latex(text)
     if latex is not None:
         out += ["```math", latex, "```", ""]
@@ -771,8 +893,11 @@ def _caption(result: Result, path: str) -> str:
         m = re.fullmatch(r"fig(\d)(\d*)([a-z]*)", words[i])
         if m:
             chapter, number, panels = m.groups()
-            if (not number and i + 1 < len(words)
-                    and (tail := re.fullmatch(r"(\d+)([a-z]*)", words[i + 1]))):
+            if (
+                not number
+                and i + 1 < len(words)
+                and (tail := re.fullmatch(r"(\d+)([a-z]*)", words[i + 1]))
+            ):
                 i += 1
                 number, panels = tail.groups()
             label = f"Fig. {chapter}.{number}" if number else f"Fig. {chapter}"
@@ -780,30 +905,39 @@ def _caption(result: Result, path: str) -> str:
         elif words[i] != "sim":
             rest.append(words[i])
         i += 1
-    simulated = "sim" in words or method_class(result.method) == "simulated"
+    simulated = "sim" in words or result.evidence == "simulated"
     topic = " ".join(rest)
     if seed_figures:
-        shows = ("the seed's " + " and ".join(seed_figures)
-                 + (", re-simulated" if simulated else ", re-computed")
-                 + (f" ({topic})" if topic else ""))
+        shows = (
+            "the seed's "
+            + " and ".join(seed_figures)
+            + (", re-simulated" if simulated else ", re-computed")
+            + (f" ({topic})" if topic else "")
+        )
     else:
         shows = (f"*{topic[:1].upper()}{topic[1:]}*" if topic else "The check's figure") + (
-            ", from the re-simulation" if simulated else "")
-    return (f"{shows[0].upper()}{shows[1:]}, made by the check of {result.claim.id} "
-            f"({_prose(result.claim.source)}). Read it against the seed's statement "
-            f"({_prose(result.claim.statement)}): the workbench's verdict is "
-            f"**{result.status}**, for the reason given above.")
+            ", from the re-simulation" if simulated else ""
+        )
+    return (
+        f"{shows[0].upper()}{shows[1:]}, made by the check of {result.claim.id} "
+        f"({_prose(result.claim.source)}). Read it against the seed's statement "
+        f"({_prose(result.claim.statement)}): the workbench's verdict is "
+        f"**{result.status}**, for the reason given above."
+    )
 
 
-def _claim_section(doc: _Doc, ledger: Ledger, r: Result, figure_no: list[int],
-                   notebook_dir: str) -> None:
+def _claim_section(
+    doc: _Doc, ledger: Ledger, r: Result, figure_no: list[int], notebook_dir: str
+) -> None:
     doc.heading(3, f"{r.claim.id}: {r.status}", _key(r))
     notebooks = _notebooks_of(ledger, r.claim.id)
-    meta = [f"*{_esc(r.claim.source)}*", f"method: **{method_class(r.method)}**",
-            f"{r.seconds:.2f} s"]
+    meta = [
+        f"*{_esc(r.claim.source)}*",
+        f"method: **{r.evidence or '—'}**",
+        f"{r.seconds:.2f} s",
+    ]
     if notebooks:
-        meta.append("notebook: " + ", ".join(f"[{n}]({notebook_dir}/{n}.ipynb)"
-                                             for n in notebooks))
+        meta.append("notebook: " + ", ".join(f"[{n}]({notebook_dir}/{n}.ipynb)" for n in notebooks))
     doc.add(" · ".join(meta), "")
     doc.add(*_wrap(f"**The seed:** {_prose(r.claim.statement)}."), "")
     dev = relative_deviation(r.claim.printed, r.value)
@@ -822,81 +956,127 @@ def _claim_section(doc: _Doc, ledger: Ledger, r: Result, figure_no: list[int],
         doc.add(*_wrap(f"**Method:** {_prose(r.method)}."), "")
     detail = r.detail
     if why and not why.endswith("…") and detail.startswith(why):
-        detail = detail[len(why):].strip()  # the why line is its first sentence
+        detail = detail[len(why) :].strip()  # the why line is its first sentence
     if detail:
         label = "More" if detail != r.detail else "Detail"
         doc.add(*_wrap(f"**{label}:** {_prose(detail)}"), "")
     for path in r.figures:
         figure_no[0] += 1
         caption = r.captions.get(path) or _caption(r, path)
-        doc.add(f"![Figure {figure_no[0]}: {r.claim.id}, {Path(path).name}]({path})", "",
-                *_wrap(f"**Figure {figure_no[0]}** ({_code(Path(path).name)}). {caption}"), "")
+        doc.add(
+            f"![Figure {figure_no[0]}: {r.claim.id}, {Path(path).name}]({path})",
+            "",
+            *_wrap(f"**Figure {figure_no[0]}** ({_code(Path(path).name)}). {caption}"),
+            "",
+        )
 
 
-def _matrix(doc: _Doc, ledger: Ledger, results: list[Result],
-            matrix: OptionMatrix | None) -> None:
+def _matrix(doc: _Doc, ledger: Ledger, results: list[Result], matrix: OptionMatrix | None) -> None:
     doc.heading(2, "Statuses under other interpretation options", "matrix")
     if matrix is None:
-        doc.add("The claim × option matrix was not computed in this run "
-                "(`workbench verify --option-matrix` computes it).", "")
+        doc.add(
+            "The claim × option matrix was not computed in this run "
+            "(`workbench verify --option-matrix` computes it).",
+            "",
+        )
         return
     chapter_section = {c: s for s, c in ledger.section_chapter.items()}
     which = ", ".join(f"{s} options for chapter {c}" for s, c in ledger.section_chapter.items())
-    doc.add(*_wrap(f"Each claim whose check took at most {matrix.max_seconds:g} s in this run "
-                   "was re-run with one option of its chapter's section switched at a time "
-                   f"({which}), each option "
-                   f"value within a budget of {matrix.budget:g} s. `·` = the status of this "
-                   "run; a status in bold = it changes; *n/r* = not re-run under that value "
-                   "(its budget was spent)."), "")
+    doc.add(
+        *_wrap(
+            f"Each claim whose check took at most {matrix.max_seconds:g} s in this run "
+            "was re-run with one option of its chapter's section switched at a time "
+            f"({which}), each option "
+            f"value within a budget of {matrix.budget:g} s. `·` = the status of this "
+            "run; a status in bold = it changes; *n/r* = not re-run under that value "
+            "(its budget was spent)."
+        ),
+        "",
+    )
     by_id = {r.claim.id: r for r in results}
     for chapter in sorted(matrix.settings):
         settings = matrix.settings[chapter]
-        ids = [cid for cid in matrix.statuses if by_id.get(cid) and
-               by_id[cid].claim.chapter == chapter]
+        ids = [
+            cid for cid in matrix.statuses if by_id.get(cid) and by_id[cid].claim.chapter == chapter
+        ]
         section = chapter_section.get(chapter, "")
-        doc.add(f"Chapter {chapter} ({section} options):", "",
-                "| claim | this run | " + " | ".join(
-                    _code(s.removeprefix(section + ".")) for s in settings) + " |",
-                "|---|---|" + "---|" * len(settings))
+        doc.add(
+            f"Chapter {chapter} ({section} options):",
+            "",
+            "| claim | this run | "
+            + " | ".join(_code(s.removeprefix(section + ".")) for s in settings)
+            + " |",
+            "|---|---|" + "---|" * len(settings),
+        )
         for cid in ids:
             row = matrix.statuses[cid]
-            cells = ["*n/r*" if s not in row else "·" if row[s] == matrix.baseline[cid]
-                     else f"**{row[s]}**" for s in settings]
-            doc.add(f"| [{cid}]({doc.link('claim:' + cid)}) | {matrix.baseline[cid]} | "
-                    + " | ".join(cells) + " |")
-        doc.add("", "Time per setting: " + ", ".join(
-            f"{_code(s)} {matrix.seconds.get(s, 0):.1f} s" for s in settings) + ".", "")
+            cells = [
+                "*n/r*"
+                if s not in row
+                else "·"
+                if row[s] == matrix.baseline[cid]
+                else f"**{row[s]}**"
+                for s in settings
+            ]
+            doc.add(
+                f"| [{cid}]({doc.link('claim:' + cid)}) | {matrix.baseline[cid]} | "
+                + " | ".join(cells)
+                + " |"
+            )
+        doc.add(
+            "",
+            "Time per setting: "
+            + ", ".join(f"{_code(s)} {matrix.seconds.get(s, 0):.1f} s" for s in settings)
+            + ".",
+            "",
+        )
     changes = matrix.changes()
     if changes:
         doc.add(f"Status changes ({len(changes)}):", "")
-        doc.add(*[f"- {cid}: {old} → **{new}** under {_code(s)}"
-                  for cid, s, old, new in changes])
+        doc.add(*[f"- {cid}: {old} → **{new}** under {_code(s)}" for cid, s, old, new in changes])
         doc.add("")
     else:
         doc.add("No status changes under any of these option values.", "")
     for setting, ids in matrix.cut.items():
         doc.add(f"Budget spent under {_code(setting)}: not re-run " + ", ".join(ids) + ".", "")
     if matrix.skipped:
-        doc.add("Not re-run: " + "; ".join(f"{cid} ({why})"
-                                           for cid, why in matrix.skipped.items()) + ".", "")
+        doc.add(
+            "Not re-run: "
+            + "; ".join(f"{cid} ({why})" for cid, why in matrix.skipped.items())
+            + ".",
+            "",
+        )
 
 
 def _notebooks(doc: _Doc, ledger: Ledger, results: list[Result], notebook_dir: str) -> None:
     doc.heading(2, "Notebooks", "notebooks")
-    doc.add("The maps and studies behind the claims, with the same functions the ledger "
-            "runs (`make notebooks` re-executes them):", "")
+    doc.add(
+        "The maps and studies behind the claims, with the same functions the ledger "
+        "runs (`make notebooks` re-executes them):",
+        "",
+    )
     present = {r.claim.id: r for r in results}
     for name, (what, ids) in ledger.notebooks.items():
         covered = [f"[{cid}]({doc.link('claim:' + cid)})" for cid in ids if cid in present]
-        doc.add(*_wrap(f"- [{name}]({notebook_dir}/{name}.ipynb): {_esc(what)}."
-                       + (f" Claims: {', '.join(covered)}." if covered else ""), "  "))
+        doc.add(
+            *_wrap(
+                f"- [{name}]({notebook_dir}/{name}.ipynb): {_esc(what)}."
+                + (f" Claims: {', '.join(covered)}." if covered else ""),
+                "  ",
+            )
+        )
     doc.add("")
 
 
-def render_markdown(ledger: Ledger, results: Iterable[Result], interpretation: Interpretation,
-                    total: int | None = None, matrix: OptionMatrix | None = None,
-                    report_dir: Path | None = None,
-                    argv: list[str] | None = None) -> str:
+def render_markdown(
+    ledger: Ledger,
+    results: Iterable[Result],
+    interpretation: Interpretation,
+    total: int | None = None,
+    matrix: OptionMatrix | None = None,
+    report_dir: Path | None = None,
+    argv: list[str] | None = None,
+) -> str:
     """The text of ``report.md`` (the layout of the module docstring).
 
     Parameters
@@ -951,18 +1131,28 @@ def render_markdown(ledger: Ledger, results: Iterable[Result], interpretation: I
     for chapter in sorted({r.claim.chapter for r in seed}):
         rows = [r for r in seed if r.claim.chapter == chapter]
         doc.heading(2, ledger.chapters.get(chapter, f"Chapter {chapter}"), f"ch{chapter}")
-        doc.add(f"The seed's claims of chapter {chapter}: "
-                + ", ".join(f"{n} {s}" for s, n in _counts(rows)) + ".", "")
+        doc.add(
+            f"The seed's claims of chapter {chapter}: "
+            + ", ".join(f"{n} {s}" for s, n in _counts(rows))
+            + ".",
+            "",
+        )
         _table(doc, rows)
         for r in rows:
             _claim_section(doc, ledger, r, figure_no, notebook_dir)
     if added:
         doc.heading(2, "Added by the workbench", "added")
-        doc.add(*_wrap("Findings beyond the seed's own statements: the seed does not make "
-                       "these claims; each statement says what the workbench tested, and "
-                       "the status words keep their meaning (gap where the seed's results "
-                       "rest on something the check shows to fail). "
-                       + ", ".join(f"{n} {s}" for s, n in _counts(added)) + "."), "")
+        doc.add(
+            *_wrap(
+                "Findings beyond the seed's own statements: the seed does not make "
+                "these claims; each statement says what the workbench tested, and "
+                "the status words keep their meaning (gap where the seed's results "
+                "rest on something the check shows to fail). "
+                + ", ".join(f"{n} {s}" for s, n in _counts(added))
+                + "."
+            ),
+            "",
+        )
         _table(doc, added)
         for r in added:
             _claim_section(doc, ledger, r, figure_no, notebook_dir)

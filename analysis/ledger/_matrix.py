@@ -34,6 +34,7 @@ Examples
 >>> alternatives(demo, demo.default_interpretation())
 ['loop.form=b', 'loop.gain=2']
 """
+
 from __future__ import annotations
 
 import time
@@ -44,8 +45,7 @@ from vehicle_workbench.analysis.ledger._claims import Claim
 from vehicle_workbench.analysis.ledger._registry import CheckContext, Ledger, Result
 from vehicle_workbench.proofs.interpretation import Interpretation
 
-__all__ = ["DEFAULT_MAX_SECONDS", "DEFAULT_BUDGET", "OptionMatrix", "alternatives",
-           "option_matrix"]
+__all__ = ["DEFAULT_MAX_SECONDS", "DEFAULT_BUDGET", "OptionMatrix", "alternatives", "option_matrix"]
 
 #: Claims whose check took longer than this (seconds) in the reported run are not re-run.
 DEFAULT_MAX_SECONDS = 5.0
@@ -101,9 +101,12 @@ class OptionMatrix:
         list of tuple of str
             In claim order, then setting order.
         """
-        return [(cid, setting, self.baseline[cid], status)
-                for cid, row in self.statuses.items() for setting, status in row.items()
-                if status != self.baseline[cid]]
+        return [
+            (cid, setting, self.baseline[cid], status)
+            for cid, row in self.statuses.items()
+            for setting, status in row.items()
+            if status != self.baseline[cid]
+        ]
 
 
 def alternatives(ledger: Ledger, interpretation: Interpretation) -> list[str]:
@@ -140,19 +143,25 @@ def alternatives(ledger: Ledger, interpretation: Interpretation) -> list[str]:
             if opt.choices is not None:
                 values = [c for c in opt.choices if c != current]
             else:
-                values = [v if v != current else opt.default
-                          for v in ledger.numeric_alternatives.get(key, ())]
+                values = [
+                    v if v != current else opt.default
+                    for v in ledger.numeric_alternatives.get(key, ())
+                ]
                 values = [v for v in values if v != current]
             values = list(dict.fromkeys(values))  # the default may stand in twice
             out += [f"{key}={v:g}" if isinstance(v, float) else f"{key}={v}" for v in values]
     return out
 
 
-def option_matrix(ledger: Ledger, results: Iterable[Result], interpretation: Interpretation,
-                  max_seconds: float = DEFAULT_MAX_SECONDS,
-                  run: Callable[[list[Claim], Interpretation], list[Result]] | None = None,
-                  on_setting: Callable[[str, float], None] | None = None,
-                  budget: float = DEFAULT_BUDGET) -> OptionMatrix:
+def option_matrix(
+    ledger: Ledger,
+    results: Iterable[Result],
+    interpretation: Interpretation,
+    max_seconds: float = DEFAULT_MAX_SECONDS,
+    run: Callable[[list[Claim], Interpretation], list[Result]] | None = None,
+    on_setting: Callable[[str, float], None] | None = None,
+    budget: float = DEFAULT_BUDGET,
+) -> OptionMatrix:
     """Re-run the quick claims of ``results`` under each alternative option value.
 
     Parameters
@@ -196,15 +205,19 @@ def option_matrix(ledger: Ledger, results: Iterable[Result], interpretation: Int
     """
     results = list(results)
     if run is None:
+
         def run(claims: list[Claim], interpretation: Interpretation) -> list[Result]:
             return ledger.run(claims, CheckContext(interpretation))
-    matrix = OptionMatrix({}, {r.claim.id: r.status for r in results}, {},
-                          max_seconds=max_seconds, budget=budget)
+
+    matrix = OptionMatrix(
+        {}, {r.claim.id: r.status for r in results}, {}, max_seconds=max_seconds, budget=budget
+    )
     chosen: dict[int, list[Claim]] = {}
     for r in results:
         if r.status in ("pending", "error"):
-            matrix.skipped[r.claim.id] = ("no check to re-run" if r.status == "pending"
-                                          else "its check raised in this run")
+            matrix.skipped[r.claim.id] = (
+                "no check to re-run" if r.status == "pending" else "its check raised in this run"
+            )
         elif r.seconds > max_seconds:
             matrix.skipped[r.claim.id] = f"took {r.seconds:.1f} s > {max_seconds:g} s"
         else:

@@ -8,6 +8,7 @@ and what its report says about chapters and notebooks.  A check is a function
 ``error`` for a check that raised.  The engine knows no project: the thesis's ledger is
 :data:`analysis.checks.LEDGER`.
 """
+
 from __future__ import annotations
 
 import fnmatch
@@ -24,11 +25,33 @@ from vehicle_workbench.analysis.ledger._claims import Claim
 from vehicle_workbench.proofs.errors import LedgerError
 from vehicle_workbench.proofs.interpretation import Interpretation, Option
 
-__all__ = ["LEDGER_STATUSES", "Finding", "Result", "CheckContext", "Ledger", "LedgerError"]
+__all__ = [
+    "LEDGER_STATUSES",
+    "EVIDENCE",
+    "Finding",
+    "Result",
+    "CheckContext",
+    "Ledger",
+    "LedgerError",
+]
 
 #: The ledger's status words (``pending``: no check exists yet; ``error``: the check raised).
-LEDGER_STATUSES = ("reproduced", "differs", "contradicted", "gap", "not-checkable", "error",
-                   "pending")
+LEDGER_STATUSES = (
+    "reproduced",
+    "differs",
+    "contradicted",
+    "gap",
+    "not-checkable",
+    "error",
+    "pending",
+)
+
+
+#: The evidence classes a check declares for its finding, strongest first: ``proved``
+#: (a symbolic identity or rigorous intervals over the stated domain), ``computed`` (an
+#: exact evaluation at given values or a numerical solve: no statement over a set),
+#: ``sampled`` (evidence at finitely many states), ``simulated`` (a re-simulation).
+EVIDENCE = ("proved", "computed", "sampled", "simulated")
 
 
 @dataclass
@@ -52,17 +75,28 @@ class Finding:
         Paths (relative to the report directory) of figures the check made; an entry may
         be a ``(path, caption)`` pair to give the figure's caption in ``report.md`` (what
         it shows and what to read from it; without one the report derives a caption).
+    evidence : str
+        One of :data:`EVIDENCE`, declared by the check: the weakest kind of evidence
+        the status rests on (a proof cross-checked by sampling is ``proved``; a proof
+        whose premises are only sampled is ``sampled``).  The report's method class is
+        this value, never read from the method text.
 
     Examples
     --------
-    >>> Finding(0.36782, "reproduced", "closed form", "within half a unit of 0.3678").status
-    'reproduced'
-    >>> Finding(1.0, "gap", "m", "d", [("figures/a.png", "the margin; read its sign")]).figures
+    >>> Finding(0.36782, "reproduced", "closed form", "within half a unit of 0.3678",
+    ...         evidence="proved").evidence
+    'proved'
+    >>> Finding(1.0, "gap", "m", "d", [("figures/a.png", "the margin; read its sign")],
+    ...         evidence="sampled").figures
     [('figures/a.png', 'the margin; read its sign')]
-    >>> Finding(1.0, "pending", "", "")
+    >>> Finding(1.0, "pending", "", "", evidence="proved")
     Traceback (most recent call last):
     ...
     ValueError: a check cannot return status 'pending'
+    >>> Finding(1.0, "gap", "m", "d")
+    Traceback (most recent call last):
+    ...
+    ValueError: a finding declares its evidence, one of proved, computed, sampled, simulated
     """
 
     value: Any
@@ -70,10 +104,13 @@ class Finding:
     method: str
     detail: str
     figures: list[str] = field(default_factory=list)
+    evidence: str = ""
 
     def __post_init__(self):
         if self.status not in LEDGER_STATUSES or self.status in ("pending", "error"):
             raise ValueError(f"a check cannot return status {self.status!r}")
+        if self.evidence not in EVIDENCE:
+            raise ValueError("a finding declares its evidence, one of " + ", ".join(EVIDENCE))
 
 
 @dataclass
@@ -102,6 +139,8 @@ class Result:
         pairs given here or by the check are split into ``figures`` and ``captions``).
     captions : dict of str to str
         Figure path -> caption, for the figures whose check gave one.
+    evidence : str
+        The finding's :data:`EVIDENCE` class; ``""`` for ``pending`` and ``error`` rows.
 
     Examples
     --------
@@ -122,6 +161,7 @@ class Result:
     seconds: float
     figures: list[str] = field(default_factory=list)
     captions: dict[str, str] = field(default_factory=dict)
+    evidence: str = ""
 
     def __post_init__(self):
         paths = []
@@ -135,11 +175,19 @@ class Result:
 
     def as_json(self) -> dict[str, Any]:
         """The row as the ``claims`` entry of the JSON report (:func:`to_json`)."""
-        return {"id": self.claim.id, "chapter": self.claim.chapter,
-                "source": self.claim.source, "statement": self.claim.statement,
-                "thesis": self.claim.thesis, "value": self.value, "status": self.status,
-                "method": self.method, "detail": self.detail,
-                "seconds": round(self.seconds, 3), "figures": list(self.figures)}
+        return {
+            "id": self.claim.id,
+            "chapter": self.claim.chapter,
+            "source": self.claim.source,
+            "statement": self.claim.statement,
+            "thesis": self.claim.thesis,
+            "value": self.value,
+            "status": self.status,
+            "method": self.method,
+            "detail": self.detail,
+            "seconds": round(self.seconds, 3),
+            "figures": list(self.figures),
+        }
 
 
 @dataclass
@@ -229,7 +277,7 @@ class Ledger:
     ...               "no.such.package", table)
     >>> @demo.check("X.one")
     ... def one(ctx):
-    ...     return Finding(1.0, "reproduced", "exact", "1 = 1")
+    ...     return Finding(1.0, "reproduced", "exact", "1 = 1", evidence="proved")
     >>> [(r.claim.id, r.status) for r in demo.run(demo.select(None), demo.context())]
     [('X.one', 'reproduced')]
     >>> demo.check("X.two")
@@ -256,11 +304,14 @@ class Ledger:
         """Every option of :attr:`options` at its default."""
         return Interpretation({}, self.options)
 
-    def context(self, interpretation: Interpretation | None = None,
-                report_dir: Path | None = None) -> CheckContext:
+    def context(
+        self, interpretation: Interpretation | None = None, report_dir: Path | None = None
+    ) -> CheckContext:
         """A :class:`CheckContext` (the default interpretation for ``None``)."""
-        return CheckContext(interpretation if interpretation is not None
-                            else self.default_interpretation(), report_dir)
+        return CheckContext(
+            interpretation if interpretation is not None else self.default_interpretation(),
+            report_dir,
+        )
 
     def check(self, claim_id: str, perturbed: bool = False) -> Callable[[CheckFn], CheckFn]:
         """A decorator registering ``fn`` as the check of ``claim_id``.
@@ -293,12 +344,12 @@ class Ledger:
 
         def register(fn: CheckFn) -> CheckFn:
             if claim_id in self._registry and self._registry[claim_id] is not fn:
-                raise LedgerError(f"two checks for {claim_id}: {self._registry[claim_id]} "
-                                  f"and {fn}")
+                raise LedgerError(f"two checks for {claim_id}: {self._registry[claim_id]} and {fn}")
             self._registry[claim_id] = fn
             if perturbed:
                 self._perturbed.add(claim_id)
             return fn
+
         return register
 
     def discover(self) -> None:
@@ -351,12 +402,18 @@ class Ledger:
         patterns = list(patterns)
         chosen = [c for c in claims if any(fnmatch.fnmatchcase(c.id, p) for p in patterns)]
         if not chosen:
-            raise LedgerError(f"--only {' '.join(patterns)} matches no claim; valid ids: "
-                              + ", ".join(self.claims))
+            raise LedgerError(
+                f"--only {' '.join(patterns)} matches no claim; valid ids: "
+                + ", ".join(self.claims)
+            )
         return chosen
 
-    def run(self, claims: Iterable[Claim], ctx: CheckContext,
-            on_result: Callable[[Result], None] | None = None) -> list[Result]:
+    def run(
+        self,
+        claims: Iterable[Claim],
+        ctx: CheckContext,
+        on_result: Callable[[Result], None] | None = None,
+    ) -> list[Result]:
         """Run the checks of ``claims`` in order; ``on_result`` sees each row as it comes.
 
         A claim without a check is ``pending``; a check that raises is an ``error`` row
@@ -386,13 +443,21 @@ class Ledger:
             else:
                 try:
                     found = self._evaluate(claim.id, fn, ctx)
-                    result = Result(claim, found.value, found.status, found.method,
-                                    found.detail, time.perf_counter() - start,
-                                    list(found.figures))
+                    result = Result(
+                        claim,
+                        found.value,
+                        found.status,
+                        found.method,
+                        found.detail,
+                        time.perf_counter() - start,
+                        list(found.figures),
+                        evidence=found.evidence,
+                    )
                 except Exception as exc:  # a failing check is a bug: show it, never hide
                     tb = traceback.format_exception_only(type(exc), exc)[-1].strip()
-                    result = Result(claim, None, "error", "", f"check raised {tb}",
-                                    time.perf_counter() - start)
+                    result = Result(
+                        claim, None, "error", "", f"check raised {tb}", time.perf_counter() - start
+                    )
             results.append(result)
             if on_result is not None:
                 on_result(result)
@@ -410,8 +475,9 @@ class Ledger:
         found = {}
         for member in FAMILY:
             with under(member):
-                found[member] = _finding(fn(ctx if member == NOMINAL else
-                                            replace(ctx, report_dir=None)))
+                found[member] = _finding(
+                    fn(ctx if member == NOMINAL else replace(ctx, report_dir=None))
+                )
         return combine(found)
 
 

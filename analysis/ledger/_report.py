@@ -6,6 +6,7 @@ with one row per claim: ``id``, ``chapter``, ``source``, ``statement``, ``thesis
 (the printed value as JSON), ``value``, ``status``, ``method``, ``detail``, ``seconds``
 and ``figures``.  Non-finite floats are written as strings.
 """
+
 from __future__ import annotations
 
 import json
@@ -58,8 +59,10 @@ def format_value(value: Any, width: int | None = None) -> str:
     elif isinstance(value, float):
         text = _short_float(value)
     elif isinstance(value, dict):
-        text = ", ".join(f"{k}=({format_value(v)})" if isinstance(v, dict) and v
-                         else f"{k}={format_value(v)}" for k, v in value.items())
+        text = ", ".join(
+            f"{k}=({format_value(v)})" if isinstance(v, dict) and v else f"{k}={format_value(v)}"
+            for k, v in value.items()
+        )
     elif isinstance(value, (list, tuple)):
         text = "[" + ", ".join(format_value(v) for v in value) + "]"
     else:
@@ -117,15 +120,19 @@ def table(results: Iterable[Result]) -> str:
     cols = shutil.get_terminal_size((140, 24)).columns
     seed_w = max(20, min(44, (cols - 50) // 2))
     find_w = max(20, cols - 50 - seed_w)
-    head = f"{'id':<24} {'the seed says':<{seed_w}} {'the workbench finds':<{find_w}} " \
-           f"{'status':<13} {'s':>6}"
+    head = (
+        f"{'id':<24} {'the seed says':<{seed_w}} {'the workbench finds':<{find_w}} "
+        f"{'status':<13} {'s':>6}"
+    )
     lines = [head, "-" * len(head)]
     for r in results:
         if r.claim.added and _ADDED_TITLE not in lines:
             lines.append(_ADDED_TITLE)
-        lines.append(f"{r.claim.id:<24} {format_value(_seed_says(r), seed_w):<{seed_w}} "
-                     f"{format_value(r.value, find_w):<{find_w}} {r.status:<13} "
-                     f"{r.seconds:6.2f}")
+        lines.append(
+            f"{r.claim.id:<24} {format_value(_seed_says(r), seed_w):<{seed_w}} "
+            f"{format_value(r.value, find_w):<{find_w}} {r.status:<13} "
+            f"{r.seconds:6.2f}"
+        )
     return "\n".join(lines)
 
 
@@ -187,8 +194,11 @@ def to_json(results: Iterable[Result], interpretation: Interpretation) -> dict[s
     >>> doc["schema"], doc["interpretation"], doc["claims"][0]["status"]
     (1, {'loop': {'gain': 1.0}}, 'gap')
     """
-    return {"schema": SCHEMA_VERSION, "interpretation": interpretation.as_dict(),
-            "claims": [r.as_json() for r in results]}
+    return {
+        "schema": SCHEMA_VERSION,
+        "interpretation": interpretation.as_dict(),
+        "claims": [r.as_json() for r in results],
+    }
 
 
 def _finite(obj: Any) -> Any:
@@ -228,13 +238,20 @@ def write_json(path: Path, results: Iterable[Result], interpretation: Interpreta
     ...     json.loads((Path(tmp) / "out" / "claims.json").read_text())["claims"][0]["value"]
     'nan'
     """
-    atomic_write_text(Path(path), json.dumps(_finite(to_json(results, interpretation)),
-                                             indent=1, allow_nan=False) + "\n")
+    atomic_write_text(
+        Path(path),
+        json.dumps(_finite(to_json(results, interpretation)), indent=1, allow_nan=False) + "\n",
+    )
 
 
-def write_markdown(ledger: Ledger, report_dir: Path, results: list[Result],
-                   interpretation: Interpretation, total: int | None = None,
-                   matrix: Any = None) -> Path:
+def write_markdown(
+    ledger: Ledger,
+    report_dir: Path,
+    results: list[Result],
+    interpretation: Interpretation,
+    total: int | None = None,
+    matrix: Any = None,
+) -> Path:
     """Write ``report.md`` for a reader who never opens the code.
 
     The layout (:mod:`analysis.ledger._markdown`): a summary of the findings, a legend
@@ -283,6 +300,7 @@ def write_markdown(ledger: Ledger, report_dir: Path, results: list[Result],
     report_dir = Path(report_dir)
     report_dir.mkdir(parents=True, exist_ok=True)
     path = report_dir / "report.md"
-    atomic_write_text(path, render_markdown(ledger, results, interpretation, total, matrix,
-                                            report_dir))
+    atomic_write_text(
+        path, render_markdown(ledger, results, interpretation, total, matrix, report_dir)
+    )
     return path

@@ -14,6 +14,7 @@ Examples
 >>> agrees(0.36782, "0.3678"), agrees(0.3835, "0.3678")
 (True, False)
 """
+
 from __future__ import annotations
 
 from decimal import Decimal

@@ -28,14 +28,17 @@ it).
 Examples
 --------
 >>> from vehicle_workbench.analysis.ledger._registry import Finding
->>> a = Finding({"J": 1747632.0, "n": 3}, "reproduced", "sim", "J = 1747632 after 3 runs")
->>> b = Finding({"J": 1747507.0, "n": 3}, "reproduced", "sim", "J = 1747507 after 3 runs")
+>>> a = Finding({"J": 1747632.0, "n": 3}, "reproduced", "sim", "J = 1747632 after 3 runs",
+...             evidence="simulated")
+>>> b = Finding({"J": 1747507.0, "n": 3}, "reproduced", "sim", "J = 1747507 after 3 runs",
+...             evidence="simulated")
 >>> row = combine({"nominal": a, "finer integration": b})
 >>> row.value, row.status
 ({'J': 1750000.0, 'n': 3}, 'reproduced')
 >>> row.detail.split(" Perturbation")[0]
 'J = [1747507, 1747632] after 3 runs'
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -66,8 +69,7 @@ _DESCRIPTION = {
     "other CARE backend": "full CARE solves by scipy's QZ before slycot's Schur method",
 }
 
-_CURRENT: contextvars.ContextVar[str] = contextvars.ContextVar("perturbation",
-                                                               default=NOMINAL)
+_CURRENT: contextvars.ContextVar[str] = contextvars.ContextVar("perturbation", default=NOMINAL)
 
 
 def current() -> str:
@@ -114,11 +116,11 @@ def _number(values: list[float]) -> Any:
 
 def _value(values: list[Any]) -> Any:
     first = values[0]
-    if all(isinstance(v, Mapping) for v in values) and all(
-            set(v) == set(first) for v in values):
+    if all(isinstance(v, Mapping) for v in values) and all(set(v) == set(first) for v in values):
         return {k: _value([v[k] for v in values]) for k in first}
     if all(isinstance(v, (list, tuple)) for v in values) and all(
-            len(v) == len(first) for v in values):
+        len(v) == len(first) for v in values
+    ):
         return [_value([v[i] for v in values]) for i in range(len(first))]
     if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values):
         if all(math.isfinite(float(v)) for v in values):
@@ -142,9 +144,11 @@ def _token(texts: list[str]) -> str:
 def _detail(details: list[str]) -> str:
     skeletons = [_NUMBER.sub("#", d) for d in details]
     if any(s != skeletons[0] for s in skeletons):
-        return (details[0] + " [The wording of this detail depends on the perturbation "
-                "(another member adds or drops a clause); its numbers are the nominal "
-                "run's.]")
+        return (
+            details[0] + " [The wording of this detail depends on the perturbation "
+            "(another member adds or drops a clause); its numbers are the nominal "
+            "run's.]"
+        )
     columns = list(zip(*[_NUMBER.findall(d) for d in details]))
     pieces = _NUMBER.split(details[0])
     out = [pieces[0]]
@@ -174,9 +178,9 @@ def combine(findings: Mapping[str, Any]):
         status, note = statuses[0], f"all {len(rows)} give {statuses[0]}"
     else:
         status = "differs"
-        note = ("NOT ROBUST, so differs: " + ", ".join(
-            f"{m} {s}" for m, s in zip(members, statuses)))
-    detail = (_detail([r.detail for r in rows]) + f" Perturbation family ({', '.join(members)}"
-              f"; numbers carry only the digits their spread over the members allows): {note}.")
-    return replace(nominal, value=_value([r.value for r in rows]), status=status,
-                   detail=detail)
+        note = "NOT ROBUST, so differs: " + ", ".join(f"{m} {s}" for m, s in zip(members, statuses))
+    detail = (
+        _detail([r.detail for r in rows]) + f" Perturbation family ({', '.join(members)}"
+        f"; numbers carry only the digits their spread over the members allows): {note}."
+    )
+    return replace(nominal, value=_value([r.value for r in rows]), status=status, detail=detail)

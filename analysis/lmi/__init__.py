@@ -26,6 +26,7 @@ Examples
 >>> round(riccati_margin(A, B), 6), certify_margin(A, B, 0.99).status
 (1.0, 'feasible')
 """
+
 from __future__ import annotations
 
 from vehicle_workbench.analysis.lmi._certificates import LMIResult as LMIResult

@@ -22,6 +22,7 @@ Examples
 >>> round(res.bound, 4)   # exact value b w / a = 0.75
 0.75
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -33,9 +34,17 @@ from typing import TypeVar
 
 import numpy as np
 
-__all__ = ["LMIResult", "common_lyapunov", "convex_combination_witness",
-           "stabilizability_margin", "riccati_margin", "certify_margin", "PeakBound",
-           "peak_bound", "solvers"]
+__all__ = [
+    "LMIResult",
+    "common_lyapunov",
+    "convex_combination_witness",
+    "stabilizability_margin",
+    "riccati_margin",
+    "certify_margin",
+    "PeakBound",
+    "peak_bound",
+    "solvers",
+]
 
 _SOLVERS: tuple[str, ...] = ("CLARABEL", "SCS")
 
@@ -130,8 +139,12 @@ def _solve(problem) -> str:
         except cp.error.SolverError as exc:
             last = f"{solver}: {exc}"
             continue
-        if problem.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE, cp.INFEASIBLE,
-                              cp.INFEASIBLE_INACCURATE):
+        if problem.status in (
+            cp.OPTIMAL,
+            cp.OPTIMAL_INACCURATE,
+            cp.INFEASIBLE,
+            cp.INFEASIBLE_INACCURATE,
+        ):
             return problem.status
         last = f"{solver}: {problem.status}"
     return f"failed ({last})"
@@ -144,8 +157,9 @@ def _sym(M):
 _Cert = TypeVar("_Cert")
 
 
-def _bisect(feasible: Callable[[float], _Cert | None], lo: float, hi: float,
-            iters: int) -> tuple[float | None, _Cert | None]:
+def _bisect(
+    feasible: Callable[[float], _Cert | None], lo: float, hi: float, iters: int
+) -> tuple[float | None, _Cert | None]:
     """Largest α in [lo, hi] with ``feasible(α)`` returning a certificate (or None)."""
     best = feasible(lo)
     if best is None:
@@ -173,8 +187,9 @@ def _accept(status: str, failures: list[str]) -> bool:
     return status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE)
 
 
-def common_lyapunov(matrices: Sequence[np.ndarray], iters: int = 30,
-                    tol: float = 1e-7) -> LMIResult:
+def common_lyapunov(
+    matrices: Sequence[np.ndarray], iters: int = 30, tol: float = 1e-7
+) -> LMIResult:
     r"""Common quadratic Lyapunov function with the largest common decay rate.
 
     Finds :math:`P \succeq I` with :math:`A_i^T P + P A_i \preceq -2\alpha P` for every
@@ -214,8 +229,14 @@ def common_lyapunov(matrices: Sequence[np.ndarray], iters: int = 30,
     n = mats[0].shape[0]
     spectral = min(-np.linalg.eigvals(A).real.max() for A in mats)
     if spectral <= 0:
-        return LMIResult("infeasible", None, None, None, None,
-                         "a matrix of the family is not Hurwitz: no common decay")
+        return LMIResult(
+            "infeasible",
+            None,
+            None,
+            None,
+            None,
+            "a matrix of the family is not Hurwitz: no common decay",
+        )
     lo, hi = 0.0, spectral  # alpha = 0 with the strict tolerance: V merely decreases
     failures: list[str] = []
     P = cp.Variable((n, n), symmetric=True)
@@ -229,8 +250,9 @@ def common_lyapunov(matrices: Sequence[np.ndarray], iters: int = 30,
         if not _accept(_solve(prob), failures):
             return None
         Pv = _sym(P.value)
-        margin = max(np.linalg.eigvalsh(_sym(A.T @ Pv + Pv @ A + 2 * alpha * Pv)).max()
-                     for A in mats)
+        margin = max(
+            np.linalg.eigvalsh(_sym(A.T @ Pv + Pv @ A + 2 * alpha * Pv)).max() for A in mats
+        )
         if np.linalg.eigvalsh(Pv).min() <= 0 or margin > 1e-6 * np.abs(Pv).max():
             return None  # the solver's answer does not survive the re-check
         return Pv, margin
@@ -238,17 +260,29 @@ def common_lyapunov(matrices: Sequence[np.ndarray], iters: int = 30,
     alpha, cert = _bisect(feasible, lo, hi, iters)
     if alpha is None:
         status = "solver_failed" if failures else "infeasible"
-        return LMIResult(status, None, None, None, None,
-                         "; ".join(failures) or "no P >= I with A_i'P + P A_i < 0 for all i")
+        return LMIResult(
+            status,
+            None,
+            None,
+            None,
+            None,
+            "; ".join(failures) or "no P >= I with A_i'P + P A_i < 0 for all i",
+        )
     assert cert is not None  # _bisect pairs a found alpha with its certificate
     Pv, margin = cert
-    return LMIResult("feasible", alpha, Pv, float(np.linalg.cond(Pv)), float(margin),
-                     f"{len(mats)} matrices of size {n}; bisection on alpha in "
-                     f"[{lo:.3g}, {hi:.3g}]")
+    return LMIResult(
+        "feasible",
+        alpha,
+        Pv,
+        float(np.linalg.cond(Pv)),
+        float(margin),
+        f"{len(mats)} matrices of size {n}; bisection on alpha in [{lo:.3g}, {hi:.3g}]",
+    )
 
 
-def convex_combination_witness(matrices: Sequence[np.ndarray], thetas: int = 19
-                               ) -> tuple[float, int, int, float]:
+def convex_combination_witness(
+    matrices: Sequence[np.ndarray], thetas: int = 19
+) -> tuple[float, int, int, float]:
     r"""Search for an unstable convex combination :math:`\theta A_i + (1-\theta)A_j`.
 
     If a common P exists, :math:`A_i^TP + PA_i \prec 0` for all i makes every convex
@@ -305,13 +339,13 @@ def _margin_problem(n: int):
     A = cp.Parameter((n, n))
     BBt = cp.Parameter((n, n), symmetric=True)
     alpha = cp.Parameter()
-    cons = [P >> np.eye(n), _sym(A @ P + P @ A.T - BBt + 2 * alpha * P) << -t * np.eye(n),
-            t <= 1]
+    cons = [P >> np.eye(n), _sym(A @ P + P @ A.T - BBt + 2 * alpha * P) << -t * np.eye(n), t <= 1]
     return cp.Problem(cp.Maximize(t), cons), P, A, BBt, alpha
 
 
-def _certified(A: np.ndarray, BBt: np.ndarray, alpha: float, P: np.ndarray
-               ) -> tuple[float, np.ndarray, float] | None:
+def _certified(
+    A: np.ndarray, BBt: np.ndarray, alpha: float, P: np.ndarray
+) -> tuple[float, np.ndarray, float] | None:
     r"""Re-check a margin certificate in floating point and return the α it proves.
 
     :math:`P_c = P/\lambda_{min}(P) \succeq I` and :math:`v = \lambda_{max}(A_\alpha P_c
@@ -331,8 +365,9 @@ def _certified(A: np.ndarray, BBt: np.ndarray, alpha: float, P: np.ndarray
     return certified, Pc, v
 
 
-def _margin_at(A: np.ndarray, BBt: np.ndarray, alpha: float, failures: list[str]
-               ) -> tuple[float, np.ndarray, float] | None:
+def _margin_at(
+    A: np.ndarray, BBt: np.ndarray, alpha: float, failures: list[str]
+) -> tuple[float, np.ndarray, float] | None:
     """Solve the slack LMI at α and re-check it; ``None`` if no usable certificate."""
     prob, P, A_p, BBt_p, alpha_p = _margin_problem(A.shape[0])
     A_p.value, BBt_p.value, alpha_p.value = A, BBt, alpha
@@ -341,8 +376,9 @@ def _margin_at(A: np.ndarray, BBt: np.ndarray, alpha: float, failures: list[str]
     return _certified(A, BBt, alpha, _sym(P.value))
 
 
-def riccati_margin(A: np.ndarray, B: np.ndarray, xtol: float = 1e-12,
-                   hint: float | None = None) -> float:
+def riccati_margin(
+    A: np.ndarray, B: np.ndarray, xtol: float = 1e-12, hint: float | None = None
+) -> float:
     r"""The margin α* of :func:`stabilizability_margin` through a Riccati equation.
 
     With :math:`Y = P^{-1}` the LMI :math:`A_\alpha P + PA_\alpha^T \preceq BB^T`,
@@ -406,8 +442,7 @@ def riccati_margin(A: np.ndarray, B: np.ndarray, xtol: float = 1e-12,
                 Y = _sym(solve_continuous_are(Aa, B, np.zeros((n, n)), np.eye(m)))
         except (np.linalg.LinAlgError, ValueError):
             return None
-        if not np.all(np.isfinite(Y)) or \
-                np.linalg.eigvals(Aa - B @ B.T @ Y).real.max() >= 0:
+        if not np.all(np.isfinite(Y)) or np.linalg.eigvals(Aa - B @ B.T @ Y).real.max() >= 0:
             return None
         return float(np.linalg.eigvalsh(Y).max() - 1.0)
 
@@ -475,10 +510,17 @@ def certify_margin(A: np.ndarray, B: np.ndarray, alpha: float) -> LMIResult:
         return LMIResult(status, None, None, None, None, "; ".join(failures) or status)
     a, Pc, v = cert
     if a < alpha - 1e-6 * max(1.0, abs(alpha)):
-        return LMIResult("infeasible", a, Pc, float(np.linalg.cond(Pc)), v,
-                         f"the LMI at alpha = {alpha:.6g} fails (certified only {a:.6g})")
-    return LMIResult("feasible", a, Pc, float(np.linalg.cond(Pc)), v,
-                     f"one LMI solve at alpha = {alpha:.6g}")
+        return LMIResult(
+            "infeasible",
+            a,
+            Pc,
+            float(np.linalg.cond(Pc)),
+            v,
+            f"the LMI at alpha = {alpha:.6g} fails (certified only {a:.6g})",
+        )
+    return LMIResult(
+        "feasible", a, Pc, float(np.linalg.cond(Pc)), v, f"one LMI solve at alpha = {alpha:.6g}"
+    )
 
 
 def stabilizability_margin(A: np.ndarray, B: np.ndarray, iters: int = 12) -> LMIResult:
@@ -555,8 +597,14 @@ def stabilizability_margin(A: np.ndarray, B: np.ndarray, iters: int = 12) -> LMI
         return LMIResult(status, None, None, None, None, "; ".join(failures) or "infeasible")
     alpha, Pv, v = best[0]
     ric = "none" if estimate is None else f"{estimate:.6g}"
-    return LMIResult("feasible", alpha, Pv, float(np.linalg.cond(Pv)), v,
-                     f"LMI bisection on alpha in [{lo:.6g}, {hi:.6g}]; Riccati value {ric}")
+    return LMIResult(
+        "feasible",
+        alpha,
+        Pv,
+        float(np.linalg.cond(Pv)),
+        v,
+        f"LMI bisection on alpha in [{lo:.6g}, {hi:.6g}]; Riccati value {ric}",
+    )
 
 
 @dataclass(frozen=True)
@@ -592,8 +640,9 @@ class PeakBound:
     detail: str
 
 
-def peak_bound(A: np.ndarray, B: np.ndarray, C: np.ndarray, w_max: float,
-               n_alpha: int = 40) -> PeakBound:
+def peak_bound(
+    A: np.ndarray, B: np.ndarray, C: np.ndarray, w_max: float, n_alpha: int = 40
+) -> PeakBound:
     r"""Smallest invariant ellipsoid for :math:`\dot x = Ax + Bw`, :math:`|w| \le \bar w`.
 
     For a scalar input, :math:`\mathcal E = \{x : x^T Q^{-1} x \le 1\}` is invariant if for
@@ -654,8 +703,7 @@ def peak_bound(A: np.ndarray, B: np.ndarray, C: np.ndarray, w_max: float,
 
     def solve(alpha):
         Q = cp.Variable((n, n), symmetric=True)
-        lmi = cp.bmat([[A @ Q + Q @ A.T + alpha * Q, B],
-                       [B.T, np.array([[-alpha / w_max**2]])]])
+        lmi = cp.bmat([[A @ Q + Q @ A.T + alpha * Q, B], [B.T, np.array([[-alpha / w_max**2]])]])
         prob = cp.Problem(cp.Minimize(C @ Q @ C.T), [_sym(lmi) << 0, Q >> 0])
         status = _solve(prob)
         if status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
@@ -668,9 +716,15 @@ def peak_bound(A: np.ndarray, B: np.ndarray, C: np.ndarray, w_max: float,
     if not np.isfinite(values[k]):
         return PeakBound("solver_failed", None, None, None, "no alpha gave a solution")
     lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
-    opt = minimize_scalar(lambda a: solve(a)[0], bounds=(lo, hi), method="bounded",
-                          options={"xatol": 1e-6 * decay})
+    opt = minimize_scalar(
+        lambda a: solve(a)[0], bounds=(lo, hi), method="bounded", options={"xatol": 1e-6 * decay}
+    )
     alpha = float(opt.x) if opt.fun <= values[k] else float(grid[k])
     bound, Q = solve(alpha)
-    return PeakBound("feasible", bound, alpha, Q,
-                     f"alpha grid of {n_alpha} on (0, {2 * decay:.3g}) + golden section")
+    return PeakBound(
+        "feasible",
+        bound,
+        alpha,
+        Q,
+        f"alpha grid of {n_alpha} on (0, {2 * decay:.3g}) + golden section",
+    )

@@ -32,6 +32,7 @@ Examples
 >>> report.verdict, EXIT_CODES[report.verdict]
 ('pass', 0)
 """
+
 from __future__ import annotations
 
 from vehicle_workbench.analysis.sdc._assert import assert_sdc as assert_sdc

@@ -17,6 +17,7 @@ Traceback (most recent call last):
 ...
 vehicle_workbench.proofs.errors.InvalidArgumentType: model: expected an SDCModel ...
 """
+
 from __future__ import annotations
 
 import math
@@ -25,8 +26,14 @@ import numbers
 from vehicle_workbench.analysis.sdc._model import SDCModel
 from vehicle_workbench.proofs.errors import InvalidArgument, InvalidArgumentType
 
-__all__ = ["MAX_SAMPLES", "MAX_BOXES", "MAX_WORKERS", "check_arguments", "check_count",
-           "check_seconds"]
+__all__ = [
+    "MAX_SAMPLES",
+    "MAX_BOXES",
+    "MAX_WORKERS",
+    "check_arguments",
+    "check_count",
+    "check_seconds",
+]
 
 #: Largest ``samples`` (Riccati sample states): each one is a CARE solve at 50 digits.
 MAX_SAMPLES = 100_000
@@ -71,8 +78,9 @@ def check_count(value, argument: str, high: int) -> int:
     vehicle_workbench.proofs.errors.InvalidArgumentType: max_boxes: expected an integer ...
     """
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise InvalidArgumentType(argument, f"expected an integer in 1..{high}, got "
-                                            f"{type(value).__name__} {_show(value)}")
+        raise InvalidArgumentType(
+            argument, f"expected an integer in 1..{high}, got {type(value).__name__} {_show(value)}"
+        )
     count = int(value)  # an Integral is its int (numpy integers included)
     if not 1 <= count <= high:
         raise InvalidArgument(argument, f"must be an integer in 1..{high}, got {value}")
@@ -108,17 +116,29 @@ def check_seconds(value, argument: str, unit: str = "seconds") -> float | None:
     if value is None:
         return None
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InvalidArgumentType(argument, f"expected {unit} (a number) or None, got "
-                                            f"{type(value).__name__} {_show(value)}")
+        raise InvalidArgumentType(
+            argument,
+            f"expected {unit} (a number) or None, got {type(value).__name__} {_show(value)}",
+        )
     seconds = float(value)
     if not (math.isfinite(seconds) and seconds > 0):
-        raise InvalidArgument(argument, f"must be a positive, finite number of {unit}, "
-                                        f"got {_show(value)}")
+        raise InvalidArgument(
+            argument, f"must be a positive, finite number of {unit}, got {_show(value)}"
+        )
     return seconds
 
 
-def check_arguments(model, *, time_limit=None, samples=64, max_boxes=20_000, lmi=False,
-                    on_progress=None, on_result=None, memory_limit=None) -> None:
+def check_arguments(
+    model,
+    *,
+    time_limit=None,
+    samples=64,
+    max_boxes=20_000,
+    lmi=False,
+    on_progress=None,
+    on_result=None,
+    memory_limit=None,
+) -> None:
     """Refuse the arguments of ``check_sdc`` that it cannot run with (module docstring).
 
     Parameters
@@ -158,17 +178,23 @@ def check_arguments(model, *, time_limit=None, samples=64, max_boxes=20_000, lmi
     vehicle_workbench.proofs.errors.InvalidArgument: time_limit: must be a positive, ...
     """
     if not isinstance(model, SDCModel):
-        raise InvalidArgumentType("model", f"expected an SDCModel (from sdc_model, load_sdc "
-                                           f"or loads_sdc), got {type(model).__name__} "
-                                           f"{_show(model)}")
+        raise InvalidArgumentType(
+            "model",
+            f"expected an SDCModel (from sdc_model, load_sdc "
+            f"or loads_sdc), got {type(model).__name__} "
+            f"{_show(model)}",
+        )
     check_seconds(time_limit, "time_limit")
     check_count(samples, "samples", MAX_SAMPLES)
     check_count(max_boxes, "max_boxes", MAX_BOXES)
     if not isinstance(lmi, bool):
-        raise InvalidArgumentType("lmi", f"expected True or False, got {type(lmi).__name__} "
-                                         f"{_show(lmi)}")
+        raise InvalidArgumentType(
+            "lmi", f"expected True or False, got {type(lmi).__name__} {_show(lmi)}"
+        )
     for name, callback in (("on_progress", on_progress), ("on_result", on_result)):
         if callback is not None and not callable(callback):
-            raise InvalidArgumentType(name, f"expected a callable or None, got "
-                                            f"{type(callback).__name__} {_show(callback)}")
+            raise InvalidArgumentType(
+                name,
+                f"expected a callable or None, got {type(callback).__name__} {_show(callback)}",
+            )
     check_seconds(memory_limit, "memory_limit", "megabytes")

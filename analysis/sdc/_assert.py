@@ -20,6 +20,7 @@ Which properties must hold (the verdict's rule): ``identity``, ``stabilizability
 controllability with a proved stabilizability is reported, not a failure), and
 ``equilibrium`` is information only.
 """
+
 from __future__ import annotations
 
 import os
@@ -55,8 +56,14 @@ __all__ = ["assert_sdc", "property_problem", "replay", "DEFAULT_TIME_LIMIT"]
 DEFAULT_TIME_LIMIT = 300.0
 
 #: the best status of each property the verdict needs (None: never required)
-REQUIRED = {"identity": "proved", "equilibrium": None, "controllability": "proved",
-            "stabilizability": "proved", "detectability": "proved", "riccati": "sampled"}
+REQUIRED = {
+    "identity": "proved",
+    "equilibrium": None,
+    "controllability": "proved",
+    "stabilizability": "proved",
+    "detectability": "proved",
+    "riccati": "sampled",
+}
 DPS = 50
 
 
@@ -103,15 +110,21 @@ def replay(model: SDCModel, result: PropertyResult) -> str:
         state.update(result.exact_counterexample)
     where = ", ".join(f"{k} = {state[k]}" for k in state)
     if result.name == "identity":
-        residual = [_at(e, model, state) for e in (model.A * sp.Matrix(model.states)
-                                                   + model.b - model.f)]
-        return f"at {where}: residual of A x + b - f = [" + ", ".join(
-            mpmath.nstr(mpmath.mpf(str(r)), 12) for r in residual) + "]"
+        residual = [
+            _at(e, model, state) for e in (model.A * sp.Matrix(model.states) + model.b - model.f)
+        ]
+        return (
+            f"at {where}: residual of A x + b - f = ["
+            + ", ".join(mpmath.nstr(mpmath.mpf(str(r)), 12) for r in residual)
+            + "]"
+        )
     with mpmath.workdps(DPS):
-        A = mpmath.matrix([[mpmath.mpf(str(_at(e, model, state))) for e in row]
-                           for row in model.A.tolist()])
-        B = mpmath.matrix([[mpmath.mpf(str(_at(e, model, state))) for e in row]
-                           for row in model.B.tolist()])
+        A = mpmath.matrix(
+            [[mpmath.mpf(str(_at(e, model, state))) for e in row] for row in model.A.tolist()]
+        )
+        B = mpmath.matrix(
+            [[mpmath.mpf(str(_at(e, model, state))) for e in row] for row in model.B.tolist()]
+        )
         lines = [mode.describe() for mode in uncontrollable_modes(A, B, dps=DPS)]
     return f"at {where} (50 digits): " + "; ".join(lines)
 
@@ -154,14 +167,19 @@ def property_problem(report: SDCReport, name: str) -> str | None:
         text += f"\n  replay {again}"
     if result.counterexample:
         text += "\n  counterexample: " + ", ".join(
-            f"{k} = {v!r}" for k, v in result.counterexample.items())
+            f"{k} = {v!r}" for k, v in result.counterexample.items()
+        )
     return text
 
 
-def assert_sdc(model_or_path: SDCModel | str | os.PathLike, *,
-               properties: Iterable[str] | None = None,
-               time_limit: float | None = DEFAULT_TIME_LIMIT, samples: int = 64,
-               max_boxes: int = 20_000) -> SDCReport:
+def assert_sdc(
+    model_or_path: SDCModel | str | os.PathLike,
+    *,
+    properties: Iterable[str] | None = None,
+    time_limit: float | None = DEFAULT_TIME_LIMIT,
+    samples: int = 64,
+    max_boxes: int = 20_000,
+) -> SDCReport:
     """Check a factorisation and raise with the counterexamples unless it passes.
 
     The file is loaded, and the model checked, in a child process
@@ -223,20 +241,24 @@ def assert_sdc(model_or_path: SDCModel | str | os.PathLike, *,
     elif isinstance(model_or_path, SDCModel):
         source = model_or_path
     else:
-        raise InvalidArgumentType("model_or_path", "expected an SDCModel or the path of a "
-                                  f"model file, got {type(model_or_path).__name__} "
-                                  f"{_show(model_or_path)}")
+        raise InvalidArgumentType(
+            "model_or_path",
+            "expected an SDCModel or the path of a "
+            f"model file, got {type(model_or_path).__name__} "
+            f"{_show(model_or_path)}",
+        )
     check_seconds(time_limit, "time_limit")
     check_count(samples, "samples", MAX_SAMPLES)
     check_count(max_boxes, "max_boxes", MAX_BOXES)
-    outcome = run_isolated(source, time_limit=time_limit, samples=samples,
-                           max_boxes=max_boxes)
+    outcome = run_isolated(source, time_limit=time_limit, samples=samples, max_boxes=max_boxes)
     if outcome.bad_input is not None:
-        raise outcome.error if outcome.error is not None else SDCFileError(
-            "file", outcome.bad_input)
+        raise (
+            outcome.error if outcome.error is not None else SDCFileError("file", outcome.bad_input)
+        )
     if outcome.internal_error is not None:
-        raise RuntimeError(f"internal error of the checker: {outcome.internal_error} "
-                           "(please report)")
+        raise RuntimeError(
+            f"internal error of the checker: {outcome.internal_error} (please report)"
+        )
     report = outcome.report
     problems = [p for p in (property_problem(report, n) for n in names) if p]
     if problems:
@@ -249,13 +271,18 @@ def _property_names(properties) -> list[str]:
     if properties is None:
         return list(PROPERTIES)
     if isinstance(properties, str) or not isinstance(properties, Iterable):
-        raise InvalidArgumentType("properties", f"expected a list of property names among "
-                                  f"{', '.join(PROPERTIES)}, got "
-                                  f"{type(properties).__name__} {_show(properties)}")
+        raise InvalidArgumentType(
+            "properties",
+            f"expected a list of property names among "
+            f"{', '.join(PROPERTIES)}, got "
+            f"{type(properties).__name__} {_show(properties)}",
+        )
     names = list(properties)
     unknown = [n for n in names if not isinstance(n, str) or n not in PROPERTIES]
     if unknown or not names:
-        raise InvalidArgument("properties", (f"{_show(unknown[0])} is not a property"
-                                             if unknown else "no property named")
-                              + f" (the properties: {', '.join(PROPERTIES)})")
+        raise InvalidArgument(
+            "properties",
+            (f"{_show(unknown[0])} is not a property" if unknown else "no property named")
+            + f" (the properties: {', '.join(PROPERTIES)})",
+        )
     return names

@@ -26,6 +26,7 @@ Examples
 >>> report.verdict, [p.status for p in report.properties]
 ('pass', ['proved', 'proved', 'proved', 'proved', 'proved', 'sampled'])
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -62,8 +63,14 @@ from vehicle_workbench.proofs.budget import (
 from vehicle_workbench.proofs.errors import InvalidArgument
 from vehicle_workbench.proofs.intervals import undefined_conditions
 
-__all__ = ["SDCReport", "check_sdc", "verdict", "respect_implications", "EXIT_CODES",
-           "IMPLICATIONS"]
+__all__ = [
+    "SDCReport",
+    "check_sdc",
+    "verdict",
+    "respect_implications",
+    "EXIT_CODES",
+    "IMPLICATIONS",
+]
 
 #: CLI exit code per verdict (2 is a bad input file, before any verdict).
 EXIT_CODES = {"pass": 0, "fail": 1, "unknown": 3}
@@ -72,14 +79,26 @@ _DECISIVE = ("identity", "stabilizability", "detectability", "riccati")
 #: cannot be refuted (for that ``extra["cause"]`` only, unless it is None), because
 #: ``why`` (:func:`respect_implications`).
 IMPLICATIONS = (
-    ("stabilizability", ("controllability",), None,
-     "controllability is proved on the whole domain, which implies stabilizability"),
-    ("riccati", ("stabilizability", "detectability"), None,
-     "stabilizability and detectability are proved on the whole domain, so at every "
-     "state the CARE has a unique stabilizing solution"),
-    ("riccati", ("stabilizability",), REFUTED_BY_UNCONTROLLABLE_MODE,
-     "stabilizability is proved on the whole domain: no state has an unstable "
-     "uncontrollable mode"),
+    (
+        "stabilizability",
+        ("controllability",),
+        None,
+        "controllability is proved on the whole domain, which implies stabilizability",
+    ),
+    (
+        "riccati",
+        ("stabilizability", "detectability"),
+        None,
+        "stabilizability and detectability are proved on the whole domain, so at every "
+        "state the CARE has a unique stabilizing solution",
+    ),
+    (
+        "riccati",
+        ("stabilizability",),
+        REFUTED_BY_UNCONTROLLABLE_MODE,
+        "stabilizability is proved on the whole domain: no state has an unstable "
+        "uncontrollable mode",
+    ),
 )
 
 
@@ -106,15 +125,17 @@ def verdict(results: dict[str, str]) -> str:
     """
     if any(results.get(k) == "refuted" for k in _DECISIVE):
         return "fail"
-    if all(results.get(k) == "proved" for k in ("identity", "stabilizability",
-                                                  "detectability")) \
-            and results.get("riccati") == "sampled":
+    if (
+        all(results.get(k) == "proved" for k in ("identity", "stabilizability", "detectability"))
+        and results.get("riccati") == "sampled"
+    ):
         return "pass"
     return "unknown"
 
 
-def respect_implications(result: PropertyResult, earlier: Sequence[PropertyResult]
-                         ) -> PropertyResult:
+def respect_implications(
+    result: PropertyResult, earlier: Sequence[PropertyResult]
+) -> PropertyResult:
     r"""Withdraw a refutation that properties proved before it rule out (:data:`IMPLICATIONS`).
 
     The rule: no property is refuted where the checker has proved properties that imply
@@ -157,23 +178,33 @@ def respect_implications(result: PropertyResult, earlier: Sequence[PropertyResul
         return result
     proved = {r.name for r in earlier if r.status == "proved"}
     for name, premises, cause, why in IMPLICATIONS:
-        if name != result.name or not proved.issuperset(premises) or (
-                cause is not None and result.extra.get("cause") != cause):
+        if (
+            name != result.name
+            or not proved.issuperset(premises)
+            or (cause is not None and result.extra.get("cause") != cause)
+        ):
             continue
         assert result.counterexample is not None  # refuted: PropertyResult requires one
         where = ", ".join(f"{k}={v:.10g}" for k, v in result.counterexample.items())
         claim = result.detail.split("; solver: ")[0]
         solver = result.extra.get("solver")
-        detail = (f"solver trouble at {where}: {solver}; no uncontrollable mode confirmed: "
-                  f"{why}, so the refutation found ({claim}) is numerical trouble, not a "
-                  "failure" if solver is not None else
-                  f"{why}, so the refutation found at {where} ({claim}) is numerical "
-                  "trouble, not a failure")
+        detail = (
+            f"solver trouble at {where}: {solver}; no uncontrollable mode confirmed: "
+            f"{why}, so the refutation found ({claim}) is numerical trouble, not a "
+            "failure"
+            if solver is not None
+            else f"{why}, so the refutation found at {where} ({claim}) is numerical "
+            "trouble, not a failure"
+        )
         return dataclasses.replace(
-            result, status="unknown", detail=detail, counterexample=None,
+            result,
+            status="unknown",
+            detail=detail,
+            counterexample=None,
             exact_counterexample=None,
             method=result.method + "; withdrawn: contradicts properties proved",
-            extra={**result.extra, "withdrawn": result.detail})
+            extra={**result.extra, "withdrawn": result.detail},
+        )
     return result
 
 
@@ -227,12 +258,20 @@ class SDCReport:
         raise KeyError(name)
 
 
-def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int = 64,
-              max_boxes: int = 20_000, lmi: bool = False,
-              on_progress: Callable[[str, int, float], None] | None = None,
-              on_result: Callable[[PropertyResult], None] | None = None,
-              isolate: bool = False, memory_limit: float | None = None,
-              workers: int | None = None, scheduler: str | None = None) -> SDCReport:
+def check_sdc(
+    model: SDCModel,
+    *,
+    time_limit: float | None = None,
+    samples: int = 64,
+    max_boxes: int = 20_000,
+    lmi: bool = False,
+    on_progress: Callable[[str, int, float], None] | None = None,
+    on_result: Callable[[PropertyResult], None] | None = None,
+    isolate: bool = False,
+    memory_limit: float | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+) -> SDCReport:
     r"""Check a factorisation :math:`f = A(x)x + b(x)` of :math:`\dot x = f + B(x)u` on its domain.
 
     The properties, in order: identity :math:`A(x)x + b(x) \equiv f(x)`, equilibrium
@@ -320,9 +359,16 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
     >>> check_sdc(wrong, samples=4, max_boxes=50)["identity"].status
     'refuted'
     """
-    check_arguments(model, time_limit=time_limit, samples=samples, max_boxes=max_boxes,
-                    lmi=lmi, on_progress=on_progress, on_result=on_result,
-                    memory_limit=memory_limit)
+    check_arguments(
+        model,
+        time_limit=time_limit,
+        samples=samples,
+        max_boxes=max_boxes,
+        lmi=lmi,
+        on_progress=on_progress,
+        on_result=on_result,
+        memory_limit=memory_limit,
+    )
     model = validated(model)  # a model not from sdc_model is validated as one would be
     if workers is not None:
         workers = check_count(workers, "workers", MAX_WORKERS)
@@ -331,10 +377,18 @@ def check_sdc(model: SDCModel, *, time_limit: float | None = None, samples: int 
     if isolate:
         from vehicle_workbench.analysis.sdc._isolated import run_isolated
 
-        return run_isolated(model, time_limit=time_limit, memory_limit=memory_limit,
-                            samples=samples, max_boxes=max_boxes, lmi=lmi,
-                            on_progress=on_progress, on_result=on_result,
-                            workers=workers, scheduler=scheduler).report
+        return run_isolated(
+            model,
+            time_limit=time_limit,
+            memory_limit=memory_limit,
+            samples=samples,
+            max_boxes=max_boxes,
+            lmi=lmi,
+            on_progress=on_progress,
+            on_result=on_result,
+            workers=workers,
+            scheduler=scheduler,
+        ).report
     with parallel.using(parallel.local(workers, scheduler), close=True):
         return _check(model, time_limit, samples, max_boxes, lmi, on_progress, on_result)
 
@@ -351,53 +405,82 @@ def _check(model, time_limit, samples, max_boxes, lmi, on_progress, on_result) -
         # cross-check at rational states (a contradiction refutes; a failed recheck
         # raises); a refutation moves to an exact state where one is found
         left = budget.remaining()
-        result = gate(found, model, certificates,
-                      seconds=5.0 if left is None else max(0.0, min(5.0, 0.5 * left)),
-                      recheck_seconds=None if left is None else max(1.0, left))
+        result = gate(
+            found,
+            model,
+            certificates,
+            seconds=5.0 if left is None else max(0.0, min(5.0, 0.5 * left)),
+            recheck_seconds=None if left is None else max(1.0, left),
+        )
         result = respect_implications(result, results)
         results.append(result)
         if on_result is not None:
             on_result(result)
         # the next prover starts from the search's own (float) states
-        return result if result.status != found.status or result.status != "refuted" \
-            else found
+        return result if result.status != found.status or result.status != "refuted" else found
 
     def progress(name):
         if on_progress is None:
             return None
         return lambda boxes, fraction: on_progress(name, boxes, fraction)
-    done(identity(model, samples=samples,
-                  budget=budget.share(CHECK_IDENTITY, floor=MIN_SECONDS)))
+
+    done(identity(model, samples=samples, budget=budget.share(CHECK_IDENTITY, floor=MIN_SECONDS)))
     done(equilibrium(model, budget=budget))
     defined = budget.share(CHECK_DEFINEDNESS, floor=MIN_SECONDS)
     # the entries, and the partial parts of the model as written that folding may have
     # erased from them (``0*log(x - 5)``): the pair exists only where all are defined
-    undefined = undefined_conditions(list(model.A) + list(model.B) + list(model.guards),
-                                     model.states,
-                                     model.float_domain(), budget=defined)
+    undefined = undefined_conditions(
+        list(model.A) + list(model.B) + list(model.guards),
+        model.states,
+        model.float_domain(),
+        budget=defined,
+    )
     if undefined:  # the pair does not exist at some states: nothing about it is proved
         conditions = "; ".join(c.describe() for c in undefined[:3])
         why = "A(x) or B(x) is not real and finite on the whole domain: " + conditions
         # without a certified zero, a condition the deadline cut short is not a failure
         stopped = defined.out_of_time() and all(c.point is None for c in undefined)
         for name in PROPERTIES[2:]:
-            done(not_finished(name, TIME_LIMIT, "the definedness of A(x) and B(x) on the "
-                              f"domain was not settled before the deadline ({conditions})",
-                              "arb branch and bound on the definedness conditions")
-                 if stopped else
-                 PropertyResult(name, "unknown", why, "arb branch and bound on the "
-                                "definedness conditions"))
+            done(
+                not_finished(
+                    name,
+                    TIME_LIMIT,
+                    "the definedness of A(x) and B(x) on the "
+                    f"domain was not settled before the deadline ({conditions})",
+                    "arb branch and bound on the definedness conditions",
+                )
+                if stopped
+                else PropertyResult(
+                    name, "unknown", why, "arb branch and bound on the definedness conditions"
+                )
+            )
     else:
-        ctrl = done(controllability(model, budget=budget.share(
-            CHECK_CONTROLLABILITY, floor=MIN_SECONDS, max_boxes=max_boxes),
-            on_progress=progress("controllability")))
-        done(stabilizability(model, ctrl, budget=budget.share(
-            CHECK_STABILIZABILITY, floor=MIN_SECONDS)))
-        done(detectability(model, budget=budget.share(
-            CHECK_DETECTABILITY, floor=MIN_SECONDS, max_boxes=max_boxes),
-            on_progress=progress("detectability")))
-        done(riccati(model, samples=samples,
-                     budget=budget.share(CHECK_RICCATI, floor=MIN_SECONDS) if lmi else budget))
+        ctrl = done(
+            controllability(
+                model,
+                budget=budget.share(CHECK_CONTROLLABILITY, floor=MIN_SECONDS, max_boxes=max_boxes),
+                on_progress=progress("controllability"),
+            )
+        )
+        done(
+            stabilizability(
+                model, ctrl, budget=budget.share(CHECK_STABILIZABILITY, floor=MIN_SECONDS)
+            )
+        )
+        done(
+            detectability(
+                model,
+                budget=budget.share(CHECK_DETECTABILITY, floor=MIN_SECONDS, max_boxes=max_boxes),
+                on_progress=progress("detectability"),
+            )
+        )
+        done(
+            riccati(
+                model,
+                samples=samples,
+                budget=budget.share(CHECK_RICCATI, floor=MIN_SECONDS) if lmi else budget,
+            )
+        )
     assert tuple(r.name for r in results) == PROPERTIES
     decided = verdict({r.name: r.status for r in results})
     if lmi:

@@ -11,6 +11,7 @@ limit, an exception, or SIGKILL of this process), no process it started is left 
 (:func:`~vehicle_workbench.proofs.parallel.die_with_parent`).  Every message is
 one line, and what comes from the user (a path) is printed escaped.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -30,8 +31,15 @@ from vehicle_workbench.proofs.safe_io import shown
 if TYPE_CHECKING:
     from tqdm import tqdm
 
-__all__ = ["add_parser", "run", "run_command", "EPILOG", "EXIT_INTERNAL", "EXIT_INTERRUPTED",
-           "DEFAULT_TIME_LIMIT"]
+__all__ = [
+    "add_parser",
+    "run",
+    "run_command",
+    "EPILOG",
+    "EXIT_INTERNAL",
+    "EXIT_INTERRUPTED",
+    "DEFAULT_TIME_LIMIT",
+]
 
 #: Exit code of an unexpected exception (a bug: one line on stderr, never a traceback).
 EXIT_INTERNAL = 4
@@ -99,6 +107,7 @@ exit codes: 0 pass, 1 fail, 2 bad input (file or usage), 3 unknown, 4 internal e
 
 def _positive(kind, high=None):
     """An argparse type: a positive (finite) ``kind``, at most ``high`` if given."""
+
     def parse(text: str):
         try:
             value = kind(text)
@@ -106,18 +115,18 @@ def _positive(kind, high=None):
             what = "an integer" if kind is int else "a number"
             raise argparse.ArgumentTypeError(f"expected {what}, got {shown(text)}") from None
         if not (value > 0 and math.isfinite(value)):
-            raise argparse.ArgumentTypeError(f"must be a finite number > 0, got "
-                                             f"{shown(text)}")
+            raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {shown(text)}")
         if high is not None and value > high:
             raise argparse.ArgumentTypeError(f"must be at most {high}, got {shown(text)}")
         return value
+
     parse.__name__ = kind.__name__
     return parse
 
 
 def _one_line(text: str, limit: int = 500) -> str:
     text = shown(" ".join(str(text).split()))
-    return text if len(text) <= limit else text[:limit - 3] + "..."
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -143,44 +152,75 @@ def add_parser(sub) -> argparse.ArgumentParser:
     ('check-sdc', 'model.toml', 8, 600.0)
     """
     parser = sub.add_parser(
-        "check-sdc", help="check an SDC factorisation file before it is deployed",
+        "check-sdc",
+        help="check an SDC factorisation file before it is deployed",
         description="Check a state-dependent-coefficient factorisation f(x) = A(x)x + b(x)\n"
-                    "of xdot = f(x) + B(x)u over a box of states: identity, equilibrium,\n"
-                    "controllability, stabilizability, detectability and the Riccati\n"
-                    "equation, each proved, refuted with a counterexample state, unknown\n"
-                    "(with the reason) or sampled.",
-        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+        "of xdot = f(x) + B(x)u over a box of states: identity, equilibrium,\n"
+        "controllability, stabilizability, detectability and the Riccati\n"
+        "equation, each proved, refuted with a counterexample state, unknown\n"
+        "(with the reason) or sampled.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     parser.add_argument("file", type=Path, help="the TOML file (format below)")
     parser.add_argument("--json", type=Path, metavar="FILE", help="write the JSON report")
-    parser.add_argument("--markdown", type=Path, metavar="FILE",
-                        help="write a Markdown report")
-    parser.add_argument("--time-limit", type=_positive(float), metavar="SECONDS",
-                        default=DEFAULT_TIME_LIMIT,
-                        help="seconds for the whole check, loading included (default "
-                             f"{DEFAULT_TIME_LIMIT:g})")
-    parser.add_argument("--memory-limit", type=_positive(float), metavar="MB",
-                        help="megabytes of address space for the check process (default: "
-                             "the smaller of 8192 and 3/4 of the RAM)")
-    parser.add_argument("--samples", type=_positive(int, MAX_SAMPLES), default=64, metavar="N",
-                        help=f"deterministic sample size, plus the box centre (default 64, "
-                             f"at most {MAX_SAMPLES}): the scrambled-Sobol states of the "
-                             "riccati property, of the identity's 50-digit test where the "
-                             "symbolic zero test is inconclusive, and of the --lmi evidence")
-    parser.add_argument("--lmi", action="store_true",
-                        help="also report LMI evidence at the Riccati sample: the "
-                             "stabilizability margin and a common Lyapunov function of the "
-                             "sampled closed loops (sampled; not part of the verdict)")
-    parser.add_argument("--max-boxes", type=_positive(int, MAX_BOXES), default=20_000,
-                        metavar="N", help=f"box budget of each branch and bound (default "
-                                          f"20000, at most {MAX_BOXES})")
-    parser.add_argument("--workers", type=_positive(int, MAX_WORKERS), default=None,
-                        metavar="N", help="local worker processes for the branch and bound "
-                                          f"(default: one per core, at most {MAX_WORKERS}; "
-                                          "1: none); the report does not depend on it")
-    parser.add_argument("--scheduler", type=_address, default=None, metavar="ADDRESS",
-                        help="run the branch and bound on the Dask cluster whose scheduler "
-                             "is at ADDRESS, scheme://host:port (e.g. tcp://127.0.0.1:8786); "
-                             "exit 2 if none with workers answers within 5 s")
+    parser.add_argument("--markdown", type=Path, metavar="FILE", help="write a Markdown report")
+    parser.add_argument(
+        "--time-limit",
+        type=_positive(float),
+        metavar="SECONDS",
+        default=DEFAULT_TIME_LIMIT,
+        help=f"seconds for the whole check, loading included (default {DEFAULT_TIME_LIMIT:g})",
+    )
+    parser.add_argument(
+        "--memory-limit",
+        type=_positive(float),
+        metavar="MB",
+        help="megabytes of address space for the check process (default: "
+        "the smaller of 8192 and 3/4 of the RAM)",
+    )
+    parser.add_argument(
+        "--samples",
+        type=_positive(int, MAX_SAMPLES),
+        default=64,
+        metavar="N",
+        help=f"deterministic sample size, plus the box centre (default 64, "
+        f"at most {MAX_SAMPLES}): the scrambled-Sobol states of the "
+        "riccati property, of the identity's 50-digit test where the "
+        "symbolic zero test is inconclusive, and of the --lmi evidence",
+    )
+    parser.add_argument(
+        "--lmi",
+        action="store_true",
+        help="also report LMI evidence at the Riccati sample: the "
+        "stabilizability margin and a common Lyapunov function of the "
+        "sampled closed loops (sampled; not part of the verdict)",
+    )
+    parser.add_argument(
+        "--max-boxes",
+        type=_positive(int, MAX_BOXES),
+        default=20_000,
+        metavar="N",
+        help=f"box budget of each branch and bound (default 20000, at most {MAX_BOXES})",
+    )
+    parser.add_argument(
+        "--workers",
+        type=_positive(int, MAX_WORKERS),
+        default=None,
+        metavar="N",
+        help="local worker processes for the branch and bound "
+        f"(default: one per core, at most {MAX_WORKERS}; "
+        "1: none); the report does not depend on it",
+    )
+    parser.add_argument(
+        "--scheduler",
+        type=_address,
+        default=None,
+        metavar="ADDRESS",
+        help="run the branch and bound on the Dask cluster whose scheduler "
+        "is at ADDRESS, scheme://host:port (e.g. tcp://127.0.0.1:8786); "
+        "exit 2 if none with workers answers within 5 s",
+    )
     return parser
 
 
@@ -219,19 +259,28 @@ def run(args) -> int:
             bar.n = min(boxes, args.max_boxes)
             bar.set_postfix_str(f"{100 * fraction:.2f}% certified")
             bar.refresh()
+
     try:
-        outcome = run_isolated(args.file, time_limit=args.time_limit,
-                               memory_limit=getattr(args, "memory_limit", None),
-                               samples=args.samples, max_boxes=args.max_boxes, lmi=args.lmi,
-                               on_progress=on_progress, start=start,
-                               workers=getattr(args, "workers", None),
-                               scheduler=getattr(args, "scheduler", None))
+        outcome = run_isolated(
+            args.file,
+            time_limit=args.time_limit,
+            memory_limit=getattr(args, "memory_limit", None),
+            samples=args.samples,
+            max_boxes=args.max_boxes,
+            lmi=args.lmi,
+            on_progress=on_progress,
+            start=start,
+            workers=getattr(args, "workers", None),
+            scheduler=getattr(args, "scheduler", None),
+        )
     finally:
         for bar in bars.values():
             bar.close()
     if outcome.bad_input is not None:
-        print(f"workbench check-sdc: error: {shown(args.file)}: "
-              f"{_one_line(outcome.bad_input)}", file=sys.stderr)
+        print(
+            f"workbench check-sdc: error: {shown(args.file)}: {_one_line(outcome.bad_input)}",
+            file=sys.stderr,
+        )
         return 2
     if outcome.internal_error is not None:  # one line, no report that reads "exit code 3"
         print(_internal_error_line(outcome.internal_error), file=sys.stderr)
@@ -246,8 +295,10 @@ def run(args) -> int:
         if args.markdown is not None:
             print(f"Markdown written to {write_markdown(args.markdown, report)}")
     except OSError as exc:
-        print(f"workbench check-sdc: error: cannot write a report: {_one_line(str(exc))}",
-              file=sys.stderr)
+        print(
+            f"workbench check-sdc: error: cannot write a report: {_one_line(str(exc))}",
+            file=sys.stderr,
+        )
         return 2
     return outcome.exit_code
 
@@ -265,16 +316,21 @@ def _output_problems(args) -> str | None:
             return Path(path).resolve()
         except (OSError, RuntimeError, ValueError):
             return Path(path).absolute()
+
     source = real(args.file)
-    outputs = [(flag, path) for flag, path in (("--json", args.json),
-                                                ("--markdown", args.markdown))
-               if path is not None]
+    outputs = [
+        (flag, path)
+        for flag, path in (("--json", args.json), ("--markdown", args.markdown))
+        if path is not None
+    ]
     for flag, path in outputs:
         if real(path) == source:
             return f"{flag} {shown(path)}: is the input file; it would be overwritten"
     if len(outputs) == 2 and real(outputs[0][1]) == real(outputs[1][1]):
-        return (f"--json {shown(outputs[0][1])} and --markdown {shown(outputs[1][1])} are "
-                "the same file; give two")
+        return (
+            f"--json {shown(outputs[0][1])} and --markdown {shown(outputs[1][1])} are "
+            "the same file; give two"
+        )
     for flag, path in outputs:
         problem = output_problem(path)
         if problem:
@@ -294,9 +350,11 @@ def _termination_as_interrupt():
     if threading.current_thread() is not threading.main_thread():
         yield
         return
+
     def handler(signum, frame):
         _TERMINATED_BY[:] = [signum]
         raise KeyboardInterrupt  # unwinds like Ctrl-C: the finally blocks stop the child
+
     saved = {}
     _TERMINATED_BY.clear()
     for name in ("SIGTERM", "SIGHUP"):
@@ -353,14 +411,17 @@ def run_command(args) -> int:
     except KeyboardInterrupt:
         if _TERMINATED_BY:
             signum = _TERMINATED_BY.pop()
-            print(f"workbench check-sdc: terminated ({signal.Signals(signum).name})",
-                  file=sys.stderr)
+            print(
+                f"workbench check-sdc: terminated ({signal.Signals(signum).name})", file=sys.stderr
+            )
             return 128 + signum
         print("workbench check-sdc: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except (SDCFileError, InvalidArgument) as exc:
-        print(f"workbench check-sdc: error: {shown(args.file)}: {_one_line(str(exc))}",
-              file=sys.stderr)
+        print(
+            f"workbench check-sdc: error: {shown(args.file)}: {_one_line(str(exc))}",
+            file=sys.stderr,
+        )
         return 2
     except Exception as exc:  # noqa: BLE001 - a bug, reported in one line
         print(_internal_error_line(f"{type(exc).__name__}: {exc}"), file=sys.stderr)

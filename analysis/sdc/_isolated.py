@@ -35,6 +35,7 @@ Examples
 >>> outcome.report.verdict, outcome.exit_code, outcome.stopped
 ('pass', 0, None)
 """
+
 from __future__ import annotations
 
 import gc
@@ -51,8 +52,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-__all__ = ["GRACE_SECONDS", "MEMORY_LIMIT", "IsolatedRun", "default_memory_limit",
-           "run_isolated"]
+__all__ = ["GRACE_SECONDS", "MEMORY_LIMIT", "IsolatedRun", "default_memory_limit", "run_isolated"]
 
 #: Seconds the parent waits past the time limit before it kills the child: the child's
 #: own budget ends at the limit, and this leaves it time to finish the unit of work it is
@@ -214,8 +214,15 @@ def _send(conn, message: tuple) -> None:
         _send(conn, ("model", None))
 
 
-def _child(conn, source, options: dict, start: float, memory_limit: float | None,
-           progress: bool, parent: int) -> None:
+def _child(
+    conn,
+    source,
+    options: dict,
+    start: float,
+    memory_limit: float | None,
+    progress: bool,
+    parent: int,
+) -> None:
     """The child process: load (a path), check, stream every result to ``conn``."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     failure = None
@@ -246,11 +253,17 @@ def _child(conn, source, options: dict, start: float, memory_limit: float | None
             if now - last.get(name, -PROGRESS_INTERVAL) >= PROGRESS_INTERVAL:
                 last[name] = now
                 _send(conn, ("progress", name, boxes, fraction))
+
         limit = options.pop("time_limit")
         left = _left(limit, start)
         try:
-            check_sdc(model, time_limit=left, on_progress=on_progress if progress else None,
-                      on_result=lambda result: _send(conn, ("result", result)), **options)
+            check_sdc(
+                model,
+                time_limit=left,
+                on_progress=on_progress if progress else None,
+                on_result=lambda result: _send(conn, ("result", result)),
+                **options,
+            )
         except (InvalidArgument, SDCFileError) as exc:  # checked before any work
             _send(conn, ("bad-input", exc))
             return
@@ -277,23 +290,34 @@ def _ended(exitcode: int | None, memory_limit: float | None) -> tuple[str, str]:
         except ValueError:
             name = f"signal {-exitcode}"
         if -exitcode == getattr(signal, "SIGKILL", None):  # not ours: the kernel's OOM killer
-            return MEMORY_LIMIT, (f"the check process was killed ({name}), most likely "
-                                  "for want of memory")
+            return MEMORY_LIMIT, (
+                f"the check process was killed ({name}), most likely for want of memory"
+            )
         # C code whose allocation is refused under RLIMIT_AS often ends this way too
-        return f"crash ({name})", (f"the check process was ended by {name} (a crash, "
-                                   "or an allocation refused at the memory limit of "
-                                   f"{memory_limit:g} MB)")
-    return f"crash (exit code {exitcode})", ("the check process ended without a result "
-                                             f"(exit code {exitcode})")
+        return f"crash ({name})", (
+            f"the check process was ended by {name} (a crash, "
+            "or an allocation refused at the memory limit of "
+            f"{memory_limit:g} MB)"
+        )
+    return f"crash (exit code {exitcode})", (
+        f"the check process ended without a result (exit code {exitcode})"
+    )
 
 
-def run_isolated(source, *, time_limit: float | None = None,
-                 memory_limit: float | None = None, samples: int = 64,
-                 max_boxes: int = 20_000, lmi: bool = False,
-                 on_progress: Callable[[str, int, float], None] | None = None,
-                 on_result: Callable[[Any], None] | None = None,
-                 start: float | None = None, workers: int | None = None,
-                 scheduler: str | None = None) -> IsolatedRun:
+def run_isolated(
+    source,
+    *,
+    time_limit: float | None = None,
+    memory_limit: float | None = None,
+    samples: int = 64,
+    max_boxes: int = 20_000,
+    lmi: bool = False,
+    on_progress: Callable[[str, int, float], None] | None = None,
+    on_result: Callable[[Any], None] | None = None,
+    start: float | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+) -> IsolatedRun:
     """Load (for a path) and check a model in a child process (module docstring).
 
     Parameters
@@ -340,15 +364,24 @@ def run_isolated(source, *, time_limit: float | None = None,
     """
     start = time.monotonic() if start is None else start
     memory_limit = default_memory_limit() if memory_limit is None else memory_limit
-    options = {"time_limit": time_limit, "samples": samples, "max_boxes": max_boxes,
-               "lmi": lmi, "workers": workers, "scheduler": scheduler}
+    options = {
+        "time_limit": time_limit,
+        "samples": samples,
+        "max_boxes": max_boxes,
+        "lmi": lmi,
+        "workers": workers,
+        "scheduler": scheduler,
+    }
     ctx = _context()
     receiver, sender = ctx.Pipe(duplex=False)
     # not a daemon, so that the check may start worker processes of its own; it is
     # stopped in the ``finally`` below whatever happens here
-    child = ctx.Process(target=_child, name="check-sdc", daemon=False,
-                        args=(sender, source, options, start, memory_limit,
-                              on_progress is not None, os.getpid()))
+    child = ctx.Process(
+        target=_child,
+        name="check-sdc",
+        daemon=False,
+        args=(sender, source, options, start, memory_limit, on_progress is not None, os.getpid()),
+    )
     try:
         child.start()
     except (OSError, AssertionError):  # no child possible here (inside a daemon process)
@@ -366,8 +399,7 @@ def run_isolated(source, *, time_limit: float | None = None,
     said = False  # whether the loop ended by itself (not by Ctrl-C or an exception here)
     try:
         while True:
-            wait = _POLL_SECONDS if hard is None else min(_POLL_SECONDS,
-                                                          hard - time.monotonic())
+            wait = _POLL_SECONDS if hard is None else min(_POLL_SECONDS, hard - time.monotonic())
             if wait <= 0:
                 outcome = ("time",)
                 break
@@ -402,13 +434,22 @@ def run_isolated(source, *, time_limit: float | None = None,
         receiver.close()
     if outcome[0] == "bad-input":
         return IsolatedRun(None, str(outcome[1]), None, None, error=outcome[1])
-    return _assemble(source, model, results, outcome, child.exitcode, time_limit,
-                     memory_limit, lmi, start)
+    return _assemble(
+        source, model, results, outcome, child.exitcode, time_limit, memory_limit, lmi, start
+    )
 
 
-def _assemble(source, model, results: list, outcome: tuple, exitcode: int | None,
-              time_limit: float | None, memory_limit: float | None, lmi: bool,
-              start: float) -> IsolatedRun:
+def _assemble(
+    source,
+    model,
+    results: list,
+    outcome: tuple,
+    exitcode: int | None,
+    time_limit: float | None,
+    memory_limit: float | None,
+    lmi: bool,
+    start: float,
+) -> IsolatedRun:
     """The report from what the child sent; what it did not send is ``unknown``."""
     from vehicle_workbench.analysis.sdc._checker import SDCReport, verdict
     from vehicle_workbench.analysis.sdc._properties import (
@@ -422,11 +463,15 @@ def _assemble(source, model, results: list, outcome: tuple, exitcode: int | None
     # "done": the child sent every result, unless sending one failed (_send drops it)
     what = "the check process finished but did not send this result"
     if kind == "time":
-        stopped, what = TIME_LIMIT, (f"not finished within the {time_limit:g} s limit "
-                                     "(the check process was stopped)")
+        stopped, what = (
+            TIME_LIMIT,
+            (f"not finished within the {time_limit:g} s limit (the check process was stopped)"),
+        )
     elif kind == "memory":
-        stopped, what = MEMORY_LIMIT, (f"the check ran out of memory under the limit of "
-                                       f"{memory_limit:g} MB ({outcome[1]})")
+        stopped, what = (
+            MEMORY_LIMIT,
+            (f"the check ran out of memory under the limit of {memory_limit:g} MB ({outcome[1]})"),
+        )
     elif kind == "crash" and len(outcome) > 1:
         stopped, what = "crash", f"the check process stopped: {outcome[1]}"
     elif kind == "error":
@@ -438,20 +483,22 @@ def _assemble(source, model, results: list, outcome: tuple, exitcode: int | None
         name = Path(source).stem if isinstance(source, (str, os.PathLike)) else "sdc"
         model = _Unloaded(name)
         if kind == "time":
-            what = (f"the file did not finish loading within the {time_limit:g} s limit "
-                    "(the check process was stopped)")
+            what = (
+                f"the file did not finish loading within the {time_limit:g} s limit "
+                "(the check process was stopped)"
+            )
     names = PROPERTIES + (("lmi",) if lmi else ())
     have = {r.name: r for r in results}
     reason = "internal error" if stopped is None else stopped  # None: "done", see above
-    ordered = tuple(have[n] if n in have else not_finished(n, reason, what, "not finished")
-                    for n in names)
+    ordered = tuple(
+        have[n] if n in have else not_finished(n, reason, what, "not finished") for n in names
+    )
     decided = verdict({r.name: r.status for r in ordered if r.name in PROPERTIES})
     report = SDCReport(model, ordered, decided, time.monotonic() - start, time_limit)
     return IsolatedRun(report, None, internal, None if kind == "done" else stopped)
 
 
-def _in_process(source, options: dict, start: float, on_progress, on_result
-                ) -> IsolatedRun:
+def _in_process(source, options: dict, start: float, on_progress, on_result) -> IsolatedRun:
     """The fallback where no child process can be started: the cooperative budget only."""
     from vehicle_workbench.analysis.sdc._checker import check_sdc
     from vehicle_workbench.analysis.sdc._loader import load_sdc
@@ -464,6 +511,7 @@ def _in_process(source, options: dict, start: float, on_progress, on_result
             return IsolatedRun(None, str(exc), None, None, error=exc)
     limit = options.pop("time_limit")
     left = _left(limit, start)
-    report = check_sdc(source, time_limit=left, on_progress=on_progress,
-                       on_result=on_result, **options)
+    report = check_sdc(
+        source, time_limit=left, on_progress=on_progress, on_result=on_result, **options
+    )
     return IsolatedRun(replace(report, time_limit=limit), None, None, None)

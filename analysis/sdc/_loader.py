@@ -34,6 +34,7 @@ Traceback (most recent call last):
 ...
 vehicle_workbench.proofs.errors.SDCFileError: model.f[0]: calls __import__, which is not one of ...
 """
+
 from __future__ import annotations
 
 import ast
@@ -74,39 +75,50 @@ _MAX_FILE = 2_000_000
 
 _BINARY = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**"}
 _UNARY = {ast.USub: "-", ast.UAdd: "+"}
-_HINTS = {ast.BitXor: " (use ** for powers)", ast.FloorDiv: "", ast.Mod: "",
-          ast.MatMult: ""}
+_HINTS = {ast.BitXor: " (use ** for powers)", ast.FloorDiv: "", ast.Mod: "", ast.MatMult: ""}
 _CONSTANTS = {"pi": sp.pi}
-_TOP_KEYS = {"name", "states", "inputs", "parameters", "definitions", "model", "domain",
-             "weights"}
+_TOP_KEYS = {"name", "states", "inputs", "parameters", "definitions", "model", "domain", "weights"}
 #: Names a constant expression (a parameter, a domain bound) may use besides numbers.
 _EXACT = {"pi": sp.pi, "e": sp.E}
 _MODEL_KEYS = {"f", "B", "A", "b"}
 
 
 def _describe(node: ast.AST) -> str:
-    return {ast.Attribute: "attribute access", ast.Subscript: "subscripts",
-            ast.Lambda: "lambdas", ast.ListComp: "comprehensions",
-            ast.SetComp: "comprehensions", ast.DictComp: "comprehensions",
-            ast.GeneratorExp: "comprehensions", ast.JoinedStr: "f-strings",
-            ast.Starred: "starred arguments", ast.Compare: "comparisons",
-            ast.BoolOp: "and/or", ast.IfExp: "conditional expressions",
-            ast.NamedExpr: "assignments", ast.Await: "await", ast.Yield: "yield",
-            ast.Tuple: "tuples", ast.List: "lists", ast.Dict: "dicts", ast.Set: "sets",
-            ast.Slice: "slices"}.get(type(node), type(node).__name__)
+    return {
+        ast.Attribute: "attribute access",
+        ast.Subscript: "subscripts",
+        ast.Lambda: "lambdas",
+        ast.ListComp: "comprehensions",
+        ast.SetComp: "comprehensions",
+        ast.DictComp: "comprehensions",
+        ast.GeneratorExp: "comprehensions",
+        ast.JoinedStr: "f-strings",
+        ast.Starred: "starred arguments",
+        ast.Compare: "comparisons",
+        ast.BoolOp: "and/or",
+        ast.IfExp: "conditional expressions",
+        ast.NamedExpr: "assignments",
+        ast.Await: "await",
+        ast.Yield: "yield",
+        ast.Tuple: "tuples",
+        ast.List: "lists",
+        ast.Dict: "dicts",
+        ast.Set: "sets",
+        ast.Slice: "slices",
+    }.get(type(node), type(node).__name__)
 
 
 def _syntax_tree(text: object, field: str) -> ast.Expression:
     if not isinstance(text, str):
-        raise SDCFileError(field, f"expected an expression string or a number, got "
-                                  f"{type(text).__name__}")
+        raise SDCFileError(
+            field, f"expected an expression string or a number, got {type(text).__name__}"
+        )
     if len(text) > MAX_TEXT:
         raise SDCFileError(field, f"expression longer than {MAX_TEXT} characters")
     if "\x00" in text:
         raise SDCFileError(field, "NUL character in expression")
     if "#" in text:  # with newlines made spaces, a comment would swallow the rest
-        raise SDCFileError(field, "'#' inside an expression; put TOML comments outside "
-                                  "the string")
+        raise SDCFileError(field, "'#' inside an expression; put TOML comments outside the string")
     flat = " ".join(text.split())  # TOML multi-line strings: newlines are spaces
     if not flat:
         raise SDCFileError(field, "empty expression")
@@ -117,8 +129,9 @@ def _syntax_tree(text: object, field: str) -> ast.Expression:
     except SyntaxError as exc:
         raise SDCFileError(field, f"not a valid expression ({exc.msg})") from None
     except (ValueError, RecursionError, MemoryError, OverflowError) as exc:
-        raise SDCFileError(field, f"not a valid expression ({type(exc).__name__}: "
-                                  f"{str(exc)[:80]})") from None
+        raise SDCFileError(
+            field, f"not a valid expression ({type(exc).__name__}: {str(exc)[:80]})"
+        ) from None
     # size and depth, iteratively (a recursive walk could itself overflow);
     # a chain a + b + c ... counts as one level
     stack: list[tuple[ast.AST, int]] = [(tree.body, 1)]
@@ -131,10 +144,13 @@ def _syntax_tree(text: object, field: str) -> ast.Expression:
         if depth > MAX_DEPTH:
             raise SDCFileError(field, f"expression nested deeper than {MAX_DEPTH} levels")
         for child in ast.iter_child_nodes(node):
-            same_chain = (isinstance(node, ast.BinOp) and isinstance(child, ast.BinOp)
-                          and child is node.left and type(node.op) in (ast.Add, ast.Sub,
-                                                                        ast.Mult, ast.Div)
-                          and type(child.op) in (ast.Add, ast.Sub, ast.Mult, ast.Div))
+            same_chain = (
+                isinstance(node, ast.BinOp)
+                and isinstance(child, ast.BinOp)
+                and child is node.left
+                and type(node.op) in (ast.Add, ast.Sub, ast.Mult, ast.Div)
+                and type(child.op) in (ast.Add, ast.Sub, ast.Mult, ast.Div)
+            )
             stack.append((child, depth if same_chain else depth + 1))
     return tree
 
@@ -158,21 +174,27 @@ def _guard(value: sp.Expr, field: str, measured: Shape) -> sp.Expr:
     ``has`` on it would never return."""
     problem = shape_problem(measured)
     if problem:
-        raise SDCFileError(field, f"too large for the checker's symbolic steps: {problem}, "
-                                  "with the definitions it uses substituted")
+        raise SDCFileError(
+            field,
+            f"too large for the checker's symbolic steps: {problem}, "
+            "with the definitions it uses substituted",
+        )
     if not measured.free:  # a constant part: real, finite, a float's magnitude
         check_constant(value, field)
     if value.is_Number:
         if not value.is_finite or value is sp.nan:
             raise SDCFileError(field, "division by zero or a non-finite number")
-        if value.is_Rational and max(int(value.p).bit_length(),
-                                     int(value.q).bit_length()) > MAX_BITS:
+        if (
+            value.is_Rational
+            and max(int(value.p).bit_length(), int(value.q).bit_length()) > MAX_BITS
+        ):
             raise SDCFileError(field, "number too large")
     elif measured.nonfinite:
         raise SDCFileError(field, "division by zero or a non-finite number")
     if measured.imaginary:
-        raise SDCFileError(field, "the expression is not real (e.g. sqrt or log of a "
-                                  "negative number)")
+        raise SDCFileError(
+            field, "the expression is not real (e.g. sqrt or log of a negative number)"
+        )
     return value
 
 
@@ -181,21 +203,29 @@ def _power(base: sp.Expr, exponent: sp.Expr, field: str) -> sp.Expr:
         if abs(exponent) > MAX_EXPONENT:
             raise SDCFileError(field, f"exponent {exponent} is larger than {MAX_EXPONENT}")
         if exponent.is_Rational and exponent.q > MAX_EXPONENT:
-            raise SDCFileError(field, f"exponent {exponent} has a denominator larger than "
-                                      f"{MAX_EXPONENT}")
+            raise SDCFileError(
+                field, f"exponent {exponent} has a denominator larger than {MAX_EXPONENT}"
+            )
     elif exponent.free_symbols and base.is_Rational and base <= 0:
         raise SDCFileError(field, "a variable power of a non-positive number is not real")
-    if base.is_Pow and base.exp.is_Number and exponent.is_Number \
-            and abs(base.exp * exponent) > MAX_EXPONENT:
-        raise SDCFileError(field, f"exponent {base.exp * exponent} is larger than "
-                                  f"{MAX_EXPONENT}")
+    if (
+        base.is_Pow
+        and base.exp.is_Number
+        and exponent.is_Number
+        and abs(base.exp * exponent) > MAX_EXPONENT
+    ):
+        raise SDCFileError(field, f"exponent {base.exp * exponent} is larger than {MAX_EXPONENT}")
     return sp.Pow(base, exponent)
 
 
-def parse_expression(text: str | int | Decimal, names: Mapping[str, sp.Expr],
-                     field: str, witnesses: list[sp.Expr] | None = None,
-                     witnesses_of: Mapping[str, Sequence[sp.Expr]] | None = None,
-                     shapes: dict | None = None) -> sp.Expr:
+def parse_expression(
+    text: str | int | Decimal,
+    names: Mapping[str, sp.Expr],
+    field: str,
+    witnesses: list[sp.Expr] | None = None,
+    witnesses_of: Mapping[str, Sequence[sp.Expr]] | None = None,
+    shapes: dict | None = None,
+) -> sp.Expr:
     """Build a sympy expression from a file's text by walking its syntax tree.
 
     sympy folds while it builds: ``log(x - 5) - log(x - 5)`` becomes 0 and
@@ -268,16 +298,22 @@ def _partial(node: ast.AST) -> bool:
     if isinstance(node, ast.BinOp):
         return isinstance(node.op, (ast.Div, ast.Pow))
     # _children let through only calls of a name
-    return (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
-            and node.func.id in ("log", "sqrt", "tan"))
+    return (
+        isinstance(node, ast.Call)
+        and isinstance(node.func, ast.Name)
+        and node.func.id in ("log", "sqrt", "tan")
+    )
 
 
 def _children(node: ast.AST, field: str) -> list[ast.AST]:
     if isinstance(node, ast.BinOp):
         if type(node.op) not in _BINARY:
-            raise SDCFileError(field, f"operator {type(node.op).__name__} is not allowed"
-                                      + _HINTS.get(type(node.op), "")
-                                      + "; use + - * / **")
+            raise SDCFileError(
+                field,
+                f"operator {type(node.op).__name__} is not allowed"
+                + _HINTS.get(type(node.op), "")
+                + "; use + - * / **",
+            )
         return [node.left, node.right]
     if isinstance(node, ast.UnaryOp):
         if type(node.op) not in _UNARY:
@@ -285,23 +321,31 @@ def _children(node: ast.AST, field: str) -> list[ast.AST]:
         return [node.operand]
     if isinstance(node, ast.Call):
         if not isinstance(node.func, ast.Name):
-            raise SDCFileError(field, f"calls {_describe(node.func)}; only the functions "
-                                      + " ".join(FUNCTIONS) + " may be called")
+            raise SDCFileError(
+                field,
+                f"calls {_describe(node.func)}; only the functions "
+                + " ".join(FUNCTIONS)
+                + " may be called",
+            )
         if node.func.id not in FUNCTIONS:
-            raise SDCFileError(field, f"calls {node.func.id}, which is not one of "
-                                      + " ".join(FUNCTIONS))
+            raise SDCFileError(
+                field, f"calls {node.func.id}, which is not one of " + " ".join(FUNCTIONS)
+            )
         if node.keywords or len(node.args) != 1 or isinstance(node.args[0], ast.Starred):
             raise SDCFileError(field, f"{node.func.id} takes exactly one plain argument")
         return [node.args[0]]
     if isinstance(node, (ast.Constant, ast.Name)):
         return []
-    raise SDCFileError(field, f"{_describe(node)}: not allowed in an expression (numbers, "
-                              "declared names, + - * / ** and calls of "
-                              + " ".join(FUNCTIONS) + " only)")
+    raise SDCFileError(
+        field,
+        f"{_describe(node)}: not allowed in an expression (numbers, "
+        "declared names, + - * / ** and calls of " + " ".join(FUNCTIONS) + " only)",
+    )
 
 
-def _build(node: ast.AST, results: dict[int, sp.Expr], names: Mapping[str, sp.Expr],
-           field: str) -> sp.Expr:
+def _build(
+    node: ast.AST, results: dict[int, sp.Expr], names: Mapping[str, sp.Expr], field: str
+) -> sp.Expr:
     if isinstance(node, ast.Constant):
         return _number(node.value, field)
     if isinstance(node, ast.Name):
@@ -311,8 +355,9 @@ def _build(node: ast.AST, results: dict[int, sp.Expr], names: Mapping[str, sp.Ex
             return _CONSTANTS[node.id]
         if node.id in FUNCTIONS:
             raise SDCFileError(field, f"function {node.id} used without an argument")
-        raise SDCFileError(field, f"undeclared name {node.id!r} (declare it in states, "
-                                  "inputs or parameters)")
+        raise SDCFileError(
+            field, f"undeclared name {node.id!r} (declare it in states, inputs or parameters)"
+        )
     if isinstance(node, ast.UnaryOp):
         operand = results[id(node.operand)]
         return -operand if isinstance(node.op, ast.USub) else operand
@@ -341,8 +386,10 @@ def _get(table: Mapping, key: str, field: str, kind: type, required: bool = True
         return None
     value = table[key]
     if not isinstance(value, kind):
-        raise SDCFileError(field, f"expected a {'table' if kind is dict else kind.__name__}, "
-                                  f"got {type(value).__name__}")
+        raise SDCFileError(
+            field,
+            f"expected a {'table' if kind is dict else kind.__name__}, got {type(value).__name__}",
+        )
     return value
 
 
@@ -412,16 +459,19 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
     vehicle_workbench.proofs.errors.SDCFileError: model.f[0]: calls eval, which is not one of ...
     """
     if not isinstance(text, str):
-        raise InvalidArgumentType("text", f"expected the TOML text as a str, got "
-                                          f"{type(text).__name__}")
+        raise InvalidArgumentType(
+            "text", f"expected the TOML text as a str, got {type(text).__name__}"
+        )
     if not isinstance(default_name, str):
-        raise InvalidArgumentType("default_name", f"expected a str, got "
-                                                  f"{type(default_name).__name__}")
+        raise InvalidArgumentType(
+            "default_name", f"expected a str, got {type(default_name).__name__}"
+        )
     try:
         return _loads(text, default_name)
     except RecursionError:  # a bound above was missed: still the loader's own error
-        raise SDCFileError("file", "nested too deeply to be read (the interpreter's "
-                                   "recursion limit)") from None
+        raise SDCFileError(
+            "file", "nested too deeply to be read (the interpreter's recursion limit)"
+        ) from None
     except MemoryError:
         raise SDCFileError("file", "too large to be read in the memory available") from None
 
@@ -437,15 +487,19 @@ def _loads(text: str, default_name: str) -> SDCModel:
     except ValueError as exc:
         if "integer string conversion" in str(exc):  # Python's int-digits limit
             raise SDCFileError("file", "a number has more than 4300 digits") from None
-        raise SDCFileError("file", f"not valid TOML ({type(exc).__name__}: "
-                                   f"{str(exc)[:80]})") from None
+        raise SDCFileError(
+            "file", f"not valid TOML ({type(exc).__name__}: {str(exc)[:80]})"
+        ) from None
     except (RecursionError, MemoryError, OverflowError) as exc:
-        raise SDCFileError("file", f"not valid TOML ({type(exc).__name__}: "
-                                   f"{str(exc)[:80]})") from None
+        raise SDCFileError(
+            "file", f"not valid TOML ({type(exc).__name__}: {str(exc)[:80]})"
+        ) from None
     extra = set(doc) - _TOP_KEYS
     if extra:
-        raise SDCFileError(field_key(sorted(extra)[0]), "unknown key (expected "
-                           + ", ".join(sorted(_TOP_KEYS)) + ")")
+        raise SDCFileError(
+            field_key(sorted(extra)[0]),
+            "unknown key (expected " + ", ".join(sorted(_TOP_KEYS)) + ")",
+        )
     name = _get(doc, "name", "name", str, required=False) or default_name
     states = _names(_get(doc, "states", "states", list), "states")
     inputs = _names(_get(doc, "inputs", "inputs", list), "inputs")
@@ -471,17 +525,20 @@ def _loads(text: str, default_name: str) -> SDCModel:
     model = _get(doc, "model", "model", dict)
     extra = set(model) - _MODEL_KEYS
     if extra:
-        raise SDCFileError(f"model.{field_key(sorted(extra)[0])}",
-                           "unknown key (expected f, B, A, b)")
+        raise SDCFileError(
+            f"model.{field_key(sorted(extra)[0])}", "unknown key (expected f, B, A, b)"
+        )
 
     def parse_vector(key: str, required: bool = True):
         value = _get(model, key, f"model.{key}", list, required)
         if value is None:
             return None
-        return [parse_expression(v, scope, f"model.{key}[{i}]", guards, defined,
-                                 shapes)
-                if not isinstance(v, list) else _nested(f"model.{key}[{i}]")
-                for i, v in enumerate(value)]
+        return [
+            parse_expression(v, scope, f"model.{key}[{i}]", guards, defined, shapes)
+            if not isinstance(v, list)
+            else _nested(f"model.{key}[{i}]")
+            for i, v in enumerate(value)
+        ]
 
     def parse_matrix(key: str):
         value = _get(model, key, f"model.{key}", list)
@@ -489,9 +546,12 @@ def _loads(text: str, default_name: str) -> SDCModel:
         for i, row in enumerate(value):
             if not isinstance(row, list):
                 raise SDCFileError(f"model.{key}[{i}]", "expected a row (a list)")
-            rows.append([parse_expression(v, scope, f"model.{key}[{i}][{j}]", guards,
-                                          defined, shapes)
-                         for j, v in enumerate(row)])
+            rows.append(
+                [
+                    parse_expression(v, scope, f"model.{key}[{i}][{j}]", guards, defined, shapes)
+                    for j, v in enumerate(row)
+                ]
+            )
         return rows
 
     f = parse_vector("f")
@@ -502,15 +562,25 @@ def _loads(text: str, default_name: str) -> SDCModel:
     weights = _get(doc, "weights", "weights", dict, required=False) or {}
     extra = set(weights) - {"Q", "R"}
     if extra:
-        raise SDCFileError(f"weights.{field_key(sorted(extra)[0])}",
-                           "unknown key (expected Q, R)")
+        raise SDCFileError(f"weights.{field_key(sorted(extra)[0])}", "unknown key (expected Q, R)")
     st = [symbols[s] for s in states]
-    return sdc_model(name, st, [symbols[u] for u in inputs], f=f, B=B, A=A, b=b,
-                     domain={k: _bounds(v, f"domain.{field_key(k)}", {**_EXACT, **values},
-                                        states) for k, v in domain.items()},
-                     Q=_numbers(weights.get("Q"), "weights.Q"),
-                     R=_numbers(weights.get("R"), "weights.R"), parameters=values,
-                     guards=list(dict.fromkeys(guards)))
+    return sdc_model(
+        name,
+        st,
+        [symbols[u] for u in inputs],
+        f=f,
+        B=B,
+        A=A,
+        b=b,
+        domain={
+            k: _bounds(v, f"domain.{field_key(k)}", {**_EXACT, **values}, states)
+            for k, v in domain.items()
+        },
+        Q=_numbers(weights.get("Q"), "weights.Q"),
+        R=_numbers(weights.get("R"), "weights.R"),
+        parameters=values,
+        guards=list(dict.fromkeys(guards)),
+    )
 
 
 def _unicode_key_hint(text: str) -> str:
@@ -530,9 +600,14 @@ def _names_used(text, field: str) -> set[str]:
     return {node.id for node in ast.walk(tree) if isinstance(node, ast.Name)}
 
 
-def _definitions(table: Mapping, scope: Mapping[str, sp.Expr], states: list[str],
-                 inputs: list[str], witnesses_of: dict[str, tuple[sp.Expr, ...]] | None = None,
-                 shapes: dict | None = None) -> dict[str, sp.Expr]:
+def _definitions(
+    table: Mapping,
+    scope: Mapping[str, sp.Expr],
+    states: list[str],
+    inputs: list[str],
+    witnesses_of: dict[str, tuple[sp.Expr, ...]] | None = None,
+    shapes: dict | None = None,
+) -> dict[str, sp.Expr]:
     """The ``[definitions]`` table, in order, each expanded (earlier names substituted).
 
     A definition may use states, parameters and earlier definitions; it may not use an
@@ -555,23 +630,32 @@ def _definitions(table: Mapping, scope: Mapping[str, sp.Expr], states: list[str]
             raise SDCFileError(field, "is also a state, an input or a parameter")
         text = table[key]
         if isinstance(text, bool) or not isinstance(text, (str, int, Decimal)):
-            raise SDCFileError(field, f"expected an expression (a string), got "
-                                      f"{type(text).__name__}")
+            raise SDCFileError(
+                field, f"expected an expression (a string), got {type(text).__name__}"
+            )
         used = _names_used(text, field)
         if key in used:
             raise SDCFileError(field, "refers to itself (definitions cannot be recursive)")
         for name in sorted(used):
             if name in inputs:
-                raise SDCFileError(field, f"uses the input {name!r} (a definition is a "
-                                          "function of the states and parameters only)")
+                raise SDCFileError(
+                    field,
+                    f"uses the input {name!r} (a definition is a "
+                    "function of the states and parameters only)",
+                )
             if position.get(name, -1) > i:
                 path = _cycle(table, name, key, field)
-                raise SDCFileError(field, (f"is part of a cycle: {' -> '.join(path)}"
-                                           if path else f"uses {name!r}, defined later")
-                                   + " (a definition may use only earlier ones)")
+                raise SDCFileError(
+                    field,
+                    (
+                        f"is part of a cycle: {' -> '.join(path)}"
+                        if path
+                        else f"uses {name!r}, defined later"
+                    )
+                    + " (a definition may use only earlier ones)",
+                )
         own: list[sp.Expr] = []
-        out[key] = visible[key] = parse_expression(text, visible, field, own, witnesses_of,
-                                                   shapes)
+        out[key] = visible[key] = parse_expression(text, visible, field, own, witnesses_of, shapes)
         walk_checked(out[key], field, checked)  # what sdc_model refuses, named here
         witnesses_of[key] = tuple(dict.fromkeys(own))
     return out
@@ -600,8 +684,11 @@ def _constant(value, field: str, names: Mapping[str, sp.Expr], states: list[str]
         used = _names_used(value, field)
         state = sorted(used & set(states))
         if state:
-            raise SDCFileError(field, f"uses the state {state[0]!r}; it must be a constant "
-                                      "(numbers, pi, e and parameters)")
+            raise SDCFileError(
+                field,
+                f"uses the state {state[0]!r}; it must be a constant "
+                "(numbers, pi, e and parameters)",
+            )
         return check_constant(parse_expression(value, names, field), field)
     return to_rational(value, field)
 
@@ -633,8 +720,10 @@ def _numbers(value, field: str):
         return None
     if not isinstance(value, list) or not all(isinstance(r, list) for r in value):
         raise SDCFileError(field, "expected a matrix (a list of rows of numbers)")
-    return [[to_rational(v, f"{field}[{i}][{j}]") for j, v in enumerate(row)]
-            for i, row in enumerate(value)]
+    return [
+        [to_rational(v, f"{field}[{i}][{j}]") for j, v in enumerate(row)]
+        for i, row in enumerate(value)
+    ]
 
 
 def load_sdc(path: str | os.PathLike[str]) -> SDCModel:
@@ -668,8 +757,7 @@ def load_sdc(path: str | os.PathLike[str]) -> SDCModel:
     ('pendulum', 2, 1, 981/100)
     """
     if not isinstance(path, (str, os.PathLike)) or isinstance(path, bytes):
-        raise InvalidArgumentType("path", f"expected a str or a path, got "
-                                          f"{type(path).__name__}")
+        raise InvalidArgumentType("path", f"expected a str or a path, got {type(path).__name__}")
     path = Path(path)
     try:
         real = path.resolve()  # a symbolic link is followed here, never by the read
@@ -680,8 +768,11 @@ def load_sdc(path: str | os.PathLike[str]) -> SDCModel:
     raw = None if problem else read_regular(real, _MAX_FILE)
     if raw is None:
         if problem is None:
-            problem = ("permission denied" if not os.access(real, os.R_OK)
-                       else "it changed while being read")
+            problem = (
+                "permission denied"
+                if not os.access(real, os.R_OK)
+                else "it changed while being read"
+            )
         raise SDCFileError("file", f"cannot read it: {problem}")
     try:
         text = raw.decode("utf-8-sig")  # a byte-order mark, as some editors write, is fine

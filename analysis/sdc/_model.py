@@ -32,6 +32,7 @@ Examples
 [1, 0],
 [0, 1]]))
 """
+
 from __future__ import annotations
 
 import builtins
@@ -51,18 +52,47 @@ from vehicle_workbench.proofs.errors import SDCFileError
 from vehicle_workbench.proofs.growth import MAX_MODEL_NODES, shape, shape_problem
 from vehicle_workbench.proofs.intervals import constant_sign
 
-__all__ = ["SDCFileError", "SDCModel", "sdc_model", "validated", "FUNCTIONS", "RESERVED",
-           "to_rational", "float_box", "check_name", "check_constant", "field_key",
-           "walk_checked"]
+__all__ = [
+    "SDCFileError",
+    "SDCModel",
+    "sdc_model",
+    "validated",
+    "FUNCTIONS",
+    "RESERVED",
+    "to_rational",
+    "float_box",
+    "check_name",
+    "check_constant",
+    "field_key",
+    "walk_checked",
+]
 
 #: The functions a factorisation may use, by their name in a model file.
 FUNCTIONS: Mapping[str, type] = {
-    "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "exp": sp.exp, "log": sp.log,
-    "sqrt": sp.sqrt, "atan": sp.atan, "sinc": sp.sinc, "abs": sp.Abs, "sign": sp.sign,
+    "sin": sp.sin,
+    "cos": sp.cos,
+    "tan": sp.tan,
+    "exp": sp.exp,
+    "log": sp.log,
+    "sqrt": sp.sqrt,
+    "atan": sp.atan,
+    "sinc": sp.sinc,
+    "abs": sp.Abs,
+    "sign": sp.sign,
     "tanh": sp.tanh,
 }
-_FUNCTION_CLASSES = (sp.sin, sp.cos, sp.tan, sp.exp, sp.log, sp.atan, sp.sinc, sp.Abs,
-                     sp.sign, sp.tanh)
+_FUNCTION_CLASSES = (
+    sp.sin,
+    sp.cos,
+    sp.tan,
+    sp.exp,
+    sp.log,
+    sp.atan,
+    sp.sinc,
+    sp.Abs,
+    sp.sign,
+    sp.tanh,
+)
 #: Largest magnitude (bits) of an integer numerator/denominator in a model.
 MAX_BITS = 4096
 #: Largest |exponent| of a numeric power ``x**k`` (and largest denominator of a rational k).
@@ -79,11 +109,34 @@ RESERVED: frozenset[str] = frozenset(
     set(FUNCTIONS)
     | {"Abs", "pi", "e", "E", "I", "oo", "zoo", "nan", "inf", "infinity", "NaN"}
     | {"math", "cmath", "numpy", "np", "mpmath", "mp", "sympy", "sp", "scipy", "flint"}
-    | {"copysign", "fabs", "isnan", "isinf", "isfinite", "nextafter", "atan2", "hypot",
-       "Piecewise", "Max", "Min", "Heaviside", "Symbol", "Dummy", "Function", "Integer",
-       "Rational", "Float", "Matrix", "lambdify", "select", "where"}
-    | set(keyword.kwlist) | set(keyword.softkwlist)
-    | {n for n in dir(builtins) if not n.startswith("_")})
+    | {
+        "copysign",
+        "fabs",
+        "isnan",
+        "isinf",
+        "isfinite",
+        "nextafter",
+        "atan2",
+        "hypot",
+        "Piecewise",
+        "Max",
+        "Min",
+        "Heaviside",
+        "Symbol",
+        "Dummy",
+        "Function",
+        "Integer",
+        "Rational",
+        "Float",
+        "Matrix",
+        "lambdify",
+        "select",
+        "where",
+    }
+    | set(keyword.kwlist)
+    | set(keyword.softkwlist)
+    | {n for n in dir(builtins) if not n.startswith("_")}
+)
 _CONSTANT_SYMBOLS = (sp.pi, sp.E)
 _FLOAT_MAX_EXACT = sp.Integer(int(FLOAT_MAX))
 
@@ -94,7 +147,7 @@ def _show(value, limit: int = 60) -> str:
         text = repr(value)
     except Exception:  # noqa: BLE001 - a hostile __repr__
         text = f"<{type(value).__name__}>"
-    return text if len(text) <= limit else text[:limit - 3] + "..."
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def field_key(key) -> str:
@@ -118,8 +171,7 @@ def field_key(key) -> str:
     >>> field_key("x3"), field_key("a\\nverdict: pass")
     ('x3', "'a\\\\nverdict: pass'")
     """
-    if isinstance(key, str) and key.isprintable() and 0 < len(key) <= MAX_NAME \
-            and "'" not in key:
+    if isinstance(key, str) and key.isprintable() and 0 < len(key) <= MAX_NAME and "'" not in key:
         return key
     return _show(str(key) if isinstance(key, str) else key)
 
@@ -164,8 +216,9 @@ def check_name(name, field: str) -> str:
     vehicle_workbench.proofs.errors.SDCFileError: states[1]: '\uff581' is not in ... 'x1'
     """
     if not isinstance(name, str):
-        raise SDCFileError(field, f"expected a name (a string), got {type(name).__name__} "
-                                  f"{_show(name)}")
+        raise SDCFileError(
+            field, f"expected a name (a string), got {type(name).__name__} {_show(name)}"
+        )
     if not name:
         raise SDCFileError(field, "empty name")
     if not name.isprintable():
@@ -174,15 +227,24 @@ def check_name(name, field: str) -> str:
         raise SDCFileError(field, f"{_show(name)} is longer than {MAX_NAME} characters")
     normal = unicodedata.normalize("NFKC", name)
     if normal != name:
-        raise SDCFileError(field, f"{_show(name)} is not in Unicode normal form NFKC "
-                                  f"(Python reads it as {_show(normal)}); write {_show(normal)}")
+        raise SDCFileError(
+            field,
+            f"{_show(name)} is not in Unicode normal form NFKC "
+            f"(Python reads it as {_show(normal)}); write {_show(normal)}",
+        )
     if not name.isidentifier() or name.startswith("_"):
-        raise SDCFileError(field, f"{_show(name)} is not a valid name (letters, digits and _, "
-                                  "not starting with a digit or _)")
+        raise SDCFileError(
+            field,
+            f"{_show(name)} is not a valid name (letters, digits and _, "
+            "not starting with a digit or _)",
+        )
     if name in RESERVED:
-        raise SDCFileError(field, f"{_show(name)} is reserved (a function, constant, keyword "
-                                  "or builtin of the expressions, of Python or of the "
-                                  "numeric code); rename it")
+        raise SDCFileError(
+            field,
+            f"{_show(name)} is reserved (a function, constant, keyword "
+            "or builtin of the expressions, of Python or of the "
+            "numeric code); rename it",
+        )
     return name
 
 
@@ -222,30 +284,42 @@ def check_constant(value: sp.Expr, field: str) -> sp.Expr:
     """
     if value.is_Rational:
         if max(int(value.p).bit_length(), int(value.q).bit_length()) > MAX_BITS:
-            raise SDCFileError(field, f"number {_number_text(value)} has too many digits (a "
-                                      f"numerator or denominator over {MAX_BITS} bits)")
+            raise SDCFileError(
+                field,
+                f"number {_number_text(value)} has too many digits (a "
+                f"numerator or denominator over {MAX_BITS} bits)",
+            )
         if abs(value) > _FLOAT_MAX_EXACT:
-            raise SDCFileError(field, f"number {_number_text(value)} overflows a float "
-                                      f"(largest {FLOAT_MAX:.4g})")
+            raise SDCFileError(
+                field, f"number {_number_text(value)} overflows a float (largest {FLOAT_MAX:.4g})"
+            )
         return value
     if value.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
-        raise SDCFileError(field, f"the constant {_show(value)} is not finite (division "
-                                  "by zero, log(0), ...)")
+        raise SDCFileError(
+            field, f"the constant {_show(value)} is not finite (division by zero, log(0), ...)"
+        )
     if value.has(sp.I) or value.is_extended_real is False:
-        raise SDCFileError(field, f"the constant {_show(value)} is not real (e.g. sqrt or "
-                                  "log of a negative number, or a fractional power of one)")
+        raise SDCFileError(
+            field,
+            f"the constant {_show(value)} is not real (e.g. sqrt or "
+            "log of a negative number, or a fractional power of one)",
+        )
     try:
         approx = sp.N(value, 30)
     except Exception as exc:  # noqa: BLE001 - sympy's evaluation of a hostile constant
-        raise SDCFileError(field, f"the constant {_show(value)} cannot be evaluated "
-                                  f"({type(exc).__name__})") from None
+        raise SDCFileError(
+            field, f"the constant {_show(value)} cannot be evaluated ({type(exc).__name__})"
+        ) from None
     if approx.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
         raise SDCFileError(field, f"the constant {_show(value)} is not finite")
     if approx.has(sp.I) or approx.is_extended_real is False:
         raise SDCFileError(field, f"the constant {_show(value)} = {_show(approx)} is not real")
     if approx.is_Number and abs(approx) > _FLOAT_MAX_EXACT:
-        raise SDCFileError(field, f"the constant {_show(value)} {_number_text(approx)} "
-                                  f"overflows a float (largest {FLOAT_MAX:.4g})")
+        raise SDCFileError(
+            field,
+            f"the constant {_show(value)} {_number_text(approx)} "
+            f"overflows a float (largest {FLOAT_MAX:.4g})",
+        )
     return value
 
 
@@ -265,8 +339,11 @@ def _plain(value, field: str):
     np = sys.modules.get("numpy")
     if np is not None and isinstance(value, np.ndarray):
         if value.dtype.kind not in "iufO":
-            raise SDCFileError(field, f"a numpy array of dtype {value.dtype} is not accepted "
-                                      "(use integers, floats or sympy objects)")
+            raise SDCFileError(
+                field,
+                f"a numpy array of dtype {value.dtype} is not accepted "
+                "(use integers, floats or sympy objects)",
+            )
         return value.tolist()
     return value
 
@@ -285,12 +362,16 @@ def to_rational(value, field: str) -> sp.Rational:
         if len(value.as_tuple().digits) > 100:
             raise SDCFileError(field, f"{_show(str(value))} has more than 100 significant digits")
         if value.adjusted() > 300:
-            raise SDCFileError(field, f"{value} is too large (the magnitude must fit "
-                                      "a float: at most about 1e300)")
+            raise SDCFileError(
+                field, f"{value} is too large (the magnitude must fit a float: at most about 1e300)"
+            )
         if value and value.adjusted() < -300:
-            raise SDCFileError(field, f"{value} is too small (a non-zero magnitude "
-                                      "must be at least about 1e-300, a float's normal "
-                                      "range; write 0 for zero)")
+            raise SDCFileError(
+                field,
+                f"{value} is too small (a non-zero magnitude "
+                "must be at least about 1e-300, a float's normal "
+                "range; write 0 for zero)",
+            )
         return sp.Rational(str(value))
     if not isinstance(value, (int, float, Fraction, sp.Basic)):
         if isinstance(value, numbers.Integral):
@@ -308,8 +389,7 @@ def to_rational(value, field: str) -> sp.Rational:
             raise SDCFileError(field, f"{_show(value)} is not a finite real number")
         r = sp.Rational(str(value)) if value.is_Float else sp.Rational(value)
     else:
-        raise SDCFileError(field, f"expected a number, got {type(value).__name__} "
-                                  f"{_show(value)}")
+        raise SDCFileError(field, f"expected a number, got {type(value).__name__} {_show(value)}")
     return check_constant(r, field)
 
 
@@ -446,27 +526,33 @@ def _as_expr(value, field: str) -> sp.Expr:
         floats = {fl: to_rational(fl, field) for fl in value.atoms(sp.Float)}
         return value.xreplace(floats) if floats else value
     if isinstance(value, sp.Basic):
-        raise SDCFileError(field, f"expected an expression, got {type(value).__name__} "
-                                  f"{_show(value)}")
+        raise SDCFileError(
+            field, f"expected an expression, got {type(value).__name__} {_show(value)}"
+        )
     if isinstance(value, str):
-        raise SDCFileError(field, f"expected a sympy expression or a number, got the string "
-                                  f"{_show(value)} (text is for loads_sdc; the Python API "
-                                  "takes sympy objects)")
+        raise SDCFileError(
+            field,
+            f"expected a sympy expression or a number, got the string "
+            f"{_show(value)} (text is for loads_sdc; the Python API "
+            "takes sympy objects)",
+        )
     return to_rational(value, field)
 
 
 def _node_problem(node: sp.Basic) -> str | None:
     """Why ``node`` may not appear in a model's expression (the whitelist), or None."""
-    if isinstance(node, (sp.Symbol, sp.Number, sp.Add, sp.Mul, sp.Pow)) \
-            or any(node is c for c in _CONSTANT_SYMBOLS):
+    if isinstance(node, (sp.Symbol, sp.Number, sp.Add, sp.Mul, sp.Pow)) or any(
+        node is c for c in _CONSTANT_SYMBOLS
+    ):
         return None
     if isinstance(node, _FUNCTION_CLASSES):
         return None if len(node.args) == 1 else f"{type(node).__name__} takes one argument"
     if isinstance(node, sp.Function):
-        return (f"function {type(node).__name__} is not allowed; use "
-                + " ".join(FUNCTIONS))
-    return (f"{type(node).__name__} is not allowed (expressions use numbers, pi, E, the "
-            "states, + - * / ** and the functions " + " ".join(FUNCTIONS) + ")")
+        return f"function {type(node).__name__} is not allowed; use " + " ".join(FUNCTIONS)
+    return (
+        f"{type(node).__name__} is not allowed (expressions use numbers, pi, E, the "
+        "states, + - * / ** and the functions " + " ".join(FUNCTIONS) + ")"
+    )
 
 
 def walk_checked(expr: sp.Expr, field: str, memo: dict | None = None) -> None:
@@ -495,23 +581,31 @@ def walk_checked(expr: sp.Expr, field: str, memo: dict | None = None) -> None:
             if exp.is_Number and abs(exp) > MAX_EXPONENT:
                 raise SDCFileError(field, f"exponent {exp} is larger than {MAX_EXPONENT}")
             if exp.is_Rational and exp.q > MAX_EXPONENT:
-                raise SDCFileError(field, f"exponent {exp} has a denominator larger than "
-                                          f"{MAX_EXPONENT}")
+                raise SDCFileError(
+                    field, f"exponent {exp} has a denominator larger than {MAX_EXPONENT}"
+                )
             if constant[base] and not constant[exp] and not base.is_positive:
-                raise SDCFileError(field, f"a variable power of {_show(base)}, which is not "
-                                          "a positive number, is not real")
+                raise SDCFileError(
+                    field,
+                    f"a variable power of {_show(base)}, which is not "
+                    "a positive number, is not real",
+                )
         if is_constant and not isinstance(node, sp.NumberSymbol):
             check_constant(node, field)
 
 
-def _check_expr(expr: sp.Expr, field: str, allowed: set[sp.Symbol],
-                inputs: set[sp.Symbol]) -> sp.Expr:
+def _check_expr(
+    expr: sp.Expr, field: str, allowed: set[sp.Symbol], inputs: set[sp.Symbol]
+) -> sp.Expr:
     if expr.has(sp.I, sp.zoo, sp.nan, sp.oo, -sp.oo):
         raise SDCFileError(field, f"{_show(expr)} is not a finite real expression")
     used_inputs = expr.free_symbols & inputs
     if used_inputs:
-        raise SDCFileError(field, f"uses the input {sorted(map(str, used_inputs))[0]}; f, A, b "
-                                  "and B depend on the states only")
+        raise SDCFileError(
+            field,
+            f"uses the input {sorted(map(str, used_inputs))[0]}; f, A, b "
+            "and B depend on the states only",
+        )
     walk_checked(expr, field)
     unknown = expr.free_symbols - allowed
     if unknown:
@@ -529,8 +623,13 @@ def _zero_constants(expr: sp.Expr) -> sp.Expr:
     """
     zeros = {}
     for node in sp.preorder_traversal(expr):
-        if (isinstance(node, sp.Expr) and node.is_number and not node.is_Rational
-                and not isinstance(node, sp.NumberSymbol) and node not in zeros):
+        if (
+            isinstance(node, sp.Expr)
+            and node.is_number
+            and not node.is_Rational
+            and not isinstance(node, sp.NumberSymbol)
+            and node not in zeros
+        ):
             if constant_sign(node) == 0:
                 zeros[node] = sp.Integer(0)
     return expr.xreplace(zeros) if zeros else expr
@@ -541,16 +640,20 @@ def _matrix(rows, shape: tuple[int, int], field: str, check) -> sp.ImmutableMatr
     if isinstance(rows, sp.MatrixBase):
         rows = rows.tolist()
     if not isinstance(rows, (list, tuple)):
-        raise SDCFileError(field, f"expected a {shape[0]} x {shape[1]} matrix (a list of "
-                                  f"rows, a sympy Matrix or a numpy array), got "
-                                  f"{type(rows).__name__} {_show(rows)}")
+        raise SDCFileError(
+            field,
+            f"expected a {shape[0]} x {shape[1]} matrix (a list of "
+            f"rows, a sympy Matrix or a numpy array), got "
+            f"{type(rows).__name__} {_show(rows)}",
+        )
     if len(rows) != shape[0]:
         raise SDCFileError(field, f"expected {shape[0]} rows, got {len(rows)}")
     out = []
     for i, row in enumerate(rows):
         if not isinstance(row, (list, tuple)) or len(row) != shape[1]:
-            got = (len(row) if isinstance(row, (list, tuple))
-                   else f"{type(row).__name__} {_show(row)}")
+            got = (
+                len(row) if isinstance(row, (list, tuple)) else f"{type(row).__name__} {_show(row)}"
+            )
             raise SDCFileError(f"{field}[{i}]", f"expected {shape[1]} entries, got {got}")
         out.append([check(v, f"{field}[{i}][{j}]") for j, v in enumerate(row)])
     return sp.ImmutableMatrix(out)
@@ -561,8 +664,11 @@ def _vector(values, n: int, field: str, check) -> sp.ImmutableMatrix:
     if isinstance(values, sp.MatrixBase):
         values = list(values)
     if not isinstance(values, (list, tuple)) or len(values) != n:
-        got = (len(values) if isinstance(values, (list, tuple))
-               else f"{type(values).__name__} {_show(values)}")
+        got = (
+            len(values)
+            if isinstance(values, (list, tuple))
+            else f"{type(values).__name__} {_show(values)}"
+        )
         raise SDCFileError(field, f"expected {n} entries (one per state), got {got}")
     return sp.ImmutableMatrix([check(v, f"{field}[{i}]") for i, v in enumerate(values)])
 
@@ -581,9 +687,21 @@ def _weights(Q, R, n: int, m: int) -> tuple[sp.ImmutableMatrix, sp.ImmutableMatr
     return sp.ImmutableMatrix(Q), sp.ImmutableMatrix(R)
 
 
-def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol], *,
-              f, B, A, domain: Mapping, b=None, Q=None, R=None,
-              parameters: Mapping | None = None, guards=None) -> SDCModel:
+def sdc_model(
+    name: str,
+    states: Sequence[sp.Symbol],
+    inputs: Sequence[sp.Symbol],
+    *,
+    f,
+    B,
+    A,
+    domain: Mapping,
+    b=None,
+    Q=None,
+    R=None,
+    parameters: Mapping | None = None,
+    guards=None,
+) -> SDCModel:
     r"""Validate a factorisation given as sympy objects (the Python API of ``check-sdc``).
 
     The plant is :math:`\dot x = f(x) + B(x)u` and the factorisation
@@ -650,15 +768,24 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
     if not isinstance(name, str) or not name:
         raise SDCFileError("name", f"must be a non-empty string, got {_show(name)}")
     if not name.isprintable() or len(name) > MAX_MODEL_NAME:
-        raise SDCFileError("name", f"{_show(name)} must be printable text (no control or "
-                                   f"invisible characters) of at most {MAX_MODEL_NAME} "
-                                   "characters")
+        raise SDCFileError(
+            "name",
+            f"{_show(name)} must be printable text (no control or "
+            f"invisible characters) of at most {MAX_MODEL_NAME} "
+            "characters",
+        )
     if parameters is not None and not isinstance(parameters, Mapping):
-        raise SDCFileError("parameters", f"expected a mapping {{name: number}}, got "
-                                         f"{type(parameters).__name__} {_show(parameters)}")
+        raise SDCFileError(
+            "parameters",
+            f"expected a mapping {{name: number}}, got "
+            f"{type(parameters).__name__} {_show(parameters)}",
+        )
     if not isinstance(domain, Mapping):
-        raise SDCFileError("domain", f"expected a mapping {{state: (low, high)}}, got "
-                                     f"{type(domain).__name__} {_show(domain)}")
+        raise SDCFileError(
+            "domain",
+            f"expected a mapping {{state: (low, high)}}, got "
+            f"{type(domain).__name__} {_show(domain)}",
+        )
     parameters = dict(parameters or {})
     sym_states = _symbols(states, "states")
     sym_inputs = _symbols(inputs, "inputs")
@@ -671,8 +798,9 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
     for key, value in parameters.items():
         key_name = key if isinstance(key, str) else getattr(key, "name", None)
         if not isinstance(key_name, str):
-            raise SDCFileError("parameters", f"bad parameter key {_show(key)} (a name or a "
-                                             "sympy Symbol)")
+            raise SDCFileError(
+                "parameters", f"bad parameter key {_show(key)} (a name or a sympy Symbol)"
+            )
         check_name(key_name, f"parameters.{field_key(key_name)}")
         if key_name in by_name:
             raise SDCFileError(f"parameters.{key_name}", "is also a state or an input")
@@ -687,14 +815,16 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
             problem = shape_problem(measured)
             total[0] += measured.nodes
             if problem is None and total[0] > MAX_MODEL_NODES:
-                problem = (f"the model's expressions have more than {MAX_MODEL_NODES} "
-                           "parts in all (as trees)")
+                problem = (
+                    f"the model's expressions have more than {MAX_MODEL_NODES} "
+                    "parts in all (as trees)"
+                )
             if problem:
-                raise SDCFileError(field, f"too large for the checker's symbolic steps: "
-                                          f"{problem}")
+                raise SDCFileError(field, f"too large for the checker's symbolic steps: {problem}")
         v = _as_expr(v, field)
         renamed = {s: values.get(s.name, by_name.get(s.name, s)) for s in v.free_symbols}
         return _check_expr(v.xreplace(renamed), field, allowed, input_set)
+
     n, m = len(sym_states), len(sym_inputs)
     f_m = _vector(f, n, "model.f", check)
     b_m = sp.zeros(n, 1) if b is None else _vector(b, n, "model.b", check)
@@ -707,8 +837,7 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
             raise SDCFileError(f"domain.{s.name}", "missing: every state needs [low, high]")
         interval = _plain(domain[s.name], f"domain.{s.name}")
         if not isinstance(interval, (list, tuple)) or len(interval) != 2:
-            raise SDCFileError(f"domain.{s.name}", f"expected [low, high], got "
-                                                   f"{_show(interval)}")
+            raise SDCFileError(f"domain.{s.name}", f"expected [low, high], got {_show(interval)}")
         lo = to_constant(interval[0], f"domain.{s.name}")
         hi = to_constant(interval[1], f"domain.{s.name}")
         if lo > hi:
@@ -719,9 +848,20 @@ def sdc_model(name: str, states: Sequence[sp.Symbol], inputs: Sequence[sp.Symbol
         raise SDCFileError(f"domain.{field_key(sorted(map(str, extra))[0])}", "not a state")
     Q_m, R_m = _weights(Q, R, n, m)
     kept = tuple(dict.fromkeys(check(g, "guards") for g in (guards or ())))
-    model = SDCModel(name, sym_states, sym_inputs, sp.ImmutableMatrix(f_m),
-                     sp.ImmutableMatrix(B_m), sp.ImmutableMatrix(A_m), sp.ImmutableMatrix(b_m),
-                     tuple(box), Q_m, R_m, values, kept)
+    model = SDCModel(
+        name,
+        sym_states,
+        sym_inputs,
+        sp.ImmutableMatrix(f_m),
+        sp.ImmutableMatrix(B_m),
+        sp.ImmutableMatrix(A_m),
+        sp.ImmutableMatrix(b_m),
+        tuple(box),
+        Q_m,
+        R_m,
+        values,
+        kept,
+    )
     object.__setattr__(model, "_validated", True)
     return model
 
@@ -765,25 +905,37 @@ def validated(model: SDCModel) -> SDCModel:
     if getattr(model, "_validated", False):
         return model
     try:
-        domain = {s: tuple(bounds) for s, bounds in zip(model.states, model.domain,
-                                                         strict=True)}
+        domain = {s: tuple(bounds) for s, bounds in zip(model.states, model.domain, strict=True)}
     except (TypeError, ValueError):
         raise SDCFileError("domain", "expected one [low, high] per state") from None
-    return sdc_model(model.name, model.states, model.inputs, f=model.f, B=model.B,
-                     A=model.A, b=model.b, domain=domain, Q=model.Q, R=model.R,
-                     parameters=model.parameters, guards=model.guards)
+    return sdc_model(
+        model.name,
+        model.states,
+        model.inputs,
+        f=model.f,
+        B=model.B,
+        A=model.A,
+        b=model.b,
+        domain=domain,
+        Q=model.Q,
+        R=model.R,
+        parameters=model.parameters,
+        guards=model.guards,
+    )
 
 
 def _symbols(items, field: str) -> tuple[sp.Symbol, ...]:
     items = _plain(items, field)
     if isinstance(items, (str, bytes)) or not isinstance(items, Sequence):
-        raise SDCFileError(field, f"expected a list of sympy Symbols, got "
-                                  f"{type(items).__name__} {_show(items)}")
+        raise SDCFileError(
+            field, f"expected a list of sympy Symbols, got {type(items).__name__} {_show(items)}"
+        )
     out = []
     for i, s in enumerate(items):
         if not isinstance(s, sp.Symbol):
-            raise SDCFileError(f"{field}[{i}]", f"expected a sympy Symbol, got "
-                                                f"{type(s).__name__} {_show(s)}")
+            raise SDCFileError(
+                f"{field}[{i}]", f"expected a sympy Symbol, got {type(s).__name__} {_show(s)}"
+            )
         out.append(sp.Symbol(check_name(s.name, f"{field}[{i}]"), real=True))
     if len(set(out)) != len(out):
         raise SDCFileError(field, "names must be distinct")

@@ -26,6 +26,7 @@ In the text and Markdown forms every name and detail is printed through
 its own, such as a forged verdict), and in Markdown the model's name is also escaped
 as Markdown; the JSON escapes them itself.
 """
+
 from __future__ import annotations
 
 import functools
@@ -42,8 +43,17 @@ from vehicle_workbench.analysis.sdc._checker import SDCReport
 from vehicle_workbench.analysis.sdc._properties import percent
 from vehicle_workbench.proofs.safe_io import atomic_write_text
 
-__all__ = ["as_json", "text", "markdown", "write_json", "write_markdown", "printable",
-           "json_number", "version", "label"]
+__all__ = [
+    "as_json",
+    "text",
+    "markdown",
+    "write_json",
+    "write_markdown",
+    "printable",
+    "json_number",
+    "version",
+    "label",
+]
 
 
 def printable(value) -> str:
@@ -69,8 +79,9 @@ def printable(value) -> str:
     text = str(value)
     if text.isprintable():
         return text
-    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
-                   for c in text)
+    return "".join(
+        c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in text
+    )
 
 
 def _md(value) -> str:
@@ -146,13 +157,22 @@ def version() -> dict[str, str]:
     except importlib.metadata.PackageNotFoundError:
         out = {"package": "not installed"}
     try:
-        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).resolve().parent,
-                              capture_output=True, text=True, timeout=10, check=False)
+        head = subprocess.run(
+            ["git", "rev-parse", "HEAD"],
+            cwd=Path(__file__).resolve().parent,
+            capture_output=True,
+            text=True,
+            timeout=10,
+            check=False,
+        )
     except (OSError, subprocess.SubprocessError):
         return out
     commit = head.stdout.strip()
-    if head.returncode == 0 and len(commit) in (40, 64) and all(
-            c in "0123456789abcdef" for c in commit):
+    if (
+        head.returncode == 0
+        and len(commit) in (40, 64)
+        and all(c in "0123456789abcdef" for c in commit)
+    ):
         out["commit"] = commit
     return out
 
@@ -162,8 +182,10 @@ def _exact_state(p) -> dict[str, str] | None:
     if p.counterexample is None:
         return None
     exact = p.exact_counterexample or {}
-    return {k: str(exact[k]) if k in exact else str(sp.Float(float(v), 50))
-            for k, v in p.counterexample.items()}
+    return {
+        k: str(exact[k]) if k in exact else str(sp.Float(float(v), 50))
+        for k, v in p.counterexample.items()
+    }
 
 
 def as_json(report: SDCReport) -> dict[str, Any]:
@@ -193,25 +215,41 @@ def as_json(report: SDCReport) -> dict[str, Any]:
     ('pass', 0, {'x': [-1, '5/7']}, 'symbolic identity (sympy)')
     """
     model = report.model
-    return {"name": model.name, "verdict": report.verdict, "exit_code": report.exit_code,
-            "seconds": round(report.seconds, 3), "time_limit": report.time_limit,
-            "domain": {name: [json_number(lo), json_number(hi)]
-                       for name, (lo, hi) in zip(model.names, model.domain, strict=False)},
-            "parameters": {k: json_number(v) for k, v in model.parameters.items()},
-            "version": version(),
-            "properties": [{"name": p.name, "status": p.status, "detail": p.detail,
-                            "method": p.method,
-                            "counterexample": None if p.counterexample is None
-                            else {k: float(v) for k, v in p.counterexample.items()},
-                            "counterexample_exact": _exact_state(p),
-                            "certified_fraction": _share(p.certified_fraction,
-                                                      p.status == "proved"),
-                            "certificate": p.extra.get("certificate_json"),
-                            **({"counterexample_canonical": p.extra["exact_state"]}
-                               if "exact_state" in p.extra else {}),
-                            **({"defect": p.extra["defect"]} if "defect" in p.extra else {}),
-                            "seconds": round(p.seconds, 3)}
-                           for p in report.properties]}
+    return {
+        "name": model.name,
+        "verdict": report.verdict,
+        "exit_code": report.exit_code,
+        "seconds": round(report.seconds, 3),
+        "time_limit": report.time_limit,
+        "domain": {
+            name: [json_number(lo), json_number(hi)]
+            for name, (lo, hi) in zip(model.names, model.domain, strict=False)
+        },
+        "parameters": {k: json_number(v) for k, v in model.parameters.items()},
+        "version": version(),
+        "properties": [
+            {
+                "name": p.name,
+                "status": p.status,
+                "detail": p.detail,
+                "method": p.method,
+                "counterexample": None
+                if p.counterexample is None
+                else {k: float(v) for k, v in p.counterexample.items()},
+                "counterexample_exact": _exact_state(p),
+                "certified_fraction": _share(p.certified_fraction, p.status == "proved"),
+                "certificate": p.extra.get("certificate_json"),
+                **(
+                    {"counterexample_canonical": p.extra["exact_state"]}
+                    if "exact_state" in p.extra
+                    else {}
+                ),
+                **({"defect": p.extra["defect"]} if "defect" in p.extra else {}),
+                "seconds": round(p.seconds, 3),
+            }
+            for p in report.properties
+        ],
+    }
 
 
 def _count(k: int, noun: str) -> str:
@@ -233,21 +271,25 @@ def _bound(v) -> str:
 
 def _domain(report: SDCReport) -> str:
     bound = _bound
-    return ", ".join(f"{printable(name)} ∈ [{bound(lo)}, {bound(hi)}]"
-                     for name, (lo, hi) in zip(report.model.names, report.model.domain,
-                                               strict=False))
+    return ", ".join(
+        f"{printable(name)} ∈ [{bound(lo)}, {bound(hi)}]"
+        for name, (lo, hi) in zip(report.model.names, report.model.domain, strict=False)
+    )
 
 
 def _why(report: SDCReport) -> str:
     decisive = ("identity", "stabilizability", "detectability", "riccati")
     if report.verdict == "fail":
-        return "refuted: " + ", ".join(p.name for p in report.properties
-                                       if p.name in decisive and p.status == "refuted")
+        return "refuted: " + ", ".join(
+            p.name for p in report.properties if p.name in decisive and p.status == "refuted"
+        )
     if report.verdict == "pass":
         return "identity, stabilizability and detectability proved, riccati sampled"
-    return "not proved: " + ", ".join(p.name for p in report.properties
-                                      if p.name in decisive
-                                      and p.status not in ("proved", "sampled"))
+    return "not proved: " + ", ".join(
+        p.name
+        for p in report.properties
+        if p.name in decisive and p.status not in ("proved", "sampled")
+    )
 
 
 def label(p) -> str:
@@ -278,56 +320,89 @@ def label(p) -> str:
 def text(report: SDCReport) -> str:
     """One line per property (status, share certified, detail), counterexamples, verdict."""
     model = report.model
-    lines = [f"check-sdc {printable(model.name)}: {_count(model.n, 'state')}, "
-             f"{_count(model.m, 'input')}, "
-             "domain " + _domain(report)]
+    lines = [
+        f"check-sdc {printable(model.name)}: {_count(model.n, 'state')}, "
+        f"{_count(model.m, 'input')}, "
+        "domain " + _domain(report)
+    ]
     for p in report.properties:
         share = f"{percent(p.certified_fraction, p.status == 'proved'):>9} certified"
-        lines.append(f"  {label(p):<16} {p.status:<8} {share}  {p.seconds:6.2f} s  "
-                     f"{printable(p.detail)}")
+        lines.append(
+            f"  {label(p):<16} {p.status:<8} {share}  {p.seconds:6.2f} s  {printable(p.detail)}"
+        )
         if p.counterexample is not None:
-            lines.append("      counterexample: " + ", ".join(
-                f"{printable(k)} = {v!r}" for k, v in p.counterexample.items()))
+            lines.append(
+                "      counterexample: "
+                + ", ".join(f"{printable(k)} = {v!r}" for k, v in p.counterexample.items())
+            )
             if p.exact_counterexample is not None:
-                lines.append("      tested at (50 digits): " + ", ".join(
-                    f"{printable(k)} = {printable(v)}"
-                    for k, v in p.exact_counterexample.items()))
+                lines.append(
+                    "      tested at (50 digits): "
+                    + ", ".join(
+                        f"{printable(k)} = {printable(v)}"
+                        for k, v in p.exact_counterexample.items()
+                    )
+                )
     limit = "" if report.time_limit is None else f", time limit {report.time_limit:g} s"
-    lines.append(f"verdict: {report.verdict} ({_why(report)}); exit code {report.exit_code}; "
-                 f"{report.seconds:.1f} s{limit}")
+    lines.append(
+        f"verdict: {report.verdict} ({_why(report)}); exit code {report.exit_code}; "
+        f"{report.seconds:.1f} s{limit}"
+    )
     return "\n".join(lines)
 
 
 def markdown(report: SDCReport) -> str:
     """A Markdown report: verdict, a table of the properties, then each one in detail."""
     model = report.model
-    out = [f"# check-sdc: {_md(model.name)}", "",
-           f"**Verdict: {report.verdict}** ({_why(report)}); exit code {report.exit_code}; "
-           f"{report.seconds:.1f} s.", "",
-           f"Plant ẋ = f(x) + B(x)u with {_count(model.n, 'state')} "
-           f"({', '.join(map(_md, model.names))}) "
-           f"and {_count(model.m, 'input')} ({', '.join(map(_md, model.inputs))}); domain "
-           f"{_domain(report)}.",
-           "", "| property | status | certified | seconds | method |",
-           "|---|---|---|---|---|"]
+    out = [
+        f"# check-sdc: {_md(model.name)}",
+        "",
+        f"**Verdict: {report.verdict}** ({_why(report)}); exit code {report.exit_code}; "
+        f"{report.seconds:.1f} s.",
+        "",
+        f"Plant ẋ = f(x) + B(x)u with {_count(model.n, 'state')} "
+        f"({', '.join(map(_md, model.names))}) "
+        f"and {_count(model.m, 'input')} ({', '.join(map(_md, model.inputs))}); domain "
+        f"{_domain(report)}.",
+        "",
+        "| property | status | certified | seconds | method |",
+        "|---|---|---|---|---|",
+    ]
     for p in report.properties:
-        out.append(f"| {label(p)} | **{p.status}** | "
-                   f"{percent(p.certified_fraction, p.status == 'proved')} | "
-                   f"{p.seconds:.2f} | {p.method} |")
+        out.append(
+            f"| {label(p)} | **{p.status}** | "
+            f"{percent(p.certified_fraction, p.status == 'proved')} | "
+            f"{p.seconds:.2f} | {p.method} |"
+        )
     for p in report.properties:
         out += ["", f"## {label(p)}: {p.status}", "", printable(p.detail)]
         if p.counterexample is not None:
-            out += ["", "Counterexample (a state you can plug in):", "",
-                    "| state | value | tested at |", "|---|---|---|"]
+            out += [
+                "",
+                "Counterexample (a state you can plug in):",
+                "",
+                "| state | value | tested at |",
+                "|---|---|---|",
+            ]
             exact = p.exact_counterexample or {}
-            out += [f"| {_md(k)} | {v!r} | {printable(exact.get(k, repr(v)))} |"
-                    for k, v in p.counterexample.items()]
+            out += [
+                f"| {_md(k)} | {v!r} | {printable(exact.get(k, repr(v)))} |"
+                for k, v in p.counterexample.items()
+            ]
     if model.parameters:
-        out += ["", "## Parameters", "", ", ".join(f"{_md(k)} = {v}"
-                                                  for k, v in model.parameters.items())]
-    out += ["", "Statuses: proved = symbolic or rigorous interval arithmetic (arb) over the "
-            "whole domain; refuted = a concrete counterexample; sampled = held at every "
-            "sample (evidence, not a proof); unknown = neither (the detail says why).", ""]
+        out += [
+            "",
+            "## Parameters",
+            "",
+            ", ".join(f"{_md(k)} = {v}" for k, v in model.parameters.items()),
+        ]
+    out += [
+        "",
+        "Statuses: proved = symbolic or rigorous interval arithmetic (arb) over the "
+        "whole domain; refuted = a concrete counterexample; sampled = held at every "
+        "sample (evidence, not a proof); unknown = neither (the detail says why).",
+        "",
+    ]
     return "\n".join(out)
 
 

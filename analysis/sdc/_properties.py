@@ -29,6 +29,7 @@ is computed, never typed in:
     :func:`vehicle_workbench.sim.solvers.care` of the simulators, then the checks here):
     ``sampled`` at best, never ``proved``.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -67,15 +68,32 @@ from vehicle_workbench.proofs.intervals import (
 )
 from vehicle_workbench.sim.solvers import RiccatiFailure, care
 
-__all__ = ["PropertyResult", "PROPERTY_STATUSES", "PROPERTIES", "identity", "equilibrium",
-           "controllability", "stabilizability", "detectability", "riccati", "percent",
-           "TIME_LIMIT", "not_finished"]
+__all__ = [
+    "PropertyResult",
+    "PROPERTY_STATUSES",
+    "PROPERTIES",
+    "identity",
+    "equilibrium",
+    "controllability",
+    "stabilizability",
+    "detectability",
+    "riccati",
+    "percent",
+    "TIME_LIMIT",
+    "not_finished",
+]
 
 #: The status words of a property result.
 PROPERTY_STATUSES = ("proved", "refuted", "unknown", "sampled")
 #: Property names, in report order.
-PROPERTIES = ("identity", "equilibrium", "controllability", "stabilizability",
-              "detectability", "riccati")
+PROPERTIES = (
+    "identity",
+    "equilibrium",
+    "controllability",
+    "stabilizability",
+    "detectability",
+    "riccati",
+)
 #: ``extra["cause"]`` of a riccati refutation by an unstable uncontrollable mode.
 REFUTED_BY_UNCONTROLLABLE_MODE = "uncontrollable mode"
 #: The reason a property is ``unknown`` when the run's deadline came first: the start of
@@ -166,12 +184,14 @@ def _timed(fn):
         start = time.perf_counter()
         result = fn(*args, **kwargs)
         return dataclasses.replace(result, seconds=time.perf_counter() - start)
+
     run.__name__, run.__doc__ = fn.__name__, fn.__doc__
     return run
 
 
-def not_finished(name: str, reason: str, what: str, method: str = "not finished",
-                 certified_fraction: float = 0.0) -> PropertyResult:
+def not_finished(
+    name: str, reason: str, what: str, method: str = "not finished", certified_fraction: float = 0.0
+) -> PropertyResult:
     """An ``unknown`` result for a property stopped before it finished.
 
     Parameters
@@ -197,8 +217,7 @@ def not_finished(name: str, reason: str, what: str, method: str = "not finished"
     >>> not_finished("riccati", TIME_LIMIT, "3 of 65 sample states solved").detail
     'time limit: 3 of 65 sample states solved'
     """
-    return PropertyResult(name, "unknown", f"{reason}: {what}", method, None,
-                          certified_fraction)
+    return PropertyResult(name, "unknown", f"{reason}: {what}", method, None, certified_fraction)
 
 
 def _out_of_time(budget: Budget | None) -> bool:
@@ -243,8 +262,7 @@ def _state_vector(model: SDCModel) -> sp.Matrix:
 
 
 @_timed
-def identity(model: SDCModel, samples: int = 64, budget: Budget | None = None
-             ) -> PropertyResult:
+def identity(model: SDCModel, samples: int = 64, budget: Budget | None = None) -> PropertyResult:
     r""":math:`A(x)x + b(x) - f(x) \equiv 0`: symbolically, else by 50-digit sampling.
 
     The symbolic test is sympy's rewriting, then, for a residual polynomial in sines and
@@ -278,17 +296,30 @@ def identity(model: SDCModel, samples: int = 64, budget: Budget | None = None
                 pythagorean.append(i)
             else:
                 open_rows.append(i)
-    skipped = ("" if not too_large else
-               f" (not rewritten symbolically, {'; '.join(too_large)})")
+    skipped = "" if not too_large else f" (not rewritten symbolically, {'; '.join(too_large)})"
     if not open_rows:
-        return PropertyResult("identity", "proved", "A(x) x + b(x) - f(x) simplifies to 0 "
-                              "in every row", "symbolic identity (sympy)" + (
-                                  f"; rows {pythagorean} by Groebner reduction modulo "
-                                  "sin^2 + cos^2 = 1" if pythagorean else ""), None, 1.0)
+        return PropertyResult(
+            "identity",
+            "proved",
+            "A(x) x + b(x) - f(x) simplifies to 0 in every row",
+            "symbolic identity (sympy)"
+            + (
+                f"; rows {pythagorean} by Groebner reduction modulo sin^2 + cos^2 = 1"
+                if pythagorean
+                else ""
+            ),
+            None,
+            1.0,
+        )
     if _out_of_time(budget):
-        return not_finished("identity", TIME_LIMIT, f"rows {open_rows} not shown to "
-                            f"simplify to 0{skipped}, and the sampling did not start before "
-                            "the deadline", "symbolic test (stopped at the deadline)")
+        return not_finished(
+            "identity",
+            TIME_LIMIT,
+            f"rows {open_rows} not shown to "
+            f"simplify to 0{skipped}, and the sampling did not start before "
+            "the deadline",
+            "symbolic test (stopped at the deadline)",
+        )
     pair = PairEvaluator(model.A, model.B, model.states, model.float_domain(), model.domain)
     at = MatrixAtPoint(sp.Matrix([residual[i] for i in open_rows]), model.states)
     worst, points, evaluated = None, pair.sample_points(samples), 0
@@ -306,24 +337,34 @@ def identity(model: SDCModel, samples: int = 64, budget: Budget | None = None
         size, row, x, ball = worst
         point = dict(zip(model.names, map(float, x)))
         return PropertyResult(
-            "identity", "refuted",
+            "identity",
+            "refuted",
             f"row {row} ({model.names[row]}): A x + b - f = {ball.mid().str(15, radius=False)}"
             f" ± {float(ball.rad()):.1e} (50-digit arb, excludes 0) at {_fmt_state(point)}",
-            "symbolic test inconclusive; 50-digit arb at Sobol states", point, 0.0,
-            extra={"row": row, "residual": float(ball.mid())})
+            "symbolic test inconclusive; 50-digit arb at Sobol states",
+            point,
+            0.0,
+            extra={"row": row, "residual": float(ball.mid())},
+        )
     if untested or evaluated < len(points):
         return not_finished(
-            "identity", TIME_LIMIT,
+            "identity",
+            TIME_LIMIT,
             f"rows {open_rows} not shown to simplify to 0{skipped}"
             + (f", {untested} of them not tested symbolically" if untested else "")
             + f"; the residual is 0 within 50-digit arb at the {evaluated} of "
             f"{len(points)} sample states evaluated before the deadline",
-            "symbolic test + 50-digit arb at Sobol states (stopped at the deadline)")
+            "symbolic test + 50-digit arb at Sobol states (stopped at the deadline)",
+        )
     return PropertyResult(
-        "identity", "unknown",
+        "identity",
+        "unknown",
         f"rows {open_rows} do not simplify to 0 symbolically{skipped}, but the residual is "
-        f"0 within 50-digit arb at all {len(points)} sample states", "symbolic test "
-        "inconclusive; 50-digit arb at Sobol states (evidence only)", None, 0.0)
+        f"0 within 50-digit arb at all {len(points)} sample states",
+        "symbolic test inconclusive; 50-digit arb at Sobol states (evidence only)",
+        None,
+        0.0,
+    )
 
 
 class _Undecided(WorkbenchError):
@@ -357,11 +398,18 @@ def equilibrium(model: SDCModel, budget: Budget | None = None) -> PropertyResult
         return _equilibrium(model, budget)
     except _Undecided as why:
         reason = str(why)
-        return (not_finished("equilibrium", reason, "f(0) = 0 and A(0) = Df(0) were not "
-                             "decided before the deadline", "symbolic (sympy)")
-                if reason == TIME_LIMIT else
-                PropertyResult("equilibrium", "unknown", f"not decided: {reason}",
-                               "symbolic (sympy)"))
+        return (
+            not_finished(
+                "equilibrium",
+                reason,
+                "f(0) = 0 and A(0) = Df(0) were not decided before the deadline",
+                "symbolic (sympy)",
+            )
+            if reason == TIME_LIMIT
+            else PropertyResult(
+                "equilibrium", "unknown", f"not decided: {reason}", "symbolic (sympy)"
+            )
+        )
 
 
 def _equilibrium(model: SDCModel, budget: Budget | None) -> PropertyResult:
@@ -382,43 +430,75 @@ def _equilibrium(model: SDCModel, budget: Budget | None) -> PropertyResult:
     def at_origin(M: sp.MatrixBase) -> sp.Matrix | None:
         values = sp.Matrix(M).applyfunc(value)
         return values if all(v.is_finite for v in values) else None
+
     f0 = at_origin(model.f)
     if f0 is None:
-        return PropertyResult("equilibrium", "unknown", f"f is not defined at the origin ({note})",
-                              "symbolic (sympy)")
+        return PropertyResult(
+            "equilibrium", "unknown", f"f is not defined at the origin ({note})", "symbolic (sympy)"
+        )
     derivative = model.f.jacobian(model.states)
     if derivative.has(sp.sign, sp.DiracDelta, sp.Heaviside, sp.Derivative, sp.Subs):
         # abs and sign are not differentiable where their argument vanishes: sympy's
         # d|x|/dx = sign(x) would read 0 at the origin, a derivative that does not exist
-        return PropertyResult("equilibrium", "unknown", "f uses abs or sign, so Df(0) may "
-                              f"not exist; not compared with A(0) ({note})",
-                              "symbolic (sympy)")
+        return PropertyResult(
+            "equilibrium",
+            "unknown",
+            f"f uses abs or sign, so Df(0) may not exist; not compared with A(0) ({note})",
+            "symbolic (sympy)",
+        )
     jac = at_origin(derivative)
     A0 = at_origin(model.A)
     where = "" if inside else " (the origin is outside the domain)"
     if any(not _zero(v, budget) for v in f0):
-        return PropertyResult("equilibrium", "refuted",
-                              f"f(0) = {list(f0)} ≠ 0: the origin is not an equilibrium; "
-                              f"{note}{where}", "symbolic (sympy)", zero_point)
+        return PropertyResult(
+            "equilibrium",
+            "refuted",
+            f"f(0) = {list(f0)} ≠ 0: the origin is not an equilibrium; {note}{where}",
+            "symbolic (sympy)",
+            zero_point,
+        )
     if jac is None or A0 is None:
-        return PropertyResult("equilibrium", "unknown", f"f(0) = 0 but A(0) or Df(0) is not "
-                              f"defined; {note}{where}", "symbolic (sympy)")
-    diff = [(i, j) for i in range(model.n) for j in range(model.n)
-            if not _zero(A0[i, j] - jac[i, j], budget)]
+        return PropertyResult(
+            "equilibrium",
+            "unknown",
+            f"f(0) = 0 but A(0) or Df(0) is not defined; {note}{where}",
+            "symbolic (sympy)",
+        )
+    diff = [
+        (i, j)
+        for i in range(model.n)
+        for j in range(model.n)
+        if not _zero(A0[i, j] - jac[i, j], budget)
+    ]
     if diff:
         i, j = diff[0]
         return PropertyResult(
-            "equilibrium", "refuted",
+            "equilibrium",
+            "refuted",
             f"f(0) = 0 but A(0) ≠ Df(0) in {len(diff)} entries, e.g. [{i},{j}]: A = "
-            f"{A0[i, j]}, Df = {jac[i, j]}; {note}{where}", "symbolic (sympy)", zero_point)
-    return PropertyResult("equilibrium", "proved", f"f(0) = 0 and A(0) = Df(0); {note}{where}",
-                          "symbolic (sympy)", None, 1.0)
+            f"{A0[i, j]}, Df = {jac[i, j]}; {note}{where}",
+            "symbolic (sympy)",
+            zero_point,
+        )
+    return PropertyResult(
+        "equilibrium",
+        "proved",
+        f"f(0) = 0 and A(0) = Df(0); {note}{where}",
+        "symbolic (sympy)",
+        None,
+        1.0,
+    )
 
 
 @_timed
-def controllability(model: SDCModel, *, max_boxes: int = 20_000,
-                    time_limit: float | None = None, budget: Budget | None = None,
-                    on_progress: Callable[[int, float], None] | None = None) -> PropertyResult:
+def controllability(
+    model: SDCModel,
+    *,
+    max_boxes: int = 20_000,
+    time_limit: float | None = None,
+    budget: Budget | None = None,
+    on_progress: Callable[[int, float], None] | None = None,
+) -> PropertyResult:
     r""":math:`\operatorname{rank}[B, AB, \dots, A^{n-1}B] = n` on the whole domain.
 
     The Kalman rank test at every state of the box, by
@@ -468,19 +548,29 @@ def controllability(model: SDCModel, *, max_boxes: int = 20_000,
     >>> rank.status, rank.counterexample, budget.boxes == rank.boxes
     ('refuted', {'x1': 0.0, 'x2': 0.0}, True)
     """
-    structural = _structural(model, budget if budget is not None else
-                             Budget(time_limit, max_boxes=max_boxes))
+    structural = _structural(
+        model, budget if budget is not None else Budget(time_limit, max_boxes=max_boxes)
+    )
     if structural is not None and structural.status == "controllable":
         return _from_structure(structural)
-    cert = certify_controllable(model.A, model.B, model.states, model.float_domain(),
-                                max_boxes=max_boxes, time_limit=time_limit, budget=budget,
-                                on_progress=on_progress)
+    cert = certify_controllable(
+        model.A,
+        model.B,
+        model.states,
+        model.float_domain(),
+        max_boxes=max_boxes,
+        time_limit=time_limit,
+        budget=budget,
+        on_progress=on_progress,
+    )
     result = _from_certificate("controllability", cert)
     if structural is not None:
         result = dataclasses.replace(
-            result, detail=f"{result.detail}; the zero pattern does not decide it "
-                           f"({structural.verdict.detail})",
-            extra={**result.extra, "structural": structural})
+            result,
+            detail=f"{result.detail}; the zero pattern does not decide it "
+            f"({structural.verdict.detail})",
+            extra={**result.extra, "structural": structural},
+        )
     if result.status == "unknown" and _out_of_time(budget):
         result = dataclasses.replace(result, detail=f"{TIME_LIMIT}: {result.detail}")
     return result
@@ -497,17 +587,16 @@ def _structural(model: SDCModel, budget: Budget) -> StructuralCertificate | None
     if left is not None and left <= 0:
         return None
     seconds = _ENTRY_SECONDS if left is None else min(_ENTRY_SECONDS, _ENTRY_SHARE * left)
-    cert = certify_structurally_controllable(model.A, model.B, model.states,
-                                             model.float_domain(), max_boxes=500,
-                                             time_limit=seconds)
+    cert = certify_structurally_controllable(
+        model.A, model.B, model.states, model.float_domain(), max_boxes=500, time_limit=seconds
+    )
     # the pattern's sign proofs are bounded by their own time limit, not the box pool
     return cert
 
 
 def _pattern_boxes(cert: StructuralCertificate) -> int:
     """Boxes the sign proofs of the pattern's entries took (read from their notes)."""
-    found = (re.search(r"\((\d+) boxes\)", e.note) for e in cert.pattern.entries
-             if e.how == "sign")
+    found = (re.search(r"\((\d+) boxes\)", e.note) for e in cert.pattern.entries if e.how == "sign")
     return sum(int(m.group(1)) for m in found if m)
 
 
@@ -516,16 +605,29 @@ def _from_structure(cert: StructuralCertificate) -> PropertyResult:
     signs = sum(e.how == "sign" for e in cert.pattern.entries)
     boxes = _pattern_boxes(cert)
     n = len(cert.pattern.a)
-    detail = (f"every pair with the zero pattern of (A(x), B(x)) on the domain is "
-              f"controllable: colour change blackens all {n} rows of [A B] and of "
-              f"[A - λI B] (λ ≠ 0); {signs} entries proved nonzero by arb branch and bound "
-              f"({boxes} boxes), the others zero or nonzero constants")
-    return PropertyResult("controllability", "proved", detail,
-                          f"strong structural controllability (colour change) + arb sign of "
-                          f"{signs} entries", None, 1.0, boxes=boxes,
-                          extra={"boxes": boxes, "boxes_per_second": 0.0, "undecided": 0,
-                                 "certificate": None, "structural": cert,
-                                 "path": "structural"})
+    detail = (
+        f"every pair with the zero pattern of (A(x), B(x)) on the domain is "
+        f"controllable: colour change blackens all {n} rows of [A B] and of "
+        f"[A - λI B] (λ ≠ 0); {signs} entries proved nonzero by arb branch and bound "
+        f"({boxes} boxes), the others zero or nonzero constants"
+    )
+    return PropertyResult(
+        "controllability",
+        "proved",
+        detail,
+        f"strong structural controllability (colour change) + arb sign of {signs} entries",
+        None,
+        1.0,
+        boxes=boxes,
+        extra={
+            "boxes": boxes,
+            "boxes_per_second": 0.0,
+            "undecided": 0,
+            "certificate": None,
+            "structural": cert,
+            "path": "structural",
+        },
+    )
 
 
 def _from_certificate(name: str, cert: RankCertificate) -> PropertyResult:
@@ -535,30 +637,50 @@ def _from_certificate(name: str, cert: RankCertificate) -> PropertyResult:
     detail = f"{cert.reason}; certified on {share}{rate}"
     if cert.minors and cert.status != "proved":
         detail += f"; minors used: {len(cert.minors)}"
-    extra = {"boxes": cert.boxes, "boxes_per_second": cert.boxes_per_second,
-             "undecided": cert.undecided, "certificate": cert}
+    extra = {
+        "boxes": cert.boxes,
+        "boxes_per_second": cert.boxes_per_second,
+        "undecided": cert.undecided,
+        "certificate": cert,
+    }
     cex = cert.counterexample
     if cert.status == "refuted":
         assert cex is not None  # a refuted rank certificate always carries its state
         detail += f". {cex.how}"
-        method = ("arb branch and bound + " + ("certified zero (intermediate value theorem)"
-                                               if cex.certified else
-                                               f"{DPS}-digit rank test at the state"))
-        exact = cex.exact if any(repr(v) != cex.exact[k] for k, v in cex.point.items()) \
-            else None
-        return PropertyResult(name, "refuted", detail, method, cex.point,
-                              cert.certified_fraction, boxes=cert.boxes,
-                              exact_counterexample=exact, extra=extra)
+        method = "arb branch and bound + " + (
+            "certified zero (intermediate value theorem)"
+            if cex.certified
+            else f"{DPS}-digit rank test at the state"
+        )
+        exact = cex.exact if any(repr(v) != cex.exact[k] for k, v in cex.point.items()) else None
+        return PropertyResult(
+            name,
+            "refuted",
+            detail,
+            method,
+            cex.point,
+            cert.certified_fraction,
+            boxes=cert.boxes,
+            exact_counterexample=exact,
+            extra=extra,
+        )
     if cert.status == "proved":
         extra["path"] = "minors"
-    return PropertyResult(name, cert.status, detail,
-                          "symbolic minors + arb branch and bound", None,
-                          cert.certified_fraction if cert.status != "proved" else 1.0,
-                          boxes=cert.boxes, extra=extra)
+    return PropertyResult(
+        name,
+        cert.status,
+        detail,
+        "symbolic minors + arb branch and bound",
+        None,
+        cert.certified_fraction if cert.status != "proved" else 1.0,
+        boxes=cert.boxes,
+        extra=extra,
+    )
 
 
-def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bool,
-                  budget: Budget) -> PropertyResult:
+def _pbh_property(
+    name: str, rank: PropertyResult, pair: PairEvaluator, dual: bool, budget: Budget
+) -> PropertyResult:
     """Stabilizability (or, with ``dual``, detectability) from the rank property's result;
     where the rank is not proved, the PBH cascade of
     :func:`~vehicle_workbench.proofs.controllability.pbh_cascade`, which stops at
@@ -569,33 +691,65 @@ def _pbh_property(name: str, rank: PropertyResult, pair: PairEvaluator, dual: bo
         # the rank certificate itself is the proof: controllability implies
         # stabilizability; for the dual pair, observability is its controllability
         path = ("dual-" + rank.extra.get("path", "minors")) if dual else "implication"
-        return PropertyResult(name, "proved", f"{word} is proved on the whole domain, which "
-                              "implies it", rank.method, None, 1.0,
-                              extra={"path": path,
-                                     **({"certificate": rank.extra["certificate"]}
-                                        if dual and "certificate" in rank.extra else {})})
+        return PropertyResult(
+            name,
+            "proved",
+            f"{word} is proved on the whole domain, which implies it",
+            rank.method,
+            None,
+            1.0,
+            extra={
+                "path": path,
+                **(
+                    {"certificate": rank.extra["certificate"]}
+                    if dual and "certificate" in rank.extra
+                    else {}
+                ),
+            },
+        )
     if budget.out_of_time():
-        return not_finished(name, TIME_LIMIT, f"{word} is {rank.status} and the PBH test "
-                            "did not start before the deadline", "PBH (not started)",
-                            rank.certified_fraction)
+        return not_finished(
+            name,
+            TIME_LIMIT,
+            f"{word} is {rank.status} and the PBH test did not start before the deadline",
+            "PBH (not started)",
+            rank.certified_fraction,
+        )
     cert: RankCertificate | None = rank.extra.get("certificate")
-    facts = RankFacts(rank.status, rank.certified_fraction, rank.counterexample,
-                      rank.exact_counterexample,
-                      tuple(cert.hard_states) if cert is not None else ())
+    facts = RankFacts(
+        rank.status,
+        rank.certified_fraction,
+        rank.counterexample,
+        rank.exact_counterexample,
+        tuple(cert.hard_states) if cert is not None else (),
+    )
     decision, notes = pbh_cascade(pair, facts, budget, dual=dual)
     if decision is not None:
-        return PropertyResult(name, decision.status, decision.detail, decision.method,
-                              decision.counterexample, decision.certified_fraction,
-                              exact_counterexample=decision.exact_counterexample,
-                              extra=dict(decision.extra))
-    notes.append(f"{word} is certified on {percent(rank.certified_fraction, False)} of the "
-                 "domain (which implies it there); no state with an unstable "
-                 f"{mode_word} mode was found elsewhere")
+        return PropertyResult(
+            name,
+            decision.status,
+            decision.detail,
+            decision.method,
+            decision.counterexample,
+            decision.certified_fraction,
+            exact_counterexample=decision.exact_counterexample,
+            extra=dict(decision.extra),
+        )
+    notes.append(
+        f"{word} is certified on {percent(rank.certified_fraction, False)} of the "
+        "domain (which implies it there); no state with an unstable "
+        f"{mode_word} mode was found elsewhere"
+    )
     if budget.out_of_time():
         notes.insert(0, f"{TIME_LIMIT}: the PBH search stopped at the deadline")
-    return PropertyResult(name, "unknown", "; ".join(notes),
-                          f"from {word} + PBH search at {DPS} digits", None,
-                          rank.certified_fraction)
+    return PropertyResult(
+        name,
+        "unknown",
+        "; ".join(notes),
+        f"from {word} + PBH search at {DPS} digits",
+        None,
+        rank.certified_fraction,
+    )
 
 
 def _local_how(local: LocalPBH | None) -> str:
@@ -603,9 +757,12 @@ def _local_how(local: LocalPBH | None) -> str:
 
 
 @_timed
-def stabilizability(model: SDCModel, rank: PropertyResult,
-                    time_limit: float | None = None, budget: Budget | None = None
-                    ) -> PropertyResult:
+def stabilizability(
+    model: SDCModel,
+    rank: PropertyResult,
+    time_limit: float | None = None,
+    budget: Budget | None = None,
+) -> PropertyResult:
     r"""PBH stabilizability of (A(x), B(x)) over the domain, given the controllability result.
 
     Stabilizable at :math:`x` iff every eigenvalue :math:`\lambda` of :math:`A(x)` with
@@ -659,9 +816,14 @@ def _output_matrix(Q: sp.MatrixBase) -> sp.Matrix:
 
 
 @_timed
-def detectability(model: SDCModel, *, max_boxes: int = 20_000,
-                  time_limit: float | None = None, budget: Budget | None = None,
-                  on_progress: Callable[[int, float], None] | None = None) -> PropertyResult:
+def detectability(
+    model: SDCModel,
+    *,
+    max_boxes: int = 20_000,
+    time_limit: float | None = None,
+    budget: Budget | None = None,
+    on_progress: Callable[[int, float], None] | None = None,
+) -> PropertyResult:
     r"""Detectability of :math:`(A(x), Q^{1/2})` (dual PBH), observability first.
 
     :math:`(A, C)` is detectable iff :math:`(A^\top, C^\top)` is stabilizable, with
@@ -706,34 +868,55 @@ def detectability(model: SDCModel, *, max_boxes: int = 20_000,
     """
     C = _output_matrix(model.Q)
     if C.rank() == model.n:
-        return PropertyResult("detectability", "proved", "Q ≻ 0, so Q^½ is invertible and "
-                              "(A, Q^½) is observable at every state", "exact rank of Q",
-                              None, 1.0, extra={"path": "positive-definite-Q"})
+        return PropertyResult(
+            "detectability",
+            "proved",
+            "Q ≻ 0, so Q^½ is invertible and (A, Q^½) is observable at every state",
+            "exact rank of Q",
+            None,
+            1.0,
+            extra={"path": "positive-definite-Q"},
+        )
     if budget is None:
         budget = Budget(time_limit, max_boxes=max_boxes)
     if budget.out_of_time():
-        return not_finished("detectability", TIME_LIMIT, "Q is singular and the "
-                            "observability test did not start before the deadline")
-    cert = certify_controllable(model.A.T, C.T, model.states, model.float_domain(),
-                                budget=budget.share(OBSERVABILITY_RANK),
-                                on_progress=on_progress)
+        return not_finished(
+            "detectability",
+            TIME_LIMIT,
+            "Q is singular and the observability test did not start before the deadline",
+        )
+    cert = certify_controllable(
+        model.A.T,
+        C.T,
+        model.states,
+        model.float_domain(),
+        budget=budget.share(OBSERVABILITY_RANK),
+        on_progress=on_progress,
+    )
     rank = _from_certificate("observability", cert)
     pair = PairEvaluator(model.A.T, C.T, model.states, model.float_domain(), model.domain)
     result = _pbh_property("detectability", rank, pair, True, budget)
     if rank.status != "proved":
         result = dataclasses.replace(
-            result, detail=f"Q is singular (rank {C.rank()}); observability of (A, Q^½) "
-                           "(O = [Q^½; Q^½A; …] of rank n, tested as controllability of "
-                           f"the dual pair (Aᵀ, Q^½)): {rank.status}, "
-                           f"{dual_words(rank.detail)}. {dual_words(result.detail)}",
-            method=dual_words(result.method))
+            result,
+            detail=f"Q is singular (rank {C.rank()}); observability of (A, Q^½) "
+            "(O = [Q^½; Q^½A; …] of rank n, tested as controllability of "
+            f"the dual pair (Aᵀ, Q^½)): {rank.status}, "
+            f"{dual_words(rank.detail)}. {dual_words(result.detail)}",
+            method=dual_words(result.method),
+        )
     return result
 
 
-_DUAL_WORDS = ((r"\buncontrollable\b", "unobservable"), (r"\bcontrollability\b", "observability"),
-               (r"\bcontrollable\b", "observable"), (r"\bdet K\b", "det O"),
-               (r"\bKalman matrix\b", "observability matrix O"),
-               (r"\bKalman gap\b", "observability gap"), (r"\bσ_min\(K\)", "σ_min(O)"))
+_DUAL_WORDS = (
+    (r"\buncontrollable\b", "unobservable"),
+    (r"\bcontrollability\b", "observability"),
+    (r"\bcontrollable\b", "observable"),
+    (r"\bdet K\b", "det O"),
+    (r"\bKalman matrix\b", "observability matrix O"),
+    (r"\bKalman gap\b", "observability gap"),
+    (r"\bσ_min\(K\)", "σ_min(O)"),
+)
 
 
 def dual_words(text: str) -> str:
@@ -762,8 +945,7 @@ def dual_words(text: str) -> str:
 
 
 @_timed
-def riccati(model: SDCModel, samples: int = 64, budget: Budget | None = None
-            ) -> PropertyResult:
+def riccati(model: SDCModel, samples: int = 64, budget: Budget | None = None) -> PropertyResult:
     r"""CARE at Sobol states: :math:`P \succ 0`, :math:`A - BR^{-1}B^\top P` Hurwitz (sampled).
 
     The states are solved one at a time while ``budget`` has time; the deadline ends the
@@ -811,34 +993,47 @@ def riccati(model: SDCModel, samples: int = 64, budget: Budget | None = None
             # tie between two states never picks another one on another machine
             worst = (margin, point, pmin)
     n_ok = len(points) - len(failures)
-    method = (f"sampled: verified CARE (python-control/slycot, else scipy) at {len(points)} "
-              "Sobol states")
+    method = (
+        f"sampled: verified CARE (python-control/slycot, else scipy) at {len(points)} Sobol states"
+    )
     if failures:
         return _riccati_failed(model, pair, failures, len(points), method, budget=budget)
     if solved < len(points):
-        done = ("" if worst is None else f"; worst closed-loop margin so far {worst[0]:.6g} "
-                f"at {_fmt_state(worst[1])}")
-        return not_finished("riccati", TIME_LIMIT, f"the CARE held at the {solved} of "
-                            f"{len(points)} sample states solved before the deadline{done}",
-                            method + " (stopped at the deadline)")
+        done = (
+            ""
+            if worst is None
+            else f"; worst closed-loop margin so far {worst[0]:.6g} at {_fmt_state(worst[1])}"
+        )
+        return not_finished(
+            "riccati",
+            TIME_LIMIT,
+            f"the CARE held at the {solved} of "
+            f"{len(points)} sample states solved before the deadline{done}",
+            method + " (stopped at the deadline)",
+        )
     # every state (the centre at least) was solved and none failed: each set or kept worst
     assert worst is not None
     margin, point, pmin = worst
     return PropertyResult(
-        "riccati", "sampled",
+        "riccati",
+        "sampled",
         f"held at all {n_ok} sample states (P ≻ 0, A - BR⁻¹BᵀP Hurwitz); worst closed-loop "
         f"margin -max Re λ = {_margin_text(pair, point, margin, Q, R)} at "
-        f"{_fmt_state(point)}", method, None, 0.0,
-        extra={"worst_margin": margin, "where": point, "min_eig_P": pmin,
-               "samples": len(points)})
+        f"{_fmt_state(point)}",
+        method,
+        None,
+        0.0,
+        extra={"worst_margin": margin, "where": point, "min_eig_P": pmin, "samples": len(points)},
+    )
 
 
 def _closed_loop_margin(A, B, P, R) -> float:
     return float(-np.linalg.eigvals(A - B @ np.linalg.solve(R, B.T @ P)).real.max())
 
 
-def _margin_text(pair: PairEvaluator, point: dict[str, float], margin: float,
-                 Q: np.ndarray, R: np.ndarray) -> str:
+def _margin_text(
+    pair: PairEvaluator, point: dict[str, float], margin: float, Q: np.ndarray, R: np.ndarray
+) -> str:
     """The margin with the digits that survive the other CARE algorithm (scipy's QZ for
     slycot's Schur) and single-threaded BLAS at the same state
     (:func:`~vehicle_workbench.analysis.digits.robust`): the digits another machine
@@ -853,17 +1048,21 @@ def _margin_text(pair: PairEvaluator, point: dict[str, float], margin: float,
     for order in (("scipy", "slycot"), ("slycot", "scipy")):
         try:
             with threadpool_limits(limits=1, user_api="blas"):
-                family.append(_closed_loop_margin(A, B, care(A, B, Q, R, backends=order).P,
-                                                  R))
+                family.append(_closed_loop_margin(A, B, care(A, B, Q, R, backends=order).P, R))
         except RiccatiFailure:
             continue
     # 6 digits where the solves agree to 1e-7, 3 to 1e-4, else the range of the three
     return robust(family) or agreed(family)
 
 
-def _riccati_failed(model: SDCModel, pair: PairEvaluator,
-                    failures: list[tuple[dict[str, float], str]], n_points: int, method: str,
-                    budget: Budget | None = None) -> PropertyResult:
+def _riccati_failed(
+    model: SDCModel,
+    pair: PairEvaluator,
+    failures: list[tuple[dict[str, float], str]],
+    n_points: int,
+    method: str,
+    budget: Budget | None = None,
+) -> PropertyResult:
     """The CARE failed at some states: refuted where PBH at 50 digits finds an unstable
     uncontrollable mode (no stabilizing solution can exist there), else unknown; the
     PBH tests stop at ``budget``'s deadline.
@@ -880,13 +1079,16 @@ def _riccati_failed(model: SDCModel, pair: PairEvaluator,
         if _out_of_time(budget):
             point, why = failures[0]
             return not_finished(
-                "riccati", TIME_LIMIT, f"the CARE failed at {len(failures)} of the states "
+                "riccati",
+                TIME_LIMIT,
+                f"the CARE failed at {len(failures)} of the states "
                 f"solved (of {n_points}), e.g. {_fmt_state(point)}: {why}; the PBH test of "
-                "those states did not finish before the deadline", method)
+                "those states did not finish before the deadline",
+                method,
+            )
         exact = [repr(point[k]) for k in model.names]
         A, B = pair.A_at(exact), pair.B_at(exact)
-        modes = ([] if A is None or B is None
-                 else uncontrollable_modes(A, B, scaling=pair.scaling))
+        modes = [] if A is None or B is None else uncontrollable_modes(A, B, scaling=pair.scaling)
         bad = [md for md in modes if md.unstable and not md.controllable]
         if not bad:
             continue
@@ -894,21 +1096,37 @@ def _riccati_failed(model: SDCModel, pair: PairEvaluator,
         # test at the state (exact where the entries there are rational)
         local = local_pbh(pair, exact, exact_point=True)
         if local is not None and local.refutes(unstable_only=True):
-            how = (local.how if local.exact else
-                   f"PBH at {DPS} digits, confirmed by the balanced test at the state")
+            how = (
+                local.how
+                if local.exact
+                else f"PBH at {DPS} digits, confirmed by the balanced test at the state"
+            )
             return PropertyResult(
-                "riccati", "refuted", f"no stabilizing solution can exist at "
+                "riccati",
+                "refuted",
+                f"no stabilizing solution can exist at "
                 f"{_fmt_state(point)}: {bad[0].describe()} ({how}); solver: {why}",
-                method + f" + PBH at {DPS} digits", point, 0.0,
-                extra={"cause": REFUTED_BY_UNCONTROLLABLE_MODE, "solver": why})
-        unconfirmed.append(f"at {_fmt_state(point)} the box-scaled PBH test flags "
-                           f"{bad[0].describe()}, but the local test does not confirm it "
-                           f"({_local_how(local)})")
+                method + f" + PBH at {DPS} digits",
+                point,
+                0.0,
+                extra={"cause": REFUTED_BY_UNCONTROLLABLE_MODE, "solver": why},
+            )
+        unconfirmed.append(
+            f"at {_fmt_state(point)} the box-scaled PBH test flags "
+            f"{bad[0].describe()}, but the local test does not confirm it "
+            f"({_local_how(local)})"
+        )
     point, why = failures[0]
     return PropertyResult(
-        "riccati", "unknown", f"solver trouble at {len(failures)} of {n_points} states, "
+        "riccati",
+        "unknown",
+        f"solver trouble at {len(failures)} of {n_points} states, "
         f"e.g. at {_fmt_state(point)}: {why}; no unstable uncontrollable mode confirmed "
         f"there (PBH at {DPS} digits, exact or balanced at the state"
         + "".join(f"; {note}" for note in unconfirmed[:1])
-        + "): numerical trouble, not a proof of failure", method,
-        None, 0.0, extra={"failures": len(failures)})
+        + "): numerical trouble, not a proof of failure",
+        method,
+        None,
+        0.0,
+        extra={"failures": len(failures)},
+    )

@@ -75,6 +75,7 @@ Examples
 >>> exact_stabilizable(sp.Matrix([[0, 0], [0, -1]]), sp.Matrix([[0], [1]]))   # λ = 0 lost
 False
 """
+
 from __future__ import annotations
 
 import itertools
@@ -96,9 +97,17 @@ from vehicle_workbench.proofs.intervals import (
     regularize,
 )
 
-__all__ = ["Certificate", "RecheckFailed", "certificate_of", "cross_check", "gate",
-           "exact_stabilizable", "exact_controllable", "canonical_refutation",
-           "exact_rank_deficient_state"]
+__all__ = [
+    "Certificate",
+    "RecheckFailed",
+    "certificate_of",
+    "cross_check",
+    "gate",
+    "exact_stabilizable",
+    "exact_controllable",
+    "canonical_refutation",
+    "exact_rank_deficient_state",
+]
 
 #: The most rational states of the cross-check (fewer for large pairs: see
 #: :func:`cross_check_states`).
@@ -113,6 +122,7 @@ REWRITE_OPS = 120
 
 
 # -- exact algebra, independent of proofs.controllability ------------------------------------
+
 
 def _rational(M: sp.MatrixBase) -> DomainMatrix | None:
     if not all(sp.sympify(v).is_Rational for v in M):
@@ -159,6 +169,7 @@ def _hurwitz(coeffs: list) -> bool:
 
     def a(k):
         return c[k] if 0 <= k <= d else sp.Integer(0)
+
     H = sp.Matrix(d, d, lambda i, j: a(2 * j - i + 1))
     return all(H[:k, :k].det() > 0 for k in range(1, d + 1))
 
@@ -201,8 +212,7 @@ def _output_rows(Q: sp.MatrixBase) -> sp.Matrix:
     return sp.Matrix.vstack(*rows) if rows else sp.zeros(0, Q.shape[0])
 
 
-def _exact_property(name: str, A: sp.MatrixBase, B: sp.MatrixBase, Q: sp.MatrixBase
-                    ) -> bool | None:
+def _exact_property(name: str, A: sp.MatrixBase, B: sp.MatrixBase, Q: sp.MatrixBase) -> bool | None:
     if name == "controllability":
         return exact_controllable(A, B)
     if name == "stabilizability":
@@ -217,6 +227,7 @@ def _exact_property(name: str, A: sp.MatrixBase, B: sp.MatrixBase, Q: sp.MatrixB
 
 
 # -- the cross-check -------------------------------------------------------------------------
+
 
 def _short_rational(value: float, lo: sp.Expr, hi: sp.Expr) -> sp.Rational | None:
     try:
@@ -256,6 +267,7 @@ def cross_check_states(model, hard: Sequence[dict[str, float]] = ()) -> list[tup
     def add(state):
         if state not in states and len(states) < cap:
             states.append(state)
+
     size = 1
     for s in sides:
         size *= len(s)
@@ -263,19 +275,19 @@ def cross_check_states(model, hard: Sequence[dict[str, float]] = ()) -> list[tup
         for state in itertools.product(*sides):
             add(tuple(state))
     else:
-        for corner in itertools.islice(itertools.product(*[(lo, hi) for lo, hi in model.domain]),
-                                       64):
+        for corner in itertools.islice(
+            itertools.product(*[(lo, hi) for lo, hi in model.domain]), 64
+        ):
             add(tuple(corner))
         add(centre)
         for k, side in enumerate(sides):
             for v in side:
-                add(centre[:k] + (v,) + centre[k + 1:])
+                add(centre[:k] + (v,) + centre[k + 1 :])
     from scipy.stats import qmc
 
     unit = qmc.Sobol(d=n, scramble=False).random_base2(4)  # dyadic rationals, exact
     for u in unit:
-        add(tuple(lo + (hi - lo) * sp.Rational(float(q)) for q, (lo, hi)
-                  in zip(u, model.domain)))
+        add(tuple(lo + (hi - lo) * sp.Rational(float(q)) for q, (lo, hi) in zip(u, model.domain)))
     for point in hard:
         snapped = []
         for name, (lo, hi) in zip(model.names, model.domain):
@@ -288,8 +300,7 @@ def cross_check_states(model, hard: Sequence[dict[str, float]] = ()) -> list[tup
     return states
 
 
-def cross_check(model, name: str, hard: Sequence[dict[str, float]] = ()
-                ) -> dict[str, str] | None:
+def cross_check(model, name: str, hard: Sequence[dict[str, float]] = ()) -> dict[str, str] | None:
     """The first exact state of :func:`cross_check_states` where ``name`` fails, or None.
 
     Parameters
@@ -309,10 +320,16 @@ def cross_check(model, name: str, hard: Sequence[dict[str, float]] = ()
     """
     for state in cross_check_states(model, hard):
         subs = dict(zip(model.states, state))
-        A = sp.Matrix(model.A.shape[0], model.A.shape[1],
-                      lambda i, j, subs=subs: regularize(model.A[i, j]).subs(subs))
-        B = sp.Matrix(model.B.shape[0], model.B.shape[1],
-                      lambda i, j, subs=subs: regularize(model.B[i, j]).subs(subs))
+        A = sp.Matrix(
+            model.A.shape[0],
+            model.A.shape[1],
+            lambda i, j, subs=subs: regularize(model.A[i, j]).subs(subs),
+        )
+        B = sp.Matrix(
+            model.B.shape[0],
+            model.B.shape[1],
+            lambda i, j, subs=subs: regularize(model.B[i, j]).subs(subs),
+        )
         if not all(v.is_Rational for v in (*A, *B)):
             continue
         holds = _exact_property(name, A, B, model.Q)
@@ -322,6 +339,7 @@ def cross_check(model, name: str, hard: Sequence[dict[str, float]] = ()
 
 
 # -- certificates ----------------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class Certificate:
@@ -351,10 +369,14 @@ class Certificate:
 
     def to_json(self) -> dict[str, Any]:
         """The certificate as the JSON of a property (``certificate``)."""
-        return {"path": self.path, "theorem": self.theorem,
-                "data": {k: v for k, v in self.data.items()
-                         if not k.startswith("_") and k != "pattern"},
-                "rechecked": self.rechecked}
+        return {
+            "path": self.path,
+            "theorem": self.theorem,
+            "data": {
+                k: v for k, v in self.data.items() if not k.startswith("_") and k != "pattern"
+            },
+            "rechecked": self.rechecked,
+        }
 
     def recheck(self, model, earlier: dict[str, Certificate]) -> Certificate:
         """Recheck the proof apart from the prover; raise :class:`RecheckFailed` if not.
@@ -379,13 +401,13 @@ class Certificate:
 _THEOREMS = {
     "identity": "A(x) x + b(x) - f(x) is the zero expression",
     "structural": "strong structural controllability of the zero pattern (colour change; "
-                  "Jarczyk-Svaricek-Alt 2011): every realisation is controllable",
+    "Jarczyk-Svaricek-Alt 2011): every realisation is controllable",
     "minors": "rank K(x) = n where a maximal minor of K is nonzero; its factors are "
-              "nonzero on (pieces covering) the box",
+    "nonzero on (pieces covering) the box",
     "constant-pair": "PBH via the Kalman decomposition: stabilizable iff the "
-                     "uncontrollable part is Hurwitz",
+    "uncontrollable part is Hurwitz",
     "slices": "controllable where det K != 0; the zero set of det K lies in slices "
-              "x_j = r, on each of which the pair is constant and stabilizable",
+    "x_j = r, on each of which the pair is constant and stabilizable",
     "implication": "controllable at every state implies stabilizable at every state",
     "positive-definite-Q": "Q positive definite: (A, Q^1/2) observable, hence detectable",
 }
@@ -423,10 +445,16 @@ def certificate_of(result, model) -> Certificate:
         if cert is None:
             raise RecheckFailed(f"{name}: proved by minors without a rank certificate")
         if not cert.minors:  # a constant pair, decided at once
-            return Certificate(name, ("dual-" if dual else "") + "constant-rank",
-                               "a constant pair: rank K = n, exactly", {})
-        data["minors"] = [{"columns": list(m.columns),
-                           "factors": [str(f) for f in m.factors]} for m in cert.minors]
+            return Certificate(
+                name,
+                ("dual-" if dual else "") + "constant-rank",
+                "a constant pair: rank K = n, exactly",
+                {},
+            )
+        data["minors"] = [
+            {"columns": list(m.columns), "factors": [str(f) for f in m.factors]}
+            for m in cert.minors
+        ]
         data["_minors"] = cert.minors
     if core == "structural":
         data["pattern"] = extra.get("structural")
@@ -436,6 +464,7 @@ def certificate_of(result, model) -> Certificate:
 
 
 # -- the rechecks ----------------------------------------------------------------------------
+
 
 def _rewrite_zero(expr: sp.Expr) -> bool:
     expr = expr.xreplace({s: sp.sin(s.args[0]) / s.args[0] for s in expr.atoms(sp.sinc)})
@@ -456,14 +485,17 @@ def _evaluation_states(model) -> list[list]:
     from scipy.stats import qmc
 
     unit = qmc.Sobol(d=model.n, scramble=False).random_base2(4)
-    sobol = [tuple(lo + (hi - lo) * sp.Rational(float(q)) for q, (lo, hi)
-                   in zip(u, model.domain)) for u in unit]
+    sobol = [
+        tuple(lo + (hi - lo) * sp.Rational(float(q)) for q, (lo, hi) in zip(u, model.domain))
+        for u in unit
+    ]
     return [list(s) for s in corners + centre + sobol]
 
 
 def _recheck_identity(cert, model, earlier) -> str:
-    residual = sp.Matrix(model.A) * sp.Matrix(model.states) + sp.Matrix(model.b) \
-        - sp.Matrix(model.f)
+    residual = (
+        sp.Matrix(model.A) * sp.Matrix(model.states) + sp.Matrix(model.b) - sp.Matrix(model.f)
+    )
     rewritten, evaluated = 0, 0
     for i in range(model.n):
         row = residual[i]
@@ -480,17 +512,20 @@ def _recheck_identity(cert, model, earlier) -> str:
                 balls = [flint.arb(sp.N(v, 60).__str__()) for v in state]
                 ball = fn(balls)
                 if ball.is_finite() and not ball.contains(0):
-                    raise RecheckFailed(f"identity: row {i} is {ball.str(5)} at {state}, "
-                                        "not 0")
+                    raise RecheckFailed(f"identity: row {i} is {ball.str(5)} at {state}, not 0")
         finally:
             flint.ctx.prec = old
         evaluated += 1
     if evaluated:
-        return (f"{rewritten} rows simplify to 0 again; {evaluated} rows too large to "
-                "rewrite are 0 within 50-digit arb at the corners, centre and 16 Sobol "
-                "states (a necessary condition)")
-    return (f"all {rewritten} rows simplify to 0 again (sympy simplify; trigonometric "
-            "functions as exponentials)")
+        return (
+            f"{rewritten} rows simplify to 0 again; {evaluated} rows too large to "
+            "rewrite are 0 within 50-digit arb at the corners, centre and 16 Sobol "
+            "states (a necessary condition)"
+        )
+    return (
+        f"all {rewritten} rows simplify to 0 again (sympy simplify; trigonometric "
+        "functions as exponentials)"
+    )
 
 
 class _RecheckTimeout(WorkbenchError):
@@ -519,8 +554,7 @@ def _proved_nonzero(expr: sp.Expr, model, box=None) -> bool:
     own = [s for s in model.states if s in expr.free_symbols]
     domain = box if box is not None else model.float_domain()
     sub = [domain[list(model.states).index(s)] for s in own]
-    cert = certify_sign(expr, own, sub, max_boxes=RECHECK_BOXES, min_width=1e-9,
-                        time_limit=_left())
+    cert = certify_sign(expr, own, sub, max_boxes=RECHECK_BOXES, min_width=1e-9, time_limit=_left())
     if cert.sign not in (1, -1):
         _left()  # a sign proof stopped by the deadline is no disproof
     return cert.sign in (1, -1)
@@ -551,17 +585,24 @@ def _recheck_structural(cert, model, earlier) -> str:
         if e == 0 or (sp.count_ops(e) <= 400 and sp.simplify(e) == 0):
             return "0"
         return "*" if _proved_nonzero(e, model) else "?"
+
     PA = [[read(A[i, j]) for j in range(n)] for i in range(n)]
     PB = [[read(B[i, j]) for j in range(B.shape[1])] for i in range(n)]
     flip = {"0": "*", "*": "?", "?": "?"}
     PAx = [[flip[PA[i][j]] if i == j else PA[i][j] for j in range(n)] for i in range(n)]
-    if not (_colour_change([PA[i] + PB[i] for i in range(n)])
-            and _colour_change([PAx[i] + PB[i] for i in range(n)])):
-        raise RecheckFailed(f"{cert.property}: the zero pattern read again is not strongly "
-                            "structurally controllable")
+    if not (
+        _colour_change([PA[i] + PB[i] for i in range(n)])
+        and _colour_change([PAx[i] + PB[i] for i in range(n)])
+    ):
+        raise RecheckFailed(
+            f"{cert.property}: the zero pattern read again is not strongly "
+            "structurally controllable"
+        )
     stars = sum(v == "*" for row in PA + PB for v in row)
-    return (f"pattern read again ({stars} entries proved nonzero by arb, zeros by "
-            "simplify); colour change blackens every row of [A B] and [A^x B]")
+    return (
+        f"pattern read again ({stars} entries proved nonzero by arb, zeros by "
+        "simplify); colour change blackens every row of [A B] and [A^x B]"
+    )
 
 
 _LABEL = re.compile(r"^(?:A(?:\^(\d+))? )?B\[:,(\d+)\]$")
@@ -621,27 +662,40 @@ def _recheck_minors(cert, model, earlier) -> str:
         piece = queue.pop()
         pieces += 1
         if pieces > RECHECK_PIECES:
-            raise RecheckFailed(f"{cert.property}: the recheck's cover by the prover's "
-                                f"minors did not close in {RECHECK_PIECES} pieces")
-        if any(all(_proved_nonzero(f, model, piece) for f in minor.factors)
-               for minor, _ in checked):
+            raise RecheckFailed(
+                f"{cert.property}: the recheck's cover by the prover's "
+                f"minors did not close in {RECHECK_PIECES} pieces"
+            )
+        if any(
+            all(_proved_nonzero(f, model, piece) for f in minor.factors) for minor, _ in checked
+        ):
             continue
         k = max(range(len(piece)), key=lambda i: piece[i][1] - piece[i][0])
         lo, hi = piece[k]
         if hi - lo < 1e-6:
-            raise RecheckFailed(f"{cert.property}: no minor is proved nonzero near "
-                                f"{[(a + b) / 2 for a, b in piece]}")
+            raise RecheckFailed(
+                f"{cert.property}: no minor is proved nonzero near "
+                f"{[(a + b) / 2 for a, b in piece]}"
+            )
         mid = 0.5 * (lo + hi)
-        queue += [piece[:k] + [(lo, mid)] + piece[k + 1:],
-                  piece[:k] + [(mid, hi)] + piece[k + 1:]]
+        queue += [
+            piece[:k] + [(lo, mid)] + piece[k + 1 :],
+            piece[:k] + [(mid, hi)] + piece[k + 1 :],
+        ]
     large = len(checked) - symbolic
-    return (f"{symbolic} minor(s) recomputed as plain determinants, equal to a nonzero "
-            "constant times their factors"
-            + (f"; {large} too large to expand, their determinants equal to the prover's "
-               "expression within 50-digit arb at the corners, centre and 16 Sobol states "
-               "(a necessary condition)" if large else "")
-            + f"; the box covered by {pieces} piece(s) on which one minor's factors are "
-            "proved nonzero by arb")
+    return (
+        f"{symbolic} minor(s) recomputed as plain determinants, equal to a nonzero "
+        "constant times their factors"
+        + (
+            f"; {large} too large to expand, their determinants equal to the prover's "
+            "expression within 50-digit arb at the corners, centre and 16 Sobol states "
+            "(a necessary condition)"
+            if large
+            else ""
+        )
+        + f"; the box covered by {pieces} piece(s) on which one minor's factors are "
+        "proved nonzero by arb"
+    )
 
 
 def _same_value(M: sp.Matrix, expression: sp.Expr, model, name: str) -> None:
@@ -650,8 +704,10 @@ def _same_value(M: sp.Matrix, expression: sp.Expr, model, name: str) -> None:
     import flint
 
     symbols = tuple(model.states)
-    entries = [[ArbFunction(regularize(M[i, j]), symbols) for j in range(M.shape[1])]
-               for i in range(M.shape[0])]
+    entries = [
+        [ArbFunction(regularize(M[i, j]), symbols) for j in range(M.shape[1])]
+        for i in range(M.shape[0])
+    ]
     value = ArbFunction(regularize(expression), symbols)
     old = flint.ctx.prec
     flint.ctx.prec = 170
@@ -661,8 +717,10 @@ def _same_value(M: sp.Matrix, expression: sp.Expr, model, name: str) -> None:
             det = flint.arb_mat([[e(balls) for e in row] for row in entries]).det()
             ref = value(balls)
             if det.is_finite() and ref.is_finite() and not (det - ref).contains(0):
-                raise RecheckFailed(f"{name}: the prover's minor {expression} is not the "
-                                    f"determinant of its columns at {state}")
+                raise RecheckFailed(
+                    f"{name}: the prover's minor {expression} is not the "
+                    f"determinant of its columns at {state}"
+                )
     finally:
         flint.ctx.prec = old
 
@@ -673,7 +731,7 @@ def _recheck_constant_rank(cert, model, earlier) -> str:
         raise RecheckFailed(f"{cert.property}: the pair is not constant")
     ok = exact_controllable(A, B)
     if ok is None:  # irrational constants: det K K^T, a constant, decided by arb
-        K = sp.Matrix.hstack(*[A ** k * B for k in range(A.shape[0])])
+        K = sp.Matrix.hstack(*[A**k * B for k in range(A.shape[0])])
         ok = constant_sign((K * K.T).det(method="berkowitz")) in (1, -1)
     if not ok:
         raise RecheckFailed(f"{cert.property}: the constant pair is not controllable")
@@ -686,8 +744,10 @@ def _recheck_constant(cert, model, earlier) -> str:
         raise RecheckFailed(f"{cert.property}: the pair is not constant")
     ok = exact_stabilizable(A, B)
     if ok is not True:
-        raise RecheckFailed(f"{cert.property}: the constant pair is not exactly "
-                            "stabilizable (left null space, Hurwitz determinants)")
+        raise RecheckFailed(
+            f"{cert.property}: the constant pair is not exactly "
+            "stabilizable (left null space, Hurwitz determinants)"
+        )
     return "exact: uncontrollable part from the left null space of K, Hurwitz determinants"
 
 
@@ -696,7 +756,7 @@ def _recheck_slices(cert, model, earlier) -> str:
     n, m = B.shape
     if _symbolic_size(A, B) > 20 * CANONICAL_OPS:
         raise RecheckFailed(f"{cert.property}: the pair is too large for the slices recheck")
-    K = sp.Matrix.hstack(*[A ** k * B for k in range(n)])
+    K = sp.Matrix.hstack(*[A**k * B for k in range(n)])
     g = (K if m == 1 else K * K.T).det(method="berkowitz")
     num, den = sp.fraction(sp.cancel(sp.together(g)))
     if den.free_symbols & set(model.states):
@@ -704,8 +764,10 @@ def _recheck_slices(cert, model, earlier) -> str:
     centre = {s: (lo + hi) / 2 for s, (lo, hi) in zip(model.states, model.domain)}
     probe = [centre] + [dict(zip(model.states, st)) for st in cross_check_states(model)[:8]]
     if all(constant_sign(num.subs(p)) in (0, None) for p in probe):
-        raise RecheckFailed(f"{cert.property}: det K vanishes at every probe state: no "
-                            "proof that it is not identically 0")
+        raise RecheckFailed(
+            f"{cert.property}: det K vanishes at every probe state: no "
+            "proof that it is not identically 0"
+        )
     content, factors = sp.factor_list(sp.expand(num))
     slices = []
     for f, _ in factors:
@@ -719,8 +781,7 @@ def _recheck_slices(cert, model, earlier) -> str:
             lo, hi = model.domain[list(model.states).index(x)]
             poly = sp.Poly(f, x)
             roots = [r for r in poly.real_roots() if bool(lo <= r) and bool(r <= hi)]
-            if poly.count_roots(lo, hi) != len(set(roots)) or not all(
-                    r.is_Rational for r in roots):
+            if poly.count_roots(lo, hi) != len(set(roots)) or not all(r.is_Rational for r in roots):
                 raise RecheckFailed(f"{cert.property}: a factor's roots are not rational")
             slices += [(x, r) for r in set(roots)]
             continue
@@ -729,10 +790,13 @@ def _recheck_slices(cert, model, earlier) -> str:
     for x, r in slices:
         ok = exact_stabilizable(A.subs(x, r), B.subs(x, r))
         if ok is not True:
-            raise RecheckFailed(f"{cert.property}: the slice {x} = {r} is not constant and "
-                                "exactly stabilizable")
-    return (f"det K recomputed, not identically 0, zero only on {len(slices)} slice(s), "
-            "each constant and exactly stabilizable (left null space, Hurwitz determinants)")
+            raise RecheckFailed(
+                f"{cert.property}: the slice {x} = {r} is not constant and exactly stabilizable"
+            )
+    return (
+        f"det K recomputed, not identically 0, zero only on {len(slices)} slice(s), "
+        "each constant and exactly stabilizable (left null space, Hurwitz determinants)"
+    )
 
 
 def _recheck_implication(cert, model, earlier) -> str:
@@ -751,15 +815,25 @@ def _recheck_q(cert, model, earlier) -> str:
     return "Q positive definite by Sylvester's criterion (exact leading principal minors)"
 
 
-_RECHECKS = {"identity": _recheck_identity, "structural": _recheck_structural,
-             "constant-rank": _recheck_constant_rank,
-             "minors": _recheck_minors, "constant-pair": _recheck_constant,
-             "slices": _recheck_slices, "implication": _recheck_implication,
-             "positive-definite-Q": _recheck_q}
+_RECHECKS = {
+    "identity": _recheck_identity,
+    "structural": _recheck_structural,
+    "constant-rank": _recheck_constant_rank,
+    "minors": _recheck_minors,
+    "constant-pair": _recheck_constant,
+    "slices": _recheck_slices,
+    "implication": _recheck_implication,
+    "positive-definite-Q": _recheck_q,
+}
 
 
-def gate(result, model, earlier: dict[str, Certificate], seconds: float = 5.0,
-         recheck_seconds: float | None = None):
+def gate(
+    result,
+    model,
+    earlier: dict[str, Certificate],
+    seconds: float = 5.0,
+    recheck_seconds: float | None = None,
+):
     """The result as it may be reported: rechecked, cross-checked, with its certificate.
 
     A ``proved`` result gets its :class:`Certificate`, rechecked (a failure raises
@@ -794,7 +868,11 @@ def gate(result, model, earlier: dict[str, Certificate], seconds: float = 5.0,
             return _unconfirmed(result, outside)
         return canonical_refutation(result, model, seconds)
     if result.status != "proved" or result.name not in (
-            "identity", "controllability", "stabilizability", "detectability"):
+        "identity",
+        "controllability",
+        "stabilizability",
+        "detectability",
+    ):
         return result
     import time
 
@@ -803,9 +881,13 @@ def gate(result, model, earlier: dict[str, Certificate], seconds: float = 5.0,
         cert = certificate_of(result, model).recheck(model, earlier)
     except _RecheckTimeout:
         return dataclasses.replace(
-            result, status="unknown", certified_fraction=0.0,
+            result,
+            status="unknown",
+            certified_fraction=0.0,
             detail=f"time limit: the proof ({result.detail}) was not rechecked before the "
-                   "deadline, so it is not reported", extra={**result.extra})
+            "deadline, so it is not reported",
+            extra={**result.extra},
+        )
     finally:
         _DEADLINE[0] = None
     # identity needs no state; Q > 0 holds at every state; an implication's premise
@@ -818,20 +900,30 @@ def gate(result, model, earlier: dict[str, Certificate], seconds: float = 5.0,
             floats = {k: float(sp.sympify(v)) for k, v in state.items()}
             where = ", ".join(f"{k} = {v}" for k, v in state.items())
             return dataclasses.replace(
-                result, status="refuted", counterexample=floats,
-                exact_counterexample=state, certified_fraction=0.0,
+                result,
+                status="refuted",
+                counterexample=floats,
+                exact_counterexample=state,
+                certified_fraction=0.0,
                 detail=f"the exact test at the rational state {where} contradicts the proof "
-                       f"({result.detail}): {result.name} fails there (exact arithmetic)",
+                f"({result.detail}): {result.name} fails there (exact arithmetic)",
                 method="exact cross-check at rational states (Kalman rank / left null "
-                       "space + Hurwitz determinants over Q)",
-                extra={**result.extra, "defect": f"the {cert.path} proof of {result.name} "
-                       f"was contradicted by the exact test at {where}"})
+                "space + Hurwitz determinants over Q)",
+                extra={
+                    **result.extra,
+                    "defect": f"the {cert.path} proof of {result.name} "
+                    f"was contradicted by the exact test at {where}",
+                },
+            )
     earlier[result.name] = cert
-    return dataclasses.replace(result, extra={**result.extra, "certificate_object": cert,
-                                              "certificate_json": cert.to_json()})
+    return dataclasses.replace(
+        result,
+        extra={**result.extra, "certificate_object": cert, "certificate_json": cert.to_json()},
+    )
 
 
 # -- canonical counterexamples ---------------------------------------------------------------
+
 
 def _outside_domain(result, model) -> str | None:
     """Why the refuting state (as tested) lies outside the exact domain, or None.
@@ -856,10 +948,9 @@ def _outside_domain(result, model) -> str | None:
     return None
 
 
-
-
-def exact_rank_deficient_state(model, name: str, point: dict[str, float],
-                               seconds: float = 5.0) -> dict[sp.Symbol, sp.Expr] | None:
+def exact_rank_deficient_state(
+    model, name: str, point: dict[str, float], seconds: float = 5.0
+) -> dict[sp.Symbol, sp.Expr] | None:
     r"""An exact state near ``point`` where the pair of ``name`` loses rank, or None.
 
     The other coordinates are snapped to short rationals and, along each coordinate
@@ -882,8 +973,8 @@ def exact_rank_deficient_state(model, name: str, point: dict[str, float],
         value = float(point[str(s)])
         r = _short_rational(value, lo, hi)
         if r is None:  # not a short rational: the nearest with a denominator <= 10^6
-            r = sp.Rational(value).limit_denominator(10 ** 6)
-            if bool(r < lo):    # past a bound by the floats' rounding: just inside it
+            r = sp.Rational(value).limit_denominator(10**6)
+            if bool(r < lo):  # past a bound by the floats' rounding: just inside it
                 r = inward_rational(lo, +1)
             elif bool(r > hi):
                 r = inward_rational(hi, -1)
@@ -901,11 +992,11 @@ def exact_rank_deficient_state(model, name: str, point: dict[str, float],
             g = sp.cancel(sp.together(kalman_gram_det(Aj, Bj)))
             num = sp.fraction(g)[0]
             if not num.is_polynomial(x) or not all(
-                    c.is_Rational for c in sp.Poly(num, x).all_coeffs()):
+                c.is_Rational for c in sp.Poly(num, x).all_coeffs()
+            ):
                 continue
             lo, hi = model.domain[j]
-            roots = [r for r in sp.Poly(num, x).real_roots()
-                     if bool(lo <= r) and bool(r <= hi)]
+            roots = [r for r in sp.Poly(num, x).real_roots() if bool(lo <= r) and bool(r <= hi)]
         except (sp.PolynomialError, NotImplementedError, ValueError, TypeError):
             continue
         if roots:
@@ -915,8 +1006,11 @@ def exact_rank_deficient_state(model, name: str, point: dict[str, float],
     if len(candidates) == 1 and B.shape[1] > 1:
         # several inputs: the rank drops where all maximal minors vanish, a set of
         # codimension 2 at least, which no line through the snapped state meets
-        two = (_two_coordinate_zero(A, B, model, snapped, point, deadline)
-               if time.monotonic() < deadline else None)
+        two = (
+            _two_coordinate_zero(A, B, model, snapped, point, deadline)
+            if time.monotonic() < deadline
+            else None
+        )
         if two is not None:
             candidates.append(two)
     for state in candidates:
@@ -948,8 +1042,9 @@ _NEAR = 1e-4
 _MAX_MINORS, _MAX_DEGREE = 36, 8
 
 
-def _shape_solutions(basis: list, xi: sp.Symbol, xj: sp.Symbol, near: dict,
-                     deadline: float) -> list[tuple]:
+def _shape_solutions(
+    basis: list, xi: sp.Symbol, xj: sp.Symbol, near: dict, deadline: float
+) -> list[tuple]:
     r"""The real common zeros of a lex Groebner basis in shape position, near ``near``.
 
     The basis' polynomial in :math:`x_j` alone gives the candidates :math:`x_j` (its
@@ -962,8 +1057,7 @@ def _shape_solutions(basis: list, xi: sp.Symbol, xj: sp.Symbol, near: dict,
     import time
 
     univariate = [sp.Poly(g, xj) for g in basis if not g.has(xi) and g.has(xj)]
-    linear = [g for g in basis if sp.Poly(g, xi).degree() == 1
-              and sp.Poly(g, xi).LC().is_Rational]
+    linear = [g for g in basis if sp.Poly(g, xi).degree() == 1 and sp.Poly(g, xi).LC().is_Rational]
     if not univariate or not linear:
         return []
     out = []
@@ -1007,9 +1101,10 @@ def _two_coordinate_zero(A, B, model, snapped, point, deadline: float) -> dict |
             Bk = B.subs(others).applyfunc(regularize)
             if (Ak.free_symbols | Bk.free_symbols) - {xi, xj}:
                 continue
-            K = sp.Matrix.hstack(*[Ak ** k * Bk for k in range(n)])
-            subsets = list(itertools.islice(itertools.combinations(range(K.shape[1]), n),
-                                            _MAX_MINORS + 1))
+            K = sp.Matrix.hstack(*[Ak**k * Bk for k in range(n)])
+            subsets = list(
+                itertools.islice(itertools.combinations(range(K.shape[1]), n), _MAX_MINORS + 1)
+            )
             if len(subsets) > _MAX_MINORS:
                 continue
             polys: list[sp.Expr] = []
@@ -1023,7 +1118,8 @@ def _two_coordinate_zero(A, B, model, snapped, point, deadline: float) -> dict |
                     continue
                 poly = sp.Poly(num, xi, xj)
                 if poly.total_degree() > _MAX_DEGREE or not all(
-                        c.is_Rational for c in poly.coeffs()):
+                    c.is_Rational for c in poly.coeffs()
+                ):
                     too_large = True
                     break
                 polys.append(poly.as_expr())
@@ -1033,15 +1129,19 @@ def _two_coordinate_zero(A, B, model, snapped, point, deadline: float) -> dict |
             if list(basis) == [1]:
                 continue
             solutions = _shape_solutions(list(basis), xi, xj, near, deadline)
-        except (sp.PolynomialError, NotImplementedError, ValueError, TypeError,
-                sp.polys.polyerrors.CoercionFailed):
+        except (
+            sp.PolynomialError,
+            NotImplementedError,
+            ValueError,
+            TypeError,
+            sp.polys.polyerrors.CoercionFailed,
+        ):
             continue
         best = None
         for vi, vj in solutions:
             if not (vi.is_real and vj.is_real):
                 continue
-            (li, hi_), (lj, hj) = (model.domain[states.index(xi)],
-                                   model.domain[states.index(xj)])
+            (li, hi_), (lj, hj) = (model.domain[states.index(xi)], model.domain[states.index(xj)])
             if not (bool(li <= vi <= hi_) and bool(lj <= vj <= hj)):
                 continue
             dist = max(abs(float(vi) - near[xi]), abs(float(vj) - near[xj]))
@@ -1062,10 +1162,14 @@ def _unconfirmed(result, why: str):
     import dataclasses
 
     return dataclasses.replace(
-        result, status="unknown", counterexample=None, exact_counterexample=None,
+        result,
+        status="unknown",
+        counterexample=None,
+        exact_counterexample=None,
         detail=f"not refuted: the 50-digit search found {result.detail}; but {why}",
         method=result.method + "; not confirmed exactly",
-        extra={**result.extra, "withdrawn": result.detail})
+        extra={**result.extra, "withdrawn": result.detail},
+    )
 
 
 def _exact_constants_state(model, name: str, point: dict[str, float]) -> dict | None:
@@ -1105,10 +1209,12 @@ def canonical_refutation(result, model, seconds: float = 5.0):
     import dataclasses
 
     if result.status != "refuted" or result.name not in (
-            "controllability", "stabilizability", "detectability"):
+        "controllability",
+        "stabilizability",
+        "detectability",
+    ):
         return result
-    exact = result.exact_counterexample or {k: repr(v) for k, v in
-                                            result.counterexample.items()}
+    exact = result.exact_counterexample or {k: repr(v) for k, v in result.counterexample.items()}
     try:
         state_now = {s: sp.Rational(exact[str(s)]) for s in model.states}
     except (TypeError, ValueError):
@@ -1116,8 +1222,10 @@ def canonical_refutation(result, model, seconds: float = 5.0):
     if state_now is not None:
         A_s = model.A.subs(state_now).applyfunc(regularize)
         B_s = model.B.subs(state_now).applyfunc(regularize)
-        if all(v.is_Rational for v in (*A_s, *B_s)) and _exact_property(
-                result.name, A_s, B_s, model.Q) is False:
+        if (
+            all(v.is_Rational for v in (*A_s, *B_s))
+            and _exact_property(result.name, A_s, B_s, model.Q) is False
+        ):
             return result  # already exact
     # first the fixed exact states of the cross-check (and the prover's, snapped):
     # where the property fails exactly at one of them, that is the counterexample
@@ -1128,26 +1236,34 @@ def canonical_refutation(result, model, seconds: float = 5.0):
     if grid is not None:
         state = {s: sp.sympify(grid[str(s)], rational=True) for s in model.states}
     else:
-        state = (exact_rank_deficient_state(model, result.name, result.counterexample,
-                                            seconds) if seconds > 0 else None)
+        state = (
+            exact_rank_deficient_state(model, result.name, result.counterexample, seconds)
+            if seconds > 0
+            else None
+        )
     eigenvalue = result.extra.get("eigenvalue")
     # a marginal mode is decided exactly where exact arithmetic can reach the pair; on a
     # pair too large for it the 50-digit confirmation stands (the detail says so)
     small = _symbolic_size(*_pair(model, result.name == "detectability")) <= CANONICAL_OPS
-    marginal = (small and eigenvalue is not None
-                and abs(complex(eigenvalue).real) < MARGINAL)
+    marginal = small and eigenvalue is not None and abs(complex(eigenvalue).real) < MARGINAL
     if state is None:
         if marginal and result.name != "controllability":
-            return _unconfirmed(result, f"its lost mode λ = {complex(eigenvalue):.3g} is "
-                                "marginal to 50 digits and no exact state confirms it")
+            return _unconfirmed(
+                result,
+                f"its lost mode λ = {complex(eigenvalue):.3g} is "
+                "marginal to 50 digits and no exact state confirms it",
+            )
         rank = result.extra.get("certificate")
         certified = getattr(getattr(rank, "counterexample", None), "certified", False)
         if small and not (result.name == "controllability" and certified):
             # exact arithmetic reaches this pair, and found no state where the property
             # fails: a 50-digit search point is evidence, not a counterexample
-            return _unconfirmed(result, "no exact state where it fails was found near the "
-                                "50-digit one (exact cross-check states, exact constants, "
-                                "exact roots in one or two coordinates)")
+            return _unconfirmed(
+                result,
+                "no exact state where it fails was found near the "
+                "50-digit one (exact cross-check states, exact constants, "
+                "exact roots in one or two coordinates)",
+            )
         return result
     A_s = model.A.subs(state).applyfunc(regularize)
     B_s = model.B.subs(state).applyfunc(regularize)
@@ -1156,20 +1272,33 @@ def canonical_refutation(result, model, seconds: float = 5.0):
         if result.name == "controllability":
             return result
         where = ", ".join(f"{k} = {v}" for k, v in state.items())
-        return _unconfirmed(result, f"at the nearest exact state where the rank drops "
-                            f"({where}) every lost mode is stable, exactly")
+        return _unconfirmed(
+            result,
+            f"at the nearest exact state where the rank drops "
+            f"({where}) every lost mode is stable, exactly",
+        )
     if not rational and marginal and result.name != "controllability":
-        return _unconfirmed(result, f"its lost mode λ = {complex(eigenvalue):.3g} is "
-                            "marginal to 50 digits and the exact state found is algebraic")
+        return _unconfirmed(
+            result,
+            f"its lost mode λ = {complex(eigenvalue):.3g} is "
+            "marginal to 50 digits and the exact state found is algebraic",
+        )
     text = {str(s): str(v) for s, v in state.items()}
-    how = ("exact: the property fails there over the rationals" if rational else
-           "exact rank deficiency at an algebraic state, a real root of the rank condition")
+    how = (
+        "exact: the property fails there over the rationals"
+        if rational
+        else "exact rank deficiency at an algebraic state, a real root of the rank condition"
+    )
     # exact_counterexample stays decimal (50 digits: what the replays read); the exact
     # state itself is extra["exact_state"] and the JSON's counterexample_canonical
     return dataclasses.replace(
-        result, counterexample={str(k): float(v) for k, v in state.items()},
-        exact_counterexample={str(k): str(sp.N(v, 50)) if not v.is_Integer else str(v)
-                              for k, v in state.items()},
+        result,
+        counterexample={str(k): float(v) for k, v in state.items()},
+        exact_counterexample={
+            str(k): str(sp.N(v, 50)) if not v.is_Integer else str(v) for k, v in state.items()
+        },
         extra={**result.extra, "exact_state": text},
         detail=f"{result.detail}; at the exact state "
-               + ", ".join(f"{k} = {v}" for k, v in text.items()) + f" ({how})")
+        + ", ".join(f"{k} = {v}" for k, v in text.items())
+        + f" ({how})",
+    )

@@ -33,6 +33,7 @@ In CI, add the workbench to the test requirements and point pytest at the models
 
 ``-p no:vehicle_workbench`` switches the plugin off.
 """
+
 from __future__ import annotations
 
 import math
@@ -54,6 +55,7 @@ def _bounded(kind: str, low_name: str):
     """An argparse type: a positive finite number (``"seconds"``) or an integer in
     1..the checker's bound (``"samples"``, ``"boxes"``); its limits are imported only
     when the option is given, so that the plugin costs a pytest session nothing."""
+
     def parse(text: str):
         import argparse
 
@@ -62,14 +64,14 @@ def _bounded(kind: str, low_name: str):
         try:
             value = float(text) if kind == "seconds" else int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"expected {low_name}, got {text!r}") from None
+            raise argparse.ArgumentTypeError(f"expected {low_name}, got {text!r}") from None
         high = {"samples": MAX_SAMPLES, "boxes": MAX_BOXES}.get(kind)
         if kind == "seconds" and not (math.isfinite(value) and value > 0):
             raise argparse.ArgumentTypeError(f"expected {low_name}, got {text!r}")
         if high is not None and not 1 <= value <= high:
             raise argparse.ArgumentTypeError(f"expected {low_name} (1..{high}), got {text!r}")
         return value
+
     parse.__name__ = kind
     return parse
 
@@ -77,16 +79,28 @@ def _bounded(kind: str, low_name: str):
 def pytest_addoption(parser):
     """Add ``--sdc-time-limit``, ``--sdc-samples`` and ``--sdc-max-boxes``."""
     group = parser.getgroup("sdc", "SDC factorisation files (*.sdc.toml)")
-    group.addoption("--sdc-time-limit", type=_bounded("seconds", "a positive, finite number "
-                                                                "of seconds"),
-                    default=DEFAULT_TIME_LIMIT, metavar="SECONDS",
-                    help="bound on each *.sdc.toml file's check, loading included "
-                         f"(default {DEFAULT_TIME_LIMIT:g})")
-    group.addoption("--sdc-samples", type=_bounded("samples", "an integer"), default=64,
-                    metavar="N",
-                    help="Sobol states of the Riccati property (and identity sampling)")
-    group.addoption("--sdc-max-boxes", type=_bounded("boxes", "an integer"), default=20_000,
-                    metavar="N", help="box budget of each branch and bound")
+    group.addoption(
+        "--sdc-time-limit",
+        type=_bounded("seconds", "a positive, finite number of seconds"),
+        default=DEFAULT_TIME_LIMIT,
+        metavar="SECONDS",
+        help="bound on each *.sdc.toml file's check, loading included "
+        f"(default {DEFAULT_TIME_LIMIT:g})",
+    )
+    group.addoption(
+        "--sdc-samples",
+        type=_bounded("samples", "an integer"),
+        default=64,
+        metavar="N",
+        help="Sobol states of the Riccati property (and identity sampling)",
+    )
+    group.addoption(
+        "--sdc-max-boxes",
+        type=_bounded("boxes", "an integer"),
+        default=20_000,
+        metavar="N",
+        help="box budget of each branch and bound",
+    )
 
 
 def pytest_collect_file(parent, file_path: Path):
@@ -97,8 +111,15 @@ def pytest_collect_file(parent, file_path: Path):
 
 
 #: The items of a file: ``load``, then one per property (what the checker reports).
-ITEMS = ("load", "identity", "equilibrium", "controllability", "stabilizability",
-         "detectability", "riccati")
+ITEMS = (
+    "load",
+    "identity",
+    "equilibrium",
+    "controllability",
+    "stabilizability",
+    "detectability",
+    "riccati",
+)
 
 
 class SDCFile(pytest.File):
@@ -118,9 +139,11 @@ class SDCFile(pytest.File):
 
             config = self.config
             self._outcome = run_isolated(
-                self.path, time_limit=config.getoption("sdc_time_limit"),
+                self.path,
+                time_limit=config.getoption("sdc_time_limit"),
                 samples=config.getoption("sdc_samples"),
-                max_boxes=config.getoption("sdc_max_boxes"))
+                max_boxes=config.getoption("sdc_max_boxes"),
+            )
         return self._outcome
 
 
@@ -134,27 +157,35 @@ class SDCItem(pytest.Item):
         outcome = self.parent.outcome()
         if outcome.bad_input is not None:
             if self.name == "load":
-                raise SDCAssertionError(f"{_escaped(self.parent.path.name)} cannot be loaded: "
-                                        f"{outcome.bad_input}")
+                raise SDCAssertionError(
+                    f"{_escaped(self.parent.path.name)} cannot be loaded: {outcome.bad_input}"
+                )
             pytest.skip("not checked: the file cannot be loaded (see its load item)")
         if outcome.internal_error is not None:
-            raise SDCAssertionError(f"internal error of the checker: "
-                                    f"{outcome.internal_error} (please report)")
+            raise SDCAssertionError(
+                f"internal error of the checker: {outcome.internal_error} (please report)"
+            )
         report = outcome.report
         loaded = bool(report.model.names)  # else the stand-in of a file not loaded in time
         if self.name == "load":
             if not loaded:
-                raise SDCAssertionError(f"{_escaped(self.parent.path.name)} did not load: "
-                                        f"{report['identity'].detail}")
+                raise SDCAssertionError(
+                    f"{_escaped(self.parent.path.name)} did not load: {report['identity'].detail}"
+                )
             return
         if not loaded:
             pytest.skip("not checked: the file did not finish loading (see its load item)")
         result = report[self.name]
         self.user_properties.append((self.name, f"{result.status}: {result.detail}"))
-        if (self.name == "controllability" and result.status != "proved"
-                and report["stabilizability"].status == "proved"):
-            pytest.skip(f"controllability {result.status}, not needed: stabilizability "
-                        f"is proved on the whole domain")
+        if (
+            self.name == "controllability"
+            and result.status != "proved"
+            and report["stabilizability"].status == "proved"
+        ):
+            pytest.skip(
+                f"controllability {result.status}, not needed: stabilizability "
+                f"is proved on the whole domain"
+            )
         problem = property_problem(report, self.name)
         if problem:
             raise SDCAssertionError(problem)

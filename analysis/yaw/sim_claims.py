@@ -101,7 +101,7 @@ def beta_within(interp: Interpretation, brief: bool = False) -> Finding:
                    "reproduced" if inside else "differs",
                    _method(interp) + (" against the certified bound of "
                                       "vehicle_workbench.proofs.yaw.beta_bound (rigorous)"),
-                   detail)
+                   detail, evidence="simulated")
 
 
 def _equivalent_torque(delay: float) -> float:
@@ -120,7 +120,7 @@ def detect(interp: Interpretation, brief: bool = False) -> Finding:
     if t_alarm is None:
         return Finding(None, "differs", _method(interp),
                        f"no alarm for T{fault.wheel} in the run.{_stopped(run)}"
-                       + _rho_note(interp))
+                       + _rho_note(interp), evidence="simulated")
     ok = agrees(t_alarm, printed) and not false
     k = int(np.argmax(run.t >= fault.time))  # the first sample at the onset
     T_cmd = float(run.signals[f"T_cmd_{fault.wheel}"][k])
@@ -143,7 +143,7 @@ def detect(interp: Interpretation, brief: bool = False) -> Finding:
     return Finding(t_alarm, "reproduced" if ok else "differs",
                    _method(interp) + ("; the alarm is an integration event"
                                       if interp["yaw"]["controller"] == "continuous" else ""),
-                   detail)
+                   detail, evidence="simulated")
 
 
 def speed(interp: Interpretation, brief: bool = False) -> Finding:
@@ -168,7 +168,8 @@ def speed(interp: Interpretation, brief: bool = False) -> Finding:
                    f"alarm time by {change_alarm:.1e} s. Calibration of rho: {study.summary()} "
                    + _circularity_note(interp, study))
     return Finding({"RSMC": V_R, "SMC": V_S}, "reproduced" if ok else "differs",
-                   _method(interp) + "; convergence by re-running at tolerances / 100", detail)
+                   _method(interp) + "; convergence by re-running at tolerances / 100", detail,
+                   evidence="simulated")
 
 
 @dataclass(frozen=True)
@@ -316,7 +317,8 @@ def sigma(interp: Interpretation, brief: bool = False) -> Finding:
               f"{np.abs(S.signals['sigma'][m]).max():.4f}. Reaching phase: first entry into "
               f"the layer at {reach}.{_stopped(R, S)}" + _rho_note(interp))
     return Finding({"RSMC_back_in_layer_at": back, "SMC_share_in_layer_after_5s": share},
-                   "reproduced" if holds_R and holds_S else "differs", _method(interp), detail)
+                   "reproduced" if holds_R and holds_S else "differs", _method(interp), detail,
+                   evidence="simulated")
 
 
 def _first_entry(run: YawRun, eps: float) -> float | None:
@@ -329,7 +331,8 @@ def residual(interp: Interpretation, brief: bool = False) -> Finding:
     wheel = SCENARIOS[ONE].faults[0].wheel
     t_switch = R.alarms.get(wheel)
     if t_switch is None:
-        return Finding(None, "differs", _method(interp), f"no alarm, no switch.{_stopped(R)}")
+        return Finding(None, "differs", _method(interp), f"no alarm, no switch.{_stopped(R)}",
+                       evidence="simulated")
     r = R.signals[f"r_{wheel}"]
     after = R.window(t_switch)
     peak = float(np.abs(r[after]).max())
@@ -346,7 +349,7 @@ def residual(interp: Interpretation, brief: bool = False) -> Finding:
               f"commanded). The SMC keeps commanding T{wheel}: its r{wheel}(10) = "
               f"{S.signals[f'r_{wheel}'][-1]:.3f}.{_stopped(R)}" + _rho_note(interp))
     return Finding({"r4_at_10s": end}, "reproduced" if holds else "differs", _method(interp),
-                   detail)
+                   detail, evidence="simulated")
 
 
 def _torque_windows(run: YawRun) -> tuple[float, float, float]:
@@ -369,7 +372,8 @@ def controls_after_5(interp: Interpretation, brief: bool = False) -> Finding:
               f"({100 * s_settled / s_lane:.2f}%).{_stopped(R)}" + _rho_note(interp))
     return Finding({"max_abs_T_after_5s": after, "max_abs_T_after_5.1s": settled,
                     "max_abs_T_lane_change": lane},
-                   "reproduced" if holds else "differs", _method(interp), detail)
+                   "reproduced" if holds else "differs", _method(interp), detail,
+                   evidence="simulated")
 
 
 def _max_abs_e(run: YawRun, t0: float) -> float:
@@ -414,7 +418,7 @@ def multi_fault(interp: Interpretation, brief: bool = False) -> Finding:
               + (f" The singular-G_H stops ({', '.join(singular)}) are the rank loss "
                  f"C4.pinv found: with one healthy wheel at peak slip (4.24) has no solution."
                  if singular else "") + _rho_note(interp))
-    return Finding(value, status, _method(interp), detail)
+    return Finding(value, status, _method(interp), detail, evidence="simulated")
 
 
 #: claim id -> function of the interpretation

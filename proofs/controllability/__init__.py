@@ -11,6 +11,7 @@ counterpart is :func:`vehicle_workbench.sim.solvers.hurwitz_abscissa`.  Exact ar
 of numbers are :func:`vehicle_workbench.proofs.intervals.exact_ball`.  Nothing here
 knows of vehicles.
 """
+
 from __future__ import annotations
 
 from vehicle_workbench.proofs.controllability._hurwitz import (

@@ -26,6 +26,7 @@ False
 >>> is_hurwitz_polynomial(sp.Poly(s**3 + 2*s**2 + 3*s + 1, s))
 True
 """
+
 from __future__ import annotations
 
 from collections.abc import Sequence
@@ -33,8 +34,13 @@ from fractions import Fraction
 
 import sympy as sp
 
-__all__ = ["characteristic_coefficients", "hurwitz_determinants", "hurwitz_minors",
-           "is_hurwitz", "is_hurwitz_polynomial"]
+__all__ = [
+    "characteristic_coefficients",
+    "hurwitz_determinants",
+    "hurwitz_minors",
+    "is_hurwitz",
+    "is_hurwitz_polynomial",
+]
 
 
 def characteristic_coefficients(matrix: Sequence[Sequence[float]]) -> list[sp.Rational]:
@@ -56,8 +62,9 @@ def characteristic_coefficients(matrix: Sequence[Sequence[float]]) -> list[sp.Ra
     >>> characteristic_coefficients([[0.0, 1.0], [-2.0, -0.5]])
     [1, 1/2, 2]
     """
-    M = sp.Matrix([[sp.Rational(*Fraction(float(v)).as_integer_ratio()) for v in row]
-                   for row in matrix])
+    M = sp.Matrix(
+        [[sp.Rational(*Fraction(float(v)).as_integer_ratio()) for v in row] for row in matrix]
+    )
     return list(M.charpoly().all_coeffs())
 
 
@@ -90,6 +97,7 @@ def hurwitz_determinants(coefficients: Sequence) -> tuple[sp.Rational, ...]:
 
     def coeff(k: int):
         return a[k] if 0 <= k <= n else 0
+
     H = sp.Matrix(n, n, lambda i, j: coeff(2 * j - i + 1))
     return tuple(H[:k, :k].det(method="bareiss") for k in range(1, n + 1))
 
@@ -140,8 +148,7 @@ def is_hurwitz_polynomial(poly: sp.Poly | Sequence) -> bool:
     >>> is_hurwitz_polynomial(sp.Poly(-s**2 - 3*s - 2, s)), is_hurwitz_polynomial([1, 0, 1])
     (True, False)
     """
-    coeffs = [sp.Rational(c) for c in
-              (poly.all_coeffs() if isinstance(poly, sp.Poly) else poly)]
+    coeffs = [sp.Rational(c) for c in (poly.all_coeffs() if isinstance(poly, sp.Poly) else poly)]
     if coeffs[0] < 0:
         coeffs = [-c for c in coeffs]
     return all(d > 0 for d in hurwitz_determinants(coeffs))

@@ -15,6 +15,7 @@ Examples
 >>> minors.minor((0, 1)).numerator_factors
 (cos(x),)
 """
+
 from __future__ import annotations
 
 import math
@@ -84,17 +85,19 @@ class Minor:
 
     def __str__(self) -> str:
         if not self.factors:
-            return (f"det[{', '.join(self.columns)}] = {readable(self.expression)} "
-                    "(a nonzero constant)")
+            return (
+                f"det[{', '.join(self.columns)}] = {readable(self.expression)} (a nonzero constant)"
+            )
         factors = " · ".join(f"({_short(f)})" for f in self.numerator_factors) or "const"
         den = " · ".join(f"({_short(f)})" for f in self.denominator_factors)
         return f"det[{', '.join(self.columns)}] = const · {factors}" + (
-            f" / ({den})" if den else "")
+            f" / ({den})" if den else ""
+        )
 
 
 def _short(expr: sp.Expr, width: int = 120) -> str:
     text = readable(expr)
-    return text if len(text) <= width else text[:width - 3] + "..."
+    return text if len(text) <= width else text[: width - 3] + "..."
 
 
 class KalmanMinors(PairEvaluator):
@@ -148,8 +151,9 @@ class KalmanMinors(PairEvaluator):
         atoms: dict[sp.Expr, sp.Dummy] = {}
         for expr in list(self.A) + list(self.B):
             for node in sp.preorder_traversal(expr):
-                if (isinstance(node, sp.Function) or (node.is_Pow and not node.exp.is_Integer)) \
-                        and node not in atoms:
+                if (
+                    isinstance(node, sp.Function) or (node.is_Pow and not node.exp.is_Integer)
+                ) and node not in atoms:
                     atoms[node] = sp.Dummy(f"g{len(atoms)}")
         self.atoms = atoms
         self.back = {d: a for a, d in atoms.items()}
@@ -171,6 +175,7 @@ class KalmanMinors(PairEvaluator):
         of the distinct denominators' degrees), :math:`A^k b_j` has numerator degree at
         most :math:`k(\deg N) + \deg b_j`."""
         if self._degrees is None:
+
             def degrees(matrix: DomainMatrix) -> tuple[list[list[int]], int]:
                 nums, dens = [], {}
                 for row in matrix.to_list():
@@ -187,11 +192,14 @@ class KalmanMinors(PairEvaluator):
                             dens[den] = d
                     nums.append(out)
                 return nums, sum(dens.values())
+
             a_num, a_den = degrees(self.dA)
             b_num, b_den = degrees(self.dB)
             step = max((max(r, default=0) for r in a_num), default=0) + 2 * a_den
-            cols = tuple(max((b_num[i][j] for i in range(self.n)), default=0) + 2 * b_den
-                         for j in range(self.m))
+            cols = tuple(
+                max((b_num[i][j] for i in range(self.n)), default=0) + 2 * b_den
+                for j in range(self.m)
+            )
             gens = len(getattr(self.dA.domain, "gens", ()))
             self._degrees = (gens, step, cols)
         return self._degrees
@@ -237,9 +245,11 @@ class KalmanMinors(PairEvaluator):
             terms = self._column_terms(c)
             product *= terms if terms is not None else MAX_MINOR_TERMS + 1
             if product > MAX_MINOR_TERMS:
-                return (f"the exact minor of {len(columns)} Kalman columns could have more "
-                        f"than {MAX_MINOR_TERMS} terms (degree {total} in {gens} variables, "
-                        f"and the columns' terms multiply past it)")
+                return (
+                    f"the exact minor of {len(columns)} Kalman columns could have more "
+                    f"than {MAX_MINOR_TERMS} terms (degree {total} in {gens} variables, "
+                    f"and the columns' terms multiply past it)"
+                )
         return None
 
     def _column_terms(self, index: int) -> int | None:
@@ -336,8 +346,7 @@ class KalmanMinors(PairEvaluator):
                 if sign is None:
                     kept.append(piece)
             parts.append(tuple(kept))
-        return Minor(tuple(self.label(c) for c in columns),
-                     (num / den).xreplace(self.back), *parts)
+        return Minor(tuple(self.label(c) for c in columns), (num / den).xreplace(self.back), *parts)
 
     @property
     def n_symbols(self) -> int:
@@ -350,8 +359,9 @@ def _element_terms(e) -> tuple[int, PolyElement | None]:
     if not isinstance(e, FracElement):
         return (0 if not e else 1), None
     numer, den = e.numer, e.denom
-    return len(numer.terms()) if numer else 0, (den if len(den.terms()) > 1 or
-                                                 any(den.monoms()[0]) else None)
+    return len(numer.terms()) if numer else 0, (
+        den if len(den.terms()) > 1 or any(den.monoms()[0]) else None
+    )
 
 
 def _vector_terms(entries) -> int:
@@ -396,7 +406,7 @@ def subsets_at(problem: KalmanMinors, x, columns: int | None) -> tuple[int, ...]
     _, R, piv = qr(K, pivoting=True, mode="economic")
     if abs(R[problem.n - 1, problem.n - 1]) <= 1e-10 * abs(R[0, 0]):
         return None
-    return tuple(sorted(int(p) for p in piv[:problem.n]))
+    return tuple(sorted(int(p) for p in piv[: problem.n]))
 
 
 def kalman_gram_det(A: sp.MatrixBase, B: sp.MatrixBase) -> sp.Expr:
@@ -428,8 +438,9 @@ def kalman_gram_det(A: sp.MatrixBase, B: sp.MatrixBase) -> sp.Expr:
     atoms: dict[sp.Expr, sp.Dummy] = {}
     for expr in list(A) + list(B):
         for node in sp.preorder_traversal(expr):
-            if (isinstance(node, sp.Function) or (node.is_Pow and not node.exp.is_Integer)) \
-                    and node not in atoms:
+            if (
+                isinstance(node, sp.Function) or (node.is_Pow and not node.exp.is_Integer)
+            ) and node not in atoms:
                 atoms[node] = sp.Dummy(f"g{len(atoms)}")
     n, m = B.shape
     # a polynomial ring where the entries are polynomials (fraction-free Bareiss), the

@@ -48,6 +48,7 @@ True
 >>> check.stabilizable, check.exact, check.how[-55:]
 (False, True, 'uncontrollable part has characteristic polynomial s - 1')
 """
+
 from __future__ import annotations
 
 from collections.abc import Sequence
@@ -110,9 +111,11 @@ class LocalMode:
         """
         ev = self.eigenvalue
         text = f"{ev.real:.6g}" if ev.imag == 0 else f"{ev.real:.6g}{ev.imag:+.6g}j"
-        return (f"lambda = {text} ({'unstable' if self.unstable else 'stable'}, "
-                f"{'controllable' if self.controllable else 'uncontrollable'}: "
-                f"normalised PBH gap {self.gap:.2g})")
+        return (
+            f"lambda = {text} ({'unstable' if self.unstable else 'stable'}, "
+            f"{'controllable' if self.controllable else 'uncontrollable'}: "
+            f"normalised PBH gap {self.gap:.2g})"
+        )
 
 
 @dataclass(frozen=True)
@@ -158,8 +161,9 @@ class LocalPBH:
         LocalMode or None
             None when no such mode is lost or the decision was exact.
         """
-        lost = [md for md in self.modes if not md.controllable
-                and (md.unstable or not unstable_only)]
+        lost = [
+            md for md in self.modes if not md.controllable and (md.unstable or not unstable_only)
+        ]
         return max(lost, key=lambda md: md.eigenvalue.real) if lost else None
 
     def refutes(self, unstable_only: bool) -> bool:
@@ -204,8 +208,9 @@ def _pow2(x: mpmath.mpf) -> mpmath.mpf:
     return mpmath.ldexp(1, int(mpmath.nint(mpmath.log(x, 2))))
 
 
-def balance(A: mpmath.matrix, B: mpmath.matrix, sweeps: int = 64
-            ) -> tuple[mpmath.matrix, mpmath.matrix]:
+def balance(
+    A: mpmath.matrix, B: mpmath.matrix, sweeps: int = 64
+) -> tuple[mpmath.matrix, mpmath.matrix]:
     r"""Balance :math:`[A\ B]` at one state: a diagonal similarity and input scaling.
 
     Osborne's iteration with powers of two: state :math:`i` is scaled so that the
@@ -242,13 +247,14 @@ def balance(A: mpmath.matrix, B: mpmath.matrix, sweeps: int = 64
         moved = False
         for i in range(n):
             col = mpmath.sqrt(sum(abs(A[k, i]) ** 2 for k in range(n) if k != i))
-            row = mpmath.sqrt(sum(abs(A[i, k]) ** 2 for k in range(n) if k != i)
-                              + sum(abs(B[i, j]) ** 2 for j in range(m)))
+            row = mpmath.sqrt(
+                sum(abs(A[i, k]) ** 2 for k in range(n) if k != i)
+                + sum(abs(B[i, j]) ** 2 for j in range(m))
+            )
             if col == 0 or row == 0:
                 continue
             f = _pow2(mpmath.sqrt(row / col))
-            if f != 1 and (col * f) ** 2 + (row / f) ** 2 < mpmath.mpf("0.95") * (col ** 2
-                                                                               + row ** 2):
+            if f != 1 and (col * f) ** 2 + (row / f) ** 2 < mpmath.mpf("0.95") * (col**2 + row**2):
                 for k in range(n):
                     A[k, i] *= f
                     A[i, k] /= f
@@ -278,9 +284,10 @@ def _entries(at: Any, point: Sequence, widths: Sequence[float], dps: int) -> mpm
     if mids is None:
         return None
     with flint.ctx.workdps(dps):
-        near = [flint.arb(exact_ball(v).mid(),
-                          flint.arb(10) ** (-STATE_DIGITS) * flint.arb(float(w)))
-                for v, w in zip(point, widths, strict=True)]
+        near = [
+            flint.arb(exact_ball(v).mid(), flint.arb(10) ** (-STATE_DIGITS) * flint.arb(float(w)))
+            for v, w in zip(point, widths, strict=True)
+        ]
         balls = at.balls(near, dps)
     with mpmath.workdps(dps):
         out = mpmath.matrix(mids.rows, mids.cols)
@@ -290,8 +297,9 @@ def _entries(at: Any, point: Sequence, widths: Sequence[float], dps: int) -> mpm
         return out
 
 
-def local_pbh(pair: Any, point: Sequence, *, exact_point: bool = False,
-              dps: int = DPS) -> LocalPBH | None:
+def local_pbh(
+    pair: Any, point: Sequence, *, exact_point: bool = False, dps: int = DPS
+) -> LocalPBH | None:
     r"""The local, scale-invariant PBH verdict of ``pair`` at ``point`` (module docstring).
 
     Parameters
@@ -334,9 +342,11 @@ def local_pbh(pair: Any, point: Sequence, *, exact_point: bool = False,
         # at an approximate state only a lost unstable mode is decisive: the exact pair
         # there is merely near the singular one the state approximates
         if not ok or exact_point or not (pair.A.free_symbols | pair.B.free_symbols):
-            how = ("exact over the rationals: " + (
+            how = "exact over the rationals: " + (
                 f"the uncontrollable part has characteristic polynomial {poly.as_expr()}"
-                if poly.degree() > 0 else "every mode is controllable"))
+                if poly.degree() > 0
+                else "every mode is controllable"
+            )
             return LocalPBH(poly.degree() == 0, ok, True, (), how)
     with mpmath.workdps(dps):
         A = _entries(pair.A_at, point, pair.scale, dps)
@@ -347,8 +357,9 @@ def local_pbh(pair: Any, point: Sequence, *, exact_point: bool = False,
     ctrl = all(md.controllable for md in modes)
     stab = all(md.controllable or not md.unstable for md in modes)
     worst = min(modes, key=lambda md: md.gap) if modes else None
-    how = (f"balanced PBH at {dps} digits: " + (worst.describe() if worst is not None
-                                                else "no modes"))
+    how = f"balanced PBH at {dps} digits: " + (
+        worst.describe() if worst is not None else "no modes"
+    )
     return LocalPBH(ctrl, stab, False, tuple(modes), how)
 
 
@@ -375,11 +386,11 @@ def _modes(A: mpmath.matrix, B: mpmath.matrix, dps: int) -> list[LocalMode]:
         else:
             complex_ = isinstance(ev, mpmath.mpc) and mpmath.im(ev) != 0
             s = (mpmath.svd_c if complex_ else mpmath.svd_r)(
-                M if complex_ else _real(M), compute_uv=False)
+                M if complex_ else _real(M), compute_uv=False
+            )
             s = sorted((abs(s[i]) for i in range(len(s))), reverse=True)
             gap = s[n - 1] / denominator
-        modes.append(LocalMode(complex(ev), float(gap), gap >= LOCAL_TOL,
-                               mpmath.re(ev) >= -tol))
+        modes.append(LocalMode(complex(ev), float(gap), gap >= LOCAL_TOL, mpmath.re(ev) >= -tol))
     return modes
 
 

@@ -24,6 +24,7 @@ Examples
 >>> done.fraction, done.leaves
 (1.0, ())
 """
+
 from __future__ import annotations
 
 import heapq
@@ -60,6 +61,7 @@ class FactorEnclosure:
         self.constant: tuple[float, float] | None = None
         if not own:
             from vehicle_workbench.proofs.intervals import ArbFunction, bounds
+
             self.constant = bounds(ArbFunction(factor, ())([]))
 
     def bounds(self, box: Box) -> tuple[float, float]:
@@ -123,8 +125,17 @@ class Cover:
     leaves: tuple[Box, ...]
 
 
-def cover(problem: KalmanMinors, minors: Sequence[Minor], subsets, globally_nonzero,
-          budget: Budget, total: Box, volume, on_progress, max_minors: int) -> Cover:
+def cover(
+    problem: KalmanMinors,
+    minors: Sequence[Minor],
+    subsets,
+    globally_nonzero,
+    budget: Budget,
+    total: Box,
+    volume,
+    on_progress,
+    max_minors: int,
+) -> Cover:
     r"""Split ``total`` until each piece has a minor whose open factors are proved nonzero
     on it (arb enclosures), or the budget is spent.  New minors come from a pivoted QR
     of the Kalman matrix at pieces that stay hard.
@@ -190,8 +201,14 @@ class _Pieces:
     """The state of :func:`cover`: minors with their open factors, the heap of pieces
     (largest first), the proved volume and the undecided leaves."""
 
-    def __init__(self, problem: KalmanMinors, globally_nonzero: Callable[[sp.Expr], bool],
-                 volume: Callable[[Box], float], tried_subsets: set, max_minors: int):
+    def __init__(
+        self,
+        problem: KalmanMinors,
+        globally_nonzero: Callable[[sp.Expr], bool],
+        volume: Callable[[Box], float],
+        tried_subsets: set,
+        max_minors: int,
+    ):
         self.problem = problem
         self.globally_nonzero = globally_nonzero
         self.volume = volume
@@ -228,8 +245,7 @@ class _Pieces:
                 break
             _, _, depth, box = heapq.heappop(self.heap)
             budget.spend(1)
-            if self.examine(box, depth) and on_progress is not None \
-                    and budget.boxes % 200 == 0:
+            if self.examine(box, depth) and on_progress is not None and budget.boxes % 200 == 0:
                 on_progress(budget.boxes, self.proved / total_volume)
         chosen = tuple(self.conditions[k][0] for k in sorted(self.used))
         return Cover(min(1.0, self.proved / total_volume), chosen, tuple(self.leaves))
@@ -240,8 +256,10 @@ class _Pieces:
         if k is not None:
             self.proved += self.volume(box)
             self.used.add(k)
-        elif all(box.highs[i] - box.lows[i] <= MIN_WIDTH * self.problem.scale[i]
-                 for i in range(self.problem.n_symbols)):
+        elif all(
+            box.highs[i] - box.lows[i] <= MIN_WIDTH * self.problem.scale[i]
+            for i in range(self.problem.n_symbols)
+        ):
             self.leaves.append(box)
         elif depth % NEW_MINOR_EVERY == NEW_MINOR_EVERY - 1 and self.new_minor_at(box):
             self.push(box, depth + 1)
@@ -282,8 +300,9 @@ class _Pieces:
         return True
 
 
-def _failing_factors(factors: Sequence[FactorEnclosure], box: Box
-                     ) -> tuple[float, list[FactorEnclosure]]:
+def _failing_factors(
+    factors: Sequence[FactorEnclosure], box: Box
+) -> tuple[float, list[FactorEnclosure]]:
     r"""The factors whose enclosure on ``box`` contains 0, and a score of the minor.
 
     A failing factor with enclosure :math:`[l, h] \ni 0` adds :math:`\min(-l, h)/(h - l)`
@@ -301,8 +320,9 @@ def _failing_factors(factors: Sequence[FactorEnclosure], box: Box
     return score, failing
 
 
-def _split_scale(problem: KalmanMinors, box: Box, failing: Sequence[FactorEnclosure]
-                 ) -> list[float]:
+def _split_scale(
+    problem: KalmanMinors, box: Box, failing: Sequence[FactorEnclosure]
+) -> list[float]:
     r"""Scales for :meth:`Box.split`: it halves the state with the largest
     :math:`\sum_f |\partial f/\partial x_i|\,w_i` over the failing factors (the widths
     relative to the state scale when no factor depends on the piece)."""
@@ -313,6 +333,7 @@ def _split_scale(problem: KalmanMinors, box: Box, failing: Sequence[FactorEnclos
             smear[i] += v
     if max(smear) <= 0:
         smear = [(box.highs[i] - box.lows[i]) / problem.scale[i] for i in range(n_sym)]
-    scale = [(box.highs[i] - box.lows[i]) / smear[i] if smear[i] > 0 else math.inf
-             for i in range(n_sym)]
+    scale = [
+        (box.highs[i] - box.lows[i]) / smear[i] if smear[i] > 0 else math.inf for i in range(n_sym)
+    ]
     return [s if math.isfinite(s) and s > 0 else 1e300 for s in scale]

@@ -37,6 +37,7 @@ Examples
 >>> mode.point["y"], mode.eigenvalue.real >= 0
 (0.25, True)
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -60,9 +61,15 @@ from vehicle_workbench.proofs.controllability._pbh import (
 )
 from vehicle_workbench.proofs.intervals import inward_rational, regularize
 
-__all__ = ["PairEvaluator", "UncontrollableMode", "find_uncontrollable_mode",
-           "canonical_mode",
-           "float_matrix_function", "float_kalman_gap", "private_symbols"]
+__all__ = [
+    "PairEvaluator",
+    "UncontrollableMode",
+    "find_uncontrollable_mode",
+    "canonical_mode",
+    "float_matrix_function",
+    "float_kalman_gap",
+    "private_symbols",
+]
 
 
 def private_symbols(symbols: Sequence[sp.Symbol]) -> tuple[sp.Dummy, ...]:
@@ -128,8 +135,13 @@ def float_matrix_function(M: sp.MatrixBase, symbols: Sequence[sp.Symbol]) -> Cal
     """
     private = private_symbols(symbols)
     renamed = sp.Matrix(M).xreplace(dict(zip(symbols, private, strict=True)))
-    fn = sp.lambdify(list(private), renamed.applyfunc(regularize).tolist(),
-                     modules=["math"], dummify=False, cse=False)
+    fn = sp.lambdify(
+        list(private),
+        renamed.applyfunc(regularize).tolist(),
+        modules=["math"],
+        dummify=False,
+        cse=False,
+    )
 
     def evaluate(x):
         with np.errstate(all="ignore"):
@@ -138,13 +150,16 @@ def float_matrix_function(M: sp.MatrixBase, symbols: Sequence[sp.Symbol]) -> Cal
             except (ZeroDivisionError, OverflowError, ValueError, TypeError):
                 # TypeError: a complex value (e.g. x**(1/3) at x < 0) cast to float
                 return np.full(M.shape, np.nan)
+
     return evaluate
 
 
 def _scaled(A: np.ndarray, B: np.ndarray, scaling: Scaling):
     D = np.array(scaling.rows)
-    return (A * D[None, :] / D[:, None] / scaling.rate,
-            B / D[:, None] / np.array(scaling.inputs)[None, :])
+    return (
+        A * D[None, :] / D[:, None] / scaling.rate,
+        B / D[:, None] / np.array(scaling.inputs)[None, :],
+    )
 
 
 def float_kalman(A: np.ndarray, B: np.ndarray, scaling: Scaling) -> np.ndarray:
@@ -224,9 +239,14 @@ class PairEvaluator:
     ((2, 2), 5)
     """
 
-    def __init__(self, A: sp.MatrixBase, B: sp.MatrixBase, symbols: Sequence[sp.Symbol],
-                 domain: Sequence[tuple[float, float]],
-                 exact_domain: Sequence[tuple[sp.Expr, sp.Expr]] | None = None):
+    def __init__(
+        self,
+        A: sp.MatrixBase,
+        B: sp.MatrixBase,
+        symbols: Sequence[sp.Symbol],
+        domain: Sequence[tuple[float, float]],
+        exact_domain: Sequence[tuple[sp.Expr, sp.Expr]] | None = None,
+    ):
         self.symbols = tuple(symbols)
         self.names = tuple(str(s) for s in self.symbols)
         self.A = sp.Matrix(A).applyfunc(regularize)
@@ -237,8 +257,10 @@ class PairEvaluator:
         self.highs = np.array([hi for _, hi in self.domain])
         widths = self.highs - self.lows
         self.scale = np.where(widths > 0, widths, np.maximum(np.abs(self.lows), 1.0))
-        self.inner = [(inward_rational(lo, +1, DPS), inward_rational(hi, -1, DPS)) for lo, hi in
-                      (exact_domain if exact_domain is not None else self.domain)]
+        self.inner = [
+            (inward_rational(lo, +1, DPS), inward_rational(hi, -1, DPS))
+            for lo, hi in (exact_domain if exact_domain is not None else self.domain)
+        ]
         self.fA = float_matrix_function(self.A, self.symbols)
         self.fB = float_matrix_function(self.B, self.symbols)
         self.A_at = MatrixAtPoint(self.A, self.symbols)
@@ -264,11 +286,15 @@ class PairEvaluator:
                 radius = float(np.abs(np.linalg.eigvals(Ah)).max()) if self.n else 0.0
             except np.linalg.LinAlgError:
                 radius = 0.0
-            rate = max(rate, radius if np.isfinite(radius) else 0.0,
-                       float(np.abs(Ah).max()) if self.n else 0.0)
+            rate = max(
+                rate,
+                radius if np.isfinite(radius) else 0.0,
+                float(np.abs(Ah).max()) if self.n else 0.0,
+            )
         inputs = np.where(inputs > 0, inputs, 1.0)
-        return Scaling(tuple(map(float, rows)), tuple(map(float, inputs)),
-                       rate if rate > 0 else 1.0)
+        return Scaling(
+            tuple(map(float, rows)), tuple(map(float, inputs)), rate if rate > 0 else 1.0
+        )
 
     def float_kalman(self, x) -> np.ndarray:
         r"""The scaled Kalman matrix :math:`[\hat B, \hat A\hat B, \dots]` at ``x``, in floats.
@@ -373,17 +399,22 @@ class _PBH:
         """Rows for numpy arrays or lists of mpf (``dot`` does w^T M)."""
         n = self.n
         if not self.complex:
-            a, u = p[0], p[1:1 + n]
+            a, u = p[0], p[1 : 1 + n]
             uA = dot(u, Ah)
-            return ([uA[j] - a * u[j] for j in range(n)] + list(dot(u, Bh))
-                    + [sum(c * c for c in u) - 1])
-        a, b, u, v = p[0], p[1], p[2:2 + n], p[2 + n:2 + 2 * n]
+            return (
+                [uA[j] - a * u[j] for j in range(n)]
+                + list(dot(u, Bh))
+                + [sum(c * c for c in u) - 1]
+            )
+        a, b, u, v = p[0], p[1], p[2 : 2 + n], p[2 + n : 2 + 2 * n]
         uA, vA = dot(u, Ah), dot(v, Ah)
-        return ([uA[j] - a * u[j] + b * v[j] for j in range(n)]
-                + [vA[j] - a * v[j] - b * u[j] for j in range(n)]
-                + list(dot(u, Bh)) + list(dot(v, Bh))
-                + [sum(c * c for c in u) + sum(c * c for c in v) - 1,
-                   sum(x * y for x, y in zip(u, v))])
+        return (
+            [uA[j] - a * u[j] + b * v[j] for j in range(n)]
+            + [vA[j] - a * v[j] - b * u[j] for j in range(n)]
+            + list(dot(u, Bh))
+            + list(dot(v, Bh))
+            + [sum(c * c for c in u) + sum(c * c for c in v) - 1, sum(x * y for x, y in zip(u, v))]
+        )
 
 
 class _Krylov:
@@ -395,7 +426,7 @@ class _Krylov:
         self.lb, self.ub = -np.inf * np.ones(n), np.inf * np.ones(n)
 
     def residual(self, Ah, Bh, p, dot):
-        u = list(p[:self.n])
+        u = list(p[: self.n])
         rows, wk = [], u
         for _ in range(self.n):  # w^T A^k B = (w^T A^k) B
             rows += list(dot(wk, Bh))
@@ -412,9 +443,14 @@ def _dot_mp(u, M):
     return [sum(u[i] * M[i][j] for i in range(len(u))) for j in range(cols)]
 
 
-def find_uncontrollable_mode(pair: PairEvaluator, starts: Sequence, *,
-                             min_real: float | None = None, deadline: float | None = None,
-                             modes_per_start: int = 2) -> UncontrollableMode | None:
+def find_uncontrollable_mode(
+    pair: PairEvaluator,
+    starts: Sequence,
+    *,
+    min_real: float | None = None,
+    deadline: float | None = None,
+    modes_per_start: int = 2,
+) -> UncontrollableMode | None:
     r"""Search from each start state for a state with an uncontrollable mode.
 
     From each start: the PBH equations for its ``modes_per_start`` least controllable
@@ -469,13 +505,18 @@ def find_uncontrollable_mode(pair: PairEvaluator, starts: Sequence, *,
             continue
         Ah, Bh = _scaled(A0, B0, pair.scaling)
         vals, vecs = np.linalg.eig(Ah.T)
-        score = [np.linalg.norm(vecs[:, k].conj() @ Bh) / np.linalg.norm(vecs[:, k])
-                 for k in range(len(vals))]
-        order = sorted(range(len(vals)), key=lambda k: (
-            min_real is not None and vals[k].real < -1e-6, score[k]))
+        score = [
+            np.linalg.norm(vecs[:, k].conj() @ Bh) / np.linalg.norm(vecs[:, k])
+            for k in range(len(vals))
+        ]
+        order = sorted(
+            range(len(vals)),
+            key=lambda k: (min_real is not None and vals[k].real < -1e-6, score[k]),
+        )
         scaled_min = None if min_real is None else min_real / pair.scaling.rate
-        forms: list[_PBH | _Krylov] = [_PBH(pair.n, vals[k], vecs[:, k], scaled_min)
-                                       for k in order[:modes_per_start]]
+        forms: list[_PBH | _Krylov] = [
+            _PBH(pair.n, vals[k], vecs[:, k], scaled_min) for k in order[:modes_per_start]
+        ]
         K0 = float_kalman(A0, B0, pair.scaling)
         forms.append(_Krylov(pair.n, np.linalg.svd(K0)[0][:, pair.n - 1]))
         for form in forms:
@@ -500,41 +541,55 @@ def _solve(pair: PairEvaluator, form, x0: np.ndarray, min_real):
         return x
 
     def fun(z, free, fixed):
-        Ah, Bh = _scaled(pair.fA(state(z[:len(free)], free, fixed)),
-                         pair.fB(state(z[:len(free)], free, fixed)), pair.scaling)
+        Ah, Bh = _scaled(
+            pair.fA(state(z[: len(free)], free, fixed)),
+            pair.fB(state(z[: len(free)], free, fixed)),
+            pair.scaling,
+        )
         if not (np.all(np.isfinite(Ah)) and np.all(np.isfinite(Bh))):
-            return np.full(len(form.residual(np.zeros_like(Ah), np.zeros_like(Bh),
-                                             form.p0, _dot_np)), 1e6)
-        return np.array(form.residual(Ah, Bh, z[len(free):], _dot_np), dtype=float)
+            return np.full(
+                len(form.residual(np.zeros_like(Ah), np.zeros_like(Bh), form.p0, _dot_np)), 1e6
+            )
+        return np.array(form.residual(Ah, Bh, z[len(free) :], _dot_np), dtype=float)
 
     def solve(free, fixed, z0):
         lb = np.concatenate([pair.lows[free], form.lb])
         ub = np.concatenate([pair.highs[free], form.ub])
         with np.errstate(all="ignore"):
-            return least_squares(fun, np.clip(z0, lb, ub), bounds=(lb, ub),
-                                 args=(free, fixed), xtol=1e-15, ftol=1e-15, gtol=1e-15,
-                                 max_nfev=300)
+            return least_squares(
+                fun,
+                np.clip(z0, lb, ub),
+                bounds=(lb, ub),
+                args=(free, fixed),
+                xtol=1e-15,
+                ftol=1e-15,
+                gtol=1e-15,
+                max_nfev=300,
+            )
+
     fixed = {i: x0[i] for i in range(dims) if pair.highs[i] <= pair.lows[i]}
     free = [i for i in range(dims) if i not in fixed]
     sol = solve(free, fixed, np.concatenate([x0[free], form.p0]))
     if not np.isfinite(sol.cost) or sol.cost > 1e-20:
         return None
-    x = state(sol.x[:len(free)], free, fixed)
+    x = state(sol.x[: len(free)], free, fixed)
     # snap coordinates that are (nearly) 0 or on a face of the box, and solve again
     snapped = dict(fixed)
     for i in free:
         for target in (0.0, pair.lows[i], pair.highs[i]):
-            if pair.lows[i] <= target <= pair.highs[i] and \
-                    abs(x[i] - target) <= 1e-7 * pair.scale[i]:
+            if (
+                pair.lows[i] <= target <= pair.highs[i]
+                and abs(x[i] - target) <= 1e-7 * pair.scale[i]
+            ):
                 snapped[i] = target
                 break
     if len(snapped) > len(fixed):
         rest = [i for i in free if i not in snapped]
-        again = solve(rest, snapped, np.concatenate([x[rest], sol.x[len(free):]]))
+        again = solve(rest, snapped, np.concatenate([x[rest], sol.x[len(free) :]]))
         if np.isfinite(again.cost) and again.cost <= 1e-20:
             free, fixed, sol = rest, snapped, again
-            x = state(sol.x[:len(free)], free, fixed)
-    return _refine(pair, form, x, sol.x[len(free):], free, min_real)
+            x = state(sol.x[: len(free)], free, fixed)
+    return _refine(pair, form, x, sol.x[len(free) :], free, min_real)
 
 
 def _to_mpf(v) -> mpmath.mpf:
@@ -555,14 +610,27 @@ def _pinv_step(J: mpmath.matrix, r: list) -> mpmath.matrix:
     largest dropped: the solutions form a manifold, tangent directions are free)."""
     U, S, V = mpmath.svd_r(J, full_matrices=False)
     cut = S[0] * mpmath.mpf("1e-12")
-    coeffs = [sum(U[row, k] * r[row] for row in range(J.rows)) / S[k] if S[k] > cut else 0
-              for k in range(len(S))]
-    return mpmath.matrix([sum(V[k, col] * coeffs[k] for k in range(len(S)))
-                          for col in range(J.cols)])
+    coeffs = [
+        sum(U[row, k] * r[row] for row in range(J.rows)) / S[k] if S[k] > cut else 0
+        for k in range(len(S))
+    ]
+    return mpmath.matrix(
+        [sum(V[k, col] * coeffs[k] for k in range(len(S))) for col in range(J.cols)]
+    )
 
 
-def _refine(pair: PairEvaluator, form, x, p, free, min_real, *, dps: int = 60,
-            tol: str = "1e-45", iterations: int = 14):
+def _refine(
+    pair: PairEvaluator,
+    form,
+    x,
+    p,
+    free,
+    min_real,
+    *,
+    dps: int = 60,
+    tol: str = "1e-45",
+    iterations: int = 14,
+):
     """Gauss-Newton at ``dps`` digits on (x[free], p) to a residual below ``tol``; then
     the 50-digit confirmation."""
     n, m = pair.n, pair.m
@@ -585,6 +653,7 @@ def _refine(pair: PairEvaluator, form, x, p, free, min_real, *, dps: int = 60,
 
         def size(r):
             return mpmath.sqrt(sum(v * v for v in r))
+
         r = residual(xs, z)
         for _ in range(iterations):
             if r is None:
@@ -630,8 +699,9 @@ def _refine(pair: PairEvaluator, form, x, p, free, min_real, *, dps: int = 60,
         gap = kalman_gap(A, B, pair.scaling)
         if gap > RANK_TOL:
             return None
-        lost = [md for md in uncontrollable_modes(A, B, scaling=pair.scaling)
-                if not md.controllable]
+        lost = [
+            md for md in uncontrollable_modes(A, B, scaling=pair.scaling) if not md.controllable
+        ]
         if min_real is not None:
             lost = [md for md in lost if md.unstable]
         if not lost:
@@ -644,11 +714,16 @@ def _refine(pair: PairEvaluator, form, x, p, free, min_real, *, dps: int = 60,
         exact_text = {name: mpmath.nstr(v, DPS) for name, v in zip(pair.names, xs)}
         point = {name: float(v) for name, v in zip(pair.names, xs)}
     return UncontrollableMode(
-        point, exact_text, mode.eigenvalue, float(gap), mode.gap,
+        point,
+        exact_text,
+        mode.eigenvalue,
+        float(gap),
+        mode.gap,
         f"PBH: left eigenvector of A orthogonal to B for lambda = {_fmt(mode.eigenvalue)}; "
         f"Kalman gap {float(gap):.2g} and PBH gap {mode.gap:.2g} at the {DPS}-digit state "
         f"(Gauss-Newton refined; a numerical confirmation at {DPS} digits, not an interval "
-        "proof)")
+        "proof)",
+    )
 
 
 #: The most states of a pair whose refuting state :func:`canonical_mode` moves: each
@@ -657,9 +732,13 @@ def _refine(pair: PairEvaluator, form, x, p, free, min_real, *, dps: int = 60,
 CANONICAL_MAX_STATES = 10
 
 
-def canonical_mode(pair: PairEvaluator, mode: UncontrollableMode, *,
-                   min_real: float | None = None, deadline: float | None = None
-                   ) -> UncontrollableMode:
+def canonical_mode(
+    pair: PairEvaluator,
+    mode: UncontrollableMode,
+    *,
+    min_real: float | None = None,
+    deadline: float | None = None,
+) -> UncontrollableMode:
     r"""The state of ``mode`` moved to one that depends on the model only.
 
     The search's state lies on a manifold of rank-deficient states; where on it depends
@@ -713,23 +792,39 @@ def canonical_mode(pair: PairEvaluator, mode: UncontrollableMode, *,
         if w is None:
             continue
         rest = [j for j in free if j != i]
-        moved = _refine(pair, _Krylov(pair.n, np.ones(pair.n)), trial, w, rest, min_real,
-                        iterations=20)
+        moved = _refine(
+            pair, _Krylov(pair.n, np.ones(pair.n)), trial, w, rest, min_real, iterations=20
+        )
         if moved is not None:
             x = [moved.exact[name] for name in names]
             free, current = rest, moved
             fixed_by_box.append(names[i])
     w = _left_null_vector(pair, x)
-    polished = (_refine(pair, _Krylov(pair.n, np.ones(pair.n)), x, w, free, min_real,
-                        dps=110, tol="1e-95", iterations=8) if w is not None else None)
+    polished = (
+        _refine(
+            pair,
+            _Krylov(pair.n, np.ones(pair.n)),
+            x,
+            w,
+            free,
+            min_real,
+            dps=110,
+            tol="1e-95",
+            iterations=8,
+        )
+        if w is not None
+        else None
+    )
     if polished is not None:
         current = polished
     if current is mode:
         return mode
     moved_to = ", ".join(fixed_by_box) if fixed_by_box else "none"
     return dataclasses.replace(
-        current, how=current.how + f"; moved to the canonical state (set by the box: "
-        f"{moved_to}; the rest a root of the rank condition, polished at 110 digits)")
+        current,
+        how=current.how + f"; moved to the canonical state (set by the box: "
+        f"{moved_to}; the rest a root of the rank condition, polished at 110 digits)",
+    )
 
 
 def _left_null_vector(pair: PairEvaluator, x) -> list | None:
@@ -743,10 +838,8 @@ def _left_null_vector(pair: PairEvaluator, x) -> list | None:
         D = [mpmath.mpf(v) for v in pair.scaling.rows]
         rate = mpmath.mpf(pair.scaling.rate)
         beta = [mpmath.mpf(v) for v in pair.scaling.inputs]
-        Ah = mpmath.matrix([[A[i, j] * D[j] / D[i] / rate for j in range(n)]
-                            for i in range(n)])
-        block = mpmath.matrix([[B[i, j] / D[i] / beta[j] for j in range(m)]
-                               for i in range(n)])
+        Ah = mpmath.matrix([[A[i, j] * D[j] / D[i] / rate for j in range(n)] for i in range(n)])
+        block = mpmath.matrix([[B[i, j] / D[i] / beta[j] for j in range(m)] for i in range(n)])
         columns = []
         for _ in range(n):
             columns += [[block[i, j] for i in range(n)] for j in range(m)]
@@ -755,7 +848,7 @@ def _left_null_vector(pair: PairEvaluator, x) -> list | None:
         U, S, _ = mpmath.svd_r(K, full_matrices=True)
         k = min(range(len(S)), key=lambda j: S[j]) if len(S) == n else n - 1
         w = [U[i, k] for i in range(n)]
-        if w[max(range(n), key=lambda i: abs(w[i]))] < 0:   # a fixed sign: deterministic
+        if w[max(range(n), key=lambda i: abs(w[i]))] < 0:  # a fixed sign: deterministic
             w = [-v for v in w]
         return w
 

@@ -29,6 +29,7 @@ True
 >>> float(kalman_gap(at[0](["1/2"]), at[1](["1/2"]))) > 0.1
 True
 """
+
 from __future__ import annotations
 
 from collections.abc import Sequence
@@ -41,8 +42,19 @@ import sympy as sp
 from vehicle_workbench.proofs.controllability._hurwitz import is_hurwitz_polynomial
 from vehicle_workbench.proofs.intervals import ArbFunction, exact_ball, regularize
 
-__all__ = ["RANK_TOL", "MatrixAtPoint", "Scaling", "to_mpf", "kalman_gap", "scaled_krylov",
-           "Mode", "uncontrollable_modes", "exact_rank", "DPS", "exact_stabilizability"]
+__all__ = [
+    "RANK_TOL",
+    "MatrixAtPoint",
+    "Scaling",
+    "to_mpf",
+    "kalman_gap",
+    "scaled_krylov",
+    "Mode",
+    "uncontrollable_modes",
+    "exact_rank",
+    "DPS",
+    "exact_stabilizability",
+]
 
 #: Digits used for the pointwise tests.
 DPS = 50
@@ -99,16 +111,16 @@ class MatrixAtPoint:
     def __init__(self, M: sp.MatrixBase, symbols: Sequence[sp.Symbol]):
         self.shape = M.shape
         self.symbols = tuple(symbols)
-        self._exprs = [[regularize(M[i, j]) for j in range(M.shape[1])]
-                       for i in range(M.shape[0])]
+        self._exprs = [[regularize(M[i, j]) for j in range(M.shape[1])] for i in range(M.shape[0])]
         self._compiled: dict[int, list] = {}
 
     def _entries(self, dps: int) -> list:
         # the constants of an ArbFunction are rounded at the precision it is built with
         if dps not in self._compiled:
             with flint.ctx.workdps(dps):
-                self._compiled[dps] = [[ArbFunction(e, self.symbols) for e in row]
-                                       for row in self._exprs]
+                self._compiled[dps] = [
+                    [ArbFunction(e, self.symbols) for e in row] for row in self._exprs
+                ]
         return self._compiled[dps]
 
     def balls(self, point: Sequence, dps: int = DPS) -> list[list[flint.arb]]:
@@ -191,8 +203,9 @@ class Scaling:
         return Scaling((1.0,) * n, (1.0,) * m, 1.0)
 
 
-def scaled_krylov(A: mpmath.matrix, B: mpmath.matrix,
-                  scaling: Scaling | None = None) -> mpmath.matrix:
+def scaled_krylov(
+    A: mpmath.matrix, B: mpmath.matrix, scaling: Scaling | None = None
+) -> mpmath.matrix:
     r""":math:`[\hat B, \hat A \hat B, \dots, \hat A^{n-1}\hat B]`: the same rank as K."""
     n, m = B.rows, B.cols
     scaling = scaling or Scaling.unit(n, m)
@@ -232,8 +245,9 @@ def _gap(M: mpmath.matrix) -> mpmath.mpf:
     return s[M.rows - 1] / max(s[0], mpmath.mpf(1))
 
 
-def kalman_gap(A: mpmath.matrix, B: mpmath.matrix, scaling: Scaling | None = None,
-               dps: int = DPS) -> mpmath.mpf:
+def kalman_gap(
+    A: mpmath.matrix, B: mpmath.matrix, scaling: Scaling | None = None, dps: int = DPS
+) -> mpmath.mpf:
     r"""Relative distance to rank deficiency, :math:`\sigma_n/\sigma_1` of the scaled Kalman matrix.
 
     Precisely :math:`\sigma_n(\hat K)/\max(\sigma_1(\hat K), 1)` for
@@ -316,12 +330,13 @@ class Mode:
         if abs(ev) < 1e-30:
             text, kind = f"0 to {DPS} digits (computed {abs(ev):.1e})", "marginal, Re λ ≥ 0"
         else:
-            text = f"{ev.real:.6g}" if abs(ev.imag) < 1e-300 else \
-                f"{ev.real:.6g}{ev.imag:+.6g}j"
+            text = f"{ev.real:.6g}" if abs(ev.imag) < 1e-300 else f"{ev.real:.6g}{ev.imag:+.6g}j"
             kind = "unstable" if self.unstable else "stable"
-        return (f"lambda = {text} ({kind}, "
-                f"{'controllable' if self.controllable else 'uncontrollable'}: PBH gap "
-                f"{self.gap:.2g})")
+        return (
+            f"lambda = {text} ({kind}, "
+            f"{'controllable' if self.controllable else 'uncontrollable'}: PBH gap "
+            f"{self.gap:.2g})"
+        )
 
 
 def eigenvalues(A: mpmath.matrix) -> list:
@@ -349,8 +364,9 @@ def cluster_means(eig: Sequence, near) -> list:
     return [sum(c) / len(c) for c in clusters]
 
 
-def uncontrollable_modes(A: mpmath.matrix, B: mpmath.matrix, dps: int = DPS,
-                         scaling: Scaling | None = None) -> list[Mode]:
+def uncontrollable_modes(
+    A: mpmath.matrix, B: mpmath.matrix, dps: int = DPS, scaling: Scaling | None = None
+) -> list[Mode]:
     r"""Every eigenvalue of ``A`` with its PBH test :math:`\operatorname{rank}[A - \lambda I, B]`.
 
     The gap is that of :math:`[D^{-1}(A - \lambda I)D/\rho,\ D^{-1}B/\beta]` (box
@@ -407,13 +423,13 @@ def uncontrollable_modes(A: mpmath.matrix, B: mpmath.matrix, dps: int = DPS,
                 for j in range(m):
                     M[i, n + j] = B[i, j] / D[i] / beta[j]
             gap = _gap(M)
-            modes.append(Mode(complex(ev), float(gap), gap >= RANK_TOL,
-                              mpmath.re(ev) >= -tol))
+            modes.append(Mode(complex(ev), float(gap), gap >= RANK_TOL, mpmath.re(ev) >= -tol))
         return modes
 
 
-def exact_rank(A: sp.MatrixBase, B: sp.MatrixBase, symbols: Sequence[sp.Symbol],
-               point: Sequence) -> int | None:
+def exact_rank(
+    A: sp.MatrixBase, B: sp.MatrixBase, symbols: Sequence[sp.Symbol], point: Sequence
+) -> int | None:
     """Exact rank of the Kalman matrix at a rational point (None unless A, B are rational there).
 
     The point's coordinates are made sympy Rationals (a float is taken as the binary
@@ -450,8 +466,7 @@ def exact_rank(A: sp.MatrixBase, B: sp.MatrixBase, symbols: Sequence[sp.Symbol],
     subs = dict(zip(symbols, (sp.Rational(p) for p in point)))
     values = []
     for M in (A, B):
-        V = sp.Matrix(M.shape[0], M.shape[1],
-                      lambda i, j, M=M: regularize(M[i, j]).subs(subs))
+        V = sp.Matrix(M.shape[0], M.shape[1], lambda i, j, M=M: regularize(M[i, j]).subs(subs))
         if not all(v.is_Rational for v in V):
             return None
         values.append(V)

@@ -39,6 +39,7 @@ Examples
 >>> cert.status, round(cert.counterexample.point["x1"], 12)
 ('refuted', 0.333333333333)
 """
+
 from __future__ import annotations
 
 import itertools
@@ -186,12 +187,18 @@ class RankCertificate:
         return self.boxes / self.seconds if self.seconds > 0 else float("inf")
 
 
-def certify_controllable(A: sp.MatrixBase, B: sp.MatrixBase, symbols: Sequence[sp.Symbol],
-                         domain: Sequence[tuple[float, float]], *, max_boxes: int = 20_000,
-                         time_limit: float | None = None, budget: Budget | None = None,
-                         max_minors: int = 16,
-                         on_progress: Callable[[int, float], None] | None = None
-                         ) -> RankCertificate:
+def certify_controllable(
+    A: sp.MatrixBase,
+    B: sp.MatrixBase,
+    symbols: Sequence[sp.Symbol],
+    domain: Sequence[tuple[float, float]],
+    *,
+    max_boxes: int = 20_000,
+    time_limit: float | None = None,
+    budget: Budget | None = None,
+    max_minors: int = 16,
+    on_progress: Callable[[int, float], None] | None = None,
+) -> RankCertificate:
     r"""Prove or refute :math:`\operatorname{rank}[B, AB, \dots, A^{n-1}B] = n` on a box.
 
     The Kalman rank condition: the (frozen) pair :math:`(A(x), B(x))` is controllable
@@ -274,9 +281,14 @@ def certify_controllable(A: sp.MatrixBase, B: sp.MatrixBase, symbols: Sequence[s
     if proved is not None:
         if on_progress is not None:
             on_progress(run.budget.boxes, 1.0)
-        return run.done("proved", 1.0, [proved], None,
-                        f"the minor {proved} has every factor of constant sign on the domain "
-                        "(arb branch and bound)")
+        return run.done(
+            "proved",
+            1.0,
+            [proved],
+            None,
+            f"the minor {proved} has every factor of constant sign on the domain "
+            "(arb branch and bound)",
+        )
     if not minors:
         return _without_minors(run, samples)
     # 2. refutation for m = 1: a certified sign change of a factor of det K
@@ -302,12 +314,22 @@ class _Run:
         """Volume over the states of nonzero width."""
         return math.prod(box.highs[i] - box.lows[i] for i in self.live)
 
-    def done(self, status, fraction, minors, cex, reason, undecided=0, poles=(), hard=()
-             ) -> RankCertificate:
+    def done(
+        self, status, fraction, minors, cex, reason, undecided=0, poles=(), hard=()
+    ) -> RankCertificate:
         hard = tuple(dict(zip(self.problem.names, map(float, x))) for x in hard)
-        return RankCertificate(status, fraction, tuple(minors), cex, self.budget.boxes,
-                               time.perf_counter() - self.start, undecided, reason,
-                               tuple(poles), hard)
+        return RankCertificate(
+            status,
+            fraction,
+            tuple(minors),
+            cex,
+            self.budget.boxes,
+            time.perf_counter() - self.start,
+            undecided,
+            reason,
+            tuple(poles),
+            hard,
+        )
 
 
 def _constant_pair(run: _Run) -> RankCertificate | None:
@@ -321,12 +343,17 @@ def _constant_pair(run: _Run) -> RankCertificate | None:
         return None
     n = problem.n
     if rank == n:
-        return run.done("proved", 1.0, [], None, "constant pair: the Kalman matrix has "
-                        f"exact rank {n}")
+        return run.done(
+            "proved", 1.0, [], None, f"constant pair: the Kalman matrix has exact rank {n}"
+        )
     point = dict(zip(problem.names, map(float, centre)))
-    cex = RankCounterexample(point, {k: repr(v) for k, v in point.items()}, 0.0, True,
-                             f"constant pair: exact Kalman rank {rank} < {n} (at "
-                             "every state)")
+    cex = RankCounterexample(
+        point,
+        {k: repr(v) for k, v in point.items()},
+        0.0,
+        True,
+        f"constant pair: exact Kalman rank {rank} < {n} (at every state)",
+    )
     return run.done("refuted", 0.0, [], cex, f"the Kalman matrix has exact rank {rank}")
 
 
@@ -339,8 +366,10 @@ def _candidate_subsets(problem: KalmanMinors, samples) -> tuple[int, list[tuple[
     for level in range(n):
         cols = m * (level + 1)
         if cols >= n and all(
-                float_kalman_gap(problem.float_kalman(x)[:, :cols]) > 1e-9 for x in samples
-                if np.all(np.isfinite(problem.float_kalman(x)))):
+            float_kalman_gap(problem.float_kalman(x)[:, :cols]) > 1e-9
+            for x in samples
+            if np.all(np.isfinite(problem.float_kalman(x)))
+        ):
             break
     prefix = m * (level + 1)
     subsets: list[tuple[int, ...]] = []
@@ -386,8 +415,14 @@ class _FactorSigns:
         left = self.budget.boxes_left()
         cap = max(self.BOXES, left // 2) if zeros and left is not None else self.BOXES
         piece = self.budget.share(FACTOR_SIGN, floor=MIN_SECONDS)
-        cert = certify_sign(factor, own, sub, max_boxes=cap,
-                            min_width=1e-9 if zeros else 1e-6, time_limit=piece.remaining())
+        cert = certify_sign(
+            factor,
+            own,
+            sub,
+            max_boxes=cap,
+            min_width=1e-9 if zeros else 1e-6,
+            time_limit=piece.remaining(),
+        )
         piece.spend(cert.boxes)
         return cert
 
@@ -395,13 +430,15 @@ class _FactorSigns:
         """Whether the factor is proved nonzero on the whole box."""
         cert = self.certificate(factor)
         if cert is None:
-            return (not (factor.free_symbols & set(self.problem.symbols))
-                    and FactorEnclosure(factor, self.problem.symbols).nonzero(self.total))
+            return not (factor.free_symbols & set(self.problem.symbols)) and FactorEnclosure(
+                factor, self.problem.symbols
+            ).nonzero(self.total)
         return cert.sign is not None
 
 
-def _scalar_conditions(problem: KalmanMinors, subsets, signs: _FactorSigns, budget: Budget,
-                       max_minors: int) -> tuple[list[Minor], Minor | None]:
+def _scalar_conditions(
+    problem: KalmanMinors, subsets, signs: _FactorSigns, budget: Budget, max_minors: int
+) -> tuple[list[Minor], Minor | None]:
     """The nonzero minors of ``subsets`` in turn, until one has every factor proved
     nonzero on the box (returned second), ``max_minors`` or the budget."""
     minors: list[Minor] = []
@@ -423,13 +460,19 @@ def _without_minors(run: _Run, samples) -> RankCertificate:
     gaps = [float_kalman_gap(problem.float_kalman(x)) for x in samples]
     ranked = [x for _, x in sorted(zip(gaps, samples), key=_first)][:4]
     cex = _refute(problem, ranked, run.budget)
-    large = (f"no exact minor computed: {problem.too_large[0][1]}" if problem.too_large
-             else "")
+    large = f"no exact minor computed: {problem.too_large[0][1]}" if problem.too_large else ""
     if cex is not None:
-        return run.done("refuted", 0.0, [], cex, large or "every maximal minor of the "
-                        "Kalman matrix is identically zero", hard=ranked)
-    return run.done("unknown", 0.0, [], None, large or "no nonzero maximal minor found",
-                    hard=ranked)
+        return run.done(
+            "refuted",
+            0.0,
+            [],
+            cex,
+            large or "every maximal minor of the Kalman matrix is identically zero",
+            hard=ranked,
+        )
+    return run.done(
+        "unknown", 0.0, [], None, large or "no nonzero maximal minor found", hard=ranked
+    )
 
 
 def _refute_by_sign_change(run: _Run, minor: Minor, signs: _FactorSigns) -> RankCertificate:
@@ -447,42 +490,83 @@ def _refute_by_sign_change(run: _Run, minor: Minor, signs: _FactorSigns) -> Rank
             if factor in minor.denominator_factors:
                 poles.append(dict(zip(problem.names, map(float, point))))
                 continue
-            cex = _confirm_zero(problem, point, zero, factor,
-                                _multiplicity(minor.expression, factor))
+            cex = _confirm_zero(
+                problem, point, zero, factor, _multiplicity(minor.expression, factor)
+            )
             if cex is not None:
-                return run.done("refuted", max(0.0, 1 - missing), [minor], cex,
-                                f"det K = {readable(sp.factor(minor.expression))}: its factor "
-                                f"{readable(factor)} vanishes inside the domain", 1, poles)
-    reason = ("A or B has a pole inside the domain" if poles else
-              f"det K = {readable(sp.factor(minor.expression))} not proved nonzero "
-              "everywhere (budget spent, no certified sign change)")
+                return run.done(
+                    "refuted",
+                    max(0.0, 1 - missing),
+                    [minor],
+                    cex,
+                    f"det K = {readable(sp.factor(minor.expression))}: its factor "
+                    f"{readable(factor)} vanishes inside the domain",
+                    1,
+                    poles,
+                )
+    reason = (
+        "A or B has a pole inside the domain"
+        if poles
+        else f"det K = {readable(sp.factor(minor.expression))} not proved nonzero "
+        "everywhere (budget spent, no certified sign change)"
+    )
     return run.done("unknown", max(0.0, 1 - missing), [minor], None, reason, 1, poles)
 
 
-def _cover_and_refute(run: _Run, minors: list[Minor], subsets, signs: _FactorSigns,
-                      on_progress, max_minors: int) -> RankCertificate:
+def _cover_and_refute(
+    run: _Run, minors: list[Minor], subsets, signs: _FactorSigns, on_progress, max_minors: int
+) -> RankCertificate:
     """m > 1: cover the box by pieces; refute from the largest undecided pieces."""
     problem = run.problem
-    done_cover = cover(problem, minors, set(subsets), signs.nonzero, run.search, run.total,
-                       run.volume, on_progress, max_minors)
+    done_cover = cover(
+        problem,
+        minors,
+        set(subsets),
+        signs.nonzero,
+        run.search,
+        run.total,
+        run.volume,
+        on_progress,
+        max_minors,
+    )
     chosen = done_cover.minors
     leaves = done_cover.leaves
     if not leaves:
-        return run.done("proved", 1.0, chosen, None,
-                        f"the domain is covered by pieces, each with one of {len(chosen)} "
-                        "maximal minors proved nonzero on it (arb branch and bound)")
+        return run.done(
+            "proved",
+            1.0,
+            chosen,
+            None,
+            f"the domain is covered by pieces, each with one of {len(chosen)} "
+            "maximal minors proved nonzero on it (arb branch and bound)",
+        )
     starts = sorted(leaves, key=run.volume, reverse=True)[:64]
-    ranked = sorted(starts, key=lambda b: _first((float_kalman_gap(problem.float_kalman(
-        np.array(b.midpoint()))), 0)))
+    ranked = sorted(
+        starts,
+        key=lambda b: _first((float_kalman_gap(problem.float_kalman(np.array(b.midpoint()))), 0)),
+    )
     hard = [np.array(b.midpoint()) for b in ranked[:8]]
     cex = _refute(problem, hard[:4], run.budget)
     if cex is not None:
-        return run.done("refuted", done_cover.fraction, chosen, cex,
-                        f"rank deficient at the state below; {len(leaves)} pieces undecided",
-                        len(leaves), hard=hard)
-    return run.done("unknown", done_cover.fraction, chosen, None,
-                    f"{len(leaves)} pieces undecided (budget spent or minors vanish there) "
-                    "and no rank-deficient state found", len(leaves), hard=hard)
+        return run.done(
+            "refuted",
+            done_cover.fraction,
+            chosen,
+            cex,
+            f"rank deficient at the state below; {len(leaves)} pieces undecided",
+            len(leaves),
+            hard=hard,
+        )
+    return run.done(
+        "unknown",
+        done_cover.fraction,
+        chosen,
+        None,
+        f"{len(leaves)} pieces undecided (budget spent or minors vanish there) "
+        "and no rank-deficient state found",
+        len(leaves),
+        hard=hard,
+    )
 
 
 def _changes_sign(problem: KalmanMinors, factor: sp.Expr, samples) -> bool:
@@ -492,7 +576,7 @@ def _changes_sign(problem: KalmanMinors, factor: sp.Expr, samples) -> bool:
 
 
 def _first(pair):
-    return (pair[0] if math.isfinite(pair[0]) else math.inf)
+    return pair[0] if math.isfinite(pair[0]) else math.inf
 
 
 def _full_point(problem: KalmanMinors, partial: dict[str, float]) -> np.ndarray:
@@ -546,8 +630,9 @@ def _multiplicity(expression: sp.Expr, factor: sp.Expr) -> int | None:
     return None
 
 
-def _confirm_zero(problem: KalmanMinors, x: np.ndarray, zero, factor,
-                  multiplicity: int | None = None) -> RankCounterexample | None:
+def _confirm_zero(
+    problem: KalmanMinors, x: np.ndarray, zero, factor, multiplicity: int | None = None
+) -> RankCounterexample | None:
     point = {name: float(v) for name, v in zip(problem.names, x)}
     exact_point = {k: repr(v) for k, v in point.items()}
     if zero.bracket is not None:
@@ -561,24 +646,34 @@ def _confirm_zero(problem: KalmanMinors, x: np.ndarray, zero, factor,
     if A is None or B is None:
         return None
     gap = kalman_gap(A, B, problem.scaling)
-    across = ("(two states 1 ulp apart with opposite signs proved with arb: a zero lies "
-              "between them, intermediate value theorem; bisected to 50 digits)")
+    across = (
+        "(two states 1 ulp apart with opposite signs proved with arb: a zero lies "
+        "between them, intermediate value theorem; bisected to 50 digits)"
+    )
     if zero.bracket is None:
         how = "det K is exactly 0 there (arb)"
     elif multiplicity is not None and multiplicity % 2 == 1:
         how = f"det K changes sign across the state {across}"
     elif multiplicity is not None:
-        how = (f"det K touches 0 at the state without changing sign: its factor "
-               f"{readable(factor)}, to the power {multiplicity} in det K, changes sign "
-               f"across it {across}")
+        how = (
+            f"det K touches 0 at the state without changing sign: its factor "
+            f"{readable(factor)}, to the power {multiplicity} in det K, changes sign "
+            f"across it {across}"
+        )
     else:
         how = f"the factor {readable(factor)} of det K changes sign across the state {across}"
-    return RankCounterexample(point, exact_point, float(gap), True,
-                              how + f"; Kalman gap at the 50-digit state {float(gap):.2g}")
+    return RankCounterexample(
+        point,
+        exact_point,
+        float(gap),
+        True,
+        how + f"; Kalman gap at the 50-digit state {float(gap):.2g}",
+    )
 
 
-def _refute(problem: KalmanMinors, starts: Sequence[np.ndarray], budget: Budget
-            ) -> RankCounterexample | None:
+def _refute(
+    problem: KalmanMinors, starts: Sequence[np.ndarray], budget: Budget
+) -> RankCounterexample | None:
     mode = find_uncontrollable_mode(problem, starts, deadline=budget.deadline)
     if mode is None:
         return None
@@ -586,8 +681,14 @@ def _refute(problem: KalmanMinors, starts: Sequence[np.ndarray], budget: Budget
     rank = exact_rank(problem.A, problem.B, problem.symbols, floats)
     if rank is not None and rank < problem.n:  # rational there: an exact certificate
         point = dict(zip(problem.names, floats))
-        return RankCounterexample(point, {k: repr(v) for k, v in point.items()}, 0.0, True,
-                                  f"exact Kalman rank {rank} < {problem.n} at this rational "
-                                  "state", mode.eigenvalue)
-    return RankCounterexample(mode.point, mode.exact, mode.kalman_gap, False, mode.how,
-                              mode.eigenvalue)
+        return RankCounterexample(
+            point,
+            {k: repr(v) for k, v in point.items()},
+            0.0,
+            True,
+            f"exact Kalman rank {rank} < {problem.n} at this rational state",
+            mode.eigenvalue,
+        )
+    return RankCounterexample(
+        mode.point, mode.exact, mode.kalman_gap, False, mode.how, mode.eigenvalue
+    )

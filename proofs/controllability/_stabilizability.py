@@ -30,6 +30,7 @@ Examples
 >>> decision.status, decision.extra
 ('refuted', {})
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -129,8 +130,9 @@ class PBHDecision:
     extra: dict[str, Any] = field(default_factory=dict)
 
 
-def pbh_cascade(pair: PairEvaluator, rank: RankFacts, budget: Budget, dual: bool = False
-                ) -> tuple[PBHDecision | None, list[str]]:
+def pbh_cascade(
+    pair: PairEvaluator, rank: RankFacts, budget: Budget, dual: bool = False
+) -> tuple[PBHDecision | None, list[str]]:
     r"""Decide stabilizability of ``pair`` over its box where the rank was not proved.
 
     Parameters
@@ -185,25 +187,42 @@ def pbh_cascade(pair: PairEvaluator, rank: RankFacts, budget: Budget, dual: bool
         notes.append(note)
         starts.append(tested)
     starts += [[s[n] for n in pair.names] for s in rank.hard_states]
-    mode = find_uncontrollable_mode(pair, [[float(v) for v in s] for s in starts],
-                                    min_real=0.0, deadline=budget.deadline) if starts else None
+    mode = (
+        find_uncontrollable_mode(
+            pair, [[float(v) for v in s] for s in starts], min_real=0.0, deadline=budget.deadline
+        )
+        if starts
+        else None
+    )
     if mode is not None:
         return PBHDecision(
-            "refuted", f"an unstable {mode_word} mode: {mode.how}",
-            f"PBH at {DPS} digits (search from the undecided pieces)", mode.point,
-            rank.certified_fraction, exact_counterexample=mode.exact,
-            extra={"eigenvalue": mode.eigenvalue}), notes
+            "refuted",
+            f"an unstable {mode_word} mode: {mode.how}",
+            f"PBH at {DPS} digits (search from the undecided pieces)",
+            mode.point,
+            rank.certified_fraction,
+            exact_counterexample=mode.exact,
+            extra={"eigenvalue": mode.eigenvalue},
+        ), notes
     if not budget.out_of_time():
-        found = _minimised_gap(pair, [[float(v) for v in s] for s in starts]
-                               + [list(map(float, x)) for x in pair.sample_points(8)], budget)
+        found = _minimised_gap(
+            pair,
+            [[float(v) for v in s] for s in starts]
+            + [list(map(float, x)) for x in pair.sample_points(8)],
+            budget,
+        )
         if found is not None:
             point, exact, local = found
             return PBHDecision(
-                "refuted", f"an unstable {mode_word} mode at the state where the "
+                "refuted",
+                f"an unstable {mode_word} mode at the state where the "
                 f"Kalman matrix is least independent (local minimum of its smallest singular "
-                f"value): {local.how}", f"local minimisation of σ_min(K) + PBH at {DPS} "
-                "digits at the state", point, rank.certified_fraction,
-                exact_counterexample=exact), notes
+                f"value): {local.how}",
+                f"local minimisation of σ_min(K) + PBH at {DPS} digits at the state",
+                point,
+                rank.certified_fraction,
+                exact_counterexample=exact,
+            ), notes
     return None, notes
 
 
@@ -211,8 +230,9 @@ def _fmt_state(point: dict[str, float]) -> str:
     return ", ".join(f"{k}={v:.10g}" for k, v in point.items())
 
 
-def _minimised_gap(pair: PairEvaluator, starts: list[list[float]], budget: Budget
-                   ) -> tuple[dict[str, float], dict[str, str], LocalPBH] | None:
+def _minimised_gap(
+    pair: PairEvaluator, starts: list[list[float]], budget: Budget
+) -> tuple[dict[str, float], dict[str, str], LocalPBH] | None:
     """A state with an unstable lost mode where the Kalman gap has a local minimum 0.
 
     From each start (at most 12), a bounded local minimisation of the scaled Kalman gap
@@ -226,19 +246,27 @@ def _minimised_gap(pair: PairEvaluator, starts: list[list[float]], budget: Budge
         if budget.out_of_time():
             return None
         with np.errstate(all="ignore"):
-            res = minimize(lambda x: pair.gap(np.clip(x, *np.array(bounds).T)), x0,
-                           method="Nelder-Mead", options={"xatol": 1e-13, "fatol": 1e-16,
-                                                          "maxiter": 4000})
+            res = minimize(
+                lambda x: pair.gap(np.clip(x, *np.array(bounds).T)),
+                x0,
+                method="Nelder-Mead",
+                options={"xatol": 1e-13, "fatol": 1e-16, "maxiter": 4000},
+            )
         x = np.clip(res.x, *np.array(bounds).T)
         if not np.isfinite(res.fun) or res.fun > 1e-6:
             continue
         snapped = [sp.nsimplify(float(v), tolerance=1e-7, rational=True) for v in x]
-        for point in ([str(sp.Float(v, DPS)) if not v.is_Integer else str(v)
-                       for v in snapped], [repr(float(v)) for v in x]):
+        for point in (
+            [str(sp.Float(v, DPS)) if not v.is_Integer else str(v) for v in snapped],
+            [repr(float(v)) for v in x],
+        ):
             local = local_pbh(pair, point, exact_point=True)
             if local is not None and local.exact and local.refutes(unstable_only=True):
-                return (dict(zip(pair.names, (float(sp.Float(v)) for v in point), strict=True)),
-                        dict(zip(pair.names, point, strict=True)), local)
+                return (
+                    dict(zip(pair.names, (float(sp.Float(v)) for v in point), strict=True)),
+                    dict(zip(pair.names, point, strict=True)),
+                    local,
+                )
     return None
 
 
@@ -251,14 +279,22 @@ def _constant_pair_pbh(pair: PairEvaluator, mode_word: str) -> PBHDecision | Non
         return None
     ok, poly = decided
     method = "exact Kalman decomposition + Routh-Hurwitz (constant pair)"
-    text = (f"the pair is constant; its {mode_word} part has characteristic "
-            f"polynomial {poly.as_expr()}")
+    text = (
+        f"the pair is constant; its {mode_word} part has characteristic polynomial {poly.as_expr()}"
+    )
     if ok:
-        return PBHDecision("proved", text + ", which is Hurwitz", method, None, 1.0,
-                              extra={"path": "constant-pair"})
+        return PBHDecision(
+            "proved",
+            text + ", which is Hurwitz",
+            method,
+            None,
+            1.0,
+            extra={"path": "constant-pair"},
+        )
     centre = dict(zip(pair.names, (0.5 * (lo + hi) for lo, hi in pair.domain)))
-    return PBHDecision("refuted", text + ", which has a root with Re ≥ 0 "
-                          "(at every state)", method, centre, 0.0)
+    return PBHDecision(
+        "refuted", text + ", which has a root with Re ≥ 0 (at every state)", method, centre, 0.0
+    )
 
 
 #: Seconds (at most) for the sign of one factor of the Kalman determinant in
@@ -266,8 +302,7 @@ def _constant_pair_pbh(pair: PairEvaluator, mode_word: str) -> PBHDecision | Non
 _FACTOR_SECONDS, _SLICE_MAX_STATES = 2.0, 4
 
 
-def _kalman_factors(pair: PairEvaluator, budget: Budget
-                    ) -> tuple[sp.Expr, sp.Expr, list] | None:
+def _kalman_factors(pair: PairEvaluator, budget: Budget) -> tuple[sp.Expr, sp.Expr, list] | None:
     r"""Numerator, denominator and factors of :math:`g = \det K` (one input) or
     :math:`\det KK^T`, for pairs of at most :data:`_SLICE_MAX_STATES` states; None when
     that is too large for the budget or sympy cannot factor it."""
@@ -315,8 +350,9 @@ def _solvable_exactly(target: sp.Expr, x: sp.Symbol) -> bool:
     return True
 
 
-def _exact_slice_refutation(pair: PairEvaluator, mode_word: str, budget: Budget
-                            ) -> PBHDecision | None:
+def _exact_slice_refutation(
+    pair: PairEvaluator, mode_word: str, budget: Budget
+) -> PBHDecision | None:
     r"""Refute at an exact state where :math:`\det K = 0` and a lost mode is unstable.
 
     For a factor of the Kalman determinant's numerator in a single state :math:`x_j`,
@@ -354,8 +390,11 @@ def _exact_slice_refutation(pair: PairEvaluator, mode_word: str, budget: Budget
         if not isinstance(roots, sp.FiniteSet) or len(roots) > _SLICE_MAX_ROOTS:
             continue
         for r in sorted(roots, key=lambda v: float(abs(v))):
-            if (not r.is_real or sp.simplify(factor.subs(x, r)) != 0
-                    or sp.simplify(den.subs(x, r)) == 0):
+            if (
+                not r.is_real
+                or sp.simplify(factor.subs(x, r)) != 0
+                or sp.simplify(den.subs(x, r)) == 0
+            ):
                 continue
             A_r, B_r = sp.simplify(A.subs(x, r)), sp.simplify(B.subs(x, r))
             if A_r.free_symbols | B_r.free_symbols:
@@ -367,19 +406,22 @@ def _exact_slice_refutation(pair: PairEvaluator, mode_word: str, budget: Budget
             for k, (l_k, h_k) in enumerate(pair.domain):
                 value = r if k == j else sp.Rational(min(max(0.0, l_k), h_k))
                 state[pair.names[k]] = value
-            return PBHDecision("refuted", f"det K = 0 at the exact state {x} = {r} (a root of "
+            return PBHDecision(
+                "refuted",
+                f"det K = 0 at the exact state {x} = {r} (a root of "
                 f"{readable(factor)} in the box), where the pair is constant and its {mode_word} "
                 f"part has characteristic polynomial {decided[1].as_expr()}, not Hurwitz: "
                 f"a lost mode with Re λ ≥ 0 (exact Kalman decomposition)",
                 "exact roots of a factor of det K (sympy solveset) + exact Kalman "
                 "decomposition + Routh-Hurwitz at the root",
-                {k: float(v) for k, v in state.items()}, 0.0,
-                exact_counterexample={k: str(sp.N(v, DPS)) for k, v in state.items()})
+                {k: float(v) for k, v in state.items()},
+                0.0,
+                exact_counterexample={k: str(sp.N(v, DPS)) for k, v in state.items()},
+            )
     return None
 
 
-def _root_slices_pbh(pair: PairEvaluator, mode_word: str, budget: Budget
-                     ) -> PBHDecision | None:
+def _root_slices_pbh(pair: PairEvaluator, mode_word: str, budget: Budget) -> PBHDecision | None:
     r"""Stabilizability proved where the Kalman matrix is singular only on slices of one state.
 
     With :math:`K = [B, AB, \dots, A^{n-1}B]` and :math:`g = \det K` (one input) or
@@ -429,8 +471,9 @@ def _root_slices_pbh(pair: PairEvaluator, mode_word: str, budget: Budget
         seconds = _FACTOR_SECONDS if left is None else min(_FACTOR_SECONDS, 0.1 * left)
         if seconds <= 0:
             return None
-        sign = certify_sign(factor, pair.symbols, pair.domain, max_boxes=2_000,
-                            time_limit=seconds).sign
+        sign = certify_sign(
+            factor, pair.symbols, pair.domain, max_boxes=2_000, time_limit=seconds
+        ).sign
         if sign not in (1, -1):
             return None
     done = []
@@ -441,17 +484,26 @@ def _root_slices_pbh(pair: PairEvaluator, mode_word: str, budget: Budget
         decided = exact_stabilizability(A_r, B_r)
         if decided is None or not decided[0]:
             return None
-        done.append(f"{x} = {r} (the {mode_word} part has characteristic polynomial "
-                    f"{decided[1].as_expr()}, Hurwitz)")
+        done.append(
+            f"{x} = {r} (the {mode_word} part has characteristic polynomial "
+            f"{decided[1].as_expr()}, Hurwitz)"
+        )
     where = ("; singular only on the slices " + "; ".join(done)) if done else ""
-    return PBHDecision("proved", "the Kalman matrix is nonsingular off slices of one state, where "
+    return PBHDecision(
+        "proved",
+        "the Kalman matrix is nonsingular off slices of one state, where "
         f"the pair is constant and exactly stabilizable{where}",
         "factored Kalman determinant (arb signs of its factors) + exact Kalman "
-        "decomposition + Routh-Hurwitz on each slice", None, 1.0, extra={"path": "slices"})
+        "decomposition + Routh-Hurwitz on each slice",
+        None,
+        1.0,
+        extra={"path": "slices"},
+    )
 
 
-def _pbh_at_rank_counterexample(rank: RankFacts, pair: PairEvaluator, word: str,
-                                mode_word: str) -> tuple[PBHDecision | None, str, list[str]]:
+def _pbh_at_rank_counterexample(
+    rank: RankFacts, pair: PairEvaluator, word: str, mode_word: str
+) -> tuple[PBHDecision | None, str, list[str]]:
     """PBH at the state where the rank fails: refuted if an unstable mode is lost there;
     else a note on the modes lost and the state (as tested) to start the search from."""
     assert rank.counterexample is not None  # rank is refuted: it has its state
@@ -461,26 +513,34 @@ def _pbh_at_rank_counterexample(rank: RankFacts, pair: PairEvaluator, word: str,
     modes = uncontrollable_modes(A, B, scaling=pair.scaling)
     bad = [md for md in modes if md.unstable and not md.controllable]
     # the box-scaled test flags; the local, scale-invariant test at the state confirms
-    local = (local_pbh(pair, point, exact_point=rank.exact_counterexample is None)
-             if bad else None)
+    local = local_pbh(pair, point, exact_point=rank.exact_counterexample is None) if bad else None
     if bad and local is not None and local.refutes(unstable_only=True):
-        return PBHDecision("refuted",
-            f"at the state where {word} fails, the mode {bad[0].describe()} (PBH at "
-            f"{DPS} digits: every mode with Re λ ≥ 0 must be controllable)",
-            f"PBH at {DPS} digits", rank.counterexample, rank.certified_fraction,
-            exact_counterexample=rank.exact_counterexample,
-            extra={"eigenvalue": bad[0].eigenvalue}), "", point
+        return (
+            PBHDecision(
+                "refuted",
+                f"at the state where {word} fails, the mode {bad[0].describe()} (PBH at "
+                f"{DPS} digits: every mode with Re λ ≥ 0 must be controllable)",
+                f"PBH at {DPS} digits",
+                rank.counterexample,
+                rank.certified_fraction,
+                exact_counterexample=rank.exact_counterexample,
+                extra={"eigenvalue": bad[0].eigenvalue},
+            ),
+            "",
+            point,
+        )
     lost = [md.describe() for md in modes if not md.controllable]
-    note = (f"where {word} fails ({_fmt_state(rank.counterexample)}) "
-            + (f"the {mode_word} modes are stable: {'; '.join(lost)}" if lost and not bad
-               else f"PBH at {DPS} digits finds no {mode_word} mode" if not bad else
-               f"the box-scaled PBH test flags {bad[0].describe()}, but the local test "
-               f"at the state does not confirm it ({_local_how(local)}): solver trouble, "
-               f"no unstable {mode_word} mode confirmed"))
+    note = f"where {word} fails ({_fmt_state(rank.counterexample)}) " + (
+        f"the {mode_word} modes are stable: {'; '.join(lost)}"
+        if lost and not bad
+        else f"PBH at {DPS} digits finds no {mode_word} mode"
+        if not bad
+        else f"the box-scaled PBH test flags {bad[0].describe()}, but the local test "
+        f"at the state does not confirm it ({_local_how(local)}): solver trouble, "
+        f"no unstable {mode_word} mode confirmed"
+    )
     return None, note, point
 
 
 def _local_how(local: LocalPBH | None) -> str:
     return "A or B is not finite there" if local is None else local.how
-
-

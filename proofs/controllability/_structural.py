@@ -79,6 +79,7 @@ Examples
 >>> strong_structural_controllability(["?0", "*?"], ["0", "*"]).status
 'uncontrollable'
 """
+
 from __future__ import annotations
 
 import time
@@ -97,9 +98,17 @@ from vehicle_workbench.proofs.intervals import (
     regularize,
 )
 
-__all__ = ["EntryClass", "ThreeValuedPattern", "three_valued_pattern", "Forcing",
-           "PatternWitness", "StrongStructuralVerdict", "strong_structural_controllability",
-           "StructuralCertificate", "certify_structurally_controllable"]
+__all__ = [
+    "EntryClass",
+    "ThreeValuedPattern",
+    "three_valued_pattern",
+    "Forcing",
+    "PatternWitness",
+    "StrongStructuralVerdict",
+    "strong_structural_controllability",
+    "StructuralCertificate",
+    "certify_structurally_controllable",
+]
 
 ZERO, NONZERO, ANY = "0", "*", "?"
 _SYMBOLS = (ZERO, NONZERO, ANY)
@@ -186,8 +195,11 @@ class ThreeValuedPattern:
             The text.
         """
         lines = [f"pattern of A: {' '.join(self.a)}", f"pattern of B: {' '.join(self.b)}"]
-        lines += [f"  {e.matrix}[{e.row},{e.col}] = {e.value}: {e.note}"
-                  for e in self.entries if e.how in ("sign", "undecided", "foreign")]
+        lines += [
+            f"  {e.matrix}[{e.row},{e.col}] = {e.value}: {e.note}"
+            for e in self.entries
+            if e.how in ("sign", "undecided", "foreign")
+        ]
         return "\n".join(lines)
 
 
@@ -210,9 +222,13 @@ def _normalise(rows, name: str, n: int | None = None) -> tuple[str, ...]:
     return tuple(out)
 
 
-def _classify_entry(expr: sp.Expr, states: tuple[sp.Symbol, ...],
-                    box: Sequence[tuple[float, float]], max_boxes: int,
-                    time_limit: float | None) -> tuple[str, str, str]:
+def _classify_entry(
+    expr: sp.Expr,
+    states: tuple[sp.Symbol, ...],
+    box: Sequence[tuple[float, float]],
+    max_boxes: int,
+    time_limit: float | None,
+) -> tuple[str, str, str]:
     """``(value, how, note)`` of one entry."""
     expr = sp.sympify(expr)
     if expr == 0 or is_identically_zero(expr):
@@ -227,27 +243,47 @@ def _classify_entry(expr: sp.Expr, states: tuple[sp.Symbol, ...],
             return NONZERO, "constant", f"{readable(expr)} is a nonzero constant"
         ball = ArbFunction(regularize(expr), ())([])
         if ball.is_finite() and (ball > 0 or ball < 0):
-            return NONZERO, "constant", (f"{readable(expr)} is a nonzero constant "
-                                         f"(arb {ball.str(5)})")
+            return (
+                NONZERO,
+                "constant",
+                (f"{readable(expr)} is a nonzero constant (arb {ball.str(5)})"),
+            )
         return ANY, "undecided", f"constant {readable(expr)} not proved nonzero"
     own = [s for s in states if s in free]
     sub = [box[states.index(s)] for s in own]
-    cert = certify_sign(regularize(expr), own, sub, max_boxes=max_boxes, min_width=1e-6,
-                        time_limit=time_limit, max_zeros=1)
+    cert = certify_sign(
+        regularize(expr),
+        own,
+        sub,
+        max_boxes=max_boxes,
+        min_width=1e-6,
+        time_limit=time_limit,
+        max_zeros=1,
+    )
     if cert.sign is not None:
         word = "positive" if cert.sign > 0 else "negative"
         return NONZERO, "sign", f"{readable(expr)} proved {word} on the box ({cert.boxes} boxes)"
     if cert.zeros:
         return ANY, "undecided", f"{readable(expr)} vanishes at {cert.zeros[0].point}"
-    return ANY, "undecided", (f"{readable(expr)}: sign not proved "
-                              f"({cert.certified_fraction:.1%} of the box in {cert.boxes} boxes)")
+    return (
+        ANY,
+        "undecided",
+        (
+            f"{readable(expr)}: sign not proved "
+            f"({cert.certified_fraction:.1%} of the box in {cert.boxes} boxes)"
+        ),
+    )
 
 
-def three_valued_pattern(a_matrix: sp.Matrix, b_matrix: sp.Matrix,
-                         states: Sequence[sp.Symbol],
-                         box: Sequence[tuple[float, float]] | Box, *,
-                         max_boxes: int = 2000,
-                         time_limit: float | None = 5.0) -> ThreeValuedPattern:
+def three_valued_pattern(
+    a_matrix: sp.Matrix,
+    b_matrix: sp.Matrix,
+    states: Sequence[sp.Symbol],
+    box: Sequence[tuple[float, float]] | Box,
+    *,
+    max_boxes: int = 2000,
+    time_limit: float | None = 5.0,
+) -> ThreeValuedPattern:
     r"""The pattern over :math:`\{0, *, ?\}` of a state-dependent pair over a box.
 
     Entry :math:`e(x)` becomes ``0`` when :math:`e \equiv 0` symbolically, ``*`` when
@@ -308,8 +344,9 @@ def three_valued_pattern(a_matrix: sp.Matrix, b_matrix: sp.Matrix,
                 entries.append(EntryClass(name, i, j, value, how, note))
                 text.append(value)
             rows[name].append("".join(text))
-    return ThreeValuedPattern(tuple(rows["A"]), tuple(rows["B"]), tuple(entries),
-                              tuple(str(s) for s in states), box)
+    return ThreeValuedPattern(
+        tuple(rows["A"]), tuple(rows["B"]), tuple(entries), tuple(str(s) for s in states), box
+    )
 
 
 # --------------------------------------------------------------------------- forcing
@@ -318,11 +355,10 @@ def three_valued_pattern(a_matrix: sp.Matrix, b_matrix: sp.Matrix,
 def _relaxed(a: tuple[str, ...]) -> tuple[str, ...]:
     r""":math:`P_A^\times`: the diagonal of :math:`P_A - \lambda I`, :math:`\lambda \ne 0`."""
     swap = {ZERO: NONZERO, NONZERO: ANY, ANY: ANY}
-    return tuple(row[:i] + swap[row[i]] + row[i + 1:] for i, row in enumerate(a))
+    return tuple(row[:i] + swap[row[i]] + row[i + 1 :] for i, row in enumerate(a))
 
 
-def _colour_change(pattern: tuple[str, ...]) -> tuple[tuple[tuple[int, int], ...],
-                                                        tuple[int, ...]]:
+def _colour_change(pattern: tuple[str, ...]) -> tuple[tuple[tuple[int, int], ...], tuple[int, ...]]:
     """Forces ``(column, row)`` in order, and the rows left white; O(nonzeros)."""
     n = len(pattern)
     q = len(pattern[0]) if n else 0
@@ -415,8 +451,11 @@ class Forcing:
         for col, row in self.steps:
             if row in black or self.pattern[row][col] != NONZERO:
                 return False
-            others = [k for k in range(len(self.pattern))
-                      if k != row and k not in black and self.pattern[k][col] != ZERO]
+            others = [
+                k
+                for k in range(len(self.pattern))
+                if k != row and k not in black and self.pattern[k][col] != ZERO
+            ]
             if others:
                 return False
             black.add(row)
@@ -474,8 +513,9 @@ class PatternWitness:
         eta = sp.Matrix([self.left_vector])
         if all(v == 0 for v in self.left_vector):
             return False
-        return (eta * self.a == self.eigenvalue * eta
-                and (self.b.shape[1] == 0 or eta * self.b == sp.zeros(1, self.b.shape[1])))
+        return eta * self.a == self.eigenvalue * eta and (
+            self.b.shape[1] == 0 or eta * self.b == sp.zeros(1, self.b.shape[1])
+        )
 
 
 _FIXED, _FREE_NONZERO, _FREE_ANY, _NOT_MINUS_ONE = "fixed", "nonzero", "any", "not -1"
@@ -487,8 +527,11 @@ def _solve_column(kinds: list[str]) -> list[Fraction] | None:
     ``kinds``: ``fixed`` is :math:`-1`, ``nonzero`` any value but 0, ``not -1`` any
     value but :math:`-1`, ``any`` anything.
     """
-    ok = {_FREE_NONZERO: lambda v: v != 0, _NOT_MINUS_ONE: lambda v: v != -1,
-          _FREE_ANY: lambda v: True}
+    ok = {
+        _FREE_NONZERO: lambda v: v != 0,
+        _NOT_MINUS_ONE: lambda v: v != -1,
+        _FREE_ANY: lambda v: True,
+    }
     fixed = sum((Fraction(-1) for k in kinds if k == _FIXED), Fraction(0))
     free = [k for k in kinds if k != _FIXED]
     if not free:
@@ -502,8 +545,9 @@ def _solve_column(kinds: list[str]) -> list[Fraction] | None:
     return None
 
 
-def _witness(a: tuple[str, ...], b: tuple[str, ...], white: tuple[int, ...],
-             eigenvalue: int) -> PatternWitness | None:
+def _witness(
+    a: tuple[str, ...], b: tuple[str, ...], white: tuple[int, ...], eigenvalue: int
+) -> PatternWitness | None:
     r"""A realisation with :math:`\mathbf 1_W^T [A - \lambda I, B] = 0` (see the module)."""
     n = len(a)
     m = len(b[0]) if b else 0
@@ -534,9 +578,14 @@ def _witness(a: tuple[str, ...], b: tuple[str, ...], white: tuple[int, ...],
             else:
                 va[i][j] = v + eigenvalue if i == j else v
     eta = tuple(1 if i in white_set else 0 for i in range(n))
-    return PatternWitness(a, b, sp.Matrix(n, n, lambda i, j: sp.Rational(va[i][j])),
-                          sp.Matrix(n, m, lambda i, j: sp.Rational(vb[i][j])),
-                          sp.Integer(eigenvalue), eta)
+    return PatternWitness(
+        a,
+        b,
+        sp.Matrix(n, n, lambda i, j: sp.Rational(va[i][j])),
+        sp.Matrix(n, m, lambda i, j: sp.Rational(vb[i][j])),
+        sp.Integer(eigenvalue),
+        eta,
+    )
 
 
 # --------------------------------------------------------------------------- the verdict
@@ -579,23 +628,27 @@ class StrongStructuralVerdict:
         """One paragraph for a report."""
         n = len(self.a)
         if self.status == CONTROLLABLE:
-            return (f"strongly structurally controllable: colour change blackens all {n} "
-                    f"rows of [A B] and of [A-lI B] (l != 0); every realisation of the "
-                    f"pattern is controllable")
+            return (
+                f"strongly structurally controllable: colour change blackens all {n} "
+                f"rows of [A B] and of [A-lI B] (l != 0); every realisation of the "
+                f"pattern is controllable"
+            )
         failed = self.at_zero if not self.at_zero.complete else self.at_nonzero
-        text = (f"colour change on {failed.name} leaves rows {list(failed.unforced)} "
-                f"white")
+        text = f"colour change on {failed.name} leaves rows {list(failed.unforced)} white"
         if self.witness is not None and self.status == UNCONTROLLABLE:
-            text += (f"; the rational realisation in the witness has eigenvalue "
-                     f"{self.witness.eigenvalue} with left eigenvector "
-                     f"{list(self.witness.left_vector)} orthogonal to B: not strongly "
-                     f"structurally controllable")
+            text += (
+                f"; the rational realisation in the witness has eigenvalue "
+                f"{self.witness.eigenvalue} with left eigenvector "
+                f"{list(self.witness.left_vector)} orthogonal to B: not strongly "
+                f"structurally controllable"
+            )
         return text
 
 
-def strong_structural_controllability(a_pattern: Sequence[str] | Sequence[Sequence[str]],
-                                      b_pattern: Sequence[str] | Sequence[Sequence[str]]
-                                      ) -> StrongStructuralVerdict:
+def strong_structural_controllability(
+    a_pattern: Sequence[str] | Sequence[Sequence[str]],
+    b_pattern: Sequence[str] | Sequence[Sequence[str]],
+) -> StrongStructuralVerdict:
     r"""Decide whether every realisation of the pattern :math:`(P_A, P_B)` is controllable.
 
     The theorem of the module: SSC iff colour change blackens every row of
@@ -633,8 +686,9 @@ def strong_structural_controllability(a_pattern: Sequence[str] | Sequence[Sequen
     if len(b) != n:
         raise ValueError(f"B has {len(b)} rows, expected {n}")
     at_zero = Forcing.run("[A B]", tuple(ra + rb for ra, rb in zip(a, b, strict=True)))
-    at_nonzero = Forcing.run("[A-lI B]",
-                             tuple(ra + rb for ra, rb in zip(_relaxed(a), b, strict=True)))
+    at_nonzero = Forcing.run(
+        "[A-lI B]", tuple(ra + rb for ra, rb in zip(_relaxed(a), b, strict=True))
+    )
     if at_zero.complete and at_nonzero.complete:
         return StrongStructuralVerdict(CONTROLLABLE, a, b, at_zero, at_nonzero, None)
     if not at_zero.complete:
@@ -642,8 +696,9 @@ def strong_structural_controllability(a_pattern: Sequence[str] | Sequence[Sequen
     else:
         witness = _witness(a, b, at_nonzero.unforced, 1)
     status = UNCONTROLLABLE if witness is not None and witness.check() else NOT_DECIDED
-    return StrongStructuralVerdict(status, a, b, at_zero, at_nonzero,
-                                   witness if status == UNCONTROLLABLE else None)
+    return StrongStructuralVerdict(
+        status, a, b, at_zero, at_nonzero, witness if status == UNCONTROLLABLE else None
+    )
 
 
 # --------------------------------------------------------------------------- a pair over a box
@@ -684,16 +739,23 @@ class StructuralCertificate:
     @property
     def detail(self) -> str:
         """The patterns, the entries proved by branch and bound, and the verdict."""
-        head = ("controllable at every state of the box: " if self.status == CONTROLLABLE
-                else "not decided by the pattern: ")
+        head = (
+            "controllable at every state of the box: "
+            if self.status == CONTROLLABLE
+            else "not decided by the pattern: "
+        )
         return head + self.verdict.detail + "\n" + self.pattern.detail()
 
 
-def certify_structurally_controllable(a_matrix: sp.Matrix, b_matrix: sp.Matrix,
-                                      states: Sequence[sp.Symbol],
-                                      box: Sequence[tuple[float, float]] | Box, *,
-                                      max_boxes: int = 2000,
-                                      time_limit: float | None = 5.0) -> StructuralCertificate:
+def certify_structurally_controllable(
+    a_matrix: sp.Matrix,
+    b_matrix: sp.Matrix,
+    states: Sequence[sp.Symbol],
+    box: Sequence[tuple[float, float]] | Box,
+    *,
+    max_boxes: int = 2000,
+    time_limit: float | None = 5.0,
+) -> StructuralCertificate:
     r"""Prove :math:`(A(x), B(x))` controllable on a box by strong structural controllability.
 
     :func:`three_valued_pattern` reads the pattern over the box, then
@@ -733,8 +795,9 @@ def certify_structurally_controllable(a_matrix: sp.Matrix, b_matrix: sp.Matrix,
     'controllable'
     """
     start = time.perf_counter()
-    pattern = three_valued_pattern(a_matrix, b_matrix, states, box, max_boxes=max_boxes,
-                                   time_limit=time_limit)
+    pattern = three_valued_pattern(
+        a_matrix, b_matrix, states, box, max_boxes=max_boxes, time_limit=time_limit
+    )
     verdict = strong_structural_controllability(pattern.a, pattern.b)
     status = CONTROLLABLE if verdict.status == CONTROLLABLE else NOT_DECIDED
     return StructuralCertificate(status, pattern, verdict, time.perf_counter() - start)

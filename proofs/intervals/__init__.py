@@ -9,6 +9,7 @@ singularities such as ``sin(x)/x`` stay removable (:func:`removable_quotient`,
 :func:`regularize`); and
 :func:`undefined_conditions` lists where a matrix of expressions may be undefined.
 """
+
 from __future__ import annotations
 
 from vehicle_workbench.proofs.intervals._constants import constant_sign as constant_sign

@@ -24,6 +24,7 @@ Examples
 >>> constant_sign(sp.pi - sp.Rational(355, 113)), constant_sign(sp.sqrt(2) - 1)
 (-1, 1)
 """
+
 from __future__ import annotations
 
 import math

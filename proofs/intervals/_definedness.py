@@ -17,6 +17,7 @@ Examples
 >>> undefined_conditions([sp.sqrt(x + 2), sp.log(3 + x)], (x,), [(-1, 1)])
 ()
 """
+
 from __future__ import annotations
 
 from collections.abc import Sequence
@@ -77,8 +78,11 @@ class Condition:
             For example ``'denominator: x ≠ 0 not proved on the domain (it is 0 at x=0)'``.
         """
         need = "≠ 0" if self.kind in ("denominator", "tan") else "> 0"
-        where = "" if self.point is None else " (it is 0 at " + ", ".join(
-            f"{k}={v:.10g}" for k, v in self.point.items()) + ")"
+        where = (
+            ""
+            if self.point is None
+            else " (it is 0 at " + ", ".join(f"{k}={v:.10g}" for k, v in self.point.items()) + ")"
+        )
         return f"{self.kind}: {readable(self.expr)} {need} not proved on the domain{where}"
 
 
@@ -91,8 +95,7 @@ def _conditions(expr: sp.Expr) -> list[tuple[str, sp.Expr]]:
             if node.exp.is_Integer and node.exp < 0:
                 out.append(("denominator", node.base))
             elif not node.exp.is_Integer:
-                out.append(("sqrt" if node.exp in (sp.S.Half, -sp.S.Half) else "power",
-                            node.base))
+                out.append(("sqrt" if node.exp in (sp.S.Half, -sp.S.Half) else "power", node.base))
         elif node.is_Pow:
             out.append(("power", node.base))
         elif isinstance(node, sp.log):
@@ -102,9 +105,13 @@ def _conditions(expr: sp.Expr) -> list[tuple[str, sp.Expr]]:
     return out
 
 
-def undefined_conditions(exprs: Sequence[sp.Expr], symbols: Sequence[sp.Symbol],
-                         domain: Sequence[tuple[float, float]], max_boxes: int = 2000,
-                         budget: Budget | None = None) -> tuple[Condition, ...]:
+def undefined_conditions(
+    exprs: Sequence[sp.Expr],
+    symbols: Sequence[sp.Symbol],
+    domain: Sequence[tuple[float, float]],
+    max_boxes: int = 2000,
+    budget: Budget | None = None,
+) -> tuple[Condition, ...]:
     """The conditions for ``exprs`` to be real and finite on the box that are not proved.
 
     Each expression is first regularised (:func:`regularize`: removable quotients such
@@ -149,8 +156,7 @@ def undefined_conditions(exprs: Sequence[sp.Expr], symbols: Sequence[sp.Symbol],
     for e in exprs:
         for kind, cond in _conditions(regularize(e)):
             if cond.free_symbols & set(symbols):
-                for factor in sp.Mul.make_args(sp.factor(cond) if kind == "denominator"
-                                               else cond):
+                for factor in sp.Mul.make_args(sp.factor(cond) if kind == "denominator" else cond):
                     base = factor.as_base_exp()[0] if kind == "denominator" else factor
                     if base.free_symbols & set(symbols):
                         seen.setdefault((kind, base), None)
@@ -161,8 +167,14 @@ def undefined_conditions(exprs: Sequence[sp.Expr], symbols: Sequence[sp.Symbol],
             continue
         own = [s for s in symbols if s in cond.free_symbols]
         box = [domain[symbols.index(s)] for s in own]
-        cert = certify_sign(cond, own, box, max_boxes=max_boxes, min_width=1e-6,
-                            time_limit=None if budget is None else budget.remaining())
+        cert = certify_sign(
+            cond,
+            own,
+            box,
+            max_boxes=max_boxes,
+            min_width=1e-6,
+            time_limit=None if budget is None else budget.remaining(),
+        )
         ok = cert.sign is not None if kind in ("denominator", "tan") else cert.sign == 1
         if not ok:
             point = cert.zeros[0].point if cert.zeros else None

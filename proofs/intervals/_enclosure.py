@@ -21,6 +21,7 @@ Examples
 >>> float(enc.lower()) >= -0.2500001 and float(enc.upper()) <= 0.7500001
 True
 """
+
 from __future__ import annotations
 
 import numbers
@@ -143,6 +144,7 @@ def _odd_power(x: Arb, n: int) -> Arb:
         for _ in range(n - 1):
             out = out * p
         return out
+
     return hull(power(x.lower()), power(x.upper()))
 
 
@@ -199,6 +201,7 @@ def _compile(expr: sp.Expr, index: dict[sp.Symbol, int]) -> Callable[[Sequence[A
             for p in parts[1:]:
                 total = total + p(xs)
             return total
+
         return add
     if expr.is_Mul:
         parts = [_compile(a, index) for a in expr.args]
@@ -208,6 +211,7 @@ def _compile(expr: sp.Expr, index: dict[sp.Symbol, int]) -> Callable[[Sequence[A
             for p in parts[1:]:
                 total = total * p(xs)
             return total
+
         return mul
     if expr.is_Pow:
         base = _compile(expr.base, index)
@@ -385,8 +389,9 @@ def _rational_ball(value: sp.Basic | str) -> Arb:
     return Arb(flint.fmpq(int(rational.p), int(rational.q)))
 
 
-def mean_value_form(f: ArbFunction, gradient: Sequence[ArbFunction], balls: Sequence[Arb],
-                    midpoint: Sequence) -> tuple[Arb, Arb]:
+def mean_value_form(
+    f: ArbFunction, gradient: Sequence[ArbFunction], balls: Sequence[Arb], midpoint: Sequence
+) -> tuple[Arb, Arb]:
     r"""The mean-value form of ``f`` on a box: :math:`f(m) + \nabla f(X)\cdot(X - m)`.
 
     For :math:`f` continuously differentiable on the box :math:`X` and :math:`m \in X`,
@@ -502,8 +507,9 @@ class MaxEnclosure:
         return self.upper - self.lower
 
 
-def enclose_max_1d(f: ArbFunction, df: ArbFunction, a, b, tol: float = 1e-10,
-                   max_boxes: int = 200_000) -> MaxEnclosure:
+def enclose_max_1d(
+    f: ArbFunction, df: ArbFunction, a, b, tol: float = 1e-10, max_boxes: int = 200_000
+) -> MaxEnclosure:
     """Branch and bound for the global maximum of a scalar function on ``[a, b]``.
 
     Each sub-interval ``T`` with midpoint ``m`` is bounded by the intersection of the

@@ -39,21 +39,32 @@ True
 >>> q.subs(x, 0)
 1
 """
+
 from __future__ import annotations
 
 import math
 
 import sympy as sp
 
-__all__ = ["RemovableQuotient", "removable_quotient", "regularize", "is_identically_zero",
-           "is_pythagorean_zero", "readable"]
+__all__ = [
+    "RemovableQuotient",
+    "removable_quotient",
+    "regularize",
+    "is_identically_zero",
+    "is_pythagorean_zero",
+    "readable",
+]
 
 #: The most distinct sine/cosine arguments :func:`is_pythagorean_zero` reduces over.
 MAX_TRIG_ARGUMENTS = 8
 #: The most terms of the numerator polynomial :func:`is_pythagorean_zero` reduces.
 MAX_TRIG_TERMS = 2_000
-_IN_SIN_COS = {sp.tan: lambda a: sp.sin(a) / sp.cos(a), sp.cot: lambda a: sp.cos(a) / sp.sin(a),
-               sp.sec: lambda a: 1 / sp.cos(a), sp.csc: lambda a: 1 / sp.sin(a)}
+_IN_SIN_COS = {
+    sp.tan: lambda a: sp.sin(a) / sp.cos(a),
+    sp.cot: lambda a: sp.cos(a) / sp.sin(a),
+    sp.sec: lambda a: 1 / sp.cos(a),
+    sp.csc: lambda a: 1 / sp.sin(a),
+}
 
 
 def is_identically_zero(expr: sp.Expr) -> bool:
@@ -145,8 +156,10 @@ def is_pythagorean_zero(expr: sp.Expr) -> bool:
     if expr.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
         return False
     try:
-        expr = expr.replace(lambda e: isinstance(e, (sp.tan, sp.cot, sp.sec, sp.csc)),
-                            lambda e: _IN_SIN_COS[type(e)](e.args[0]))
+        expr = expr.replace(
+            lambda e: isinstance(e, (sp.tan, sp.cot, sp.sec, sp.csc)),
+            lambda e: _IN_SIN_COS[type(e)](e.args[0]),
+        )
         args = sorted({t.args[0] for t in expr.atoms(sp.sin, sp.cos)}, key=sp.default_sort_key)
         if not args or len(args) > MAX_TRIG_ARGUMENTS:
             return False
@@ -173,8 +186,14 @@ def is_pythagorean_zero(expr: sp.Expr) -> bool:
             return False
         den_rest = sp.reduced(sp.expand(den), basis, *gens, order="grevlex")[1]
         return sp.expand(den_rest) != 0
-    except (sp.PolynomialError, sp.polys.polyerrors.PolificationFailed, RecursionError,
-            ValueError, TypeError, NotImplementedError):
+    except (
+        sp.PolynomialError,
+        sp.polys.polyerrors.PolificationFailed,
+        RecursionError,
+        ValueError,
+        TypeError,
+        NotImplementedError,
+    ):
         return False
 
 
@@ -206,8 +225,10 @@ def readable(expr) -> str:
     expr = sp.sympify(expr)
     if not isinstance(expr, sp.Basic) or not expr.has(RemovableQuotient):
         return str(expr)
-    plain = expr.replace(lambda e: isinstance(e, RemovableQuotient),
-                         lambda e: e.args[0] / (e.args[1] - e.args[2]) ** e.args[3])
+    plain = expr.replace(
+        lambda e: isinstance(e, RemovableQuotient),
+        lambda e: e.args[0] / (e.args[1] - e.args[2]) ** e.args[3],
+    )
     return str(plain)
 
 
@@ -314,11 +335,14 @@ class RemovableQuotient(sp.Function):
         var, root = printer._print(s), printer._print(sp.Float(r, 17))
         k = int(k)
         # near the root: the Taylor polynomial of q to second order, accurate to O(h^3)
-        taylor = sum(sp.diff(N, s, k + j).subs(s, r) / math.factorial(k + j) * (s - r) ** j
-                     for j in range(3))
-        return (f"(({printer._print(N)})/(({var}) - ({root}))**{k} "
-                f"if abs(({var}) - ({root})) > 1e-5*(1 + abs({root})) "
-                f"else ({printer._print(taylor)}))")
+        taylor = sum(
+            sp.diff(N, s, k + j).subs(s, r) / math.factorial(k + j) * (s - r) ** j for j in range(3)
+        )
+        return (
+            f"(({printer._print(N)})/(({var}) - ({root}))**{k} "
+            f"if abs(({var}) - ({root})) > 1e-5*(1 + abs({root})) "
+            f"else ({printer._print(taylor)}))"
+        )
 
     def _arb_compile(self, compile_, index):
         """The rigorous rule :mod:`proofs.intervals._enclosure` uses (Taylor form, see the
@@ -339,7 +363,7 @@ class RemovableQuotient(sp.Function):
             shifted = ball - root
             plain = None
             if not shifted.contains(0):
-                plain = num(xs) / shifted ** k
+                plain = num(xs) / shifted**k
                 if plain.is_finite() and plain.rad() <= 1e-3 * abs(plain.mid()):
                     return plain  # tight already (away from the root): skip the Taylor form
             widened = list(xs)
@@ -352,6 +376,7 @@ class RemovableQuotient(sp.Function):
             if not plain.overlaps(taylor):  # cannot happen for a true enclosure
                 raise ArithmeticError("inconsistent enclosures of a removable quotient")
             return plain.intersection(taylor)
+
         return quotient
 
 
@@ -440,8 +465,8 @@ def _smooth_in(N: sp.Expr, s: sp.Symbol) -> bool:
         if node.is_Pow and not (node.exp.is_Integer and node.exp >= 0):
             return False
         if isinstance(node, sp.Function) and not isinstance(
-                node, (sp.sin, sp.cos, sp.exp, sp.atan, sp.tanh, sp.sinc,
-                       RemovableQuotient)):
+            node, (sp.sin, sp.cos, sp.exp, sp.atan, sp.tanh, sp.sinc, RemovableQuotient)
+        ):
             return False
     return True
 
@@ -466,13 +491,13 @@ def _regularize_mul(expr: sp.Expr) -> sp.Expr:
                 continue
             j = _vanishing_order(f, s, r, k)
             if j:
-                num_factors[i] = removable_quotient(f, s, r, j) / a ** j
+                num_factors[i] = removable_quotient(f, s, r, j) / a**j
                 entry[1] = k - j
                 changed = True
                 break
     if not changed:
         return expr
-    return sp.Mul(*num_factors) / sp.Mul(*(b ** k for b, k in den))
+    return sp.Mul(*num_factors) / sp.Mul(*(b**k for b, k in den))
 
 
 def regularize(expr: sp.Expr) -> sp.Expr:

@@ -25,6 +25,7 @@ Examples
 >>> cert.sign is None and len(cert.zeros) > 0
 True
 """
+
 from __future__ import annotations
 
 import heapq
@@ -110,11 +111,13 @@ class Box:
 
     def split(self, scale: Sequence[float]) -> tuple[Box, Box]:
         """Halve along the dimension widest relative to ``scale``."""
-        k = max(range(len(self.lows)),
-                key=lambda i: (self.highs[i] - self.lows[i]) / scale[i] if scale[i] else 0)
+        k = max(
+            range(len(self.lows)),
+            key=lambda i: (self.highs[i] - self.lows[i]) / scale[i] if scale[i] else 0,
+        )
         mid = (self.lows[k] + self.highs[k]) / 2
-        left = Box(self.lows, self.highs[:k] + (mid,) + self.highs[k + 1:])
-        right = Box(self.lows[:k] + (mid,) + self.lows[k + 1:], self.highs)
+        left = Box(self.lows, self.highs[:k] + (mid,) + self.highs[k + 1 :])
+        right = Box(self.lows[:k] + (mid,) + self.lows[k + 1 :], self.highs)
         return left, right
 
     def as_dict(self, names: Sequence[str]) -> dict[str, list[float]]:
@@ -291,8 +294,11 @@ class Enclosure:
         self.f = ArbFunction(expr, symbols)
         # the mean-value form needs f differentiable on the box: not with |.| or sign
         smooth = not expr.has(sp.Abs, sp.sign)
-        self.grad = ([ArbFunction(sp.diff(expr, s), symbols) for s in symbols]
-                     if mean_value and smooth else None)
+        self.grad = (
+            [ArbFunction(sp.diff(expr, s), symbols) for s in symbols]
+            if mean_value and smooth
+            else None
+        )
 
     def point(self, pt: Sequence[float]):
         """The ball of ``f`` at a point (its coordinates taken exactly).
@@ -349,15 +355,14 @@ def _probe_points(box: Box) -> list[tuple[float, ...]]:
     n = len(mid)
     for i in range(n):
         for end in (box.lows[i], box.highs[i]):
-            pts.append(mid[:i] + (end,) + mid[i + 1:])
+            pts.append(mid[:i] + (end,) + mid[i + 1 :])
     if n <= 4:  # all corners for small dimension
-        for k in range(2 ** n):
+        for k in range(2**n):
             pts.append(tuple(box.highs[i] if k >> i & 1 else box.lows[i] for i in range(n)))
     return pts
 
 
-def _find_zero(enc: Enclosure, expr, symbols, names, box: Box,
-               continuous: bool) -> Zero | None:
+def _find_zero(enc: Enclosure, expr, symbols, names, box: Box, continuous: bool) -> Zero | None:
     signs = []
     for pt in _probe_points(box):
         s = _sign_at(enc, pt)
@@ -391,16 +396,27 @@ def _confirm(expr, symbols, names, pt, bracket, box) -> Zero:
         val = ArbFunction(expr, symbols)([exact_ball(v) for v in pt])
         text = val.str(20, radius=True)
     as_dict = lambda p: {n: float(v) for n, v in zip(names, p)}  # noqa: E731
-    return Zero(as_dict(pt), text,
-                None if bracket is None else (as_dict(bracket[0]), as_dict(bracket[1])), box)
+    return Zero(
+        as_dict(pt),
+        text,
+        None if bracket is None else (as_dict(bracket[0]), as_dict(bracket[1])),
+        box,
+    )
 
 
-def certify_sign(expr: sp.Expr, symbols: Sequence[sp.Symbol],
-                 domain: Sequence[tuple[float, float]], *, max_boxes: int = 20_000,
-                 min_width: float = 1e-9, time_limit: float | None = None,
-                 mean_value: bool = True, max_zeros: int = 5,
-                 on_progress: Callable[[int, float], None] | None = None,
-                 executor: parallel.Executor | None = None) -> SignCertificate:
+def certify_sign(
+    expr: sp.Expr,
+    symbols: Sequence[sp.Symbol],
+    domain: Sequence[tuple[float, float]],
+    *,
+    max_boxes: int = 20_000,
+    min_width: float = 1e-9,
+    time_limit: float | None = None,
+    mean_value: bool = True,
+    max_zeros: int = 5,
+    on_progress: Callable[[int, float], None] | None = None,
+    executor: parallel.Executor | None = None,
+) -> SignCertificate:
     r"""Prove the sign of ``expr`` over ``domain`` or localise where it vanishes.
 
     Three steps: branch and bound splits the box, largest piece first, until each leaf
@@ -460,15 +476,26 @@ def certify_sign(expr: sp.Expr, symbols: Sequence[sp.Symbol],
     names = tuple(str(s) for s in symbols)
     enc = Enclosure(sp.sympify(expr), symbols, mean_value)
     continuous = not expr.has(sp.sign)
-    search = _Search(Box(tuple(float(lo) for lo, _ in domain),
-                         tuple(float(hi) for _, hi in domain)))
+    search = _Search(
+        Box(tuple(float(lo) for lo, _ in domain), tuple(float(hi) for _, hi in domain))
+    )
     search.run(enc, max_boxes, min_width, start, time_limit, on_progress, executor)
     zeros = _sign_changes(enc, expr, symbols, names, search, continuous, max_zeros)
     sign, complete = _overall_sign(search, continuous)
-    return SignCertificate(names, search.root, sign, search.pos_vol, search.neg_vol,
-                           tuple(search.leaves), tuple(zeros), search.boxes,
-                           time.perf_counter() - start, complete, tuple(search.proved),
-                           total_volume=search.total)
+    return SignCertificate(
+        names,
+        search.root,
+        sign,
+        search.pos_vol,
+        search.neg_vol,
+        tuple(search.leaves),
+        tuple(zeros),
+        search.boxes,
+        time.perf_counter() - start,
+        complete,
+        tuple(search.proved),
+        total_volume=search.total,
+    )
 
 
 class _Search:
@@ -497,9 +524,16 @@ class _Search:
     def fraction(self) -> float:
         return (self.pos_vol + self.neg_vol) / self.total if self.total else 0.0
 
-    def run(self, enc: Enclosure, max_boxes: int, min_width: float, start: float,
-            time_limit: float | None, on_progress: Callable[[int, float], None] | None,
-            executor: parallel.Executor | None = None) -> None:
+    def run(
+        self,
+        enc: Enclosure,
+        max_boxes: int,
+        min_width: float,
+        start: float,
+        time_limit: float | None,
+        on_progress: Callable[[int, float], None] | None,
+        executor: parallel.Executor | None = None,
+    ) -> None:
         """Examine boxes until none is left or the budget is spent (the rest: leaves).
 
         With an executor of several workers, the enclosures of the next boxes to be
@@ -511,8 +545,9 @@ class _Search:
         executor = parallel.current() if executor is None else executor
         ahead: dict[int, tuple[float, float]] = {}
         while self.heap:
-            if self.boxes >= max_boxes or (time_limit is not None
-                                           and time.perf_counter() - start > time_limit):
+            if self.boxes >= max_boxes or (
+                time_limit is not None and time.perf_counter() - start > time_limit
+            ):
                 self.complete = False
                 self.leaves.extend(b for _, _, b in self.heap)
                 break
@@ -523,8 +558,14 @@ class _Search:
             if on_progress is not None and self.boxes % 200 == 0:
                 on_progress(self.boxes, self.fraction())
 
-    def _ahead(self, enc: Enclosure, executor: parallel.Executor, boxes_left: int,
-               start: float, time_limit: float | None) -> dict[int, tuple[float, float]]:
+    def _ahead(
+        self,
+        enc: Enclosure,
+        executor: parallel.Executor,
+        boxes_left: int,
+        start: float,
+        time_limit: float | None,
+    ) -> dict[int, tuple[float, float]]:
         """Enclosures of the next boxes of the heap, ``{counter: (lo, hi)}``, in parallel.
 
         The batch is the ``min(boxes_left, AHEAD_BATCH)`` smallest heap entries (the next
@@ -538,11 +579,11 @@ class _Search:
             return {}
         batch = heapq.nsmallest(k, self.heap)
         left = None if time_limit is None else time_limit - (time.perf_counter() - start)
-        tasks = [(enc.expr, enc.symbols, enc.mean_value,
-                  [(b.lows, b.highs) for _, _, b in part], left)
-                 for part in parallel.chunks(batch, executor)]
-        results = executor.map(_enclose_boxes, tasks,
-                               timeout=None if left is None else left + 1.0)
+        tasks = [
+            (enc.expr, enc.symbols, enc.mean_value, [(b.lows, b.highs) for _, _, b in part], left)
+            for part in parallel.chunks(batch, executor)
+        ]
+        results = executor.map(_enclose_boxes, tasks, timeout=None if left is None else left + 1.0)
         out: dict[int, tuple[float, float]] = {}
         for part, result in zip(parallel.chunks(batch, executor), results, strict=True):
             for (_, counter, _), lohi in zip(part, result or (None,) * len(part), strict=True):
@@ -550,8 +591,9 @@ class _Search:
                     out[counter] = lohi
         return out
 
-    def _examine(self, enc: Enclosure, box: Box, min_width: float,
-                 lohi: tuple[float, float] | None = None) -> None:
+    def _examine(
+        self, enc: Enclosure, box: Box, min_width: float, lohi: tuple[float, float] | None = None
+    ) -> None:
         """Prove the box of one sign, keep it as an undecided leaf, or split it (``lohi``:
         its enclosure when already computed)."""
         lo, hi = enc.box(box) if lohi is None else lohi
@@ -563,8 +605,10 @@ class _Search:
             else:
                 self.neg_vol += self.volume(box)
             self.proved.append((box, sign))
-        elif all(hi - lo <= min_width * s
-                 for lo, hi, s in zip(box.lows, box.highs, self.scale, strict=True)):
+        elif all(
+            hi - lo <= min_width * s
+            for lo, hi, s in zip(box.lows, box.highs, self.scale, strict=True)
+        ):
             self.leaves.append(box)
         else:
             for child in box.split(self.scale):
@@ -598,8 +642,9 @@ def _enclose_boxes(task) -> list[tuple[float, float] | None]:
     return out
 
 
-def _sign_changes(enc: Enclosure, expr, symbols, names, search: _Search, continuous: bool,
-                  max_zeros: int) -> list[Zero]:
+def _sign_changes(
+    enc: Enclosure, expr, symbols, names, search: _Search, continuous: bool, max_zeros: int
+) -> list[Zero]:
     """Certified zeros in the undecided leaves, the largest leaves first."""
     zeros: list[Zero] = []
     for box in sorted(search.leaves, key=lambda b: -search.volume(b)):

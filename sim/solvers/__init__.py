@@ -7,6 +7,7 @@ simulators and of the SDC checker); :class:`NewtonKleinmanCare` warm-starts it a
 trajectory; :func:`hurwitz_abscissa` is the float Hurwitz test, ``hurwitz_abscissa(M) <
 0`` (the exact one is :func:`vehicle_workbench.proofs.controllability.is_hurwitz`).
 """
+
 from __future__ import annotations
 
 from vehicle_workbench.sim.solvers._abscissa import hurwitz_abscissa as hurwitz_abscissa

@@ -14,6 +14,7 @@ Examples
 >>> hurwitz_abscissa([[0.0, 1.0], [-1.0, 0.0]]) < 0      # a centre: not Hurwitz
 False
 """
+
 from __future__ import annotations
 
 import math

@@ -18,6 +18,7 @@ Examples
 >>> bool(abs(y[0] - np.exp(-1)) < 1e-9)
 True
 """
+
 from __future__ import annotations
 
 from collections.abc import Callable
@@ -29,13 +30,20 @@ from vehicle_workbench.proofs.errors import IntegrationFailure
 __all__ = ["hold", "IntegrationFailure", "Counter"]
 
 _C = np.array([0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1, 1])
-_A = [np.array(row) for row in [[], [1 / 5], [3 / 40, 9 / 40], [44 / 45, -56 / 15, 32 / 9],
-      [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729],
-      [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656],
-      [35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84]]]
+_A = [
+    np.array(row)
+    for row in [
+        [],
+        [1 / 5],
+        [3 / 40, 9 / 40],
+        [44 / 45, -56 / 15, 32 / 9],
+        [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729],
+        [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656],
+        [35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
+    ]
+]
 _B5 = np.array([35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0])
-_B4 = np.array([5179 / 57600, 0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100,
-                1 / 40])
+_B4 = np.array([5179 / 57600, 0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40])
 _E = _B5 - _B4
 
 
@@ -67,10 +75,17 @@ class Counter:
         self.rejected = 0
 
 
-def hold(f: Callable[[float, np.ndarray], np.ndarray], t0: float, h: float, y0: np.ndarray,
-         dt: float, rtol: float = 1e-8, atol: float | np.ndarray = 1e-10,
-         min_step: float = 1e-10, counter: Counter | None = None
-         ) -> tuple[np.ndarray, float]:
+def hold(
+    f: Callable[[float, np.ndarray], np.ndarray],
+    t0: float,
+    h: float,
+    y0: np.ndarray,
+    dt: float,
+    rtol: float = 1e-8,
+    atol: float | np.ndarray = 1e-10,
+    min_step: float = 1e-10,
+    counter: Counter | None = None,
+) -> tuple[np.ndarray, float]:
     r"""Integrate ``y' = f(t, y)`` from ``t0`` to ``t0 + h``; return ``(y, next step)``.
 
     ``dt`` is the first trial step (the suggestion of the previous hold), capped at h.
@@ -153,12 +168,12 @@ def hold(f: Callable[[float, np.ndarray], np.ndarray], t0: float, h: float, y0: 
         if err <= 1.0:
             t = t_end if last else t + step
             y = y5
-            k[0] = k[6]          # first same as last
+            k[0] = k[6]  # first same as last
             if counter is not None:
                 counter.accepted += 1
         elif counter is not None:
             counter.rejected += 1
-        factor = 5.0 if err == 0 else min(5.0, max(0.2, 0.9 * err ** -0.2))
+        factor = 5.0 if err == 0 else min(5.0, max(0.2, 0.9 * err**-0.2))
         dt = step * factor if (err > 1.0 or not last) else max(dt, step * factor)
         if dt < min_step:
             raise IntegrationFailure(f"step {dt:.3g} s below {min_step:g} s at t = {t:.6f}")

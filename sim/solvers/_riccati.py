@@ -37,6 +37,7 @@ Examples
 >>> bool(care_residual(A + 1e-3, B, np.eye(2), np.eye(1), P2) <= care.rtol)
 True
 """
+
 from __future__ import annotations
 
 import math
@@ -52,8 +53,16 @@ from scipy.linalg import lapack
 from vehicle_workbench.proofs.errors import RiccatiFailure
 from vehicle_workbench.sim.solvers._abscissa import hurwitz_abscissa
 
-__all__ = ["lyap", "care_residual", "newton_kleinman", "care", "CareSolution",
-           "RiccatiFailure", "CareStats", "NewtonKleinmanCare"]
+__all__ = [
+    "lyap",
+    "care_residual",
+    "newton_kleinman",
+    "care",
+    "CareSolution",
+    "RiccatiFailure",
+    "CareStats",
+    "NewtonKleinmanCare",
+]
 
 
 @cache
@@ -198,8 +207,9 @@ def _fro(M: np.ndarray) -> float:
     return math.sqrt(v @ v)
 
 
-def newton_kleinman(A, B, Q, R, P0, rtol: float = 1e-10, max_iter: int = 8, Rinv=None
-                    ) -> tuple[np.ndarray | None, str, int, float]:
+def newton_kleinman(
+    A, B, Q, R, P0, rtol: float = 1e-10, max_iter: int = 8, Rinv=None
+) -> tuple[np.ndarray | None, str, int, float]:
     r"""Newton–Kleinman iteration for the CARE from ``P0`` (its gain :math:`K_0 = R^{-1}B^TP_0`).
 
     Each iteration solves :math:`(A - BK_k)^TP_{k+1} + P_{k+1}(A - BK_k) = -(Q +
@@ -258,13 +268,22 @@ def newton_kleinman(A, B, Q, R, P0, rtol: float = 1e-10, max_iter: int = 8, Rinv
             # P of norm 3e15 with abscissa -4e-21, where another's raised
             margin = HURWITZ_MARGIN * max(1.0, float(np.abs(closed).max()))
             if not top < -margin:
-                return (None, f"converged in {it} but A - BK not Hurwitz beyond rounding "
-                        f"(max Re {top:.3g}, margin {margin:.3g})", it, math.nan)
+                return (
+                    None,
+                    f"converged in {it} but A - BK not Hurwitz beyond rounding "
+                    f"(max Re {top:.3g}, margin {margin:.3g})",
+                    it,
+                    math.nan,
+                )
             return P, "", it, top
         if not np.isfinite(res):
             return None, f"non-finite iterate at iteration {it}", it, math.nan
-    return (None, f"no convergence in {max_iter} iterations (residual {res:.3g})", max_iter,
-            math.nan)
+    return (
+        None,
+        f"no convergence in {max_iter} iterations (residual {res:.3g})",
+        max_iter,
+        math.nan,
+    )
 
 
 class CareSolution(NamedTuple):
@@ -331,8 +350,7 @@ def _not_semidefinite(P: np.ndarray) -> str:
     return ""
 
 
-def care(A, B, Q, R, rtol: float = 1e-10, backends: Sequence[str] | None = None
-         ) -> CareSolution:
+def care(A, B, Q, R, rtol: float = 1e-10, backends: Sequence[str] | None = None) -> CareSolution:
     r"""The stabilizing solution of the continuous algebraic Riccati equation, verified.
 
     Solves
@@ -390,7 +408,7 @@ def care(A, B, Q, R, rtol: float = 1e-10, backends: Sequence[str] | None = None
     vehicle_workbench.proofs.errors.RiccatiFailure: slycot: ...; scipy: ...
     """
     reasons = []
-    for name in (_BACKENDS if backends is None else backends):
+    for name in _BACKENDS if backends is None else backends:
         backend = _BACKENDS[name]
         try:
             P0 = np.asarray(backend(A, B, Q, R), dtype=float)
@@ -490,8 +508,9 @@ class NewtonKleinmanCare:
     ({'slycot': 1}, 1, True)
     """
 
-    def __init__(self, Q, R, rtol: float = 1e-10, max_iter: int = 8,
-                 backends: Sequence[str] | None = None):
+    def __init__(
+        self, Q, R, rtol: float = 1e-10, max_iter: int = 8, backends: Sequence[str] | None = None
+    ):
         self.backends = None if backends is None else tuple(backends)
         self.Q = np.asarray(Q, dtype=float)
         self.R = np.asarray(R, dtype=float)
@@ -527,8 +546,9 @@ class NewtonKleinmanCare:
             starts = [self.P] if self._P_before is None else [2 * self.P - self._P_before, self.P]
             why = []
             for P0 in starts:
-                P, reason, it, top = newton_kleinman(A, B, self.Q, self.R, P0, self.rtol,
-                                                     self.max_iter, self.Rinv)
+                P, reason, it, top = newton_kleinman(
+                    A, B, self.Q, self.R, P0, self.rtol, self.max_iter, self.Rinv
+                )
                 self.stats.iterations += it
                 if P is not None:
                     self.stats.max_iterations = max(self.stats.max_iterations, it)
@@ -539,8 +559,7 @@ class NewtonKleinmanCare:
                 why.append(reason)
             self.stats.fallbacks += 1
             self.stats.fallback_log.append((self._step - 1, "; ".join(why)))
-        P, name, self.abscissa = care(A, B, self.Q, self.R, rtol=self.rtol,
-                                      backends=self.backends)
+        P, name, self.abscissa = care(A, B, self.Q, self.R, rtol=self.rtol, backends=self.backends)
         self.stats.full_solves += 1
         self.stats.solvers[name] = self.stats.solvers.get(name, 0) + 1
         self._P_before, self.P = None, P

@@ -156,3 +156,11 @@ def test_saturated_actuators_reach_every_run_of_the_claims():
         assert (run.u >= lo).all() and (run.u <= hi).all()
     assert "saturated actuators" in bsc.claim_sdre1_lateral(config).method
     assert "saturated" not in bsc.claim_sdre1_lateral(BrakingConfig()).method
+
+
+def test_each_simulated_check_declares_the_evidence_its_method_names(all_rows):
+    from vehicle_workbench.analysis.ledger._markdown import method_class
+
+    for cid, r in all_rows.items():
+        assert r.evidence == method_class(r.method), (cid, r.evidence, r.method)
+    assert {r.evidence for r in all_rows.values()} == {"simulated", "sampled"}

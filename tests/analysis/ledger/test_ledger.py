@@ -51,7 +51,7 @@ def test_registered_checks_name_real_claims():
 def test_a_check_cannot_type_in_pending_or_error():
     for status in ("pending", "error", "proved", "ok"):
         with pytest.raises(ValueError):
-            Finding(1.0, status, "m", "d")
+            Finding(1.0, status, "m", "d", evidence="proved")
 
 
 def test_missing_check_is_pending_and_raising_check_is_error(monkeypatch):
@@ -184,7 +184,7 @@ def _demo_project(tmp_path, monkeypatch):
         "def gain(ctx):\n"
         "    value = ctx.interpretation['plant']['gain']\n"
         "    return Finding(value, 'reproduced' if value == 2 else 'differs', 'exact',\n"
-        "                   f'the gain is {value}')\n")
+        "                   f'the gain is {value}', evidence='computed')\n")
     holder = type(sys)("demo_ledger_holder")
     holder.DEMO = demo
     monkeypatch.setitem(sys.modules, "demo_ledger_holder", holder)
@@ -219,3 +219,27 @@ def test_the_thesis_ledger_and_a_project_keep_their_checks_apart(tmp_path, monke
     with pytest.raises(LedgerError, match="the thesis"):
         LEDGER.check("P1.gain")
     assert "P1.gain" not in LEDGER.registered()
+
+
+def test_a_finding_declares_its_evidence_and_the_report_shows_that_declaration():
+    from vehicle_workbench.analysis.ledger import EVIDENCE
+
+    with pytest.raises(ValueError, match="declares its evidence"):
+        Finding(1.0, "gap", "sampled: 3 states", "d")
+    with pytest.raises(ValueError, match="declares its evidence"):
+        Finding(1.0, "gap", "m", "d", evidence="rigorous")
+    assert EVIDENCE == ("proved", "computed", "sampled", "simulated")
+
+
+def test_each_check_declares_the_evidence_its_method_names(tmp_path):
+    """The report's class is the declaration; the method text must not say otherwise
+    (the words are read here only, as a cross-check of the declarations)."""
+    from vehicle_workbench.analysis.ledger._markdown import method_class
+
+    quick = ["C3.identity", "C3.M*", "C3.detM12", "C3.critical_speed", "C4.reldeg",
+             "C4.pinv", "C4.sliding", "C4.fdd", "C4.gamma_ss", "C4.lt_ratio",
+             "C4.beta_coeffs", "C4.tyre_consistency", "C4.scenario.adhesion"]
+    rows = LEDGER.run(LEDGER.select(quick), LEDGER.context())
+    assert {r.evidence for r in rows} == {"proved", "computed", "sampled"}
+    for r in rows:
+        assert r.evidence == method_class(r.method), (r.claim.id, r.evidence, r.method)

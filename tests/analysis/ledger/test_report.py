@@ -48,32 +48,34 @@ SIM = "closed-loop simulation (LSODA, rtol = atol = 1e-8; recorded on a 5 ms gri
 def _rows() -> list[Result]:
     return [
         Result(DET, FORMULA, "reproduced", "symbolic (sympy): Berkowitz determinant",
-               "det(M12) = the printed one (identical).", 0.01),
+               "det(M12) = the printed one (identical).", 0.01, evidence="proved"),
         Result(ORDER, {"printed_order_holds_for_printed_numbers": False,
                        "simulated_order_holds_commanded": False}, "contradicted",
                "exact comparison of the printed numbers; simulation for the simulated order",
                "printed: J_SDRE1 < J_SDRE0. The printed numbers are ordered J_SDRE1 > J_SDRE0, "
-               "the reverse of the printed chain.", 0.0),
+               "the reverse of the printed chain.", 0.0, evidence="simulated"),
         Result(RELDEG, "0", "gap", "structural derivation (sympy); arb enclosure (rigorous)",
                "d(gamma_dot)/dT_i = (0, 0, 0, 0) (gamma_dot has no u). G at x(0) is nonzero. "
                "Zero set of G: each g_i vanishes at peak slip, so the relative degree is not "
-               "defined there.", 2.9, ["figures/c4_gain_zero_set.png"]),
+               "defined there.", 2.9, ["figures/c4_gain_zero_set.png"], evidence="proved"),
         Result(SLIDING, {"worst_margin": 0.0106}, "gap",
                "symbolic substitution (sympy) outside the layer; sampled: 3000 states",
                "Outside the layer the margin is >= 0 (proved). Sampled: worst margin 0.0106 "
                "(no violation beyond rounding). Inside the layer (4.25) fails: margin -0.2.",
-               0.7),
+               0.7, evidence="sampled"),
         Result(BETA, {"max_abs_beta": 0.36782}, "reproduced",
                "closed form (sympy, proved by substitution) + arb branch and bound "
                "(rigorous); cross-checked by a Radau integration",
                "max |beta| in [0.367820, 0.367821] (certified).", 1.2,
-               [("figures/c4_beta_bound.png", "The certified bound of (4.26); read its peak.")]),
+               [("figures/c4_beta_bound.png", "The certified bound of (4.26); read its peak.")],
+               evidence="proved"),
         Result(SPEED, {"RSMC": 24.5354, "SMC": 16.3522}, "differs", SIM,
                "V(10 s): RSMC 24.5354 (printed 24.48: +0.23%), SMC 16.3522 (+0.32%).", 12.4,
-               ["figures/c4_sim_fig4_2.png"]),
+               ["figures/c4_sim_fig4_2.png"], evidence="simulated"),
         Result(ADDED, {"demand": 18.0, "limit": 9.70}, "gap",
                "closed form (sympy) + arb branch and bound (rigorous)",
-               "The demand is 18 m/s^2. It exceeds the limit for 2.55 s.", 0.07),
+               "The demand is 18 m/s^2. It exceeds the limit for 2.55 s.", 0.07,
+               evidence="proved"),
         Result(TODO, None, "pending", "", "no check implemented yet", 0.0),
     ]
 
@@ -304,7 +306,8 @@ def test_option_matrix_budget_cuts_the_rest_of_an_option_value(tmp_path):
 
 
 def test_findings_may_give_captions_as_pairs_and_plain_paths_still_work():
-    found = Finding(1.0, "gap", "m", "d", ["figures/a.png", ("figures/b.png", "B shows x")])
+    found = Finding(1.0, "gap", "m", "d", ["figures/a.png", ("figures/b.png", "B shows x")],
+                    evidence="sampled")
     row = Result(RELDEG, found.value, found.status, found.method, found.detail, 0.1,
                  list(found.figures))
     assert row.figures == ["figures/a.png", "figures/b.png"]
