@@ -49,7 +49,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
@@ -61,7 +61,7 @@ from vehicle_workbench.proofs.braking.parameters import (
     initial_state,
     seed_weights,
 )
-from vehicle_workbench.proofs.options import Interpretation
+from vehicle_workbench.sim.braking.config import BrakingConfig
 from vehicle_workbench.sim.braking.ismc import disturbance_spec, ismc_law, seed_delta_G
 from vehicle_workbench.sim.braking.loop_functions import loop_functions
 from vehicle_workbench.sim.braking.run import BLOW_UP, STATE_NAMES, BrakingRun
@@ -91,47 +91,6 @@ ACTUATORS = ("ideal", "saturated")
 #: :math:`c_1F_zR_w` = 325 and 370 N m, would saturate, and the option would test the
 #: brake's size, not the sign and steering the seed's runs ask of their actuators.
 BRAKE_CAPACITY = 1.5
-
-
-@dataclass(frozen=True)
-class BrakingConfig:
-    """Everything a run depends on (hashable: the cache key of the analysis layer).
-
-    The first six fields are the interpretation options ``braking.*``
-    (:mod:`proofs.options`; ``actuators``: ``ideal`` or ``saturated``, see
-    :func:`actuator_limits`); the rest is the simulation set-up of §3.3.3: horizon, hold,
-    the integrator's tolerance and largest step, the stop speed, the Riccati solver
-    (``nk``: warm-started Newton–Kleinman; ``full``: a full verified solve every tick, the
-    benchmark's baseline), an initial state other than the seed's (``e1_0``) and the
-    order of the full CARE solver's backends (``care_backends``, None: slycot, then
-    scipy; the ledger's perturbation family tries scipy first).
-    """
-
-    friction_velocity: str = "lambda_v"
-    sdc_force: str = "chord"
-    bias: str = "cancel"
-    ds_coupling: float = 0.0
-    eps: float = 5e-3
-    actuators: str = "ideal"
-    t_end: float = 3.0
-    hold: float = 1e-3
-    rtol: float = 1e-8
-    max_step: float = 1e-3
-    v_stop: float = 0.5
-    riccati: str = "nk"
-    e1_0: tuple[float, ...] | None = None
-    care_backends: tuple[str, ...] | None = None
-
-    @classmethod
-    def from_interpretation(cls, interp: Interpretation, **setup) -> BrakingConfig:
-        """The options of ``interp['braking']`` plus any set-up fields."""
-        b = interp["braking"]
-        return cls(friction_velocity=b["friction_velocity"], sdc_force=b["sdc_force"],
-                   bias=b["bias"], ds_coupling=float(b["ds_coupling"]), eps=float(b["eps"]),
-                   actuators=b["actuators"], **setup)
-
-    def with_(self, **changes) -> BrakingConfig:
-        return replace(self, **changes)
 
 
 def x0() -> np.ndarray:

@@ -20,10 +20,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any
 
 import numpy as np
 
+from vehicle_workbench.sim.braking.config import BrakingConfig
 from vehicle_workbench.sim.braking.scenarios import BrakingScenario
 from vehicle_workbench.sim.solvers import CareStats
 from vehicle_workbench.sim.stop import Stop
@@ -77,7 +77,7 @@ class BrakingRun:
     """
 
     scenario: BrakingScenario
-    config: Any
+    config: BrakingConfig
     t: np.ndarray
     x: np.ndarray
     u: np.ndarray
