@@ -33,6 +33,7 @@ Examples
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -51,7 +52,7 @@ from vehicle_workbench.proofs.controllability._pbh import (
     exact_stabilizability,
     uncontrollable_modes,
 )
-from vehicle_workbench.proofs.growth import symbolic_cost
+from vehicle_workbench.proofs.growth import expanded_terms, symbolic_cost
 from vehicle_workbench.proofs.intervals import (
     RemovableQuotient,
     certify_sign,
@@ -302,6 +303,44 @@ def _constant_pair_pbh(pair: PairEvaluator, mode_word: str) -> PBHDecision | Non
 _FACTOR_SECONDS, _SLICE_MAX_STATES = 2.0, 4
 
 
+#: Most terms the expanded Kalman determinant may have, by the bound of
+#: :func:`determinant_terms`, before its exact computation (which cannot be interrupted)
+#: is tried.  The textbook cart-pole's bound is 405600 (computed in well under a second);
+#: a 4-state, 2-input pair with a trigonometric column bounded by 8e14 ran for minutes
+#: past any deadline.
+MAX_DETERMINANT_TERMS = 10**6
+
+
+def determinant_terms(M: sp.MatrixBase) -> int:
+    r"""An upper bound on the terms of :math:`\det M` expanded: :math:`n!` times the
+    product over the rows of the row's largest entry (its expanded terms, by
+    :func:`~vehicle_workbench.proofs.growth.expanded_terms`); cheap, never expands.
+
+    Parameters
+    ----------
+    M : sympy.Matrix
+        A square matrix.
+
+    Returns
+    -------
+    int
+        The bound (counting stops once it passes :data:`MAX_DETERMINANT_TERMS`).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x, y = sp.symbols("x y", real=True)
+    >>> determinant_terms(sp.Matrix([[x + 1, y], [0, x - y + 2]]))  # 2! * 2 * 3
+    12
+    """
+    bound = math.factorial(M.rows)
+    for i in range(M.rows):
+        bound *= max(expanded_terms(M[i, j], cap=MAX_DETERMINANT_TERMS) for j in range(M.cols))
+        if bound > MAX_DETERMINANT_TERMS:
+            break
+    return bound
+
+
 def _kalman_factors(pair: PairEvaluator, budget: Budget) -> tuple[sp.Expr, sp.Expr, list] | None:
     r"""Numerator, denominator and factors of :math:`g = \det K` (one input) or
     :math:`\det KK^T`, for pairs of at most :data:`_SLICE_MAX_STATES` states; None when
@@ -316,6 +355,8 @@ def _kalman_factors(pair: PairEvaluator, budget: Budget) -> tuple[sp.Expr, sp.Ex
     K = sp.Matrix.hstack(*blocks)
     if symbolic_cost(K) is not None or budget.out_of_time():
         return None
+    if determinant_terms(K if m == 1 else K * K.T) > MAX_DETERMINANT_TERMS:
+        return None  # the exact determinant could not be bounded in time once started
     try:
         num, den = sp.fraction(sp.together(kalman_gram_det(A, B)))
         if symbolic_cost(num) is not None or budget.out_of_time():

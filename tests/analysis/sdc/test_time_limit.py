@@ -276,3 +276,49 @@ def test_the_growth_bound_skips_expansions_before_they_start():
     result = identity(honest, samples=4)
     assert time.monotonic() - start < 30
     assert result.status == "unknown" and "not rewritten symbolically" in result.detail
+
+
+#: A 4-state, 2-input pair with a trigonometric column (from a soundness run): the exact
+#: determinant of K Kᵀ, which cannot be interrupted once started, ran for minutes past the
+#: in-process deadline; its term bound (about 8e14) now skips it.
+TRIG_4X2 = """
+states = ["x1", "x2", "x3", "x4"]
+inputs = ["u1", "u2"]
+[model]
+A = [["0", "x4**2 + 1", "sin(x3)", "-1"], ["0", "0", "x1**2 + 1", "x2**2 + 1"],
+     ["-x1", "x4 - 1", "0", "0"], ["0", "x4 - 1", "1 - cos(x3)", "0"]]
+f = ["(x4**2 + 1)*x2 + sin(x3)*x3 - x4", "(x1**2 + 1)*x3 + (x2**2 + 1)*x4",
+     "-x1*x1 + (x4 - 1)*x2", "(x4 - 1)*x2 + (1 - cos(x3))*x3"]
+B = [["-1", "0"], ["0", "-3"], ["-3", "2"], ["2", "-1"]]
+[weights]
+Q = [[0, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
+[domain]
+x1 = [-2, 2]
+x2 = [-2, 2]
+x3 = ["-pi", "pi"]
+x4 = [-2, 2]
+"""
+
+
+def test_an_in_process_check_of_a_dense_trigonometric_pair_ends_by_its_deadline():
+    from vehicle_workbench.analysis.sdc._recheck import exact_stabilizable
+    from vehicle_workbench.proofs.controllability._stabilizability import (
+        MAX_DETERMINANT_TERMS,
+        determinant_terms,
+    )
+
+    model = loads_sdc(TRIG_4X2)
+    blocks = [model.B]
+    for _ in range(model.n - 1):
+        blocks.append(model.A * blocks[-1])
+    K = sp.Matrix.hstack(*blocks)
+    assert determinant_terms(K * K.T) > MAX_DETERMINANT_TERMS
+    start = time.monotonic()
+    report = _checker.check_sdc(model, samples=8, max_boxes=2000, time_limit=20, workers=1)
+    assert time.monotonic() - start < 20 + 10
+    stab = report["stabilizability"]
+    if stab.status == "refuted":  # never at a state where the pair is exactly stabilizable
+        # (sin and cos of a rational state are not algebraic: the exact test may not decide)
+        state = stab.exact_counterexample or {k: repr(v) for k, v in stab.counterexample.items()}
+        subs = {s: sp.nsimplify(state[s.name], rational=True) for s in model.states}
+        assert exact_stabilizable(model.A.subs(subs), model.B.subs(subs)) is not True
