@@ -188,6 +188,8 @@ def _demo_project(tmp_path, monkeypatch):
     holder = type(sys)("demo_ledger_holder")
     holder.DEMO = demo
     monkeypatch.setitem(sys.modules, "demo_ledger_holder", holder)
+    for name in ("demo_checks", "demo_checks.gain"):  # a fresh import registers afresh
+        monkeypatch.delitem(sys.modules, name, raising=False)
     monkeypatch.syspath_prepend(str(tmp_path))
     return demo
 
