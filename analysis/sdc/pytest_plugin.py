@@ -111,6 +111,8 @@ def pytest_collect_file(parent, file_path: Path):
 
 
 #: The items of a file: ``load``, then one per property (what the checker reports).
+#: Written out, not built from ``PROPERTIES``: importing the checker would cost every
+#: pytest session; ``test_pytest_plugin`` holds the two together.
 ITEMS = (
     "load",
     "identity",

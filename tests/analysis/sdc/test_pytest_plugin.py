@@ -62,3 +62,11 @@ def test_assert_sdc_names_the_property_and_replays(tmp_path):
     good = tmp_path / "good.sdc.toml"
     good.write_text(GOOD)
     assert assert_sdc(good, samples=8, time_limit=120).verdict == "pass"
+
+
+def test_the_plugins_copies_are_the_checkers_values():
+    """The plugin writes out what it must not import (the checker's cost)."""
+    from vehicle_workbench.analysis.sdc import PROPERTIES, _assert, pytest_plugin
+
+    assert pytest_plugin.ITEMS == ("load", *PROPERTIES)
+    assert pytest_plugin.DEFAULT_TIME_LIMIT == _assert.DEFAULT_TIME_LIMIT
