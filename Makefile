@@ -47,7 +47,7 @@ soundness: setup
 ## mypy reads the three folders as the packages they install as (vehicle_workbench.*)
 ## through a tree of links in .venv, since the editable install maps folders to names.
 TYPED := $(VENV)/typed
-GENERIC := proofs/intervals proofs/controllability proofs/interpretation.py proofs/growth.py \
+GENERIC := proofs/infra proofs/intervals proofs/controllability \
            sim/solvers analysis/sdc analysis/lmi analysis/ledger
 lint: setup
 	$(VENV)/bin/ruff check .

@@ -18,7 +18,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from vehicle_workbench.proofs.safe_io import output_problem as _output_problem
+from vehicle_workbench.proofs.infra.safe_io import output_problem as _output_problem
 
 __all__ = ["main"]
 
@@ -79,7 +79,7 @@ def _check_outputs(args) -> str | None:
     The JSON file may not be the report folder, nor any file inside it (the report
     writes ``report.md`` there and figures may follow): either would be lost or fail
     after minutes of work."""
-    from vehicle_workbench.proofs.safe_io import output_target, shown
+    from vehicle_workbench.proofs.infra.safe_io import output_target, shown
 
     for flag, path, directory in (("--json", args.json, False),
                                   ("--report", args.report, True)):
@@ -105,7 +105,7 @@ def _verify(args) -> int:
         write_json,
         write_markdown,
     )
-    from vehicle_workbench.proofs.errors import LedgerError, OptionError
+    from vehicle_workbench.proofs.infra.errors import LedgerError, OptionError
 
     if args.list_options:
         print(_list_options())

@@ -19,8 +19,12 @@ import math
 from collections.abc import Callable, Mapping
 from types import MappingProxyType
 
-from vehicle_workbench.proofs.errors import OptionError
-from vehicle_workbench.proofs.interpretation import Interpretation, Option, valid_keys
+from vehicle_workbench.proofs.infra.errors import OptionError
+from vehicle_workbench.proofs.infra.interpretation import (
+    Interpretation,
+    Option,
+    valid_keys,
+)
 
 __all__ = ["Option", "OPTIONS", "Interpretation", "OptionError", "default_interpretation",
            "valid_keys"]

@@ -24,7 +24,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 NAMESPACE = "vehicle_workbench"
 LAYERS = {"proofs": 0, "sim": 1, "analysis": 2}
-GENERIC = ("proofs.intervals", "proofs.controllability", "sim.solvers", "analysis.sdc",
+GENERIC = ("proofs.infra", "proofs.intervals", "proofs.controllability", "sim.solvers",
+           "analysis.sdc",
            "analysis.lmi", "analysis.ledger")
 #: Names (the part after the layer) that are the thesis's: its models, its ledger checks
 #: and claims, its option table.

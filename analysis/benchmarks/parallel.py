@@ -3,7 +3,8 @@ and on a Dask ``LocalCluster``, and ``check_sdc --scheduler`` on that cluster.
 
 Each configuration runs in a fresh interpreter (the certificate and its slope zero set
 are memoised per process), with ``OMP_NUM_THREADS=OPENBLAS_NUM_THREADS=1`` in its
-environment and in that of its workers (:data:`~vehicle_workbench.proofs.parallel.WORKER_ENV`),
+environment and in that of its workers
+(:data:`~vehicle_workbench.proofs.infra.parallel.WORKER_ENV`),
 so that the workers do not oversubscribe the cores with BLAS threads.  Baseline, in the
 same run: one worker (in process).  ``ratio`` = baseline / measured (the speedup).  Every
 figure carries :func:`os.cpu_count`, :func:`os.getloadavg` before it and the BLAS
@@ -17,11 +18,11 @@ import subprocess
 import sys
 
 from vehicle_workbench.analysis.bench import benchmark, pick
-from vehicle_workbench.proofs.parallel import WORKER_ENV
+from vehicle_workbench.proofs.infra.parallel import WORKER_ENV
 
 _CHILD = rf"""
 import json, sys, time
-from vehicle_workbench.proofs import parallel
+from vehicle_workbench.proofs.infra import parallel
 from vehicle_workbench.proofs.braking.envelope import envelope_certificate
 kind, arg, boxes = sys.argv[1], sys.argv[2], int(sys.argv[3])
 if kind == "dask":

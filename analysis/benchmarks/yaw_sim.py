@@ -33,7 +33,8 @@ def _warm():
 def one_run():
     from dataclasses import replace
 
-    from vehicle_workbench.sim.yaw.closed_loop import YawConfig, simulate
+    from vehicle_workbench.sim.yaw.closed_loop import simulate
+    from vehicle_workbench.sim.yaw.config import YawConfig
     from vehicle_workbench.sim.yaw.scenarios import SCENARIOS
 
     generation = _warm()

@@ -63,6 +63,13 @@ def _status(ok: bool, runs, alternative: str = "differs") -> tuple[str, str]:
     return ("reproduced" if ok else alternative), ""
 
 
+def _reason(verdict: str, failed: str) -> str:
+    """The reason of a status from :func:`_status`: the failed runs when there are any
+    (they make it ``differs``), else ``verdict`` (the criterion applied to the computed
+    quantity, in a sentence)."""
+    return failed.strip() if failed else verdict
+
+
 def _ratio(a: float, b: float) -> float:
     return a / b if b else float("inf")
 
@@ -75,6 +82,13 @@ def claim_vx_to_zero(config: BrakingConfig, convergence: bool = True) -> Finding
     runs = three_runs(config)
     value = {c: (r.t_stop if r.stop.kind == "v_stop" else None) for c, r in runs.items()}
     status, failed = _status(all(v is not None for v in value.values()), runs.values())
+    short = [f"{c} ends {r.stop.kind} at t = {r.stop.t:.4f} s" for c, r in runs.items()
+             if value[c] is None]
+    verdict = ((f"Not every run reaches V_x < {config.v_stop:g} m/s within t_end = "
+                f"{config.t_end:g} s: " + "; ".join(short) + ".") if short else
+               (f"Every run reaches V_x < {config.v_stop:g} m/s within t_end = "
+                f"{config.t_end:g} s: " + ", ".join(f"{c} at t = {r.stop.t:.4f} s"
+                                                     for c, r in runs.items()) + "."))
     parts = [f"{c}: {r.stop.describe()}; Riccati: {r.care.full_solves} full solves, "
              f"{r.care.nk_solves} Newton-Kleinman steps, {r.care.fallbacks} fallbacks"
              + (f" (first at t = {r.fallback_times[0]:.3f} s: {r.care.fallback_log[0][1]})"
@@ -83,7 +97,8 @@ def claim_vx_to_zero(config: BrakingConfig, convergence: bool = True) -> Finding
              for c, r in runs.items()]
     return Finding(value, status, _method(config),
                    "; ".join(parts) + "." + failed + " " + _factorisation_note(config)
-                   + (" " + _convergence_note(config) if convergence else ""), evidence="simulated")
+                   + (" " + _convergence_note(config) if convergence else ""), evidence="simulated",
+                   reason=_reason(verdict, failed))
 
 
 def _convergence_note(config: BrakingConfig) -> str:
@@ -138,10 +153,13 @@ def claim_sdre1_lateral(config: BrakingConfig) -> Finding:
                    for other in ("SDRE0", "SDRE+ISMC")]
     ok = all(q >= CRITERIA["much_larger"] for *_, q in ratios)
     status, failed = _status(ok, runs.values())
-    return Finding(value, status, _method(config),
-                   f"criterion: 'much larger' = ratio of maxima >= {CRITERIA['much_larger']:g}; "
-                   + ", ".join(f"max|{n}| SDRE1/{o} = {q:.3g}" for n, o, q in ratios) + "."
-                   + failed, evidence="simulated")
+    verdict = (f"criterion: 'much larger' = ratio of maxima >= {CRITERIA['much_larger']:g}; "
+               + ", ".join(f"max|{n}| SDRE1/{o} = {q:.3g}" for n, o, q in ratios) + ".")
+    missed = [r for r in ratios if not r[2] >= CRITERIA["much_larger"]]
+    n, o, q = min(missed or ratios, key=lambda r: r[2])
+    smallest = f" The smallest, max|{n}| SDRE1/{o} = {q:.3g}, {'meets' if ok else 'misses'} it."
+    return Finding(value, status, _method(config), verdict + failed, evidence="simulated",
+                   reason=_reason(verdict + smallest, failed))
 
 
 def claim_sdre1_lambda_rl(config: BrakingConfig) -> Finding:
@@ -167,6 +185,15 @@ def claim_sdre1_lambda_rl(config: BrakingConfig) -> Finding:
     window = (f"from SDRE0's e7 settling (within {CRITERIA['settle']:.0%} of |e7(0)|) at "
               f"t = {t0:.3f} s" if settled else
               f"SDRE0's e7 never settles within {CRITERIA['settle']:.0%} of |e7(0)|: the whole run")
+    below = [SHORT[c] for c in ("SDRE0", "SDRE+ISMC")
+             if not err["SDRE1"] >= CRITERIA["not_achieved"] * err[c]]
+    verdict = (f"From t = {t0:.3f} s ({'SDRE0' if settled else 'the whole run: SDRE0'}'s e7 "
+               f"{'settled' if settled else 'never settles'}) to each run's end, SDRE1's RMS e7 "
+               f"is {_ratio(err['SDRE1'], err['SDRE0']):.3g} x SDRE0's and "
+               f"{_ratio(err['SDRE1'], err['SDRE+ISMC']):.3g} x ISMC's: "
+               + (f"below the criterion's {CRITERIA['not_achieved']:g} x for "
+                  + " and ".join(below) if below else
+                  f"at least the criterion's {CRITERIA['not_achieved']:g} x both") + ".")
     return Finding(value, status, _method(config),
                    f"window: {window} to each run's end; criterion: SDRE1's RMS e7 "
                    f">= {CRITERIA['not_achieved']:g} x the others'. Ratios SDRE1/SDRE0 = "
@@ -174,7 +201,7 @@ def claim_sdre1_lambda_rl(config: BrakingConfig) -> Finding:
                    f"{_ratio(err['SDRE1'], err['SDRE+ISMC']):.3g}; SDRE1's mean e7 "
                    f"{np.mean(e7) if e7.size else float('nan'):.4g}; the dominant frequency of "
                    f"its oscillation is {freq:.3g} rad/s (d: 20 rad/s)." + pre + failed,
-                   evidence="simulated")
+                   evidence="simulated", reason=_reason(verdict, failed))
 
 
 def _dominant_frequency(signal: np.ndarray, h: float) -> float:
@@ -201,11 +228,16 @@ def claim_in_layer(config: BrakingConfig) -> Finding:
              "share_of_ticks_in_layer": round(float(np.mean(ratio <= 1)), 2)
              if ratio.size else 0.0}
     status, failed = _status(k is None, [ismc])
+    criterion = f"||(Ds G1)' sigma|| <= eps = {config.eps:g} at every tick"
+    note = window_note(ismc)
+    verdict = (f"{criterion} holds: max ||w||/eps over the {len(ratio)} ticks is "
+               f"{ratio.max() if ratio.size else float('nan'):.3g}." if k is None else
+               f"The criterion {criterion} fails: {note}.")
     why = ""
     if k is not None:
-        why = (f" {window_note(ismc)}. The held-layer map's radius first exceeds 1 at t = "
+        why = (f" {note}. The held-layer map's radius first exceeds 1 at t = "
                f"{ismc.t[unstable[0]]:.3f} s (V_x = {ismc.x[unstable[0], 0]:.3f} m/s)"
-               if unstable.size else f" {window_note(ismc)}")
+               if unstable.size else f" {note}")
         why += (f"; max ||w||/eps before the exit {ratio[:k].max():.3g}, after it "
                 f"{ratio[k:].max():.3g}. Inside the layer u1 = -rho w/eps is a gain rho/eps "
                 f"on w, and with G1 ~ 1/V_x the 1 ms hold makes the discrete layer loop "
@@ -224,7 +256,7 @@ def claim_in_layer(config: BrakingConfig) -> Finding:
     return Finding(value, status, _method(config),
                    f"criterion: ||(Ds G1)' sigma|| <= eps = {config.eps:g} at every tick "
                    f"({len(ratio)} ticks, sigma(0) = 0 so there is no reaching phase)." + why
-                   + failed, evidence="simulated")
+                   + failed, evidence="simulated", reason=_reason(verdict, failed))
 
 
 def claim_eps_trend(config: BrakingConfig) -> Finding:
@@ -240,6 +272,9 @@ def claim_eps_trend(config: BrakingConfig) -> Finding:
     exits = [first_exit(r) for r in runs]
     n_pre = min([common(r, sdre0) if k is None else k for r, k in zip(runs, exits)])
     pre = [q_distance(r, sdre0, n_pre) for r in runs]
+    verdict = (f"The distance to SDRE0 {'decreases' if ok else 'does not decrease'} strictly as "
+               f"eps halves (the criterion): "
+               + ", ".join(f"{d:.4g} at eps {e:g}" for e, d in zip(eps, dist)) + ".")
     return Finding(
         {"eps": eps, "distance": dist}, status, _method(config),
         "distance = RMS over the common run of sqrt(de' Q de), de = e1(ISMC) - e1(SDRE0); "
@@ -251,7 +286,7 @@ def claim_eps_trend(config: BrakingConfig) -> Finding:
         + f". Over the first {n_pre * config.hold:.3f} s (before any of these runs leaves "
         f"its layer) the distances are {', '.join(f'{d:.4g}' for d in pre)} "
         f"({'decreasing' if all(b < a for a, b in zip(pre, pre[1:])) else 'not decreasing'})."
-        + failed, evidence="simulated")
+        + failed, evidence="simulated", reason=_reason(verdict, failed))
 
 
 def claim_trl_actual(config: BrakingConfig) -> Finding:
@@ -269,15 +304,16 @@ def claim_trl_actual(config: BrakingConfig) -> Finding:
     value = {"rms_diff_Nm": diff, "rms_Trl_SDRE0_Nm": scale, "rms_diff_SDRE1_Nm": diff1}
     status, failed = _status(diff <= CRITERIA["approximates"] * scale, runs.values())
     cmd = (float(np.mean(ismc.u[:n, 3])), float(np.mean(sdre1.u[:n, 3])))
+    verdict = (f"criterion: RMS(Trl_actual,ISMC - Trl_SDRE0) <= {CRITERIA['approximates']:.0%} "
+               f"of RMS(Trl_SDRE0) = {scale:.4g} N m, over the common {n * config.hold:.3f} s; "
+               f"found {diff:.4g} N m ({_ratio(diff, scale):.1%})")
     return Finding(
         value, status, _method(config),
-        f"criterion: RMS(Trl_actual,ISMC - Trl_SDRE0) <= {CRITERIA['approximates']:.0%} of "
-        f"RMS(Trl_SDRE0) = {scale:.4g} N m, over the common {n * config.hold:.3f} s; found "
-        f"{diff:.4g} N m ({_ratio(diff, scale):.1%}); SDRE1's actual Trl differs by "
+        verdict + "; SDRE1's actual Trl differs by "
         f"{diff1:.4g} N m; before the ISMC run leaves its layer ({m * config.hold:.3f} s) "
         f"the difference is {pre:.4g} N m ({_ratio(pre, rms(ref.u_actual[:m, 3])):.1%}). "
         f"Mean commanded Trl: ISMC {cmd[0]:.4g}, SDRE1 {cmd[1]:.4g} N m (the seed: ISMC a "
-        f"little larger)." + failed, evidence="simulated")
+        f"little larger)." + failed, evidence="simulated", reason=_reason(verdict + ".", failed))
 
 
 def claim_deltaS(config: BrakingConfig) -> Finding:
@@ -288,9 +324,10 @@ def claim_deltaS(config: BrakingConfig) -> Finding:
     value = {"max_dS_ISMC": peak["SDRE+ISMC"], "max_dS_SDRE1": peak["SDRE1"]}
     q = _ratio(peak["SDRE1"], peak["SDRE+ISMC"])
     status, failed = _status(q >= CRITERIA["much_larger"], runs.values())
-    return Finding(value, status, _method(config),
-                   f"criterion: max|delta_S| SDRE1 / ISMC >= {CRITERIA['much_larger']:g}; found "
-                   f"{q:.3g} (SDRE0: {peak['SDRE0']:.3g} rad)." + failed, evidence="simulated")
+    verdict = (f"criterion: max|delta_S| SDRE1 / ISMC >= {CRITERIA['much_larger']:g}; found "
+               f"{q:.3g} (SDRE0: {peak['SDRE0']:.3g} rad).")
+    return Finding(value, status, _method(config), verdict + failed, evidence="simulated",
+                   reason=_reason(verdict, failed))
 
 
 def claim_J(config: BrakingConfig) -> Finding:
@@ -300,6 +337,12 @@ def claim_J(config: BrakingConfig) -> Finding:
     value = {c: runs[c].J_cmd for c in printed}
     ok = all(agrees(value[c], printed[c]) for c in printed)
     status, failed = _status(ok, runs.values())
+    off = [c for c in printed if not agrees(value[c], printed[c])]
+    verdict = ((f"The commanded J of {', '.join(off)} " + ("does not agree with its printed value"
+                if len(off) == 1 else "do not agree with their printed values") if off else
+                "Every commanded J agrees with its printed value")
+               + " within half a unit of the last printed digit: "
+               + ", ".join(f"{c} {deviation(value[c], printed[c])}" for c in printed) + ".")
     ismc = runs["SDRE+ISMC"]
     k = first_exit(ismc)
     parts = [f"{c}: commanded {runs[c].J_cmd:.6g} ({deviation(runs[c].J_cmd, printed[c])}), "
@@ -315,7 +358,7 @@ def claim_J(config: BrakingConfig) -> Finding:
                    f"J = int e1'Q e1 + u'R u dt to the end of each run; printed {printed}; "
                    + "; ".join(parts) + ". Simulated order (commanded): "
                    + " < ".join(f"J_{c}" for c in order) + "." + tail + failed,
-                   evidence="simulated")
+                   evidence="simulated", reason=_reason(verdict, failed))
 
 
 def _partial_cost(run, k: int) -> float:
@@ -338,7 +381,16 @@ def claim_J_order(config: BrakingConfig) -> Finding:
     runs = three_runs(config)
     sim_holds = all(runs[a].J_cmd < runs[b].J_cmd for a, b in zip(chain, chain[1:]))
     sim_act = all(runs[a].J_act < runs[b].J_act for a, b in zip(chain, chain[1:]))
-    actual = " > ".join(f"J_{c}" for c in sorted(chain, key=lambda c: -float(printed[c])))
+    descending = sorted(chain, key=lambda c: -float(printed[c]))
+    actual = " > ".join(f"J_{c}" for c in descending)
+    ordered = f"The printed numbers are ordered {actual}"
+    broken = [p for p, a, b in zip(pairs, chain, chain[1:])
+              if not float(printed[a]) < float(printed[b])]
+    ascending = " < ".join(f"J_{c}" for c in reversed(descending))
+    reason = (f"The printed numbers are ordered {ascending}, as the printed chain says." if holds
+              else f"{ordered}, " + ("the reverse of the printed chain" if descending == chain
+                                     else "which breaks the printed chain: " + "; ".join(broken))
+              + ".")
     return Finding(
         {"printed_order_holds_for_printed_numbers": holds,
          "simulated_order_holds_commanded": sim_holds, "simulated_order_holds_actual": sim_act},
@@ -346,9 +398,10 @@ def claim_J_order(config: BrakingConfig) -> Finding:
         "exact comparison of the printed numbers (decimal literals); simulation for the "
         "simulated order",
         f"printed: {CLAIMS['C3.J.order'].printed}; with the printed values " + "; ".join(pairs)
-        + f". The printed numbers are ordered {actual}, the reverse of the printed chain"
+        + f". {ordered}, the reverse of the printed chain"
         f"{'' if not holds else ' (no contradiction)'}. The simulated costs satisfy the printed "
-        f"chain: commanded {sim_holds}, actual torque {sim_act}.", evidence="simulated")
+        f"chain: commanded {sim_holds}, actual torque {sim_act}.", evidence="simulated",
+        reason=reason)
 
 
 def _u1_share(run, n: int | None = None) -> float:
@@ -370,6 +423,13 @@ def claim_coupled(config: BrakingConfig) -> Finding:
     pre, pre_d = _u1_share(coupled, n_pre), _u1_share(decoupled, n_pre)
     ok = share >= CRITERIA["helps"] and share >= CRITERIA["helps_vs_decoupled"] * share_d
     status, failed = _status(ok, [coupled, decoupled])
+    below = ([f"{CRITERIA['helps']:.0%}"] if not share >= CRITERIA["helps"] else []) + (
+        [f"{CRITERIA['helps_vs_decoupled']:g} x the decoupled share"]
+        if not share >= CRITERIA["helps_vs_decoupled"] * share_d else [])
+    verdict = (f"With the coupled Ds, Tf and Trr carry {share:.3g} of the ISMC correction "
+               f"sum|u1| over the run (criterion: >= {CRITERIA['helps']:.0%} and >= "
+               f"{CRITERIA['helps_vs_decoupled']:g} x the decoupled share {share_d:.3g}): "
+               + ("below " + " and ".join(below) if below else "met") + ".")
     prem = seed_premises(c)
     sdre0 = braking_run("SDRE0", config)
     n = common(coupled, sdre0)
@@ -387,7 +447,8 @@ def claim_coupled(config: BrakingConfig) -> Finding:
         f"give the same u1 as the decoupled Ds (Tf, Trr uncorrected): the coupling acts only "
         f"through sigma's transients. Premise (P3) ||Ds d|| <= rho_d of the reaching proof "
         f"{'holds' if prem.p3 else 'FAILS'} for this D: max ||Ds d|| = {prem.max_Ds_d} = "
-        f"{float(prem.max_Ds_d):.4g} vs rho_d = {prem.rho_d}." + failed, evidence="simulated")
+        f"{float(prem.max_Ds_d):.4g} vs rho_d = {prem.rho_d}." + failed, evidence="simulated",
+        reason=_reason(verdict, failed))
 
 
 #: claim id -> evaluator

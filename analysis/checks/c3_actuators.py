@@ -23,8 +23,9 @@ needs the non-physical actuation), ``reproduced`` if every claim reproduced with
 actuators still is; claims that fail with ideal actuators are listed as failing and do
 not count against the saturated reading.
 
-Each check is three parts: a ``*_facts`` function computing a frozen facts dataclass
-(no text), a ``*_status`` verdict on it and a ``*_detail`` formatter of the ledger text.
+Each check is four parts: a ``*_facts`` function computing a frozen facts dataclass
+(no text), a ``*_status`` verdict on it, a ``*_reason`` sentence saying why, and a
+``*_detail`` formatter of the ledger text.
 """
 from __future__ import annotations
 
@@ -42,8 +43,9 @@ from vehicle_workbench.sim.braking.closed_loop import BRAKE_CAPACITY, actuator_l
 from vehicle_workbench.sim.braking.run import INPUT_NAMES
 
 __all__ = ["CaseActuation", "ActuatorFacts", "actuator_facts", "actuator_status",
-           "actuator_detail", "SaturatedFacts", "saturated_facts", "saturated_status",
-           "saturated_detail", "SIM_IDS", "METHOD_ACTUATORS", "METHOD_SATURATED"]
+           "actuator_reason", "actuator_detail", "SaturatedFacts", "saturated_facts",
+           "saturated_status", "saturated_reason", "saturated_detail", "SIM_IDS",
+           "METHOD_ACTUATORS", "METHOD_SATURATED"]
 
 METHOD_ACTUATORS = ("simulation (sampled evidence): the commanded u of the three 1 kHz held "
                     "runs at every controller tick, against T >= 0 and |delta_S| <= 0.2 rad")
@@ -200,6 +202,32 @@ def actuator_status(facts: ActuatorFacts) -> str:
     return "gap" if any(facts.violations().values()) else "reproduced"
 
 
+def actuator_reason(facts: ActuatorFacts) -> str:
+    """Why C3.sim.actuators has its status: which run leaves which limit, and by how much.
+
+    Parameters
+    ----------
+    facts : ActuatorFacts
+        What the runs command.
+
+    Returns
+    -------
+    str
+        One sentence with the offending extremes (or the extremes kept to).
+    """
+    limit = facts.steer_limit
+    found = {"drive torque": lambda c: f"min T = {c.min_T:.4g} N m < 0",
+             "steering": lambda c: f"max|delta_S| = {c.max_abs_dS:.4g} rad > {limit:g}"}
+    parts = [f"{c.case} leaves the " + " and the ".join(f"{name} limit ({found[name](c)})"
+                                                        for name in bad)
+             for c, bad in zip(facts.cases, facts.violations().values()) if bad]
+    if parts:
+        return f"With {facts.actuators} actuators, " + "; ".join(parts) + "."
+    return (f"With {facts.actuators} actuators every run keeps to T >= 0 and |delta_S| <= "
+            f"{limit:g} rad (smallest T {min(c.min_T for c in facts.cases):.4g} N m, largest "
+            f"|delta_S| {max(c.max_abs_dS for c in facts.cases):.4g} rad).")
+
+
 def _at(point: tuple[float, float] | None) -> str:
     return "" if point is None else f", first at t = {point[0]:.3f} s (V_x = {point[1]:.3g} m/s)"
 
@@ -249,7 +277,7 @@ def actuator_detail(facts: ActuatorFacts) -> str:
 def actuators_check(ctx: CheckContext) -> Finding:
     facts = actuator_facts(ctx.interpretation)
     return Finding(facts.value, actuator_status(facts), METHOD_ACTUATORS,
-                   actuator_detail(facts), evidence="simulated")
+                   actuator_detail(facts), evidence="simulated", reason=actuator_reason(facts))
 
 
 @dataclass(frozen=True)
@@ -354,6 +382,31 @@ def saturated_status(facts: SaturatedFacts) -> str:
     return "gap" if facts.lost else "reproduced"
 
 
+def saturated_reason(facts: SaturatedFacts) -> str:
+    """Why C3.sim.saturated has its status: the claims saturation loses, or that it keeps.
+
+    Parameters
+    ----------
+    facts : SaturatedFacts
+        The statuses both ways.
+
+    Returns
+    -------
+    str
+        One sentence naming the lost (or kept) claims with their statuses.
+    """
+    if facts.lost:
+        lost = ", ".join(f"{cid} ({facts.ideal[cid]} -> {facts.saturated[cid]})"
+                         for cid in facts.lost)
+        return (f"Saturated actuators lose {lost}: reproduced with ideal actuators but not "
+                f"with saturated ones, so these results need the non-physical actuation.")
+    kept = [cid for cid, s in facts.ideal.items() if s == "reproduced"]
+    if not kept:
+        return "No C3.sim claim is reproduced with ideal actuators, so saturation loses none."
+    return (f"Every claim reproduced with ideal actuators ({', '.join(kept)}) is reproduced "
+            f"with saturated ones too.")
+
+
 def saturated_detail(facts: SaturatedFacts) -> str:
     """The ledger's detail text of C3.sim.saturated.
 
@@ -391,4 +444,4 @@ def saturated_detail(facts: SaturatedFacts) -> str:
 def saturated_check(ctx: CheckContext) -> Finding:
     facts = saturated_facts(ctx.interpretation)
     return Finding(facts.value, saturated_status(facts), METHOD_SATURATED,
-                   saturated_detail(facts), evidence="simulated")
+                   saturated_detail(facts), evidence="simulated", reason=saturated_reason(facts))

@@ -1,9 +1,10 @@
 """C3.lmi.common_lyapunov: do the frozen SDRE loops of the braking model share a
 quadratic Lyapunov function over the envelope?  (LMI with cvxpy; sampled envelope.)
 
-The check is three parts: :func:`common_lyapunov_facts` computes the LMI outcomes, the
+The check is four parts: :func:`common_lyapunov_facts` computes the LMI outcomes, the
 witness and the margin at the target (no text), :func:`common_lyapunov_status` is the
-verdict, :func:`common_lyapunov_detail` the ledger's detail text.
+verdict, :func:`common_lyapunov_reason` says why, :func:`common_lyapunov_detail` is the
+ledger's detail text.
 """
 from __future__ import annotations
 
@@ -216,6 +217,26 @@ def common_lyapunov_status(facts: CommonLyapunovFacts) -> str:
     return "gap" if facts.lmi.status == "infeasible" else "not-checkable"
 
 
+def common_lyapunov_reason(facts: CommonLyapunovFacts) -> str:
+    """Why C3.lmi.common_lyapunov has its status: the LMI's outcome over the envelope sample,
+    and the unstable convex combination when it finds no P."""
+    res, w = facts.lmi, facts.witness
+    loops = f"the {facts.samples - len(facts.care_failures)} frozen loops of the envelope sample"
+    if facts.feasible:
+        return (f"A common P >= I exists for {loops}, with decay alpha = {res.alpha:.3g} "
+                f"(re-check margin {res.check_margin:.2g}).")
+    if res.status != "infeasible":
+        return (f"The LMI solver did not decide ({res.status}: {res.detail}), so neither a "
+                f"common P for {loops} nor its absence is established.")
+    reason = f"The LMI solver finds no common P for {loops} ({res.status}: {res.detail})"
+    if w.max_real_eig > 0:
+        how = "proved by exact Routh-Hurwitz minors" if w.proved_exactly else "float only"
+        reason += (f"; none can exist: {w.theta:.2f} A_cl(x_{w.i}) + {1 - w.theta:.2f} "
+                   f"A_cl(x_{w.j}) has an eigenvalue with real part {w.max_real_eig:.3g} > 0 "
+                   f"while both loops are Hurwitz ({how})")
+    return reason + "."
+
+
 def common_lyapunov_method(facts: CommonLyapunovFacts) -> str:
     """The ledger's method text of C3.lmi.common_lyapunov (it names the sample size)."""
     return (f"sampled: {facts.samples} Sobol states of the envelope and 100 states of the "
@@ -264,4 +285,5 @@ def common_lyapunov_detail(facts: CommonLyapunovFacts) -> str:
 def common_lyapunov_claim(ctx: CheckContext) -> Finding:
     facts = common_lyapunov_facts(ctx.interpretation)
     return Finding(facts.value, common_lyapunov_status(facts), common_lyapunov_method(facts),
-                   common_lyapunov_detail(facts), evidence="sampled")
+                   common_lyapunov_detail(facts), evidence="sampled",
+                   reason=common_lyapunov_reason(facts))

@@ -9,9 +9,10 @@ positive real eigenvalue above the critical speed
 
 and the chapter-3 runs start at :math:`V_x(0) = e_1(0)_1 = 30` m/s (§3.3.2).
 
-The check is three parts: :func:`critical_speed_facts` computes a frozen
+The check is four parts: :func:`critical_speed_facts` computes a frozen
 :class:`CriticalSpeedFacts` (no text), :func:`critical_speed_status` is the verdict on
-it, and :func:`critical_speed_detail` formats the ledger's detail text.
+it, :func:`critical_speed_reason` says why, and :func:`critical_speed_detail` formats the
+ledger's detail text.
 """
 from __future__ import annotations
 
@@ -146,6 +147,34 @@ def critical_speed_status(facts: CriticalSpeedFacts) -> str:
     return "gap" if facts.oversteer and facts.above else "differs"
 
 
+def critical_speed_reason(facts: CriticalSpeedFacts) -> str:
+    """Why C3.critical_speed has its status: oversteer, and the start speed against V_crit.
+
+    Parameters
+    ----------
+    facts : CriticalSpeedFacts
+        What the workbench found.
+
+    Returns
+    -------
+    str
+        One or two sentences with the moments, the speeds and the unstable rate.
+    """
+    front, rear = float(facts.front_moment), float(facts.rear_moment)
+    if not facts.oversteer:
+        return (f"Cf l1 = {front:.6g} <= Cr l2 = {rear:.6g} N m/rad: the vehicle does not "
+                f"oversteer, so straight running is open-loop stable at every speed (no gap).")
+    start, crit = float(facts.start_speed), float(facts.critical)
+    if not facts.above:
+        return (f"The runs start at Vx(0) = {start:g} m/s, not above the critical speed "
+                f"V_crit = {crit:.4f} m/s, so straight running is open-loop stable throughout "
+                f"(no gap).")
+    return (f"The vehicle oversteers (Cf l1 = {front:.6g} > Cr l2 = {rear:.6g} N m/rad) and the "
+            f"runs start at Vx(0) = {start:g} m/s, above V_crit = {crit:.4f} m/s, so straight "
+            f"running is open-loop unstable at the start (eigenvalue {facts.unstable_rate:+.6g} "
+            f"1/s). The seed's argument (Assumption 3.4) does not mention it.")
+
+
 def critical_speed_detail(facts: CriticalSpeedFacts) -> str:
     """The ledger's detail text of C3.critical_speed.
 
@@ -194,4 +223,5 @@ def critical_speed_check(ctx: CheckContext) -> Finding:
     b = ctx.interpretation["braking"]
     facts = critical_speed_facts(b["friction_velocity"], b["sdc_force"])
     return Finding(facts.value, critical_speed_status(facts), METHOD_CRITICAL_SPEED,
-                   critical_speed_detail(facts), evidence="proved")
+                   critical_speed_detail(facts), evidence="proved",
+                   reason=critical_speed_reason(facts))

@@ -2,9 +2,10 @@
 δ = 0 construction, the slopes E_alpha, controllability over the envelope and
 stabilizability (seed §3.3.2, Assumption 3.4).
 
-Each check is three parts: a ``*_facts`` function computing a frozen dataclass of what
-the workbench found (no text), a ``*_status`` verdict on those facts, and a
-``*_detail`` formatter producing the ledger's detail text from them.  The expensive
+Each check is four parts: a ``*_facts`` function computing a frozen dataclass of what
+the workbench found (no text), a ``*_status`` verdict on those facts, a ``*_reason``
+sentence saying why the verdict is what it is, and a ``*_detail`` formatter producing the
+ledger's detail text from them.  The expensive
 certificates (:func:`chapter3_symbolic`, :func:`envelope_certificate`, :func:`zero_set`)
 are cached where they are computed, so checks that share one share its cache entry.
 """
@@ -127,11 +128,16 @@ def identity_status(facts: IdentityFacts) -> str:
     return "reproduced" if facts.residual == 0 else "differs"
 
 
-def identity_detail(facts: IdentityFacts) -> str:
-    """The ledger's detail text of C3.identity."""
+def identity_reason(facts: IdentityFacts) -> str:
+    """Why C3.identity has its status: the residuals of (3.4) under the interpretation."""
     return (f"{facts.force} factorisation, friction {facts.friction}: structural residual "
             f"{list(facts.structural)}, force residuals {list(facts.force_residuals)}, "
-            f"augmented residual {list(facts.augmented)}. The other factorisation "
+            f"augmented residual {list(facts.augmented)}.")
+
+
+def identity_detail(facts: IdentityFacts) -> str:
+    """The ledger's detail text of C3.identity."""
+    return (f"{identity_reason(facts)} The other factorisation "
             f"({OTHER_FORCE[facts.force]}) gives residual {facts.other_residual}. The chord "
             f"slope is entire (written with phi_0(x) = (e^x - 1)/x), so the identity holds on "
             f"all of V_x > 0 including e_alpha = 0.")
@@ -141,7 +147,7 @@ def identity_detail(facts: IdentityFacts) -> str:
 def identity(ctx: CheckContext) -> Finding:
     facts = identity_facts(*_options(ctx))
     return Finding(facts.value, identity_status(facts), METHOD_IDENTITY, identity_detail(facts),
-                   evidence="proved")
+                   evidence="proved", reason=identity_reason(facts))
 
 
 # --- C3.M.zero_block --------------------------------------------------------------------
@@ -182,9 +188,20 @@ def zero_block_status(facts: ZeroBlockFacts) -> str:
     return "reproduced" if facts.zero else "differs"
 
 
+def _zero_block_text(facts: ZeroBlockFacts) -> str:
+    return f"M[0:3, 0:4] = G1[0:3, :] = {facts.block.tolist()}"
+
+
+def zero_block_reason(facts: ZeroBlockFacts) -> str:
+    """Why C3.M.zero_block has its status: the derived block, zero or not."""
+    return (f"{_zero_block_text(facts)}: "
+            + ("G1 acts only on the delta and slip rows." if facts.zero else
+               "not zero, so G1 acts on the V_x, V_y and gamma rows too."))
+
+
 def zero_block_detail(facts: ZeroBlockFacts) -> str:
     """The ledger's detail text of C3.M.zero_block."""
-    return (f"M[0:3, 0:4] = G1[0:3, :] = {facts.block.tolist()}: G1 acts only on the delta and "
+    return (f"{_zero_block_text(facts)}: G1 acts only on the delta and "
             f"slip rows. The same holds for the delta = 0 variant "
             f"({'zero' if facts.delta0_zero else 'NOT zero'}), which only changes column 5.")
 
@@ -193,7 +210,7 @@ def zero_block_detail(facts: ZeroBlockFacts) -> str:
 def zero_block(ctx: CheckContext) -> Finding:
     facts = zero_block_facts(*_options(ctx))
     return Finding(facts.value, zero_block_status(facts), METHOD_ZERO_BLOCK,
-                   zero_block_detail(facts), evidence="proved")
+                   zero_block_detail(facts), evidence="proved", reason=zero_block_reason(facts))
 
 
 # --- C3.M21 -----------------------------------------------------------------------------
@@ -238,17 +255,22 @@ def m21_status(facts: M21Facts) -> str:
     return "reproduced" if facts.identical else "differs"
 
 
+def m21_reason(facts: M21Facts) -> str:
+    """Why C3.M21 has its status: derived against printed M21."""
+    return (f"derived M21 = {facts.value}; printed {facts.printed} "
+            f"({'identical' if facts.identical else 'different'}).")
+
+
 def m21_detail(facts: M21Facts) -> str:
     """The ledger's detail text of C3.M21."""
-    return (f"derived M21 = {facts.value}; printed {facts.printed} "
-            f"({'identical' if facts.identical else 'different'}). Nonsingular for V_x > 0 (the "
-            f"seed's 'e1 != 0').")
+    return f"{m21_reason(facts)} Nonsingular for V_x > 0 (the seed's 'e1 != 0')."
 
 
 @check("C3.M21")
 def m21(ctx: CheckContext) -> Finding:
     facts = m21_facts(*_options(ctx))
-    return Finding(facts.value, m21_status(facts), METHOD_M21, m21_detail(facts), evidence="proved")
+    return Finding(facts.value, m21_status(facts), METHOD_M21, m21_detail(facts), evidence="proved",
+                   reason=m21_reason(facts))
 
 
 # --- C3.detM12 --------------------------------------------------------------------------
@@ -304,16 +326,21 @@ def det_m12_status(facts: DetM12Facts) -> str:
     return "reproduced" if facts.sign == 1 else "differs"
 
 
-def det_m12_detail(facts: DetM12Facts) -> str:
-    """The ledger's detail text of C3.detM12."""
+def det_m12_reason(facts: DetM12Facts) -> str:
+    """Why C3.detM12 has its status: the derived det(M12) against the printed one."""
     how = {1: "identical, sign included", -1: "opposite sign"}.get(facts.sign,
                                                                    f"ratio {facts.ratio}")
-    dets = "; ".join(f"without the {k} column of A1 G1: {v}"
-                     for k, v in facts.determinants.items())
     slope = ("chord slopes E_alpha" if facts.force == "chord"
              else "secant slopes S_alpha = mu Fz/lambda")
     return (f"det(M12) = {facts.derived} ({how} to the seed's readable form), with E1, E2, E3 "
-            f"the {slope}. It vanishes at delta = 0 and wherever one slope vanishes "
+            f"the {slope}.")
+
+
+def det_m12_detail(facts: DetM12Facts) -> str:
+    """The ledger's detail text of C3.detM12."""
+    dets = "; ".join(f"without the {k} column of A1 G1: {v}"
+                     for k, v in facts.determinants.items())
+    return (f"{det_m12_reason(facts)} It vanishes at delta = 0 and wherever one slope vanishes "
             f"(C3.E_nonzero). The same block argument works for every choice of three "
             f"columns of A1 G1 (each M is block triangular): {dets}. The T_f-less choice "
             f"needs only E2 E3 cos(delta) != 0, so delta = 0 is not special.")
@@ -323,7 +350,7 @@ def det_m12_detail(facts: DetM12Facts) -> str:
 def det_m12(ctx: CheckContext) -> Finding:
     facts = det_m12_facts(*_options(ctx))
     return Finding(facts.value, det_m12_status(facts), METHOD_DET_M12, det_m12_detail(facts),
-                   evidence="proved")
+                   evidence="proved", reason=det_m12_reason(facts))
 
 
 # --- C3.detM12.delta0 -------------------------------------------------------------------
@@ -403,6 +430,17 @@ def det_delta0_status(facts: DetDelta0Facts) -> str:
     return "reproduced" if facts.proportional else "differs"
 
 
+def _bracket_text(facts: DetDelta0Facts, derived: str) -> str:
+    return (f"The seed's bracket (1-lambda_f)(1+Rw^2/Jw)E1^2 + (1-lambda_rr)E1E2 + "
+            f"(1-lambda_rl)E1E3 is {'proportional' if facts.proportional else 'not proportional'}"
+            f" to {derived} (their ratio depends on {list(facts.ratio_depends_on)}).")
+
+
+def det_delta0_reason(facts: DetDelta0Facts) -> str:
+    """Why C3.detM12.delta0 has its status: the seed's bracket against the derived det."""
+    return _bracket_text(facts, "the derived det(M12) at delta = 0")
+
+
 def det_delta0_detail(facts: DetDelta0Facts) -> str:
     """The ledger's detail text of C3.detM12.delta0."""
     vanish = facts.slopes
@@ -413,11 +451,9 @@ def det_delta0_detail(facts: DetDelta0Facts) -> str:
         f"derived det(M12) at delta = 0: {facts.derived}. It contains only {', '.join(vanish)} "
         f"and a speed polynomial {facts.speed_factor} "
         f"({'proved > 0' if facts.speed_proved else 'sign NOT proved'} on 0.5 <= V_x <= 35): "
-        f"no (1 - lambda_alpha) terms and no E1. The seed's bracket (1-lambda_f)(1+Rw^2/Jw)"
-        f"E1^2 + (1-lambda_rr)E1E2 + (1-lambda_rl)E1E3 is "
-        f"{'proportional' if facts.proportional else 'not proportional'} to it (their ratio "
-        f"depends on {list(facts.ratio_depends_on)}). The seed's argument 'nonzero unless all "
-        f"wheels lock' fails both ways: with every wheel locked (lambda = 1) the bracket is "
+        f"no (1 - lambda_alpha) terms and no E1. {_bracket_text(facts, 'it')} The seed's "
+        f"argument 'nonzero unless all wheels lock' fails both ways: with every wheel locked "
+        f"(lambda = 1) the bracket is "
         f"{facts.bracket_at_lock} while the derived det is nonzero (slope at lambda = 1 "
         f"{'proved < 0' if facts.locked_nonzero else 'not proved'} for every speed); and the "
         f"derived det is zero where {zero_text}. For delta != 0 the same construction gives "
@@ -428,7 +464,7 @@ def det_delta0_detail(facts: DetDelta0Facts) -> str:
 def det_delta0(ctx: CheckContext) -> Finding:
     facts = det_delta0_facts(*_options(ctx))
     return Finding(facts.value, det_delta0_status(facts), METHOD_DET_DELTA0,
-                   det_delta0_detail(facts), evidence="proved")
+                   det_delta0_detail(facts), evidence="proved", reason=det_delta0_reason(facts))
 
 
 # --- C3.E_nonzero -----------------------------------------------------------------------
@@ -495,6 +531,20 @@ def e_nonzero_status(facts: ENonzeroFacts) -> str:
     return "reproduced" if not facts.zeros.has_zeros else "gap"
 
 
+def e_nonzero_reason(facts: ENonzeroFacts) -> str:
+    """Why C3.E_nonzero has its status: the sign certificate of the slope over the envelope."""
+    z, force = facts.zeros, facts.force
+    if not z.has_zeros:
+        return (f"The {force} slope per unit load is proved "
+                f"{'positive' if z.certificate.sign > 0 else 'negative'} on all of "
+                f"[0, 1] x [0.5, 35] ({z.certificate.boxes} boxes), so no wheel's slope "
+                f"vanishes on the envelope.")
+    return (f"The {force} slope E_alpha = F_z,alpha D(lambda_alpha, V_x) vanishes on the "
+            f"envelope: D is not of one sign on [0, 1] x [0.5, 35], its zero lambda_0(V_x) lies "
+            f"in [{z.lambda_hull[0]:.6f}, {z.lambda_hull[1]:.6f}], and interval Newton encloses "
+            f"lambda_0 = {facts.value['lambda_zero']:.6f} at V_x = 30 m/s.")
+
+
 def _root_text(z) -> str:
     return "; ".join(f"V_x = {r.speed:.6g}: lambda_0 in [{r.lo:.15f}, {r.hi:.15f}]"
                      f"{' (isolated in [0, 1])' if r.isolated else ''}" for r in z.roots)
@@ -543,7 +593,7 @@ def e_nonzero_detail(facts: ENonzeroFacts) -> str:
 def e_nonzero(ctx: CheckContext) -> Finding:
     facts = e_nonzero_facts(*_options(ctx))
     return Finding(facts.value, e_nonzero_status(facts), METHOD_E_NONZERO,
-                   e_nonzero_detail(facts), evidence="proved")
+                   e_nonzero_detail(facts), evidence="proved", reason=e_nonzero_reason(facts))
 
 
 # --- C3.controllable --------------------------------------------------------------------
@@ -627,6 +677,25 @@ def controllable_status(facts: ControllabilityFacts) -> str:
     return "not-checkable"
 
 
+def controllable_reason(facts: ControllabilityFacts) -> str:
+    """Why C3.controllable has its status: the certified counterexamples, else the certified
+    share of the envelope."""
+    cert, n = facts.certificate, facts.counterexamples
+    where = f"Under the {facts.force} factorisation (friction {facts.friction})"
+    if n:
+        families = ", ".join(dict.fromkeys(c.family for c in cert.counterexamples))
+        singular = sum(not c.stabilizable for c in cert.counterexamples)
+        return (f"{where}, (A1, G1) is uncontrollable at {n} certified states of the envelope "
+                f"({families}; {singular} with the eigenvalue 0), each replayed at 50 digits "
+                f"(max|w[A1 - sI, G1]| <= {max(c.residual for c in cert.counterexamples):.2e}); "
+                f"the four M-constructions certify share {cert.fraction:.9f}.")
+    if cert.fraction == 1.0:
+        return (f"{where}, the four M-constructions certify (A1, G1) controllable on the whole "
+                f"envelope (share {cert.fraction}), with no counterexample.")
+    return (f"{where}, (A1, G1) has no certified counterexample, but the four M-constructions "
+            f"certify only share {cert.fraction:.9f} of the envelope; the rest is undecided.")
+
+
 def _cex_text(cert) -> str:
     out = []
     for c in cert.counterexamples:
@@ -692,7 +761,8 @@ def controllable(ctx: CheckContext) -> Finding:
         path = ctx.save_figure(envelope_figure(facts.chord, facts.secant), "c3_envelope")
         figures = [path] if path else []
     return Finding(facts.value, controllable_status(facts), METHOD_CONTROLLABLE,
-                   controllable_detail(facts), figures, evidence="proved")
+                   controllable_detail(facts), figures, evidence="proved",
+                   reason=controllable_reason(facts))
 
 
 # --- C3.stabilizable --------------------------------------------------------------------
@@ -792,6 +862,35 @@ def stabilizable_value(facts: StabilizabilityFacts) -> str:
     return "0"
 
 
+def _premise_text(facts: StabilizabilityFacts) -> str:
+    return (f"The implication holds, but its premise fails on the envelope "
+            f"({len(facts.counterexamples)} uncontrollable states, C3.controllable): "
+            f"{len(facts.stabilizable_counterexamples)} of them have a stable uncontrollable "
+            f"mode (still stabilizable), {len(facts.failing)} have the eigenvalue 0 (not "
+            f"stabilizable).")
+
+
+def stabilizable_reason(facts: StabilizabilityFacts) -> str:
+    """Why C3.stabilizable has its status: the structure, observability, or the
+    uncontrollable states with the eigenvalue 0."""
+    if not facts.block_ok:
+        return (f"The block structure of the augmented (A, B) is not as claimed (last row of "
+                f"A = {facts.structure.last_row_A.tolist()}, of B = "
+                f"{facts.structure.last_row_B.tolist()}, k1 > 0 "
+                f"{'proved' if facts.structure.k1_positive else 'NOT proved'}).")
+    if not facts.observable:
+        return ("Observability of (A, Q^1/2) is not proved: "
+                + ("Q is not proved positive definite." if facts.bias == "cancel" else
+                   "b_1 (V_x row) < 0 is not proved on the envelope."))
+    if facts.failing:
+        return _premise_text(facts)
+    n = len(facts.counterexamples)
+    return ("(A, B) is stabilizable iff (A1, G1) is, and "
+            + (f"none of the {n} certified uncontrollable states of C3.controllable has the "
+               f"eigenvalue 0 (each uncontrollable mode is stable)." if n else
+               "C3.controllable certifies no uncontrollable state on the envelope."))
+
+
 def stabilizable_detail(facts: StabilizabilityFacts) -> str:
     """The ledger's detail text of C3.stabilizable."""
     bias, st = facts.bias, facts.structure
@@ -811,11 +910,8 @@ def stabilizable_detail(facts: StabilizabilityFacts) -> str:
            f"last row of A = {st.last_row_A.tolist()}, of B = {st.last_row_B.tolist()}, so "
            f"for Re s >= 0 rank[A - sI, B] = 1 + rank[A1 - sI, G1]: (A, B) is stabilizable "
            f"iff (A1, G1) is ({'proved' if facts.block_ok else 'NOT proved'}). ")
-        + f"{obs}. The implication holds, but its premise fails on the envelope "
-        f"({len(facts.counterexamples)} uncontrollable states, C3.controllable): "
-        f"{len(facts.stabilizable_counterexamples)} of them have a stable uncontrollable mode "
-        f"(still stabilizable), {len(facts.failing)} have the eigenvalue 0 (not "
-        f"stabilizable). {augmented} Factorisation {facts.force}, friction {facts.friction}.")
+        + f"{obs}. {_premise_text(facts)} {augmented} Factorisation {facts.force}, friction "
+        f"{facts.friction}.")
 
 
 @check("C3.stabilizable")
@@ -823,4 +919,5 @@ def stabilizable(ctx: CheckContext) -> Finding:
     friction, force = _options(ctx)
     facts = stabilizable_facts(friction, force, ctx.interpretation["braking"]["bias"])
     return Finding(stabilizable_value(facts), stabilizable_status(facts), METHOD_STABILIZABLE,
-                   stabilizable_detail(facts), evidence="proved")
+                   stabilizable_detail(facts), evidence="proved",
+                   reason=stabilizable_reason(facts))

@@ -7,9 +7,9 @@ interpretation's Ds; and, as sampled evidence, the margin
 states of the envelope, with u0 from the SDRE there and ΔG, d drawn inside the premises
 (a third of the draws at their worst case, :func:`sim.braking.ismc.worst_case_uncertainty`).
 
-The check is three parts: :func:`reaching_facts` computes the proof, the premises and the
-sampled margins (no text), :func:`reaching_status` is the verdict, :func:`reaching_detail`
-the ledger's detail text.
+The check is four parts: :func:`reaching_facts` computes the proof, the premises and the
+sampled margins (no text), :func:`reaching_status` is the verdict, :func:`reaching_reason`
+says why, :func:`reaching_detail` is the ledger's detail text.
 """
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ from vehicle_workbench.proofs.braking.ismc_reaching import (
     seed_premises,
 )
 from vehicle_workbench.proofs.braking.parameters import ENVELOPE
-from vehicle_workbench.proofs.errors import RiccatiFailure
+from vehicle_workbench.proofs.infra.errors import RiccatiFailure
 from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, sdre_u0
 from vehicle_workbench.sim.braking.functions import braking_functions
 from vehicle_workbench.sim.braking.ismc import ismc_law, reaching_margin, worst_case_uncertainty
@@ -174,6 +174,31 @@ def reaching_status(facts: ReachingFacts) -> str:
     return "reproduced"
 
 
+def reaching_reason(facts: ReachingFacts) -> str:
+    """Why C3.reaching has its status: the proof, the sampled margins, then the premises."""
+    proof, prem, s = facts.proof, facts.premises, facts.sampled
+    if not proof.proved:
+        return (f"The proof of (3.12) is incomplete: sigma_dot residual "
+                f"{list(proof.sigma_dot_residual)}, split residual {proof.split_residual}, gain "
+                f"residual {proof.gain_residual}, zeros of det D in c in [0, 1): "
+                f"{proof.det_D_zeros}.")
+    if not facts.holds_sampled:
+        return (f"The proof is complete, but a sampled margin is negative: worst relative "
+                f"margin {s.worst_relative:.3g} < -{TOL:g} over {s.n} envelope states.")
+    premises = (f"(P1) ||dG|| = {prem.norm_dG} {'<=' if prem.p1 else '>'} kappa = "
+                f"{prem.kappa}, (P2) lambda_min(I + dG) = {prem.min_eig} "
+                f"{'>=' if prem.p2 else '<'} {prem.one_minus_kappa}, (P3) max||Ds d|| = "
+                f"{prem.max_Ds_d} {'<=' if prem.p3 else '>'} rho_d = {prem.rho_d}")
+    if not prem.holds:
+        failed = ", ".join(n for n, ok in (("(P1)", prem.p1), ("(P2)", prem.p2),
+                                           ("(P3)", prem.p3)) if not ok)
+        return (f"The proof is complete, but the seed's data with c = {prem.c} violate "
+                f"{failed}: {premises}.")
+    return (f"The proof is complete (residuals 0, det D nonzero for c in [0, 1)); the seed's "
+            f"data with c = {prem.c} satisfy {premises}; none of the {s.n} sampled margins is "
+            f"negative (worst relative {s.worst_relative:.3g} >= -{TOL:g}).")
+
+
 def reaching_method(facts: ReachingFacts) -> str:
     """The ledger's method text of C3.reaching (it names the sample size)."""
     return ("symbolic (sympy): sigma_dot of the uncertain plant, the split of sigma' sigma_dot, "
@@ -207,4 +232,4 @@ def reaching_detail(facts: ReachingFacts) -> str:
 def reaching(ctx: CheckContext) -> Finding:
     facts = reaching_facts(BrakingConfig.from_interpretation(ctx.interpretation))
     return Finding(facts.value, reaching_status(facts), reaching_method(facts),
-                   reaching_detail(facts), evidence="sampled")
+                   reaching_detail(facts), evidence="sampled", reason=reaching_reason(facts))

@@ -21,8 +21,9 @@ verdict is ``gap`` when that share is at least :data:`MATERIAL_SHARE` (5 % of th
 more than the transients at the steering corners), ``reproduced`` otherwise.
 
 The check is three parts: :func:`assumption_facts` computes a frozen
-:class:`AssumptionFacts` (no text), :func:`assumption_status` is the verdict and
-:func:`assumption_detail` formats the ledger's detail text.
+:class:`AssumptionFacts` (no text), :func:`assumption_status` is the verdict,
+:func:`assumption_reason` states why and :func:`assumption_detail` formats the ledger's
+detail text.
 """
 from __future__ import annotations
 
@@ -43,7 +44,8 @@ from vehicle_workbench.proofs.yaw.magic_formula import numeric_tyre_curves
 from vehicle_workbench.sim.yaw.functions import yaw_functions
 
 __all__ = ["LINEAR_TOLERANCE", "MATERIAL_SHARE", "linear_limit", "AssumptionFacts",
-           "assumption_facts", "assumption_status", "assumption_detail", "METHOD"]
+           "assumption_facts", "assumption_status", "assumption_reason", "assumption_detail",
+           "METHOD"]
 
 #: the lateral force may fall this far below its linear slope inside the "linear range"
 LINEAR_TOLERANCE = 0.10
@@ -218,6 +220,28 @@ def assumption_status(facts: AssumptionFacts) -> str:
     return "gap" if facts.share_outside >= MATERIAL_SHARE else "reproduced"
 
 
+def assumption_reason(facts: AssumptionFacts) -> str:
+    """Why the verdict: the share of the run outside the assumptions, against the material one.
+
+    Parameters
+    ----------
+    facts : AssumptionFacts
+        What the run shows.
+
+    Returns
+    -------
+    str
+        One sentence, for ``gap`` and for ``reproduced``.
+    """
+    material = facts.share_outside >= MATERIAL_SHARE
+    return (f"The small-beta (|beta| <= {facts.small_beta:g} rad) or linear-tyre (|alpha_i| <= "
+            f"alpha_lin = {facts.alpha_lin:.5f} rad) assumption of (4.26) fails on "
+            f"{'' if material else 'only '}{facts.share_outside:.1%} of the one-fault RSMC run, "
+            f"{'at least' if material else 'below'} the {MATERIAL_SHARE:.0%} from which a "
+            f"failure is material (largest slip angle {facts.max_abs_alpha:.4f} rad, "
+            f"{facts.max_abs_alpha / facts.alpha_lin:.2g} x alpha_lin).")
+
+
 def assumption_detail(facts: AssumptionFacts) -> str:
     """The ledger's detail text of C4.beta_bound.assumptions.
 
@@ -258,4 +282,4 @@ def assumption_detail(facts: AssumptionFacts) -> str:
 def assumptions_check(ctx: CheckContext) -> Finding:
     facts = assumption_facts(ctx.interpretation)
     return Finding(facts.value, assumption_status(facts), METHOD, assumption_detail(facts),
-                   evidence="simulated")
+                   evidence="simulated", reason=assumption_reason(facts))

@@ -2,8 +2,9 @@
 C4.beta_bound (seed §4.3.1, eq. (4.26)).
 
 Each check is three parts: a ``*_facts`` function computing a frozen dataclass of what
-the workbench found (no text), a ``*_status`` verdict on those facts, and a
-``*_detail`` formatter producing the ledger's detail text from them.
+the workbench found (no text), a ``*_status`` verdict on those facts, a ``*_reason``
+stating why that verdict, and a ``*_detail`` formatter producing the ledger's detail text
+from them.
 """
 from __future__ import annotations
 
@@ -97,6 +98,15 @@ def gamma_ss_status(facts: GammaSsFacts) -> str:
     return "reproduced" if facts.implied_lo <= facts.gamma_ss <= facts.implied_hi else "differs"
 
 
+def gamma_ss_reason(facts: GammaSsFacts) -> str:
+    """Why the verdict: (4.9) against the range the printed ratio implies."""
+    inside = facts.implied_lo <= facts.gamma_ss <= facts.implied_hi
+    return (f"gamma_ss = {facts.gamma_ss} 1/s per rad from (4.9) at V = {facts.speed} lies "
+            f"{'inside' if inside else 'outside'} [{facts.implied_lo:.4g}, "
+            f"{facts.implied_hi:.4g}], the range the seed's max{{lt gamma_d/V}} = "
+            f"{facts.printed} implies.")
+
+
 def gamma_ss_detail(facts: GammaSsFacts) -> str:
     """The ledger's detail text of C4.gamma_ss."""
     return (f"gamma_ss = {facts.gamma_ss} 1/s per rad at V = {facts.speed}; with Cf = Cr and "
@@ -109,7 +119,7 @@ def gamma_ss_detail(facts: GammaSsFacts) -> str:
 def gamma_ss(ctx: CheckContext) -> Finding:
     facts = gamma_ss_facts()
     return Finding(facts.value, gamma_ss_status(facts), METHOD_GAMMA_SS, gamma_ss_detail(facts),
-                   evidence="computed")
+                   evidence="computed", reason=gamma_ss_reason(facts))
 
 
 # --- C4.lt_ratio ------------------------------------------------------------------------
@@ -155,6 +165,13 @@ def lt_ratio_status(facts: LtRatioFacts) -> str:
     return "reproduced" if facts.agrees else "differs"
 
 
+def lt_ratio_reason(facts: LtRatioFacts) -> str:
+    """Why the verdict: the certified enclosure against the printed value's tolerance."""
+    return (f"The certified enclosure [{facts.lo:.12g}, {facts.hi:.12g}] of max_t lt "
+            f"gamma_d(t)/V at V = {facts.speed} lies {'within' if facts.agrees else 'outside'} "
+            f"the printed {facts.printed} +/-{half_unit(facts.printed):g}.")
+
+
 def lt_ratio_detail(facts: LtRatioFacts) -> str:
     """The ledger's detail text of C4.lt_ratio."""
     return (f"max_t lt gamma_d(t)/V at V = {facts.speed} lies in [{facts.lo:.12g}, "
@@ -166,7 +183,7 @@ def lt_ratio_detail(facts: LtRatioFacts) -> str:
 def lt_ratio(ctx: CheckContext) -> Finding:
     facts = lt_ratio_facts()
     return Finding(facts.value, lt_ratio_status(facts), METHOD_LT_RATIO, lt_ratio_detail(facts),
-                   evidence="proved")
+                   evidence="proved", reason=lt_ratio_reason(facts))
 
 
 # --- C4.beta_coeffs ---------------------------------------------------------------------
@@ -229,6 +246,23 @@ def beta_coeffs_status(facts: BetaCoeffsFacts) -> str:
             else "differs")
 
 
+def beta_coeffs_reason(facts: BetaCoeffsFacts) -> str:
+    """Why the verdict: which derived coefficients match the printed ones and which differ."""
+    printed = facts.printed
+    rows = ((f"-2(Cf+Cr)/(mV) = -{facts.beta_coeff:.4f}", f"-{printed['beta_coeff']}",
+             facts.beta_ok, deviation(facts.beta_coeff, printed["beta_coeff"])),
+            (f"the gamma_d coefficient {facts.a_gamma}", "-1", facts.gamma_ok, None),
+            (f"2Cf/(mV) = {facts.delta_coeff:.4f} for delta", printed["delta_coeff"],
+             facts.delta_ok, deviation(facts.delta_coeff, printed["delta_coeff"])))
+    differ = [f"{name} differs from the printed {seed}" + (f" ({dev})" if dev else "")
+              for name, seed, ok, dev in rows if not ok]
+    match = [f"{name} matches {seed}" for name, seed, ok, _ in rows if ok]
+    if not differ:
+        return f"All three derived coefficients of (4.26) match the seed's: {', '.join(match)}."
+    return (f"Derived from the two-track model, {'; '.join(differ)}"
+            + (f", while {' and '.join(match)}" if match else "") + ".")
+
+
 def beta_coeffs_detail(facts: BetaCoeffsFacts) -> str:
     """The ledger's detail text of C4.beta_coeffs."""
     b, d = facts.beta_coeff, facts.delta_coeff
@@ -246,7 +280,8 @@ def beta_coeffs_detail(facts: BetaCoeffsFacts) -> str:
 def beta_coeffs(ctx: CheckContext) -> Finding:
     facts = beta_coeffs_facts()
     return Finding(facts.value, beta_coeffs_status(facts), METHOD_BETA_COEFFS,
-                   beta_coeffs_detail(facts), evidence="computed")
+                   beta_coeffs_detail(facts), evidence="computed",
+                   reason=beta_coeffs_reason(facts))
 
 
 # --- C4.beta_bound ----------------------------------------------------------------------
@@ -360,6 +395,16 @@ def beta_bound_status(facts: BetaBoundFacts) -> str:
     return "reproduced" if facts.value_ok and facts.time_ok else "differs"
 
 
+def beta_bound_reason(facts: BetaBoundFacts) -> str:
+    """Why the verdict: the certified maximum and its time against the printed ones."""
+    (lo, hi), (t_lo, t_hi), printed = facts.enclosure, facts.t_peak, facts.printed
+    return (f"With the {facts.which} coefficients the certified max_t |beta| in [{lo:.12f}, "
+            f"{hi:.12f}] {'agrees' if facts.value_ok else 'disagrees'} with the printed "
+            f"{printed['max_abs_beta']} (+/-{half_unit(printed['max_abs_beta']):g}), and its "
+            f"time t in [{t_lo:.5f}, {t_hi:.5f}] {'agrees' if facts.time_ok else 'disagrees'} "
+            f"with 'at around {printed['t_peak']}' (+/-0.01).")
+
+
 def beta_bound_detail(facts: BetaBoundFacts) -> str:
     """The ledger's detail text of C4.beta_bound."""
     (lo, hi), (t_lo, t_hi), printed = facts.enclosure, facts.t_peak, facts.printed
@@ -380,4 +425,5 @@ def beta_bound_detail(facts: BetaBoundFacts) -> str:
 def beta_bound_claim(ctx: CheckContext) -> Finding:
     facts = beta_bound_facts(ctx.interpretation["yaw"]["beta_coeffs"])
     return Finding(facts.value, beta_bound_status(facts), METHOD_BETA_BOUND,
-                   beta_bound_detail(facts), _bound_figure(ctx), evidence="proved")
+                   beta_bound_detail(facts), _bound_figure(ctx), evidence="proved",
+                   reason=beta_bound_reason(facts))

@@ -1,8 +1,8 @@
 """C4.lmi.beta_peak: an input-independent side-slip bound for (4.26) by LMI (cvxpy).
 
 The check is three parts: :func:`beta_peak_facts` computes the bounds and the replayed
-input (no text), :func:`beta_peak_status` is the verdict, :func:`beta_peak_detail` the
-ledger's detail text.
+input (no text), :func:`beta_peak_status` is the verdict, :func:`beta_peak_reason` states
+why, :func:`beta_peak_detail` is the ledger's detail text.
 """
 from __future__ import annotations
 
@@ -109,20 +109,33 @@ def beta_peak_status(facts: BetaPeakFacts) -> str:
     return "reproduced" if facts.holds else "differs"
 
 
+def _input_sentence(facts: BetaPeakFacts) -> str:
+    """The detail's sentence on the constant input and what the printed bound covers."""
+    return (f"The constant input delta = -{facts.delta_max} drives |beta| to "
+            f"{facts.constant_input_reaches:.6f} within 10 s, so {facts.printed} bounds the "
+            f"seed's one lane-change signal ({facts.seed_signal_max:.6f}) but "
+            f"{'also' if facts.holds else 'not'} every steering input of that size.")
+
+
+def beta_peak_reason(facts: BetaPeakFacts) -> str:
+    """Why the verdict: the input that exceeds the printed bound, or the bound that covers it."""
+    if facts.holds:
+        return (f"The smallest invariant bound of |beta| for |delta| <= {facts.delta_max} is "
+                f"{facts.lmi_bound:.6f}, within the printed {facts.printed}, so "
+                f"{facts.printed} bounds every steering input of that size.")
+    return _input_sentence(facts)
+
+
 def beta_peak_detail(facts: BetaPeakFacts) -> str:
     """The ledger's detail text of C4.lmi.beta_peak."""
     return (f"{facts.which} coefficients, |delta| <= {facts.delta_max}: the smallest invariant "
             f"bound of |beta| is {facts.lmi_bound:.6f} (closed form |b| w/a = "
             f"{float(facts.closed_form):.6f}; with the reference filter as a second state the "
-            f"ellipsoid gives {facts.lmi_bound_filtered:.6f}). The constant input delta = "
-            f"-{facts.delta_max} drives |beta| to {facts.constant_input_reaches:.6f} within "
-            f"10 s, so {facts.printed} bounds the seed's one lane-change signal "
-            f"({facts.seed_signal_max:.6f}) but {'also' if facts.holds else 'not'} every "
-            f"steering input of that size.")
+            f"ellipsoid gives {facts.lmi_bound_filtered:.6f}). {_input_sentence(facts)}")
 
 
 @check("C4.lmi.beta_peak")
 def beta_peak(ctx: CheckContext) -> Finding:
     facts = beta_peak_facts(ctx.interpretation["yaw"]["beta_coeffs"])
     return Finding(facts.value, beta_peak_status(facts), METHOD, beta_peak_detail(facts),
-                   evidence="computed")
+                   evidence="computed", reason=beta_peak_reason(facts))

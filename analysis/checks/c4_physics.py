@@ -17,8 +17,9 @@ is what the scenario needs.  The peak of the lateral Magic Formula (4.5) is exac
 :math:`E_y < 1`.
 
 The check is three parts: :func:`adhesion_facts` computes a frozen
-:class:`AdhesionFacts` (no text), :func:`adhesion_status` is the verdict on it, and
-:func:`adhesion_detail` formats the ledger's detail text.
+:class:`AdhesionFacts` (no text), :func:`adhesion_status` is the verdict on it,
+:func:`adhesion_reason` states why, and :func:`adhesion_detail` formats the ledger's
+detail text.
 """
 from __future__ import annotations
 
@@ -252,6 +253,31 @@ def adhesion_status(facts: AdhesionFacts) -> str:
     return "reproduced" if facts.within else "not-checkable"
 
 
+def adhesion_reason(facts: AdhesionFacts) -> str:
+    """Why the verdict: the certified demand against the adhesion limit mu_peak g.
+
+    Parameters
+    ----------
+    facts : AdhesionFacts
+        What the workbench found.
+
+    Returns
+    -------
+    str
+        One sentence, for each of ``gap``, ``reproduced`` and ``not-checkable``.
+    """
+    limit = float(facts.adhesion_limit)
+    if facts.exceeds:
+        return (f"The demand is {facts.demand_lo / limit:.3g} times the limit, and exceeds it "
+                f"for {facts.time_above:.3g} s of the 4 s manoeuvre (computed).")
+    enclosure = f"[{facts.demand_lo:.12g}, {facts.demand_hi:.12g}] m/s^2"
+    if facts.within:
+        return (f"The certified demand max_t V|gamma_d| in {enclosure} is within the adhesion "
+                f"limit mu_peak g = {limit:.5g} m/s^2.")
+    return (f"The certified demand max_t V|gamma_d| in {enclosure} contains the adhesion limit "
+            f"mu_peak g = {limit:.5g} m/s^2, so it is undecided at this tolerance.")
+
+
 def adhesion_detail(facts: AdhesionFacts) -> str:
     """The ledger's detail text of C4.scenario.adhesion.
 
@@ -286,8 +312,7 @@ def adhesion_detail(facts: AdhesionFacts) -> str:
         f"{float(facts.d_x / facts.f_z * GRAVITY):.4g} m/s^2 is below the demand).")
     if facts.exceeds:
         return (
-            f"{head} The demand is {lo / limit:.3g} times the limit, and exceeds it for "
-            f"{facts.time_above:.3g} s of the 4 s manoeuvre (computed). For the chapter-4 "
+            f"{head} {adhesion_reason(facts)} For the chapter-4 "
             f"results this means no real tyre can deliver the demanded lateral "
             f"acceleration: with a_y = V(beta' + gamma) <= mu_peak g, a controller that makes "
             f"gamma follow gamma_d does so by side-slipping (beta' <= {limit:.4g}/V - "
@@ -304,4 +329,4 @@ def adhesion_detail(facts: AdhesionFacts) -> str:
 def adhesion(ctx: CheckContext) -> Finding:
     facts = adhesion_facts(ctx.interpretation["yaw"]["tyre_units"])
     return Finding(facts.value, adhesion_status(facts), METHOD_ADHESION, adhesion_detail(facts),
-                   evidence="proved")
+                   evidence="proved", reason=adhesion_reason(facts))

@@ -2,8 +2,9 @@
 C4.tyre_consistency (seed §4.2-4.3, eqs. (4.4)-(4.28)).
 
 Each check is three parts: a ``*_facts`` function computing a frozen dataclass of what
-the workbench found (no text), a ``*_status`` verdict on those facts, and a
-``*_detail`` formatter producing the ledger's detail text from them.
+the workbench found (no text), a ``*_status`` verdict on those facts, a ``*_reason``
+stating why that verdict, and a ``*_detail`` formatter producing the ledger's detail text
+from them.
 """
 from __future__ import annotations
 
@@ -152,11 +153,9 @@ def reldeg_status(facts: RelDegFacts) -> str:
     return "reproduced"
 
 
-def reldeg_detail(facts: RelDegFacts) -> str:
-    """The ledger's detail text of C4.reldeg."""
+def _zero_set_sentence(facts: RelDegFacts) -> str:
+    """The detail's sentence on the zero set of G."""
     lam_lo, lam_hi = facts.peak
-    g_ref = ", ".join(f"{(lo + hi) / 2:.4f}" for lo, hi in facts.G_at_reference)
-    jumps = facts.slip_jumps
     where = (f"|lambda_i| = lambda* in [{lam_lo:.12f}, {lam_hi:.12f}] (inside the envelope's "
              f"+/-{ENVELOPE.slip:g}); proved by sign changes of every g_i across it at V = 30 "
              f"(IVT, arb): each g_i vanishes where its wheel sits at peak slip, and G(x) = 0 "
@@ -164,6 +163,28 @@ def reldeg_detail(facts: RelDegFacts) -> str:
              if facts.in_envelope else
              f"lambda* = {lam_lo:.6g} lies outside the physical slip range, so G never "
              f"vanishes in the envelope")
+    return f"Zero set of G: {where}."
+
+
+def reldeg_reason(facts: RelDegFacts) -> str:
+    """Why the verdict: the derivation, then where G vanishes against the envelope."""
+    if not facts.proved:
+        cause = ("so gamma_dot depends on u" if not facts.no_u else
+                 "but gamma_ddot = phi + G u with G nonzero at x(0) is not proved")
+        return (f"The structural derivation does not establish relative degree 2: "
+                f"d(gamma_dot)/dT_i = {facts.gamma_dot_u}, {cause}.")
+    if facts.in_envelope and not facts.zero_proved:
+        lam_lo, lam_hi = facts.peak
+        return (f"The peak slip lambda* in [{lam_lo:.12f}, {lam_hi:.12f}] lies inside the "
+                f"envelope's +/-{ENVELOPE.slip:g}, but no sign change of every g_i across it "
+                f"is proved, so G is not shown to vanish there.")
+    return _zero_set_sentence(facts)
+
+
+def reldeg_detail(facts: RelDegFacts) -> str:
+    """The ledger's detail text of C4.reldeg."""
+    g_ref = ", ".join(f"{(lo + hi) / 2:.4f}" for lo, hi in facts.G_at_reference)
+    jumps = facts.slip_jumps
     return (
         f"{facts.tyre_units}/{facts.mz_form}: d(gamma_dot)/dT_i = {facts.gamma_dot_u} "
         f"(gamma_dot has no u); d g_i/dT_j = 0 for all i, j (gamma_ddot = phi + G u exactly); "
@@ -172,7 +193,7 @@ def reldeg_detail(facts: RelDegFacts) -> str:
         f"{ENVELOPE.delta:g}; first zero at |delta| = {facts.lever_zero_delta} = "
         f"{float(facts.lever_zero_delta):.4f} rad) and dlambda/domega < 0 on both branches "
         f"({facts.sensitivity_negative}). G at x(0) = [{g_ref}] 1/(s^2 N m) (rigorous, "
-        f"nonzero). Zero set of G: {where}. Slip switch V = Rw omega: lambda is C1 "
+        f"nonzero). {_zero_set_sentence(facts)} Slip switch V = Rw omega: lambda is C1 "
         f"({'jumps of lambda and its gradient are 0' if facts.slip_c1 else 'NOT'}), not C2 "
         f"(d2lambda/domega2 jumps by {jumps['d2/domega2']}), so phi and G are continuous "
         f"there but not differentiable. mz_form sensitivity: the other form changes the "
@@ -186,7 +207,7 @@ def reldeg(ctx: CheckContext) -> Finding:
     units, mz = _options(ctx)
     facts = reldeg_facts(units, mz)
     return Finding(facts.value, reldeg_status(facts), METHOD_RELDEG, reldeg_detail(facts),
-                   _gain_figure(ctx, units, mz), evidence="proved")
+                   _gain_figure(ctx, units, mz), evidence="proved", reason=reldeg_reason(facts))
 
 
 def _gain_figure(ctx: CheckContext, units: str, mz: str) -> list[str]:
@@ -273,6 +294,22 @@ def pinv_status(facts: PinvFacts) -> str:
     return "reproduced" if not facts.failures else "contradicted"
 
 
+def _identities_sentence(facts: PinvFacts) -> str:
+    """The detail's sentence on the identities of (4.24)."""
+    return (f"G_H G_H^+ - 1 = 0 and the four Penrose conditions hold for every split "
+            f"wherever G_H != 0 ({len(facts.failures)} failures).")
+
+
+def pinv_reason(facts: PinvFacts) -> str:
+    """Why the verdict: whether every identity of (4.24) holds, else the first failure."""
+    if not facts.failures:
+        return _identities_sentence(facts)
+    healthy, key, residual = facts.failures[0]
+    return (f"An identity of the pseudo-inverse (4.24) fails (failures in all: "
+            f"{len(facts.failures)}): {key} for the healthy wheels {healthy}, residual "
+            f"{residual}.")
+
+
 def pinv_detail(facts: PinvFacts) -> str:
     """The ledger's detail text of C4.pinv."""
     rank_loss = (f"G_H = 0 (rank 0: G_H G_H^T = sum g_i^2 = 0 and (4.24) divides by zero) "
@@ -282,15 +319,14 @@ def pinv_detail(facts: PinvFacts) -> str:
                  f"bound"
                  if facts.in_envelope else
                  "G_H never vanishes in the envelope under these tyre units")
-    return (f"G_H G_H^+ - 1 = 0 and the four Penrose conditions hold for every split "
-            f"wherever G_H != 0 ({len(facts.failures)} failures). {rank_loss}.")
+    return f"{_identities_sentence(facts)} {rank_loss}."
 
 
 @check("C4.pinv")
 def pinv(ctx: CheckContext) -> Finding:
     facts = pinv_facts(*_options(ctx))
     return Finding(facts.value, pinv_status(facts), METHOD_PINV, pinv_detail(facts),
-                   evidence="proved")
+                   evidence="proved", reason=pinv_reason(facts))
 
 
 def _sample(functions, rho: float, n: int, seed: int, theta=(-1.0, 1.0),
@@ -411,6 +447,28 @@ def sliding_status(facts: SlidingFacts) -> str:
     return "reproduced"
 
 
+def sliding_reason(facts: SlidingFacts) -> str:
+    """Why the verdict: the proofs and samples outside the layer, then the in-layer minimum."""
+    failed = [what for what, ok in (("the closed loop for all 15 splits", facts.closed_loop),
+                                    ("the proof outside the layer", facts.proved),
+                                    (f"the {SAMPLE_SIZE} samples (worst margin "
+                                     f"{facts.worst_margin:.4g})", facts.sampled_ok)) if not ok]
+    if failed:
+        return f"(4.25) is not established outside the layer: {', '.join(failed)} failed."
+    if facts.inside_fails:
+        return (f"Inside the layer (|sigma| < eps) the sat law violates (4.25): its margin "
+                f"reaches {facts.layer_min:.4g} at sigma = {facts.s_star:g} eps, Delta = "
+                f"{facts.theta_star:g} rho (replayed on a full state: {facts.replay_margin:.4g}), "
+                f"so only |sigma| <= rho eps/(rho+eta) = {facts.ultimate_bound:.4g} is attractive "
+                f"and sigma = 0 is not reached.")
+    inside = (f"inside it the margin stays >= 0 (minimum {facts.layer_min:.4g})"
+              if facts.layer_min >= 0 else
+              f"inside it the grid minimum {facts.layer_min:.4g} is no violation on a full "
+              f"state (replayed margin {facts.replay_margin:.4g})")
+    return (f"(4.25) holds outside the layer (proved, worst sampled margin "
+            f"{facts.worst_margin:.4g}), and {inside}.")
+
+
 def sliding_detail(facts: SlidingFacts) -> str:
     """The ledger's detail text of C4.sliding."""
     return (
@@ -437,7 +495,8 @@ def sliding(ctx: CheckContext) -> Finding:
     units, mz = _options(ctx)
     facts = sliding_facts(units, mz, float(ctx.interpretation["yaw"]["rho"]))
     return Finding(facts.value, sliding_status(facts), METHOD_SLIDING, sliding_detail(facts),
-                   _layer_figure(ctx, facts.rho, facts.eta, facts.epsilon), evidence="sampled")
+                   _layer_figure(ctx, facts.rho, facts.eta, facts.epsilon), evidence="sampled",
+                   reason=sliding_reason(facts))
 
 
 def _layer_figure(ctx: CheckContext, rho: float, eta: float, eps: float) -> list[str]:
@@ -516,6 +575,23 @@ def fdd_status(facts: FddFacts) -> str:
     return "reproduced"
 
 
+def _sinusoid_sentence(facts: FddFacts) -> str:
+    """The detail's sentence on a time-varying (sinusoidal) fault."""
+    return (f"The seed allows time-varying faults (§4.2); for Delta_T = T_0 sin(Omega t) e_u "
+            f"keeps the amplitude {facts.sinusoid_amplitude} and does not converge to zero.")
+
+
+def fdd_reason(facts: FddFacts) -> str:
+    """Why the verdict: the derivation, then the diagnosis error under a sinusoidal fault."""
+    if not facts.proved:
+        return ("A derivation residual of (4.2), (4.27), (4.28) is nonzero, so the residual "
+                "and its diagnosis error are not established in closed form.")
+    if not facts.vanishes:
+        return _sinusoid_sentence(facts)
+    return (f"The diagnosis error decays at rate {facts.rate} after a constant fault, and its "
+            f"steady amplitude {facts.sinusoid_amplitude} under a sinusoidal fault vanishes.")
+
+
 def fdd_detail(facts: FddFacts) -> str:
     """The ledger's detail text of C4.fdd."""
     return (
@@ -524,15 +600,14 @@ def fdd_detail(facts: FddFacts) -> str:
         f"{facts.error_ode}. Constant fault Delta_T = T_cmd - T_act from t_0: e_u = "
         f"{facts.step_error}, exponential at rate {facts.rate} as claimed (an outage, a fixed "
         f"degradation). In general |e_u(t)| <= |e_u(t_0)| exp(-a(t-t_0)) + sup|dDelta_T/dt|/a "
-        f"(1 - exp(-a(t-t_0))). The seed allows time-varying faults (§4.2); for Delta_T = "
-        f"T_0 sin(Omega t) e_u keeps the amplitude {facts.sinusoid_amplitude} and does not "
-        f"converge to zero.")
+        f"(1 - exp(-a(t-t_0))). {_sinusoid_sentence(facts)}")
 
 
 @check("C4.fdd")
 def fdd(ctx: CheckContext) -> Finding:
     facts = fdd_facts()
-    return Finding(facts.value, fdd_status(facts), METHOD_FDD, fdd_detail(facts), evidence="proved")
+    return Finding(facts.value, fdd_status(facts), METHOD_FDD, fdd_detail(facts), evidence="proved",
+                   reason=fdd_reason(facts))
 
 
 # --- C4.tyre_consistency ----------------------------------------------------------------
@@ -598,6 +673,15 @@ def tyre_consistency_status(facts: TyreConsistencyFacts) -> str:
     return "reproduced" if facts.agrees else "differs"
 
 
+def tyre_consistency_reason(facts: TyreConsistencyFacts) -> str:
+    """Why the verdict: the Magic Formula's slope at zero against the seed's Cf = Cr."""
+    value, printed = facts.per_wheel, facts.printed
+    return (f"The Magic Formula's cornering stiffness dfy/dalpha at 0 = {value:.6g} N/rad per "
+            f"wheel under {facts.tyre_units} {'agrees with' if facts.agrees else 'differs from'}"
+            f" the seed's Cf = Cr = {printed} +/-{half_unit(printed):g} "
+            f"({deviation(value, printed)}, ratio {facts.ratio:.4f}).")
+
+
 def tyre_consistency_detail(facts: TyreConsistencyFacts) -> str:
     """The ledger's detail text of C4.tyre_consistency."""
     value, printed, alt = facts.per_wheel, facts.printed, facts.other_stiffness
@@ -615,4 +699,5 @@ def tyre_consistency_detail(facts: TyreConsistencyFacts) -> str:
 def tyre_consistency(ctx: CheckContext) -> Finding:
     facts = tyre_consistency_facts(ctx.interpretation["yaw"]["tyre_units"])
     return Finding(facts.value, tyre_consistency_status(facts), METHOD_TYRE,
-                   tyre_consistency_detail(facts), evidence="computed")
+                   tyre_consistency_detail(facts), evidence="computed",
+                   reason=tyre_consistency_reason(facts))

@@ -60,16 +60,22 @@ def speed(ctx: CheckContext) -> Finding:
               "c4_sim_fig4_3": lambda: figs.fig_4_3(*_pair(ctx)),
               "c4_sim_calibration": lambda: figs.fig_calibration(
                   calibration(RunKey.of(ctx.interpretation, ONE, "RSMC")))}
-    if ctx.report_dir is not None:
-        rows = sensitivity(one_at_a_time(ctx.interpretation))
-        found.detail += (" Option sensitivity (statuses of the C4.sim.* claims, one option "
-                         "switched at a time): " + "; ".join(
-                             f"{r.label}: " + ", ".join(f"{k.removeprefix('C4.sim.')} {v}"
-                                                       for k, v in r.statuses.items())
-                             for r in rows) + ".")
-        makers["c4_sim_sensitivity"] = lambda: figs.fig_sensitivity(
-            rows, list(claims.CLAIM_FUNCTIONS))
-    return _with_figures(found, ctx, makers)
+    if ctx.report_dir is None:
+        return found
+    # the study is the report's, in the nominal member only: it goes into its figure's
+    # caption, never into the detail, whose text every member of the perturbation family
+    # must share (else the combined detail would carry the nominal run's digits alone)
+    rows = sensitivity(one_at_a_time(ctx.interpretation))
+    makers["c4_sim_sensitivity"] = lambda: figs.fig_sensitivity(rows, list(claims.CLAIM_FUNCTIONS))
+    found = _with_figures(found, ctx, makers)
+    caption = ("Option sensitivity (statuses of the C4.sim.* claims, one option switched at "
+               "a time): " + "; ".join(
+                   f"{r.label}: " + ", ".join(f"{k.removeprefix('C4.sim.')} {v}"
+                                             for k, v in r.statuses.items())
+                   for r in rows) + ".")
+    found.figures[:] = [(f, caption) if f.endswith("c4_sim_sensitivity.png") else f
+                        for f in found.figures]
+    return found
 
 
 @check("C4.sim.sigma", perturbed=True)

@@ -15,9 +15,11 @@ Public surface
 --------------
 :class:`Ledger`, :class:`Claim`, :data:`LEDGER_STATUSES`
     A project's ledger, its claims and the status words.
-:class:`Finding`, :data:`EVIDENCE`, :class:`CheckContext`, :class:`Result`
-    What a check returns (with the evidence class it declares), what it gets, and a
-    row of the run.
+:class:`Finding`, :class:`Status`, :class:`Evidence`, :data:`EVIDENCE`
+    What a check returns: its status, the evidence class it declares, the reason of
+    its status as a value, and the detail for people.
+:class:`CheckContext`, :class:`Result`
+    What a check gets, and a row of the run.
 :func:`half_unit`, :func:`agrees`, :func:`deviation`
     The tolerance of "reproduced".
 :func:`table`, :func:`summary`, :func:`format_value`, :func:`to_json`,
@@ -34,7 +36,8 @@ Examples
 >>> demo = Ledger("a demo", {claim.id: claim}, "no.such.package", {})
 >>> @demo.check("X.zero")
 ... def zero(ctx):
-...     return Finding(0.0, "reproduced", "exact", "0 = 0", evidence="proved")
+...     return Finding(0.0, "reproduced", "exact", "0 = 0", evidence="proved",
+...                    reason="The residual is exactly 0.")
 >>> rows = demo.run(demo.select(["X.*"]), demo.context())
 >>> rows[0].status, agrees(rows[0].value, claim.printed), summary(rows)
 ('reproduced', True, '1 claims: 1 reproduced')
@@ -49,10 +52,12 @@ from vehicle_workbench.analysis.ledger._matrix import option_matrix as option_ma
 from vehicle_workbench.analysis.ledger._registry import EVIDENCE as EVIDENCE
 from vehicle_workbench.analysis.ledger._registry import LEDGER_STATUSES as LEDGER_STATUSES
 from vehicle_workbench.analysis.ledger._registry import CheckContext as CheckContext
+from vehicle_workbench.analysis.ledger._registry import Evidence as Evidence
 from vehicle_workbench.analysis.ledger._registry import Finding as Finding
 from vehicle_workbench.analysis.ledger._registry import Ledger as Ledger
 from vehicle_workbench.analysis.ledger._registry import LedgerError as LedgerError
 from vehicle_workbench.analysis.ledger._registry import Result as Result
+from vehicle_workbench.analysis.ledger._registry import Status as Status
 from vehicle_workbench.analysis.ledger._report import format_value as format_value
 from vehicle_workbench.analysis.ledger._report import summary as summary
 from vehicle_workbench.analysis.ledger._report import table as table
@@ -68,6 +73,8 @@ __all__ = [
     "Claim",
     "LEDGER_STATUSES",
     "EVIDENCE",
+    "Status",
+    "Evidence",
     "Finding",
     "Result",
     "CheckContext",

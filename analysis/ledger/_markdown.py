@@ -18,10 +18,9 @@ Everything in it is computed from the :class:`Result` rows: nothing is typed in.
 * **Relative deviation** (:func:`relative_deviation`): ``|value - printed| / |printed|``
   when the printed value and the value are both single numbers, or named numbers with
   the same names (one deviation per name; the table shows the largest).
-* **Why this status** (:func:`why_status`): a sentence of the check's detail -- for
-  the finding statuses the first one that states the difference, the criterion, a
-  failure, a counterexample or a missing case (a long sentence keeps the clause that
-  does), otherwise the first sentence.
+* **Why this status** (:func:`why_status`): the reason the check states with its
+  finding (``Finding.reason``, built from the facts that decided the status), never
+  mined from the detail text.
 * **Anchors** (:func:`github_anchor`): GitHub's rule (lower case, punctuation removed,
   spaces to hyphens, ``-1``, ``-2`` for repeats), so every link resolves on GitHub.
 
@@ -53,7 +52,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from vehicle_workbench.analysis.ledger._registry import LEDGER_STATUSES, Ledger, Result
-from vehicle_workbench.proofs.interpretation import Interpretation
+from vehicle_workbench.proofs.infra.interpretation import Interpretation
 
 if TYPE_CHECKING:
     from vehicle_workbench.analysis.ledger._matrix import OptionMatrix
@@ -254,36 +253,6 @@ def _deviation_cell(dev: float | dict[str, float] | None) -> str:
     return _percent(dev)
 
 
-_ABBREV = re.compile(
-    r"(?:\b(?:e\.g|i\.e|eqs?|figs?|cf|vs|approx|resp|no|ref|sec|al)|\.\.)$", re.IGNORECASE
-)
-#: A sentence stating a failure, a missing case or an inconsistency (strong, then weak).
-_FAILURE = re.compile(
-    r"\b(fails?|failing|does not|do not|did not|is not|are not|was not|cannot|not every|"
-    r"not (?:defined|reached|achieved|guaranteed|stabilizable|controllable|hold|bound)|"
-    r"counterexamples?|contradict\w*|inconsistent|unless|incomplete|violates?|exceeds?|"
-    r"neither|reverse|no common|differs?)\b",
-    re.IGNORECASE,
-)
-_WEAK = re.compile(r"\b(lost|leaves|beyond|unstable|only)\b", re.IGNORECASE)
-_DIFFERENCE = re.compile(r"[+-]\d[\d.]*%|\bdiffers?\b")
-_CRITERION = re.compile(r"\bcriterion\b")
-_RESULT = re.compile(r"\b(found|holds|fails)\b")
-#: A sentence that defines the test rather than reports it (skipped unless it has a result).
-_DEFINITION = re.compile(r"\b(criterion|criteria|rule|limits?|thresholds?)\s*:", re.IGNORECASE)
-
-
-def _sentences(text: str) -> list[str]:
-    out, start = [], 0
-    for m in re.finditer(r"[.!?]\)?(?=\s+\S)", text):
-        if _ABBREV.search(text[start : m.start()]):
-            continue
-        out.append(text[start : m.end()].strip())
-        start = m.end()
-    rest = text[start:].strip()
-    return [s for s in [*out, rest] if s]
-
-
 def _clip(text: str, limit: int) -> str:
     if len(text) <= limit:
         return text
@@ -303,60 +272,31 @@ def _around(sentence: str, match: re.Match, limit: int) -> str:
 
 
 def why_status(result: Result, limit: int = 400) -> str:
-    """One or two sentences of the detail saying why the row has its status.
+    """The row's reason (:attr:`Result.reason`, stated by its check), cut to ``limit``.
 
     Parameters
     ----------
     result : Result
         The row.
     limit : int
-        Longer text is cut at a word, ending in ``…`` (a long sentence keeps the clause
-        that states the reason).
+        Longer text is cut at a word, ending in ``…``.
 
     Returns
     -------
     str
-        For ``differs``: the first sentence naming a signed percentage or a difference,
-        else the sentence stating the criterion (with the next one when it gives no
-        result); then, for every finding status (``differs``, ``gap``, ``contradicted``,
-        ``not-checkable``), the first sentence stating a failure, a counterexample or an
-        inconsistency, else one naming a weaker sign (lost, leaves, beyond, unstable,
-        only), leaving out sentences that only define the test (``criterion:``, ``rule:``);
-        otherwise the detail's first sentence (with the next when it is very short).
+        The reason as the check (or, for ``pending`` and ``error``, the runner) gave it:
+        nothing is read from the detail text.
 
     Examples
     --------
     >>> from vehicle_workbench.analysis.ledger import Claim
     >>> claim = Claim("X.demo", 4, "§0", "a statement", "0")
     >>> why_status(Result(claim, "0", "gap", "", "The identity is 0 (eq. 4.1). "
-    ...                   "It is not defined where G = 0.", 0.1))
+    ...                   "It is not defined where G = 0.", 0.1,
+    ...                   reason="It is not defined where G = 0."))
     'It is not defined where G = 0.'
-    >>> why_status(Result(claim, 1, "differs", "", "Criterion: x < 1. Here x = 2. "
-    ...                   "Done.", 0.1))
-    'Criterion: x < 1. Here x = 2.'
     """
-    sentences = _sentences(result.detail)
-    if not sentences:
-        return ""
-    if result.status == "differs":
-        for sentence in sentences:
-            if m := _DIFFERENCE.search(sentence):
-                return _around(sentence, m, limit)
-        for i, sentence in enumerate(sentences):
-            if _CRITERION.search(sentence.lower()):
-                if not _RESULT.search(sentence) and i + 1 < len(sentences):
-                    sentence += " " + sentences[i + 1]
-                return _clip(sentence, limit)
-    if result.status in ("differs", "gap", "contradicted", "not-checkable"):
-        reports = [x for x in sentences if _RESULT.search(x) or not _DEFINITION.search(x)]
-        for cue in (_FAILURE, _WEAK):
-            for sentence in reports:
-                if m := cue.search(sentence):
-                    return _around(sentence, m, limit)
-    first = sentences[0]
-    if len(first) < 30 and len(sentences) > 1:  # a bare setting, e.g. "epsilon = 0.1."
-        first += " " + sentences[1]
-    return _clip(first, limit)
+    return _clip(result.reason.strip(), limit)
 
 
 # --- provenance ----------------------------------------------------------------------------
@@ -947,16 +887,14 @@ def _claim_section(
         doc.add(*_value_block("**The workbench finds**", r.value, r.claim.printed))
     if dev is not None and not isinstance(dev, dict):
         doc.add(f"**Relative deviation:** {_percent(dev)}.", "")
-    why = why_status(r, 900)  # a whole sentence where it is not very long
-    if len(why) > 400 and why.endswith("…"):
-        why = why_status(r)
+    why = why_status(r, 900)
     if why:
         doc.add(*_wrap(f"**Why this status ({r.status}):** {_prose(why)}"), "")
     if r.method:
         doc.add(*_wrap(f"**Method:** {_prose(r.method)}."), "")
     detail = r.detail
     if why and not why.endswith("…") and detail.startswith(why):
-        detail = detail[len(why) :].strip()  # the why line is its first sentence
+        detail = detail[len(why) :].strip()  # the reason is the detail's first sentence
     if detail:
         label = "More" if detail != r.detail else "Detail"
         doc.add(*_wrap(f"**{label}:** {_prose(detail)}"), "")

@@ -26,7 +26,7 @@ already uses that value).  A numeric option without an entry there is not varied
 Examples
 --------
 >>> from vehicle_workbench.analysis.ledger import Ledger
->>> from vehicle_workbench.proofs.interpretation import Option
+>>> from vehicle_workbench.proofs.infra.interpretation import Option
 >>> table = {"loop": {"form": Option("a", ("a", "b"), None, "a or b", "the form"),
 ...                   "gain": Option(1.0, None, float, "a number", "the gain")}}
 >>> demo = Ledger("a demo", {}, "no.such.package", table, section_chapter={"loop": 1},
@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 
 from vehicle_workbench.analysis.ledger._claims import Claim
 from vehicle_workbench.analysis.ledger._registry import CheckContext, Ledger, Result
-from vehicle_workbench.proofs.interpretation import Interpretation
+from vehicle_workbench.proofs.infra.interpretation import Interpretation
 
 __all__ = ["DEFAULT_MAX_SECONDS", "DEFAULT_BUDGET", "OptionMatrix", "alternatives", "option_matrix"]
 
@@ -128,7 +128,7 @@ def alternatives(ledger: Ledger, interpretation: Interpretation) -> list[str]:
     Examples
     --------
     >>> from vehicle_workbench.analysis.ledger import Ledger
-    >>> from vehicle_workbench.proofs.interpretation import Option
+    >>> from vehicle_workbench.proofs.infra.interpretation import Option
     >>> table = {"loop": {"gain": Option(1.0, None, float, "a number", "the gain")}}
     >>> demo = Ledger("a demo", {}, "no.such.package", table,
     ...               numeric_alternatives={"loop.gain": (1.0, 2.0)})
@@ -190,7 +190,7 @@ def option_matrix(
     Examples
     --------
     >>> from vehicle_workbench.analysis.ledger import Claim
-    >>> from vehicle_workbench.proofs.interpretation import Option
+    >>> from vehicle_workbench.proofs.infra.interpretation import Option
     >>> claim = Claim("C4.demo", 4, "§0", "a statement")
     >>> table = {"yaw": {"rho": Option(7.0, None, float, "a number", "the gain")}}
     >>> demo = Ledger("a demo", {claim.id: claim}, "no.such.package", table,

@@ -11,6 +11,7 @@ and what its report says about chapters and notebooks.  A check is a function
 
 from __future__ import annotations
 
+import enum
 import fnmatch
 import importlib
 import pkgutil
@@ -22,12 +23,14 @@ from pathlib import Path
 from typing import Any
 
 from vehicle_workbench.analysis.ledger._claims import Claim
-from vehicle_workbench.proofs.errors import LedgerError
-from vehicle_workbench.proofs.interpretation import Interpretation, Option
+from vehicle_workbench.proofs.infra.errors import LedgerError
+from vehicle_workbench.proofs.infra.interpretation import Interpretation, Option
 
 __all__ = [
     "LEDGER_STATUSES",
     "EVIDENCE",
+    "Status",
+    "Evidence",
     "Finding",
     "Result",
     "CheckContext",
@@ -35,23 +38,68 @@ __all__ = [
     "LedgerError",
 ]
 
-#: The ledger's status words (``pending``: no check exists yet; ``error``: the check raised).
-LEDGER_STATUSES = (
-    "reproduced",
-    "differs",
-    "contradicted",
-    "gap",
-    "not-checkable",
-    "error",
-    "pending",
-)
+
+class Status(enum.StrEnum):
+    """A ledger status (``spec/claims.md``); a :class:`str`, so it is its word in JSON.
+
+    ``pending``: no check exists yet; ``error``: the check raised.  A check returns one
+    of the others, decided by its computation.
+
+    Attributes
+    ----------
+    value : str
+        The status word.
+
+    Examples
+    --------
+    >>> Status("not-checkable") is Status.NOT_CHECKABLE, Status.GAP == "gap"
+    (True, True)
+    """
+
+    REPRODUCED = "reproduced"
+    DIFFERS = "differs"
+    CONTRADICTED = "contradicted"
+    GAP = "gap"
+    NOT_CHECKABLE = "not-checkable"
+    ERROR = "error"
+    PENDING = "pending"
+
+    def __repr__(self) -> str:  # printed as its word, as in the JSON report
+        return repr(self.value)
 
 
-#: The evidence classes a check declares for its finding, strongest first: ``proved``
-#: (a symbolic identity or rigorous intervals over the stated domain), ``computed`` (an
-#: exact evaluation at given values or a numerical solve: no statement over a set),
-#: ``sampled`` (evidence at finitely many states), ``simulated`` (a re-simulation).
-EVIDENCE = ("proved", "computed", "sampled", "simulated")
+class Evidence(enum.StrEnum):
+    """The evidence class a check declares for its finding, strongest first.
+
+    ``proved``: a symbolic identity or rigorous intervals over the stated domain;
+    ``computed``: an exact evaluation at given values or a numerical solve (no statement
+    over a set); ``sampled``: evidence at finitely many states; ``simulated``: a
+    re-simulation.
+
+    Attributes
+    ----------
+    value : str
+        The evidence word.
+
+    Examples
+    --------
+    >>> [e.value for e in Evidence] == list(EVIDENCE), f"{Evidence.SAMPLED}"
+    (True, 'sampled')
+    """
+
+    PROVED = "proved"
+    COMPUTED = "computed"
+    SAMPLED = "sampled"
+    SIMULATED = "simulated"
+
+    def __repr__(self) -> str:  # printed as its word, as in the JSON report
+        return repr(self.value)
+
+
+#: The ledger's status words, in the order of :class:`Status`.
+LEDGER_STATUSES = tuple(s.value for s in Status)
+#: The evidence words, strongest first (:class:`Evidence`).
+EVIDENCE = tuple(e.value for e in Evidence)
 
 
 @dataclass
@@ -75,42 +123,57 @@ class Finding:
         Paths (relative to the report directory) of figures the check made; an entry may
         be a ``(path, caption)`` pair to give the figure's caption in ``report.md`` (what
         it shows and what to read from it; without one the report derives a caption).
-    evidence : str
-        One of :data:`EVIDENCE`, declared by the check: the weakest kind of evidence
-        the status rests on (a proof cross-checked by sampling is ``proved``; a proof
-        whose premises are only sampled is ``sampled``).  The report's method class is
-        this value, never read from the method text.
+    evidence : Evidence
+        Declared by the check (a word of :data:`EVIDENCE` is made its
+        :class:`Evidence`): the weakest kind of evidence the status rests on (a proof
+        cross-checked by sampling is ``proved``; a proof whose premises are only
+        sampled is ``sampled``).  The report's method class is this value, never read
+        from the method text.
+    reason : str
+        Why the status is what it is, in a sentence the check builds from the facts
+        that decided it (the criterion and the computed quantity it was applied to).
+        The report's *why* is this value; nothing is mined from ``detail``.
 
     Examples
     --------
-    >>> Finding(0.36782, "reproduced", "closed form", "within half a unit of 0.3678",
-    ...         evidence="proved").evidence
-    'proved'
+    >>> f = Finding(0.36782, "reproduced", "closed form", "within half a unit of 0.3678",
+    ...             evidence="proved", reason="0.36782 is within half a unit of 0.3678.")
+    >>> f.status is Status.REPRODUCED, f.evidence is Evidence.PROVED, f.status == "reproduced"
+    (True, True, True)
     >>> Finding(1.0, "gap", "m", "d", [("figures/a.png", "the margin; read its sign")],
-    ...         evidence="sampled").figures
+    ...         evidence="sampled", reason="The margin is negative.").figures
     [('figures/a.png', 'the margin; read its sign')]
-    >>> Finding(1.0, "pending", "", "", evidence="proved")
+    >>> Finding(1.0, "pending", "", "", evidence="proved", reason="r")
     Traceback (most recent call last):
     ...
     ValueError: a check cannot return status 'pending'
-    >>> Finding(1.0, "gap", "m", "d")
+    >>> Finding(1.0, "gap", "m", "d", reason="r")
     Traceback (most recent call last):
     ...
     ValueError: a finding declares its evidence, one of proved, computed, sampled, simulated
+    >>> Finding(1.0, "gap", "m", "d", evidence="sampled")
+    Traceback (most recent call last):
+    ...
+    ValueError: a finding states its reason: why its status is 'gap'
     """
 
     value: Any
-    status: str
+    status: Status
     method: str
     detail: str
     figures: list[str] = field(default_factory=list)
-    evidence: str = ""
+    evidence: Evidence | str = ""
+    reason: str = ""
 
     def __post_init__(self):
         if self.status not in LEDGER_STATUSES or self.status in ("pending", "error"):
             raise ValueError(f"a check cannot return status {self.status!r}")
         if self.evidence not in EVIDENCE:
             raise ValueError("a finding declares its evidence, one of " + ", ".join(EVIDENCE))
+        self.status = Status(self.status)
+        self.evidence = Evidence(self.evidence)
+        if not isinstance(self.reason, str) or not self.reason.strip():
+            raise ValueError(f"a finding states its reason: why its status is {str(self.status)!r}")
 
 
 @dataclass
@@ -141,6 +204,9 @@ class Result:
         Figure path -> caption, for the figures whose check gave one.
     evidence : str
         The finding's :data:`EVIDENCE` class; ``""`` for ``pending`` and ``error`` rows.
+    reason : str
+        Why the row has its status: the finding's :attr:`Finding.reason`, or the
+        runner's for ``pending`` and ``error`` rows.
 
     Examples
     --------
@@ -162,6 +228,7 @@ class Result:
     figures: list[str] = field(default_factory=list)
     captions: dict[str, str] = field(default_factory=dict)
     evidence: str = ""
+    reason: str = ""
 
     def __post_init__(self):
         paths = []
@@ -277,13 +344,14 @@ class Ledger:
     ...               "no.such.package", table)
     >>> @demo.check("X.one")
     ... def one(ctx):
-    ...     return Finding(1.0, "reproduced", "exact", "1 = 1", evidence="proved")
+    ...     return Finding(1.0, "reproduced", "exact", "1 = 1", evidence="proved",
+    ...                    reason="1 = 1 exactly.")
     >>> [(r.claim.id, r.status) for r in demo.run(demo.select(None), demo.context())]
     [('X.one', 'reproduced')]
     >>> demo.check("X.two")
     Traceback (most recent call last):
     ...
-    vehicle_workbench.proofs.errors.LedgerError: no claim 'X.two' in the claims of a demo
+    vehicle_workbench.proofs.infra.errors.LedgerError: no claim 'X.two' in the claims of a demo
     """
 
     name: str
@@ -439,7 +507,10 @@ class Ledger:
             start = time.perf_counter()
             fn = checks.get(claim.id)
             if fn is None:
-                result = Result(claim, None, "pending", "", "no check implemented yet", 0.0)
+                why = "No check is implemented yet."
+                result = Result(
+                    claim, None, "pending", "", "no check implemented yet", 0.0, reason=why
+                )
             else:
                 try:
                     found = self._evaluate(claim.id, fn, ctx)
@@ -452,11 +523,18 @@ class Ledger:
                         time.perf_counter() - start,
                         list(found.figures),
                         evidence=found.evidence,
+                        reason=found.reason,
                     )
                 except Exception as exc:  # a failing check is a bug: show it, never hide
                     tb = traceback.format_exception_only(type(exc), exc)[-1].strip()
                     result = Result(
-                        claim, None, "error", "", f"check raised {tb}", time.perf_counter() - start
+                        claim,
+                        None,
+                        "error",
+                        "",
+                        f"check raised {tb}",
+                        time.perf_counter() - start,
+                        reason=f"The check raised {tb}.",
                     )
             results.append(result)
             if on_result is not None:

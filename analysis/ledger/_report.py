@@ -18,8 +18,8 @@ from pathlib import Path
 from typing import Any
 
 from vehicle_workbench.analysis.ledger._registry import LEDGER_STATUSES, Ledger, Result
-from vehicle_workbench.proofs.interpretation import Interpretation
-from vehicle_workbench.proofs.safe_io import atomic_write_text
+from vehicle_workbench.proofs.infra.interpretation import Interpretation
+from vehicle_workbench.proofs.infra.safe_io import atomic_write_text
 
 __all__ = ["format_value", "table", "summary", "to_json", "write_json", "write_markdown"]
 
@@ -187,7 +187,7 @@ def to_json(results: Iterable[Result], interpretation: Interpretation) -> dict[s
     Examples
     --------
     >>> from vehicle_workbench.analysis.ledger import Claim
-    >>> from vehicle_workbench.proofs.interpretation import Interpretation, Option
+    >>> from vehicle_workbench.proofs.infra.interpretation import Interpretation, Option
     >>> table = {"loop": {"gain": Option(1.0, None, float, "a number", "the gain")}}
     >>> claim = Claim("X.demo", 3, "§0", "a statement")
     >>> doc = to_json([Result(claim, 2.0, "gap", "", "", 0.1)], Interpretation({}, table))
@@ -229,7 +229,7 @@ def write_json(path: Path, results: Iterable[Result], interpretation: Interpreta
     >>> import json, tempfile
     >>> from pathlib import Path
     >>> from vehicle_workbench.analysis.ledger import Claim
-    >>> from vehicle_workbench.proofs.interpretation import Interpretation
+    >>> from vehicle_workbench.proofs.infra.interpretation import Interpretation
     >>> claim = Claim("X.demo", 3, "§0", "a statement")
     >>> with tempfile.TemporaryDirectory() as tmp:
     ...     write_json(Path(tmp) / "out" / "claims.json",

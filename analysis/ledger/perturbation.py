@@ -29,14 +29,16 @@ Examples
 --------
 >>> from vehicle_workbench.analysis.ledger._registry import Finding
 >>> a = Finding({"J": 1747632.0, "n": 3}, "reproduced", "sim", "J = 1747632 after 3 runs",
-...             evidence="simulated")
+...             evidence="simulated", reason="J = 1747632 is within 1 %.")
 >>> b = Finding({"J": 1747507.0, "n": 3}, "reproduced", "sim", "J = 1747507 after 3 runs",
-...             evidence="simulated")
+...             evidence="simulated", reason="J = 1747507 is within 1 %.")
 >>> row = combine({"nominal": a, "finer integration": b})
 >>> row.value, row.status
 ({'J': 1750000.0, 'n': 3}, 'reproduced')
 >>> row.detail.split(" Perturbation")[0]
 'J = [1747507, 1747632] after 3 runs'
+>>> row.reason
+'J = [1747507, 1747632] is within 1 %.'
 """
 
 from __future__ import annotations
@@ -176,11 +178,16 @@ def combine(findings: Mapping[str, Any]):
     statuses = [r.status for r in rows]
     if all(s == statuses[0] for s in statuses):
         status, note = statuses[0], f"all {len(rows)} give {statuses[0]}"
+        reason = _detail([r.reason for r in rows])
     else:
         status = "differs"
-        note = "NOT ROBUST, so differs: " + ", ".join(f"{m} {s}" for m, s in zip(members, statuses))
+        disagree = ", ".join(f"{m} {s}" for m, s in zip(members, statuses))
+        note = "NOT ROBUST, so differs: " + disagree
+        reason = f"The members of the perturbation family disagree ({disagree}): not robust."
     detail = (
         _detail([r.detail for r in rows]) + f" Perturbation family ({', '.join(members)}"
         f"; numbers carry only the digits their spread over the members allows): {note}."
     )
-    return replace(nominal, value=_value([r.value for r in rows]), status=status, detail=detail)
+    return replace(
+        nominal, value=_value([r.value for r in rows]), status=status, detail=detail, reason=reason
+    )

@@ -50,10 +50,12 @@ from vehicle_workbench.analysis.sdc._properties import (
     PROPERTY_STATUSES as PROPERTY_STATUSES,
 )
 from vehicle_workbench.analysis.sdc._properties import PropertyResult as PropertyResult
-from vehicle_workbench.proofs.errors import InvalidArgument as InvalidArgument
-from vehicle_workbench.proofs.errors import InvalidArgumentType as InvalidArgumentType
-from vehicle_workbench.proofs.errors import SDCAssertionError as SDCAssertionError
-from vehicle_workbench.proofs.errors import SDCFileError as SDCFileError
+from vehicle_workbench.proofs.infra.errors import InvalidArgument as InvalidArgument
+from vehicle_workbench.proofs.infra.errors import (
+    InvalidArgumentType as InvalidArgumentType,
+)
+from vehicle_workbench.proofs.infra.errors import SDCAssertionError as SDCAssertionError
+from vehicle_workbench.proofs.infra.errors import SDCFileError as SDCFileError
 
 __all__ = [
     "check_sdc",

@@ -9,7 +9,7 @@ A controller repository keeps its factorisations under test like any other code:
 
 :func:`assert_sdc` runs :func:`~analysis.sdc._checker.check_sdc` (in a child process,
 loading included, under a time limit) and raises
-:class:`~vehicle_workbench.proofs.errors.SDCAssertionError` (an ``AssertionError``) when a
+:class:`~vehicle_workbench.proofs.infra.errors.SDCAssertionError` (an ``AssertionError``) when a
 property the verdict needs is not established, with every refuting state and its
 :func:`replay`: the pair re-evaluated at that state with 50-digit arithmetic, so that the
 reader sees the failure without trusting the checker's search.
@@ -30,19 +30,13 @@ from pathlib import Path
 import mpmath
 import sympy as sp
 
-from vehicle_workbench.analysis.sdc._arguments import (
-    MAX_BOXES,
-    MAX_SAMPLES,
-    _show,
-    check_count,
-    check_seconds,
-)
-from vehicle_workbench.analysis.sdc._checker import SDCReport
-from vehicle_workbench.analysis.sdc._isolated import run_isolated
-from vehicle_workbench.analysis.sdc._model import SDCModel
+from vehicle_workbench.analysis.sdc._model import SDCModel, validated
 from vehicle_workbench.analysis.sdc._properties import PROPERTIES, PropertyResult
+from vehicle_workbench.analysis.sdc._report import SDCReport
+from vehicle_workbench.analysis.sdc._request import CheckRequest, shown_value
+from vehicle_workbench.analysis.sdc._runner import run_check
 from vehicle_workbench.proofs.controllability import uncontrollable_modes
-from vehicle_workbench.proofs.errors import (
+from vehicle_workbench.proofs.infra.errors import (
     InvalidArgument,
     InvalidArgumentType,
     SDCAssertionError,
@@ -183,7 +177,7 @@ def assert_sdc(
     """Check a factorisation and raise with the counterexamples unless it passes.
 
     The file is loaded, and the model checked, in a child process
-    (:func:`~analysis.sdc._isolated.run_isolated`): loading counts against
+    (:func:`~analysis.sdc._runner.run_check`, isolated): loading counts against
     ``time_limit``, and neither a file that would take forever to load nor a check that
     overruns can hold the test up past it.
 
@@ -216,7 +210,7 @@ def assert_sdc(
     InvalidArgument
         For an argument the check cannot run with (``properties`` naming no property,
         a non-positive ``time_limit``, ...), before any work; an
-        :class:`~vehicle_workbench.proofs.errors.InvalidArgumentType` (also a
+        :class:`~vehicle_workbench.proofs.infra.errors.InvalidArgumentType` (also a
         :class:`TypeError`) for a wrong type.
 
     Examples
@@ -231,7 +225,7 @@ def assert_sdc(
     >>> assert_sdc(bad, properties=["identity"], samples=4, max_boxes=50)
     Traceback (most recent call last):
     ...
-    vehicle_workbench.proofs.errors.SDCAssertionError: typo: identity: refuted ...
+    vehicle_workbench.proofs.infra.errors.SDCAssertionError: typo: identity: refuted ...
     """
     __tracebackhide__ = True  # a failing test shows the properties, not this function
     names = _property_names(properties)
@@ -245,12 +239,14 @@ def assert_sdc(
             "model_or_path",
             "expected an SDCModel or the path of a "
             f"model file, got {type(model_or_path).__name__} "
-            f"{_show(model_or_path)}",
+            f"{shown_value(model_or_path)}",
         )
-    check_seconds(time_limit, "time_limit")
-    check_count(samples, "samples", MAX_SAMPLES)
-    check_count(max_boxes, "max_boxes", MAX_BOXES)
-    outcome = run_isolated(source, time_limit=time_limit, samples=samples, max_boxes=max_boxes)
+    request = CheckRequest(
+        time_limit=time_limit, samples=samples, max_boxes=max_boxes, isolate=True
+    )
+    if isinstance(source, SDCModel):
+        source = validated(source)
+    outcome = run_check(source, request)
     if outcome.bad_input is not None:
         raise (
             outcome.error if outcome.error is not None else SDCFileError("file", outcome.bad_input)
@@ -275,14 +271,14 @@ def _property_names(properties) -> list[str]:
             "properties",
             f"expected a list of property names among "
             f"{', '.join(PROPERTIES)}, got "
-            f"{type(properties).__name__} {_show(properties)}",
+            f"{type(properties).__name__} {shown_value(properties)}",
         )
     names = list(properties)
     unknown = [n for n in names if not isinstance(n, str) or n not in PROPERTIES]
     if unknown or not names:
         raise InvalidArgument(
             "properties",
-            (f"{_show(unknown[0])} is not a property" if unknown else "no property named")
+            (f"{shown_value(unknown[0])} is not a property" if unknown else "no property named")
             + f" (the properties: {', '.join(PROPERTIES)})",
         )
     return names

@@ -8,7 +8,7 @@ bad input (file or usage), 3 unknown (nothing refuted, something unproved), 4 in
 error (one line; never 1, which is a refutation), 130 interrupted (Ctrl-C), 143 and 129
 terminated (SIGTERM, SIGHUP).  However the run is stopped (those signals, the time
 limit, an exception, or SIGKILL of this process), no process it started is left behind
-(:func:`~vehicle_workbench.proofs.parallel.die_with_parent`).  Every message is
+(:func:`~vehicle_workbench.proofs.infra.parallel.die_with_parent`).  Every message is
 one line, and what comes from the user (a path) is printed escaped.
 """
 
@@ -25,8 +25,8 @@ import warnings
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from vehicle_workbench.analysis.sdc._arguments import MAX_BOXES, MAX_SAMPLES, MAX_WORKERS
-from vehicle_workbench.proofs.safe_io import shown
+from vehicle_workbench.analysis.sdc._request import MAX_BOXES, MAX_SAMPLES, MAX_WORKERS
+from vehicle_workbench.proofs.infra.safe_io import shown
 
 if TYPE_CHECKING:
     from tqdm import tqdm
@@ -226,9 +226,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 def _address(text: str) -> str:
     """An argparse type: a scheduler address ``scheme://host:port``
-    (:func:`~vehicle_workbench.proofs.parallel.address_problem`); whether a scheduler
+    (:func:`~vehicle_workbench.proofs.infra.parallel.address_problem`); whether a scheduler
     answers there is checked by the check process, within a few seconds."""
-    from vehicle_workbench.proofs.parallel import address_problem
+    from vehicle_workbench.proofs.infra.parallel import address_problem
 
     problem = address_problem(text)
     if problem:
@@ -240,12 +240,13 @@ def run(args) -> int:
     """Load, check, print, write; return the exit code.
 
     Loading and checking run in a child process under ``--time-limit`` (counted from
-    here) and ``--memory-limit`` (:func:`~analysis.sdc._isolated.run_isolated`); this
+    here) and ``--memory-limit`` (:func:`~analysis.sdc._runner.run_check`, isolated); this
     process only waits, shows the progress the child sends and writes the report, so it
     imports the checker only once the child has started.
     """
     start = time.monotonic()
-    from vehicle_workbench.analysis.sdc._isolated import run_isolated
+    from vehicle_workbench.analysis.sdc._request import CheckRequest
+    from vehicle_workbench.analysis.sdc._runner import run_check
 
     bars: dict[str, tqdm] = {}
     on_progress = None
@@ -261,18 +262,17 @@ def run(args) -> int:
             bar.refresh()
 
     try:
-        outcome = run_isolated(
-            args.file,
+        request = CheckRequest(
             time_limit=args.time_limit,
-            memory_limit=getattr(args, "memory_limit", None),
             samples=args.samples,
             max_boxes=args.max_boxes,
             lmi=args.lmi,
-            on_progress=on_progress,
-            start=start,
+            isolate=True,
+            memory_limit=getattr(args, "memory_limit", None),
             workers=getattr(args, "workers", None),
             scheduler=getattr(args, "scheduler", None),
         )
+        outcome = run_check(args.file, request, on_progress=on_progress, start=start)
     finally:
         for bar in bars.values():
             bar.close()
@@ -309,7 +309,7 @@ def _internal_error_line(what: str) -> str:
 
 def _output_problems(args) -> str | None:
     """Why ``--json`` / ``--markdown`` cannot be written as asked, or None (before the run)."""
-    from vehicle_workbench.proofs.safe_io import output_problem
+    from vehicle_workbench.proofs.infra.safe_io import output_problem
 
     def real(path: Path) -> Path:
         try:
@@ -396,7 +396,7 @@ def run_command(args) -> int:
     >>> code, err.getvalue().startswith("workbench check-sdc: error: ")
     (2, True)
     """
-    from vehicle_workbench.proofs.errors import InvalidArgument, SDCFileError
+    from vehicle_workbench.proofs.infra.errors import InvalidArgument, SDCFileError
 
     try:
         problem = _output_problems(args)

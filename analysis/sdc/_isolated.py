@@ -1,8 +1,8 @@
 r"""Load and check in a child process: a hard deadline and a memory limit, whatever the file.
 
 The checker's own time limit is cooperative: every step of :func:`check_sdc` looks at
-its :class:`~vehicle_workbench.proofs.budget.Budget` between units of work, and sympy's
-rewriting is bounded before it starts (:mod:`proofs.growth`).  A single unit can
+its :class:`~vehicle_workbench.proofs.infra.budget.Budget` between units of work, and sympy's
+rewriting is bounded before it starts (:mod:`proofs.infra.growth`).  A single unit can
 still overrun it (one large Riccati or SDP solve, a loader step), and nothing
 cooperative bounds memory.  :func:`run_isolated` gives the hard guarantee:
 
@@ -23,7 +23,10 @@ cooperative bounds memory.  :func:`run_isolated` gives the hard guarantee:
   error (:attr:`IsolatedRun.internal_error`, exit code 4) reported in one line.
 
 The parent imports nothing heavy before it starts the child: this module's imports are
-the standard library only, the checker is imported in the child.
+the standard library only, the checker is imported in the child (under ``fork``, what
+the parent imported counts against the child's memory limit).  Which runner a check
+takes is chosen in :func:`~analysis.sdc._runner.run_check`; this module is the isolated
+one, and gives ``None`` where no child process can be started.
 
 Examples
 --------
@@ -31,13 +34,15 @@ Examples
 >>> from vehicle_workbench.analysis.sdc._model import sdc_model
 >>> x, u = sp.symbols("x u", real=True)
 >>> model = sdc_model("linear", [x], [u], f=[-x], B=[[1]], A=[[-1]], domain={x: (-1, 1)})
->>> outcome = run_isolated(model, time_limit=60, samples=4, max_boxes=50)
+>>> from vehicle_workbench.analysis.sdc._request import CheckRequest
+>>> outcome = run_isolated(model, CheckRequest(time_limit=60, samples=4, max_boxes=50))
 >>> outcome.report.verdict, outcome.exit_code, outcome.stopped
 ('pass', 0, None)
 """
 
 from __future__ import annotations
 
+import dataclasses
 import gc
 import importlib
 import multiprocessing
@@ -52,7 +57,15 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-__all__ = ["GRACE_SECONDS", "MEMORY_LIMIT", "IsolatedRun", "default_memory_limit", "run_isolated"]
+__all__ = [
+    "GRACE_SECONDS",
+    "MEMORY_LIMIT",
+    "CheckRun",
+    "Unloaded",
+    "default_memory_limit",
+    "run_isolated",
+    "time_left",
+]
 
 #: Seconds the parent waits past the time limit before it kills the child: the child's
 #: own budget ends at the limit, and this leaves it time to finish the unit of work it is
@@ -96,7 +109,7 @@ def default_memory_limit() -> int:
 
 
 @dataclass(frozen=True)
-class _Unloaded:
+class Unloaded:
     """The model of a report whose file did not finish loading: its name, nothing else."""
 
     name: str
@@ -110,8 +123,9 @@ class _Unloaded:
 
 
 @dataclass(frozen=True)
-class IsolatedRun:
-    """What :func:`run_isolated` gives back: the report, or why there is none.
+class CheckRun:
+    """What a runner gives back (:func:`~analysis.sdc._runner.run_check`): the report, or
+    why there is none.
 
     Attributes
     ----------
@@ -132,7 +146,7 @@ class IsolatedRun:
 
     Examples
     --------
-    >>> IsolatedRun(None, "model.f[0]: bad", None, None).exit_code
+    >>> CheckRun(None, "model.f[0]: bad", None, None).exit_code
     2
     """
 
@@ -180,7 +194,7 @@ def _limit_address_space(megabytes: float | None) -> None:
         pass
 
 
-def _left(limit: float | None, start: float) -> float | None:
+def time_left(limit: float | None, start: float) -> float | None:
     """Seconds of ``limit`` left since ``start``; a spent limit is a tiny positive one (a
     time limit is positive), so that every step finds its budget expired at once."""
     if limit is None:
@@ -214,28 +228,21 @@ def _send(conn, message: tuple) -> None:
         _send(conn, ("model", None))
 
 
-def _child(
-    conn,
-    source,
-    options: dict,
-    start: float,
-    memory_limit: float | None,
-    progress: bool,
-    parent: int,
-) -> None:
+def _child(conn, source, request, start: float, progress: bool, parent: int) -> None:
     """The child process: load (a path), check, stream every result to ``conn``."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     failure = None
     try:
-        from vehicle_workbench.proofs.parallel import die_with_parent
+        from vehicle_workbench.proofs.infra.parallel import die_with_parent
 
         die_with_parent(parent)  # a killed parent takes this process (and its pool) along
-        _limit_address_space(memory_limit)
+        _limit_address_space(request.memory_limit)
         # kept back so that, at the memory limit, there is room to report it
         reserve: bytearray | None = bytearray(_RESERVE_BYTES)
-        from vehicle_workbench.analysis.sdc._checker import check_sdc
+        # the checker is imported here, under the limits (module docstring)
         from vehicle_workbench.analysis.sdc._loader import load_sdc
-        from vehicle_workbench.proofs.errors import InvalidArgument, SDCFileError
+        from vehicle_workbench.analysis.sdc._pipeline import pipeline
+        from vehicle_workbench.proofs.infra.errors import InvalidArgument, SDCFileError
 
         if isinstance(source, (str, os.PathLike)):
             try:
@@ -254,17 +261,14 @@ def _child(
                 last[name] = now
                 _send(conn, ("progress", name, boxes, fraction))
 
-        limit = options.pop("time_limit")
-        left = _left(limit, start)
         try:
-            check_sdc(
+            pipeline(
                 model,
-                time_limit=left,
-                on_progress=on_progress if progress else None,
-                on_result=lambda result: _send(conn, ("result", result)),
-                **options,
+                request.in_process().with_time_limit(time_left(request.time_limit, start)),
+                on_progress if progress else None,
+                lambda result: _send(conn, ("result", result)),
             )
-        except (InvalidArgument, SDCFileError) as exc:  # checked before any work
+        except (InvalidArgument, SDCFileError) as exc:  # a scheduler that does not answer
             _send(conn, ("bad-input", exc))
             return
         _send(conn, ("done",))
@@ -306,34 +310,26 @@ def _ended(exitcode: int | None, memory_limit: float | None) -> tuple[str, str]:
 
 def run_isolated(
     source,
+    request,
     *,
-    time_limit: float | None = None,
-    memory_limit: float | None = None,
-    samples: int = 64,
-    max_boxes: int = 20_000,
-    lmi: bool = False,
     on_progress: Callable[[str, int, float], None] | None = None,
     on_result: Callable[[Any], None] | None = None,
     start: float | None = None,
-    workers: int | None = None,
-    scheduler: str | None = None,
-) -> IsolatedRun:
+) -> CheckRun | None:
     """Load (for a path) and check a model in a child process (module docstring).
 
     Parameters
     ----------
     source : str, os.PathLike or SDCModel
-        A model file (loaded in the child, so loading is under both limits) or a model.
-    time_limit : float or None
-        Seconds for the whole run from ``start``, loading included; the child is killed
-        :data:`GRACE_SECONDS` after it.  ``None``: no deadline.
-    memory_limit : float or None
-        Megabytes of address space for the child (what it inherits from the parent
-        included, under ``fork``); ``None``: :func:`default_memory_limit`.
-    samples, max_boxes : int
-        As for :func:`~analysis.sdc._checker.check_sdc`.
-    lmi : bool
-        Also the ``lmi`` evidence.
+        A model file (loaded in the child, so loading is under both limits) or a
+        validated model.
+    request : CheckRequest
+        The options.  ``time_limit`` counts from ``start``, loading included; the child
+        is killed :data:`GRACE_SECONDS` after it (``None``: no deadline).
+        ``memory_limit`` is the child's address space in megabytes (what it inherits
+        from the parent included, under ``fork``; ``None``:
+        :func:`default_memory_limit`).  ``workers`` and ``scheduler`` say where the
+        child runs the branch and bound (its worker processes end with it).
     on_progress : callable or None
         Called in this process as ``on_progress(property, boxes, certified_fraction)``
         (forwarded from the child, at most every :data:`PROGRESS_INTERVAL` s).
@@ -342,36 +338,28 @@ def run_isolated(
     start : float or None
         The :func:`time.monotonic` reading the time limit counts from (the CLI passes
         its own start); ``None``: now.
-    workers, scheduler : int or None, str or None
-        Where the child runs the branch and bound, as for
-        :func:`~analysis.sdc._checker.check_sdc` (its worker processes are the child's
-        and end with it).
 
     Returns
     -------
-    IsolatedRun
+    CheckRun or None
         The report (with ``unknown (time limit)`` / ``unknown (memory limit)`` for what
-        did not finish), or the bad-input message.
+        did not finish), or the bad-input message; ``None`` where no child process can
+        be started (inside a daemon process).
 
     Examples
     --------
     >>> import sympy as sp
     >>> from vehicle_workbench.analysis.sdc._model import sdc_model
+    >>> from vehicle_workbench.analysis.sdc._request import CheckRequest
     >>> x, u = sp.symbols("x u", real=True)
     >>> model = sdc_model("wrong", [x], [u], f=[-x], B=[[1]], A=[[-2]], domain={x: (-1, 1)})
-    >>> run_isolated(model, time_limit=60, samples=4, max_boxes=50).exit_code
+    >>> run_isolated(model, CheckRequest(time_limit=60, samples=4, max_boxes=50)).exit_code
     1
     """
     start = time.monotonic() if start is None else start
-    memory_limit = default_memory_limit() if memory_limit is None else memory_limit
-    options = {
-        "time_limit": time_limit,
-        "samples": samples,
-        "max_boxes": max_boxes,
-        "lmi": lmi,
-        "workers": workers,
-        "scheduler": scheduler,
-    }
+    if request.memory_limit is None:
+        request = dataclasses.replace(request, memory_limit=default_memory_limit())
+    time_limit = request.time_limit
     ctx = _context()
     receiver, sender = ctx.Pipe(duplex=False)
     # not a daemon, so that the check may start worker processes of its own; it is
@@ -380,14 +368,14 @@ def run_isolated(
         target=_child,
         name="check-sdc",
         daemon=False,
-        args=(sender, source, options, start, memory_limit, on_progress is not None, os.getpid()),
+        args=(sender, source, request, start, on_progress is not None, os.getpid()),
     )
     try:
         child.start()
-    except (OSError, AssertionError):  # no child possible here (inside a daemon process)
+    except (OSError, AssertionError):  # no child possible (inside a daemon process)
         receiver.close()
         sender.close()
-        return _in_process(source, options, start, on_progress, on_result)
+        return None
     sender.close()  # the child holds the only writing end: its exit is our EOF
     # the report is built here from what the child sends: import the output side now,
     # while the child works (after the start, so that the fork copied none of it)
@@ -433,31 +421,18 @@ def run_isolated(
         child.join()
         receiver.close()
     if outcome[0] == "bad-input":
-        return IsolatedRun(None, str(outcome[1]), None, None, error=outcome[1])
-    return _assemble(
-        source, model, results, outcome, child.exitcode, time_limit, memory_limit, lmi, start
-    )
+        return CheckRun(None, str(outcome[1]), None, None, error=outcome[1])
+    return _assemble(source, model, results, outcome, child.exitcode, request, start)
 
 
 def _assemble(
-    source,
-    model,
-    results: list,
-    outcome: tuple,
-    exitcode: int | None,
-    time_limit: float | None,
-    memory_limit: float | None,
-    lmi: bool,
-    start: float,
-) -> IsolatedRun:
+    source, model, results: list, outcome: tuple, exitcode: int | None, request, start: float
+) -> CheckRun:
     """The report from what the child sent; what it did not send is ``unknown``."""
-    from vehicle_workbench.analysis.sdc._checker import SDCReport, verdict
-    from vehicle_workbench.analysis.sdc._properties import (
-        PROPERTIES,
-        TIME_LIMIT,
-        not_finished,
-    )
+    from vehicle_workbench.analysis.sdc._properties import TIME_LIMIT
+    from vehicle_workbench.analysis.sdc._report import build_report
 
+    time_limit, memory_limit = request.time_limit, request.memory_limit
     kind = outcome[0]
     stopped = internal = None
     # "done": the child sent every result, unless sending one failed (_send drops it)
@@ -481,37 +456,19 @@ def _assemble(
         stopped, what = _ended(exitcode, memory_limit)
     if model is None:
         name = Path(source).stem if isinstance(source, (str, os.PathLike)) else "sdc"
-        model = _Unloaded(name)
+        model = Unloaded(name)
         if kind == "time":
             what = (
                 f"the file did not finish loading within the {time_limit:g} s limit "
                 "(the check process was stopped)"
             )
-    names = PROPERTIES + (("lmi",) if lmi else ())
-    have = {r.name: r for r in results}
-    reason = "internal error" if stopped is None else stopped  # None: "done", see above
-    ordered = tuple(
-        have[n] if n in have else not_finished(n, reason, what, "not finished") for n in names
+    report = build_report(
+        model,
+        results,
+        lmi=request.lmi,
+        seconds=time.monotonic() - start,
+        time_limit=time_limit,
+        reason="internal error" if stopped is None else stopped,  # None: "done", see above
+        what=what,
     )
-    decided = verdict({r.name: r.status for r in ordered if r.name in PROPERTIES})
-    report = SDCReport(model, ordered, decided, time.monotonic() - start, time_limit)
-    return IsolatedRun(report, None, internal, None if kind == "done" else stopped)
-
-
-def _in_process(source, options: dict, start: float, on_progress, on_result) -> IsolatedRun:
-    """The fallback where no child process can be started: the cooperative budget only."""
-    from vehicle_workbench.analysis.sdc._checker import check_sdc
-    from vehicle_workbench.analysis.sdc._loader import load_sdc
-    from vehicle_workbench.proofs.errors import SDCFileError
-
-    if isinstance(source, (str, os.PathLike)):
-        try:
-            source = load_sdc(source)
-        except SDCFileError as exc:
-            return IsolatedRun(None, str(exc), None, None, error=exc)
-    limit = options.pop("time_limit")
-    left = _left(limit, start)
-    report = check_sdc(
-        source, time_limit=left, on_progress=on_progress, on_result=on_result, **options
-    )
-    return IsolatedRun(replace(report, time_limit=limit), None, None, None)
+    return CheckRun(report, None, internal, None if kind == "done" else stopped)

@@ -27,14 +27,14 @@ from vehicle_workbench.analysis.lmi import (
     stabilizability_margin,
 )
 from vehicle_workbench.analysis.sdc._model import SDCModel
-from vehicle_workbench.analysis.sdc._properties import (
+from vehicle_workbench.analysis.sdc._result import (
     TIME_LIMIT,
     PropertyResult,
-    _fmt_state,
+    fmt_state,
     not_finished,
 )
-from vehicle_workbench.proofs.budget import Budget
 from vehicle_workbench.proofs.controllability import PairEvaluator, is_hurwitz
+from vehicle_workbench.proofs.infra.budget import Budget
 from vehicle_workbench.sim.solvers import RiccatiFailure, care, hurwitz_abscissa
 
 __all__ = ["lmi_evidence"]
@@ -87,7 +87,7 @@ def lmi_evidence(
         "common-Lyapunov LMIs (cvxpy/Clarabel, numerical)"
     )
     state = lambda x: dict(zip(model.names, map(float, x)))  # noqa: E731
-    where_text = lambda x: _fmt_state(state(x))  # noqa: E731
+    where_text = lambda x: fmt_state(state(x))  # noqa: E731
     known = [(a, x) for a, x in margins if a is not None]
     worst_margin, where = min(known, key=lambda m: m[0]) if known else (None, None)
     extra: dict[str, object] = {

@@ -32,7 +32,7 @@ Examples
 >>> parse_expression("__import__('os')", {"x": x}, "model.f[0]")
 Traceback (most recent call last):
 ...
-vehicle_workbench.proofs.errors.SDCFileError: model.f[0]: calls __import__, which is not one of ...
+vehicle_workbench.proofs.infra.errors.SDCFileError: model.f[0]: calls __import__, which is ...
 """
 
 from __future__ import annotations
@@ -61,9 +61,9 @@ from vehicle_workbench.analysis.sdc._model import (
     to_rational,
     walk_checked,
 )
-from vehicle_workbench.proofs.errors import InvalidArgumentType
-from vehicle_workbench.proofs.growth import Shape, shape, shape_problem
-from vehicle_workbench.proofs.safe_io import read_regular, regular_file_problem
+from vehicle_workbench.proofs.infra.errors import InvalidArgumentType
+from vehicle_workbench.proofs.infra.growth import Shape, shape, shape_problem
+from vehicle_workbench.proofs.infra.safe_io import read_regular, regular_file_problem
 
 __all__ = ["load_sdc", "loads_sdc", "parse_expression", "MAX_TEXT", "MAX_NODES", "MAX_DEPTH"]
 
@@ -168,7 +168,7 @@ def _number(value: Any, field: str) -> sp.Expr:
 def _guard(value: sp.Expr, field: str, measured: Shape) -> sp.Expr:
     """``value`` if it is a real, finite expression of bounded size, else the error.
 
-    The flags come from ``measured`` (:func:`~proofs.growth.shape`, one walk of
+    The flags come from ``measured`` (:func:`~proofs.infra.growth.shape`, one walk of
     the DAG for the whole file), never from a tree walk: a definition used twice in
     each of 40 others is a tree of :math:`2^{40}` nodes, and ``free_symbols`` or
     ``has`` on it would never return."""
@@ -249,10 +249,10 @@ def parse_expression(
         The witnesses of each name that stands for a definition: a use of the name
         appends them too.
     shapes : dict, optional
-        The memo of :func:`~proofs.growth.shape`, shared by the expressions of
+        The memo of :func:`~proofs.infra.growth.shape`, shared by the expressions of
         one file: every value built is measured on the DAG (its tree size and depth,
-        definitions substituted, bounded by :data:`~proofs.growth.MAX_TREE_NODES`
-        and :data:`~proofs.growth.MAX_EXPRESSION_DEPTH`) before anything walks it.
+        definitions substituted, bounded by :data:`~proofs.infra.growth.MAX_TREE_NODES`
+        and :data:`~proofs.infra.growth.MAX_EXPRESSION_DEPTH`) before anything walks it.
 
     Returns
     -------
@@ -427,8 +427,8 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
     Notes
     -----
     The work is bounded by the size of the expressions measured on their DAG (each
-    definition counted at each use, :data:`~proofs.growth.MAX_TREE_NODES`, and
-    :data:`~proofs.growth.MAX_EXPRESSION_DEPTH` levels), not by time: sympy's own
+    definition counted at each use, :data:`~proofs.infra.growth.MAX_TREE_NODES`, and
+    :data:`~proofs.infra.growth.MAX_EXPRESSION_DEPTH` levels), not by time: sympy's own
     evaluation as it builds (the sign queries of a sum raised to a negative power) can
     take minutes on a nest of quotients well inside those bounds.  Every front end
     (``workbench check-sdc``, :func:`~analysis.sdc._assert.assert_sdc`, the pytest
@@ -456,7 +456,7 @@ def loads_sdc(text: str, *, default_name: str = "sdc") -> SDCModel:
     >>> loads_sdc('states = ["x"]\ninputs = ["u"]\n[model]\nf = ["eval(x)"]')
     Traceback (most recent call last):
     ...
-    vehicle_workbench.proofs.errors.SDCFileError: model.f[0]: calls eval, which is not one of ...
+    vehicle_workbench.proofs.infra.errors.SDCFileError: model.f[0]: calls eval, which is not ...
     """
     if not isinstance(text, str):
         raise InvalidArgumentType(

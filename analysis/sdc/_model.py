@@ -18,7 +18,7 @@ identifier in Unicode normal form NFKC, without control characters, and not one 
 accepted where a list is (numeric or object arrays, converted entry by entry as
 Python numbers or sympy objects are).  :func:`sdc_model` is the Python API (sympy objects in);
 :mod:`analysis.sdc._loader` builds the same thing from a TOML file.  Both reject a bad
-model with one :class:`~vehicle_workbench.proofs.errors.SDCFileError` naming the
+model with one :class:`~vehicle_workbench.proofs.infra.errors.SDCFileError` naming the
 offending field.
 
 Examples
@@ -48,8 +48,8 @@ from fractions import Fraction
 
 import sympy as sp
 
-from vehicle_workbench.proofs.errors import SDCFileError
-from vehicle_workbench.proofs.growth import MAX_MODEL_NODES, shape, shape_problem
+from vehicle_workbench.proofs.infra.errors import SDCFileError
+from vehicle_workbench.proofs.infra.growth import MAX_MODEL_NODES, shape, shape_problem
 from vehicle_workbench.proofs.intervals import constant_sign
 
 __all__ = [
@@ -209,11 +209,11 @@ def check_name(name, field: str) -> str:
     >>> check_name("copysign", "states[1]")
     Traceback (most recent call last):
     ...
-    vehicle_workbench.proofs.errors.SDCFileError: states[1]: 'copysign' is reserved ...
+    vehicle_workbench.proofs.infra.errors.SDCFileError: states[1]: 'copysign' is reserved ...
     >>> check_name("\uff581", "states[1]")
     Traceback (most recent call last):
     ...
-    vehicle_workbench.proofs.errors.SDCFileError: states[1]: '\uff581' is not in ... 'x1'
+    vehicle_workbench.proofs.infra.errors.SDCFileError: states[1]: '\uff581' is not in ... 'x1'
     """
     if not isinstance(name, str):
         raise SDCFileError(
@@ -280,7 +280,7 @@ def check_constant(value: sp.Expr, field: str) -> sp.Expr:
     >>> check_constant(sp.Integer(-8) ** sp.Rational(1, 3), "model.A[0][0]")
     Traceback (most recent call last):
     ...
-    vehicle_workbench.proofs.errors.SDCFileError: model.A[0][0]: the constant 2*(-1)**(1/3) ...
+    vehicle_workbench.proofs.infra.errors.SDCFileError: model.A[0][0]: the constant 2*(-1)...
     """
     if value.is_Rational:
         if max(int(value.p).bit_length(), int(value.q).bit_length()) > MAX_BITS:
@@ -763,7 +763,7 @@ def sdc_model(
     >>> sdc_model("bad", [x1], [u], f=[u], B=[[1]], A=[[0]], domain={x1: (0, 1)})
     Traceback (most recent call last):
     ...
-    vehicle_workbench.proofs.errors.SDCFileError: model.f[0]: uses the input u; ...
+    vehicle_workbench.proofs.infra.errors.SDCFileError: model.f[0]: uses the input u; ...
     """
     if not isinstance(name, str) or not name:
         raise SDCFileError("name", f"must be a non-empty string, got {_show(name)}")
@@ -810,7 +810,7 @@ def sdc_model(
     total = [0]
 
     def check(v, field):
-        if isinstance(v, sp.Basic):  # bounded before any tree walk (proofs.growth)
+        if isinstance(v, sp.Basic):  # bounded before any tree walk (proofs.infra.growth)
             measured = shape(v, shapes)
             problem = shape_problem(measured)
             total[0] += measured.nodes
@@ -900,7 +900,7 @@ def validated(model: SDCModel) -> SDCModel:
     >>> validated(dataclasses.replace(model, domain=((1, -1),)))
     Traceback (most recent call last):
     ...
-    vehicle_workbench.proofs.errors.SDCFileError: domain.x: low 1 > high -1
+    vehicle_workbench.proofs.infra.errors.SDCFileError: domain.x: low 1 > high -1
     """
     if getattr(model, "_validated", False):
         return model

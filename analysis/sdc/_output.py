@@ -39,9 +39,9 @@ from typing import Any
 
 import sympy as sp
 
-from vehicle_workbench.analysis.sdc._checker import SDCReport
 from vehicle_workbench.analysis.sdc._properties import percent
-from vehicle_workbench.proofs.safe_io import atomic_write_text
+from vehicle_workbench.analysis.sdc._report import SDCReport
+from vehicle_workbench.proofs.infra.safe_io import atomic_write_text
 
 __all__ = [
     "as_json",

@@ -88,7 +88,7 @@ import sympy as sp
 from sympy.polys.matrices import DomainMatrix
 
 from vehicle_workbench.proofs.controllability import kalman_gram_det
-from vehicle_workbench.proofs.errors import RecheckFailed, WorkbenchError
+from vehicle_workbench.proofs.infra.errors import RecheckFailed, WorkbenchError
 from vehicle_workbench.proofs.intervals import (
     ArbFunction,
     certify_sign,

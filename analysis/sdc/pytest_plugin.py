@@ -41,7 +41,7 @@ from pathlib import Path
 
 import pytest
 
-from vehicle_workbench.proofs.errors import SDCAssertionError
+from vehicle_workbench.proofs.infra.errors import SDCAssertionError
 
 __all__ = ["pytest_addoption", "pytest_collect_file", "SDCFile", "SDCItem", "ITEMS"]
 
@@ -59,7 +59,7 @@ def _bounded(kind: str, low_name: str):
     def parse(text: str):
         import argparse
 
-        from vehicle_workbench.analysis.sdc._arguments import MAX_BOXES, MAX_SAMPLES
+        from vehicle_workbench.analysis.sdc._request import MAX_BOXES, MAX_SAMPLES
 
         try:
             value = float(text) if kind == "seconds" else int(text)
@@ -137,15 +137,17 @@ class SDCFile(pytest.File):
     def outcome(self):
         """The isolated run (the report, or the loader's message), computed once."""
         if self._outcome is None:
-            from vehicle_workbench.analysis.sdc._isolated import run_isolated
+            from vehicle_workbench.analysis.sdc._request import CheckRequest
+            from vehicle_workbench.analysis.sdc._runner import run_check
 
             config = self.config
-            self._outcome = run_isolated(
-                self.path,
+            request = CheckRequest(
                 time_limit=config.getoption("sdc_time_limit"),
                 samples=config.getoption("sdc_samples"),
                 max_boxes=config.getoption("sdc_max_boxes"),
+                isolate=True,
             )
+            self._outcome = run_check(self.path, request)
         return self._outcome
 
 

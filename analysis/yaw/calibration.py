@@ -22,12 +22,13 @@ Examples
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
 
 from vehicle_workbench.analysis.checks.claims import CLAIMS
+from vehicle_workbench.analysis.ledger import perturbation
 from vehicle_workbench.analysis.yaw.sim_runs import RunKey, closed_loop_run
 from vehicle_workbench.proofs.yaw.disturbance import disturbance_proof
 from vehicle_workbench.sim.yaw.run import YawRun
@@ -131,27 +132,37 @@ def _misfit(V_RSMC: float, V_SMC: float) -> float:
     return max(abs(V_RSMC / float(printed["RSMC"]) - 1), abs(V_SMC / float(printed["SMC"]) - 1))
 
 
-@cache
 def calibration(base: RunKey, grid: tuple[float, ...] | None = None) -> Calibration:
     """The study for the one-fault scenario around ``base`` (its ρ is the current one).
 
     ``grid`` defaults to :func:`ledger_grid`; runs at the current ρ are the recorded,
-    shared ones, the others record only their segment ends.
+    shared ones, the others record only their segment ends.  Cached per member of the
+    ledger's perturbation family (:mod:`analysis.ledger.perturbation`): each member's
+    study is made of its own runs, so the digits the ledger prints of it are the ones
+    the members agree on.
     """
-    if base.scenario != "one_fault" or base.scheme != "RSMC":
+    return _calibration(base, grid, perturbation.current())
+
+
+@cache
+def _calibration(base: RunKey, grid: tuple[float, ...] | None, member: str) -> Calibration:
+    if base.scenario != "one_fault" or base.config.scheme != "RSMC":
         raise ValueError("calibrate on the one-fault RSMC key")
     current = closed_loop_run(base)
     rho_d = disturbance_rho(current)
-    grid = ledger_grid(round(rho_d.triangle, 3), base.rho) if grid is None else grid
+    grid = ledger_grid(round(rho_d.triangle, 3), base.config.rho) if grid is None else grid
     rows = []
     for rho in grid:
-        record = rho == base.rho
-        rsmc = closed_loop_run(base.with_rho(rho), record=record)
-        smc = closed_loop_run(replace(base.with_rho(rho), scheme="SMC"), record=record)
+        record = rho == base.config.rho
+        rsmc = closed_loop_run(base.with_(rho=rho), record=record)
+        smc = closed_loop_run(base.with_(rho=rho, scheme="SMC"), record=record)
         stopped = ", ".join(f"{r.config.scheme} {r.stop.kind} at {r.stop.t:.3g} s"
                             for r in (rsmc, smc) if not r.stop.ok)
         vr, vs = rsmc.final("V"), smc.final("V")
         rows.append(CalibrationRow(float(rho), vr, vs, rsmc.alarms.get(4), _misfit(vr, vs),
                                    stopped))
     best = min(rows, key=lambda r: (bool(r.stopped), r.misfit))
-    return Calibration(tuple(rows), best, rho_d, base.rho)
+    return Calibration(tuple(rows), best, rho_d, base.config.rho)
+
+
+calibration.cache_clear = _calibration.cache_clear  # type: ignore[attr-defined]

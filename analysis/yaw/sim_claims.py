@@ -83,9 +83,10 @@ def beta_within(interp: Interpretation, brief: bool = False) -> Finding:
     lin = linear_comparison(run, which)
     assumptions = "; ".join(a.describe() for a in check_assumptions(run))
     printed = CLAIMS["C4.sim.beta_within"].printed
-    detail = (f"max|beta_RSMC| = {peak:.5f} at t = {t_peak:.3f} s, "
-              f"{'inside' if inside else 'NOT inside'} the certified bound of (4.26) with the "
-              f"{which} coefficients, max|beta| in [{lo:.6f}, {hi:.6f}] (seed prints {printed}). "
+    verdict = (f"max|beta_RSMC| = {peak:.5f} at t = {t_peak:.3f} s, "
+               f"{'inside' if inside else 'NOT inside'} the certified bound of (4.26) with the "
+               f"{which} coefficients, max|beta| in [{lo:.6f}, {hi:.6f}] (seed prints {printed}).")
+    detail = (f"{verdict} "
               f"(4.26) at V = 30 ({lin.coefficients[0]:.4f} beta + {lin.coefficients[1]:g} gamma_d"
               f" + {lin.coefficients[2]:.4f} delta) driven by the simulated gamma_d and delta "
               f"peaks at {lin.max_abs_linear:.4f} and differs from the simulated beta by up to "
@@ -101,7 +102,7 @@ def beta_within(interp: Interpretation, brief: bool = False) -> Finding:
                    "reproduced" if inside else "differs",
                    _method(interp) + (" against the certified bound of "
                                       "vehicle_workbench.proofs.yaw.beta_bound (rigorous)"),
-                   detail, evidence="simulated")
+                   detail, evidence="simulated", reason=verdict + _stopped(run))
 
 
 def _equivalent_torque(delay: float) -> float:
@@ -118,19 +119,20 @@ def detect(interp: Interpretation, brief: bool = False) -> Finding:
     t_alarm = run.alarms.get(fault.wheel)
     false = {w: t for w, t in run.alarms.items() if w != fault.wheel}
     if t_alarm is None:
-        return Finding(None, "differs", _method(interp),
-                       f"no alarm for T{fault.wheel} in the run.{_stopped(run)}"
-                       + _rho_note(interp), evidence="simulated")
+        missing = f"no alarm for T{fault.wheel} in the run.{_stopped(run)}"
+        return Finding(None, "differs", _method(interp), missing + _rho_note(interp),
+                       evidence="simulated", reason=missing)
     ok = agrees(t_alarm, printed) and not false
     k = int(np.argmax(run.t >= fault.time))  # the first sample at the onset
     T_cmd = float(run.signals[f"T_cmd_{fault.wheel}"][k])
     delay = t_alarm - fault.time
     seed_delay = float(printed) - fault.time
     constant = float(alarm_delay(abs(T_cmd)))
-    detail = (f"alarm |r{fault.wheel}| > {ALARM_THRESHOLD:g} at t = {t_alarm:.6f} s "
-              f"(printed {printed}, +/-{half_unit(printed):g}: {deviation(t_alarm, printed)}), "
-              f"a delay of {1e3 * delay:.3f} ms after the outage; false alarms: "
-              f"{false or 'none'}. T{fault.wheel} was commanded {T_cmd:.2f} N m at the onset; a "
+    verdict = (f"alarm |r{fault.wheel}| > {ALARM_THRESHOLD:g} at t = {t_alarm:.6f} s "
+               f"(printed {printed}, +/-{half_unit(printed):g}: {deviation(t_alarm, printed)}), "
+               f"a delay of {1e3 * delay:.3f} ms after the outage; false alarms: "
+               f"{false or 'none'}.")
+    detail = (f"{verdict} T{fault.wheel} was commanded {T_cmd:.2f} N m at the onset; a "
               f"constant command of that size would alarm after "
               f"{1e3 * constant:.3f} ms "
               f"(vehicle_workbench.proofs.yaw.fdd_observer.alarm_delay); the law "
@@ -143,7 +145,7 @@ def detect(interp: Interpretation, brief: bool = False) -> Finding:
     return Finding(t_alarm, "reproduced" if ok else "differs",
                    _method(interp) + ("; the alarm is an integration event"
                                       if interp["yaw"]["controller"] == "continuous" else ""),
-                   detail, evidence="simulated")
+                   detail, evidence="simulated", reason=verdict)
 
 
 def speed(interp: Interpretation, brief: bool = False) -> Finding:
@@ -152,12 +154,13 @@ def speed(interp: Interpretation, brief: bool = False) -> Finding:
     V_R, V_S = R.final("V"), S.final("V")
     ok = (agrees(V_R, printed["RSMC"]) and agrees(V_S, printed["SMC"])
           and R.stop.ok and S.stop.ok)
-    detail = (f"V(10 s): RSMC {V_R:.4f} (printed {printed['RSMC']}, +/-"
-              f"{half_unit(printed['RSMC']):g}: {deviation(V_R, printed['RSMC'])}), SMC "
-              f"{V_S:.4f} (printed {printed['SMC']}, +/-{half_unit(printed['SMC']):g}: "
-              f"{deviation(V_S, printed['SMC'])}); the SMC "
-              f"{'does' if V_S < V_R else 'does NOT'} decelerate more than the RSMC."
-              f"{_stopped(R, S)}")
+    verdict = (f"V(10 s): RSMC {V_R:.4f} (printed {printed['RSMC']}, +/-"
+               f"{half_unit(printed['RSMC']):g}: {deviation(V_R, printed['RSMC'])}), SMC "
+               f"{V_S:.4f} (printed {printed['SMC']}, +/-{half_unit(printed['SMC']):g}: "
+               f"{deviation(V_S, printed['SMC'])}); the SMC "
+               f"{'does' if V_S < V_R else 'does NOT'} decelerate more than the RSMC."
+               f"{_stopped(R, S)}")
+    detail = verdict
     if not brief:
         fine_R, fine_S = (run_for(interp, ONE, s, refine=REFINEMENT) for s in ("RSMC", "SMC"))
         change = max(abs(fine_R.final("V") - V_R), abs(fine_S.final("V") - V_S))
@@ -169,7 +172,7 @@ def speed(interp: Interpretation, brief: bool = False) -> Finding:
                    + _circularity_note(interp, study))
     return Finding({"RSMC": V_R, "SMC": V_S}, "reproduced" if ok else "differs",
                    _method(interp) + "; convergence by re-running at tolerances / 100", detail,
-                   evidence="simulated")
+                   evidence="simulated", reason=verdict)
 
 
 @dataclass(frozen=True)
@@ -307,18 +310,20 @@ def sigma(interp: Interpretation, brief: bool = False) -> Finding:
     share = float(np.mean(np.abs(S.signals["sigma"][m]) <= eps)) if m.any() else float("nan")
     holds_S = share < LAYER_SHARE_SMC and S.stop.ok
     reach = {r.config.scheme: _first_entry(r, eps) for r in (R, S)}
-    detail = (f"epsilon = {eps:g}. RSMC: sigma {'leaves' if left else 'never leaves'} the layer "
-              f"after the fault at {t_fault:g} s (max |sigma| = "
-              f"{np.abs(R.signals['sigma'][R.window(t_fault)]).max():.4f}) and is back to stay "
-              f"from t = {back if back is None else round(back, 4)} s (criterion: by 5 s, to "
-              f"10 s): {'holds' if holds_R else 'fails'}. SMC: |sigma| <= epsilon on "
-              f"{100 * share:.1f}% of [5, 10] (criterion < {100 * LAYER_SHARE_SMC:.0f}%): "
-              f"{'holds' if holds_S else 'fails'}; max |sigma_SMC| for t >= 5 is "
+    rsmc = (f"RSMC: sigma {'leaves' if left else 'never leaves'} the layer "
+            f"after the fault at {t_fault:g} s (max |sigma| = "
+            f"{np.abs(R.signals['sigma'][R.window(t_fault)]).max():.4f}) and is back to stay "
+            f"from t = {back if back is None else round(back, 4)} s (criterion: by 5 s, to "
+            f"10 s): {'holds' if holds_R else 'fails'}.")
+    smc = (f"SMC: |sigma| <= epsilon on "
+           f"{100 * share:.1f}% of [5, 10] (criterion < {100 * LAYER_SHARE_SMC:.0f}%): "
+           f"{'holds' if holds_S else 'fails'}")
+    detail = (f"epsilon = {eps:g}. {rsmc} {smc}; max |sigma_SMC| for t >= 5 is "
               f"{np.abs(S.signals['sigma'][m]).max():.4f}. Reaching phase: first entry into "
               f"the layer at {reach}.{_stopped(R, S)}" + _rho_note(interp))
     return Finding({"RSMC_back_in_layer_at": back, "SMC_share_in_layer_after_5s": share},
                    "reproduced" if holds_R and holds_S else "differs", _method(interp), detail,
-                   evidence="simulated")
+                   evidence="simulated", reason=f"{rsmc} {smc}.{_stopped(R, S)}")
 
 
 def _first_entry(run: YawRun, eps: float) -> float | None:
@@ -331,8 +336,9 @@ def residual(interp: Interpretation, brief: bool = False) -> Finding:
     wheel = SCENARIOS[ONE].faults[0].wheel
     t_switch = R.alarms.get(wheel)
     if t_switch is None:
-        return Finding(None, "differs", _method(interp), f"no alarm, no switch.{_stopped(R)}",
-                       evidence="simulated")
+        missing = f"no alarm, no switch.{_stopped(R)}"
+        return Finding(None, "differs", _method(interp), missing, evidence="simulated",
+                       reason=missing)
     r = R.signals[f"r_{wheel}"]
     after = R.window(t_switch)
     peak = float(np.abs(r[after]).max())
@@ -340,16 +346,17 @@ def residual(interp: Interpretation, brief: bool = False) -> Finding:
     holds = abs(end) <= RESIDUAL_SHARE * peak and R.stop.ok
     rate = math.log(peak / abs(end)) / (R.t[-1] - t_switch) if end != 0 else float("inf")
     a = float(yaw_parameters()[yaw_symbols()["a_obs"]])
-    detail = (f"RSMC switches at {t_switch:.6f} s; after it r{wheel} falls from {peak:.4f} to "
-              f"{end:.3e} at t = {R.t[-1]:g} s ({100 * abs(end) / peak:.3f}% of its peak; "
-              f"criterion <= {100 * RESIDUAL_SHARE:g}%): {'holds' if holds else 'fails'}. Mean "
+    verdict = (f"RSMC switches at {t_switch:.6f} s; after it r{wheel} falls from {peak:.4f} to "
+               f"{end:.3e} at t = {R.t[-1]:g} s ({100 * abs(end) / peak:.3f}% of its peak; "
+               f"criterion <= {100 * RESIDUAL_SHARE:g}%): {'holds' if holds else 'fails'}.")
+    detail = (f"{verdict} Mean "
               f"decay rate {rate:.4f} 1/s, the observer gain a = {a:g} "
               f"(vehicle_workbench.proofs.yaw.fdd_observer: "
               f"r' = (T_cmd - T_act)/J_w - a r, and T_cmd = T_act = 0 once T{wheel} is no longer "
               f"commanded). The SMC keeps commanding T{wheel}: its r{wheel}(10) = "
               f"{S.signals[f'r_{wheel}'][-1]:.3f}.{_stopped(R)}" + _rho_note(interp))
     return Finding({"r4_at_10s": end}, "reproduced" if holds else "differs", _method(interp),
-                   detail, evidence="simulated")
+                   detail, evidence="simulated", reason=verdict + _stopped(R))
 
 
 def _torque_windows(run: YawRun) -> tuple[float, float, float]:
@@ -364,16 +371,17 @@ def controls_after_5(interp: Interpretation, brief: bool = False) -> Finding:
     after, settled, lane = _torque_windows(R)
     holds = settled <= CONTROL_SHARE * lane and R.stop.ok
     s_after, s_settled, s_lane = _torque_windows(S)
-    detail = (f"RSMC: max|T_i| = {after:.2f} N m on [5, 10] (the steering corner at 5 s "
-              f"included), {settled:.3f} N m on [{5 + SETTLE:g}, 10], against {lane:.1f} N m on "
-              f"[{1 + SETTLE:g}, 5) ({100 * settled / lane:.2f}%; criterion <= "
-              f"{100 * CONTROL_SHARE:g}%): {'holds' if holds else 'fails'}. SMC for comparison: "
+    verdict = (f"RSMC: max|T_i| = {after:.2f} N m on [5, 10] (the steering corner at 5 s "
+               f"included), {settled:.3f} N m on [{5 + SETTLE:g}, 10], against {lane:.1f} N m on "
+               f"[{1 + SETTLE:g}, 5) ({100 * settled / lane:.2f}%; criterion <= "
+               f"{100 * CONTROL_SHARE:g}%): {'holds' if holds else 'fails'}.")
+    detail = (f"{verdict} SMC for comparison: "
               f"{s_after:.2f} / {s_settled:.3f} / {s_lane:.1f} N m "
               f"({100 * s_settled / s_lane:.2f}%).{_stopped(R)}" + _rho_note(interp))
     return Finding({"max_abs_T_after_5s": after, "max_abs_T_after_5.1s": settled,
                     "max_abs_T_lane_change": lane},
                    "reproduced" if holds else "differs", _method(interp), detail,
-                   evidence="simulated")
+                   evidence="simulated", reason=verdict + _stopped(R))
 
 
 def _max_abs_e(run: YawRun, t0: float) -> float:
@@ -389,12 +397,17 @@ def _tracking(run: YawRun, last: float) -> tuple[float, bool]:
 
 def multi_fault(interp: Interpretation, brief: bool = False) -> Finding:
     """``brief``: without the SMC runs for comparison."""
-    value, parts, failed, singular = {}, [], [], []
+    value, parts, failed, singular, clauses = {}, [], [], [], {}
     for case in MULTI_FAULT:
         sc = SCENARIOS[case]
         R = run_for(interp, case, "RSMC")
         e_after, tracks = _tracking(R, sc.last_fault)
         value[case] = e_after
+        bound = TRACKING_SHARE * float(np.abs(R.gamma_d).max())
+        limit = f"{bound:.4f}"
+        clauses[case] = (e_after / bound if bound else math.inf,
+                         f"{case} max|e| after {sc.last_fault:g} s = {e_after:.4f} against "
+                         f"{limit}" + (f" (stopped: {R.stop.message})" if not R.stop.ok else ""))
         if not tracks:
             failed.append(case)
         if R.stop.kind == "singular_G_H":
@@ -407,18 +420,26 @@ def multi_fault(interp: Interpretation, brief: bool = False) -> Finding:
         settled = _max_abs_e(R, max(R.alarms.values(), default=sc.last_fault) + 1.0)
         parts.append(f"{case} ({', '.join(f.describe() for f in sc.faults)}): RSMC max|e| after "
                      f"{sc.last_fault:g} s = {e_after:.4f} (limit {TRACKING_SHARE:g} max|gamma_d| "
-                     f"= {TRACKING_SHARE * np.abs(R.gamma_d).max():.4f}: "
+                     f"= {limit}: "
                      f"{'tracks' if tracks else 'does NOT track'}; from 1 s after the last alarm "
                      f"{'n/a' if math.isnan(settled) else f'{settled:.4f}'}), alarms {alarms}, "
                      f"min ||G_H|| = {R.signals['G_H_norm'].min():.3g}, V(10) = "
                      f"{R.final('V'):.2f}{smc}"
                      + (f"; stopped: {R.stop.message}" if not R.stop.ok else ""))
     status = "reproduced" if not failed else ("gap" if singular else "differs")
+    rank = (f" The singular-G_H stops ({', '.join(singular)}) are the rank loss "
+            f"C4.pinv found: with one healthy wheel at peak slip (4.24) has no solution."
+            if singular else "")
+    criterion = (f"max|e| after the last fault <= {TRACKING_SHARE:g} max|gamma_d| and the run "
+                 f"ends normally")
+    closest = max(clauses.values(), key=lambda c: c[0])[1] if clauses else "no case"
+    reason = ((f"The RSMC does NOT track in {len(failed)} of {len(MULTI_FAULT)} cases "
+               f"(criterion: {criterion}): " + "; ".join(clauses[c][1] for c in failed) + "."
+               if failed else f"The RSMC tracks in all {len(MULTI_FAULT)} cases (criterion: "
+               f"{criterion}); the closest is {closest}.") + rank)
     detail = ("Cases of the spec (the seed gives no data for them). " + "; ".join(parts) + "."
-              + (f" The singular-G_H stops ({', '.join(singular)}) are the rank loss "
-                 f"C4.pinv found: with one healthy wheel at peak slip (4.24) has no solution."
-                 if singular else "") + _rho_note(interp))
-    return Finding(value, status, _method(interp), detail, evidence="simulated")
+              + rank + _rho_note(interp))
+    return Finding(value, status, _method(interp), detail, evidence="simulated", reason=reason)
 
 
 #: claim id -> function of the interpretation

@@ -1,13 +1,15 @@
-"""Cached chapter-4 closed-loop runs, keyed by scenario, scheme and the yaw options.
+"""Cached chapter-4 closed-loop runs, keyed by scenario and the run's configuration.
 
 Every C4.sim.* check, the calibration study and the notebook ask for runs here, so a
-process integrates each (scenario, scheme, tyre_units, mz_form, rho, controller) once.
+process integrates each (scenario, :class:`~sim.yaw.config.YawConfig`) once.  The
+configuration is built from the interpretation by the simulation layer
+(:meth:`~sim.yaw.config.YawConfig.from_interpretation`); no option is mapped here.
 
 Examples
 --------
 >>> from vehicle_workbench.proofs.options import default_interpretation
 >>> key = RunKey.of(default_interpretation(), "one_fault", "RSMC")
->>> key.rho, key.tyre_units, key.controller in ("continuous", "held")
+>>> key.config.rho, key.config.tyre_units, key.config.controller in ("continuous", "held")
 (7.0, 'percent_degree', True)
 """
 from __future__ import annotations
@@ -17,7 +19,8 @@ from functools import cache
 
 from vehicle_workbench.analysis.ledger import perturbation
 from vehicle_workbench.proofs.options import Interpretation
-from vehicle_workbench.sim.yaw.closed_loop import YawConfig, simulate
+from vehicle_workbench.sim.yaw.closed_loop import simulate
+from vehicle_workbench.sim.yaw.config import YawConfig
 from vehicle_workbench.sim.yaw.run import YawRun
 from vehicle_workbench.sim.yaw.scenarios import SCENARIOS
 
@@ -29,30 +32,26 @@ REFINEMENT = 100.0
 
 @dataclass(frozen=True)
 class RunKey:
-    """What determines a run: the scenario's name, the scheme and the yaw options
-    (``controller``: option ``yaw.controller``, ``continuous`` or ``held``)."""
+    """What determines a run: the scenario's name and the configuration (scheme, the
+    loop's yaw options, the set-up at its defaults)."""
 
     scenario: str
-    scheme: str
-    tyre_units: str
-    mz_form: str
-    rho: float
-    controller: str
+    config: YawConfig
 
     @classmethod
     def of(cls, interpretation: Interpretation, scenario: str, scheme: str) -> RunKey:
-        yaw = interpretation["yaw"]
-        return cls(scenario, scheme, yaw["tyre_units"], yaw["mz_form"], float(yaw["rho"]),
-                   yaw["controller"])
+        return cls(scenario, YawConfig.from_interpretation(interpretation, scheme=scheme))
 
-    def with_rho(self, rho: float) -> RunKey:
-        return replace(self, rho=float(rho))
+    def with_(self, **changes) -> RunKey:
+        """The same scenario with configuration fields changed (``rho``, ``scheme``)."""
+        return replace(self, config=self.config.with_(**changes))
 
-    def config(self, refine: float = 1.0, record: bool = True) -> YawConfig:
-        base = YawConfig(scheme=self.scheme, rho=self.rho, tyre_units=self.tyre_units,
-                         mz_form=self.mz_form, controller=self.controller)
-        if not record:  # only the segment ends: final values and events
-            base = replace(base, dt_record=base.t_end)
+    def run_config(self, refine: float = 1.0, record: bool = True) -> YawConfig:
+        """The configuration integrated: tolerances divided by ``refine``; without
+        ``record``, only the segment ends (final values and events)."""
+        base = self.config
+        if not record:
+            base = base.with_(dt_record=base.t_end)
         return base.refined(refine) if refine != 1.0 else base
 
 
@@ -72,7 +71,7 @@ def closed_loop_run(key: RunKey, refine: float = 1.0, record: bool = True) -> Ya
 
 @cache
 def _closed_loop_run(key: RunKey, refine: float, record: bool, member: str) -> YawRun:
-    return simulate(SCENARIOS[key.scenario], key.config(refine, record))
+    return simulate(SCENARIOS[key.scenario], key.run_config(refine, record))
 
 
 closed_loop_run.cache_clear = _closed_loop_run.cache_clear  # type: ignore[attr-defined]

@@ -41,8 +41,8 @@ from vehicle_workbench.proofs.braking.parameters import (
     braking_symbols,
     seed_weights,
 )
+from vehicle_workbench.proofs.infra.symbolic_cache import disk_cache
 from vehicle_workbench.proofs.intervals import ArbFunction
-from vehicle_workbench.proofs.symbolic_cache import disk_cache
 
 __all__ = ["MStructure", "m_structure", "Delta0Construction", "delta0_construction",
            "seed_bracket_delta0", "m12_determinants", "UncontrollableFamily",
@@ -293,7 +293,7 @@ def chapter3_symbolic(friction_velocity: str = "lambda_v", sdc_force: str = "cho
                       ) -> Chapter3Symbolic:
     """The chapter-3 symbolic pipeline: (3.4), M, det(M12), δ = 0, minors, PBH families.
 
-    Content-keyed on disk (:mod:`proofs.symbolic_cache`): warm, it is one unpickle.
+    Content-keyed on disk (:mod:`proofs.infra.symbolic_cache`): warm, it is one unpickle.
     """
     return Chapter3Symbolic(
         sdc_identity(friction_velocity, sdc_force),

@@ -35,8 +35,8 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from vehicle_workbench.proofs.budget import Budget
 from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors, Minor, subsets_at
+from vehicle_workbench.proofs.infra.budget import Budget
 from vehicle_workbench.proofs.intervals import Box, Enclosure
 
 # Budget: the type of cover's budget, re-exported (the package imports it from here)

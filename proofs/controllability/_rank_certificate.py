@@ -52,12 +52,6 @@ import flint
 import numpy as np
 import sympy as sp
 
-from vehicle_workbench.proofs.budget import (
-    FACTOR_SIGN,
-    MIN_SECONDS,
-    RANK_BRANCH_AND_BOUND,
-    Budget,
-)
 from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors, Minor, subsets_at
 from vehicle_workbench.proofs.controllability._minor_cover import FactorEnclosure, cover
 from vehicle_workbench.proofs.controllability._mode_search import (
@@ -66,6 +60,12 @@ from vehicle_workbench.proofs.controllability._mode_search import (
     float_matrix_function,
 )
 from vehicle_workbench.proofs.controllability._pbh import exact_rank, kalman_gap
+from vehicle_workbench.proofs.infra.budget import (
+    FACTOR_SIGN,
+    MIN_SECONDS,
+    RANK_BRANCH_AND_BOUND,
+    Budget,
+)
 from vehicle_workbench.proofs.intervals import Box, SignCertificate, certify_sign, readable
 
 __all__ = ["Minor", "RankCounterexample", "RankCertificate", "certify_controllable"]
@@ -227,9 +227,9 @@ def certify_controllable(
     time_limit : float or None
         Seconds for everything (None: no limit; used only when ``budget`` is None).
     budget : Budget or None
-        The budget itself (:class:`~proofs.budget.Budget`), in place of ``max_boxes`` and
+        The budget itself (:class:`~proofs.infra.budget.Budget`), in place of ``max_boxes`` and
         ``time_limit``: the branch and bound takes the share
-        :data:`~proofs.budget.RANK_BRANCH_AND_BOUND` of its time, the search for a
+        :data:`~proofs.infra.budget.RANK_BRANCH_AND_BOUND` of its time, the search for a
         rank-deficient state the rest.  Its deadline and box pool (and its ancestors')
         bound the call, and every box spent is charged to it.  None: a fresh
         ``Budget(time_limit, max_boxes=max_boxes)``.

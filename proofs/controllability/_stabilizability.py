@@ -40,7 +40,6 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
-from vehicle_workbench.proofs.budget import Budget
 from vehicle_workbench.proofs.controllability._kalman_minors import kalman_gram_det
 from vehicle_workbench.proofs.controllability._local_pbh import LocalPBH, local_pbh
 from vehicle_workbench.proofs.controllability._mode_search import (
@@ -52,7 +51,8 @@ from vehicle_workbench.proofs.controllability._pbh import (
     exact_stabilizability,
     uncontrollable_modes,
 )
-from vehicle_workbench.proofs.growth import expanded_terms, symbolic_cost
+from vehicle_workbench.proofs.infra.budget import Budget
+from vehicle_workbench.proofs.infra.growth import expanded_terms, symbolic_cost
 from vehicle_workbench.proofs.intervals import (
     RemovableQuotient,
     certify_sign,
@@ -314,7 +314,7 @@ MAX_DETERMINANT_TERMS = 10**6
 def determinant_terms(M: sp.MatrixBase) -> int:
     r"""An upper bound on the terms of :math:`\det M` expanded: :math:`n!` times the
     product over the rows of the row's largest entry (its expanded terms, by
-    :func:`~vehicle_workbench.proofs.growth.expanded_terms`); cheap, never expands.
+    :func:`~vehicle_workbench.proofs.infra.growth.expanded_terms`); cheap, never expands.
 
     Parameters
     ----------

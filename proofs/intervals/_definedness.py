@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from vehicle_workbench.proofs.budget import Budget
+from vehicle_workbench.proofs.infra.budget import Budget
 from vehicle_workbench.proofs.intervals._removable import RemovableQuotient, readable, regularize
 from vehicle_workbench.proofs.intervals._sign import certify_sign
 

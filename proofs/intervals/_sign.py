@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 import flint
 import sympy as sp
 
-from vehicle_workbench.proofs import parallel
+from vehicle_workbench.proofs.infra import parallel
 from vehicle_workbench.proofs.intervals._enclosure import (
     ArbFunction,
     bounds,
@@ -449,8 +449,8 @@ def certify_sign(
         Called every 200 boxes with ``(boxes, certified_fraction)``.
     executor : Executor or None
         Where the enclosures of the boxes are computed
-        (:mod:`~vehicle_workbench.proofs.parallel`); ``None``: the context's
-        (:func:`~vehicle_workbench.proofs.parallel.current`, serial by default).  The
+        (:mod:`~vehicle_workbench.proofs.infra.parallel`); ``None``: the context's
+        (:func:`~vehicle_workbench.proofs.infra.parallel.current`, serial by default).  The
         certificate is the same on every executor, but for ``seconds`` (and, under a
         ``time_limit``, how far the search got).
 
@@ -570,7 +570,7 @@ class _Search:
 
         The batch is the ``min(boxes_left, AHEAD_BATCH)`` smallest heap entries (the next
         pops, unless a child of one of them comes first); none when it would have fewer
-        than :data:`~vehicle_workbench.proofs.parallel.MIN_PARALLEL_ITEMS` boxes (small
+        than :data:`~vehicle_workbench.proofs.infra.parallel.MIN_PARALLEL_ITEMS` boxes (small
         searches run in process).  A box a worker did not reach before the deadline is
         left out.
         """

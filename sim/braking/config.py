@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from vehicle_workbench.proofs.errors import OptionError
+from vehicle_workbench.proofs.infra.errors import OptionError
 from vehicle_workbench.proofs.options import OPTIONS, Interpretation
 
 __all__ = ["BrakingConfig"]
@@ -37,7 +37,7 @@ class BrakingConfig:
     >>> BrakingConfig(bias="ignore")
     Traceback (most recent call last):
     ...
-    vehicle_workbench.proofs.errors.OptionError: invalid value 'ignore' for braking.bias: ...
+    vehicle_workbench.proofs.infra.errors.OptionError: invalid value 'ignore' for braking.bias: ...
     """
 
     # the defaults are the table's (one place); test_config holds the names to it

@@ -25,7 +25,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from vehicle_workbench.proofs.errors import IntegrationFailure
+from vehicle_workbench.proofs.infra.errors import IntegrationFailure
 
 __all__ = ["hold", "IntegrationFailure", "Counter"]
 
@@ -149,7 +149,7 @@ def hold(
     >>> hold(lambda t, y: -1e12 * y, 0.0, 1.0, np.array([1.0]), 0.1, min_step=1e-6)
     Traceback (most recent call last):
     ...
-    vehicle_workbench.proofs.errors.IntegrationFailure: step ... s below 1e-06 s at t = 0.000000
+    vehicle_workbench.proofs.infra.errors.IntegrationFailure: step ... s below 1e-06 s at t = 0.0...
     """
     t, t_end, y = t0, t0 + h, y0
     k = np.empty((7, y0.size))

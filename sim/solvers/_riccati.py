@@ -50,7 +50,7 @@ import numpy as np
 import scipy.linalg
 from scipy.linalg import lapack
 
-from vehicle_workbench.proofs.errors import RiccatiFailure
+from vehicle_workbench.proofs.infra.errors import RiccatiFailure
 from vehicle_workbench.sim.solvers._abscissa import hurwitz_abscissa
 
 __all__ = [
@@ -405,7 +405,7 @@ def care(A, B, Q, R, rtol: float = 1e-10, backends: Sequence[str] | None = None)
     >>> care(np.eye(2), np.zeros((2, 1)), np.eye(2), np.eye(1))   # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    vehicle_workbench.proofs.errors.RiccatiFailure: slycot: ...; scipy: ...
+    vehicle_workbench.proofs.infra.errors.RiccatiFailure: slycot: ...; scipy: ...
     """
     reasons = []
     for name in _BACKENDS if backends is None else backends:

@@ -51,16 +51,17 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from vehicle_workbench.proofs.errors import WorkbenchError
+from vehicle_workbench.proofs.infra.errors import WorkbenchError
 from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 from vehicle_workbench.proofs.yaw.reldeg import REFERENCE_STATE
 from vehicle_workbench.sim.solvers import Counter, IntegrationFailure, hold
 from vehicle_workbench.sim.stop import Stop
+from vehicle_workbench.sim.yaw.config import CONTROLLERS, YawConfig
 from vehicle_workbench.sim.yaw.faults import Fault, fault_gains, fault_times
 from vehicle_workbench.sim.yaw.functions import yaw_functions
 from vehicle_workbench.sim.yaw.loop_functions import loop_functions
@@ -81,47 +82,8 @@ ALARM_THRESHOLD = 1.0
 V_MIN = 1.0
 #: ‖G_H‖ below this share of ‖G(x0)‖/2 (one wheel's |g| at x0) stops a run as singular
 G_H_MIN_RATIO = 1e-3
-SCHEMES = ("RSMC", "SMC")
-#: the readings of option ``yaw.controller``
-CONTROLLERS = ("continuous", "held")
 WHEELS = (1, 2, 3, 4)
 _T_CMD = SIGNALS.index("T_cmd_1")
-
-
-@dataclass(frozen=True)
-class YawConfig:
-    """Everything but the scenario (faults, z(0)) that defines a run (hashable: a cache key).
-
-    ``scheme`` ``RSMC`` or ``SMC``; ``rho`` the switching gain of (4.24) (option
-    ``yaw.rho``); ``tyre_units``, ``mz_form`` the model options; ``disturbance`` whether
-    d of §4.3 acts; ``dt_record`` the recording grid (s, plus every segment's ends);
-    ``controller`` ``continuous`` or ``held`` (option ``yaw.controller``) and ``hold``
-    the held controller's period (s; ``method`` is then unused: Dormand–Prince).
-    """
-
-    scheme: str = "RSMC"
-    rho: float = 7.0
-    tyre_units: str = "percent_degree"
-    mz_form: str = "physical"
-    disturbance: bool = True
-    t_end: float = 10.0
-    rtol: float = 1e-8
-    atol: float = 1e-8
-    method: str = "LSODA"
-    dt_record: float = 5e-3
-    controller: str = "continuous"
-    hold: float = 1e-3
-
-    def __post_init__(self):
-        if self.scheme not in SCHEMES:
-            raise ValueError(f"scheme must be one of {SCHEMES}, got {self.scheme!r}")
-        if self.controller not in CONTROLLERS:
-            raise ValueError(f"controller must be one of {CONTROLLERS}, got "
-                             f"{self.controller!r}")
-
-    def refined(self, factor: float = 100.0) -> YawConfig:
-        """The same run with both tolerances divided by ``factor`` (convergence checks)."""
-        return replace(self, rtol=self.rtol / factor, atol=self.atol / factor)
 
 
 def initial_state() -> tuple[float, ...]:

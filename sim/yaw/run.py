@@ -16,7 +16,8 @@ the lumped uncertainty that acts (Assumption 4.1 asks :math:`|\Delta| \le \rho`)
 
 Examples
 --------
->>> from vehicle_workbench.sim.yaw.closed_loop import YawConfig, simulate
+>>> from vehicle_workbench.sim.yaw.closed_loop import simulate
+>>> from vehicle_workbench.sim.yaw.config import YawConfig
 >>> from vehicle_workbench.sim.yaw.scenarios import YawScenario
 >>> run = simulate(YawScenario("fault_free"), YawConfig(t_end=0.5))
 >>> run.V.shape == run.t.shape, run.z.shape[1], run.stop.kind, run.stop.ok

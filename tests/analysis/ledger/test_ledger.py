@@ -11,7 +11,15 @@ import pytest
 
 from vehicle_workbench.analysis.checks import CLAIMS, LEDGER
 from vehicle_workbench.analysis.cli import main
-from vehicle_workbench.analysis.ledger import CheckContext, Finding, LedgerError, agrees, half_unit
+from vehicle_workbench.analysis.ledger import (
+    CheckContext,
+    Evidence,
+    Finding,
+    LedgerError,
+    Status,
+    agrees,
+    half_unit,
+)
 from vehicle_workbench.proofs.options import OptionError, default_interpretation
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -51,7 +59,7 @@ def test_registered_checks_name_real_claims():
 def test_a_check_cannot_type_in_pending_or_error():
     for status in ("pending", "error", "proved", "ok"):
         with pytest.raises(ValueError):
-            Finding(1.0, status, "m", "d", evidence="proved")
+            Finding(1.0, status, "m", "d", evidence="proved", reason="r")
 
 
 def test_missing_check_is_pending_and_raising_check_is_error(monkeypatch):
@@ -163,7 +171,7 @@ def test_values_never_round_to_a_misleading_integer():
 def _demo_project(tmp_path, monkeypatch):
     """A project of its own: two claims, a checks package with one module, an option."""
     from vehicle_workbench.analysis.ledger import Claim, Ledger
-    from vehicle_workbench.proofs.interpretation import Option
+    from vehicle_workbench.proofs.infra.interpretation import Option
 
     claims = {"P1.gain": Claim("P1.gain", 1, "eq. (1)", "the gain is 2", "2"),
               "P1.open": Claim("P1.open", 1, "eq. (2)", "nobody checks this")}
@@ -184,7 +192,8 @@ def _demo_project(tmp_path, monkeypatch):
         "def gain(ctx):\n"
         "    value = ctx.interpretation['plant']['gain']\n"
         "    return Finding(value, 'reproduced' if value == 2 else 'differs', 'exact',\n"
-        "                   f'the gain is {value}', evidence='computed')\n")
+        "                   f'the gain is {value}', evidence='computed',\n"
+        "                   reason=f'the gain is {value}, the seed says 2')\n")
     holder = type(sys)("demo_ledger_holder")
     holder.DEMO = demo
     monkeypatch.setitem(sys.modules, "demo_ledger_holder", holder)
@@ -227,9 +236,13 @@ def test_a_finding_declares_its_evidence_and_the_report_shows_that_declaration()
     from vehicle_workbench.analysis.ledger import EVIDENCE
 
     with pytest.raises(ValueError, match="declares its evidence"):
-        Finding(1.0, "gap", "sampled: 3 states", "d")
+        Finding(1.0, "gap", "sampled: 3 states", "d", reason="r")
     with pytest.raises(ValueError, match="declares its evidence"):
-        Finding(1.0, "gap", "m", "d", evidence="rigorous")
+        Finding(1.0, "gap", "m", "d", evidence="rigorous", reason="r")
+    with pytest.raises(ValueError, match="states its reason"):
+        Finding(1.0, "gap", "m", "d", evidence="proved", reason="  ")
+    found = Finding(1.0, "gap", "m", "d", evidence="sampled", reason="r")
+    assert isinstance(found.status, Status) and isinstance(found.evidence, Evidence)
     assert EVIDENCE == ("proved", "computed", "sampled", "simulated")
 
 

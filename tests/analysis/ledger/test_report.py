@@ -48,35 +48,42 @@ SIM = "closed-loop simulation (LSODA, rtol = atol = 1e-8; recorded on a 5 ms gri
 def _rows() -> list[Result]:
     return [
         Result(DET, FORMULA, "reproduced", "symbolic (sympy): Berkowitz determinant",
-               "det(M12) = the printed one (identical).", 0.01, evidence="proved"),
+               "det(M12) = the printed one (identical).", 0.01, evidence="proved",
+               reason="det(M12) = the printed one (identical)."),
         Result(ORDER, {"printed_order_holds_for_printed_numbers": False,
                        "simulated_order_holds_commanded": False}, "contradicted",
                "exact comparison of the printed numbers; simulation for the simulated order",
                "printed: J_SDRE1 < J_SDRE0. The printed numbers are ordered J_SDRE1 > J_SDRE0, "
-               "the reverse of the printed chain.", 0.0, evidence="simulated"),
+               "the reverse of the printed chain.", 0.0, evidence="simulated",
+               reason="The printed numbers are ordered J_SDRE1 > J_SDRE0, the reverse of the "
+                      "printed chain."),
         Result(RELDEG, "0", "gap", "structural derivation (sympy); arb enclosure (rigorous)",
                "d(gamma_dot)/dT_i = (0, 0, 0, 0) (gamma_dot has no u). G at x(0) is nonzero. "
                "Zero set of G: each g_i vanishes at peak slip, so the relative degree is not "
-               "defined there.", 2.9, ["figures/c4_gain_zero_set.png"], evidence="proved"),
+               "defined there.", 2.9, ["figures/c4_gain_zero_set.png"], evidence="proved",
+               reason="Zero set of G: each g_i vanishes at peak slip, so the relative degree "
+                      "is not defined there."),
         Result(SLIDING, {"worst_margin": 0.0106}, "gap",
                "symbolic substitution (sympy) outside the layer; sampled: 3000 states",
                "Outside the layer the margin is >= 0 (proved). Sampled: worst margin 0.0106 "
                "(no violation beyond rounding). Inside the layer (4.25) fails: margin -0.2.",
-               0.7, evidence="sampled"),
+               0.7, evidence="sampled", reason="Inside the layer (4.25) fails: margin -0.2."),
         Result(BETA, {"max_abs_beta": 0.36782}, "reproduced",
                "closed form (sympy, proved by substitution) + arb branch and bound "
                "(rigorous); cross-checked by a Radau integration",
                "max |beta| in [0.367820, 0.367821] (certified).", 1.2,
                [("figures/c4_beta_bound.png", "The certified bound of (4.26); read its peak.")],
-               evidence="proved"),
+               evidence="proved", reason="max |beta| in [0.367820, 0.367821] (certified)."),
         Result(SPEED, {"RSMC": 24.5354, "SMC": 16.3522}, "differs", SIM,
                "V(10 s): RSMC 24.5354 (printed 24.48: +0.23%), SMC 16.3522 (+0.32%).", 12.4,
-               ["figures/c4_sim_fig4_2.png"], evidence="simulated"),
+               ["figures/c4_sim_fig4_2.png"], evidence="simulated",
+               reason="V(10 s) of RSMC is 24.5354, +0.23% from the printed 24.48."),
         Result(ADDED, {"demand": 18.0, "limit": 9.70}, "gap",
                "closed form (sympy) + arb branch and bound (rigorous)",
                "The demand is 18 m/s^2. It exceeds the limit for 2.55 s.", 0.07,
-               evidence="proved"),
-        Result(TODO, None, "pending", "", "no check implemented yet", 0.0),
+               evidence="proved", reason="The demand of 18 m/s^2 exceeds the limit for 2.55 s."),
+        Result(TODO, None, "pending", "", "no check implemented yet", 0.0,
+               reason="No check is implemented yet."),
     ]
 
 
@@ -205,9 +212,13 @@ def test_why_this_status_explains_rows_that_look_contradictory(report):
             "relative degree is not defined there.") in reldeg.replace("\n", " ")
     sliding = _section(report, "### C4.sliding: gap")
     assert "Inside the layer (4.25) fails" in sliding
+    speed = _section(report, "### C4.sim.speed")
+    # the check's reason, a sentence the detail does not contain: shown, not mined
+    assert "**Why this status (differs):** V(10 s) of RSMC is 24.5354, +0.23% from the " \
+        "printed 24.48." in speed.replace("\n", " ")
     rows = _rows()
-    assert why_status(rows[3]) == "Inside the layer (4.25) fails: margin -0.2."
-    assert why_status(rows[4]) == "max |beta| in [0.367820, 0.367821] (certified)."
+    assert [why_status(r) for r in rows] == [r.reason for r in rows]
+    assert why_status(rows[0], 20) == "det(M12) = the …"
 
 
 def test_added_claims_have_a_section_and_table_of_their_own(report):
@@ -307,7 +318,7 @@ def test_option_matrix_budget_cuts_the_rest_of_an_option_value(tmp_path):
 
 def test_findings_may_give_captions_as_pairs_and_plain_paths_still_work():
     found = Finding(1.0, "gap", "m", "d", ["figures/a.png", ("figures/b.png", "B shows x")],
-                    evidence="sampled")
+                    evidence="sampled", reason="r")
     row = Result(RELDEG, found.value, found.status, found.method, found.detail, 0.1,
                  list(found.figures))
     assert row.figures == ["figures/a.png", "figures/b.png"]

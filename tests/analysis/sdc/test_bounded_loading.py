@@ -4,9 +4,9 @@ A 1 kB file of definitions ``d_i = d_{i-1}*d_{i-1} + d_{i-1}`` stands for a tree
 :math:`2^{40}` nodes; a chain of 1000 ``sin`` is 1000 levels deep.  Every tree walk
 (sympy's ``free_symbols``, ``xreplace``, ``diff``) would never end on the first and
 overflows the interpreter's stack on the second.  The loader measures each value it
-builds on its DAG (:func:`~proofs.growth.shape`) and refuses, naming the
-definition, what exceeds :data:`~proofs.growth.MAX_TREE_NODES` or
-:data:`~proofs.growth.MAX_EXPRESSION_DEPTH`; what is inside the bounds is checked
+builds on its DAG (:func:`~proofs.infra.growth.shape`) and refuses, naming the
+definition, what exceeds :data:`~proofs.infra.growth.MAX_TREE_NODES` or
+:data:`~proofs.infra.growth.MAX_EXPRESSION_DEPTH`; what is inside the bounds is checked
 without a ``RecursionError``.  The Python API applies the same bounds, and a model that
 :func:`~analysis.sdc._model.sdc_model` did not build is validated before a check.
 """
@@ -28,8 +28,9 @@ from vehicle_workbench.analysis.sdc import _isolated
 from vehicle_workbench.analysis.sdc._checker import check_sdc
 from vehicle_workbench.analysis.sdc._loader import loads_sdc
 from vehicle_workbench.analysis.sdc._model import SDCModel, sdc_model
-from vehicle_workbench.proofs.errors import SDCFileError
-from vehicle_workbench.proofs.growth import MAX_EXPRESSION_DEPTH, MAX_TREE_NODES
+from vehicle_workbench.analysis.sdc._request import CheckRequest
+from vehicle_workbench.proofs.infra.errors import SDCFileError
+from vehicle_workbench.proofs.infra.growth import MAX_EXPRESSION_DEPTH, MAX_TREE_NODES
 
 #: Definitions that use the previous one twice: the tree doubles at each.
 DOUBLING = ["{p}*{p} + {p}", "({p} + x)*{p}", "sin({p})*{p} + {p}", "{p}**2*x - {p}"]
@@ -137,8 +138,8 @@ def test_loads_sdc_raises_only_its_own_error_on_any_chain(forms, tmp_path_factor
     path = tmp_path_factory.mktemp("slow") / "chain.toml"
     path.write_text(text)
     start = time.monotonic()
-    run = _isolated.run_isolated(path, time_limit=FRONT_END_LIMIT, samples=3,
-                                 max_boxes=200, workers=1)
+    run = _isolated.run_isolated(
+        path, CheckRequest(time_limit=FRONT_END_LIMIT, samples=3, max_boxes=200, workers=1))
     assert time.monotonic() - start < FRONT_END_LIMIT + 10
     assert run.internal_error is None and run.exit_code in (2, 3), run
     assert run.bad_input is not None or run.stopped == "time limit", run
@@ -184,8 +185,8 @@ def _deepest_accepted(form: str) -> str:
 @pytest.mark.parametrize("form", [DEEP[0], DEEP[1], DEEP[2]])
 def test_a_chain_at_the_depth_bound_is_checked_without_recursion_error(form):
     model = loads_sdc(_deepest_accepted(form))
-    outcome = _isolated.run_isolated(model, time_limit=15, samples=3, max_boxes=200,
-                                     workers=1)
+    outcome = _isolated.run_isolated(
+        model, CheckRequest(time_limit=15, samples=3, max_boxes=200, workers=1))
     assert outcome.internal_error is None and outcome.bad_input is None
     for result in outcome.report.properties:
         assert "Recursion" not in result.detail and not result.detail.startswith("crash"), \

@@ -7,8 +7,8 @@ from vehicle_workbench.analysis.benchmarks.chain import chain_toml  # noqa: E402
 from vehicle_workbench.analysis.sdc._checker import check_sdc
 from vehicle_workbench.analysis.sdc._loader import loads_sdc
 from vehicle_workbench.analysis.sdc._properties import controllability
-from vehicle_workbench.proofs.budget import Budget
 from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors
+from vehicle_workbench.proofs.infra.budget import Budget
 
 
 @pytest.mark.parametrize("n", [10, 20, 50])

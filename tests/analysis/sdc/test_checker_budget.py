@@ -5,7 +5,7 @@ import time
 
 import sympy as sp
 
-from vehicle_workbench.analysis.sdc import _checker
+from vehicle_workbench.analysis.sdc import _checker, _pipeline
 from vehicle_workbench.analysis.sdc._model import sdc_model
 
 x1, x2, u = sp.symbols("x1 x2 u", real=True)
@@ -19,12 +19,12 @@ def _pendulum():
 def _spy(monkeypatch):
     seen = {}
     for name in ("controllability", "stabilizability", "detectability"):
-        real = getattr(_checker, name)
+        real = getattr(_pipeline, name)
 
         def spy(*args, real=real, name=name, **kwargs):
             seen[name] = kwargs["budget"]
             return real(*args, **kwargs)
-        monkeypatch.setattr(_checker, name, spy)
+        monkeypatch.setattr(_pipeline, name, spy)
     return seen
 
 

@@ -7,7 +7,7 @@ import sympy as sp
 from vehicle_workbench.analysis.cli import main
 from vehicle_workbench.analysis.sdc._loader import loads_sdc
 from vehicle_workbench.analysis.sdc._model import float_box
-from vehicle_workbench.proofs.errors import SDCFileError
+from vehicle_workbench.proofs.infra.errors import SDCFileError
 
 GOOD = """
 name = "defs"

@@ -36,7 +36,7 @@ from vehicle_workbench.analysis.sdc import (
 )
 from vehicle_workbench.analysis.sdc._model import RESERVED
 from vehicle_workbench.analysis.sdc._output import markdown, printable, text
-from vehicle_workbench.proofs.errors import WorkbenchError
+from vehicle_workbench.proofs.infra.errors import WorkbenchError
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples"
 X, U = sp.symbols("x u", real=True)
@@ -473,11 +473,11 @@ def test_an_unexpected_exception_is_exit_4_in_one_line(capsys, monkeypatch):
 
 
 def test_an_exception_inside_the_check_is_exit_4_in_one_line(capsys, monkeypatch, forked):
-    from vehicle_workbench.analysis.sdc import _checker
+    from vehicle_workbench.analysis.sdc import _pipeline
 
     def broken(*args, **kwargs):
         raise ZeroDivisionError("inside")
-    monkeypatch.setattr(_checker, "identity", broken)
+    monkeypatch.setattr(_pipeline, "identity", broken)
     code, out, err = _run([EXAMPLES / "pendulum.toml", "--samples", "4"], capsys)
     assert code == 4, (out, err)
     assert err.count("\n") == 1 and "Traceback" not in err
@@ -574,7 +574,7 @@ def test_verify_refuses_a_json_file_in_its_report_folder(json_inside, tmp_path, 
 ])
 def test_assert_sdc_names_the_argument(kwargs, argument, error):
     from vehicle_workbench.analysis.sdc import assert_sdc
-    from vehicle_workbench.proofs.errors import InvalidArgument
+    from vehicle_workbench.proofs.infra.errors import InvalidArgument
 
     kwargs = {"model_or_path": EXAMPLES / "pendulum.toml", **kwargs}
     with pytest.raises(InvalidArgument) as err:
@@ -584,7 +584,7 @@ def test_assert_sdc_names_the_argument(kwargs, argument, error):
 
 def test_assert_sdc_raises_the_loaders_error_naming_the_field(tmp_path):
     from vehicle_workbench.analysis.sdc import assert_sdc
-    from vehicle_workbench.proofs.errors import SDCFileError
+    from vehicle_workbench.proofs.infra.errors import SDCFileError
 
     path = tmp_path / "bad.sdc.toml"
     path.write_text((EXAMPLES / "pendulum.toml").read_text().replace('"-g/l*sin(x1)"',

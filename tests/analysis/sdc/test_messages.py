@@ -12,9 +12,9 @@ from vehicle_workbench.analysis.sdc._loader import load_sdc, loads_sdc
 from vehicle_workbench.analysis.sdc._model import sdc_model
 from vehicle_workbench.analysis.sdc._output import markdown, text
 from vehicle_workbench.analysis.sdc._properties import PropertyResult, percent
-from vehicle_workbench.proofs.budget import Budget
 from vehicle_workbench.proofs.controllability._rank_certificate import certify_controllable
-from vehicle_workbench.proofs.errors import SDCFileError
+from vehicle_workbench.proofs.infra.budget import Budget
+from vehicle_workbench.proofs.infra.errors import SDCFileError
 
 x1, x2, u = sp.symbols("x1 x2 u", real=True)
 

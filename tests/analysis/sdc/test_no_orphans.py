@@ -4,7 +4,7 @@ The run is a tree: the command, its check process, and that process's pool of br
 and bound workers (``--workers 2``).  Each way of stopping it -- Ctrl-C (SIGINT),
 SIGTERM, SIGKILL of the command itself (a CI job's timeout, the out-of-memory killer)
 and the time limit -- must end every process of the tree within seconds
-(:func:`~vehicle_workbench.proofs.parallel.die_with_parent`).  Processes are found
+(:func:`~vehicle_workbench.proofs.infra.parallel.die_with_parent`).  Processes are found
 through ``/proc`` (Linux).
 """
 from __future__ import annotations

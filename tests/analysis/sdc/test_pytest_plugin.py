@@ -4,7 +4,7 @@ from __future__ import annotations
 import pytest
 
 from vehicle_workbench.analysis.sdc import assert_sdc
-from vehicle_workbench.proofs.errors import SDCAssertionError
+from vehicle_workbench.proofs.infra.errors import SDCAssertionError
 
 pytest_plugins = ["pytester"]
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from vehicle_workbench.analysis.sdc import _checker
+from vehicle_workbench.analysis.sdc import _pipeline
 from vehicle_workbench.analysis.sdc._checker import check_sdc, respect_implications
 from vehicle_workbench.analysis.sdc._loader import load_sdc, loads_sdc
 from vehicle_workbench.analysis.sdc._model import sdc_model
@@ -256,7 +256,7 @@ def test_check_sdc_applies_the_implications(monkeypatch):
                               {"x1": 0.0, "x2": 0.0},
                               extra={"cause": REFUTED_BY_UNCONTROLLABLE_MODE,
                                      "solver": "trouble"})
-    monkeypatch.setattr(_checker, "riccati", bogus)
+    monkeypatch.setattr(_pipeline, "riccati", bogus)
     seen = []
     report = check_sdc(_spring(1), samples=8, max_boxes=500, on_result=seen.append)
     assert report["riccati"].status == "unknown" and report.verdict == "unknown"

@@ -22,7 +22,7 @@ import pytest
 import sympy as sp
 
 from vehicle_workbench.analysis.cli import main
-from vehicle_workbench.analysis.sdc import _checker, _isolated
+from vehicle_workbench.analysis.sdc import _checker, _isolated, _pipeline
 from vehicle_workbench.analysis.sdc._loader import loads_sdc
 from vehicle_workbench.analysis.sdc._model import sdc_model
 from vehicle_workbench.analysis.sdc._properties import (
@@ -31,8 +31,9 @@ from vehicle_workbench.analysis.sdc._properties import (
     identity,
     riccati,
 )
-from vehicle_workbench.proofs.budget import Budget
-from vehicle_workbench.proofs.growth import MAX_EXPANDED_TERMS, symbolic_cost
+from vehicle_workbench.analysis.sdc._request import CheckRequest
+from vehicle_workbench.proofs.infra.budget import Budget
+from vehicle_workbench.proofs.infra.growth import MAX_EXPANDED_TERMS, symbolic_cost
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples"
 LIMIT = 5.0
@@ -226,8 +227,9 @@ def _bug(*args, **kwargs):
 
 
 def test_a_crash_of_the_child_is_unknown_with_the_reason(monkeypatch, forked):
-    monkeypatch.setattr(_checker, "riccati", _abort)
-    outcome = _isolated.run_isolated(_pendulum(), samples=4, max_boxes=700, time_limit=60)
+    monkeypatch.setattr(_pipeline, "riccati", _abort)
+    outcome = _isolated.run_isolated(
+        _pendulum(), CheckRequest(samples=4, max_boxes=700, time_limit=60))
     report = outcome.report
     assert outcome.exit_code == 3 and report.verdict == "unknown"
     assert report["detectability"].status == "proved"  # sent before the crash
@@ -235,13 +237,13 @@ def test_a_crash_of_the_child_is_unknown_with_the_reason(monkeypatch, forked):
 
 
 def test_a_memory_error_in_the_child_is_unknown_memory_limit(monkeypatch, forked):
-    monkeypatch.setattr(_checker, "riccati", _no_memory)
-    report = _isolated.run_isolated(_pendulum(), samples=4, max_boxes=700).report
+    monkeypatch.setattr(_pipeline, "riccati", _no_memory)
+    report = _isolated.run_isolated(_pendulum(), CheckRequest(samples=4, max_boxes=700)).report
     assert report["riccati"].detail.startswith("memory limit") and report.verdict == "unknown"
 
 
 def test_an_internal_error_is_exit_4_in_one_line(monkeypatch, tmp_path, capsys, forked):
-    monkeypatch.setattr(_checker, "riccati", _bug)
+    monkeypatch.setattr(_pipeline, "riccati", _bug)
     code = main(["check-sdc", str(EXAMPLES / "pendulum.toml"), "--samples", "4"])
     err = capsys.readouterr().err
     assert code == 4 and err.count("\n") == 1 and "TypeError: planted" in err

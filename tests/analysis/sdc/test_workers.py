@@ -60,7 +60,7 @@ def test_workers_validated(value):
 def test_check_sdc_rejects_bad_workers_and_scheduler():
     from vehicle_workbench.analysis.sdc._checker import check_sdc
     from vehicle_workbench.analysis.sdc._loader import load_sdc
-    from vehicle_workbench.proofs.errors import InvalidArgument
+    from vehicle_workbench.proofs.infra.errors import InvalidArgument
 
     model = load_sdc(EXAMPLES / "pendulum.toml")
     with pytest.raises(InvalidArgument, match="workers"):

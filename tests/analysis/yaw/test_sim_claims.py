@@ -161,5 +161,8 @@ def test_report_figures_are_written(tmp_path):
         for fig in found.figures:
             assert (tmp_path / fig).stat().st_size > 10_000
     speed = _check("C4.sim.speed", report_dir=tmp_path)
-    assert "figures/c4_sim_sensitivity.png" in speed.figures
-    assert "Option sensitivity" in speed.detail
+    captions = dict(f for f in speed.figures if isinstance(f, tuple))
+    assert "Option sensitivity" in captions["figures/c4_sim_sensitivity.png"]
+    # the report adds figures and captions, never text: the detail every member of the
+    # perturbation family shares is the one written without a report
+    assert speed.detail == _check("C4.sim.speed").detail

@@ -10,9 +10,9 @@ import math
 
 import sympy as sp
 
-from vehicle_workbench.proofs.budget import Budget
 from vehicle_workbench.proofs.controllability import _minor_cover as mc
 from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors
+from vehicle_workbench.proofs.infra.budget import Budget
 from vehicle_workbench.proofs.intervals._sign import Box
 
 x1, x2 = sp.symbols("x1 x2", real=True)

@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import sympy as sp
 
-from vehicle_workbench.proofs.budget import RANK_BRANCH_AND_BOUND, Budget
 from vehicle_workbench.proofs.controllability import _rank_certificate as rc
 from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors
 from vehicle_workbench.proofs.controllability._rank_certificate import certify_controllable
+from vehicle_workbench.proofs.infra.budget import RANK_BRANCH_AND_BOUND, Budget
 
 x1, x2 = sp.symbols("x1 x2", real=True)
 BOX = [(-1, 1), (-1, 1)]

@@ -5,7 +5,7 @@ import dataclasses
 
 import pytest
 
-from vehicle_workbench.proofs.errors import OptionError
+from vehicle_workbench.proofs.infra.errors import OptionError
 from vehicle_workbench.proofs.options import OPTIONS, default_interpretation
 from vehicle_workbench.sim.braking.config import BrakingConfig
 

@@ -339,6 +339,6 @@ def test_held_alarm_is_located_inside_its_hold_and_the_switch_waits_for_the_next
 def test_the_controller_option_reaches_the_run():
     interp = default_interpretation().with_setting("yaw.controller=held")
     key = RunKey.of(interp, "one_fault", "RSMC")
-    assert key.controller == "held" and key.config().controller == "held"
-    assert RunKey.of(default_interpretation(), "one_fault", "RSMC").config().controller == \
+    assert key.config.controller == "held" and key.run_config().controller == "held"
+    assert RunKey.of(default_interpretation(), "one_fault", "RSMC").config.controller == \
         "continuous"

@@ -32,11 +32,21 @@ True
 ...     print(type(exc).__name__, "-", exc)
 RiccatiFailure - no solver gave a verified stabilizing solution
 """
+
 from __future__ import annotations
 
-__all__ = ["WorkbenchError", "OptionError", "SDCFileError", "InvalidArgument",
-           "InvalidArgumentType", "LedgerError", "RiccatiFailure", "IntegrationFailure",
-           "SDCAssertionError", "RecheckFailed"]
+__all__ = [
+    "WorkbenchError",
+    "OptionError",
+    "SDCFileError",
+    "InvalidArgument",
+    "InvalidArgumentType",
+    "LedgerError",
+    "RiccatiFailure",
+    "IntegrationFailure",
+    "SDCAssertionError",
+    "RecheckFailed",
+]
 
 
 class WorkbenchError(Exception):

@@ -22,6 +22,7 @@ b'hello\\n'
 >>> read_regular(folder / "a.txt", 3) is None
 True
 """
+
 from __future__ import annotations
 
 import os
@@ -29,8 +30,16 @@ import stat
 import tempfile
 from pathlib import Path
 
-__all__ = ["read_regular", "regular_file_problem", "output_problem", "output_target",
-           "atomic_write_bytes", "atomic_write_text", "SYSTEM_ROOTS", "shown"]
+__all__ = [
+    "read_regular",
+    "regular_file_problem",
+    "output_problem",
+    "output_target",
+    "atomic_write_bytes",
+    "atomic_write_text",
+    "SYSTEM_ROOTS",
+    "shown",
+]
 
 
 def regular_file_problem(path: Path, limit: int) -> str | None:
@@ -167,8 +176,11 @@ def output_problem(path: Path, directory: bool = False) -> str | None:
     path = Path(path)
     target = output_target(path)
     if _under_system(path) or _under_system(target):
-        return ("is a device or system path (under " + ", ".join(SYSTEM_ROOTS[:-1])
-                + f" or {SYSTEM_ROOTS[-1]}); name a regular file")
+        return (
+            "is a device or system path (under "
+            + ", ".join(SYSTEM_ROOTS[:-1])
+            + f" or {SYSTEM_ROOTS[-1]}); name a regular file"
+        )
     if target.is_symlink():  # resolution stopped on a link: a loop of links
         return "is a symbolic link that does not resolve (a loop of links)"
     if path.is_symlink() and not target.exists() and not target.parent.is_dir():

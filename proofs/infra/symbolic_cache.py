@@ -29,6 +29,7 @@ Examples
 >>> len(key), key == cache_key("proofs.example", ("vehicle_workbench.proofs.options",), (4,))
 (64, False)
 """
+
 from __future__ import annotations
 
 import functools
@@ -44,7 +45,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TypeVar
 
-from vehicle_workbench.proofs.safe_io import atomic_write_bytes, read_regular
+from vehicle_workbench.proofs.infra.safe_io import atomic_write_bytes, read_regular
 
 __all__ = ["cache_dir", "cache_key", "disk_cache", "MAX_ENTRY_BYTES"]
 
@@ -138,8 +139,9 @@ def _store(path: Path, key: str, secret: bytes, value) -> None:
         pass
 
 
-def disk_cache(*modules: str, returns: type | tuple[type, ...] = object
-               ) -> Callable[[Callable[..., T]], Callable[..., T]]:
+def disk_cache(
+    *modules: str, returns: type | tuple[type, ...] = object
+) -> Callable[[Callable[..., T]], Callable[..., T]]:
     """Decorator: memoise on disk, keyed on the source of ``modules`` (and the
     function's own module) and the positional arguments.
 
@@ -155,6 +157,7 @@ def disk_cache(*modules: str, returns: type | tuple[type, ...] = object
     callable
         The decorator.
     """
+
     def decorate(fn: Callable[..., T]) -> Callable[..., T]:
         deps = tuple(dict.fromkeys((fn.__module__, *modules)))
 
@@ -173,7 +176,9 @@ def disk_cache(*modules: str, returns: type | tuple[type, ...] = object
             value = fn(*args)
             _store(path, key, secret, value)
             return value
+
         cached.__wrapped__ = fn
         cached.__doc__ = fn.__doc__
         return cached
+
     return decorate

@@ -5,14 +5,14 @@ The rules, checked on the installed modules (``pkgutil`` walk, as in
 defined inside functions):
 
 * every exception class the package defines derives from
-  :class:`~vehicle_workbench.proofs.errors.WorkbenchError`;
-* every public one is defined in ``proofs/errors.py`` (other modules import it from
+  :class:`~vehicle_workbench.proofs.infra.errors.WorkbenchError`;
+* every public one is defined in ``proofs/infra/errors.py`` (other modules import it from
   there) and has a builtin mix-in (``ValueError``, ``RuntimeError``, ...) beside the
   root, so ``except ValueError`` keeps catching it;
 * private control-flow exceptions (a leading underscore, e.g. a simulator's
   ``_Diverged``) may stay beside the code that raises and catches them, still under
   the root;
-* ``proofs/errors.py`` imports nothing of the project, so every layer may use it.
+* ``proofs/infra/errors.py`` imports nothing of the project, so every layer may use it.
 """
 from __future__ import annotations
 
@@ -25,11 +25,11 @@ from pathlib import Path
 
 import pytest
 
-from vehicle_workbench.proofs import errors
-from vehicle_workbench.proofs.errors import WorkbenchError
+from vehicle_workbench.proofs.infra import errors
+from vehicle_workbench.proofs.infra.errors import WorkbenchError
 
 LAYERS = ("vehicle_workbench.proofs", "vehicle_workbench.sim", "vehicle_workbench.analysis")
-ERRORS = "vehicle_workbench.proofs.errors"
+ERRORS = "vehicle_workbench.proofs.infra.errors"
 BUILTIN_EXCEPTIONS = {name for name, obj in vars(builtins).items()
                       if isinstance(obj, type) and issubclass(obj, BaseException)}
 

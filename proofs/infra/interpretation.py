@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any
 
-from vehicle_workbench.proofs.errors import OptionError
+from vehicle_workbench.proofs.infra.errors import OptionError
 
 __all__ = ["Option", "Interpretation", "OptionError", "valid_keys"]
 

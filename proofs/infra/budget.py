@@ -29,14 +29,24 @@ True
 >>> run.boxes, step.expired()
 (100, True)
 """
+
 from __future__ import annotations
 
 import time
 
-__all__ = ["Budget", "MIN_SECONDS", "RANK_BRANCH_AND_BOUND", "FACTOR_SIGN",
-           "CHECK_IDENTITY", "CHECK_DEFINEDNESS", "CHECK_CONTROLLABILITY",
-           "CHECK_STABILIZABILITY", "CHECK_DETECTABILITY", "CHECK_RICCATI",
-           "OBSERVABILITY_RANK"]
+__all__ = [
+    "Budget",
+    "MIN_SECONDS",
+    "RANK_BRANCH_AND_BOUND",
+    "FACTOR_SIGN",
+    "CHECK_IDENTITY",
+    "CHECK_DEFINEDNESS",
+    "CHECK_CONTROLLABILITY",
+    "CHECK_STABILIZABILITY",
+    "CHECK_DETECTABILITY",
+    "CHECK_RICCATI",
+    "OBSERVABILITY_RANK",
+]
 
 # -- the shares -------------------------------------------------------------------------
 # Every split of a time budget, named here once.  A share is a fraction of the time
@@ -125,11 +135,21 @@ class Budget:
     """
 
     __slots__ = ("deadline", "max_boxes", "boxes", "parent", "start")
+    deadline: float | None
+    max_boxes: int | None
+    boxes: int
+    parent: Budget | None
+    start: float
 
-    def __init__(self, seconds: float | None = None, *, max_boxes: int | None = None,
-                 parent: Budget | None = None):
+    def __init__(
+        self,
+        seconds: float | None = None,
+        *,
+        max_boxes: int | None = None,
+        parent: Budget | None = None,
+    ):
         self.start = time.perf_counter()
-        deadline = None if seconds is None else self.start + seconds
+        deadline: float | None = None if seconds is None else self.start + seconds
         if parent is not None and parent.deadline is not None:
             deadline = parent.deadline if deadline is None else min(deadline, parent.deadline)
         self.deadline = deadline
@@ -214,8 +234,7 @@ class Budget:
         for budget in self._chain():
             budget.boxes += boxes
 
-    def child(self, seconds: float | None = None, *, max_boxes: int | None = None
-              ) -> Budget:
+    def child(self, seconds: float | None = None, *, max_boxes: int | None = None) -> Budget:
         r"""A sub-budget of at most ``seconds`` and ``max_boxes`` of its own.
 
         Parameters
@@ -232,8 +251,7 @@ class Budget:
         """
         return Budget(seconds, max_boxes=max_boxes, parent=self)
 
-    def share(self, fraction: float, *, floor: float = 0.0, max_boxes: int | None = None
-              ) -> Budget:
+    def share(self, fraction: float, *, floor: float = 0.0, max_boxes: int | None = None) -> Budget:
         r"""A sub-budget with ``fraction`` of the time left, at least ``floor`` seconds.
 
         With :math:`r` seconds left it gets :math:`\min(r, \max(\text{fraction}\cdot r,

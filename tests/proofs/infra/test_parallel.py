@@ -1,10 +1,11 @@
-"""The executors of ``proofs.parallel`` and a branch and bound that does not depend on them."""
+"""The executors of ``proofs.infra.parallel`` and a branch and bound that does not depend on
+them."""
 import dataclasses
 
 import pytest
 import sympy as sp
 
-from vehicle_workbench.proofs import parallel
+from vehicle_workbench.proofs.infra import parallel
 from vehicle_workbench.proofs.intervals import _sign, certify_sign
 
 x, y = sp.symbols("x y", real=True)

@@ -8,7 +8,7 @@ import threading
 import pytest
 
 from vehicle_workbench.proofs.braking.controllability import chapter3_symbolic
-from vehicle_workbench.proofs.symbolic_cache import (
+from vehicle_workbench.proofs.infra.symbolic_cache import (
     _secret,
     _tag,
     cache_dir,

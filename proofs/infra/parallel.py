@@ -33,6 +33,7 @@ Examples
 [100, 99, 98]
 >>> pool.close()
 """
+
 from __future__ import annotations
 
 import concurrent.futures
@@ -44,11 +45,24 @@ import sys
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any, Protocol
 
-from vehicle_workbench.proofs.errors import InvalidArgument
+from vehicle_workbench.proofs.infra.errors import InvalidArgument
 
-__all__ = ["Executor", "MIN_PARALLEL_ITEMS", "WORKER_ENV", "serial", "processes", "dask",
-           "local", "current", "using", "chunks", "die_with_parent", "offloads",
-           "CONNECT_SECONDS", "address_problem"]
+__all__ = [
+    "Executor",
+    "MIN_PARALLEL_ITEMS",
+    "WORKER_ENV",
+    "serial",
+    "processes",
+    "dask",
+    "local",
+    "current",
+    "using",
+    "chunks",
+    "die_with_parent",
+    "offloads",
+    "CONNECT_SECONDS",
+    "address_problem",
+]
 
 #: The branch and bound evaluates a batch of fewer boxes than this in process.
 MIN_PARALLEL_ITEMS = 64
@@ -69,8 +83,9 @@ class Executor(Protocol):
 
     workers: int
 
-    def map(self, fn: Callable[[Any], Any], items: Sequence[Any],
-            timeout: float | None = None) -> list[Any]:
+    def map(
+        self, fn: Callable[[Any], Any], items: Sequence[Any], timeout: float | None = None
+    ) -> list[Any]:
         """``[fn(item) for item in items]``, ``None`` for an item not done in ``timeout``."""
 
     def close(self) -> None:
@@ -139,6 +154,7 @@ def die_with_parent(parent: int) -> None:
             while os.getppid() == parent:
                 time.sleep(_WATCH_SECONDS)
             os._exit(1)
+
         threading.Thread(target=_watch, name="die-with-parent", daemon=True).start()
 
 
@@ -157,8 +173,11 @@ class _Processes:
             methods = multiprocessing.get_all_start_methods()
             method = "fork" if "fork" in methods and sys.platform != "darwin" else "spawn"
             self._pool = concurrent.futures.ProcessPoolExecutor(
-                self.workers, mp_context=multiprocessing.get_context(method),
-                initializer=_init_worker, initargs=(os.getpid(),))
+                self.workers,
+                mp_context=multiprocessing.get_context(method),
+                initializer=_init_worker,
+                initargs=(os.getpid(),),
+            )
         return self._pool
 
     def map(self, fn, items, timeout=None):
@@ -193,18 +212,20 @@ class _Dask:
 
         self.address = address
         try:
-            self._client = Client(address, set_as_default=False,
-                                  timeout=f"{CONNECT_SECONDS}s")
-            threads = [w.get("nthreads", 1) for w in
-                       self._client.scheduler_info()["workers"].values()]
+            self._client = Client(address, set_as_default=False, timeout=f"{CONNECT_SECONDS}s")
+            threads = [
+                w.get("nthreads", 1) for w in self._client.scheduler_info()["workers"].values()
+            ]
         except (OSError, TimeoutError, ValueError) as exc:
-            raise InvalidArgument("scheduler", f"cannot reach a Dask scheduler at "
-                                  f"{address!r} within {CONNECT_SECONDS:g} s "
-                                  f"({type(exc).__name__}: {str(exc)[:120]})") from None
+            raise InvalidArgument(
+                "scheduler",
+                f"cannot reach a Dask scheduler at "
+                f"{address!r} within {CONNECT_SECONDS:g} s "
+                f"({type(exc).__name__}: {str(exc)[:120]})",
+            ) from None
         if not threads:
             self._client.close()
-            raise InvalidArgument("scheduler", f"the Dask scheduler at {address!r} has no "
-                                  "workers")
+            raise InvalidArgument("scheduler", f"the Dask scheduler at {address!r} has no workers")
         self.workers = max(1, sum(threads))
 
     def map(self, fn, items, timeout=None):
@@ -351,10 +372,16 @@ def address_problem(address) -> str | None:
     True
     """
     shown = repr(address) if len(repr(address)) <= 60 else repr(address)[:57] + "..."
-    expected = ("expected a Dask scheduler address scheme://host:port (scheme "
-                + ", ".join(_SCHEMES[:-1]) + f" or {_SCHEMES[-1]}), got {shown}")
-    if not isinstance(address, str) or not address.isprintable() \
-            or any(c.isspace() for c in address):
+    expected = (
+        "expected a Dask scheduler address scheme://host:port (scheme "
+        + ", ".join(_SCHEMES[:-1])
+        + f" or {_SCHEMES[-1]}), got {shown}"
+    )
+    if (
+        not isinstance(address, str)
+        or not address.isprintable()
+        or any(c.isspace() for c in address)
+    ):
         return expected
     scheme, sep, rest = address.partition("://")
     if scheme == "inproc" and sep and rest:  # a cluster in this process (tests, notebooks)
@@ -394,7 +421,8 @@ def local(workers: int | None = None, scheduler: str | None = None) -> Executor:
 
 
 _CURRENT: contextvars.ContextVar[Executor | None] = contextvars.ContextVar(
-    "vehicle_workbench_executor", default=None)
+    "vehicle_workbench_executor", default=None
+)
 
 
 def current() -> Executor:
@@ -467,4 +495,4 @@ def chunks(items: Sequence[Any], executor: Executor) -> list[Sequence[Any]]:
     """
     n = 1 if executor.workers <= 1 else 4 * executor.workers
     size = max(1, -(-len(items) // n))
-    return [items[k:k + size] for k in range(0, len(items), size)]
+    return [items[k : k + size] for k in range(0, len(items), size)]

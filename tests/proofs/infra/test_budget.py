@@ -1,4 +1,4 @@
-"""The budget (vehicle_workbench.proofs.budget): deadlines, shares, box pools.
+"""The budget (vehicle_workbench.proofs.infra.budget): deadlines, shares, box pools.
 
 Oracles: the rule ``deadline(child) = min(deadline(parent), now + seconds)`` and box
 counts done by hand; a branch and bound given a spent budget must stop with its pieces
@@ -13,10 +13,10 @@ import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
 
-from vehicle_workbench.proofs.budget import MIN_SECONDS, Budget
 from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors
 from vehicle_workbench.proofs.controllability._minor_cover import cover
 from vehicle_workbench.proofs.controllability._rank_certificate import certify_controllable
+from vehicle_workbench.proofs.infra.budget import MIN_SECONDS, Budget
 from vehicle_workbench.proofs.intervals._sign import Box
 
 x1, x2 = sp.symbols("x1 x2", real=True)

@@ -1,0 +1,504 @@
+r"""The properties of the pair: ``controllability``, ``stabilizability``, ``detectability``.
+
+``controllability``
+    :math:`\operatorname{rank}[B, AB, \dots, A^{n-1}B] = n` on the domain
+    (:func:`proofs.controllability._rank_certificate.certify_controllable`: minors, their
+    factors' signs by arb branch and bound, a covering for m > 1, refutation at a state;
+    or strong structural controllability).
+``stabilizability``
+    PBH: every eigenvalue with :math:`\operatorname{Re}\lambda \ge 0` controllable.
+    ``proved`` when controllability is proved; ``refuted`` at a state where an unstable
+    (or marginal) mode is uncontrollable at 50 digits; else ``unknown``
+    (:func:`proofs.controllability.pbh_cascade`).
+``detectability``
+    :math:`(A, Q^{1/2})` by the dual test (``Q \succ 0`` gives observability at once).
+
+The provers live in :mod:`proofs.controllability`; this module turns their certificates
+and counterexamples into :class:`~analysis.sdc._result.PropertyResult` values.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from collections.abc import Callable
+
+import sympy as sp
+
+from vehicle_workbench.analysis.sdc._model import SDCModel
+from vehicle_workbench.analysis.sdc._result import (
+    TIME_LIMIT,
+    PropertyResult,
+    not_finished,
+    out_of_time,
+    percent,
+    timed,
+)
+from vehicle_workbench.proofs.controllability import (
+    DPS,
+    LocalPBH,
+    PairEvaluator,
+    RankCertificate,
+    RankFacts,
+    StructuralCertificate,
+    certify_controllable,
+    certify_structurally_controllable,
+    pbh_cascade,
+)
+from vehicle_workbench.proofs.infra.budget import OBSERVABILITY_RANK, Budget
+
+__all__ = ["controllability", "stabilizability", "detectability", "dual_words", "local_how"]
+
+
+@timed
+def controllability(
+    model: SDCModel,
+    *,
+    max_boxes: int = 20_000,
+    time_limit: float | None = None,
+    budget: Budget | None = None,
+    on_progress: Callable[[int, float], None] | None = None,
+) -> PropertyResult:
+    r""":math:`\operatorname{rank}[B, AB, \dots, A^{n-1}B] = n` on the whole domain.
+
+    The Kalman rank test at every state of the box, by
+    :func:`~vehicle_workbench.proofs.controllability.certify_controllable`: ``proved``
+    by exact minors whose factors' signs are proved with arb, ``refuted`` at a
+    rank-deficient state, else ``unknown`` with the certified fraction.
+
+    Parameters
+    ----------
+    model : SDCModel
+        The plant and its factorisation; its ``A``, ``B``, ``states`` and domain are
+        used.
+    max_boxes : int
+        Box evaluations of the branch and bound (used only when ``budget`` is None).
+    time_limit : float or None
+        Seconds for the whole test (None: no limit; used only when ``budget`` is None).
+    budget : Budget or None
+        The :class:`~vehicle_workbench.proofs.infra.budget.Budget` to draw on, in place of
+        ``max_boxes`` and ``time_limit``: its deadline and box pool (and those of its
+        ancestors) bound the test, and every box spent is charged to it, so one budget
+        made at the top of ``check-sdc`` bounds all the properties.  Inside, the
+        branch and bound gets the share
+        :data:`~vehicle_workbench.proofs.infra.budget.RANK_BRANCH_AND_BOUND` of the time
+        left, the search for a rank-deficient state the rest.  None: a fresh
+        ``Budget(time_limit, max_boxes=max_boxes)``.
+    on_progress : callable or None
+        Called with ``(boxes, certified_fraction)`` now and then.
+
+    Returns
+    -------
+    PropertyResult
+        Named ``controllability``; ``extra["certificate"]`` holds the
+        :class:`~vehicle_workbench.proofs.controllability.RankCertificate` (its hard
+        states seed :func:`stabilizability`).
+
+    Examples
+    --------
+    An oscillator whose input gain :math:`x_1` vanishes at :math:`x_1 = 0`:
+
+    >>> import sympy as sp
+    >>> from vehicle_workbench.analysis.sdc import sdc_model
+    >>> x1, x2, u = sp.symbols("x1 x2 u", real=True)
+    >>> model = sdc_model("osc", [x1, x2], [u], f=[x2, -x1], B=[[0], [x1]],
+    ...                   A=[[0, 1], [-1, 0]], domain={x1: (-1, 1), x2: (-1, 1)})
+    >>> budget = Budget(10.0, max_boxes=500)
+    >>> rank = controllability(model, budget=budget)
+    >>> rank.status, rank.counterexample, budget.boxes == rank.boxes
+    ('refuted', {'x1': 0.0, 'x2': 0.0}, True)
+    """
+    structural = _structural(
+        model, budget if budget is not None else Budget(time_limit, max_boxes=max_boxes)
+    )
+    if structural is not None and structural.status == "controllable":
+        return _from_structure(structural)
+    cert = certify_controllable(
+        model.A,
+        model.B,
+        model.states,
+        model.float_domain(),
+        max_boxes=max_boxes,
+        time_limit=time_limit,
+        budget=budget,
+        on_progress=on_progress,
+    )
+    result = _from_certificate("controllability", cert)
+    if structural is not None:
+        result = dataclasses.replace(
+            result,
+            detail=f"{result.detail}; the zero pattern does not decide it "
+            f"({structural.verdict.detail})",
+            extra={**result.extra, "structural": structural},
+        )
+    if result.status == "unknown" and out_of_time(budget):
+        result = dataclasses.replace(result, detail=f"{TIME_LIMIT}: {result.detail}")
+    return result
+
+
+#: Seconds (at most, and at most this share of the time left) for the sign of one entry
+#: of the three-valued pattern.
+_ENTRY_SECONDS, _ENTRY_SHARE = 2.0, 0.05
+
+
+def _structural(model: SDCModel, budget: Budget) -> StructuralCertificate | None:
+    """The strong structural certificate of the pair over the domain (None: no time)."""
+    left = budget.remaining()
+    if left is not None and left <= 0:
+        return None
+    seconds = _ENTRY_SECONDS if left is None else min(_ENTRY_SECONDS, _ENTRY_SHARE * left)
+    cert = certify_structurally_controllable(
+        model.A, model.B, model.states, model.float_domain(), max_boxes=500, time_limit=seconds
+    )
+    # the pattern's sign proofs are bounded by their own time limit, not the box pool
+    return cert
+
+
+def _pattern_boxes(cert: StructuralCertificate) -> int:
+    """Boxes the sign proofs of the pattern's entries took (read from their notes)."""
+    found = (re.search(r"\((\d+) boxes\)", e.note) for e in cert.pattern.entries if e.how == "sign")
+    return sum(int(m.group(1)) for m in found if m)
+
+
+def _from_structure(cert: StructuralCertificate) -> PropertyResult:
+    """``proved`` from a strongly structurally controllable pattern."""
+    signs = sum(e.how == "sign" for e in cert.pattern.entries)
+    boxes = _pattern_boxes(cert)
+    n = len(cert.pattern.a)
+    detail = (
+        f"every pair with the zero pattern of (A(x), B(x)) on the domain is "
+        f"controllable: colour change blackens all {n} rows of [A B] and of "
+        f"[A - λI B] (λ ≠ 0); {signs} entries proved nonzero by arb branch and bound "
+        f"({boxes} boxes), the others zero or nonzero constants"
+    )
+    return PropertyResult(
+        "controllability",
+        "proved",
+        detail,
+        f"strong structural controllability (colour change) + arb sign of {signs} entries",
+        None,
+        1.0,
+        boxes=boxes,
+        extra={
+            "boxes": boxes,
+            "boxes_per_second": 0.0,
+            "undecided": 0,
+            "certificate": None,
+            "structural": cert,
+            "path": "structural",
+        },
+    )
+
+
+def _from_certificate(name: str, cert: RankCertificate) -> PropertyResult:
+    # the rate (boxes/s) is a timing: in extra and the benchmarks, never in the detail
+    rate = f" ({cert.boxes} boxes)" if cert.boxes else ""
+    share = percent(cert.certified_fraction, complete=cert.status == "proved")
+    detail = f"{cert.reason}; certified on {share}{rate}"
+    if cert.minors and cert.status != "proved":
+        detail += f"; minors used: {len(cert.minors)}"
+    extra = {
+        "boxes": cert.boxes,
+        "boxes_per_second": cert.boxes_per_second,
+        "undecided": cert.undecided,
+        "certificate": cert,
+    }
+    cex = cert.counterexample
+    if cert.status == "refuted":
+        assert cex is not None  # a refuted rank certificate always carries its state
+        detail += f". {cex.how}"
+        method = "arb branch and bound + " + (
+            "certified zero (intermediate value theorem)"
+            if cex.certified
+            else f"{DPS}-digit rank test at the state"
+        )
+        exact = cex.exact if any(repr(v) != cex.exact[k] for k, v in cex.point.items()) else None
+        return PropertyResult(
+            name,
+            "refuted",
+            detail,
+            method,
+            cex.point,
+            cert.certified_fraction,
+            boxes=cert.boxes,
+            exact_counterexample=exact,
+            extra=extra,
+        )
+    if cert.status == "proved":
+        extra["path"] = "minors"
+    return PropertyResult(
+        name,
+        cert.status,
+        detail,
+        "symbolic minors + arb branch and bound",
+        None,
+        cert.certified_fraction if cert.status != "proved" else 1.0,
+        boxes=cert.boxes,
+        extra=extra,
+    )
+
+
+def _pbh_property(
+    name: str, rank: PropertyResult, pair: PairEvaluator, dual: bool, budget: Budget
+) -> PropertyResult:
+    """Stabilizability (or, with ``dual``, detectability) from the rank property's result;
+    where the rank is not proved, the PBH cascade of
+    :func:`~vehicle_workbench.proofs.controllability.pbh_cascade`, which stops at
+    ``budget``'s deadline."""
+    word = "observability" if dual else "controllability"
+    mode_word = "unobservable" if dual else "uncontrollable"
+    if rank.status == "proved":
+        # the rank certificate itself is the proof: controllability implies
+        # stabilizability; for the dual pair, observability is its controllability
+        path = ("dual-" + rank.extra.get("path", "minors")) if dual else "implication"
+        return PropertyResult(
+            name,
+            "proved",
+            f"{word} is proved on the whole domain, which implies it",
+            rank.method,
+            None,
+            1.0,
+            extra={
+                "path": path,
+                **(
+                    {"certificate": rank.extra["certificate"]}
+                    if dual and "certificate" in rank.extra
+                    else {}
+                ),
+            },
+        )
+    if budget.out_of_time():
+        return not_finished(
+            name,
+            TIME_LIMIT,
+            f"{word} is {rank.status} and the PBH test did not start before the deadline",
+            "PBH (not started)",
+            rank.certified_fraction,
+        )
+    cert: RankCertificate | None = rank.extra.get("certificate")
+    facts = RankFacts(
+        rank.status,
+        rank.certified_fraction,
+        rank.counterexample,
+        rank.exact_counterexample,
+        tuple(cert.hard_states) if cert is not None else (),
+    )
+    decision, notes = pbh_cascade(pair, facts, budget, dual=dual)
+    if decision is not None:
+        return PropertyResult(
+            name,
+            decision.status,
+            decision.detail,
+            decision.method,
+            decision.counterexample,
+            decision.certified_fraction,
+            exact_counterexample=decision.exact_counterexample,
+            extra=dict(decision.extra),
+        )
+    notes.append(
+        f"{word} is certified on {percent(rank.certified_fraction, False)} of the "
+        "domain (which implies it there); no state with an unstable "
+        f"{mode_word} mode was found elsewhere"
+    )
+    if budget.out_of_time():
+        notes.insert(0, f"{TIME_LIMIT}: the PBH search stopped at the deadline")
+    return PropertyResult(
+        name,
+        "unknown",
+        "; ".join(notes),
+        f"from {word} + PBH search at {DPS} digits",
+        None,
+        rank.certified_fraction,
+    )
+
+
+def local_how(local: LocalPBH | None) -> str:
+    return "A or B is not finite there" if local is None else local.how
+
+
+@timed
+def stabilizability(
+    model: SDCModel,
+    rank: PropertyResult,
+    time_limit: float | None = None,
+    budget: Budget | None = None,
+) -> PropertyResult:
+    r"""PBH stabilizability of (A(x), B(x)) over the domain, given the controllability result.
+
+    Stabilizable at :math:`x` iff every eigenvalue :math:`\lambda` of :math:`A(x)` with
+    :math:`\operatorname{Re}\lambda \ge 0` has :math:`\operatorname{rank}[A - \lambda I,\
+    B] = n` (PBH).  ``proved`` when controllability is proved (it implies it) or, for a
+    constant pair, exactly (Kalman decomposition, Routh-Hurwitz); ``refuted`` at a state
+    with an unstable (or marginal) uncontrollable mode confirmed at 50 digits; else
+    ``unknown``.
+
+    Parameters
+    ----------
+    model : SDCModel
+        The plant and its factorisation.
+    rank : PropertyResult
+        The result of :func:`controllability` for the same model: its counterexample
+        and hard states are where the PBH search starts.
+    time_limit : float or None
+        Seconds for the PBH search (None: no limit; used only when ``budget`` is None).
+    budget : Budget or None
+        The :class:`~vehicle_workbench.proofs.infra.budget.Budget` to draw on, in place of
+        ``time_limit``: the PBH search from the hard states stops at its deadline
+        (no boxes are spent here).  None: a fresh ``Budget(time_limit)``.
+
+    Returns
+    -------
+    PropertyResult
+        Named ``stabilizability``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from vehicle_workbench.analysis.sdc import sdc_model
+    >>> x1, x2, u = sp.symbols("x1 x2 u", real=True)
+    >>> model = sdc_model("osc", [x1, x2], [u], f=[x2, -x1], B=[[0], [x1]],
+    ...                   A=[[0, 1], [-1, 0]], domain={x1: (-1, 1), x2: (-1, 1)})
+    >>> rank = controllability(model, max_boxes=500)
+    >>> result = stabilizability(model, rank, budget=Budget(10.0))
+    >>> result.status          # at x1 = 0 the modes +-1j (Re = 0) are uncontrollable
+    'refuted'
+    """
+    if budget is None:
+        budget = Budget(time_limit)
+    pair = PairEvaluator(model.A, model.B, model.states, model.float_domain(), model.domain)
+    return _pbh_property("stabilizability", rank, pair, False, budget)
+
+
+def _output_matrix(Q: sp.MatrixBase) -> sp.Matrix:
+    """C with ker C = ker Q^{1/2} = ker Q (rows: a basis of Q's row space, exact)."""
+    rows = sp.Matrix(Q).rowspace()
+    return sp.Matrix.vstack(*rows) if rows else sp.zeros(1, Q.shape[0])
+
+
+@timed
+def detectability(
+    model: SDCModel,
+    *,
+    max_boxes: int = 20_000,
+    time_limit: float | None = None,
+    budget: Budget | None = None,
+    on_progress: Callable[[int, float], None] | None = None,
+) -> PropertyResult:
+    r"""Detectability of :math:`(A(x), Q^{1/2})` (dual PBH), observability first.
+
+    :math:`(A, C)` is detectable iff :math:`(A^\top, C^\top)` is stabilizable, with
+    :math:`C` a rational basis of the row space of :math:`Q` (:math:`\ker C = \ker
+    Q^{1/2}`).  :math:`Q \succ 0` proves it at once; otherwise observability is
+    certified as the controllability of the dual pair, then the dual PBH search looks
+    for an unobservable mode with :math:`\operatorname{Re}\lambda \ge 0`.
+
+    Parameters
+    ----------
+    model : SDCModel
+        The plant, its factorisation and its weight ``Q``.
+    max_boxes : int
+        Box evaluations of the observability branch and bound (used only when
+        ``budget`` is None).
+    time_limit : float or None
+        Seconds for the whole test (None: no limit; used only when ``budget`` is None).
+    budget : Budget or None
+        The :class:`~vehicle_workbench.proofs.infra.budget.Budget` to draw on, in place of
+        ``max_boxes`` and ``time_limit``.  The observability rank certificate gets the
+        share :data:`~vehicle_workbench.proofs.infra.budget.OBSERVABILITY_RANK` of the time
+        left (and the budget's box pool); the dual PBH search stops at the budget's
+        own deadline.  None: a fresh ``Budget(time_limit, max_boxes=max_boxes)``.
+    on_progress : callable or None
+        Called with ``(boxes, certified_fraction)`` by the observability certificate.
+
+    Returns
+    -------
+    PropertyResult
+        Named ``detectability``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from vehicle_workbench.analysis.sdc import sdc_model
+    >>> x1, x2, u = sp.symbols("x1 x2 u", real=True)
+    >>> model = sdc_model("osc", [x1, x2], [u], f=[x2, -x1], B=[[0], [x1]],
+    ...                   A=[[0, 1], [-1, 0]], domain={x1: (-1, 1), x2: (-1, 1)})
+    >>> result = detectability(model, budget=Budget(10.0))     # Q = I by default
+    >>> result.status, result.method
+    ('proved', 'exact rank of Q')
+    """
+    C = _output_matrix(model.Q)
+    if C.rank() == model.n:
+        return PropertyResult(
+            "detectability",
+            "proved",
+            "Q ≻ 0, so Q^½ is invertible and (A, Q^½) is observable at every state",
+            "exact rank of Q",
+            None,
+            1.0,
+            extra={"path": "positive-definite-Q"},
+        )
+    if budget is None:
+        budget = Budget(time_limit, max_boxes=max_boxes)
+    if budget.out_of_time():
+        return not_finished(
+            "detectability",
+            TIME_LIMIT,
+            "Q is singular and the observability test did not start before the deadline",
+        )
+    cert = certify_controllable(
+        model.A.T,
+        C.T,
+        model.states,
+        model.float_domain(),
+        budget=budget.share(OBSERVABILITY_RANK),
+        on_progress=on_progress,
+    )
+    rank = _from_certificate("observability", cert)
+    pair = PairEvaluator(model.A.T, C.T, model.states, model.float_domain(), model.domain)
+    result = _pbh_property("detectability", rank, pair, True, budget)
+    if rank.status != "proved":
+        result = dataclasses.replace(
+            result,
+            detail=f"Q is singular (rank {C.rank()}); observability of (A, Q^½) "
+            "(O = [Q^½; Q^½A; …] of rank n, tested as controllability of "
+            f"the dual pair (Aᵀ, Q^½)): {rank.status}, "
+            f"{dual_words(rank.detail)}. {dual_words(result.detail)}",
+            method=dual_words(result.method),
+        )
+    return result
+
+
+_DUAL_WORDS = (
+    (r"\buncontrollable\b", "unobservable"),
+    (r"\bcontrollability\b", "observability"),
+    (r"\bcontrollable\b", "observable"),
+    (r"\bdet K\b", "det O"),
+    (r"\bKalman matrix\b", "observability matrix O"),
+    (r"\bKalman gap\b", "observability gap"),
+    (r"\bσ_min\(K\)", "σ_min(O)"),
+)
+
+
+def dual_words(text: str) -> str:
+    r"""A controllability message about the dual pair :math:`(A^\top, Q^{1/2})`, told as
+    observability of :math:`(A, Q^{1/2})`: its Kalman matrix is their observability
+    matrix transposed, an uncontrollable mode of the one an unobservable mode of the other.
+
+    Parameters
+    ----------
+    text : str
+        A detail or method written for controllability.
+
+    Returns
+    -------
+    str
+        The same text in the words of observability.
+
+    Examples
+    --------
+    >>> dual_words("det K = x1: the mode 0 is uncontrollable (Kalman gap 0)")
+    'det O = x1: the mode 0 is unobservable (observability gap 0)'
+    """
+    for pattern, word in _DUAL_WORDS:
+        text = re.sub(pattern, word, text)
+    return text
