@@ -14,6 +14,9 @@
 # %% [markdown]
 # # The side-slip bound of §4.3.1, re-derived
 #
+# **Claims computed here** (ledger ids; the report links each to this notebook):
+# `C4.gamma_ss`, `C4.lt_ratio`, `C4.beta_coeffs`, `C4.beta_bound`.
+#
 # The seed claims that, when the yaw rate tracks its reference, the side slip obeys the
 # linear equation (4.26), which at $V \equiv 30$ m/s reads
 # $\dot\beta = -0.90\,\beta - \gamma_d + 0.90\,\delta$, and that under the lane-change

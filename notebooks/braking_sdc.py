@@ -14,6 +14,10 @@
 # %% [markdown]
 # # Chapter 3: the SDC factorisation, the matrix M, det(M12), and where Assumption 3.4 holds
 #
+# **Claims computed here** (ledger ids; the report links each to this notebook):
+# `C3.identity`, `C3.M.zero_block`, `C3.M21`, `C3.detM12`, `C3.detM12.delta0`,
+# `C3.E_nonzero`, `C3.controllable`, `C3.stabilizable`, `C3.critical_speed`.
+#
 # The seed verifies Assumption 3.4 (pointwise stabilizability of the SDC pair, needed by
 # the SDRE) by hand: a block-triangular matrix $M$, a closed-form $\det M_{12}$, "$E_1,
 # E_2, E_3$ are three nonzero scalars", so "controllable iff $\delta \neq 0$", and a

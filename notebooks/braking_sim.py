@@ -14,6 +14,11 @@
 # %% [markdown]
 # # Chapter 3 re-simulated: SDRE0, SDRE1 and SDRE+ISMC under a degraded rear-left brake
 #
+# **Claims computed here** (ledger ids; the report links each to this notebook):
+# `C3.reaching`, `C3.sim.vx_to_zero`, `C3.sim.sdre1_lateral`, `C3.sim.sdre1_lambda_rl`,
+# `C3.sim.in_layer`, `C3.sim.eps_trend`, `C3.sim.trl_actual`, `C3.sim.deltaS`, `C3.J`,
+# `C3.J.order`, `C3.coupled`.
+#
 # The seed's case for the combined scheme (§3.3.3) is a simulation: with the rear-left
 # torque at 60 % and a disturbance $0.5\sin 20t$ on $\dot\lambda_{rl}$, the SDRE alone
 # (SDRE1) loses slip tracking and drifts sideways while SDRE+ISMC stays close to the

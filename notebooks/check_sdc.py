@@ -14,6 +14,9 @@
 # %% [markdown]
 # # Checking an SDC factorisation before it ships: `workbench check-sdc`
 #
+# **Claims computed here** (ledger ids; the report links each to this notebook):
+# `C3.identity`, `C3.controllable`, `C3.stabilizable`.
+#
 # An SDRE controller for $\dot x = f(x) + B(x)u$ needs a factorisation
 # $f(x) = A(x)x + b(x)$ and, at every state it will visit, a pair $(A(x), B(x))$ for
 # which the Riccati equation has a stabilizing solution.  `workbench check-sdc FILE`
@@ -29,7 +32,6 @@
 import numpy as np
 
 from vehicle_workbench.analysis.sdc import check_sdc, loads_sdc
-from vehicle_workbench.analysis.sdc._output import as_json, text
 from vehicle_workbench.proofs.controllability import (
     MatrixAtPoint,
     kalman_gap,
@@ -78,14 +80,16 @@ model.A  # noqa: B018
 # %% [markdown]
 # ## 2. Check it and read the report
 #
-# One line per property: its status, the share of the domain on which it is certified,
-# the time, and the detail (how it was established).  The verdict is `pass` only when
-# identity, stabilizability and detectability are proved and the Riccati equation held at
-# every sample.
+# One line per property: its status, what stands behind it (the share of the domain
+# certified, a counterexample, or samples), the time, and the detail (how it was
+# established).  `print(report)` gives this text; `report.to_markdown()` and
+# `report.to_json()` what `workbench check-sdc --markdown` and `--json` write.  The
+# verdict is `pass` only when identity, stabilizability and detectability are proved and
+# the Riccati equation held at every sample.
 
 # %%
 report = check_sdc(model, samples=32)
-print(text(report))
+print(report)
 assert report.verdict == "pass"
 
 # %% [markdown]
@@ -99,7 +103,7 @@ assert report.verdict == "pass"
 # The JSON form (`--json FILE`) carries the same information for other tools:
 
 # %%
-print({p["name"]: p["status"] for p in as_json(report)["properties"]})
+print({p["name"]: p["status"] for p in report.as_dict()["properties"]})
 
 # %% [markdown]
 # ## 3. A factorisation that fails
@@ -112,7 +116,7 @@ print({p["name"]: p["status"] for p in as_json(report)["properties"]})
 broken = loads_sdc(PENDULUM.replace('B = [["0"], ["1/(m*l**2)"]]',
                                     'B = [["0"], ["cos(x1)/(m*l**2)"]]'))
 report = check_sdc(broken, samples=32)
-print(text(report))
+print(report)
 assert report.verdict == "fail" and report.exit_code == 1
 
 # %% [markdown]
@@ -151,7 +155,7 @@ repaired = loads_sdc(PENDULUM.replace('B = [["0"], ["1/(m*l**2)"]]',
                                       'B = [["0"], ["cos(x1)/(m*l**2)"]]')
                      .replace("x1 = [-3.0, 3.0]", "x1 = [-1.4, 1.4]"))
 report = check_sdc(repaired, samples=32)
-print(text(report))
+print(report)
 assert report.verdict == "pass"
 
 # %% [markdown]
@@ -190,7 +194,7 @@ assert report.verdict == "unknown" and report.exit_code == 3
 # %% [markdown]
 # ## 7. The chapter-3 braking factorisations
 #
-# `analysis/sdc/examples/braking_chord.toml` and `braking_secant.toml` are the seed's
+# `analysis/sdc/examples/braking_chord.sdc.toml` and `braking_secant.sdc.toml` are the seed's
 # antilock-braking model (chapter 3 of the seed) written as a user would write
 # them.  The chord factorisation's slopes $E_\alpha$ vanish on the far side of the
 # friction peak; where all three do (and the steering and yaw rate satisfy one more
@@ -199,8 +203,8 @@ assert report.verdict == "unknown" and report.exit_code == 3
 # minor of $[B, AB]$ proves controllability on the whole envelope.  From the command line:
 #
 # ```
-# workbench check-sdc analysis/sdc/examples/braking_secant.toml   # exit 0: pass
-# workbench check-sdc analysis/sdc/examples/braking_chord.toml    # exit 1: fail
+# workbench check-sdc analysis/sdc/examples/braking_secant.sdc.toml   # exit 0: pass
+# workbench check-sdc analysis/sdc/examples/braking_chord.sdc.toml    # exit 1: fail
 # ```
 
 # %%
@@ -209,7 +213,7 @@ from vehicle_workbench.analysis.sdc import load_sdc  # noqa: E402
 
 examples = NOTEBOOK_DIR.parent / "analysis" / "sdc" / "examples"
 for name in ("braking_secant", "braking_chord"):
-    rep = check_sdc(load_sdc(examples / f"{name}.toml"), samples=16, max_boxes=6000)
+    rep = check_sdc(load_sdc(examples / f"{name}.sdc.toml"), samples=16, max_boxes=6000)
     print(f"{name}: verdict {rep.verdict}; " + ", ".join(
         f"{p.name} {p.status}" for p in rep.properties))
 

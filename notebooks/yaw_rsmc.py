@@ -14,6 +14,9 @@
 # %% [markdown]
 # # Chapter 4 by machine: relative degree, the reliable SMC law and the fault observer
 #
+# **Claims computed here** (ledger ids; the report links each to this notebook):
+# `C4.reldeg`, `C4.pinv`, `C4.sliding`, `C4.fdd`, `C4.tyre_consistency`.
+#
 # The seed sketches three derivations for its reliable yaw-moment controller: that
 # $y = \gamma$ has relative degree 2, $\ddot\gamma = \phi(x) + G(x)u + d$ (4.10); that the
 # law (4.24) gives the reaching inequality $\sigma\dot\sigma \le -\eta|\sigma|$ (4.25)

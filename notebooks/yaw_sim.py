@@ -14,6 +14,11 @@
 # %% [markdown]
 # # Chapter 4 simulated: SMC against reliable SMC with fault detection
 #
+# **Claims computed here** (ledger ids; the report links each to this notebook):
+# `C4.sim.beta_within`, `C4.sim.detect`, `C4.sim.speed`, `C4.sim.sigma`,
+# `C4.sim.residual`, `C4.sim.controls_after_5`, `C4.sim.multi_fault`,
+# `C4.beta_bound.assumptions`, `C4.scenario.adhesion`.
+#
 # The seed's §4.3 claims that when a wheel actuator fails mid-manoeuvre, the reliable SMC
 # (RSMC), switched in by the observer's alarm, keeps the yaw rate on its reference and the
 # side slip within the analytic bound 0.3678 of (4.26), while the conventional SMC loses

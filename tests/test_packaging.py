@@ -50,7 +50,7 @@ def test_the_wheel_installs_one_top_level_name(tmp_path):
     names = zipfile.ZipFile(wheel).namelist()
     top = {n.split("/")[0] for n in names if not n.split("/")[0].endswith(".dist-info")}
     assert top == {NAMESPACE}
-    assert f"{NAMESPACE}/analysis/sdc/examples/pendulum.toml" in names
+    assert f"{NAMESPACE}/analysis/sdc/examples/pendulum.sdc.toml" in names
     assert f"{NAMESPACE}/analysis/ledger/claims.schema.json" in names
     assert not any(n.startswith(f"{NAMESPACE}/__init__") for n in names)
 
@@ -85,3 +85,20 @@ def test_the_readme_layout_table_is_the_folder_tree():
             assert list((ROOT / path[:-len("*.py")]).glob("*.py")), path
         else:
             assert (ROOT / path).is_dir(), f"the README's layout lists {path}, not in the tree"
+
+
+def test_the_readme_states_the_claim_counts_and_option_defaults_the_tables_have():
+    import re
+
+    from vehicle_workbench.analysis.checks import CLAIMS, LEDGER
+    from vehicle_workbench.proofs.options import OPTIONS
+
+    text = " ".join((ROOT / "README.md").read_text().split())
+    seed = sum(not c.added for c in CLAIMS.values())
+    pending = sum(c not in LEDGER.registered() for c in CLAIMS)
+    assert (f"{len(CLAIMS)} claims, {seed} stated by the seed and {len(CLAIMS) - seed} the "
+            f"workbench adds, of which {pending} wait") in text
+    stated = re.findall(r"`(\w+)\.(\w+) = ([^`]+)`", text)
+    assert len(stated) >= 8
+    for section, name, value in stated:
+        assert str(OPTIONS[section][name].default) == value, (section, name, value)

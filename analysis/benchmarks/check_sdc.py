@@ -31,7 +31,7 @@ def _sampled_rank(model, count: int = 1024) -> int:
 def _run(name: str) -> dict:
     from vehicle_workbench.analysis.sdc import check_sdc, load_sdc
 
-    model = load_sdc(EXAMPLES / f"{name}.toml")
+    model = load_sdc(EXAMPLES / f"{name}.sdc.toml")
     options = pick({}, {"samples": 8, "max_boxes": 200, "time_limit": 20})
     measured, report = timed(lambda: check_sdc(model, **options), repeat=1)
     baseline, deficient = timed(lambda: _sampled_rank(model, pick(1024, 64)), repeat=1)

@@ -30,7 +30,7 @@ NOTEBOOKS: Mapping[str, tuple[str, tuple[str, ...]]] = MappingProxyType({
                     "stabilizability margin map over (lambda, V_x), chord against secant",
                     ("C3.identity", "C3.M.zero_block", "C3.M21", "C3.detM12",
                      "C3.detM12.delta0", "C3.E_nonzero", "C3.controllable",
-                     "C3.stabilizable", "C3.critical_speed", "C3.lmi.common_lyapunov")),
+                     "C3.stabilizable", "C3.critical_speed")),
     "braking_sim": ("Chapter 3 re-simulated: SDRE0, SDRE1 and SDRE+ISMC under the degraded "
                     "rear-left brake, the reaching condition and the boundary layer, "
                     "convergence in the step, each claim's status under friction_velocity "
@@ -38,7 +38,7 @@ NOTEBOOKS: Mapping[str, tuple[str, tuple[str, ...]]] = MappingProxyType({
                     ("C3.reaching", "C3.sim.vx_to_zero", "C3.sim.sdre1_lateral",
                      "C3.sim.sdre1_lambda_rl", "C3.sim.in_layer", "C3.sim.eps_trend",
                      "C3.sim.trl_actual", "C3.sim.deltaS", "C3.J", "C3.J.order",
-                     "C3.coupled", "C3.sim.actuators", "C3.sim.saturated")),
+                     "C3.coupled")),
     "check_sdc": ("Tutorial of `workbench check-sdc`: checking an SDC factorisation before "
                   "it ships (proved / refuted / unknown / sampled), ending with the "
                   "chapter-3 braking factorisations",
@@ -49,14 +49,13 @@ NOTEBOOKS: Mapping[str, tuple[str, tuple[str, ...]]] = MappingProxyType({
                  ("C4.reldeg", "C4.pinv", "C4.sliding", "C4.fdd", "C4.tyre_consistency")),
     "beta_bound": ("The side-slip bound of section 4.3.1 re-derived: gamma_ss, the "
                    "coefficients of (4.26), its closed form and the certified maximum",
-                   ("C4.gamma_ss", "C4.lt_ratio", "C4.beta_coeffs", "C4.beta_bound",
-                    "C4.lmi.beta_peak", "C4.scenario.adhesion")),
+                   ("C4.gamma_ss", "C4.lt_ratio", "C4.beta_coeffs", "C4.beta_bound")),
     "yaw_sim": ("Chapter 4 simulated: SMC against reliable SMC with fault detection, the "
                 "side slip against (4.26), the calibration of rho, two and three faults, "
                 "which claims hold under which reading of the open options",
                 ("C4.sim.beta_within", "C4.sim.detect", "C4.sim.speed", "C4.sim.sigma",
                  "C4.sim.residual", "C4.sim.controls_after_5", "C4.sim.multi_fault",
-                 "C4.beta_bound.assumptions")),
+                 "C4.beta_bound.assumptions", "C4.scenario.adhesion")),
 })
 
 #: The alternative value of each numeric option in the option matrix: the coupled sliding

@@ -26,6 +26,7 @@ Public surface
 Examples
 --------
 >>> import sympy as sp
+>>> from vehicle_workbench.analysis.sdc import EXIT_CODES, check_sdc, sdc_model
 >>> x, u = sp.symbols("x u", real=True)
 >>> model = sdc_model("linear", [x], [u], f=[-x], B=[[1]], A=[[-1]], domain={x: (-1, 1)})
 >>> report = check_sdc(model, samples=4, max_boxes=50)
@@ -35,27 +36,68 @@ Examples
 
 from __future__ import annotations
 
-from vehicle_workbench.analysis.sdc._assert import assert_sdc as assert_sdc
-from vehicle_workbench.analysis.sdc._checker import EXIT_CODES as EXIT_CODES
-from vehicle_workbench.analysis.sdc._checker import SDCReport as SDCReport
-from vehicle_workbench.analysis.sdc._checker import check_sdc as check_sdc
-from vehicle_workbench.analysis.sdc._command import add_parser as add_parser
-from vehicle_workbench.analysis.sdc._command import run_command as run_command
-from vehicle_workbench.analysis.sdc._loader import load_sdc as load_sdc
-from vehicle_workbench.analysis.sdc._loader import loads_sdc as loads_sdc
-from vehicle_workbench.analysis.sdc._model import SDCModel as SDCModel
-from vehicle_workbench.analysis.sdc._model import sdc_model as sdc_model
-from vehicle_workbench.analysis.sdc._properties import PROPERTIES as PROPERTIES
-from vehicle_workbench.analysis.sdc._properties import (
-    PROPERTY_STATUSES as PROPERTY_STATUSES,
-)
-from vehicle_workbench.analysis.sdc._properties import PropertyResult as PropertyResult
-from vehicle_workbench.proofs.infra.errors import InvalidArgument as InvalidArgument
-from vehicle_workbench.proofs.infra.errors import (
-    InvalidArgumentType as InvalidArgumentType,
-)
-from vehicle_workbench.proofs.infra.errors import SDCAssertionError as SDCAssertionError
-from vehicle_workbench.proofs.infra.errors import SDCFileError as SDCFileError
+import importlib
+from typing import TYPE_CHECKING, Any
+
+#: Where each public name lives.  The package imports nothing until a name is used
+#: (PEP 562), so that the pytest plugin, which pytest loads into every session of an
+#: environment where the workbench is installed, costs a session without ``*.sdc.toml``
+#: files nothing: no sympy, mpmath or flint until a file is checked.
+_WHERE = {
+    "assert_sdc": "vehicle_workbench.analysis.sdc._assert",
+    "EXIT_CODES": "vehicle_workbench.analysis.sdc._report",
+    "SDCReport": "vehicle_workbench.analysis.sdc._report",
+    "check_sdc": "vehicle_workbench.analysis.sdc._checker",
+    "add_parser": "vehicle_workbench.analysis.sdc._command",
+    "run_command": "vehicle_workbench.analysis.sdc._command",
+    "load_sdc": "vehicle_workbench.analysis.sdc._loader",
+    "loads_sdc": "vehicle_workbench.analysis.sdc._loader",
+    "SDCModel": "vehicle_workbench.analysis.sdc._model",
+    "sdc_model": "vehicle_workbench.analysis.sdc._model",
+    "PROPERTIES": "vehicle_workbench.analysis.sdc._result",
+    "PROPERTY_STATUSES": "vehicle_workbench.analysis.sdc._result",
+    "PropertyResult": "vehicle_workbench.analysis.sdc._result",
+    "InvalidArgument": "vehicle_workbench.proofs.infra.errors",
+    "InvalidArgumentType": "vehicle_workbench.proofs.infra.errors",
+    "SDCAssertionError": "vehicle_workbench.proofs.infra.errors",
+    "SDCFileError": "vehicle_workbench.proofs.infra.errors",
+}
+
+if TYPE_CHECKING:  # what a type checker and an IDE see
+    from vehicle_workbench.analysis.sdc._assert import assert_sdc as assert_sdc
+    from vehicle_workbench.analysis.sdc._checker import check_sdc as check_sdc
+    from vehicle_workbench.analysis.sdc._command import add_parser as add_parser
+    from vehicle_workbench.analysis.sdc._command import run_command as run_command
+    from vehicle_workbench.analysis.sdc._loader import load_sdc as load_sdc
+    from vehicle_workbench.analysis.sdc._loader import loads_sdc as loads_sdc
+    from vehicle_workbench.analysis.sdc._model import SDCModel as SDCModel
+    from vehicle_workbench.analysis.sdc._model import sdc_model as sdc_model
+    from vehicle_workbench.analysis.sdc._report import EXIT_CODES as EXIT_CODES
+    from vehicle_workbench.analysis.sdc._report import SDCReport as SDCReport
+    from vehicle_workbench.analysis.sdc._result import PROPERTIES as PROPERTIES
+    from vehicle_workbench.analysis.sdc._result import (
+        PROPERTY_STATUSES as PROPERTY_STATUSES,
+    )
+    from vehicle_workbench.analysis.sdc._result import PropertyResult as PropertyResult
+    from vehicle_workbench.proofs.infra.errors import InvalidArgument as InvalidArgument
+    from vehicle_workbench.proofs.infra.errors import InvalidArgumentType as InvalidArgumentType
+    from vehicle_workbench.proofs.infra.errors import SDCAssertionError as SDCAssertionError
+    from vehicle_workbench.proofs.infra.errors import SDCFileError as SDCFileError
+
+
+def __getattr__(name: str) -> Any:
+    """Import a public name's module on first use (module docstring)."""
+    where = _WHERE.get(name)
+    if where is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(where), name)
+    globals()[name] = value  # the next lookup is a plain attribute
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
+
 
 __all__ = [
     "check_sdc",

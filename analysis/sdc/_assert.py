@@ -155,7 +155,8 @@ def property_problem(report: SDCReport, name: str) -> str | None:
         return None
     if name == "controllability" and report["stabilizability"].status == "proved":
         return None  # not needed: stabilizability is proved on the whole domain
-    text = f"{name}: {result.status} ({result.method}): {result.detail}"
+    # what matters first (the -ra summary shows this line): the status and why
+    text = f"{name}: {result.status}: {result.detail} (method: {result.method})"
     again = replay(report.model, result)
     if again:
         text += f"\n  replay {again}"
@@ -225,7 +226,7 @@ def assert_sdc(
     >>> assert_sdc(bad, properties=["identity"], samples=4, max_boxes=50)
     Traceback (most recent call last):
     ...
-    vehicle_workbench.proofs.infra.errors.SDCAssertionError: typo: identity: refuted ...
+    vehicle_workbench.proofs.infra.errors.SDCAssertionError: typo: identity: refuted: ...
     """
     __tracebackhide__ = True  # a failing test shows the properties, not this function
     names = _property_names(properties)

@@ -4,8 +4,10 @@ The file format: top-level ``name`` (optional), ``states`` and ``inputs`` (lists
 names), a ``[parameters]`` table of numbers (optional), a ``[model]`` table with ``f``
 (one expression per state), ``B`` (``n x m`` rows), ``A`` (``n x n`` rows) and the
 optional bias ``b``, a ``[domain]`` table giving ``[low, high]`` for every state, and
-an optional ``[weights]`` table with the matrices ``Q`` and ``R`` (default identities).
-Any other key is an error.  An expression is a string (or a number).
+an optional ``[weights]`` table with the matrices ``Q`` and ``R`` (default identities),
+and an optional ``[check]`` table of test settings (:mod:`analysis.sdc._check_table`:
+validated here, read by the pytest plugin).  Any other key is an error.  An expression
+is a string (or a number).
 
 A file is parsed with :mod:`tomllib` (numbers as :class:`decimal.Decimal`, so ``9.81``
 means 981/100 exactly) and every expression string is parsed by :func:`ast.parse`
@@ -48,6 +50,7 @@ from typing import Any
 
 import sympy as sp
 
+from vehicle_workbench.analysis.sdc._check_table import check_table
 from vehicle_workbench.analysis.sdc._model import (
     FUNCTIONS,
     MAX_BITS,
@@ -77,7 +80,17 @@ _BINARY = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**
 _UNARY = {ast.USub: "-", ast.UAdd: "+"}
 _HINTS = {ast.BitXor: " (use ** for powers)", ast.FloorDiv: "", ast.Mod: "", ast.MatMult: ""}
 _CONSTANTS = {"pi": sp.pi}
-_TOP_KEYS = {"name", "states", "inputs", "parameters", "definitions", "model", "domain", "weights"}
+_TOP_KEYS = {
+    "name",
+    "states",
+    "inputs",
+    "parameters",
+    "definitions",
+    "model",
+    "domain",
+    "weights",
+    "check",
+}
 #: Names a constant expression (a parameter, a domain bound) may use besides numbers.
 _EXACT = {"pi": sp.pi, "e": sp.E}
 _MODEL_KEYS = {"f", "B", "A", "b"}
@@ -500,6 +513,7 @@ def _loads(text: str, default_name: str) -> SDCModel:
             field_key(sorted(extra)[0]),
             "unknown key (expected " + ", ".join(sorted(_TOP_KEYS)) + ")",
         )
+    check_table(doc)  # the test settings: validated, not part of the model
     name = _get(doc, "name", "name", str, required=False) or default_name
     states = _names(_get(doc, "states", "states", list), "states")
     inputs = _names(_get(doc, "inputs", "inputs", list), "inputs")
@@ -752,7 +766,7 @@ def load_sdc(path: str | os.PathLike[str]) -> SDCModel:
     Examples
     --------
     >>> from importlib.resources import files
-    >>> model = load_sdc(files("vehicle_workbench.analysis.sdc") / "examples" / "pendulum.toml")
+    >>> model = load_sdc(files("vehicle_workbench.analysis.sdc") / "examples" / "pendulum.sdc.toml")
     >>> model.name, model.n, model.m, model.parameters["g"]
     ('pendulum', 2, 1, 981/100)
     """

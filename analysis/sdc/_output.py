@@ -45,6 +45,7 @@ from vehicle_workbench.proofs.infra.safe_io import atomic_write_text
 
 __all__ = [
     "as_json",
+    "json_text",
     "text",
     "markdown",
     "write_json",
@@ -53,6 +54,7 @@ __all__ = [
     "json_number",
     "version",
     "label",
+    "evidence",
 ]
 
 
@@ -317,8 +319,42 @@ def label(p) -> str:
     return p.name
 
 
+def evidence(p) -> str:
+    """What stands behind a property's status, in a few words (the tables' column).
+
+    ``proved``: the share certified (100%); ``refuted``: a counterexample (the share
+    certified elsewhere says nothing about the verdict); ``sampled``: samples, never a
+    certified share; ``unknown``: the share the search certified before it stopped.
+
+    Parameters
+    ----------
+    p : PropertyResult
+        One property of a report.
+
+    Returns
+    -------
+    str
+        The column's text.
+
+    Examples
+    --------
+    >>> from vehicle_workbench.analysis.sdc._properties import PropertyResult
+    >>> evidence(PropertyResult("riccati", "sampled", "held at 8 states", "sampled"))
+    'at samples'
+    >>> evidence(PropertyResult("identity", "refuted", "residual 1", "arb", {"x": 0.5}))
+    'counterexample'
+    """
+    if p.status == "refuted":
+        return "counterexample"
+    if p.status == "sampled":
+        return "at samples"
+    if p.status == "unknown" and p.certified_fraction <= 0:
+        return "-"
+    return f"{percent(p.certified_fraction, p.status == 'proved')} certified"
+
+
 def text(report: SDCReport) -> str:
-    """One line per property (status, share certified, detail), counterexamples, verdict."""
+    """One line per property (status, its evidence, detail), counterexamples, verdict."""
     model = report.model
     lines = [
         f"check-sdc {printable(model.name)}: {_count(model.n, 'state')}, "
@@ -326,9 +362,9 @@ def text(report: SDCReport) -> str:
         "domain " + _domain(report)
     ]
     for p in report.properties:
-        share = f"{percent(p.certified_fraction, p.status == 'proved'):>9} certified"
         lines.append(
-            f"  {label(p):<16} {p.status:<8} {share}  {p.seconds:6.2f} s  {printable(p.detail)}"
+            f"  {label(p):<16} {p.status:<8} {evidence(p):>19}  {p.seconds:6.2f} s  "
+            f"{printable(p.detail)}"
         )
         if p.counterexample is not None:
             lines.append(
@@ -365,14 +401,12 @@ def markdown(report: SDCReport) -> str:
         f"and {_count(model.m, 'input')} ({', '.join(map(_md, model.inputs))}); domain "
         f"{_domain(report)}.",
         "",
-        "| property | status | certified | seconds | method |",
+        "| property | status | evidence | seconds | method |",
         "|---|---|---|---|---|",
     ]
     for p in report.properties:
         out.append(
-            f"| {label(p)} | **{p.status}** | "
-            f"{percent(p.certified_fraction, p.status == 'proved')} | "
-            f"{p.seconds:.2f} | {p.method} |"
+            f"| {label(p)} | **{p.status}** | {evidence(p)} | {p.seconds:.2f} | {p.method} |"
         )
     for p in report.properties:
         out += ["", f"## {label(p)}: {p.status}", "", printable(p.detail)]
@@ -406,10 +440,15 @@ def markdown(report: SDCReport) -> str:
     return "\n".join(out)
 
 
+def json_text(report: SDCReport) -> str:
+    """:func:`as_json` as the text ``--json`` writes (indented, UTF-8 kept)."""
+    return json.dumps(as_json(report), indent=1, ensure_ascii=False) + "\n"
+
+
 def write_json(path: Path, report: SDCReport) -> Path:
-    """Write :func:`as_json` to ``path`` atomically (a temporary file, then a rename)."""
+    """Write :func:`json_text` to ``path`` atomically (a temporary file, then a rename)."""
     path = Path(path)
-    atomic_write_text(path, json.dumps(as_json(report), indent=1, ensure_ascii=False) + "\n")
+    atomic_write_text(path, json_text(report))
     return path
 
 

@@ -206,6 +206,10 @@ class SDCReport:
     >>> report = check_sdc(model, samples=4, max_boxes=50)
     >>> report.verdict, report.exit_code, report["controllability"].status
     ('pass', 0, 'proved')
+    >>> print(str(report).splitlines()[-1].split(";")[0])
+    verdict: pass (identity, stabilizability and detectability proved, riccati sampled)
+    >>> report.as_dict()["verdict"], report.to_markdown().startswith("#")
+    ('pass', True)
     """
 
     model: Any  # an SDCModel (a stand-in with the name only when the file did not load)
@@ -220,10 +224,41 @@ class SDCReport:
         return EXIT_CODES[self.verdict]
 
     def __getitem__(self, name: str) -> PropertyResult:
+        """The property called ``name`` (:data:`~analysis.sdc._result.PROPERTIES`)."""
         for p in self.properties:
             if p.name == name:
                 return p
         raise KeyError(name)
+
+    # The renderers live in analysis.sdc._output, which imports this module: imported
+    # when called.
+    def __str__(self) -> str:
+        """The report as ``workbench check-sdc`` prints it (one line per property)."""
+        from vehicle_workbench.analysis.sdc._output import text
+
+        return text(self)
+
+    def __repr__(self) -> str:
+        statuses = ", ".join(f"{p.name} {p.status}" for p in self.properties)
+        return f"SDCReport({self.model.name!r}: {self.verdict}; {statuses})"
+
+    def to_markdown(self) -> str:
+        """The report as Markdown, as ``workbench check-sdc --markdown`` writes it."""
+        from vehicle_workbench.analysis.sdc._output import markdown
+
+        return markdown(self)
+
+    def to_json(self) -> str:
+        """The report as JSON text, as ``workbench check-sdc --json`` writes it."""
+        from vehicle_workbench.analysis.sdc._output import json_text
+
+        return json_text(self)
+
+    def as_dict(self) -> dict[str, Any]:
+        """The report as the JSON document's object (numbers, strings, lists, dicts)."""
+        from vehicle_workbench.analysis.sdc._output import as_json
+
+        return as_json(self)
 
 
 def build_report(

@@ -111,7 +111,7 @@ def test_chord_counterexample_sits_on_the_slope_zero_set():
 
 @pytest.mark.parametrize("name", ["controllability", "stabilizability"])
 def test_chord_counterexamples_replay(name):
-    model = load_sdc(EXAMPLES / "braking_chord.toml")
+    model = load_sdc(EXAMPLES / "braking_chord.sdc.toml")
     result = report("chord")[name]
     point = result.exact_counterexample
     coords = [point[n] for n in model.names]

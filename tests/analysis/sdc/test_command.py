@@ -97,7 +97,7 @@ def _run(argv, capsys):
 
 def test_pendulum_passes_with_json_and_markdown(tmp_path, capsys):
     jsonschema = pytest.importorskip("jsonschema")
-    code, out, err = _run([EXAMPLES / "pendulum.toml", "--json", tmp_path / "r.json",
+    code, out, err = _run([EXAMPLES / "pendulum.sdc.toml", "--json", tmp_path / "r.json",
                            "--markdown", tmp_path / "r.md", "--samples", "8"], capsys)
     assert code == 0 and not err
     assert "verdict: pass" in out and out.count("\n  ") >= 6
@@ -174,8 +174,8 @@ def test_bad_files_exit_2_with_one_line(tmp_path, capsys, text, field):
 
 
 def test_usage_errors_exit_2(tmp_path, capsys):
-    for argv in ([tmp_path / "missing.toml"], [EXAMPLES / "pendulum.toml", "--time-limit", "0"],
-                 [EXAMPLES / "pendulum.toml", "--samples", "x"]):
+    for argv in ([tmp_path / "missing.toml"], [EXAMPLES / "pendulum.sdc.toml", "--time-limit", "0"],
+                 [EXAMPLES / "pendulum.sdc.toml", "--samples", "x"]):
         code, _, err = _run(argv, capsys)
         assert code == 2 and "error" in err
 

@@ -24,6 +24,10 @@ def status(rep, prop: str) -> str:
 def test_ball_and_beam_fails_at_th_pi():
     rep = report("ball_and_beam")
     assert rep.verdict == "fail"
+    # and the file says so, for the pytest plugin
+    from vehicle_workbench.analysis.sdc._check_table import read_check_table
+
+    assert read_check_table(EXAMPLES / "ball_and_beam.sdc.toml", 10**6).expect == rep.verdict
     assert status(rep, "identity") == "proved"
     for prop in ("controllability", "stabilizability"):
         result = next(p for p in rep.properties if p.name == prop)

@@ -318,7 +318,7 @@ def test_special_files_are_refused_at_once(tmp_path, capsys, alarm):
 
 def test_a_symbolic_link_to_a_file_is_read_and_large_files_are_refused(tmp_path):
     link = tmp_path / "link.toml"
-    link.symlink_to(EXAMPLES / "pendulum.toml")
+    link.symlink_to(EXAMPLES / "pendulum.sdc.toml")
     assert load_sdc(link).names == ("x1", "x2")
     big = tmp_path / "big.toml"
     big.write_text("#" * 2_000_001)
@@ -338,13 +338,13 @@ def test_a_symbolic_link_to_a_file_is_read_and_large_files_are_refused(tmp_path)
     (["--time-limit", "-10"], "--time-limit"),
 ])
 def test_unbounded_options_are_usage_errors(argv, needle, capsys):
-    code, out, err = _run([EXAMPLES / "pendulum.toml", *argv], capsys)
+    code, out, err = _run([EXAMPLES / "pendulum.sdc.toml", *argv], capsys)
     assert code == 2 and not out and needle in err and err.count("\n") == 1
 
 
 def test_outputs_never_overwrite_the_input_or_each_other(tmp_path, capsys):
     model = tmp_path / "model.toml"
-    model.write_text((EXAMPLES / "pendulum.toml").read_text())
+    model.write_text((EXAMPLES / "pendulum.sdc.toml").read_text())
     before = model.read_bytes()
     link = tmp_path / "link.json"
     link.symlink_to(model)
@@ -368,7 +368,7 @@ def test_outputs_are_checked_before_the_run(tmp_path, capsys, monkeypatch):
         raise AssertionError("ran")
     monkeypatch.setattr(_command, "run", never)
     (tmp_path / "file").write_text("")
-    code, _, err = _run([EXAMPLES / "pendulum.toml", "--json", tmp_path / "file" / "r.json"],
+    code, _, err = _run([EXAMPLES / "pendulum.sdc.toml", "--json", tmp_path / "file" / "r.json"],
                         capsys)
     assert code == 2 and "--json" in err
 
@@ -466,7 +466,7 @@ def test_an_unexpected_exception_is_exit_4_in_one_line(capsys, monkeypatch):
     def broken(_):
         raise RuntimeError("something broke\n  at the second line")
     monkeypatch.setattr(_command, "run", broken)
-    code, out, err = _run([EXAMPLES / "pendulum.toml"], capsys)
+    code, out, err = _run([EXAMPLES / "pendulum.sdc.toml"], capsys)
     assert code == 4 and not out and err.count("\n") == 1
     assert err == ("workbench check-sdc: internal error: RuntimeError: something broke at "
                    "the second line (please report)\n")
@@ -478,7 +478,7 @@ def test_an_exception_inside_the_check_is_exit_4_in_one_line(capsys, monkeypatch
     def broken(*args, **kwargs):
         raise ZeroDivisionError("inside")
     monkeypatch.setattr(_pipeline, "identity", broken)
-    code, out, err = _run([EXAMPLES / "pendulum.toml", "--samples", "4"], capsys)
+    code, out, err = _run([EXAMPLES / "pendulum.sdc.toml", "--samples", "4"], capsys)
     assert code == 4, (out, err)
     assert err.count("\n") == 1 and "Traceback" not in err
     assert err.startswith("workbench check-sdc: internal error: ZeroDivisionError")
@@ -491,7 +491,7 @@ def test_ctrl_c_is_exit_130_in_one_line(capsys, monkeypatch):
     def interrupted(_):
         raise KeyboardInterrupt
     monkeypatch.setattr(_command, "run", interrupted)
-    code, out, err = _run([EXAMPLES / "pendulum.toml"], capsys)
+    code, out, err = _run([EXAMPLES / "pendulum.sdc.toml"], capsys)
     assert code == 130 and err == "workbench check-sdc: interrupted\n"
 
 
@@ -519,7 +519,7 @@ def test_an_output_through_a_link_writes_its_target_and_keeps_the_link(tmp_path,
     link.symlink_to(target)
     dangling = tmp_path / "new.md"
     dangling.symlink_to(tmp_path / "reports" / "new-target.md")
-    code, out, err = _run([EXAMPLES / "pendulum.toml", "--samples", "4", "--json", link,
+    code, out, err = _run([EXAMPLES / "pendulum.sdc.toml", "--samples", "4", "--json", link,
                            "--markdown", dangling], capsys)
     assert code == 0 and not err
     assert link.is_symlink() and dangling.is_symlink()
@@ -532,7 +532,7 @@ def test_an_output_through_a_link_writes_its_target_and_keeps_the_link(tmp_path,
 def test_a_written_output_honours_the_umask(tmp_path, capsys):
     old = os.umask(0o022)
     try:
-        code, _, _ = _run([EXAMPLES / "pendulum.toml", "--samples", "4", "--json",
+        code, _, _ = _run([EXAMPLES / "pendulum.sdc.toml", "--samples", "4", "--json",
                            tmp_path / "r.json"], capsys)
     finally:
         os.umask(old)
@@ -545,7 +545,7 @@ def test_device_and_system_paths_are_never_outputs(device, tmp_path, capsys):
     if device == "link-to-null":
         device = tmp_path / "out.json"
         device.symlink_to("/dev/null")
-    code, out, err = _run([EXAMPLES / "pendulum.toml", "--json", device], capsys)
+    code, out, err = _run([EXAMPLES / "pendulum.sdc.toml", "--json", device], capsys)
     assert code == 2 and not out
     _bad_input(err, "device or system path")
     assert Path("/dev/null").exists() and not Path("/dev/null").is_file()
@@ -576,7 +576,7 @@ def test_assert_sdc_names_the_argument(kwargs, argument, error):
     from vehicle_workbench.analysis.sdc import assert_sdc
     from vehicle_workbench.proofs.infra.errors import InvalidArgument
 
-    kwargs = {"model_or_path": EXAMPLES / "pendulum.toml", **kwargs}
+    kwargs = {"model_or_path": EXAMPLES / "pendulum.sdc.toml", **kwargs}
     with pytest.raises(InvalidArgument) as err:
         assert_sdc(**kwargs)
     assert err.value.argument == argument and isinstance(err.value, error)
@@ -587,7 +587,7 @@ def test_assert_sdc_raises_the_loaders_error_naming_the_field(tmp_path):
     from vehicle_workbench.proofs.infra.errors import SDCFileError
 
     path = tmp_path / "bad.sdc.toml"
-    path.write_text((EXAMPLES / "pendulum.toml").read_text().replace('"-g/l*sin(x1)"',
+    path.write_text((EXAMPLES / "pendulum.sdc.toml").read_text().replace('"-g/l*sin(x1)"',
                                                                      '"-g/l*sin(x1"'))
     with pytest.raises(SDCFileError) as err:
         assert_sdc(path, time_limit=60)
@@ -602,7 +602,7 @@ def test_plugin_options_out_of_range_are_usage_errors(option, tmp_path):
     import subprocess
     import sys
 
-    (tmp_path / "m.sdc.toml").write_text((EXAMPLES / "pendulum.toml").read_text())
+    (tmp_path / "m.sdc.toml").write_text((EXAMPLES / "pendulum.sdc.toml").read_text())
     done = subprocess.run([sys.executable, "-m", "pytest", "-p", "no:cacheprovider", *option],
                           cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert done.returncode == pytest.ExitCode.USAGE_ERROR
@@ -613,7 +613,7 @@ def test_plugin_options_out_of_range_are_usage_errors(option, tmp_path):
     "Q = [[0, 0], [0, 0]]", "Q = [[1e-300, 0], [0, 1e-300]]", "Q = [[1e300, 0], [0, 1e300]]",
     "R = [[1e-300]]", "R = [[1e300]]", "Q = [[0, 0], [0, 0]]\nR = [[1e300]]"])
 def test_extreme_weights_are_never_an_internal_error(weights, tmp_path, capsys):
-    doc = (EXAMPLES / "pendulum.toml").read_text()
+    doc = (EXAMPLES / "pendulum.sdc.toml").read_text()
     doc = doc.split("[weights]")[0] + "[weights]\n" + weights + "\n"
     code, out, err = _check_file(tmp_path, capsys, doc)
     assert code in (0, 1, 3) and not err, (code, err)
@@ -624,7 +624,7 @@ def test_a_loop_of_links_is_refused_and_left_alone(tmp_path, capsys):
     one, two = tmp_path / "one.json", tmp_path / "two.json"
     one.symlink_to(two)
     two.symlink_to(one)
-    code, out, err = _run([EXAMPLES / "pendulum.toml", "--json", one], capsys)
+    code, out, err = _run([EXAMPLES / "pendulum.sdc.toml", "--json", one], capsys)
     assert code == 2 and not out
     _bad_input(err, "loop of links")
     assert one.is_symlink() and two.is_symlink()

@@ -38,7 +38,7 @@ def test_lmi_never_changes_the_verdict_or_exit_code(tmp_path):
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[3]
-    example = root / "analysis" / "sdc" / "examples" / "pendulum.toml"
+    example = root / "analysis" / "sdc" / "examples" / "pendulum.sdc.toml"
     out = tmp_path / "p.json"
     plain = main(["check-sdc", str(example), "--samples", "8"])
     with_lmi = main(["check-sdc", str(example), "--samples", "8", "--lmi", "--json", str(out)])

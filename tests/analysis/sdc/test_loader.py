@@ -389,6 +389,6 @@ def test_numbers_are_exact_and_multiline_expressions_work():
 
 @pytest.mark.parametrize("name", ["pendulum", "braking_chord", "braking_secant"])
 def test_example_files_load(name):
-    model = load_sdc(EXAMPLES / f"{name}.toml")
+    model = load_sdc(EXAMPLES / f"{name}.sdc.toml")
     assert model.name == name and model.A.shape == (model.n, model.n)
     assert model.B.shape == (model.n, model.m)

@@ -81,7 +81,8 @@ def test_samples_help_names_everything_it_controls(capsys):
 
 
 # -- round three of hostile inputs: messages that say what is wrong -----------------------
-PENDULUM = Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples" / "pendulum.toml"
+PENDULUM = (Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples"
+            / "pendulum.sdc.toml")
 
 
 def test_a_byte_order_mark_is_accepted(tmp_path):

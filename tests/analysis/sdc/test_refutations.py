@@ -201,7 +201,7 @@ def test_braking_chord_fails_at_its_canonical_state():
     # test_golden.py checks the CLI still writes (one run of the example for both).
     from vehicle_workbench.proofs.braking.chord_slope import enclose_root
 
-    doc = json.loads((Path(__file__).resolve().parent / "golden" / "braking_chord.json"
+    doc = json.loads((Path(__file__).resolve().parent / "golden" / "braking_chord.sdc.json"
                       ).read_text())
     props = {p["name"]: p for p in doc["properties"]}
     assert doc["verdict"] == "fail" and props["stabilizability"]["status"] == "refuted"
@@ -212,7 +212,7 @@ def test_braking_chord_fails_at_its_canonical_state():
     root = enclose_root("lambda_v", sp.Rational(exact["Vx"]))
     assert abs(float(sp.Rational(exact["e5"]) + sp.Rational(3, 20)) - root.mid) < 1e-12
     assert props["controllability"]["counterexample_exact"] == exact
-    model = load_sdc(EXAMPLES / "braking_chord.toml")
+    model = load_sdc(EXAMPLES / "braking_chord.sdc.toml")
     result = PropertyResult("stabilizability", "refuted", "", "", {
         k: float(v) for k, v in props["stabilizability"]["counterexample"].items()},
         exact_counterexample=exact)

@@ -182,7 +182,7 @@ def test_the_memory_limit_stops_a_growing_expansion_promptly(tmp_path):
                                                 ("braking_chord", 1)])
 def test_the_examples_keep_their_verdicts_under_a_tighter_limit(name, expected, capsys):
     # under the default limit (600 s) the reports are the golden ones (test_golden)
-    argv = ["check-sdc", str(EXAMPLES / f"{name}.toml"), "--time-limit", "120"]
+    argv = ["check-sdc", str(EXAMPLES / f"{name}.sdc.toml"), "--time-limit", "120"]
     assert main(argv) == expected
     capsys.readouterr()
 
@@ -244,7 +244,7 @@ def test_a_memory_error_in_the_child_is_unknown_memory_limit(monkeypatch, forked
 
 def test_an_internal_error_is_exit_4_in_one_line(monkeypatch, tmp_path, capsys, forked):
     monkeypatch.setattr(_pipeline, "riccati", _bug)
-    code = main(["check-sdc", str(EXAMPLES / "pendulum.toml"), "--samples", "4"])
+    code = main(["check-sdc", str(EXAMPLES / "pendulum.sdc.toml"), "--samples", "4"])
     err = capsys.readouterr().err
     assert code == 4 and err.count("\n") == 1 and "TypeError: planted" in err
     assert "Traceback" not in err

@@ -32,7 +32,7 @@ def _stripped(report):
 def _check(tmp_path, name, *options):
     out = tmp_path / f"{name}-{'-'.join(options).replace('/', '_').replace(':', '_')}.json"
     done = subprocess.run([WORKBENCH, "check-sdc",
-                           str(EXAMPLES / f"{name}.toml"), "--json", str(out), *options],
+                           str(EXAMPLES / f"{name}.sdc.toml"), "--json", str(out), *options],
                           capture_output=True, text=True, timeout=600)
     return done.returncode, json.loads(out.read_text())
 
@@ -45,14 +45,14 @@ def test_one_worker_gives_the_golden_report(tmp_path, name, code):
 
     rc, one = _check(tmp_path, name, "--workers", "1")
     assert rc == code
-    golden = json.loads((GOLDEN / f"{name}.json").read_text())
+    golden = json.loads((GOLDEN / f"{name}.sdc.json").read_text())
     assert not differences(golden, without_timings(one))
 
 
 @pytest.mark.parametrize("value", ["0", "257", "two", "-1"])
 def test_workers_validated(value):
     done = subprocess.run([WORKBENCH, "check-sdc",
-                           str(EXAMPLES / "pendulum.toml"), "--workers", value],
+                           str(EXAMPLES / "pendulum.sdc.toml"), "--workers", value],
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 2 and "--workers" in done.stderr
 
@@ -62,7 +62,7 @@ def test_check_sdc_rejects_bad_workers_and_scheduler():
     from vehicle_workbench.analysis.sdc._loader import load_sdc
     from vehicle_workbench.proofs.infra.errors import InvalidArgument
 
-    model = load_sdc(EXAMPLES / "pendulum.toml")
+    model = load_sdc(EXAMPLES / "pendulum.sdc.toml")
     with pytest.raises(InvalidArgument, match="workers"):
         check_sdc(model, workers=0)
     with pytest.raises(InvalidArgument, match="scheduler"):
@@ -108,7 +108,7 @@ def test_the_scheduler_runs_the_branch_and_bound_with_the_same_report(tmp_path):
 @pytest.mark.parametrize("address", ["foo", "not a url at all", "tcp://127.0.0.1",
                                      "tcp://127.0.0.1:99999", "http://127.0.0.1:8786"])
 def test_a_malformed_scheduler_address_is_a_usage_error(address):
-    done = subprocess.run([WORKBENCH, "check-sdc", str(EXAMPLES / "pendulum.toml"),
+    done = subprocess.run([WORKBENCH, "check-sdc", str(EXAMPLES / "pendulum.sdc.toml"),
                            "--scheduler", address], capture_output=True, text=True,
                           timeout=120)
     assert done.returncode == 2 and "--scheduler" in done.stderr
@@ -117,7 +117,7 @@ def test_a_malformed_scheduler_address_is_a_usage_error(address):
 
 def test_an_unreachable_scheduler_is_exit_2_in_one_line():
     # nothing listens on port 1; the connection gives up after CONNECT_SECONDS
-    done = subprocess.run([WORKBENCH, "check-sdc", str(EXAMPLES / "pendulum.toml"),
+    done = subprocess.run([WORKBENCH, "check-sdc", str(EXAMPLES / "pendulum.sdc.toml"),
                            "--scheduler", "tcp://127.0.0.1:1"], capture_output=True,
                           text=True, timeout=120)
     assert done.returncode == 2 and "cannot reach a Dask scheduler" in done.stderr

@@ -159,7 +159,8 @@ def test_report_figures_are_written(tmp_path):
     for cid in IDS:
         found = _check(cid, report_dir=tmp_path)
         for fig in found.figures:
-            assert (tmp_path / fig).stat().st_size > 10_000
+            path = fig[0] if isinstance(fig, tuple) else fig  # (path, caption) or a path
+            assert (tmp_path / path).stat().st_size > 10_000
     speed = _check("C4.sim.speed", report_dir=tmp_path)
     captions = dict(f for f in speed.figures if isinstance(f, tuple))
     assert "Option sensitivity" in captions["figures/c4_sim_sensitivity.png"]
