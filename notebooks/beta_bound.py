@@ -287,14 +287,11 @@ display(Markdown("| quantity | value |\n|---|---|\n"
 # %% [markdown]
 # ## What a designer should take from this
 #
-# * (4.26) is a one-line consequence of the lateral force balance with linear tyres,
-#   linearised at straight running; its $\beta$ and $\gamma_d$ coefficients are right,
-#   its printed $\delta$ coefficient is not (about twice the derived one, see the
-#   summary).  Recompute the coefficients from $C_f$, $m$, $V$ before using the bound.
-# * Use the bound under the derived coefficients (summary table) as the side-slip
-#   budget of the lane change, not the printed 0.3678: the printed one is optimistic by
-#   the increase shown in the summary.
-# * The bound is the maximum of a *linear* model at constant $V = 30$ m/s: it holds
-#   only while the seed's assumptions hold ($\gamma \approx \gamma_d$, $\dot V \approx 0$,
-#   $|\beta| \ll 1$, equal side forces).  Check them along the simulated manoeuvre
-#   (notebook `yaw_sim`) before quoting the bound for a faulty vehicle.
+# Built from the facts the ledger's checks compute (`analysis.yaw.beta_notes`), so the
+# notes cannot recommend a bound the ledger finds wanting.
+
+# %%
+from vehicle_workbench.analysis.yaw.beta_notes import beta_notes, render  # noqa: E402
+from vehicle_workbench.proofs.options import default_interpretation  # noqa: E402
+
+display(Markdown(render(beta_notes(default_interpretation()))))

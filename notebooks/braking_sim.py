@@ -375,15 +375,11 @@ display(Markdown("| quantity | value |\n|---|---|\n"
 # %% [markdown]
 # ## What a designer should take from this
 #
-# * The combined scheme does what the seed claims for the transient: under the 40 %
-#   rear-left degradation it keeps the lateral motion and the slips close to the nominal
-#   SDRE0, where the SDRE alone drifts sideways.  Keep the ISMC on top of the SDRE.
-# * The boundary layer is lost at low speed by the 1 kHz hold, not by the law (exit
-#   speed and its scaling with $h$ in the summary).  Either raise the control rate, or
-#   widen $\varepsilon$ (or lower $\rho$) as $V_x$ falls, since the held layer gain grows
-#   like $h\rho/(\varepsilon V_x^2)$; or hand over to a plain ABS below that speed.
-# * With the coupled $D_s$ the seed's disturbance bound (P3) no longer holds (summary):
-#   raise $\rho_d$ with the coupling, or the reaching guarantee is void.
-# * Do not choose between the schemes by the seed's printed costs: their ordering is
-#   contradicted by the runs (ledger row C3.J.order), and the SDRE+ISMC cost is inflated
-#   by its chattering tail below the layer-exit speed (summary).
+# Built from the facts the ledger's checks compute (`analysis.braking.notes`): each
+# claim's status is the ledger's, so the notes cannot recommend the ISMC without the
+# actuation it needs.
+
+# %%
+from vehicle_workbench.analysis.braking.notes import braking_notes, render  # noqa: E402
+
+display(Markdown(render(braking_notes(default_interpretation()))))

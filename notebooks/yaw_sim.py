@@ -331,16 +331,10 @@ display(Markdown("| quantity | value |\n|---|---|\n"
 # %% [markdown]
 # ## What a designer should take from this
 #
-# * The reliable switch works: after the alarm the RSMC holds the yaw rate on its
-#   reference with three, two or even one healthy wheel, where the SMC loses tracking
-#   and brakes the car much harder (summary and multi-fault table).  Keep the observer
-#   and the switch of $H$; the alarm comes a few milliseconds after an outage.
-# * The seed's lane change is not drivable as specified: it demands a lateral
-#   acceleration about twice the adhesion limit of its own tyres (summary).  Re-plan the
-#   manoeuvre (smaller steering amplitude or speed) before judging any controller on it.
-# * $\rho$ is not in the seed and the disturbance bound alone does not reproduce the
-#   printed speeds; choose $\rho$ from Assumption 4.1 for the faults you must survive,
-#   and remember that no $\rho$ covers the detection window of an undetected outage.
-# * With one healthy wheel left, $G_H = g_1$ passes near zero at its peak slip (minimum
-#   of $\lVert G_H\rVert$ in the multi-fault table): limit that wheel's slip or
-#   regularise the pseudo-inverse (notebook `yaw_rsmc`).
+# Built from the runs and checks above (`analysis.yaw.notes`): every number and every
+# "holds" here is the ledger's, so the notes cannot contradict its rows.
+
+# %%
+from vehicle_workbench.analysis.yaw.notes import render, yaw_notes  # noqa: E402
+
+display(Markdown(render(yaw_notes(interp))))

@@ -22,9 +22,9 @@ __all__ = ["CLAIMS"]
 _TABLE = [
     # Chapter 3: braking, SDRE + ISMC
     Claim("C3.identity", 3, "§3.3.2, eq. (3.4)",
-          "A1(e1) e1 + b(e1) = f1(e1) for the SDC factorisation", "0"),
+          "A1(e1) e1 + b(e1) = f1(e1) for the SDC factorisation", "0", printed_by_seed=False),
     Claim("C3.M.zero_block", 3, "§3.3.2, Assumption 3.4",
-          "the top-left 3x4 block of M is zero", "0"),
+          "the top-left 3x4 block of M is zero", "0", printed_by_seed=False),
     Claim("C3.M21", 3, "§3.3.2, Assumption 3.4",
           "M21 = diag[1/tau, Rw/(Jw e1), Rw/(Jw e1), Rw/(Jw e1)]",
           "diag(1/tau, R_w/(J_w*V_x), R_w/(J_w*V_x), R_w/(J_w*V_x))"),
@@ -66,9 +66,9 @@ _TABLE = [
           "with coupled Ds, Tf and Trr help compensate Trl's degradation"),
     # Chapter 4: yaw, reliable SMC
     Claim("C4.reldeg", 4, "§4.2.1, eq. (4.10)",
-          "y = gamma has relative degree 2", "0"),
+          "y = gamma has relative degree 2", "0", printed_by_seed=False),
     Claim("C4.pinv", 4, "§4.2.1, eq. (4.24)",
-          "G_H G_H^+ = 1 when rank G_H = 1", "0"),
+          "G_H G_H^+ = 1 when rank G_H = 1", "0", printed_by_seed=False),
     Claim("C4.sliding", 4, "§4.2.1, eq. (4.25)",
           "sigma sigma_dot <= -eta |sigma| under Assumption 4.1"),
     Claim("C4.fdd", 4, "§4.2.3, eqs. (4.27)-(4.28)",

@@ -35,6 +35,10 @@ class Claim:
     added : bool
         ``True`` for a finding the workbench adds beyond the seed's own statements;
         such claims form a section of their own, after the two chapters.
+    printed_by_seed : bool
+        ``False`` where the seed prints no value and ``printed`` is the value the check
+        finds when the statement holds (``"0"``: the residual of an identity); the
+        report then says so instead of "the seed prints".
 
     Examples
     --------
@@ -49,6 +53,7 @@ class Claim:
     statement: str
     printed: Any = None
     added: bool = False
+    printed_by_seed: bool = True
 
     @property
     def thesis(self) -> Any:

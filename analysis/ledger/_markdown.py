@@ -663,6 +663,49 @@ def _notebooks_of(ledger: Ledger, claim_id: str) -> list[str]:
 # --- sections ------------------------------------------------------------------------------
 
 
+#: A ``differs`` whose largest relative deviation from the printed numbers is at most
+#: this is listed as *narrowly*: the printed number is matched to within what an
+#: unstated set-up (integrator, tolerances, parameters the seed does not print) moves a
+#: re-simulation by; above it, *materially*.
+NARROW_DEVIATION = 0.01
+
+
+def _largest_deviation(result: Result) -> float | None:
+    dev = _deviation(result)
+    if isinstance(dev, dict):
+        return max((abs(d) for d in dev.values()), default=None)
+    return None if dev is None else abs(dev)
+
+
+def _by_size(rows: list[Result]) -> list[tuple[str, list[Result]]]:
+    """``differs`` rows split by the size of their deviation (:data:`NARROW_DEVIATION`);
+    a row without a numeric deviation (a formula, a criterion) is *material*."""
+    narrow = [r for r in rows if (d := _largest_deviation(r)) is not None and d <= NARROW_DEVIATION]
+    material = [r for r in rows if r not in narrow]
+    limit = f"{100 * NARROW_DEVIATION:g} %"
+    groups = [
+        (
+            f"*Materially* (a deviation above {limit}, a formula or a criterion that fails):",
+            material,
+        ),
+        (f"*Narrowly* (every printed number matched within {limit}):", narrow),
+    ]
+    return [(title, group) for title, group in groups if group]
+
+
+def _found(result: Result) -> str:
+    """The value for the summary when it reads as a finding (a number, a short text, named
+    numbers); ``""`` for raw facts (flags, long structures), which the reason says."""
+    value = result.value
+    if isinstance(value, Mapping):
+        if not value or not all(_number(v) is not None for v in value.values()):
+            return ""
+    elif isinstance(value, bool) or value is None:
+        return ""
+    text = _fmt(value)
+    return text if len(text) <= 90 else ""
+
+
 def _summary(doc: _Doc, results: list[Result]) -> None:
     from vehicle_workbench.analysis.ledger._report import summary
 
@@ -694,17 +737,22 @@ def _summary(doc: _Doc, results: list[Result]) -> None:
     for status in shown:
         rows = by_status[status]
         doc.add(f"**{status}** ({len(rows)}) — {STATUS_MEANING[status]}:", "")
-        for r in rows:
-            value = _clip(_fmt(r.value), 90)
-            doc.add(
-                *_wrap(
-                    f"- [{r.claim.id}]({doc.link(_key(r))}): "
-                    f"{_prose(r.claim.statement)}. Found: {_code(value)}. "
-                    f"*Why:* {_prose(why_status(r, 300))}",
-                    "  ",
+        groups = _by_size(rows) if status == "differs" else [("", rows)]
+        for title, group in groups:
+            if title:
+                doc.add(title, "")
+            for r in group:
+                found = _found(r)
+                doc.add(
+                    *_wrap(
+                        f"- [{r.claim.id}]({doc.link(_key(r))}): "
+                        f"{_prose(r.claim.statement)}."
+                        + (f" Found: {_code(found)}." if found else "")
+                        + f" *Why:* {_prose(why_status(r, 900))}",
+                        "  ",
+                    )
                 )
-            )
-        doc.add("")
+            doc.add("")
     for status in ("not-checkable", "error", "pending"):
         rows = by_status.get(status, [])
         if rows:
@@ -774,6 +822,21 @@ def _provenance(doc: _Doc, interpretation: Interpretation, argv: list[str] | Non
     doc.add("")
 
 
+def _printed_cell(claim) -> str:
+    """The table's "seed prints" cell: the printed value, or, where the seed prints none,
+    the value that means the claim holds."""
+    if claim.printed_by_seed:
+        return _printed_text(claim.printed)
+    return f"— (holds: {_printed_text(claim.printed)})"
+
+
+def _deviation(result: Result) -> float | dict[str, float] | None:
+    """:func:`relative_deviation` against a value the seed printed (else ``None``)."""
+    if not result.claim.printed_by_seed:
+        return None
+    return relative_deviation(result.claim.printed, result.value)
+
+
 def _table(doc: _Doc, rows: list[Result]) -> None:
     doc.add(
         "| id | claim | the seed prints | the workbench finds | rel. dev. | status | method | s |",
@@ -786,16 +849,17 @@ def _table(doc: _Doc, rows: list[Result]) -> None:
         marked |= bool(dagger)
         doc.add(
             f"| [{r.claim.id}]({link}) | {_cell(_clip(r.claim.statement, 48))} | "
-            f"{_short_cell(_printed_text(r.claim.printed), link)} | "
+            f"{_short_cell(_printed_cell(r.claim), link)} | "
             f"{_short_cell(_fmt(r.value) if r.value is not None else '', link)} | "
-            f"{_deviation_cell(relative_deviation(r.claim.printed, r.value))} | "
+            f"{_deviation_cell(_deviation(r))} | "
             f"**{r.status}**{dagger} | {r.evidence or '—'} | {r.seconds:.2f} |"
         )
     doc.add("")
     if marked:
         doc.add(
-            "† the value agrees with the printed one; the status comes from something "
-            "else the check found (see *Why this status* in the section).",
+            "† the value agrees with the printed one (where the seed prints none, with the "
+            "value that means the claim holds); the status comes from something else the "
+            "check found (see *Why this status* in the section).",
             "",
         )
 
@@ -880,9 +944,10 @@ def _claim_section(
         meta.append("notebook: " + ", ".join(f"[{n}]({notebook_dir}/{n}.ipynb)" for n in notebooks))
     doc.add(" · ".join(meta), "")
     doc.add(*_wrap(f"**The seed:** {_prose(r.claim.statement)}."), "")
-    dev = relative_deviation(r.claim.printed, r.value)
+    dev = _deviation(r)
     if r.claim.printed is not None and not isinstance(dev, dict):  # else in the next table
-        doc.add(*_value_block("**The seed prints**", r.claim.printed))
+        label = "**The seed prints**" if r.claim.printed_by_seed else "**Holds when it finds**"
+        doc.add(*_value_block(label, r.claim.printed))
     if r.value is not None:
         doc.add(*_value_block("**The workbench finds**", r.value, r.claim.printed))
     if dev is not None and not isinstance(dev, dict):

@@ -384,15 +384,22 @@ def controls_after_5(interp: Interpretation, brief: bool = False) -> Finding:
                    evidence="simulated", reason=verdict + _stopped(R))
 
 
-def _max_abs_e(run: YawRun, t0: float) -> float:
+def max_abs_error(run: YawRun, t0: float) -> float:
+    """max |e| = max |gamma - gamma_d| of ``run`` from ``t0`` on (NaN on an empty window)."""
     m = run.window(t0)
     return float(np.abs(run.signals["e"][m]).max()) if m.any() else float("nan")
 
 
-def _tracking(run: YawRun, last: float) -> tuple[float, bool]:
-    e_after = _max_abs_e(run, last)
-    tracks = run.stop.ok and e_after <= TRACKING_SHARE * float(np.abs(run.gamma_d).max())
-    return e_after, tracks
+def tracking_limit(run: YawRun) -> float:
+    """The tracking criterion of ``C4.sim.multi_fault``: TRACKING_SHARE * max |gamma_d|."""
+    return TRACKING_SHARE * float(np.abs(run.gamma_d).max())
+
+
+def tracking(run: YawRun, last: float) -> tuple[float, bool]:
+    """max |e| after ``last`` and whether the run tracks: within :func:`tracking_limit`
+    and ended normally."""
+    e_after = max_abs_error(run, last)
+    return e_after, run.stop.ok and e_after <= tracking_limit(run)
 
 
 def multi_fault(interp: Interpretation, brief: bool = False) -> Finding:
@@ -401,9 +408,9 @@ def multi_fault(interp: Interpretation, brief: bool = False) -> Finding:
     for case in MULTI_FAULT:
         sc = SCENARIOS[case]
         R = run_for(interp, case, "RSMC")
-        e_after, tracks = _tracking(R, sc.last_fault)
+        e_after, tracks = tracking(R, sc.last_fault)
         value[case] = e_after
-        bound = TRACKING_SHARE * float(np.abs(R.gamma_d).max())
+        bound = tracking_limit(R)
         limit = f"{bound:.4f}"
         clauses[case] = (e_after / bound if bound else math.inf,
                          f"{case} max|e| after {sc.last_fault:g} s = {e_after:.4f} against "
@@ -415,9 +422,9 @@ def multi_fault(interp: Interpretation, brief: bool = False) -> Finding:
         smc = ""
         if not brief:
             S = run_for(interp, case, "SMC")
-            smc = f"; SMC max|e| {_tracking(S, sc.last_fault)[0]:.4f}, V(10) {S.final('V'):.2f}"
+            smc = f"; SMC max|e| {tracking(S, sc.last_fault)[0]:.4f}, V(10) {S.final('V'):.2f}"
         alarms = ", ".join(f"T{w} {t:.4f}" for w, t in sorted(R.alarms.items(), key=lambda x: x[1]))
-        settled = _max_abs_e(R, max(R.alarms.values(), default=sc.last_fault) + 1.0)
+        settled = max_abs_error(R, max(R.alarms.values(), default=sc.last_fault) + 1.0)
         parts.append(f"{case} ({', '.join(f.describe() for f in sc.faults)}): RSMC max|e| after "
                      f"{sc.last_fault:g} s = {e_after:.4f} (limit {TRACKING_SHARE:g} max|gamma_d| "
                      f"= {limit}: "

@@ -164,3 +164,21 @@ def test_each_simulated_check_declares_the_evidence_its_method_names(all_rows):
     for cid, r in all_rows.items():
         assert r.evidence == method_class(r.method), (cid, r.evidence, r.method)
     assert {r.evidence for r in all_rows.values()} == {"simulated", "sampled"}
+
+
+def test_the_notebooks_closing_notes_agree_with_the_ledger(all_rows):
+    from vehicle_workbench.analysis.braking.notes import braking_notes, render
+
+    notes = braking_notes(default_interpretation())
+    text = render(notes)
+    rows = all_rows  # the ledger's rows, under the perturbation family
+    assert notes.lateral_status == rows["C3.sim.sdre1_lateral"].status
+    assert notes.order_status == rows["C3.J.order"].status
+    assert f"is {rows['C3.J.order'].status} by the runs" in text \
+        or rows["C3.J.order"].status == "reproduced"
+    # the actuation caveat is there exactly when the ledger finds the limits left
+    caveat = "only with ideal actuators" in text
+    assert caveat == (rows["C3.sim.actuators"].status != "reproduced")
+    left = [case for case, limits in notes.violations.items() if limits]
+    assert all(case in rows["C3.sim.actuators"].reason for case in left)
+    assert ("leaves its boundary layer" in text) == (rows["C3.sim.in_layer"].status != "reproduced")

@@ -3,6 +3,7 @@ the option matrix -- on hand-made rows, no check runs."""
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 
 import pytest
 
@@ -26,7 +27,8 @@ from vehicle_workbench.analysis.ledger._markdown import (
 )
 from vehicle_workbench.proofs.options import default_interpretation
 
-RELDEG = Claim("C4.reldeg", 4, "§4.2.1, eq. (4.10)", "y = gamma has relative degree 2", "0")
+RELDEG = Claim("C4.reldeg", 4, "§4.2.1, eq. (4.10)", "y = gamma has relative degree 2", "0",
+               printed_by_seed=False)
 SPEED = Claim("C4.sim.speed", 4, "§4.3.1, Fig. 4.2(a)",
               "V falls from 30 to 24.48 (RSMC) and to 16.3 (SMC)",
               {"RSMC": "24.48", "SMC": "16.3"})
@@ -121,6 +123,29 @@ def test_summary_lists_the_findings_worst_first_with_statement_value_and_why(rep
     assert "`RSMC=24.5354, SMC=16.3522`" in summary
     assert "the relative degree is not defined there" in summary
     assert re.search(r"\*\*pending\*\* \(1, .*\[C4\.beta_bound\.assumptions\]", summary)
+    # a differs within 1 % of every printed number is listed as narrow
+    assert re.search(r"\*Narrowly\* \(every printed number matched within 1 %\):\s+- "
+                     r"\[C4\.sim\.speed\]", summary)
+    assert "*Materially*" not in summary
+    # flags are raw facts: the reason says what they mean, no "Found:" of them
+    order = summary[summary.index("[C3.J.order]("):summary.index("[C4.reldeg](")]
+    assert "Found:" not in order and "printed_order_holds" not in order
+
+
+def test_a_differs_beyond_one_percent_is_material():
+    from vehicle_workbench.analysis.ledger._markdown import _by_size
+
+    far = replace(_rows()[5], value={"RSMC": 26.0, "SMC": 16.3522})
+    groups = dict((title.split(" ")[0], rows) for title, rows in _by_size([_rows()[5], far]))
+    assert [r.value for r in groups["*Materially*"]] == [far.value]
+    assert [r.value for r in groups["*Narrowly*"]] == [_rows()[5].value]
+
+
+def test_a_claim_the_seed_prints_no_value_for_says_what_holds(report):
+    reldeg = _section(report, "### C4.reldeg: gap").split("\n### ")[0]
+    assert "**Holds when it finds**: `0`" in reldeg and "The seed prints" not in reldeg
+    row = next(line for line in report.splitlines() if line.startswith("| [C4.reldeg]"))
+    assert "— (holds: 0)" in row
 
 
 def test_legend_names_every_status_word_and_method_class(report):
@@ -185,8 +210,9 @@ def test_table_cells_are_short_with_deviation_and_method_class(report):
     cells = [c.strip() for c in rows["C4.sim.speed"].strip("|").split(" | ")]
     assert cells[2:] == ["RSMC=24.48, SMC=16.3", "RSMC=24.5354, SMC=16.3522", "max 0.32%",
                          "**differs**", "simulated", "12.40"]
+    # the seed prints no value for C4.reldeg: "0" is what its check finds when it holds
     assert [c.strip() for c in rows["C4.reldeg"].strip("|").split(" | ")][2:6] == [
-        "0", "0", "0", "**gap** †"]
+        "— (holds: 0)", "0", "", "**gap** †"]
     assert "formula ↓" in rows["C3.detM12"] and FORMULA not in rows["C3.detM12"]
     assert "simulated" in rows["C3.J.order"]
     assert all(len(c) < 120 for row in rows.values() for c in row.split(" | "))

@@ -1,6 +1,6 @@
 """check-sdc on the chapter-3 example files agrees with the chapter-3 proofs (proofs.braking_*).
 
-The files ``analysis/sdc/examples/braking_{chord,secant}.toml`` are user input written by
+The files ``analysis/sdc/examples/braking_{chord,secant}.sdc.toml`` are user input written by
 hand from ``shared/spec/braking-model.md``; here they are compared with
 :func:`proofs.braking.model.braking_model` (same plant and factorisation), and the
 checker's verdicts with what :mod:`proofs.braking.model`, :mod:`proofs.braking.chord_slope` and
@@ -29,7 +29,7 @@ FACTORISATIONS = ("chord", "secant")
 
 @functools.cache
 def report(sdc_force: str):
-    return check_sdc(load_sdc(EXAMPLES / f"braking_{sdc_force}.toml"), samples=16,
+    return check_sdc(load_sdc(EXAMPLES / f"braking_{sdc_force}.sdc.toml"), samples=16,
                      max_boxes=6000)
 
 
@@ -43,7 +43,7 @@ def theirs(sdc_force: str):
 @pytest.mark.parametrize("sdc_force", FACTORISATIONS)
 def test_the_file_is_the_chapter3_model(sdc_force):
     """Same f1, G1, A1, b as proofs.braking.model (default options), entry by entry."""
-    mine = load_sdc(EXAMPLES / f"braking_{sdc_force}.toml")
+    mine = load_sdc(EXAMPLES / f"braking_{sdc_force}.sdc.toml")
     model = theirs(sdc_force)
     rename = dict(zip(model.states, mine.states))
     params = model.parameters
