@@ -13,8 +13,8 @@ A file meant to fail (a gallery example of a wrong factorisation) says ``expect 
 "fail"``: its properties that fall short are expected failures, and an item
 ``verdict`` checks that the verdict is the one expected.
 
-The module imports the standard library and the error types only: the plugin reads
-the table while collecting, before anything heavy is imported.
+The module imports the standard library, the error types and the property names
+only: the plugin reads the table while collecting, before anything heavy is imported.
 
 Examples
 --------
@@ -38,23 +38,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from vehicle_workbench.analysis.sdc._result import PROPERTIES
 from vehicle_workbench.proofs.infra.errors import SDCFileError
 from vehicle_workbench.proofs.infra.safe_io import read_regular
 
-__all__ = ["CheckTable", "VERDICTS", "PROPERTY_NAMES", "check_table", "read_check_table"]
+__all__ = ["CheckTable", "VERDICTS", "check_table", "read_check_table"]
 
 #: The verdicts a file can expect.
 VERDICTS = ("pass", "fail", "unknown")
-#: The property names (as :data:`~analysis.sdc._result.PROPERTIES`; written out so that
-#: this module imports nothing heavy, and held to it by a test).
-PROPERTY_NAMES = (
-    "identity",
-    "equilibrium",
-    "controllability",
-    "stabilizability",
-    "detectability",
-    "riccati",
-)
 _KEYS = ("expect", "skip", "time_limit")
 
 
@@ -127,10 +118,10 @@ def check_table(doc: Mapping[str, Any]) -> CheckTable:
     if not isinstance(skip, list):
         raise SDCFileError("check.skip", "expected a list of property names")
     for i, name in enumerate(skip):
-        if name not in PROPERTY_NAMES:
+        if name not in PROPERTIES:
             raise SDCFileError(
                 f"check.skip[{i}]",
-                f"{name!r} is not a property (the properties: {', '.join(PROPERTY_NAMES)})",
+                f"{name!r} is not a property (the properties: {', '.join(PROPERTIES)})",
             )
     limit = table.get("time_limit")
     if limit is not None:

@@ -1,17 +1,7 @@
 r"""``check_sdc``: run the six properties on a factorisation and decide the verdict.
 
-Verdict: ``fail`` if identity, stabilizability, detectability or riccati is refuted;
-``pass`` if identity, stabilizability and detectability are proved and riccati is
-``sampled``; ``unknown`` otherwise.  Where A(x) or B(x) is not defined on the whole
-domain (a pole, ``sqrt``/``log`` of a possibly negative argument;
-:mod:`proofs.intervals._definedness`) the pair's four properties are ``unknown`` with
-that reason.  A refuted controllability with a proved stabilizability is reported, not
-a failure; a refutation that contradicts proved properties implying the contrary is
-withdrawn, ``unknown`` (:func:`respect_implications`); the equilibrium property is
-information only.  Exit codes of the CLI: 0 pass, 1 fail,
-2 bad input, 3 unknown (:data:`EXIT_CODES`).
-
-The verdict rule is :func:`~analysis.sdc._report.verdict`'s; the options are one
+The verdict (``pass``, ``fail``, ``unknown``), the implications between properties and
+the CLI exit codes are :mod:`analysis.sdc._report`'s; the options are one
 :class:`~analysis.sdc._request.CheckRequest`, and the runner (this process or a child)
 is chosen by :func:`~analysis.sdc._runner.run_check`.
 

@@ -63,6 +63,7 @@ from pathlib import Path
 import pytest
 
 from vehicle_workbench.analysis.sdc._check_table import CheckTable, read_check_table
+from vehicle_workbench.analysis.sdc._result import PROPERTIES
 from vehicle_workbench.proofs.infra.errors import SDCAssertionError
 
 __all__ = [
@@ -157,18 +158,8 @@ def pytest_collect_file(parent, file_path: Path):
 
 
 #: The items of a file: ``load``, then one per property (what the checker reports),
-#: then ``verdict`` when the file's ``[check]`` table expects one.  Written out, not
-#: built from ``PROPERTIES``: importing the checker would cost every pytest session;
-#: ``test_pytest_plugin`` holds the two together.
-ITEMS = (
-    "load",
-    "identity",
-    "equilibrium",
-    "controllability",
-    "stabilizability",
-    "detectability",
-    "riccati",
-)
+#: then ``verdict`` when the file's ``[check]`` table expects one.
+ITEMS = ("load", *PROPERTIES)
 
 
 def _xdist_run(config) -> str | None:

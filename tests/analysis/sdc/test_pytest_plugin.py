@@ -69,9 +69,8 @@ def test_the_plugins_copies_are_the_checkers_values():
     from vehicle_workbench.analysis.sdc import PROPERTIES, _assert, pytest_plugin
 
     assert pytest_plugin.ITEMS == ("load", *PROPERTIES)
-    from vehicle_workbench.analysis.sdc import _check_table, _loader
+    from vehicle_workbench.analysis.sdc import _loader
 
-    assert _check_table.PROPERTY_NAMES == PROPERTIES
     assert pytest_plugin.MAX_FILE == _loader._MAX_FILE
     assert pytest_plugin.DEFAULT_TIME_LIMIT == _assert.DEFAULT_TIME_LIMIT
 
