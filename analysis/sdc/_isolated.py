@@ -376,16 +376,23 @@ def run_isolated(
         receiver.close()
         sender.close()
         return None
+    except BaseException:  # Ctrl-C while it started: it must not outlive this process
+        if child.pid is not None and child.is_alive():
+            child.kill()
+            child.join()
+        raise
     sender.close()  # the child holds the only writing end: its exit is our EOF
-    # the report is built here from what the child sends: import the output side now,
-    # while the child works (after the start, so that the fork copied none of it)
-    importlib.import_module("vehicle_workbench.analysis.sdc._output")
-
     hard = None if time_limit is None else start + time_limit + GRACE_SECONDS
     model, results = None, []
     outcome: tuple = ("crash",)
     said = False  # whether the loop ended by itself (not by Ctrl-C or an exception here)
     try:
+        # the report is built here from what the child sends: import the output side now,
+        # while the child works (after the start, so that the fork copied none of it).
+        # Inside the try: a Ctrl-C during this import (sympy's, a second or more, since the
+        # package imports nothing until used) must still stop the child, or the exit of
+        # this process would wait for it
+        importlib.import_module("vehicle_workbench.analysis.sdc._output")
         while True:
             wait = _POLL_SECONDS if hard is None else min(_POLL_SECONDS, hard - time.monotonic())
             if wait <= 0:
