@@ -21,7 +21,7 @@ Examples
 from __future__ import annotations
 
 __all__ = ["DPI", "figure", "mosaic", "legend", "pm_lines", "hline", "vline", "tail_span",
-           "symlog_y", "transient_inset", "figure_legend"]
+           "symlog_y", "transient_zoom", "figure_legend"]
 
 #: the resolution of every figure (dots per inch)
 DPI = 110
@@ -107,44 +107,65 @@ def symlog_y(ax, linthresh: float, values) -> None:
     ax.yaxis.set_minor_locator(NullLocator())
 
 
-def transient_inset(ax, t_end: float, ylabel: str, note: str = "before the tail", *,
-                    ratio: float = 2.0, t_start: float | None = None):
-    """An inset repeating the data lines of ``ax`` on ``t <= t_end`` at their own scale.
+def transient_zoom(ax_full, ax_zoom, t_end: float, ylabel: str,
+                   note: str = "before the tail"):
+    """Draw the data lines of ``ax_full`` on ``t < t_end`` into the panel ``ax_zoom``.
 
-    Drawn only where the part after ``t_end`` (a chattering tail, say) sets the scale of
-    ``ax``: when the full range is more than ``ratio`` times that of the transient.  The
-    inset sits in the larger empty band above or below the transient.  Returns the inset
-    axes or ``None``.
+    The zoom panel of a panel whose last part (a chattering tail, say) sets its scale:
+    the same lines (colour, style, width, label) cut to ``t < t_end``, the horizontal
+    reference lines of ``ax_full`` (``axhline``, with their labels, so the legend that
+    names them names these too), the x axis ending at ``t_end`` and the y axis fitted
+    to what is shown.
+
+    Parameters
+    ----------
+    ax_full : matplotlib.axes.Axes
+        The panel of the whole run; its data lines are ``(t, y)`` lines in data
+        coordinates.
+    ax_zoom : matplotlib.axes.Axes
+        The empty panel to draw the zoom into.
+    t_end : float
+        The end of the window shown (exclusive).
+    ylabel : str
+        The y label of the zoom panel.
+    note : str
+        Why the window ends there, in the title ``zoom: t < t_end s (note)``.
+
+    Returns
+    -------
+    bool
+        Whether any line has a point before ``t_end`` (else ``ax_zoom`` holds only the
+        reference lines and the labels).
+
+    Examples
+    --------
+    >>> fig, axes = figure(2, 1, figsize=(4, 4))
+    >>> _ = axes[0, 0].plot([0, 1, 2, 3], [0, 1, 50, -50], label="data")
+    >>> transient_zoom(axes[0, 0], axes[1, 0], 1.5, "y [-]", "inside the layer")
+    True
+    >>> float(axes[1, 0].get_xlim()[1]), axes[1, 0].get_title()
+    (1.5, 'zoom: t < 1.500 s (inside the layer)')
+    >>> import matplotlib.pyplot as plt; plt.close(fig)
     """
     import numpy as np
 
-    lines = [ln for ln in ax.get_lines() if ln.get_transform() == ax.transData]
-    parts, full = [], []
-    for ln in lines:
+    drawn, t_lo = False, np.inf
+    for ln in ax_full.get_lines():
+        style = {"color": ln.get_color(), "ls": ln.get_linestyle(), "lw": ln.get_linewidth(),
+                 "label": ln.get_label()}
+        if ln.get_transform() == ax_full.get_yaxis_transform():  # an axhline
+            ax_zoom.axhline(np.asarray(ln.get_ydata(), dtype=float)[0], **style)
+            continue
+        if ln.get_transform() != ax_full.transData:
+            continue
         t, y = (np.asarray(v, dtype=float) for v in ln.get_data())
-        keep = (t < t_end) & ((t >= t_start) if t_start is not None else True)
+        keep = t < t_end
         if keep.any():
-            parts.append((ln, t[keep], y[keep]))
-        full.append(y[np.isfinite(y)])
-    if not parts:
-        return None
-    lo = min(float(np.nanmin(y)) for _, _, y in parts)
-    hi = max(float(np.nanmax(y)) for _, _, y in parts)
-    everything = np.concatenate(full)
-    if (everything.max() - everything.min()) <= ratio * max(hi - lo, 1e-300):
-        return None
-    y0, y1 = ax.get_ylim()
-    f_lo, f_hi = (lo - y0) / (y1 - y0), (hi - y0) / (y1 - y0)
-    if f_lo > 1 - f_hi:
-        box = [0.1, 0.1, 0.5, max(f_lo - 0.22, 0.2)]
-    else:
-        box = [0.1, f_hi + 0.1, 0.5, max(0.84 - f_hi - 0.1, 0.2)]
-    ins = ax.inset_axes(box)
-    for ln, t, y in parts:
-        ins.plot(t, y, color=ln.get_color(), ls=ln.get_linestyle(), lw=ln.get_linewidth())
-    ins.set_title(f"zoom: t < {t_end:.3f} s ({note})", fontsize=6, pad=2)
-    ins.set_xlabel("t [s]", fontsize=6, labelpad=1)
-    ins.set_ylabel(ylabel, fontsize=6, labelpad=1)
-    ins.tick_params(labelsize=6)
-    ax.indicate_inset_zoom(ins, edgecolor="0.5")
-    return ins
+            ax_zoom.plot(t[keep], y[keep], **style)
+            drawn, t_lo = True, min(t_lo, float(t[keep].min()))
+    if drawn:
+        ax_zoom.set_xlim(t_lo, t_end)
+    ax_zoom.set_title(f"zoom: t < {t_end:.3f} s ({note})", fontsize=9)
+    ax_zoom.set_xlabel("t [s]")
+    ax_zoom.set_ylabel(ylabel)
+    return drawn

@@ -47,7 +47,8 @@ import sympy as sp
 from IPython.display import Markdown, Math, display
 
 from vehicle_workbench.analysis.notation import equation, latex
-from vehicle_workbench.analysis.yaw.sim_figures import fig_beta_bound
+from vehicle_workbench.analysis.yaw.figure_data import beta_bound_curves
+from vehicle_workbench.analysis.yaw.sim_figures import caption_beta_bound, fig_beta_bound
 from vehicle_workbench.proofs.yaw.beta_bound import (
     beta_bound,
     beta_coefficients,
@@ -249,19 +250,26 @@ print(f"increase of the bound under the derived coefficients: {increase:.1%}")
 # %% [markdown]
 # ## Cross-check: numeric integration
 #
-# The cascade integrated by Radau against the closed form, and the two side-slip
-# histories with their certified peaks.
+# The cascade integrated by Radau against the closed form, on the Radau run's 1 ms grid:
 
 # %%
-curves = {}
 for which in ("printed", "physical"):
     run = simulate_side_slip(which)
     closed = beta_closed_form(which)(run.t)
     print(f"{which}: max |closed form - Radau| = {np.abs(closed - run.beta).max():.2e}")
     assert np.abs(closed - run.beta).max() < 1e-8
-    curves[which] = (run.t, run.beta)
-fig_beta_bound(curves, {w: b.value for w, b in bounds.items()})
+
+# %% [markdown]
+# So the figure draws the proved closed form (`analysis.yaw.figure_data.beta_bound_curves`),
+# the same data, figure and caption as the report's C4.beta_bound: the two side-slip
+# histories with their certified peaks.
+
+# %%
+side_slip = beta_bound_curves()
+assert side_slip.bounds == {w: b.value for w, b in bounds.items()}
+fig_beta_bound(*side_slip)
 plt.show()
+display(Markdown(caption_beta_bound(*side_slip)))
 
 # %% [markdown]
 # ## Appendix: solver counters

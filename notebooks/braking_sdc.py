@@ -53,6 +53,7 @@ import sympy as sp
 from IPython.display import Markdown, Math, display
 
 from vehicle_workbench.analysis.braking.figures import (
+    envelope_caption,
     envelope_figure,
     friction_figure,
     margin_map_figure,
@@ -293,6 +294,7 @@ for cert in (chord, secant):
 display(Markdown("\n".join(rows)))
 envelope_figure(chord, secant)
 plt.show()
+display(Markdown(envelope_caption(chord, secant)))
 
 # %% [markdown]
 # ## Counterexamples: where (A1, G1) is not controllable

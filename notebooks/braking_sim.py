@@ -50,10 +50,14 @@ from IPython.display import Markdown, Math, display
 from vehicle_workbench.analysis.braking.sim_claims import SIM_CLAIMS
 from vehicle_workbench.analysis.braking.sim_figures import (
     abscissa_figure,
+    controls_caption,
     controls_figure,
     layer_radius_figure,
+    sliding_caption,
     sliding_figure,
+    slips_caption,
     slips_figure,
+    states_caption,
     states_figure,
 )
 from vehicle_workbench.analysis.braking.sim_runs import (
@@ -148,13 +152,16 @@ display(Markdown("Criteria for the seed's qualitative words: "
 #
 # The figures carry the seed's *caption* numbers.  The body text of §3.3.3 numbers the
 # same figures one lower ("Figs. 3.1-3.4"; its "Fig. 3.3" shows the sliding variables and
-# its "Fig. 3.4" the controls); for Figs. 3.6-3.9 text and captions agree.
+# its "Fig. 3.4" the controls); for Figs. 3.6-3.9 text and captions agree.  Under each
+# figure, its caption as the report prints it (computed from the same runs).
 
 # %%
 states_figure(runs)
 plt.show()
+display(Markdown(states_caption(runs)))
 slips_figure(runs)
 plt.show()
+display(Markdown(slips_caption(runs)))
 
 # %% [markdown]
 # SDRE1's lateral velocity, yaw rate and steering angle are far above the other two
@@ -230,8 +237,10 @@ print(f"exit speed ~ h^{study.exponent:.2f}")
 # %%
 sliding_figure(ismc)
 plt.show()
+display(Markdown(sliding_caption(ismc)))
 controls_figure(runs)
 plt.show()
+display(Markdown(controls_caption(runs)))
 
 # %% [markdown]
 # ## The coupled sliding matrix (seed Figs. 3.6-3.9)
@@ -247,12 +256,16 @@ coupled["SDRE+ISMC"] = braking_run("SDRE+ISMC", CONFIG.with_(ds_coupling=float(C
 display(Math(r"D = " + latex(sliding_D(sp.nsimplify(COUPLING)))))
 states_figure(coupled, "Fig. 3.6: first four states, coupled Ds")
 plt.show()
+display(Markdown(states_caption(coupled)))
 slips_figure(coupled, "Fig. 3.7: slip errors, coupled Ds")
 plt.show()
+display(Markdown(slips_caption(coupled)))
 sliding_figure(coupled["SDRE+ISMC"], "Fig. 3.8: sliding variables, coupled Ds")
 plt.show()
+display(Markdown(sliding_caption(coupled["SDRE+ISMC"])))
 controls_figure(coupled, "Fig. 3.9: controls, coupled Ds")
 plt.show()
+display(Markdown(controls_caption(coupled)))
 
 # %% [markdown]
 # ## The ledger rows under the default interpretation

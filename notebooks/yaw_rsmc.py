@@ -51,14 +51,20 @@
 
 # %%
 import matplotlib.pyplot as plt
-import numpy as np
 import sympy as sp
 from IPython.display import Markdown, Math, display
 
 from vehicle_workbench.analysis.checks import c4_proofs
 from vehicle_workbench.analysis.ledger import CheckContext
 from vehicle_workbench.analysis.notation import equation, latex
-from vehicle_workbench.analysis.yaw.sim_figures import fig_4_1_vehicle, fig_gain_zero_set
+from vehicle_workbench.analysis.yaw.figure_data import gain_zero_set_curves, sliding_margin_curves
+from vehicle_workbench.analysis.yaw.sim_figures import (
+    caption_gain_zero_set,
+    caption_sliding_margin,
+    fig_4_1_vehicle,
+    fig_gain_zero_set,
+    fig_sliding_margin,
+)
 from vehicle_workbench.proofs.options import default_interpretation
 from vehicle_workbench.proofs.yaw.fdd_observer import alarm_delay, residual_derivation
 from vehicle_workbench.proofs.yaw.magic_formula import (
@@ -69,7 +75,6 @@ from vehicle_workbench.proofs.yaw.magic_formula import (
 from vehicle_workbench.proofs.yaw.model import (
     slip_ratio,
     slip_switch_smoothness,
-    wheel_speed,
     yaw_model,
 )
 from vehicle_workbench.proofs.yaw.parameters import yaw_symbols
@@ -83,7 +88,7 @@ from vehicle_workbench.proofs.yaw.rsmc_law import (
     sliding_proof,
 )
 from vehicle_workbench.sim.yaw.functions import yaw_functions
-from vehicle_workbench.sim.yaw.rsmc_control import build_case, evaluate_case
+from vehicle_workbench.sim.yaw.rsmc_control import build_case, evaluate_case, seed_gains
 
 S = yaw_symbols()
 J_v, J_w, R_w = S["J_v"], S["J_w"], S["R_w"]
@@ -286,16 +291,16 @@ print(f"peak slip lambda* in [{zeros.peak.enclosure[0]:.10f}, {zeros.peak.enclos
       f"; sign change of every g_i proved: {zeros.zero_proved}")
 print(f"ratio_radian reading: lambda* = {float(peak_slip('ratio_radian').value):.4g} "
       "(outside any physical slip)")
-fns = yaw_functions("percent_degree", "physical")
-slips = np.linspace(-0.3, 0.3, 601)
-g = np.array([fns.G([30.0, 0.0, 0.0] + [float(wheel_speed(30.0, s))] * 4, 0.0)
-              for s in slips])
-fig_gain_zero_set(slips, g, lam_peak, "percent_degree")
+gains_curves = gain_zero_set_curves("percent_degree", "physical")
+assert gains_curves.peak == lam_peak  # the figure's peak slip is the proof's
+fig_gain_zero_set(*gains_curves, "percent_degree")
 plt.show()
+display(Markdown(caption_gain_zero_set(*gains_curves, "percent_degree")))
 
 # %% [markdown]
 # With every wheel at the same slip and $\delta = 0$ the levers are $\mp l_t$, so
-# $g_1 = g_3$ and $g_2 = g_4 = -g_1$ (the figure marks the coinciding curves).
+# $g_1 = g_3$ and $g_2 = g_4 = -g_1$ (the figure marks the coinciding curves; the report
+# draws the same figure for C4.reldeg, with the same caption).
 #
 # ## The law (4.24) and the reaching inequality (4.25), step by step
 #
@@ -385,6 +390,18 @@ print("in-layer margin -eta|sigma| - sigma sigma_dot at sigma = eps/2, Delta = r
       layer_margin(0.5, 1.0, 7.0, 1.0, 0.1))
 
 # %% [markdown]
+# The margin of (4.25) across the layer, for the uncertainty at both edges of
+# Assumption 4.1 and at zero (the report's figure of C4.sliding, with the same caption):
+
+# %%
+gains = seed_gains()
+margins = sliding_margin_curves(float(default_interpretation()["yaw"]["rho"]), gains["eta"],
+                                gains["epsilon"])
+fig_sliding_margin(margins)
+plt.show()
+display(Markdown(caption_sliding_margin(margins)))
+
+# %% [markdown]
 # $|\sigma|$ still decreases while above $\rho\varepsilon/(\rho+\eta)$, so the layer is
 # positively invariant and that band is attractive, but $\sigma = 0$ is not reached.
 #
@@ -393,6 +410,7 @@ print("in-layer margin -eta|sigma| - sigma sigma_dot at sigma = eps/2, Delta = r
 # the layer ($\varepsilon = 0.1$):
 
 # %%
+fns = yaw_functions("percent_degree", "physical")
 common = dict(V=30.0, beta=0.01, gamma=0.3, slips=[0.02, -0.01, 0.05, 0.0], delta=0.03,
               delta_dot=0.02, healthy=(1, 2, 3), u_hat=[0, 0, 0, 120.0], theta=0.9, d=0.8,
               spread=[0, 0, 0, 10.0], gamma_dd_d=2.0, e=0.1, rho=7.0)

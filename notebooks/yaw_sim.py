@@ -58,7 +58,7 @@ from IPython.display import Image, Markdown, Math, display
 from vehicle_workbench.analysis.checks.c4_physics import adhesion_facts
 from vehicle_workbench.analysis.notation import equation, latex
 from vehicle_workbench.analysis.yaw import sim_figures as figs
-from vehicle_workbench.analysis.yaw.calibration import RHO_MAX, calibration, disturbance_rho
+from vehicle_workbench.analysis.yaw.calibration import disturbance_rho, figure_calibration
 from vehicle_workbench.analysis.yaw.sensitivity import factorial, format_table, sensitivity
 from vehicle_workbench.analysis.yaw.sim_beta import check_assumptions, linear_comparison
 from vehicle_workbench.analysis.yaw.sim_claims import CLAIM_FUNCTIONS
@@ -72,12 +72,15 @@ from vehicle_workbench.sim.yaw.rsmc_control import seed_gains
 from vehicle_workbench.sim.yaw.scenarios import MULTI_FAULT, SCENARIOS
 
 
-def show(fig):
-    """Display a figure as PNG at its own resolution (at least 100 dpi)."""
+def show(fig, caption=None):
+    """Display a figure as PNG at its own resolution (at least 100 dpi), then its caption
+    (the report's, from the caption function beside the figure function)."""
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=max(fig.dpi, 100), bbox_inches="tight")
     plt.close(fig)
     display(Image(buffer.getvalue()))
+    if caption is not None:
+        display(Markdown(caption))
 
 
 interp = default_interpretation()
@@ -142,17 +145,18 @@ display(Markdown("\n".join(rows)))
 
 # %% [markdown]
 # The figures carry the seed's caption numbers; its body text calls Fig. 4.2(c), (d)
-# "Figs. 1(c) and 1(d)" and Fig. 4.5 "Fig. 4".
+# "Figs. 1(c) and 1(d)" and Fig. 4.5 "Fig. 4".  Under each figure, the caption the
+# report prints under it (computed from the same runs).
 
 # %%
 bound = beta_bound(interp["yaw"]["beta_coeffs"], 30)
-show(figs.fig_4_2(R, S, bound.value))
-show(figs.fig_4_3(R, S))
+show(figs.fig_4_2(R, S, bound.value), figs.caption_4_2(R, S, bound.value))
+show(figs.fig_4_3(R, S), figs.caption_4_3(R, S))
 
 # %%
-show(figs.fig_4_4_residuals(R, S))
-show(figs.fig_4_4_torques(R, S))
-show(figs.fig_4_5(R, S))
+show(figs.fig_4_4_residuals(R, S), figs.caption_4_4_residuals(R, S))
+show(figs.fig_4_4_torques(R, S), figs.caption_4_4_torques(R, S))
+show(figs.fig_4_5(R, S), figs.caption_4_5(R, S))
 
 # %% [markdown]
 # The alarm delay against the observer's closed form: a constant mismatch ΔT trips
@@ -176,7 +180,8 @@ print(f"T4 commanded at the onset: {T4:.2f} N m -> constant-fault delay "
 
 # %%
 lin = linear_comparison(R, interp["yaw"]["beta_coeffs"])
-show(figs.fig_beta_linear(R, lin.beta_linear, bound.value, interp["yaw"]["beta_coeffs"]))
+linear = (R, lin.beta_linear, bound.value, interp["yaw"]["beta_coeffs"])
+show(figs.fig_beta_linear(*linear), figs.caption_beta_linear(*linear))
 print(f"max|beta| simulated {np.abs(R.beta).max():.4f}, (4.26) driven by the run "
       f"{lin.max_abs_linear:.4f}, largest difference {lin.max_abs_difference:.4f} rad at "
       f"t = {lin.t_max_difference:.3f} s; certified bound {bound.value:.6f}")
@@ -216,19 +221,20 @@ print(f"rho_d = {d.triangle:.4f} (triangle), {d.certified:.4f} (certified sup|d|
       f"(t = {d.t_sampled:.3f} s)")
 
 # %% [markdown]
-# V(10 s) of both schemes and the alarm time against ρ from $\rho_d$ up to 10.  The misfit
-# is the larger relative deviation of the two V(10) from the printed 24.48 and 16.3.
+# V(10 s) of both schemes and the alarm time against ρ from $\rho_d$ up to 10, on the grid
+# of the report's figure (`analysis.yaw.calibration.figure_grid`; the ledger's detail uses
+# the coarser `ledger_grid`).  The misfit is the larger relative deviation of the two
+# V(10) from the printed 24.48 and 16.3.
 
 # %%
-grid = (round(d.triangle, 3), 3.0, 4.0, 5.0, 6.0, 6.5, 7.0, 7.5, 8.0, 9.0, RHO_MAX)
-study = calibration(RunKey.of(interp, "one_fault", "RSMC"), grid)
+study = figure_calibration(RunKey.of(interp, "one_fault", "RSMC"))
 rows = ["| ρ | V(10) RSMC | V(10) SMC | alarm RSMC [s] | misfit | stopped |",
         "|---|---|---|---|---|---|"]
 rows += [f"| {r.rho:.3g} | {r.V_RSMC:.3f} | {r.V_SMC:.3f} | {r.alarm_RSMC:.5f} | "
          f"{100 * r.misfit:.2f} % | {r.stopped} |" for r in study.rows]
 display(Markdown("\n".join(rows)))
 print(f"best on this grid: rho = {study.best.rho:g}; in use: rho = {study.current:g}")
-show(figs.fig_calibration(study))
+show(figs.fig_calibration(study), figs.caption_calibration(study))
 
 # %% [markdown]
 # What the disturbance bound justifies (ρ ≈ 2) does not reproduce the seed: near it the
@@ -240,8 +246,9 @@ show(figs.fig_calibration(study))
 #
 # The workbench's cases: T4 at 2.5 s then T3 at 3.5 s (then T2 at 4.0 s), and the same
 # wheels failing together at 2.5 s.  With three faults one healthy wheel (k = 1) carries
-# (4.24) alone, and $G_H = g_1$ vanishes at its peak slip (C4.pinv).  Each case shows V,
-# β, e and σ of both schemes, and the RSMC's residuals and torques.
+# (4.24) alone, and $G_H = g_1$ vanishes at its peak slip (C4.pinv).  The figure has one
+# column per case: e against the tracking limit of C4.sim.multi_fault, β against the
+# one-fault bound, V, and the RSMC's commanded torques.
 
 # %%
 multi = {case: (run_for(interp, case, "RSMC"), run_for(interp, case, "SMC"))
@@ -257,7 +264,7 @@ for case, (Rm, Sm) in multi.items():
                 f"{Rm.signals['G_H_norm'].min():.3f} | {Rm.final('V'):.2f} | {e_S:.4f} | "
                 f"{Sm.final('V'):.2f} |")
 display(Markdown("\n".join(rows)))
-show(figs.fig_multi_fault(multi, bound.value))
+show(figs.fig_multi_fault(multi, bound.value), figs.caption_multi_fault(multi, bound.value))
 
 # %% [markdown]
 # ## The ledger rows under the defaults
@@ -288,7 +295,8 @@ display(Markdown("\n".join(table)))
 # %%
 rows = sensitivity(factorial(interp))
 print(format_table(rows))
-show(figs.fig_sensitivity(rows, list(CLAIM_FUNCTIONS)))
+show(figs.fig_sensitivity(rows, list(CLAIM_FUNCTIONS)),
+     figs.caption_sensitivity(rows, list(CLAIM_FUNCTIONS)))
 
 # %% [markdown]
 # The numbers behind the statuses, per reading:

@@ -3,7 +3,8 @@ certificate in the (lambda, V_x) plane, the controllability margin along straigh
 (sampled evidence) and the stabilizability-margin map of :mod:`analysis.braking.margin_map`.
 
 Every figure is drawn in the house style of :mod:`analysis.figure_style` (at least 100
-dpi, constrained layout, every reference line in a legend).
+dpi, constrained layout, every reference line in a legend).  :func:`envelope_caption` says
+what to read from :func:`envelope_figure`, with the numbers of the same certificates.
 """
 from __future__ import annotations
 
@@ -12,8 +13,8 @@ import numpy as np
 from vehicle_workbench.analysis.figure_style import figure, legend, vline
 from vehicle_workbench.proofs.braking.parameters import braking_parameters, braking_symbols
 
-__all__ = ["envelope_figure", "nominal_margins", "friction_figure", "margins_figure",
-           "margin_map_figure"]
+__all__ = ["envelope_figure", "envelope_caption", "nominal_margins", "friction_figure",
+           "margins_figure", "margin_map_figure"]
 
 
 def _lambda_star() -> float:
@@ -63,6 +64,61 @@ def envelope_figure(chord, secant):
     fig.suptitle(f"Sign certificate of the slope $E_\\alpha/F_{{z\\alpha}}$ over the "
                  f"envelope (friction option {chord.friction})", fontsize=10)
     return fig
+
+
+def _slope_words(cert, lam_star: float) -> str:
+    """What one panel of :func:`envelope_figure` shows, for :func:`envelope_caption`."""
+    sc = cert.slope.certificate
+    name = f"the {cert.sdc_force} slope"
+    if sc.sign is not None:
+        words = f"{name} is proved {'> 0' if sc.sign > 0 else '< 0'} on the whole panel"
+    else:
+        roots = sorted(cert.slope.roots, key=lambda r: r.speed)
+        words = f"{name} is not proved of one sign"
+        if roots:
+            first, last = roots[0], roots[-1]
+            words = (f"{name} changes sign along its zero λ_0(V) (dots), from λ = "
+                     f"{first.mid:.3g} at {first.speed:.3g} m/s to {last.mid:.3g} at "
+                     f"{last.speed:.3g} m/s")
+            if cert.slope.v_critical is not None:  # the zero passes lambda* at V_c
+                v_c = sum(cert.slope.v_critical) / 2
+                words += f", through the target slip λ* = {lam_star:g} at V_c = {v_c:.3f} m/s"
+        words += (f"; {len(sc.undecided)} undecided boxes (red) cover a share "
+                  f"{1 - sc.certified_fraction:.2g} of the panel")
+    n = len(cert.counterexamples)
+    if n:
+        speeds = sorted({round(float(c.state["V_x"]), 3) for c in cert.counterexamples})
+        words += (f", and {n} certified uncontrollable state{'s lie' if n > 1 else ' lies'} "
+                  "(crosses) at V_x = " + ", ".join(f"{v:g}" for v in speeds) + " m/s")
+    else:
+        words += ", with no uncontrollable state"
+    return words + f" (share of the 5-D envelope certified controllable: {cert.fraction:.7f})"
+
+
+def envelope_caption(chord, secant) -> str:
+    """What :func:`envelope_figure` shows, with the numbers of the same certificates: per
+    factorisation, where the slope is proved of one sign, its zero and the uncontrollable
+    states.
+
+    Parameters
+    ----------
+    chord, secant : EnvelopeCertificate
+        The certificates of :func:`proofs.braking.envelope.envelope_certificate` the
+        figure draws (left and right panel).
+
+    Returns
+    -------
+    str
+        Two or three sentences of markdown, no line breaks.
+    """
+    lam_star = _lambda_star()
+    text = ("Where the SDC slope E_α/F_zα is proved > 0 (green) or < 0 (blue) over slip λ "
+            f"and speed V_x (friction option {chord.friction}), for the {chord.sdc_force} "
+            f"factorisation (left) and the {secant.sdc_force} one (right).")
+    for cert in (chord, secant):
+        words = _slope_words(cert, lam_star)
+        text += f" {words[0].upper()}{words[1:]}."
+    return text
 
 
 def nominal_margins(friction: str, speeds=None) -> dict[str, np.ndarray]:

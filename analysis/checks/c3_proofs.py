@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from vehicle_workbench.analysis.braking.figures import envelope_figure
+from vehicle_workbench.analysis.braking.figures import envelope_caption, envelope_figure
 from vehicle_workbench.analysis.checks._ledger import check
 from vehicle_workbench.analysis.checks.claims import CLAIMS
 from vehicle_workbench.analysis.ledger import CheckContext, Finding
@@ -759,7 +759,7 @@ def controllable(ctx: CheckContext) -> Finding:
         import matplotlib
         matplotlib.use("Agg")
         path = ctx.save_figure(envelope_figure(facts.chord, facts.secant), "c3_envelope")
-        figures = [path] if path else []
+        figures = [(path, envelope_caption(facts.chord, facts.secant))] if path else []
     return Finding(facts.value, controllable_status(facts), METHOD_CONTROLLABLE,
                    controllable_detail(facts), figures, evidence="proved",
                    reason=controllable_reason(facts))

@@ -3,7 +3,8 @@ C3.coupled, with figures like the seed's Figs. 3.2-3.9.
 
 The claims themselves are :mod:`analysis.braking.sim_claims`; here each is registered,
 run under the interpretation's configuration, and given its figures when a report is
-being written.
+being written, each as a ``(path, caption)`` pair: the caption (what to see in the
+figure) is computed from the same runs as the figure.
 """
 from __future__ import annotations
 
@@ -12,9 +13,13 @@ from dataclasses import replace
 
 from vehicle_workbench.analysis.braking.sim_claims import SIM_CLAIMS
 from vehicle_workbench.analysis.braking.sim_figures import (
+    controls_caption,
     controls_figure,
+    sliding_caption,
     sliding_figure,
+    slips_caption,
     slips_figure,
+    states_caption,
     states_figure,
 )
 from vehicle_workbench.analysis.braking.sim_runs import braking_run, config_for, three_runs
@@ -34,23 +39,33 @@ def _coupled(config):
     return runs
 
 
-#: claim id -> [(figure name, figure function of the configuration)]
-FIGURES: dict[str, list[tuple[str, Callable]]] = {
-    "C3.sim.vx_to_zero": [("c3_fig32_states", lambda c: states_figure(_decoupled(c)))],
-    "C3.sim.sdre1_lambda_rl": [("c3_fig33_slips", lambda c: slips_figure(_decoupled(c)))],
+#: claim id -> [(figure name, figure function, caption function)]; both functions take the
+#: configuration, the caption function returns what to see in the figure (the
+#: ``analysis.braking.sim_figures`` caption of the same runs)
+FIGURES: dict[str, list[tuple[str, Callable, Callable[..., str]]]] = {
+    "C3.sim.vx_to_zero": [("c3_fig32_states", lambda c: states_figure(_decoupled(c)),
+                           lambda c: states_caption(_decoupled(c)))],
+    "C3.sim.sdre1_lambda_rl": [("c3_fig33_slips", lambda c: slips_figure(_decoupled(c)),
+                                lambda c: slips_caption(_decoupled(c)))],
     "C3.sim.in_layer": [("c3_fig34_sliding",
-                         lambda c: sliding_figure(_decoupled(c)["SDRE+ISMC"]))],
-    "C3.sim.trl_actual": [("c3_fig35_controls", lambda c: controls_figure(_decoupled(c)))],
+                         lambda c: sliding_figure(_decoupled(c)["SDRE+ISMC"]),
+                         lambda c: sliding_caption(_decoupled(c)["SDRE+ISMC"]))],
+    "C3.sim.trl_actual": [("c3_fig35_controls", lambda c: controls_figure(_decoupled(c)),
+                           lambda c: controls_caption(_decoupled(c)))],
     "C3.coupled": [
         ("c3_fig36_states_coupled",
-         lambda c: states_figure(_coupled(c), "Fig. 3.6: first four states, coupled Ds")),
+         lambda c: states_figure(_coupled(c), "Fig. 3.6: first four states, coupled Ds"),
+         lambda c: states_caption(_coupled(c))),
         ("c3_fig37_slips_coupled",
-         lambda c: slips_figure(_coupled(c), "Fig. 3.7: slip errors, coupled Ds")),
+         lambda c: slips_figure(_coupled(c), "Fig. 3.7: slip errors, coupled Ds"),
+         lambda c: slips_caption(_coupled(c))),
         ("c3_fig38_sliding_coupled",
          lambda c: sliding_figure(_coupled(c)["SDRE+ISMC"],
-                                  "Fig. 3.8: sliding variables, coupled Ds")),
+                                  "Fig. 3.8: sliding variables, coupled Ds"),
+         lambda c: sliding_caption(_coupled(c)["SDRE+ISMC"])),
         ("c3_fig39_controls_coupled",
-         lambda c: controls_figure(_coupled(c), "Fig. 3.9: controls, coupled Ds")),
+         lambda c: controls_figure(_coupled(c), "Fig. 3.9: controls, coupled Ds"),
+         lambda c: controls_caption(_coupled(c))),
     ],
 }
 
@@ -65,8 +80,9 @@ def _register(claim_id: str) -> None:
             return finding
         import matplotlib
         matplotlib.use("Agg")
-        paths = [ctx.save_figure(make(config), name) for name, make in FIGURES[claim_id]]
-        return replace(finding, figures=[p for p in paths if p])
+        figures = [(ctx.save_figure(make(config), name), caption(config))
+                   for name, make, caption in FIGURES[claim_id]]
+        return replace(finding, figures=[(p, text) for p, text in figures if p])
 
     run.__name__ = run.__qualname__ = "check_" + claim_id.replace(".", "_")
     run.__doc__ = evaluate.__doc__

@@ -16,6 +16,8 @@ import sympy as sp
 from vehicle_workbench.analysis.checks._ledger import check
 from vehicle_workbench.analysis.checks.claims import CLAIMS
 from vehicle_workbench.analysis.ledger import CheckContext, Finding, agrees, deviation, half_unit
+from vehicle_workbench.analysis.yaw.figure_data import beta_bound_curves
+from vehicle_workbench.analysis.yaw.sim_figures import caption_beta_bound, fig_beta_bound
 from vehicle_workbench.proofs.yaw.beta_bound import (
     beta_bound,
     beta_coefficients,
@@ -25,7 +27,7 @@ from vehicle_workbench.proofs.yaw.beta_bound import (
     steering_response,
 )
 from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
-from vehicle_workbench.sim.yaw.side_slip import beta_closed_form, simulate_side_slip
+from vehicle_workbench.sim.yaw.side_slip import simulate_side_slip
 
 SPEED = 30
 
@@ -286,27 +288,15 @@ def beta_coeffs(ctx: CheckContext) -> Finding:
 
 # --- C4.beta_bound ----------------------------------------------------------------------
 
-def _bound_figure(ctx: CheckContext) -> list[str]:
+def _bound_figure(ctx: CheckContext) -> list[tuple[str, str]]:
+    """The report's ``c4_beta_bound`` with its caption (nothing without a report): the
+    closed form of :func:`analysis.yaw.figure_data.beta_bound_curves`, drawn and captioned
+    by :mod:`analysis.yaw.sim_figures` as the notebook ``beta_bound`` does."""
     if ctx.report_dir is None:
         return []
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 3.4))
-    times = np.linspace(0, 10, 2001)
-    for which, style in (("printed", "-"), ("physical", "--")):
-        bound = beta_bound(which, SPEED)
-        ax.plot(times, beta_closed_form(which, SPEED)(times), style,
-                label=f"beta, {which} coefficients (max {bound.value:.4f})")
-    ax.axhline(-0.3678, color="k", lw=0.7, ls=":", label="seed's bound 0.3678")
-    ax.axhline(0.3678, color="k", lw=0.7, ls=":")
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("beta [rad]")
-    ax.set_title("(4.26) at V = 30 under the lane change: closed form")
-    ax.legend(fontsize=8)
-    path = ctx.save_figure(fig, "c4_beta_bound")
-    return [path] if path else []
+    curves = beta_bound_curves(speed=SPEED)
+    path = ctx.save_figure(fig_beta_bound(*curves), "c4_beta_bound")
+    return [(path, caption_beta_bound(*curves))] if path else []
 
 
 @dataclass(frozen=True)

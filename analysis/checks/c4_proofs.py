@@ -16,8 +16,10 @@ import sympy as sp
 from vehicle_workbench.analysis.checks._ledger import check
 from vehicle_workbench.analysis.checks.claims import CLAIMS
 from vehicle_workbench.analysis.ledger import CheckContext, Finding, agrees, deviation, half_unit
+from vehicle_workbench.analysis.yaw import sim_figures as figs
+from vehicle_workbench.analysis.yaw.figure_data import gain_zero_set_curves, sliding_margin_curves
 from vehicle_workbench.proofs.yaw.fdd_observer import residual_derivation
-from vehicle_workbench.proofs.yaw.magic_formula import cornering_stiffness, peak_slip
+from vehicle_workbench.proofs.yaw.magic_formula import cornering_stiffness
 from vehicle_workbench.proofs.yaw.model import ENVELOPE, slip_switch_smoothness
 from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 from vehicle_workbench.proofs.yaw.reldeg import gain_zero_set, relative_degree
@@ -210,42 +212,15 @@ def reldeg(ctx: CheckContext) -> Finding:
                    _gain_figure(ctx, units, mz), evidence="proved", reason=reldeg_reason(facts))
 
 
-def _gain_figure(ctx: CheckContext, units: str, mz: str) -> list[str]:
+def _gain_figure(ctx: CheckContext, units: str, mz: str) -> list[tuple[str, str]]:
+    """The report's ``c4_gain_zero_set`` with its caption (nothing without a report): the
+    data of :func:`analysis.yaw.figure_data.gain_zero_set_curves`, drawn and captioned by
+    :mod:`analysis.yaw.sim_figures` as the notebook ``yaw_rsmc`` does."""
     if ctx.report_dir is None:
         return []
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from vehicle_workbench.proofs.yaw.model import wheel_speed
-
-    fns = yaw_functions(units, mz)
-    slips = np.linspace(-0.3, 0.3, 601)
-    R_w = float(yaw_parameters()[yaw_symbols()["R_w"]])
-    g = np.array([fns.G([30.0, 0.0, 0.0] + [float(wheel_speed(30.0, lam, R_w))] * 4, 0.0)
-                  for lam in slips])
-    fig, ax = plt.subplots(figsize=(7, 3.4))
-    for i in range(4):
-        ax.plot(slips, g[:, i], label=f"g_{i + 1}")
-    lam = peak_slip(units).value
-    if lam < 1:
-        for sign in (1, -1):
-            ax.axvline(sign * lam, color="k", lw=0.7, ls=":")
-    return _finish(ctx, fig, ax, "c4_gain_zero_set",
-                   "slip ratio of every wheel (V = 30 m/s, beta = gamma = delta = 0)",
-                   "g_i [1/(s^2 N m)]", f"G(x) of (4.10), {units}: zeros at the peak slip")
-
-
-def _finish(ctx: CheckContext, fig, ax, name: str, xlabel: str, ylabel: str, title: str
-            ) -> list[str]:
-    """Zero line, labels, legend; save as ``name`` in the report (or just close)."""
-    ax.axhline(0, color="k", lw=0.5)
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.set_title(title)
-    ax.legend(fontsize=8)
-    path = ctx.save_figure(fig, name)
-    return [path] if path else []
+    curves = gain_zero_set_curves(units, mz)
+    path = ctx.save_figure(figs.fig_gain_zero_set(*curves, units), "c4_gain_zero_set")
+    return [(path, figs.caption_gain_zero_set(*curves, units))] if path else []
 
 
 # --- C4.pinv ----------------------------------------------------------------------------
@@ -499,23 +474,15 @@ def sliding(ctx: CheckContext) -> Finding:
                    reason=sliding_reason(facts))
 
 
-def _layer_figure(ctx: CheckContext, rho: float, eta: float, eps: float) -> list[str]:
+def _layer_figure(ctx: CheckContext, rho: float, eta: float, eps: float
+                  ) -> list[tuple[str, str]]:
+    """The report's ``c4_sliding_margin`` with its caption (nothing without a report),
+    from :func:`analysis.yaw.figure_data.sliding_margin_curves` as in the notebook."""
     if ctx.report_dir is None:
         return []
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    s = np.linspace(-3, 3, 1201)
-    fig, ax = plt.subplots(figsize=(7, 3.4))
-    for theta in (-1.0, 0.0, 1.0):
-        sat_s = np.clip(s, -1, 1)
-        sdot = theta * rho - (rho + eta) * sat_s
-        ax.plot(s, -eta * np.abs(s * eps) - s * eps * sdot, label=f"Delta = {theta:g} rho")
-    ax.axvspan(-1, 1, color="0.9", label="boundary layer")
-    return _finish(ctx, fig, ax, "c4_sliding_margin", "sigma / eps",
-                   "-eta|sigma| - sigma sigma_dot",
-                   "(4.25) margin under the sat law: >= 0 outside the layer only")
+    curves = sliding_margin_curves(rho, eta, eps)
+    path = ctx.save_figure(figs.fig_sliding_margin(curves), "c4_sliding_margin")
+    return [(path, figs.caption_sliding_margin(curves))] if path else []
 
 
 # --- C4.fdd -----------------------------------------------------------------------------

@@ -889,47 +889,6 @@ def _value_block(label: str, value: Any, printed: Any = None) -> list[str]:
     return out
 
 
-def _caption(result: Result, path: str) -> str:
-    """A caption for a figure the check gave none: from its file name and the claim."""
-    words = [w for w in Path(path).stem.split("_") if not re.fullmatch(r"c[34]", w)]
-    seed_figures, rest, i = [], [], 0
-    while i < len(words):
-        m = re.fullmatch(r"fig(\d)(\d*)([a-z]*)", words[i])
-        if m:
-            chapter, number, panels = m.groups()
-            if (
-                not number
-                and i + 1 < len(words)
-                and (tail := re.fullmatch(r"(\d+)([a-z]*)", words[i + 1]))
-            ):
-                i += 1
-                number, panels = tail.groups()
-            label = f"Fig. {chapter}.{number}" if number else f"Fig. {chapter}"
-            seed_figures.append(label + ("(" + ", ".join(panels) + ")" if panels else ""))
-        elif words[i] != "sim":
-            rest.append(words[i])
-        i += 1
-    simulated = "sim" in words or result.evidence == "simulated"
-    topic = " ".join(rest)
-    if seed_figures:
-        shows = (
-            "the seed's "
-            + " and ".join(seed_figures)
-            + (", re-simulated" if simulated else ", re-computed")
-            + (f" ({topic})" if topic else "")
-        )
-    else:
-        shows = (f"*{topic[:1].upper()}{topic[1:]}*" if topic else "The check's figure") + (
-            ", from the re-simulation" if simulated else ""
-        )
-    return (
-        f"{shows[0].upper()}{shows[1:]}, made by the check of {result.claim.id} "
-        f"({_prose(result.claim.source)}). Read it against the seed's statement "
-        f"({_prose(result.claim.statement)}): the workbench's verdict is "
-        f"**{result.status}**, for the reason given above."
-    )
-
-
 def _claim_section(
     doc: _Doc, ledger: Ledger, r: Result, figure_no: list[int], notebook_dir: str
 ) -> None:
@@ -965,7 +924,7 @@ def _claim_section(
         doc.add(*_wrap(f"**{label}:** {_prose(detail)}"), "")
     for path in r.figures:
         figure_no[0] += 1
-        caption = r.captions.get(path) or _caption(r, path)
+        caption = r.captions[path]  # the check's (Result refuses a figure without one)
         doc.add(
             f"![Figure {figure_no[0]}: {r.claim.id}, {Path(path).name}]({path})",
             "",

@@ -119,10 +119,11 @@ class Finding:
         "sampled: 200 states", ...).  Sampled evidence is labelled as such.
     detail : str
         Why the status is what it is, with numbers.
-    figures : list of str or (str, str)
-        Paths (relative to the report directory) of figures the check made; an entry may
-        be a ``(path, caption)`` pair to give the figure's caption in ``report.md`` (what
-        it shows and what to read from it; without one the report derives a caption).
+    figures : list of (str, str)
+        ``(path, caption)`` of every figure the check made (path relative to the report
+        directory).  The caption is the check's, built from the data the figure draws:
+        what it shows and what to see in it.  The ledger refuses a figure without one
+        (:class:`Result`): the report derives no caption from a file name.
     evidence : Evidence
         Declared by the check (a word of :data:`EVIDENCE` is made its
         :class:`Evidence`): the weakest kind of evidence the status rests on (a proof
@@ -198,10 +199,11 @@ class Result:
     seconds : float
         Time the check took.
     figures : list of str
-        Figures of the check, relative to the report directory (``(path, caption)``
-        pairs given here or by the check are split into ``figures`` and ``captions``).
+        Figures of the check, relative to the report directory (the ``(path, caption)``
+        pairs given here or by the check are split into ``figures`` and ``captions``; a
+        bare path is refused unless ``captions`` already holds its caption).
     captions : dict of str to str
-        Figure path -> caption, for the figures whose check gave one.
+        Figure path -> caption, for every figure.
     evidence : str
         The finding's :data:`EVIDENCE` class; ``""`` for ``pending`` and ``error`` rows.
     reason : str
@@ -238,6 +240,8 @@ class Result:
                 self.captions[str(path)] = str(caption)
                 fig = path
             paths.append(str(fig))
+            if not self.captions.get(str(fig), "").strip():
+                raise ValueError(f"a figure states what to see in it: {fig} has no caption")
         self.figures = paths
 
     def as_json(self) -> dict[str, Any]:

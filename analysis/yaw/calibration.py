@@ -15,10 +15,17 @@ Two questions, answered separately:
    :math:`\rho_d` to 10, with the misfit = the larger relative deviation from the
    printed 24.48 and 16.3; the alarm time hardly depends on ρ and is shown, not fitted.
 
+The ledger's detail uses the coarse :func:`ledger_grid` (its digits are the ledger's, the
+same in every member of the perturbation family); the figure of the report and the
+notebook ``yaw_sim`` use the finer :func:`figure_grid` through :func:`figure_calibration`,
+so both draw the same study.
+
 Examples
 --------
 >>> ledger_grid(2.07, 7.0)
 (2.07, 4.0, 7.0, 10.0)
+>>> len(figure_grid(2.07)), figure_grid(2.07, 7.25)[-5:]
+(11, (7.25, 7.5, 8.0, 9.0, 10.0))
 """
 from __future__ import annotations
 
@@ -34,10 +41,13 @@ from vehicle_workbench.proofs.yaw.disturbance import disturbance_proof
 from vehicle_workbench.sim.yaw.run import YawRun
 
 __all__ = ["DisturbanceRho", "disturbance_rho", "detection_windows", "CalibrationRow",
-           "Calibration", "calibration", "ledger_grid", "RHO_MAX"]
+           "Calibration", "calibration", "ledger_grid", "RHO_MAX", "FIGURE_RHO",
+           "figure_grid", "figure_calibration"]
 
 #: the top of the calibration range (the lead's brief: "from the disturbance bound up to 10")
 RHO_MAX = 10.0
+#: the ρ values of the calibration figure above the disturbance bound (finer around 7)
+FIGURE_RHO = (3.0, 4.0, 5.0, 6.0, 6.5, 7.0, 7.5, 8.0, 9.0, RHO_MAX)
 
 
 @dataclass(frozen=True)
@@ -127,6 +137,25 @@ def ledger_grid(rho_d: float, current: float) -> tuple[float, ...]:
     return tuple(sorted({float(rho_d), 4.0, 7.0, RHO_MAX, float(current)}))
 
 
+def figure_grid(rho_d: float, current: float | None = None) -> tuple[float, ...]:
+    """ρ values of the calibration figure: ρ_d, :data:`FIGURE_RHO` and the current ρ, sorted.
+
+    Parameters
+    ----------
+    rho_d : float
+        The disturbance-only ρ (rounded as the ledger rounds it, to 3 digits).
+    current : float, optional
+        The ρ in use, added when it is not on the grid.
+
+    Returns
+    -------
+    tuple of float
+        11 values under the defaults (ρ_d ≈ 2.07 and ρ = 7).
+    """
+    extra = set() if current is None else {float(current)}
+    return tuple(sorted({float(rho_d), *FIGURE_RHO} | extra))
+
+
 def _misfit(V_RSMC: float, V_SMC: float) -> float:
     printed = CLAIMS["C4.sim.speed"].printed
     return max(abs(V_RSMC / float(printed["RSMC"]) - 1), abs(V_SMC / float(printed["SMC"]) - 1))
@@ -163,6 +192,27 @@ def _calibration(base: RunKey, grid: tuple[float, ...] | None, member: str) -> C
                                    stopped))
     best = min(rows, key=lambda r: (bool(r.stopped), r.misfit))
     return Calibration(tuple(rows), best, rho_d, base.config.rho)
+
+
+def figure_calibration(base: RunKey) -> Calibration:
+    """The study on :func:`figure_grid` around ``base``: what the report's calibration
+    figure and the notebook draw.
+
+    The points it shares with :func:`ledger_grid` (ρ_d, 4, 7, 10) are the ledger's cached
+    runs; each other point costs two simulations.
+
+    Parameters
+    ----------
+    base : RunKey
+        The one-fault RSMC key; its ρ is the current one.
+
+    Returns
+    -------
+    Calibration
+        The study, rows in increasing ρ.
+    """
+    rho_d = disturbance_rho(closed_loop_run(base))
+    return calibration(base, figure_grid(round(rho_d.triangle, 3), base.config.rho))
 
 
 calibration.cache_clear = _calibration.cache_clear  # type: ignore[attr-defined]

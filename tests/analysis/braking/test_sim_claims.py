@@ -3,8 +3,10 @@ default interpretation, and that the statuses are computed (they move with the d
 from __future__ import annotations
 
 import json
+import re
 import sys
 from dataclasses import replace
+from decimal import Decimal
 from pathlib import Path
 
 import pytest
@@ -182,3 +184,46 @@ def test_the_notebooks_closing_notes_agree_with_the_ledger(all_rows):
     left = [case for case, limits in notes.violations.items() if limits]
     assert all(case in rows["C3.sim.actuators"].reason for case in left)
     assert ("leaves its boundary layer" in text) == (rows["C3.sim.in_layer"].status != "reproduced")
+
+
+# --- the README's findings -------------------------------------------------------------
+
+#: a number in prose: digits, thousands separated by a space ("54 061"), decimals
+_NUMBER = r"(?<![\w.])\d+(?: \d{3})*(?:\.\d+)?(?![\w])"
+#: references, not results: equation numbers "(4.26)", "Assumption 3.4", "Fig. 3.3", ...
+_REFERENCE = r"\(\d\.\d+\)|Assumption \d\.\d|[Cc]hapter[- ]\d|Fig\. \d\.\d"
+
+
+def _numbers(text: str) -> list[Decimal]:
+    return [Decimal(n.replace(" ", "")) for n in re.findall(_NUMBER, text)]
+
+
+def _agrees(readme: Decimal, ledger: Decimal) -> bool:
+    """The README's number is the ledger's to its printed digits (one unit in the last
+    place, for an outward-rounded enclosure), and prints no digit the ledger does not."""
+    exponent = readme.as_tuple().exponent
+    assert isinstance(exponent, int)
+    return abs(ledger - readme) <= Decimal(1).scaleb(exponent) and \
+        int(ledger.as_tuple().exponent) <= exponent
+
+
+def test_the_readme_findings_print_only_the_ledgers_numbers(all_rows):
+    """Every number in the README's "findings a designer should know" is one the ledger
+    computes (a row's value, detail or reason), one the seed prints (the claims table), or
+    an option's default, at no more digits than the ledger prints: a result that moves, or
+    a digit the perturbation family does not carry, fails here until the README follows."""
+    from vehicle_workbench.proofs.options import OPTIONS
+
+    readme = (Path(__file__).resolve().parents[3] / "README.md").read_text()
+    findings = readme.split("The findings a designer should know:")[1].split("\n## ")[0]
+    rest = [c for c in LEDGER.select(["C3.*", "C4.*"])
+            if c.id in LEDGER.registered() and c.id not in all_rows]
+    rows = [*all_rows.values(), *LEDGER.run(rest, CheckContext(default_interpretation()))]
+    assert {r.claim.id for r in rows} == set(LEDGER.registered())
+    texts = [f"{json.dumps(r.value, ensure_ascii=False)} {r.detail} {r.reason}" for r in rows]
+    texts += [f"{c.printed} {c.statement}" for c in CLAIMS.values()]
+    texts += [str(o.default) for section in OPTIONS.values() for o in section.values()]
+    known = [n for t in texts for n in _numbers(re.sub(r"\d[eE][-+]?\d+", " ", t))]
+    stated = _numbers(re.sub(_REFERENCE, " ", " ".join(findings.split())))
+    assert len(stated) >= 30
+    assert [n for n in stated if not any(_agrees(n, k) for k in known)] == []

@@ -47,3 +47,37 @@ def test_beta_bound_facts_enclose_the_peak_and_the_detail_shows_it():
     # the verdict follows the facts, not the text
     worse = c4_beta.BetaBoundFacts(**{**facts.__dict__, "time_ok": False})
     assert c4_beta.beta_bound_status(worse) == "differs"
+
+
+def test_the_bound_figure_is_the_notebooks_with_a_caption_from_its_data(tmp_path, monkeypatch):
+    """The check draws the closed form with the notebook's figure function (spied) and
+    captions it from the same curves: the certified maxima and the peak times."""
+    import numpy as np
+
+    from vehicle_workbench.analysis.ledger import CheckContext
+    from vehicle_workbench.analysis.yaw.figure_data import beta_bound_curves
+    from vehicle_workbench.proofs.options import default_interpretation
+
+    drawn = []
+    real = c4_beta.fig_beta_bound
+
+    def spy(*args):
+        drawn.append(args)
+        return real(*args)
+
+    monkeypatch.setattr(c4_beta, "fig_beta_bound", spy)
+    found = c4_beta.beta_bound_claim(CheckContext(default_interpretation(), tmp_path))
+    [(path, caption)] = found.figures
+    assert path == "figures/c4_beta_bound.png" and (tmp_path / path).stat().st_size > 10_000
+    [(curves, bounds, seed)] = drawn
+    assert set(curves) == {"printed", "physical"} and seed == 0.3678
+    expected = beta_bound_curves()
+    assert bounds == expected.bounds
+    for which, (t, beta) in curves.items():
+        k = int(np.argmax(np.abs(beta)))
+        assert f"with the {which} coefficients |β| peaks at {abs(beta[k]):.4f} rad at " \
+               f"t = {t[k]:.2f} s (certified maximum {bounds[which]:.4f}" in caption
+    assert "the seed's 0.3678 to its printed digits" in caption  # printed coefficients
+    assert f"{100 * (bounds['physical'] / 0.3678 - 1):.1f}% above" in caption
+    assert "under-estimates the peak with the physical coefficients" in caption
+    assert c4_beta.beta_bound_claim(CheckContext(default_interpretation())).figures == []

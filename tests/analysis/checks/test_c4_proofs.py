@@ -53,9 +53,46 @@ def test_tyre_consistency_differs_under_both_units(units, ratio):
 
 
 def test_report_figures_are_written(tmp_path):
-    for name in ("reldeg", "sliding"):
+    """Each figure comes with its caption, computed from the data drawn."""
+    for name, stem in (("reldeg", "c4_gain_zero_set"), ("sliding", "c4_sliding_margin")):
         found = _finding(name, report_dir=tmp_path)
-        assert found.figures and (tmp_path / found.figures[0]).stat().st_size > 10_000
+        [(path, caption)] = found.figures
+        assert path == f"figures/{stem}.png" and (tmp_path / path).stat().st_size > 10_000
+        assert caption and "\n" not in caption
+    assert "at λ = ±0.1199" in _finding("reldeg", report_dir=tmp_path).figures[0][1]
+    assert "lowest -0.2 at" in _finding("sliding", report_dir=tmp_path).figures[0][1]
+    # no report, no figure (and nothing drawn)
+    assert _finding("reldeg").figures == [] and _finding("sliding").figures == []
+
+
+def test_the_gain_figure_is_the_notebooks_and_shows_all_four_gains(tmp_path, monkeypatch):
+    """The check draws with the notebook's figure function (spied) from the shared data
+    function; none of the four g_i is hidden: each line has its own colour, dash and
+    marker, and the legend says which coincide."""
+    import matplotlib.pyplot as plt
+
+    from vehicle_workbench.analysis.yaw import sim_figures
+
+    drawn = []
+    real = sim_figures.fig_gain_zero_set
+
+    def spy(*args):
+        fig = real(*args)
+        drawn.append(fig)
+        return fig
+
+    monkeypatch.setattr(sim_figures, "fig_gain_zero_set", spy)
+    found = _finding("reldeg", report_dir=tmp_path)
+    assert found.figures and len(drawn) == 1
+    ax = drawn[0].axes[0]
+    lines = [ln for ln in ax.get_lines() if ln.get_label() in ("$g_1$", "$g_2$", "$g_3$", "$g_4$")]
+    assert [ln.get_label() for ln in lines] == ["$g_1$", "$g_2$", "$g_3$", "$g_4$"]
+    styles = {(ln.get_color(), ln.get_linestyle(), ln.get_marker()) for ln in lines}
+    assert len(styles) == 4 and all(ln.get_marker() not in ("", "None") for ln in lines)
+    notes = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any(n.startswith("g1 and g3 coincide") for n in notes)
+    assert any(n.startswith("g2 and g4 coincide") for n in notes)
+    plt.close(drawn[0])  # closed by the report already; the figure stays readable
 
 
 def test_reldeg_facts_enclose_the_peak_slip_and_the_detail_shows_it():

@@ -12,6 +12,7 @@ from vehicle_workbench.analysis.ledger import (
     LEDGER_STATUSES,
     Claim,
     Finding,
+    Ledger,
     OptionMatrix,
     Result,
     alternatives,
@@ -62,7 +63,9 @@ def _rows() -> list[Result]:
         Result(RELDEG, "0", "gap", "structural derivation (sympy); arb enclosure (rigorous)",
                "d(gamma_dot)/dT_i = (0, 0, 0, 0) (gamma_dot has no u). G at x(0) is nonzero. "
                "Zero set of G: each g_i vanishes at peak slip, so the relative degree is not "
-               "defined there.", 2.9, ["figures/c4_gain_zero_set.png"], evidence="proved",
+               "defined there.", 2.9,
+               [("figures/c4_gain_zero_set.png", "g_1 to g_4 against the slip: all four vanish "
+                 "at the peak slip ±0.12.")], evidence="proved",
                reason="Zero set of G: each g_i vanishes at peak slip, so the relative degree "
                       "is not defined there."),
         Result(SLIDING, {"worst_margin": 0.0106}, "gap",
@@ -78,7 +81,8 @@ def _rows() -> list[Result]:
                evidence="proved", reason="max |beta| in [0.367820, 0.367821] (certified)."),
         Result(SPEED, {"RSMC": 24.5354, "SMC": 16.3522}, "differs", SIM,
                "V(10 s): RSMC 24.5354 (printed 24.48: +0.23%), SMC 16.3522 (+0.32%).", 12.4,
-               ["figures/c4_sim_fig4_2.png"], evidence="simulated",
+               [("figures/c4_sim_fig4_2.png", "RSMC ends at V(10 s) = 24.54 m/s, SMC at 16.35.")],
+               evidence="simulated",
                reason="V(10 s) of RSMC is 24.5354, +0.23% from the printed 24.48."),
         Result(ADDED, {"demand": 18.0, "limit": 9.70}, "gap",
                "closed form (sympy) + arb branch and bound (rigorous)",
@@ -197,11 +201,13 @@ def test_every_figure_has_a_caption(report):
         head = f"**Figure {n}** (`{path.rsplit('/', 1)[1]}`). "
         assert text.startswith(head), text
         captions[path] = text[len(head):]
-    assert captions["figures/c4_beta_bound.png"] == "The certified bound of (4.26); read its peak."
-    assert captions["figures/c4_sim_fig4_2.png"].startswith("The seed's Fig. 4.2, re-simulated")
-    assert "V falls from 30 to 24.48" in captions["figures/c4_sim_fig4_2.png"]
-    assert "*Gain zero set*" in captions["figures/c4_gain_zero_set.png"]
-    assert "C4.reldeg" in captions["figures/c4_gain_zero_set.png"]
+    # each caption is the check's own, word for word: nothing derived from a file name
+    assert captions == {"figures/c4_gain_zero_set.png": "g_1 to g_4 against the slip: all four "
+                        "vanish at the peak slip ±0.12.",
+                        "figures/c4_beta_bound.png":
+                            "The certified bound of (4.26); read its peak.",
+                        "figures/c4_sim_fig4_2.png": "RSMC ends at V(10 s) = 24.54 m/s, SMC at "
+                        "16.35."}
 
 
 def test_table_cells_are_short_with_deviation_and_method_class(report):
@@ -342,14 +348,26 @@ def test_option_matrix_budget_cuts_the_rest_of_an_option_value(tmp_path):
     assert "Budget spent under `yaw.rho=2`: not re-run C4.reldeg, C4.sliding" in text
 
 
-def test_findings_may_give_captions_as_pairs_and_plain_paths_still_work():
-    found = Finding(1.0, "gap", "m", "d", ["figures/a.png", ("figures/b.png", "B shows x")],
+def test_a_figure_without_a_caption_is_refused_and_its_check_is_an_error_row():
+    found = Finding(1.0, "gap", "m", "d", [("figures/b.png", "B shows x")],
                     evidence="sampled", reason="r")
     row = Result(RELDEG, found.value, found.status, found.method, found.detail, 0.1,
                  list(found.figures))
-    assert row.figures == ["figures/a.png", "figures/b.png"]
-    assert row.captions == {"figures/b.png": "B shows x"}
-    assert row.as_json()["figures"] == ["figures/a.png", "figures/b.png"]
+    assert row.figures == ["figures/b.png"] and row.captions == {"figures/b.png": "B shows x"}
+    assert row.as_json()["figures"] == ["figures/b.png"]
+    for bare in (["figures/a.png"], [("figures/a.png", "  ")]):
+        with pytest.raises(ValueError, match="figures/a.png has no caption"):
+            Result(RELDEG, 1.0, "gap", "m", "d", 0.1, bare)
+
+    ledger = Ledger("a test", {"X.fig": Claim("X.fig", 4, "§0", "a figure", None)},
+                    "no.such.package", {})
+
+    @ledger.check("X.fig")
+    def uncaptioned(ctx):
+        return Finding(1.0, "gap", "m", "d", ["figures/a.png"], evidence="sampled", reason="r")
+
+    (row,) = ledger.run(ledger.select(["X.fig"]), ledger.context())
+    assert row.status == "error" and "has no caption" in row.reason
 
 
 def test_cli_option_matrix_flag(tmp_path, capsys):

@@ -156,14 +156,26 @@ def test_one_at_a_time_sensitivity_table():
 
 @pytest.mark.slow
 def test_report_figures_are_written(tmp_path):
+    """Every figure file of the report, each with the caption of its caption function."""
+    names = {}
     for cid in IDS:
         found = _check(cid, report_dir=tmp_path)
-        for fig in found.figures:
-            path = fig[0] if isinstance(fig, tuple) else fig  # (path, caption) or a path
+        for path, caption in found.figures:  # every figure comes with its caption
             assert (tmp_path / path).stat().st_size > 10_000
+            assert caption and "\n" not in caption
+            names[path.removeprefix("figures/").removesuffix(".png")] = caption
+    assert set(names) == {"c4_sim_beta_linear", "c4_sim_calibration", "c4_sim_fig4_2",
+                          "c4_sim_fig4_3", "c4_sim_fig4_4ab", "c4_sim_fig4_4cd",
+                          "c4_sim_fig4_5", "c4_sim_multi_fault", "c4_sim_sensitivity"}
     speed = _check("C4.sim.speed", report_dir=tmp_path)
-    captions = dict(f for f in speed.figures if isinstance(f, tuple))
+    captions = dict(speed.figures)
     assert "Option sensitivity" in captions["figures/c4_sim_sensitivity.png"]
+    # the figure's study is the notebook's finer grid, not the ledger's
+    assert "at 11 values of ρ" in captions["figures/c4_sim_calibration.png"]
+    R = run_for(default_interpretation(), "one_fault", "RSMC")
+    v_end = float(f"{R.final('V'):.3g}")  # the caption's three significant digits
+    assert f"V = {v_end:g} m/s" in captions["figures/c4_sim_fig4_2.png"]
+    assert "not in three_simultaneous" in names["c4_sim_multi_fault"]
     # the report adds figures and captions, never text: the detail every member of the
     # perturbation family shares is the one written without a report
     assert speed.detail == _check("C4.sim.speed").detail

@@ -177,4 +177,5 @@ def test_ledger_rows_under_the_secant_option():
 
 def test_envelope_figure_is_written(tmp_path, chord):
     found = c3_proofs.controllable(CheckContext(default_interpretation(), tmp_path))
-    assert found.figures and (tmp_path / found.figures[0]).stat().st_size > 10_000
+    path, caption = found.figures[0]
+    assert caption and (tmp_path / path).stat().st_size > 10_000

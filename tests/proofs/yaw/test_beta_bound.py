@@ -101,4 +101,5 @@ def test_ledger_statuses_follow_the_computation():
 
 def test_report_figure_is_written(tmp_path):
     found = c4_beta.beta_bound_claim(CheckContext(default_interpretation(), tmp_path))
-    assert found.figures and (tmp_path / found.figures[0]).stat().st_size > 10_000
+    path, caption = found.figures[0]
+    assert caption and (tmp_path / path).stat().st_size > 10_000
