@@ -239,13 +239,30 @@ def check_name(name, field: str) -> str:
             "not starting with a digit or _)",
         )
     if name in RESERVED:
+        meaning = _MEANING.get(name)
         raise SDCFileError(
             field,
-            f"{_show(name)} is reserved (a function, constant, keyword "
-            "or builtin of the expressions, of Python or of the "
-            "numeric code); rename it",
+            f"{_show(name)} is reserved "
+            + (
+                f"(in the expressions it is {meaning})"
+                if meaning
+                else "(a function, constant, keyword or builtin of the expressions, of Python "
+                "or of the numeric code)"
+            )
+            + f"; rename it (e.g. {_show(name + '_')})",
         )
     return name
+
+
+#: What a reserved one-letter or constant name already means in an expression (a hint
+#: for the users who declare ``E`` for a modulus or ``I`` for an inertia).
+_MEANING = {
+    "E": "Euler's number e = 2.718..., also written exp(1)",
+    "I": "the imaginary unit",
+    "pi": "the constant 3.14159...",
+    "e": "Euler's number",
+    "oo": "infinity",
+}
 
 
 def check_constant(value: sp.Expr, field: str) -> sp.Expr:

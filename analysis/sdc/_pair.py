@@ -1,10 +1,13 @@
 r"""The properties of the pair: ``controllability``, ``stabilizability``, ``detectability``.
 
 ``controllability``
-    :math:`\operatorname{rank}[B, AB, \dots, A^{n-1}B] = n` on the domain
-    (:func:`proofs.controllability._rank_certificate.certify_controllable`: minors, their
-    factors' signs by arb branch and bound, a covering for m > 1, refutation at a state;
-    or strong structural controllability).
+    :math:`\operatorname{rank}[B, AB, \dots, A^{n-1}B] = n` on the domain, by the first
+    of three paths that decides, in order of cost: strong structural controllability of
+    the zero pattern; exact minors
+    (:func:`proofs.controllability._rank_certificate.certify_controllable`: their
+    factors' signs by arb branch and bound, a covering for m > 1, refutation at a state);
+    interval regularity of n Kalman columns where no minor can be expanded
+    (:func:`proofs.controllability.certify_regular`).  The detail names the path.
 ``stabilizability``
     PBH: every eigenvalue with :math:`\operatorname{Re}\lambda \ge 0` controllable.
     ``proved`` when controllability is proved; ``refuted`` at a state where an unstable
@@ -36,13 +39,18 @@ from vehicle_workbench.analysis.sdc._result import (
 )
 from vehicle_workbench.proofs.controllability import (
     DPS,
+    FaceState,
     LocalPBH,
     PairEvaluator,
     RankCertificate,
+    RankCounterexample,
     RankFacts,
+    RegularityCertificate,
     StructuralCertificate,
     certify_controllable,
+    certify_regular,
     certify_structurally_controllable,
+    face_refutation,
     pbh_cascade,
 )
 from vehicle_workbench.proofs.infra.budget import OBSERVABILITY_RANK, Budget
@@ -108,32 +116,105 @@ def controllability(
     >>> rank.status, rank.counterexample, budget.boxes == rank.boxes
     ('refuted', {'x1': 0.0, 'x2': 0.0}, True)
     """
-    structural = _structural(
-        model, budget if budget is not None else Budget(time_limit, max_boxes=max_boxes)
-    )
+    if budget is None:
+        budget = Budget(time_limit, max_boxes=max_boxes)
+    structural = _structural(model, budget)
     if structural is not None and structural.status == "controllable":
         return _from_structure(structural)
+    # a coupling that vanishes on a face or corner of the box: a few exact ranks there
+    face = face_refutation(model.A, model.B, model.states, list(model.domain))
+    if face is not None:
+        return _from_face(face)
+    # the exact minors first: they give the determinant, and they can refute; where
+    # they cannot decide (a minor too large to expand, a cover not closed), the interval
+    # regularity of n Kalman columns, on a fixed number of boxes (a count, never a
+    # time: the path that proves is the same on every machine)
     cert = certify_controllable(
         model.A,
         model.B,
         model.states,
         model.float_domain(),
-        max_boxes=max_boxes,
-        time_limit=time_limit,
         budget=budget,
         on_progress=on_progress,
     )
     result = _from_certificate("controllability", cert)
-    if structural is not None:
+    if result.status == "unknown" and not budget.expired():
+        again = _regularity(model, budget.child(max_boxes=INTERVAL_BOXES))
+        if again.status == "proved":
+            return _from_regularity(again)
         result = dataclasses.replace(
             result,
-            detail=f"{result.detail}; the zero pattern does not decide it "
-            f"({structural.verdict.detail})",
+            detail=f"{result.detail}; interval regularity (no minor) certified "
+            f"{percent(again.certified_fraction, False)} of the domain "
+            f"({again.boxes} boxes)",
+        )
+    if structural is not None:
+        # the pattern's witness (a rational realisation with an uncontrollable mode) is
+        # another matrix than the user's: it stays in ``extra``, out of the detail, where
+        # it read like a counterexample for the user's pair
+        result = dataclasses.replace(
+            result,
+            detail=f"{result.detail}; the zero pattern alone does not decide it",
             extra={**result.extra, "structural": structural},
         )
     if result.status == "unknown" and out_of_time(budget):
         result = dataclasses.replace(result, detail=f"{TIME_LIMIT}: {result.detail}")
     return result
+
+
+def _from_face(face: FaceState) -> PropertyResult:
+    """``refuted`` at the exact face state where an entry vanishes and the rank drops."""
+    point = {k: float(sp.Rational(v)) for k, v in face.point.items()}
+    how = (
+        f"exact Kalman rank {face.rank} over the rationals at this state, where "
+        f"{face.entry} vanishes"
+    )
+    cex = RankCounterexample(point, dict(face.point), 0.0, True, how)
+    cert = RankCertificate("refuted", 0.0, (), cex, 0, 0.0, 0, how)
+    exact = dict(face.point) if any(repr(v) != face.point[k] for k, v in point.items()) else None
+    return PropertyResult(
+        "controllability",
+        "refuted",
+        f"the coupling {face.entry} vanishes on a face of the box, and there the Kalman "
+        f"matrix loses rank: {how}",
+        "exact rank over the rationals at a face state the structure points at",
+        point,
+        0.0,
+        boxes=0,
+        exact_counterexample=exact,
+        extra={"boxes": 0, "boxes_per_second": 0.0, "undecided": 0, "certificate": cert},
+    )
+
+
+#: Box evaluations of the interval-regularity proof, after the exact minors.
+INTERVAL_BOXES = 1000
+
+
+def _regularity(model: SDCModel, budget: Budget) -> RegularityCertificate:
+    """:func:`~vehicle_workbench.proofs.controllability.certify_regular` on the model."""
+    return certify_regular(model.A, model.B, model.states, model.float_domain(), budget=budget)
+
+
+def _from_regularity(cert: RegularityCertificate) -> PropertyResult:
+    """``proved`` from an interval regularity certificate of n Kalman columns."""
+    return PropertyResult(
+        "controllability",
+        "proved",
+        cert.reason,
+        "interval regularity of n Kalman columns (arb enclosures; Rump's test or "
+        "interval Gaussian elimination) by branch and bound",
+        None,
+        1.0,
+        boxes=cert.boxes,
+        extra={
+            "boxes": cert.boxes,
+            "boxes_per_second": 0.0,
+            "undecided": 0,
+            "certificate": None,
+            "regularity": cert,
+            "path": "interval",
+        },
+    )
 
 
 #: Seconds (at most, and at most this share of the time left) for the sign of one entry
@@ -194,7 +275,12 @@ def _from_certificate(name: str, cert: RankCertificate) -> PropertyResult:
     # the rate (boxes/s) is a timing: in extra and the benchmarks, never in the detail
     rate = f" ({cert.boxes} boxes)" if cert.boxes else ""
     share = percent(cert.certified_fraction, complete=cert.status == "proved")
-    detail = f"{cert.reason}; certified on {share}{rate}"
+    if cert.status == "refuted":  # the share is the rank's, not the property's
+        where = "nowhere" if cert.certified_fraction <= 0 else f"on {share} of the domain"
+        lost = "" if "the state below" in cert.reason else ", lost at the state below"
+        detail = f"{cert.reason}; full rank certified {where}{rate}{lost}"
+    else:
+        detail = f"{cert.reason}; certified on {share}{rate}"
     if cert.minors and cert.status != "proved":
         detail += f"; minors used: {len(cert.minors)}"
     extra = {

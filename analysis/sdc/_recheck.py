@@ -84,6 +84,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+import flint
 import sympy as sp
 from sympy.polys.matrices import DomainMatrix
 
@@ -409,6 +410,9 @@ _THEOREMS = {
     "slices": "controllable where det K != 0; the zero set of det K lies in slices "
     "x_j = r, on each of which the pair is constant and stabilizable",
     "implication": "controllable at every state implies stabilizable at every state",
+    "interval": "rank K(x) = n where n Kalman columns form a regular interval matrix "
+    "(every matrix in it nonsingular: Rump's criterion or interval Gaussian elimination) "
+    "on each box of a cover",
     "positive-definite-Q": "Q positive definite: (A, Q^1/2) observable, hence detectable",
 }
 
@@ -458,6 +462,19 @@ def certificate_of(result, model) -> Certificate:
         data["_minors"] = cert.minors
     if core == "structural":
         data["pattern"] = extra.get("structural")
+    if core == "interval":
+        regularity = extra.get("regularity")
+        if regularity is None or regularity.status != "proved":
+            raise RecheckFailed(f"{name}: proved by intervals without a regularity certificate")
+        data["columns"] = [
+            [
+                _kalman_label(c, model.B.shape[1] if not dual else _output_rows(model.Q).shape[0])
+                for c in cols
+            ]
+            for cols in regularity.columns_used()
+        ]
+        data["leaves"] = regularity.leaves
+        data["_tree"] = regularity.tree
     if dual and core not in ("positive-definite-Q",):
         path = "dual-" + core if not path.startswith("dual-") else path
     return Certificate(name, path, _THEOREMS[core], data)
@@ -815,8 +832,181 @@ def _recheck_q(cert, model, earlier) -> str:
     return "Q positive definite by Sylvester's criterion (exact leading principal minors)"
 
 
+def _interval_entries(M: sp.Matrix, model) -> list[list]:
+    """The entries of ``M`` as arb extensions (exact balls for constants), each brought
+    to one cancelled fraction when small (fewer repeated occurrences of a variable)."""
+    out = []
+    for i in range(M.rows):
+        row = []
+        for j in range(M.cols):
+            e = sp.sympify(M[i, j])
+            if e.free_symbols and sp.count_ops(e) <= 4 * REWRITE_OPS:
+                try:
+                    e = sp.cancel(sp.together(e))
+                except (sp.PolynomialError, NotImplementedError, TypeError, ValueError):
+                    pass
+            e = regularize(e)
+            row.append(
+                ArbFunction(e, tuple(model.states))
+                if e.free_symbols
+                else flint.arb(0)
+                if e == 0
+                else None
+            )
+            if row[-1] is None:  # a nonzero constant: its 50-digit ball
+                row[-1] = ArbFunction(e, tuple(model.states))
+        out.append(row)
+    return out
+
+
+def _interval_kalman(A, B, labels: Sequence[str], balls) -> list[list]:
+    """The named Kalman columns over the box, by the recheck's own interval products."""
+
+    def value(e):
+        return e(balls) if isinstance(e, ArbFunction) else e
+
+    a = [[value(e) for e in row] for row in A]
+    b = [[value(e) for e in row] for row in B]
+    n = len(a)
+    columns = []
+    for label in labels:
+        found = _LABEL.match(label)
+        if found is None:
+            raise RecheckFailed(f"controllability: unknown Kalman column {label!r}")
+        power, j = int(found.group(1) or (1 if label.startswith("A ") else 0)), int(found.group(2))
+        v = [b[i][j] for i in range(n)]
+        for _ in range(power):
+            v = [sum((a[i][k] * v[k] for k in range(n)), flint.arb(0)) for i in range(n)]
+        columns.append(v)
+    return columns
+
+
+def _regular_by_pivots(columns: list[list], pivots) -> bool:
+    """Interval elimination in the prover's pivot order: every pivot excludes 0."""
+    n = len(columns)
+    M = [[columns[j][i] for j in range(n)] for i in range(n)]
+    if sorted(p for p, _ in pivots) != list(range(n)) or sorted(q for _, q in pivots) != list(
+        range(n)
+    ):
+        return False
+    left = set(range(n))
+    for p, q in pivots:
+        pivot = M[p][q]
+        if not pivot.is_finite() or pivot.contains(0):
+            return False
+        left.discard(p)
+        for i in left:
+            if M[i][q] == 0:
+                continue
+            factor = M[i][q] / pivot
+            M[i] = [M[i][j] - factor * M[p][j] for j in range(n)]
+    return True
+
+
+def _regular_by_inverse(columns: list[list]) -> bool:
+    r""":math:`\|I - C\mathbf S\|_\infty < 1` with :math:`C` the exact rational inverse
+    of the midpoint matrix (fmpq), the products in arb."""
+    n = len(columns)
+    S = [[columns[j][i] for j in range(n)] for i in range(n)]
+    if not all(e.is_finite() for row in S for e in row):
+        return False
+    try:
+        C = flint.fmpq_mat(
+            [[flint.fmpq(*float(e.mid()).as_integer_ratio()) for e in row] for row in S]
+        ).inv()
+    except ZeroDivisionError:
+        return False
+    for i in range(n):
+        total = flint.arb(0)
+        for j in range(n):
+            entry = sum((flint.arb(C[i, k]) * S[k][j] for k in range(n)), flint.arb(0))
+            total += abs((1 if i == j else 0) - entry)
+        if not total < 1:
+            return False
+    return True
+
+
+def _recheck_interval(cert, model, earlier) -> str:
+    dual = cert.path.startswith("dual-")
+    A, B = _pair(model, dual)
+    m = B.shape[1]
+    a, b = _interval_entries(A, model), _interval_entries(B, model)
+    depends = sorted(
+        {list(model.states).index(s) for e in list(A) + list(B) for s in sp.sympify(e).free_symbols}
+    )
+    domain = [tuple(iv) for iv in model.float_domain()]
+    widths = [hi - lo for lo, hi in domain]
+    pieces = leaves = 0
+    stack = [(cert.data["_tree"], domain)]
+    while stack:
+        _left()
+        node, box = stack.pop()
+        if node[0] == "split":
+            _, k, mid, lower, upper = node
+            lo, hi = box[k]
+            if not lo < mid < hi:
+                raise RecheckFailed(f"{cert.property}: a split at {mid} outside {box[k]}")
+            stack += [
+                (upper, box[:k] + [(mid, hi)] + box[k + 1 :]),
+                (lower, box[:k] + [(lo, mid)] + box[k + 1 :]),
+            ]
+            continue
+        if node[0] != "leaf":
+            raise RecheckFailed(f"{cert.property}: the interval cover has an open piece")
+        leaves += 1
+        _, chosen, test, pivots = node
+        labels = [_kalman_label(c, m) for c in chosen]
+        queue = [box]
+        while queue:  # the leaf, split further by the recheck where its enclosures are wider
+            piece = queue.pop()
+            pieces += 1
+            if pieces > RECHECK_PIECES:
+                raise RecheckFailed(
+                    f"{cert.property}: the interval recheck did not close in "
+                    f"{RECHECK_PIECES} pieces"
+                )
+            balls = [_ball(lo, hi) for lo, hi in piece]
+            cols = _interval_kalman(a, b, labels, balls)
+            if (test == "elimination" and _regular_by_pivots(cols, pivots)) or _regular_by_inverse(
+                cols
+            ):
+                continue
+            k = max(
+                depends, key=lambda i: (piece[i][1] - piece[i][0]) / widths[i] if widths[i] else 0.0
+            )
+            lo, hi = piece[k]
+            if hi - lo <= 1e-9 * max(widths[k], 1e-300):
+                raise RecheckFailed(
+                    f"{cert.property}: the Kalman columns {labels} are not "
+                    f"shown regular near {[(x + y) / 2 for x, y in piece]}"
+                )
+            mid = (lo + hi) / 2
+            queue += [
+                piece[:k] + [(lo, mid)] + piece[k + 1 :],
+                piece[:k] + [(mid, hi)] + piece[k + 1 :],
+            ]
+    return (
+        f"the prover's tree replayed from the domain ({leaves} leaves); on each, the "
+        "named Kalman columns enclosed again by natural interval products and shown "
+        f"regular by elimination in the prover's pivot order or by an exact rational "
+        f"preconditioner ({pieces} pieces)"
+    )
+
+
+def _kalman_label(index: int, m: int) -> str:
+    power, j = divmod(index, m)
+    return ("" if power == 0 else "A " if power == 1 else f"A^{power} ") + f"B[:,{j}]"
+
+
+def _ball(lo: float, hi: float):
+    """The arb ball of the closed interval [lo, hi] (floats taken exactly)."""
+    mid = flint.arb(lo) / 2 + flint.arb(hi) / 2
+    return mid.union(flint.arb(lo)).union(flint.arb(hi))
+
+
 _RECHECKS = {
     "identity": _recheck_identity,
+    "interval": _recheck_interval,
     "structural": _recheck_structural,
     "constant-rank": _recheck_constant_rank,
     "minors": _recheck_minors,

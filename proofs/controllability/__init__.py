@@ -14,6 +14,8 @@ knows of vehicles.
 
 from __future__ import annotations
 
+from vehicle_workbench.proofs.controllability._faces import FaceState as FaceState
+from vehicle_workbench.proofs.controllability._faces import face_refutation as face_refutation
 from vehicle_workbench.proofs.controllability._hurwitz import (
     characteristic_coefficients as characteristic_coefficients,
 )
@@ -24,6 +26,12 @@ from vehicle_workbench.proofs.controllability._hurwitz import hurwitz_minors as 
 from vehicle_workbench.proofs.controllability._hurwitz import is_hurwitz as is_hurwitz
 from vehicle_workbench.proofs.controllability._hurwitz import (
     is_hurwitz_polynomial as is_hurwitz_polynomial,
+)
+from vehicle_workbench.proofs.controllability._interval_rank import (
+    RegularityCertificate as RegularityCertificate,
+)
+from vehicle_workbench.proofs.controllability._interval_rank import (
+    certify_regular as certify_regular,
 )
 from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors as KalmanMinors
 from vehicle_workbench.proofs.controllability._kalman_minors import Minor as Minor
@@ -101,6 +109,10 @@ __all__ = [
     "hurwitz_minors",
     "is_hurwitz",
     "is_hurwitz_polynomial",
+    "FaceState",
+    "face_refutation",
+    "RegularityCertificate",
+    "certify_regular",
     "Minor",
     "KalmanMinors",
     "kalman_gram_det",

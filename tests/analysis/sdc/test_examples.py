@@ -36,10 +36,24 @@ def test_ball_and_beam_fails_at_th_pi():
         assert abs(abs(float(state["th"])) - pi) < 1e-6
 
 
-@pytest.mark.parametrize("name", ["cart_pole", "two_link_arm", "planar_quadrotor", "attitude"])
+@pytest.mark.parametrize("name", ["cart_pole", "two_link_arm", "planar_quadrotor", "attitude",
+                                  "cart_pole_textbook", "two_link_arm_coriolis",
+                                  "quadrotor_hover"])
 def test_passes(name):
     rep = report(name)
     assert rep.verdict == "pass"
     for prop in ("identity", "controllability", "stabilizability", "detectability"):
         assert status(rep, prop) == "proved", prop
     assert status(rep, "riccati") == "sampled"
+
+
+@pytest.mark.parametrize("name", ["cart_pole_textbook", "two_link_arm_coriolis", "quadrotor_hover"])
+def test_dense_plants_are_proved_by_interval_regularity_and_say_so(name):
+    """No exact minor of these fits the size limit: the interval path decides them, and
+    the detail and the certificate name it."""
+    rep = report(name)
+    rank = next(p for p in rep.properties if p.name == "controllability")
+    assert rank.extra["path"] == "interval"
+    assert "nonsingular on all of the domain" in rank.detail
+    cert = rank.extra["certificate_json"]
+    assert cert["path"] == "interval" and "replayed" in cert["rechecked"]

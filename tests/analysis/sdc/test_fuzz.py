@@ -288,3 +288,50 @@ def test_a_run_stopped_at_any_moment_leaves_no_process(doc, signum, delay, worke
         assert proc.returncode in (0, 1, 2, 3, 130, 143, -signal.SIGINT, -signal.SIGTERM,
                                    -signal.SIGKILL), (proc.returncode, err)
         assert "Traceback" not in err, err
+
+
+# -- valid models with sign, abs and exact constants --------------------------------------
+#: The constructs that once ended in exit 4 (Coulomb friction sign(v), abs, exp(1), pi).
+NONSMOOTH = ["sign(x1)", "sign(x2)", "abs(x1)", "abs(x2 - 1/3)", "exp(1)", "pi", "exp(1)/2",
+             "exp(-1)", "pi/4 - abs(x2)", "sign(x1)*x2", "abs(x1)*exp(1)", "sqrt(2)", "pi**2"]
+FACTORS = ["1", "2", "-1", "x1", "x2", "cos(x1)", "1/2"]
+
+
+@st.composite
+def nonsmooth_models(draw):
+    """A two-state model with f = A x + b exactly, each matrix drawing from NONSMOOTH."""
+    def entry():
+        return (f"({draw(st.sampled_from(NONSMOOTH))})*({draw(st.sampled_from(FACTORS))})"
+                if draw(st.booleans()) else draw(st.sampled_from(["0", "1", "-1"])))
+
+    A = [[entry() for _ in range(2)] for _ in range(2)]
+    B = [[entry()] for _ in range(2)]
+    b = [draw(st.sampled_from(["0", "0", "c*sign(x2)", "abs(x1)*pi"])) for _ in range(2)]
+    f = [f"({A[i][0]})*x1 + ({A[i][1]})*x2 + {b[i]}" for i in range(2)]
+    quoted = lambda items: ", ".join(f'"{e}"' for e in items)  # noqa: E731
+    return ('name = "nonsmooth"\nstates = ["x1", "x2"]\ninputs = ["u"]\n'
+            "[parameters]\nc = 0.3\n[model]\n"
+            f"f = [{quoted(f)}]\nB = [[{quoted(B[0])}], [{quoted(B[1])}]]\n"
+            f"A = [[{quoted(A[0])}], [{quoted(A[1])}]]\nb = [{quoted(b)}]\n"
+            "[domain]\nx1 = [-1, 1]\nx2 = [-1, 1]\n")
+
+
+@given(doc=nonsmooth_models())
+@settings(max_examples=max(EXAMPLES // 2, 10), deadline=None, derandomize=not RANDOM,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+def test_sign_abs_and_exact_constants_never_end_in_an_internal_error(doc, tmp_path_factory,
+                                                                     capfd):
+    path = tmp_path_factory.mktemp("nonsmooth") / "model.sdc.toml"
+    path.write_text(doc, encoding="utf-8")
+    capfd.readouterr()
+    try:
+        code = main(["check-sdc", str(path), "--time-limit", "8", "--samples", "3",
+                     "--max-boxes", "200"])
+    except SystemExit as exc:
+        code = exc.code
+    out, err = capfd.readouterr()
+    event(f"exit {code}")
+    # the model is well formed (f = A x + b by construction): a verdict, never exit 2 or 4
+    assert code in (0, 1, 3), f"exit {code}\n{doc}\n--- stderr\n{err}\n--- stdout\n{out}"
+    assert "Traceback" not in err + out and not err, f"{doc}\n{err}"
+    assert "identity         proved" in out, f"{doc}\n{out}"

@@ -148,3 +148,33 @@ def test_a_definition_the_whitelist_refuses_is_named_by_the_definition(definitio
     with pytest.raises(SDCFileError) as err:
         loads_sdc(text.replace("E)", "e)"))
     assert err.value.field == "definitions.d", str(err.value)
+
+
+def test_a_refuted_rank_gives_its_share_as_the_ranks_and_no_witness_of_another_matrix():
+    """A refutation leads with where the rank is lost; the colour-change witness (a
+    rational realisation of the zero pattern, not the user's matrix) is left out of every
+    detail, and a proof carries no sentence about it."""
+    half = sdc_model("half", [x1, x2], [u], f=[x2, sp.Abs(x1) * x2],
+                     B=[[0], [sp.Abs(x1) - sp.Rational(1, 2)]], A=[[0, 1], [0, sp.Abs(x1)]],
+                     domain={x1: (-1, 1), x2: (-1, 1)})
+    refuted = check_sdc(half, samples=8, max_boxes=300, workers=1)["controllability"]
+    assert refuted.status == "refuted" and abs(abs(refuted.counterexample["x1"]) - 0.5) < 1e-9
+    assert "; certified on" not in refuted.detail
+    assert "full rank certified on 99.9999% of the domain" in refuted.detail
+    assert "lost at the state below" in refuted.detail
+    arm = load_sdc(Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples"
+                   / "cart_pole.sdc.toml")
+    proved = check_sdc(arm, samples=8, workers=1)["controllability"]
+    assert proved.status == "proved" and "certified on 100%" in proved.detail
+    for detail in (refuted.detail, proved.detail):
+        assert "rational realisation" not in detail and "witness" not in detail
+        assert detail.endswith("the zero pattern alone does not decide it")
+
+
+def test_a_reserved_name_says_what_it_means_in_the_expressions():
+    for name, meaning in (("E", "Euler's number"), ("I", "imaginary unit"), ("pi", "3.14159")):
+        with pytest.raises(SDCFileError) as info:
+            loads_sdc(f'name = "m"\nstates = ["x"]\ninputs = ["u"]\n[parameters]\n{name} = 2\n'
+                      '[model]\nf = ["-x"]\nB = [["1"]]\nA = [["-1"]]\n[domain]\nx = [-1, 1]\n')
+        assert info.value.field == f"parameters.{name}"
+        assert meaning in info.value.message and f"'{name}_'" in info.value.message

@@ -329,3 +329,24 @@ def test_lambdify_alone_would_be_fooled_by_a_state_named_e():
     naive = sp.lambdify([e, y], sp.exp(e) + sp.E, modules="math")
     generated = _mode_search.float_matrix_function(sp.Matrix([[sp.exp(e) + sp.E]]), (e, y))
     assert naive(0.0, 0.0) != generated([0.0, 0.0])[0, 0] == 1 + math.e
+
+
+@pytest.mark.parametrize("n", [6, 20])
+def test_a_spring_that_breaks_at_the_box_corner_is_refuted_there_exactly(n):
+    """A chain whose middle spring kc (1 - (p_j - p_{j+1})^2) vanishes at the corner
+    p_j = 1/2, p_{j+1} = -1/2 (or the mirror one): the entry that vanishes points at the
+    corner, and the exact rank there refutes before any search, at any size."""
+    from vehicle_workbench.analysis.benchmarks.chain import chain_toml
+    from vehicle_workbench.analysis.sdc._loader import loads_sdc
+    from vehicle_workbench.analysis.sdc._pair import controllability
+    from vehicle_workbench.proofs.infra.budget import Budget
+
+    j = n // 4
+    text = chain_toml(n)
+    for a, b in ((j, j + 1), (j + 1, j)):
+        text = text.replace(f"(kl + kc*(p{a} - p{b})**2)", f"(kc*(1 - (p{a} - p{b})**2))")
+    rank = controllability(loads_sdc(text), budget=Budget(60.0))
+    assert rank.status == "refuted" and rank.boxes == 0  # no branch and bound at all
+    cex = rank.counterexample
+    assert abs(cex[f"p{j}"] - cex[f"p{j + 1}"]) == 1.0
+    assert "exact Kalman rank" in rank.detail and "vanishes on a face" in rank.detail
