@@ -208,6 +208,99 @@ def exact_stabilizable(A: sp.MatrixBase, B: sp.MatrixBase) -> bool | None:
     return _hurwitz(Abar.charpoly().all_coeffs())
 
 
+def _is_zero(value: sp.Expr) -> bool:
+    """Whether a constant is 0, proved: sympy simplifies it to 0 (never a guess: a zero
+    sympy cannot show stays "not shown 0", which can only lose a refutation)."""
+    value = sp.sympify(value)
+    return value == 0 or (value.is_number and sp.simplify(value) == 0)
+
+
+def _constant_lost_mode(A: sp.MatrixBase, B: sp.MatrixBase, Q, name: str) -> str | None:
+    r"""At a state where ``A`` and ``B`` are exact constants (``e``, ``pi``, ``sqrt 2``,
+    not all rational), a mode with :math:`\operatorname{Re}\lambda \ge 0` that the input
+    cannot reach, proved exactly; else None.
+
+    Rows :math:`w` with :math:`w^\top [B, AB, \dots] = 0` are found by sympy and each
+    product checked to be 0 (:func:`_is_zero`); their span :math:`L` must satisfy
+    :math:`LA = \bar A L` (checked the same way), so every eigenvalue of :math:`\bar A`
+    is an uncontrollable mode (PBH).  :math:`\chi_{\bar A}` then has a root with
+    :math:`\operatorname{Re}\lambda \ge 0` when it is not strictly Hurwitz: a Hurwitz
+    determinant shown 0, or of negative sign by an arb enclosure.
+    """
+    if name == "detectability":
+        C = _output_rows(Q)
+        A, B = sp.Matrix(A).T, C.T
+    A, B = sp.Matrix(A), sp.Matrix(B)
+    if A.free_symbols or B.free_symbols or _symbolic_size(A, B) > CONSTANT_OPS:
+        return None  # exact symbolic algebra only on small constant pairs
+    n = A.shape[0]
+    K = sp.Matrix.hstack(*[A**k * B for k in range(n)]) if B.shape[1] else sp.zeros(n, 0)
+    try:
+        left = K.T.nullspace(simplify=True)
+    except (NotImplementedError, ValueError, TypeError):
+        return None
+    if not left:
+        return None
+    L = sp.Matrix.hstack(*left).T
+    if not all(_is_zero(v) for v in L * K):
+        return None
+    try:
+        Abar = sp.simplify(L * A * L.T * (L * L.T).inv())
+    except (ValueError, ZeroDivisionError, NotImplementedError):
+        return None
+    if not all(_is_zero(v) for v in L * A - Abar * L):
+        return None
+    if name == "controllability":
+        return f"exact: {L.shape[0]} left null vector(s) of the Kalman matrix, w K = 0 shown"
+    coeffs = [sp.simplify(c) for c in Abar.charpoly().all_coeffs()]
+    failed = _not_hurwitz(coeffs)
+    if failed is None:
+        return None
+    # the polynomial itself is not printed: its constants (pi, E) would read as states
+    # of the same names
+    return (
+        f"exact: the uncontrollable part, of dimension {len(coeffs) - 1}, has a mode "
+        f"with Re λ ≥ 0: its characteristic polynomial's {failed.removeprefix('whose ')}"
+    )
+
+
+#: The largest constant pair (n times the operations of its entries) decided with exact
+#: constants (sympy simplification is slow on large exponential entries).
+CONSTANT_OPS = 200
+
+
+def _not_hurwitz(coeffs: list) -> str | None:
+    """Why a polynomial with exact constant coefficients has a root with Re >= 0 (a
+    coefficient or Hurwitz determinant shown 0, or proved negative), or None."""
+    c = list(coeffs)
+    while c and _is_zero(c[0]):
+        c.pop(0)
+    if len(c) <= 1:
+        return None
+    sign = constant_sign(c[0])
+    if sign not in (1, -1):
+        return None
+    c = [sign * v for v in c]
+    d = len(c) - 1
+    for k, v in enumerate(c):
+        if _is_zero(v):
+            return f"whose coefficient of s^{d - k} is exactly 0"
+        if constant_sign(v) == -1:
+            return f"whose coefficient of s^{d - k} is negative"
+
+    def a(k):
+        return c[k] if 0 <= k <= d else sp.Integer(0)
+
+    H = sp.Matrix(d, d, lambda i, j: a(2 * j - i + 1))
+    for k in range(1, d + 1):
+        minor = sp.simplify(H[:k, :k].det())
+        if _is_zero(minor):
+            return f"whose Hurwitz determinant {k} is exactly 0"
+        if constant_sign(minor) == -1:
+            return f"whose Hurwitz determinant {k} is negative"
+    return None
+
+
 def _output_rows(Q: sp.MatrixBase) -> sp.Matrix:
     rows = sp.Matrix(Q).rowspace()
     return sp.Matrix.vstack(*rows) if rows else sp.zeros(0, Q.shape[0])
@@ -1371,6 +1464,8 @@ def _exact_constants_state(model, name: str, point: dict[str, float]) -> dict | 
         value = float(point[str(s)])
         try:
             exact = sp.nsimplify(value, [sp.pi], tolerance=1e-12)
+            if abs(float(exact) - value) >= 1e-9 or sp.count_ops(exact) > 12:
+                exact = sp.nsimplify(value, [sp.E], tolerance=1e-12)
         except (ValueError, TypeError):
             return None
         if not (exact.is_real and abs(float(exact) - value) < 1e-9):
@@ -1381,7 +1476,10 @@ def _exact_constants_state(model, name: str, point: dict[str, float]) -> dict | 
     A = model.A.subs(subs).applyfunc(regularize)
     B = model.B.subs(subs).applyfunc(regularize)
     if not all(v.is_Rational for v in (*A, *B)):
-        return None
+        # exact constants (e, pi, surds): the property fails there when a lost mode is
+        # proved exactly (a rank drop alone for controllability)
+        lost = _constant_lost_mode(A, B, model.Q, name)
+        return {k: str(v) for k, v in zip(model.names, state)} if lost else None
     if _exact_property(name, A, B, model.Q) is False:
         return {k: str(v) for k, v in zip(model.names, state)}
     return None
@@ -1467,6 +1565,17 @@ def canonical_refutation(result, model, seconds: float = 5.0):
             f"at the nearest exact state where the rank drops "
             f"({where}) every lost mode is stable, exactly",
         )
+    if not rational and result.name != "controllability":
+        lost = _constant_lost_mode(A_s, B_s, model.Q, result.name)
+        if lost is not None:
+            text = {str(s): str(v) for s, v in state.items()}
+            return dataclasses.replace(
+                result,
+                detail=f"{result.detail}; at the exact state "
+                + ", ".join(f"{k} = {v}" for k, v in text.items())
+                + f" ({lost})",
+                extra={**result.extra, "exact_state": text},
+            )
     if not rational and marginal and result.name != "controllability":
         return _unconfirmed(
             result,

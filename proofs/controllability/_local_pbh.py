@@ -64,6 +64,7 @@ from vehicle_workbench.proofs.controllability._pbh import (
     cluster_means,
     eigenvalues,
     exact_stabilizability,
+    stability_words,
 )
 from vehicle_workbench.proofs.intervals import RemovableQuotient, exact_ball
 
@@ -109,10 +110,9 @@ class LocalMode:
         str
             The eigenvalue, its stability and the normalised gap.
         """
-        ev = self.eigenvalue
-        text = f"{ev.real:.6g}" if ev.imag == 0 else f"{ev.real:.6g}{ev.imag:+.6g}j"
+        text, kind = stability_words(self.eigenvalue, self.unstable)
         return (
-            f"lambda = {text} ({'unstable' if self.unstable else 'stable'}, "
+            f"lambda = {text} ({kind}, "
             f"{'controllable' if self.controllable else 'uncontrollable'}: "
             f"normalised PBH gap {self.gap:.2g})"
         )

@@ -330,13 +330,35 @@ class Mode:
         if abs(ev) < 1e-30:
             text, kind = f"0 to {DPS} digits (computed {abs(ev):.1e})", "marginal, Re λ ≥ 0"
         else:
-            text = f"{ev.real:.6g}" if abs(ev.imag) < 1e-300 else f"{ev.real:.6g}{ev.imag:+.6g}j"
-            kind = "unstable" if self.unstable else "stable"
+            text, kind = stability_words(ev, self.unstable)
         return (
             f"lambda = {text} ({kind}, "
             f"{'controllable' if self.controllable else 'uncontrollable'}: PBH gap "
             f"{self.gap:.2g})"
         )
+
+
+#: A real part this small against the modulus is 0 to the test's 50 digits: marginal.
+MARGINAL = 1e-30
+
+
+def stability_words(ev: complex, unstable: bool) -> tuple[str, str]:
+    r"""The eigenvalue as a report prints it, and ``stable``, ``unstable`` or ``marginal``.
+
+    A mode whose real part is 0 to the 50 digits of the test (a pure oscillation, or
+    :math:`\operatorname{Re}\lambda \approx -10^{-51}` from rounding) is *marginal*:
+    it counts against stabilizability (Re λ ≥ 0) but is not called unstable.
+
+    >>> stability_words(complex(-1.7e-51, 1.0), True)
+    ('0+1j', 'marginal, Re λ = 0 to 50 digits')
+    >>> stability_words(complex(2.0, 0.0), True)
+    ('2', 'unstable')
+    """
+    if unstable and abs(ev.real) <= MARGINAL * max(1.0, abs(ev)):
+        imag = "" if abs(ev.imag) < 1e-300 else f"{ev.imag:+.6g}j"
+        return f"0{imag}", f"marginal, Re λ = 0 to {DPS} digits"
+    text = f"{ev.real:.6g}" if abs(ev.imag) < 1e-300 else f"{ev.real:.6g}{ev.imag:+.6g}j"
+    return text, "unstable" if unstable else "stable"
 
 
 def eigenvalues(A: mpmath.matrix) -> list:

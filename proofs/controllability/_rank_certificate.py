@@ -504,13 +504,119 @@ def _refute_by_sign_change(run: _Run, minor: Minor, signs: _FactorSigns) -> Rank
                     1,
                     poles,
                 )
+    if not poles:
+        for factor in minor.numerator_factors:
+            cex = _touching_zero(problem, factor)
+            if cex is not None:
+                return run.done(
+                    "refuted",
+                    max(0.0, 1 - missing),
+                    [minor],
+                    cex,
+                    f"det K = {readable(sp.factor(minor.expression))}: its factor "
+                    f"{readable(factor)} touches 0 inside the domain without changing sign",
+                    1,
+                    poles,
+                )
     reason = (
         "A or B has a pole inside the domain"
         if poles
         else f"det K = {readable(sp.factor(minor.expression))} not proved nonzero "
-        "everywhere (budget spent, no certified sign change)"
+        "everywhere (budget spent, no certified sign change, no exact touching zero)"
     )
     return run.done("unknown", max(0.0, 1 - missing), [minor], None, reason, 1, poles)
+
+
+#: A factor is solved for its touching zeros when it is a polynomial in at most this many
+#: states, of at most this total degree and this many terms (Groebner bases grow fast).
+TOUCHING_STATES, TOUCHING_DEGREE, TOUCHING_TERMS = 3, 8, 80
+
+
+def _touching_zero(problem: KalmanMinors, factor: sp.Expr) -> RankCounterexample | None:
+    r"""A zero of ``factor`` where it does not change sign, solved exactly.
+
+    A factor :math:`g \ge 0` that touches 0 (a sum of squares such as
+    :math:`81(x_2 - x_1)^2 + (9x_1^2 - 2)^2`, zero at :math:`x_1 = x_2 = \sqrt2/3`) has no
+    sign change for the intermediate value theorem to find; there :math:`\nabla g = 0`
+    too.  The polynomial system :math:`g = \partial_1 g = \dots = 0` is solved exactly
+    (a Groebner basis, :func:`sympy.solve_poly_system`; coefficients may be algebraic or
+    transcendental constants); at a real solution in the box where ``g`` simplifies to 0,
+    :math:`\det K = 0` exactly, so the rank drops: a proof, at an algebraic state.
+    """
+    own = [s for s in problem.symbols if s in factor.free_symbols]
+    if not own or len(own) > TOUCHING_STATES:
+        return None
+    # |x_i| of a state: one polynomial piece per orthant, |x_i| = sign * x_i there
+    absolutes = sorted({a for a in factor.atoms(sp.Abs) if a.args[0] in own}, key=str)
+    if len(absolutes) > 2 or any(a.args[0] not in own for a in factor.atoms(sp.Abs)):
+        return None
+    index = {s: problem.symbols.index(s) for s in own}
+    for signs in itertools.product((1, -1), repeat=len(absolutes)):
+        piece = factor.xreplace({a: s * a.args[0] for a, s in zip(absolutes, signs)})
+        for values in _critical_zeros(piece, own):
+            if not all(s * a.args[0].subs(values) >= 0 for a, s in zip(absolutes, signs)):
+                continue  # a zero of the piece outside its orthant
+            cex = _at_touching_zero(problem, factor, values, index)
+            if cex is not None:
+                return cex
+    return None
+
+
+def _critical_zeros(piece: sp.Expr, own: list[sp.Symbol]) -> list[dict]:
+    """The real solutions of ``piece = 0`` with its gradient 0, when it is a small
+    polynomial in ``own`` (else none)."""
+    try:
+        poly = sp.Poly(piece, *own)
+    except sp.PolynomialError:
+        return []
+    if (
+        poly.total_degree() > TOUCHING_DEGREE
+        or len(poly.terms()) > TOUCHING_TERMS
+        or poly.free_symbols - set(own)
+    ):
+        return []
+    system = [poly.as_expr()] + [sp.diff(poly.as_expr(), s) for s in own]
+    try:
+        solutions = sp.solve_poly_system(system, *own) or []
+    except (NotImplementedError, sp.PolynomialError, ValueError, TypeError):
+        return []
+    out = []
+    for solution in solutions:
+        values = dict(zip(own, solution))
+        if all(v.is_real for v in values.values()):
+            out.append(values)
+    return out
+
+
+def _at_touching_zero(problem: KalmanMinors, factor, values, index) -> RankCounterexample | None:
+    """The counterexample at an exact zero of ``factor`` in the box, or None."""
+    if not all(
+        sp.Rational(problem.lows[index[s]]) <= v <= sp.Rational(problem.highs[index[s]])
+        for s, v in values.items()
+    ):
+        return None
+    if sp.simplify(factor.subs(values)) != 0:
+        return None
+    exact = {str(s): sp.N(v, 50) for s, v in values.items()}
+    point = {
+        name: float(exact[name]) if name in exact else float(c)
+        for name, c in zip(problem.names, 0.5 * (problem.lows + problem.highs))
+    }
+    exact_point = {k: (str(exact[k]) if k in exact else repr(v)) for k, v in point.items()}
+    coords = [exact_point[n] for n in problem.names]
+    A, B = problem.A_at(coords), problem.B_at(coords)
+    gap = kalman_gap(A, B, problem.scaling) if A is not None and B is not None else 0.0
+    where = ", ".join(f"{s} = {readable(v)}" for s, v in values.items())
+    return RankCounterexample(
+        point,
+        exact_point,
+        float(gap),
+        True,
+        f"det K touches 0 without changing sign at {where}: a real solution of "
+        f"{readable(factor)} = 0 with its gradient 0, solved exactly (Groebner "
+        f"basis), where the factor is exactly 0; Kalman gap at the 50-digit state "
+        f"{float(gap):.2g}",
+    )
 
 
 def _cover_and_refute(

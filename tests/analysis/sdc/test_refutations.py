@@ -350,3 +350,61 @@ def test_a_spring_that_breaks_at_the_box_corner_is_refuted_there_exactly(n):
     cex = rank.counterexample
     assert abs(cex[f"p{j}"] - cex[f"p{j + 1}"]) == 1.0
     assert "exact Kalman rank" in rank.detail and "vanishes on a face" in rank.detail
+
+
+def _gain_model(gain, A=((0, 1), (0, 0)), box=((-1, 1), (-1, 1))):
+    x1, x2, u = sp.symbols("x1 x2 u", real=True)
+    A = sp.Matrix(A)
+    return sdc_model("touch", [x1, x2], [u], f=list(A * sp.Matrix([x1, x2])), A=A.tolist(),
+                     B=[[0], [gain(x1, x2)]], domain={x1: box[0], x2: box[1]})
+
+
+def test_a_determinant_that_touches_zero_at_an_irrational_state_is_refuted_exactly():
+    """det K = -g^2 with g = 81 (x2 - x1)^2 + (9 x1^2 - 2)^2 >= 0: no sign change for the
+    intermediate value theorem, a zero at x1 = x2 = +-sqrt(2)/3 that the exact solve of
+    g = grad g = 0 finds; replayed at 50 digits."""
+    import mpmath
+
+    model = _gain_model(lambda x1, x2: 81 * (x2 - x1) ** 2 + (9 * x1 ** 2 - 2) ** 2)
+    report = check_sdc(model, samples=8, workers=1)
+    rank = report["controllability"]
+    assert rank.status == "refuted" and "touches 0 without changing sign" in rank.detail
+    root = math.sqrt(2) / 3
+    assert abs(abs(rank.counterexample["x1"]) - root) < 1e-15
+    assert rank.counterexample["x1"] == rank.counterexample["x2"]
+    with mpmath.workdps(50):
+        x = mpmath.sqrt(2) / 3 * (1 if rank.counterexample["x1"] > 0 else -1)
+        assert abs(81 * (x - x) ** 2 + (9 * x ** 2 - 2) ** 2) < mpmath.mpf(10) ** -45
+    assert report["stabilizability"].status == "refuted"  # A's double 0 is lost there
+
+
+def test_a_touching_zero_of_abs_terms_and_a_marginal_mode_are_decided_exactly():
+    """A rotation whose gain (|x1| - 1/e, pi/4 - |x2|) vanishes at four irrational states
+    (det K = -(a^2 + b^2)): the orthant pieces are solved exactly; the lost modes are +-i,
+    marginal (Re = 0), never called unstable."""
+    x1, x2, u = sp.symbols("x1 x2 u", real=True)
+    A = sp.Matrix([[0, 1], [-1, 0]])
+    model = sdc_model("rot", [x1, x2], [u], f=list(A * sp.Matrix([x1, x2])), A=A.tolist(),
+                      B=[[sp.Abs(x1) - sp.exp(-1)], [sp.pi / 4 - sp.Abs(x2)]],
+                      domain={x1: (-1, 1), x2: (-1, 1)})
+    report = check_sdc(model, samples=8, workers=1)
+    rank, stab = report["controllability"], report["stabilizability"]
+    assert rank.status == "refuted" and "touches 0" in rank.detail
+    assert abs(abs(rank.counterexample["x1"]) - math.exp(-1)) < 1e-15
+    assert abs(abs(rank.counterexample["x2"]) - math.pi / 4) < 1e-15
+    assert stab.status == "refuted" and "marginal, Re λ = 0 to 50 digits" in stab.detail
+    assert "(unstable" not in stab.detail
+
+
+def test_a_lost_marginal_mode_at_a_transcendental_state_is_decided_exactly():
+    """B vanishes at x1 = 1/e; there A = [[0, e], [-pi, 0]] is all lost, with the
+    characteristic polynomial s^2 + e pi: roots on the imaginary axis, shown exactly (its
+    s coefficient is 0), at the exact state x1 = exp(-1)."""
+    x1, x2, u = sp.symbols("x1 x2 u", real=True)
+    A = sp.Matrix([[0, sp.E], [-sp.pi, 0]])
+    model = sdc_model("osc", [x1, x2], [u], f=list(A * sp.Matrix([x1, x2])), A=A.tolist(),
+                      B=[[0], [x1 - sp.exp(-1)]], domain={x1: (-1, 1), x2: (-1, 1)})
+    stab = check_sdc(model, samples=8, workers=1)["stabilizability"]
+    assert stab.status == "refuted"
+    assert "x1 = exp(-1)" in stab.detail and "of dimension 2" in stab.detail
+    assert "coefficient of s^1 is exactly 0" in stab.detail
