@@ -165,19 +165,16 @@ def controllability(
 def _from_face(face: FaceState) -> PropertyResult:
     """``refuted`` at the exact face state where an entry vanishes and the rank drops."""
     point = {k: float(sp.Rational(v)) for k, v in face.point.items()}
-    how = (
-        f"exact Kalman rank {face.rank} over the rationals at this state, where "
-        f"{face.entry} vanishes"
-    )
+    how = f"exact Kalman rank {face.rank} < {len(point)} over the rationals at this state"
     cex = RankCounterexample(point, dict(face.point), 0.0, True, how)
     cert = RankCertificate("refuted", 0.0, (), cex, 0, 0.0, 0, how)
     exact = dict(face.point) if any(repr(v) != face.point[k] for k, v in point.items()) else None
     return PropertyResult(
         "controllability",
         "refuted",
-        f"the coupling {face.entry} vanishes on a face of the box, and there the Kalman "
-        f"matrix loses rank: {how}",
-        "exact rank over the rationals at a face state the structure points at",
+        f"the structure points at this state ({face.entry} vanishes there, {face.where}) "
+        f"and the Kalman matrix loses rank there: {how}",
+        "exact rank over the rationals at a state the structure points at (a face, a corner or 0)",
         point,
         0.0,
         boxes=0,

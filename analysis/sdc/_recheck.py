@@ -853,12 +853,50 @@ def _recheck_constant(cert, model, earlier) -> str:
     if A.free_symbols or B.free_symbols:
         raise RecheckFailed(f"{cert.property}: the pair is not constant")
     ok = exact_stabilizable(A, B)
+    if ok is None:  # exact constants (pi, e, surds), not rationals
+        ok = _constant_stabilizable(A, B)
     if ok is not True:
         raise RecheckFailed(
             f"{cert.property}: the constant pair is not exactly "
             "stabilizable (left null space, Hurwitz determinants)"
         )
     return "exact: uncontrollable part from the left null space of K, Hurwitz determinants"
+
+
+def _constant_stabilizable(A: sp.Matrix, B: sp.Matrix) -> bool | None:
+    """Stabilizability of a constant pair of exact constants, proved: the left null
+    space L of K (w K = 0 shown), complete (a minor of K of size n - dim L proved
+    nonzero by arb), L A = Abar L shown, and every Hurwitz determinant of Abar's
+    characteristic polynomial proved > 0.  None when a step is not shown."""
+    A, B = sp.Matrix(A), sp.Matrix(B)
+    n = A.shape[0]
+    if _symbolic_size(A, B) > CONSTANT_OPS:
+        return None
+    K = sp.Matrix.hstack(*[A**k * B for k in range(n)]) if B.shape[1] else sp.zeros(n, 0)
+    left = K.T.nullspace(simplify=True)
+    r = n - len(left)
+    if r and not any(
+        constant_sign(sp.simplify(K.extract(list(rows), list(cols)).det())) in (1, -1)
+        for rows in itertools.combinations(range(n), r)
+        for cols in itertools.combinations(range(K.shape[1]), r)
+    ):
+        return None  # the rank is not shown to be n - dim L
+    if not left:
+        return True
+    L = sp.Matrix.hstack(*left).T
+    if not all(_is_zero(v) for v in L * K):
+        return None
+    Abar = sp.simplify(L * A * L.T * (L * L.T).inv())
+    if not all(_is_zero(v) for v in L * A - Abar * L):
+        return None
+    coeffs = [sp.simplify(c) for c in Abar.charpoly().all_coeffs()]
+    if _not_hurwitz(coeffs) is not None:
+        return False
+    lead = constant_sign(coeffs[0])
+    c = [lead * v for v in coeffs]
+    d = len(c) - 1
+    H = sp.Matrix(d, d, lambda i, j: c[2 * j - i + 1] if 0 <= 2 * j - i + 1 <= d else 0)
+    return all(constant_sign(sp.simplify(H[:k, :k].det())) == 1 for k in range(1, d + 1))
 
 
 def _recheck_slices(cert, model, earlier) -> str:

@@ -54,6 +54,9 @@ class FaceState:
     entry : str
         Which entry vanishes there (``A[i,j]`` or ``B[i,j]``), the structure that
         pointed at it.
+    where : str
+        Where that is: ``"at a corner of the box"``, ``"on a face of the box"`` or
+        ``"at 0 inside the box"`` (in the entry's own states).
 
     Examples
     --------
@@ -64,6 +67,7 @@ class FaceState:
     point: dict[str, str]
     rank: int
     entry: str
+    where: str = ""
 
 
 def _values(lo: sp.Expr, hi: sp.Expr) -> list[sp.Rational]:
@@ -73,6 +77,14 @@ def _values(lo: sp.Expr, hi: sp.Expr) -> list[sp.Rational]:
     if lo < 0 < hi:
         out.append(sp.Integer(0))
     return out
+
+
+def _where(own, at, box, symbols) -> str:
+    """Where the entry's own states sit: all on bounds, some, or none (all 0)."""
+    bounds = [at[s] in box[symbols.index(s)] for s in own]
+    if all(bounds):
+        return "at a corner of the box" if len(own) > 1 else "on a face of the box"
+    return "on a face of the box" if any(bounds) else "at 0 inside the box"
 
 
 def _exact(value) -> sp.Expr:
@@ -156,6 +168,9 @@ def face_refutation(
                 rank = exact_rank(A, B, symbols, list(key))
                 if rank is not None and rank < n:
                     return FaceState(
-                        {str(s): str(state[s]) for s in symbols}, rank, f"{name}[{i},{j}]"
+                        {str(s): str(state[s]) for s in symbols},
+                        rank,
+                        f"{name}[{i},{j}]",
+                        _where(own, at, box, symbols),
                     )
     return None

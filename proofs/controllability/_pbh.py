@@ -40,7 +40,7 @@ import mpmath
 import sympy as sp
 
 from vehicle_workbench.proofs.controllability._hurwitz import is_hurwitz_polynomial
-from vehicle_workbench.proofs.intervals import ArbFunction, exact_ball, regularize
+from vehicle_workbench.proofs.intervals import ArbFunction, constant_sign, exact_ball, regularize
 
 __all__ = [
     "RANK_TOL",
@@ -361,6 +361,66 @@ def stability_words(ev: complex, unstable: bool) -> tuple[str, str]:
     return text, "unstable" if unstable else "stable"
 
 
+class _Undecided(Exception):
+    """A constant whose sign arb cannot decide (nor an exact rewriting show 0)."""
+
+
+def _zero(value) -> bool:
+    """Whether a constant is 0, decided (arb excludes 0, or it rewrites to 0)."""
+    sign = constant_sign(sp.sympify(value))
+    if sign is None:
+        raise _Undecided
+    return sign == 0
+
+
+#: The largest constant pair (states) decided with exact constants.
+CONSTANT_STATES = 6
+
+
+def _constant_stabilizability(A: sp.Matrix, B: sp.Matrix) -> tuple[bool, sp.Poly] | None:
+    r""":func:`exact_stabilizability` for a constant pair with entries such as
+    :math:`\pi`, :math:`e` or :math:`\sqrt 2`: the same Kalman decomposition, every
+    pivot and every sign decided by :func:`~vehicle_workbench.proofs.intervals.constant_sign`
+    (an arb ball that excludes 0, or an exact rewriting to 0), so no rank is guessed;
+    None when a sign stays undecided, or the pair is not constant or too large."""
+    n = A.shape[0]
+    if A.free_symbols or B.free_symbols or n > CONSTANT_STATES:
+        return None
+    s = sp.Symbol("s")
+    try:
+        K = sp.Matrix.hstack(*[A**k * B for k in range(n)])
+        _, pivots = K.rref(iszerofunc=_zero, simplify=True)
+        T = sp.Matrix.hstack(*[K[:, j] for j in pivots]) if pivots else sp.zeros(n, 0)
+        r = T.shape[1]
+        if r == n:
+            return True, sp.Poly(1, s)
+        for k in range(n):
+            trial = sp.Matrix.hstack(T, sp.eye(n)[:, k])
+            if len(trial.rref(iszerofunc=_zero, simplify=True)[1]) > T.shape[1]:
+                T = trial
+        block = sp.simplify((T.inv() * A * T)[r:, r:])
+        p = block.charpoly(s)
+        coeffs = [sp.simplify(c) for c in p.all_coeffs()]
+        lead = constant_sign(coeffs[0])
+        if lead not in (1, -1):
+            return None
+        coeffs = [lead * c for c in coeffs]
+        d = len(coeffs) - 1
+
+        def a(k):
+            return coeffs[k] if 0 <= k <= d else sp.Integer(0)
+
+        H = sp.Matrix(d, d, lambda i, j: a(2 * j - i + 1))
+        signs = [constant_sign(sp.simplify(H[:k, :k].det())) for k in range(1, d + 1)]
+    except _Undecided:
+        return None
+    if any(v in (0, -1) for v in signs):
+        return False, p
+    if all(v == 1 for v in signs):
+        return True, p
+    return None
+
+
 def eigenvalues(A: mpmath.matrix) -> list:
     """The eigenvalues of a square mpmath matrix at the working precision (any size).
 
@@ -537,7 +597,7 @@ def exact_stabilizability(A: sp.MatrixBase, B: sp.MatrixBase) -> tuple[bool, sp.
     """
     A, B = sp.Matrix(A), sp.Matrix(B)
     if not (_is_rational_matrix(A) and _is_rational_matrix(B)):
-        return None
+        return _constant_stabilizability(A, B)
     n = A.shape[0]
     cols = [B]
     for _ in range(n - 1):

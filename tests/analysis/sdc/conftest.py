@@ -20,3 +20,7 @@ def forked(monkeypatch):
     if "fork" not in multiprocessing.get_all_start_methods():
         pytest.skip("the planted failures reach the child by fork")
     monkeypatch.setattr(_isolated, "_context", lambda: multiprocessing.get_context("fork"))
+
+# the literature plants are data of test_literature.py (which checks each property
+# against its hand answer), not items for the workbench's own pytest plugin
+collect_ignore_glob = ["literature/*.sdc.toml"]

@@ -192,7 +192,7 @@ def test_m2_point_singularity_is_found_by_the_covering_and_search(a, b):
     assert ctrl.status == "refuted"
     assert abs(ctrl.counterexample["x1"] - a) < 1e-9 and abs(ctrl.counterexample["x2"] - b) < 1e-9
     # at a corner or at 0 the vanishing entries point at the state first (no boxes spent)
-    at_face = ctrl.boxes == 0 and "vanishes on a face" in ctrl.detail
+    at_face = ctrl.boxes == 0 and "the structure points at this state" in ctrl.detail
     assert at_face == (a == 0 and b == 0)  # the corners of the box and 0 are the faces
     assert at_face or ctrl.certified_fraction > 0.9
     replay(model, ctrl)

@@ -349,7 +349,8 @@ def test_a_spring_that_breaks_at_the_box_corner_is_refuted_there_exactly(n):
     assert rank.status == "refuted" and rank.boxes == 0  # no branch and bound at all
     cex = rank.counterexample
     assert abs(cex[f"p{j}"] - cex[f"p{j + 1}"]) == 1.0
-    assert "exact Kalman rank" in rank.detail and "vanishes on a face" in rank.detail
+    assert "exact Kalman rank" in rank.detail
+    assert "the structure points at this state" in rank.detail and "at a corner" in rank.detail
 
 
 def _gain_model(gain, A=((0, 1), (0, 0)), box=((-1, 1), (-1, 1))):

@@ -63,5 +63,10 @@ def test_exact_stabilizability_uses_the_polynomial_test():
     ok, p = exact_stabilizability(A, sp.Matrix([[0], [0], [1]]))
     assert not ok and is_hurwitz_polynomial(p) is False
     assert exact_stabilizability(A, sp.Matrix([[1], [1], [1]])) == (True, sp.Poly(1, s))
-    assert exact_stabilizability(sp.Matrix([[sp.sqrt(2)]]), sp.Matrix([[0]])) is None
+    # exact constants: every sign decided by arb (the lost mode sqrt(2) > 0, -pi < 0)
+    ok, p = exact_stabilizability(sp.Matrix([[sp.sqrt(2)]]), sp.Matrix([[0]]))
+    assert not ok and sp.expand(p.as_expr() - (s - sp.sqrt(2))) == 0
+    assert exact_stabilizability(sp.Matrix([[-sp.pi]]), sp.Matrix([[0]]))[0] is True
+    x = sp.Symbol("x", real=True)
+    assert exact_stabilizability(sp.Matrix([[x]]), sp.Matrix([[0]])) is None  # not constant
 
