@@ -494,30 +494,13 @@ def _refute_by_sign_change(run: _Run, minor: Minor, signs: _FactorSigns) -> Rank
                 problem, point, zero, factor, _multiplicity(minor.expression, factor)
             )
             if cex is not None:
-                return run.done(
-                    "refuted",
-                    max(0.0, 1 - missing),
-                    [minor],
-                    cex,
-                    f"det K = {readable(sp.factor(minor.expression))}: its factor "
-                    f"{readable(factor)} vanishes inside the domain",
-                    1,
-                    poles,
-                )
+                return _refuted_at(run, minor, cex, factor, "vanishes", missing, poles)
     if not poles:
         for factor in minor.numerator_factors:
             cex = _touching_zero(problem, factor)
             if cex is not None:
-                return run.done(
-                    "refuted",
-                    max(0.0, 1 - missing),
-                    [minor],
-                    cex,
-                    f"det K = {readable(sp.factor(minor.expression))}: its factor "
-                    f"{readable(factor)} touches 0 inside the domain without changing sign",
-                    1,
-                    poles,
-                )
+                touches = "touches 0 without changing sign"
+                return _refuted_at(run, minor, cex, factor, touches, missing, poles)
     reason = (
         "A or B has a pole inside the domain"
         if poles
@@ -525,6 +508,20 @@ def _refute_by_sign_change(run: _Run, minor: Minor, signs: _FactorSigns) -> Rank
         "everywhere (budget spent, no certified sign change, no exact touching zero)"
     )
     return run.done("unknown", max(0.0, 1 - missing), [minor], None, reason, 1, poles)
+
+
+def _refuted_at(run: _Run, minor: Minor, cex, factor, how: str, missing: float, poles):
+    """``refuted`` at a zero of ``factor`` of det K (``how`` it vanishes there)."""
+    return run.done(
+        "refuted",
+        max(0.0, 1 - missing),
+        [minor],
+        cex,
+        f"det K = {readable(sp.factor(minor.expression))}: its factor "
+        f"{readable(factor)} {how} inside the domain",
+        1,
+        poles,
+    )
 
 
 #: A factor is solved for its touching zeros when it is a polynomial in at most this many
