@@ -151,10 +151,12 @@ def controllability(
     if structural is not None:
         # the pattern's witness (a rational realisation with an uncontrollable mode) is
         # another matrix than the user's: it stays in ``extra``, out of the detail, where
-        # it read like a counterexample for the user's pair
+        # it read like a counterexample for the user's pair; the detail says that the
+        # pattern did not decide only where nothing did
+        tail = "; the zero pattern alone does not decide it" if result.status == "unknown" else ""
         result = dataclasses.replace(
             result,
-            detail=f"{result.detail}; the zero pattern alone does not decide it",
+            detail=f"{result.detail}{tail}",
             extra={**result.extra, "structural": structural},
         )
     if result.status == "unknown" and out_of_time(budget):

@@ -45,4 +45,4 @@ def test_a_gain_with_a_zero_falls_back_from_the_pattern_to_the_minors():
                                  'B = [["0"], ["p1 - 1/4"], ["0"], ["0"]]')
     rank = controllability(loads_sdc(text), budget=Budget(60.0, max_boxes=2000))
     assert rank.status == "refuted"
-    assert "zero pattern alone does not decide" in rank.detail
+    assert "zero pattern" not in rank.detail  # what matters first: where the rank drops

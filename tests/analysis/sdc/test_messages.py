@@ -153,7 +153,7 @@ def test_a_definition_the_whitelist_refuses_is_named_by_the_definition(definitio
 def test_a_refuted_rank_gives_its_share_as_the_ranks_and_no_witness_of_another_matrix():
     """A refutation leads with where the rank is lost; the colour-change witness (a
     rational realisation of the zero pattern, not the user's matrix) is left out of every
-    detail, and a proof carries no sentence about it."""
+    detail, and a decided rank carries no sentence about the pattern."""
     half = sdc_model("half", [x1, x2], [u], f=[x2, sp.Abs(x1) * x2],
                      B=[[0], [sp.Abs(x1) - sp.Rational(1, 2)]], A=[[0, 1], [0, sp.Abs(x1)]],
                      domain={x1: (-1, 1), x2: (-1, 1)})
@@ -168,7 +168,7 @@ def test_a_refuted_rank_gives_its_share_as_the_ranks_and_no_witness_of_another_m
     assert proved.status == "proved" and "certified on 100%" in proved.detail
     for detail in (refuted.detail, proved.detail):
         assert "rational realisation" not in detail and "witness" not in detail
-        assert detail.endswith("the zero pattern alone does not decide it")
+        assert "zero pattern" not in detail  # said only where nothing decided
 
 
 def test_a_reserved_name_says_what_it_means_in_the_expressions():
