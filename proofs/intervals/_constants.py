@@ -31,6 +31,7 @@ import math
 
 import flint
 import sympy as sp
+from sympy.polys.polyerrors import BasePolynomialError
 
 __all__ = ["constant_sign", "inward_rational", "MAX_BITS"]
 
@@ -56,14 +57,15 @@ def _exactly_zero(expr: sp.Expr) -> bool:
         try:
             if rewrite(expr) == 0:
                 return True
-        except (TypeError, ValueError, NotImplementedError, RecursionError):
+        except (TypeError, ValueError, NotImplementedError, RecursionError, BasePolynomialError):
             pass
     if expr.has(sp.log, sp.exp, sp.E):  # transcendental: no minimal polynomial
         return False
     try:
         t = sp.Dummy("t")
         return sp.minimal_polynomial(expr, t) == t
-    except (NotImplementedError, ValueError, TypeError, RecursionError):
+    except (NotImplementedError, ValueError, TypeError, RecursionError, BasePolynomialError):
+        # NotAlgebraic for pi, atan, tanh: not shown 0 (undecided, never an error)
         return False
 
 
