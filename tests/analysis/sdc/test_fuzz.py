@@ -293,7 +293,9 @@ def test_a_run_stopped_at_any_moment_leaves_no_process(doc, signum, delay, worke
 # -- valid models with sign, abs and exact constants --------------------------------------
 #: The constructs that once ended in exit 4 (Coulomb friction sign(v), abs, exp(1), pi).
 NONSMOOTH = ["sign(x1)", "sign(x2)", "abs(x1)", "abs(x2 - 1/3)", "exp(1)", "pi", "exp(1)/2",
-             "exp(-1)", "pi/4 - abs(x2)", "sign(x1)*x2", "abs(x1)*exp(1)", "sqrt(2)", "pi**2"]
+             "exp(-1)", "pi/4 - abs(x2)", "sign(x1)*x2", "abs(x1)*exp(1)", "sqrt(2)", "pi**2",
+             # constants arb cannot separate from 0 (exactly 0, or 1e-2606)
+             "atan(2) + atan(3) - 3*pi/4", "tanh(3000) - 1"]
 FACTORS = ["1", "2", "-1", "x1", "x2", "cos(x1)", "1/2"]
 
 
