@@ -216,6 +216,15 @@ def _is_zero(value: sp.Expr) -> bool:
 
 
 def _constant_lost_mode(A: sp.MatrixBase, B: sp.MatrixBase, Q, name: str) -> str | None:
+    """:func:`_lost_mode_of_constants`, None where sympy cannot take a step (an entry
+    with a ``CRootOf``, a singular Gram matrix): an exact decision or none at all."""
+    try:
+        return _lost_mode_of_constants(A, B, Q, name)
+    except (NotImplementedError, ValueError, TypeError, ZeroDivisionError):
+        return None
+
+
+def _lost_mode_of_constants(A: sp.MatrixBase, B: sp.MatrixBase, Q, name: str) -> str | None:
     r"""At a state where ``A`` and ``B`` are exact constants (``e``, ``pi``, ``sqrt 2``,
     not all rational), a mode with :math:`\operatorname{Re}\lambda \ge 0` that the input
     cannot reach, proved exactly; else None.
@@ -864,6 +873,14 @@ def _recheck_constant(cert, model, earlier) -> str:
 
 
 def _constant_stabilizable(A: sp.Matrix, B: sp.Matrix) -> bool | None:
+    """:func:`_stabilizable_constants`, None where sympy cannot take a step."""
+    try:
+        return _stabilizable_constants(A, B)
+    except (NotImplementedError, ValueError, TypeError, ZeroDivisionError):
+        return None
+
+
+def _stabilizable_constants(A: sp.Matrix, B: sp.Matrix) -> bool | None:
     """Stabilizability of a constant pair of exact constants, proved: the left null
     space L of K (w K = 0 shown), complete (a minor of K of size n - dim L proved
     nonzero by arb), L A = Abar L shown, and every Hurwitz determinant of Abar's

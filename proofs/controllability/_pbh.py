@@ -40,6 +40,7 @@ import mpmath
 import sympy as sp
 
 from vehicle_workbench.proofs.controllability._hurwitz import is_hurwitz_polynomial
+from vehicle_workbench.proofs.infra.errors import WorkbenchError
 from vehicle_workbench.proofs.intervals import ArbFunction, constant_sign, exact_ball, regularize
 
 __all__ = [
@@ -361,7 +362,7 @@ def stability_words(ev: complex, unstable: bool) -> tuple[str, str]:
     return text, "unstable" if unstable else "stable"
 
 
-class _Undecided(Exception):
+class _Undecided(WorkbenchError):
     """A constant whose sign arb cannot decide (nor an exact rewriting show 0)."""
 
 
@@ -412,8 +413,8 @@ def _constant_stabilizability(A: sp.Matrix, B: sp.Matrix) -> tuple[bool, sp.Poly
 
         H = sp.Matrix(d, d, lambda i, j: a(2 * j - i + 1))
         signs = [constant_sign(sp.simplify(H[:k, :k].det())) for k in range(1, d + 1)]
-    except _Undecided:
-        return None
+    except (_Undecided, NotImplementedError, ValueError, TypeError, ZeroDivisionError):
+        return None  # a sign not decided, or a step sympy cannot take: undecided
     if any(v in (0, -1) for v in signs):
         return False, p
     if all(v == 1 for v in signs):

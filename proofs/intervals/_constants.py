@@ -46,8 +46,8 @@ def _ball(expr: sp.Expr, bits: int):
     flint.ctx.prec = bits
     try:
         return ArbFunction(expr, ())([])
-    except (ValueError, TypeError, ZeroDivisionError, OverflowError):
-        return None
+    except (ValueError, TypeError, ZeroDivisionError, OverflowError, NotImplementedError):
+        return None  # no interval rule (a CRootOf, say): the sign stays undecided
     finally:
         flint.ctx.prec = old
 
