@@ -1142,6 +1142,8 @@ def _recheck_interval(cert, model, earlier) -> str:
 
 
 def _kalman_label(index: int, m: int) -> str:
+    # the certificate's column names, written here again: the recheck shares sympy and
+    # arb with the provers and nothing else (it parses the names back with _LABEL)
     power, j = divmod(index, m)
     return ("" if power == 0 else "A " if power == 1 else f"A^{power} ") + f"B[:,{j}]"
 

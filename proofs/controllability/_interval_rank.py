@@ -304,18 +304,6 @@ class _Pair:
                 at_c = [self._times(Ac, v) for v in at_c]
         return [out[c] for c in wanted]
 
-    def smear(self, balls, wanted: Sequence[int]) -> dict[int, float]:
-        """Per variable, the largest |derivative| x width over the wanted columns (the
-        variable that widens the enclosure most is the one to split)."""
-        width = {k: float((balls[k].upper() - balls[k].lower()).mid()) for k in self.depends}
-        score = dict.fromkeys(self.depends, 0.0)
-        for _, slopes in self._columns(balls, wanted):
-            for k, d in slopes.items():
-                for e in d:
-                    big = float(abs(e).upper()) if e.is_finite() else math.inf
-                    score[k] = max(score[k], big * width[k])
-        return score
-
 
 def _choose(pair: _Pair, box: Box) -> tuple[int, ...] | None:
     """``n`` independent Kalman columns at the box's centre, in Kalman order (None: the
