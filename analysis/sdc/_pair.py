@@ -2,8 +2,10 @@ r"""The properties of the pair: ``controllability``, ``stabilizability``, ``dete
 
 ``controllability``
     :math:`\operatorname{rank}[B, AB, \dots, A^{n-1}B] = n` on the domain, by the first
-    of three paths that decides, in order of cost: strong structural controllability of
-    the zero pattern; exact minors
+    of four paths that decides, in order of cost: strong structural controllability of
+    the zero pattern; block forcing where the pattern stalls (square blocks of entries
+    proved nonsingular on the box by interval arithmetic,
+    :func:`proofs.controllability.certify_block_forcing`); exact minors
     (:func:`proofs.controllability._rank_certificate.certify_controllable`: their
     factors' signs by arb branch and bound, a covering for m > 1, refutation at a state);
     interval regularity of n Kalman columns where no minor can be expanded
@@ -39,6 +41,7 @@ from vehicle_workbench.analysis.sdc._result import (
 )
 from vehicle_workbench.proofs.controllability import (
     DPS,
+    BlockForcingCertificate,
     FaceState,
     LocalPBH,
     PairEvaluator,
@@ -47,6 +50,7 @@ from vehicle_workbench.proofs.controllability import (
     RankFacts,
     RegularityCertificate,
     StructuralCertificate,
+    certify_block_forcing,
     certify_controllable,
     certify_regular,
     certify_structurally_controllable,
@@ -121,6 +125,22 @@ def controllability(
     structural = _structural(model, budget)
     if structural is not None and structural.status == "controllable":
         return _from_structure(structural)
+    if structural is not None and not budget.expired():
+        # the pattern stalled: square blocks of entries proved nonsingular on the box
+        # (a dense M(q)^-1 in B) force where no single entry can.  Its boxes are an
+        # allowance of their own (a count: the same steps on every machine) under the
+        # same deadline, not drawn from the pool of the paths below, so that trying
+        # blocks does not move what the minors prove or where they refute
+        blocks = certify_block_forcing(
+            model.A,
+            model.B,
+            model.states,
+            model.float_domain(),
+            pattern=structural.pattern,
+            budget=Budget(budget.remaining(), max_boxes=BLOCK_FORCING_BOXES),
+        )
+        if blocks.status == "controllable":
+            return _from_blocks(blocks)
     # a coupling that vanishes on a face or corner of the box: a few exact ranks there
     face = face_refutation(model.A, model.B, model.states, list(model.domain))
     if face is not None:
@@ -182,6 +202,33 @@ def _from_face(face: FaceState) -> PropertyResult:
         boxes=0,
         exact_counterexample=exact,
         extra={"boxes": 0, "boxes_per_second": 0.0, "undecided": 0, "certificate": cert},
+    )
+
+
+#: Box evaluations of all the block regularity proofs of block forcing (an allowance of
+#: their own, beside the rank test's pool).
+BLOCK_FORCING_BOXES = 2000
+
+
+def _from_blocks(cert: BlockForcingCertificate) -> PropertyResult:
+    """``proved`` by block forcing (blocks of entries nonsingular on the box)."""
+    return PropertyResult(
+        "controllability",
+        "proved",
+        f"{cert.detail}; every other force by an entry proved nonzero on the domain",
+        "block forcing (colour change with square blocks proved nonsingular by interval "
+        "regularity) + PBH",
+        None,
+        1.0,
+        boxes=cert.boxes,
+        extra={
+            "boxes": cert.boxes,
+            "boxes_per_second": 0.0,
+            "undecided": 0,
+            "certificate": None,
+            "blocks": cert,
+            "path": "block-forcing",
+        },
     )
 
 

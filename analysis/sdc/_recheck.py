@@ -453,9 +453,9 @@ class Certificate:
     property : str
         The property proved.
     path : str
-        ``identity``, ``structural``, ``minors``, ``constant-pair``, ``slices``,
-        ``implication``, ``positive-definite-Q`` (``dual-`` before the pair's paths of
-        detectability).
+        ``identity``, ``structural``, ``block-forcing``, ``interval``, ``minors``,
+        ``constant-pair``, ``slices``, ``implication``, ``positive-definite-Q``
+        (``dual-`` before the pair's paths of detectability).
     theorem : str
         The theorem applied, in words.
     data : dict
@@ -515,6 +515,9 @@ _THEOREMS = {
     "interval": "rank K(x) = n where n Kalman columns form a regular interval matrix "
     "(every matrix in it nonsingular: Rump's criterion or interval Gaussian elimination) "
     "on each box of a cover",
+    "block-forcing": "PBH: [A - lI, B] has full row rank for every l when colour change, "
+    "each force by a nonzero entry or by a square block proved nonsingular on the box "
+    "(the other white rows 0 in its columns), blackens every row at l = 0 and l != 0",
     "positive-definite-Q": "Q positive definite: (A, Q^1/2) observable, hence detectable",
 }
 
@@ -577,6 +580,25 @@ def certificate_of(result, model) -> Certificate:
         ]
         data["leaves"] = regularity.leaves
         data["_tree"] = regularity.tree
+    if core == "block-forcing":
+        blocks = extra.get("blocks")
+        if blocks is None or blocks.status != "controllable":
+            raise RecheckFailed(f"{name}: proved by block forcing without its runs")
+        runs = (blocks.at_zero, blocks.at_nonzero)
+        data["runs"] = [
+            {"matrix": r.name, "steps": [[list(s.rows), list(s.cols)] for s in r.steps]}
+            for r in runs
+        ]
+        data["_runs"] = [
+            (
+                r.name,
+                [
+                    (s.rows, s.cols, None if s.regularity is None else s.regularity.tree)
+                    for s in r.steps
+                ],
+            )
+            for r in runs
+        ]
     if dual and core not in ("positive-definite-Q",):
         path = "dual-" + core if not path.startswith("dual-") else path
     return Certificate(name, path, _THEOREMS[core], data)
@@ -698,15 +720,7 @@ def _recheck_structural(cert, model, earlier) -> str:
     dual = cert.path.startswith("dual-")
     A, B = _pair(model, dual)
     n = A.shape[0]
-
-    def read(e):
-        e = sp.sympify(e)
-        if e == 0 or (sp.count_ops(e) <= 400 and sp.simplify(e) == 0):
-            return "0"
-        return "*" if _proved_nonzero(e, model) else "?"
-
-    PA = [[read(A[i, j]) for j in range(n)] for i in range(n)]
-    PB = [[read(B[i, j]) for j in range(B.shape[1])] for i in range(n)]
+    PA, PB = _read_pattern(A, B, model)
     flip = {"0": "*", "*": "?", "?": "?"}
     PAx = [[flip[PA[i][j]] if i == j else PA[i][j] for j in range(n)] for i in range(n)]
     if not (
@@ -1074,18 +1088,13 @@ def _regular_by_inverse(columns: list[list]) -> bool:
     return True
 
 
-def _recheck_interval(cert, model, earlier) -> str:
-    dual = cert.path.startswith("dual-")
-    A, B = _pair(model, dual)
-    m = B.shape[1]
-    a, b = _interval_entries(A, model), _interval_entries(B, model)
-    depends = sorted(
-        {list(model.states).index(s) for e in list(A) + list(B) for s in sp.sympify(e).free_symbols}
-    )
-    domain = [tuple(iv) for iv in model.float_domain()]
+def _replay_tree(prop: str, a, b, m: int, tree, depends, domain) -> tuple[int, int]:
+    """Replay a regularity tree from ``domain``: on each leaf the named Kalman columns of
+    the interval pair ``(a, b)``, enclosed again here and split further where needed, are
+    shown regular; returns (leaves, pieces)."""
     widths = [hi - lo for lo, hi in domain]
     pieces = leaves = 0
-    stack = [(cert.data["_tree"], domain)]
+    stack = [(tree, list(domain))]
     while stack:
         _left()
         node, box = stack.pop()
@@ -1093,14 +1102,14 @@ def _recheck_interval(cert, model, earlier) -> str:
             _, k, mid, lower, upper = node
             lo, hi = box[k]
             if not lo < mid < hi:
-                raise RecheckFailed(f"{cert.property}: a split at {mid} outside {box[k]}")
+                raise RecheckFailed(f"{prop}: a split at {mid} outside {box[k]}")
             stack += [
                 (upper, box[:k] + [(mid, hi)] + box[k + 1 :]),
                 (lower, box[:k] + [(lo, mid)] + box[k + 1 :]),
             ]
             continue
         if node[0] != "leaf":
-            raise RecheckFailed(f"{cert.property}: the interval cover has an open piece")
+            raise RecheckFailed(f"{prop}: the interval cover has an open piece")
         leaves += 1
         _, chosen, test, pivots = node
         labels = [_kalman_label(c, m) for c in chosen]
@@ -1110,8 +1119,7 @@ def _recheck_interval(cert, model, earlier) -> str:
             pieces += 1
             if pieces > RECHECK_PIECES:
                 raise RecheckFailed(
-                    f"{cert.property}: the interval recheck did not close in "
-                    f"{RECHECK_PIECES} pieces"
+                    f"{prop}: the interval recheck did not close in {RECHECK_PIECES} pieces"
                 )
             balls = [_ball(lo, hi) for lo, hi in piece]
             cols = _interval_kalman(a, b, labels, balls)
@@ -1119,13 +1127,15 @@ def _recheck_interval(cert, model, earlier) -> str:
                 cols
             ):
                 continue
+            if not depends:
+                raise RecheckFailed(f"{prop}: the constant columns {labels} are not regular")
             k = max(
                 depends, key=lambda i: (piece[i][1] - piece[i][0]) / widths[i] if widths[i] else 0.0
             )
             lo, hi = piece[k]
             if hi - lo <= 1e-9 * max(widths[k], 1e-300):
                 raise RecheckFailed(
-                    f"{cert.property}: the Kalman columns {labels} are not "
+                    f"{prop}: the Kalman columns {labels} are not "
                     f"shown regular near {[(x + y) / 2 for x, y in piece]}"
                 )
             mid = (lo + hi) / 2
@@ -1133,11 +1143,114 @@ def _recheck_interval(cert, model, earlier) -> str:
                 piece[:k] + [(lo, mid)] + piece[k + 1 :],
                 piece[:k] + [(mid, hi)] + piece[k + 1 :],
             ]
+    return leaves, pieces
+
+
+def _depends(model, entries) -> list[int]:
+    """The indices of the states the entries depend on."""
+    return sorted(
+        {list(model.states).index(s) for e in entries for s in sp.sympify(e).free_symbols}
+    )
+
+
+def _recheck_interval(cert, model, earlier) -> str:
+    dual = cert.path.startswith("dual-")
+    A, B = _pair(model, dual)
+    a, b = _interval_entries(A, model), _interval_entries(B, model)
+    domain = [tuple(iv) for iv in model.float_domain()]
+    leaves, pieces = _replay_tree(
+        cert.property,
+        a,
+        b,
+        B.shape[1],
+        cert.data["_tree"],
+        _depends(model, list(A) + list(B)),
+        domain,
+    )
     return (
         f"the prover's tree replayed from the domain ({leaves} leaves); on each, the "
         "named Kalman columns enclosed again by natural interval products and shown "
         f"regular by elimination in the prover's pivot order or by an exact rational "
         f"preconditioner ({pieces} pieces)"
+    )
+
+
+def _read_pattern(A: sp.Matrix, B: sp.Matrix, model) -> tuple[list[list[str]], list[list[str]]]:
+    """The zero pattern read again: ``0`` by simplify, ``*`` by the recheck's own arb
+    sign proof, ``?`` otherwise."""
+    n = A.shape[0]
+
+    def read(e):
+        e = sp.sympify(e)
+        if e == 0 or (sp.count_ops(e) <= 400 and sp.simplify(e) == 0):
+            return "0"
+        return "*" if _proved_nonzero(e, model) else "?"
+
+    PA = [[read(A[i, j]) for j in range(n)] for i in range(n)]
+    PB = [[read(B[i, j]) for j in range(B.shape[1])] for i in range(n)]
+    return PA, PB
+
+
+def _recheck_blocks(cert, model, earlier) -> str:
+    r"""Replay both block-forcing runs on the pattern read again: each step's rows white,
+    the other white rows 0 in its columns, a single force on a ``*`` entry, a block
+    without a diagonal entry of A in the run at :math:`\lambda \ne 0`, proved regular
+    by the recheck's own interval enclosures; every row black at the end."""
+    dual = cert.path.startswith("dual-")
+    A, B = _pair(model, dual)
+    n = A.shape[0]
+    PA, PB = _read_pattern(A, B, model)
+    flip = {"0": "*", "*": "?", "?": "?"}
+    PAx = [[flip[PA[i][j]] if i == j else PA[i][j] for j in range(n)] for i in range(n)]
+    M = A.row_join(B)
+    domain = [tuple(iv) for iv in model.float_domain()]
+    blocks = pieces = 0
+    for run, P in zip(
+        cert.data["_runs"], ([PA[i] + PB[i] for i in range(n)], [PAx[i] + PB[i] for i in range(n)])
+    ):
+        name, steps = run
+        lam_free = name == "[A B]"
+        white = set(range(n))
+        for rows, cols, tree in steps:
+            if len(rows) != len(cols) or not set(rows) <= white:
+                raise RecheckFailed(f"{cert.property}: a step of {name} forces a black row")
+            for i in white - set(rows):
+                for j in cols:
+                    if P[i][j] != "0":
+                        raise RecheckFailed(
+                            f"{cert.property}: in {name}, white row {i} is not 0 in column {j}"
+                        )
+            if len(rows) == 1 and tree is None:
+                if P[rows[0]][cols[0]] != "*":
+                    raise RecheckFailed(
+                        f"{cert.property}: in {name}, entry ({rows[0]}, {cols[0]}) is not "
+                        "proved nonzero again"
+                    )
+            else:
+                if not lam_free and any(j < n and j in rows for j in cols):
+                    raise RecheckFailed(
+                        f"{cert.property}: a block of {name} holds a diagonal entry of A"
+                    )
+                block = sp.Matrix([[M[i, j] for j in cols] for i in rows])
+                k = len(rows)
+                zero = [[flint.arb(0)] * k for _ in range(k)]
+                _, got = _replay_tree(
+                    cert.property,
+                    zero,
+                    _interval_entries(block, model),
+                    k,
+                    tree,
+                    _depends(model, list(block)),
+                    domain,
+                )
+                pieces += got
+                blocks += 1
+            white -= set(rows)
+        if white:
+            raise RecheckFailed(f"{cert.property}: block forcing on {name} leaves rows white")
+    return (
+        f"pattern read again; both runs replayed step by step, {blocks} block(s) shown "
+        f"regular on the domain by the recheck's own interval enclosures ({pieces} pieces)"
     )
 
 
@@ -1158,6 +1271,7 @@ _RECHECKS = {
     "identity": _recheck_identity,
     "interval": _recheck_interval,
     "structural": _recheck_structural,
+    "block-forcing": _recheck_blocks,
     "constant-rank": _recheck_constant_rank,
     "minors": _recheck_minors,
     "constant-pair": _recheck_constant,

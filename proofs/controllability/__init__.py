@@ -14,6 +14,12 @@ knows of vehicles.
 
 from __future__ import annotations
 
+from vehicle_workbench.proofs.controllability._block_forcing import (
+    BlockForcingCertificate as BlockForcingCertificate,
+)
+from vehicle_workbench.proofs.controllability._block_forcing import (
+    certify_block_forcing as certify_block_forcing,
+)
 from vehicle_workbench.proofs.controllability._faces import FaceState as FaceState
 from vehicle_workbench.proofs.controllability._faces import face_refutation as face_refutation
 from vehicle_workbench.proofs.controllability._hurwitz import (
@@ -109,6 +115,8 @@ __all__ = [
     "hurwitz_minors",
     "is_hurwitz",
     "is_hurwitz_polynomial",
+    "BlockForcingCertificate",
+    "certify_block_forcing",
     "FaceState",
     "face_refutation",
     "RegularityCertificate",

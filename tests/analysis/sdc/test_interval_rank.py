@@ -135,8 +135,8 @@ def test_the_recheck_replays_every_interval_proof_and_refuses_a_tampered_tree(na
 
 
 def test_the_dense_plants_the_minors_cannot_expand_are_decided_by_intervals():
-    """The textbook cart-pole (m l thdot^2 sin th in the thdot column) and a fully actuated
-    arm with Coriolis terms C(q, qd) qd in A: no exact minor fits, the intervals prove."""
+    """The textbook cart-pole (m l thdot^2 sin th in the thdot column): no exact minor
+    fits, the intervals prove it without one."""
     th, thd, x, xd = sp.symbols("th thdot x xdot", real=True)
     u = sp.Symbol("u", real=True)
     M, m_, length, g = 1, sp.Rational(1, 10), sp.Rational(1, 2), sp.Rational(981, 100)
@@ -149,6 +149,8 @@ def test_the_dense_plants_the_minors_cannot_expand_are_decided_by_intervals():
     states = [x, xd, th, thd]
     model = sdc_model("cart_pole_textbook", states, [u], f=A * sp.Matrix(states), B=B, A=A,
                       domain={x: (-1, 1), xd: (-1, 1), th: (-0.5, 0.5), thd: (-1, 1)})
-    result = controllability(model, budget=Budget(60.0))
+    # the interval path alone (check-sdc reaches block forcing first on this plant)
+    result = _from_regularity(_regularity(model, Budget(60.0)))
     assert result.status == "proved" and result.extra["path"] == "interval"
     assert "interval Gaussian elimination" in result.detail
+    assert controllability(model, budget=Budget(60.0)).status == "proved"

@@ -1,6 +1,7 @@
 """Messages a reader understands: readable expressions, exact wording, honest shares."""
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -162,11 +163,12 @@ def test_a_refuted_rank_gives_its_share_as_the_ranks_and_no_witness_of_another_m
     assert "; certified on" not in refuted.detail
     assert "full rank certified on 99.9999% of the domain" in refuted.detail
     assert "lost at the state below" in refuted.detail
-    arm = load_sdc(Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples"
-                   / "cart_pole.sdc.toml")
-    proved = check_sdc(arm, samples=8, workers=1)["controllability"]
-    assert proved.status == "proved" and "certified on 100%" in proved.detail
-    for detail in (refuted.detail, proved.detail):
+    # a rank proved by minors, as check-sdc writes it (test_golden.py checks it still does)
+    golden = json.loads((Path(__file__).resolve().parent / "golden"
+                         / "braking_secant.sdc.json").read_text())
+    proved = next(p for p in golden["properties"] if p["name"] == "controllability")
+    assert proved["status"] == "proved" and "certified on 100%" in proved["detail"]
+    for detail in (refuted.detail, proved["detail"]):
         assert "rational realisation" not in detail and "witness" not in detail
         assert "zero pattern" not in detail  # said only where nothing decided
 
