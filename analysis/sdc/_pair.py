@@ -27,6 +27,7 @@ from __future__ import annotations
 import dataclasses
 import re
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import sympy as sp
 
@@ -52,12 +53,15 @@ from vehicle_workbench.proofs.controllability import (
     StructuralCertificate,
     certify_block_forcing,
     certify_controllable,
+    certify_hurwitz,
     certify_regular,
     certify_structurally_controllable,
+    constant_invariant_split,
     face_refutation,
     pbh_cascade,
 )
 from vehicle_workbench.proofs.infra.budget import OBSERVABILITY_RANK, Budget
+from vehicle_workbench.proofs.intervals import readable
 
 __all__ = ["controllability", "stabilizability", "detectability", "dual_words", "local_how"]
 
@@ -236,7 +240,7 @@ def _from_blocks(cert: BlockForcingCertificate) -> PropertyResult:
 INTERVAL_BOXES = 1000
 
 
-def _regularity(model: SDCModel, budget: Budget) -> RegularityCertificate:
+def _regularity(model: SDCModel | ReducedPair, budget: Budget) -> RegularityCertificate:
     """:func:`~vehicle_workbench.proofs.controllability.certify_regular` on the model."""
     return certify_regular(model.A, model.B, model.states, model.float_domain(), budget=budget)
 
@@ -268,7 +272,7 @@ def _from_regularity(cert: RegularityCertificate) -> PropertyResult:
 _ENTRY_SECONDS, _ENTRY_SHARE = 2.0, 0.05
 
 
-def _structural(model: SDCModel, budget: Budget) -> StructuralCertificate | None:
+def _structural(model: SDCModel | ReducedPair, budget: Budget) -> StructuralCertificate | None:
     """The strong structural certificate of the pair over the domain (None: no time)."""
     left = budget.remaining()
     if left is not None and left <= 0:
@@ -407,6 +411,9 @@ def _pbh_property(
             "PBH (not started)",
             rank.certified_fraction,
         )
+    split = _by_invariant_split(name, pair, dual, budget)
+    if split is not None:
+        return split
     cert: RankCertificate | None = rank.extra.get("certificate")
     facts = RankFacts(
         rank.status,
@@ -441,6 +448,132 @@ def _pbh_property(
         f"from {word} + PBH search at {DPS} digits",
         None,
         rank.certified_fraction,
+    )
+
+
+@dataclass(frozen=True)
+class ReducedPair:
+    r"""A pair on the model's states and domain that is not the model's own: the part
+    :math:`(A_{11}(x), B_1(x))` of a split (what :func:`controllability` reads)."""
+
+    A: sp.Matrix
+    B: sp.Matrix
+    states: tuple[sp.Symbol, ...]
+    floats: tuple[tuple[float, float], ...]
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The state names."""
+        return tuple(str(s) for s in self.states)
+
+    @property
+    def domain(self) -> tuple[tuple[sp.Rational, sp.Rational], ...]:
+        """The float box (which encloses the model's exact domain), as exact rationals."""
+        return tuple((sp.Rational(lo), sp.Rational(hi)) for lo, hi in self.floats)
+
+    def float_domain(self) -> list[tuple[float, float]]:
+        """The box, as the floats it was given (outward-rounded from the model's)."""
+        return list(self.floats)
+
+
+#: Share of the time left for the controllability of the split's reduced pair.
+SPLIT_SHARE = 0.3
+
+
+def _by_invariant_split(
+    name: str, pair: PairEvaluator, dual: bool, budget: Budget
+) -> PropertyResult | None:
+    r"""Stabilizability from a constant uncontrollable subspace, before any search: refuted
+    where the lost part :math:`A_{22}(x)` is not Hurwitz, proved where it is Hurwitz on
+    the whole domain and the reduced pair :math:`(A_{11}, B_1)` is controllable there
+    (:mod:`~vehicle_workbench.proofs.controllability._invariant`); None otherwise."""
+    mode_word = "unobservable" if dual else "uncontrollable"
+    split = constant_invariant_split(pair.A, pair.B)
+    if split is None:
+        return None
+    lost = split.A22.rows
+    where = (
+        f"a constant {lost}-dimensional left subspace W (the last {lost} rows of T⁻¹, T = "
+        f"{_rational_rows(split.T)}) has W B ≡ 0 and W A(x) = A22(x) W at every state, "
+        f"A22 = {_matrix_text(split.A22)}: its modes are {mode_word} everywhere"
+    )
+    hurwitz = certify_hurwitz(
+        split.A22, pair.symbols, pair.domain, time_limit=_hurwitz_seconds(budget)
+    )
+    if hurwitz.status == "refuted":
+        return PropertyResult(
+            name,
+            "refuted",
+            f"{where}; A22 is not Hurwitz at the state below: {hurwitz.why}",
+            "constant uncontrollable subspace (exact) + Routh-Hurwitz of its part",
+            hurwitz.point,
+            0.0,
+            extra={"split": split},
+        )
+    if hurwitz.status != "proved" or budget.out_of_time():
+        return None
+    reduced = ReducedPair(split.A11, split.B1, tuple(pair.symbols), tuple(pair.domain))
+    sub = _reduced_controllability(reduced, budget.share(SPLIT_SHARE))
+    if sub is None:
+        return None
+    reach = "observable" if dual else "controllable"
+    sub_detail = dual_words(sub.detail) if dual else sub.detail
+    return PropertyResult(
+        name,
+        "proved",
+        f"{where}; A22 is Hurwitz on the whole domain ({hurwitz.why}) and the reduced pair "
+        f"(A11, B1) of the other {split.rank} coordinates is {reach} there: {sub_detail}",
+        "constant uncontrollable subspace (exact) + Routh-Hurwitz + rank of the reduced pair",
+        None,
+        1.0,
+        extra={"path": "invariant-split", "split": split, "reduced": reduced, "reduced_rank": sub},
+    )
+
+
+def _reduced_controllability(reduced: ReducedPair, budget: Budget) -> PropertyResult | None:
+    """Controllability of the reduced pair (fewer rows than states) proved by the paths
+    that take any number of rows: the zero pattern, block forcing, interval regularity
+    (the exact minors' search scales rows by the states' widths and needs one per state).
+    None when none proves it."""
+    structural = _structural(reduced, budget)
+    if structural is None:
+        return None
+    if structural.status == "controllable":
+        return _from_structure(structural)
+    blocks = certify_block_forcing(
+        reduced.A,
+        reduced.B,
+        reduced.states,
+        reduced.float_domain(),
+        pattern=structural.pattern,
+        budget=Budget(budget.remaining(), max_boxes=BLOCK_FORCING_BOXES),
+    )
+    if blocks.status == "controllable":
+        return _from_blocks(blocks)
+    if budget.expired():
+        return None
+    regularity = _regularity(reduced, budget.child(max_boxes=INTERVAL_BOXES))
+    return _from_regularity(regularity) if regularity.status == "proved" else None
+
+
+def _hurwitz_seconds(budget: Budget) -> float:
+    left = budget.remaining()
+    return 5.0 if left is None else max(min(5.0, 0.1 * left), 0.0)
+
+
+def _matrix_text(M: sp.Matrix) -> str:
+    return (
+        "["
+        + ", ".join("[" + ", ".join(readable(v) for v in M.row(i)) + "]" for i in range(M.rows))
+        + "]"
+    )
+
+
+def _rational_rows(T: sp.Matrix) -> str:
+    return (
+        "["
+        + ", ".join("[" + ", ".join(str(v) for v in T.row(i)) + "]" for i in range(T.rows))
+        + "]"
     )
 
 

@@ -518,6 +518,10 @@ _THEOREMS = {
     "block-forcing": "PBH: [A - lI, B] has full row rank for every l when colour change, "
     "each force by a nonzero entry or by a square block proved nonsingular on the box "
     "(the other white rows 0 in its columns), blackens every row at l = 0 and l != 0",
+    "invariant-split": "PBH in the basis T = [V, W]: V (constant) contains B(x) and is "
+    "invariant under A(x) at every state, so the pair is stabilizable iff the part A22(x) "
+    "on the quotient is Hurwitz (Routh-Hurwitz determinants positive on the box) and the "
+    "reduced pair (A11(x), B1(x)) is stabilizable; it is proved controllable",
     "positive-definite-Q": "Q positive definite: (A, Q^1/2) observable, hence detectable",
 }
 
@@ -580,6 +584,14 @@ def certificate_of(result, model) -> Certificate:
         ]
         data["leaves"] = regularity.leaves
         data["_tree"] = regularity.tree
+    if core == "invariant-split":
+        split, reduced = extra.get("split"), extra.get("reduced_rank")
+        if split is None or reduced is None or reduced.status != "proved":
+            raise RecheckFailed(f"{name}: proved by a split without its reduced pair's proof")
+        data["T"] = [[str(v) for v in split.T.row(i)] for i in range(split.T.rows)]
+        data["rank"] = split.rank
+        data["reduced_path"] = reduced.extra.get("path", "minors")
+        data["_reduced"] = reduced
     if core == "block-forcing":
         blocks = extra.get("blocks")
         if blocks is None or blocks.status != "controllable":
@@ -1191,6 +1203,86 @@ def _read_pattern(A: sp.Matrix, B: sp.Matrix, model) -> tuple[list[list[str]], l
     return PA, PB
 
 
+class _OwnPair:
+    """A pair on the model's states and box, built by the recheck (the reduced pair of a
+    split): what the rechecks of the pair's paths read."""
+
+    def __init__(self, A: sp.Matrix, B: sp.Matrix, model):
+        self.A, self.B = A, B
+        self.states = tuple(model.states)
+        self.names = tuple(str(s) for s in self.states)
+        self._floats = [tuple(iv) for iv in model.float_domain()]
+        self.domain = tuple((sp.Rational(lo), sp.Rational(hi)) for lo, hi in self._floats)
+        self.n = A.shape[0]
+
+    def float_domain(self) -> list[tuple[float, float]]:
+        return list(self._floats)
+
+
+def _zero_function(e: sp.Expr) -> bool:
+    e = sp.sympify(e)
+    if e == 0:
+        return True
+    if sp.count_ops(e) > 4 * REWRITE_OPS:
+        return False
+    return sp.expand(e) == 0 or _rewrite_zero(e)
+
+
+def _own_hurwitz_determinants(M: sp.Matrix) -> list[sp.Expr]:
+    """Hurwitz determinants of det(sI - M), written here again (Hurwitz matrix
+    H[i, j] = a[2 j - i + 1], 0-based, a[0] = 1)."""
+    s = sp.Dummy("s")
+    k = M.rows
+    p = sp.Poly(sp.expand((s * sp.eye(k) - M).det(method="berkowitz")), s)
+    a = p.all_coeffs()
+    H = sp.Matrix(k, k, lambda i, j: a[2 * j - i + 1] if 0 <= 2 * j - i + 1 <= k else 0)
+    return [H[:d, :d].det(method="berkowitz") for d in range(1, k + 1)]
+
+
+def _positive_on_box(e: sp.Expr, model) -> bool:
+    """Positive at every state: nonzero on the (connected) box by the recheck's own arb
+    proof and positive at its centre (at 30 digits, a ball excluding 0)."""
+    e = regularize(sp.sympify(e))
+    if e.is_number:
+        return constant_sign(e) == 1
+    if not _proved_nonzero(e, model):
+        return False
+    centre = {
+        s: sp.Rational((lo + hi) / 2) for s, (lo, hi) in zip(model.states, model.float_domain())
+    }
+    value = sp.N(e.xreplace(centre), 30)
+    return bool(value.is_real and value > 0)
+
+
+def _recheck_split(cert, model, earlier) -> str:
+    dual = cert.path.startswith("dual-")
+    A, B = _pair(model, dual)
+    T = sp.Matrix([[sp.Rational(v) for v in row] for row in cert.data["T"]])
+    n, r = A.shape[0], int(cert.data["rank"])
+    if T.shape != (n, n) or T.det() == 0 or not 0 <= r < n:
+        raise RecheckFailed(f"{cert.property}: the split's basis T is not an invertible n x n")
+    Ti = T.inv()
+    At, Bt = Ti * A * T, Ti * B
+    for e in list(At[r:, :r]) + list(Bt[r:, :]):
+        if not _zero_function(e):
+            raise RecheckFailed(
+                f"{cert.property}: T^-1 A T or T^-1 B is not block triangular ({e} is not 0)"
+            )
+    deltas = _own_hurwitz_determinants(At[r:, r:])
+    for k, delta in enumerate(deltas, start=1):
+        if not _positive_on_box(delta, model):
+            raise RecheckFailed(
+                f"{cert.property}: the Hurwitz determinant {k} of A22 is not shown positive"
+            )
+    reduced = _OwnPair(At[:r, :r], Bt[:r, :], model)
+    sub = certificate_of(cert.data["_reduced"], reduced).recheck(reduced, {})
+    return (
+        f"T^-1 A T and T^-1 B block triangular (zeros by expand/simplify); {len(deltas)} "
+        "Hurwitz determinant(s) of A22 positive on the box (own arb proof); the reduced "
+        f"pair's {sub.path} proof rechecked on the recheck's own (A11, B1): {sub.rechecked}"
+    )
+
+
 def _recheck_blocks(cert, model, earlier) -> str:
     r"""Replay both block-forcing runs on the pattern read again: each step's rows white,
     the other white rows 0 in its columns, a single force on a ``*`` entry, a block
@@ -1272,6 +1364,7 @@ _RECHECKS = {
     "interval": _recheck_interval,
     "structural": _recheck_structural,
     "block-forcing": _recheck_blocks,
+    "invariant-split": _recheck_split,
     "constant-rank": _recheck_constant_rank,
     "minors": _recheck_minors,
     "constant-pair": _recheck_constant,

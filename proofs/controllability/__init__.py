@@ -39,6 +39,14 @@ from vehicle_workbench.proofs.controllability._interval_rank import (
 from vehicle_workbench.proofs.controllability._interval_rank import (
     certify_regular as certify_regular,
 )
+from vehicle_workbench.proofs.controllability._invariant import HurwitzOnBox as HurwitzOnBox
+from vehicle_workbench.proofs.controllability._invariant import InvariantSplit as InvariantSplit
+from vehicle_workbench.proofs.controllability._invariant import (
+    certify_hurwitz as certify_hurwitz,
+)
+from vehicle_workbench.proofs.controllability._invariant import (
+    constant_invariant_split as constant_invariant_split,
+)
 from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors as KalmanMinors
 from vehicle_workbench.proofs.controllability._kalman_minors import Minor as Minor
 from vehicle_workbench.proofs.controllability._kalman_minors import (
@@ -119,6 +127,10 @@ __all__ = [
     "certify_block_forcing",
     "FaceState",
     "face_refutation",
+    "InvariantSplit",
+    "constant_invariant_split",
+    "HurwitzOnBox",
+    "certify_hurwitz",
     "RegularityCertificate",
     "certify_regular",
     "Minor",
