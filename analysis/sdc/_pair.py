@@ -58,10 +58,12 @@ from vehicle_workbench.proofs.controllability import (
     certify_structurally_controllable,
     constant_invariant_split,
     face_refutation,
+    kalman_label,
+    left_null_split,
     pbh_cascade,
 )
 from vehicle_workbench.proofs.infra.budget import OBSERVABILITY_RANK, Budget
-from vehicle_workbench.proofs.intervals import readable
+from vehicle_workbench.proofs.intervals import certify_sign, constant_sign, readable
 
 __all__ = ["controllability", "stabilizability", "detectability", "dual_words", "local_how"]
 
@@ -434,13 +436,26 @@ def _pbh_property(
             exact_counterexample=decision.exact_counterexample,
             extra=dict(decision.extra),
         )
-    notes.append(
-        f"{word} is certified on {percent(rank.certified_fraction, False)} of the "
-        "domain (which implies it there); no state with an unstable "
-        f"{mode_word} mode was found elsewhere"
-    )
+    if rank.status == "refuted" and rank.certified_fraction == 0 and not rank.boxes:
+        # refuted at once (a face, a corner): no share of the domain was measured, and
+        # "certified on 0 %" would read as if the rank were lost everywhere
+        notes.append(
+            f"{word} fails at the state where its rank drops (found first, so its share "
+            f"of the domain was not measured); no state with an unstable {mode_word} "
+            "mode was found"
+        )
+    else:
+        notes.append(
+            f"{word} is certified on {percent(rank.certified_fraction, False)} of the "
+            "domain (which implies it there); no state with an unstable "
+            f"{mode_word} mode was found elsewhere"
+        )
     if budget.out_of_time():
-        notes.insert(0, f"{TIME_LIMIT}: the PBH search stopped at the deadline")
+        notes.insert(
+            0,
+            f"{TIME_LIMIT}: the PBH search used all the time this property is given (a "
+            "share of --time-limit; a longer limit gives it more)",
+        )
     return PropertyResult(
         name,
         "unknown",
@@ -490,7 +505,7 @@ def _by_invariant_split(
     mode_word = "unobservable" if dual else "uncontrollable"
     split = constant_invariant_split(pair.A, pair.B)
     if split is None:
-        return None
+        return _by_left_null(name, pair, dual, budget)
     lost = split.A22.rows
     where = (
         f"a constant {lost}-dimensional left subspace W (the last {lost} rows of T⁻¹, T = "
@@ -527,6 +542,64 @@ def _by_invariant_split(
         None,
         1.0,
         extra={"path": "invariant-split", "split": split, "reduced": reduced, "reduced_rank": sub},
+    )
+
+
+def _by_left_null(
+    name: str, pair: PairEvaluator, dual: bool, budget: Budget
+) -> PropertyResult | None:
+    r"""Stabilizability where the Kalman rank is :math:`r < n` at every state and the left
+    null space has a basis rational in the state
+    (:func:`~vehicle_workbench.proofs.controllability.left_null_split`): proved when
+    :math:`\det M \ne 0` and the lost part :math:`\bar A(x)` is Hurwitz on the domain,
+    refuted at a state with :math:`\det M \ne 0` where it is not; else None."""
+    mode_word = "unobservable" if dual else "uncontrollable"
+    if budget.out_of_time():
+        return None
+    split = left_null_split(pair.A, pair.B, pair.symbols, pair.domain)
+    if split is None:
+        return None
+    seconds = _hurwitz_seconds(budget)
+    own = [s for s in pair.symbols if s in split.det.free_symbols]
+    sub = [pair.domain[list(pair.symbols).index(s)] for s in own]
+    nonsingular = (
+        constant_sign(split.det) in (1, -1)
+        if not own
+        else certify_sign(split.det, own, sub, max_boxes=2000, time_limit=seconds).sign in (1, -1)
+    )
+    if not nonsingular:
+        return None
+    lost = split.lost.rows
+    m = pair.B.shape[1]
+    columns = ", ".join(kalman_label(c, m) for c in split.columns)
+    where = (
+        f"the Kalman matrix has rank {len(split.columns)} < {pair.A.rows} at every state: "
+        f"its columns {columns} have the block of rows {list(split.rows)} with determinant "
+        f"{readable(split.det)} ≠ 0 on the domain (arb), and the rows of N = [-K_r[J] M⁻¹ | I] "
+        f"annihilate every Kalman column (symbolically); the {mode_word} part is "
+        f"N A[:, J] = {_matrix_text(split.lost)}, {lost} mode(s) at every state"
+    )
+    hurwitz = certify_hurwitz(split.lost, pair.symbols, pair.domain, time_limit=seconds)
+    if hurwitz.status == "refuted":
+        return PropertyResult(
+            name,
+            "refuted",
+            f"{where}; it is not Hurwitz at the state below: {hurwitz.why}",
+            "left null space of the Kalman matrix rational in the state + Routh-Hurwitz",
+            hurwitz.point,
+            0.0,
+            extra={"left_null": split},
+        )
+    if hurwitz.status != "proved":
+        return None
+    return PropertyResult(
+        name,
+        "proved",
+        f"{where}; it is Hurwitz on the whole domain ({hurwitz.why})",
+        "left null space of the Kalman matrix rational in the state + Routh-Hurwitz",
+        None,
+        1.0,
+        extra={"path": "left-null", "left_null": split},
     )
 
 

@@ -518,6 +518,10 @@ _THEOREMS = {
     "block-forcing": "PBH: [A - lI, B] has full row rank for every l when colour change, "
     "each force by a nonzero entry or by a square block proved nonsingular on the box "
     "(the other white rows 0 in its columns), blackens every row at l = 0 and l != 0",
+    "left-null": "where rank K(x) = r < n at every state (an r x r block M of r Kalman "
+    "columns nonsingular on the box, N = [-K_r[J] M^-1 | I] with N K = 0 identically), the "
+    "uncontrollable modes at x are the eigenvalues of (N A)[:, J]; stabilizable iff it is "
+    "Hurwitz (Routh-Hurwitz determinants positive on the box)",
     "invariant-split": "PBH in the basis T = [V, W]: V (constant) contains B(x) and is "
     "invariant under A(x) at every state, so the pair is stabilizable iff the part A22(x) "
     "on the quotient is Hurwitz (Routh-Hurwitz determinants positive on the box) and the "
@@ -584,6 +588,13 @@ def certificate_of(result, model) -> Certificate:
         ]
         data["leaves"] = regularity.leaves
         data["_tree"] = regularity.tree
+    if core == "left-null":
+        split = extra.get("left_null")
+        if split is None:
+            raise RecheckFailed(f"{name}: proved by a left null basis without it")
+        m = model.B.shape[1] if not dual else _output_rows(model.Q).shape[0]
+        data["columns"] = [_kalman_label(c, m) for c in split.columns]
+        data["rows"] = list(split.rows)
     if core == "invariant-split":
         split, reduced = extra.get("split"), extra.get("reduced_rank")
         if split is None or reduced is None or reduced.status != "proved":
@@ -1283,6 +1294,44 @@ def _recheck_split(cert, model, earlier) -> str:
     )
 
 
+def _recheck_left_null(cert, model, earlier) -> str:
+    dual = cert.path.startswith("dual-")
+    A, B = _pair(model, dual)
+    n, m = A.shape[0], B.shape[1]
+    rows = [int(i) for i in cert.data["rows"]]
+    Kr = sp.Matrix.hstack(*(_column(A, B, label) for label in cert.data["columns"]))
+    r = Kr.shape[1]
+    if sorted(set(rows)) != sorted(rows) or len(rows) != r or not 0 < r < n:
+        raise RecheckFailed(f"{cert.property}: the left null block is not r x r with r < n")
+    M = Kr.extract(rows, list(range(r)))
+    det = sp.cancel(M.det(method="berkowitz"))
+    if not _proved_nonzero(det, model):
+        raise RecheckFailed(f"{cert.property}: det M = {det} is not shown nonzero on the box")
+    J = [i for i in range(n) if i not in rows]
+    X = -Kr.extract(J, list(range(r))) * M.inv(method="ADJ")
+    N = sp.zeros(len(J), n)
+    for a, i in enumerate(rows):
+        N[:, i] = X[:, a]
+    for b, j in enumerate(J):
+        N[b, j] = 1
+    K = sp.Matrix.hstack(*(_column(A, B, _kalman_label(c, m)) for c in range(n * m)))
+    for e in N * K:
+        if not _zero_function(sp.cancel(sp.together(e))):
+            raise RecheckFailed(f"{cert.property}: a row of N does not annihilate K ({e})")
+    lost = (N * A).extract(list(range(len(J))), J).applyfunc(lambda e: sp.cancel(sp.together(e)))
+    deltas = _own_hurwitz_determinants(lost)
+    for k, delta in enumerate(deltas, start=1):
+        if not _positive_on_box(sp.cancel(sp.together(delta)), model):
+            raise RecheckFailed(
+                f"{cert.property}: the Hurwitz determinant {k} of the lost part is not shown "
+                "positive"
+            )
+    return (
+        f"K_r from the named columns, det M nonzero on the box (own arb proof), N K = 0 "
+        f"(cancel/simplify), {len(deltas)} Hurwitz determinant(s) of (N A)[:, J] positive"
+    )
+
+
 def _recheck_blocks(cert, model, earlier) -> str:
     r"""Replay both block-forcing runs on the pattern read again: each step's rows white,
     the other white rows 0 in its columns, a single force on a ``*`` entry, a block
@@ -1365,6 +1414,7 @@ _RECHECKS = {
     "structural": _recheck_structural,
     "block-forcing": _recheck_blocks,
     "invariant-split": _recheck_split,
+    "left-null": _recheck_left_null,
     "constant-rank": _recheck_constant_rank,
     "minors": _recheck_minors,
     "constant-pair": _recheck_constant,

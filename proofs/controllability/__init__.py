@@ -39,13 +39,22 @@ from vehicle_workbench.proofs.controllability._interval_rank import (
 from vehicle_workbench.proofs.controllability._interval_rank import (
     certify_regular as certify_regular,
 )
+from vehicle_workbench.proofs.controllability._interval_rank import (
+    kalman_label as kalman_label,
+)
 from vehicle_workbench.proofs.controllability._invariant import HurwitzOnBox as HurwitzOnBox
 from vehicle_workbench.proofs.controllability._invariant import InvariantSplit as InvariantSplit
+from vehicle_workbench.proofs.controllability._invariant import (
+    LeftNullSplit as LeftNullSplit,
+)
 from vehicle_workbench.proofs.controllability._invariant import (
     certify_hurwitz as certify_hurwitz,
 )
 from vehicle_workbench.proofs.controllability._invariant import (
     constant_invariant_split as constant_invariant_split,
+)
+from vehicle_workbench.proofs.controllability._invariant import (
+    left_null_split as left_null_split,
 )
 from vehicle_workbench.proofs.controllability._kalman_minors import KalmanMinors as KalmanMinors
 from vehicle_workbench.proofs.controllability._kalman_minors import Minor as Minor
@@ -131,8 +140,11 @@ __all__ = [
     "constant_invariant_split",
     "HurwitzOnBox",
     "certify_hurwitz",
+    "LeftNullSplit",
+    "left_null_split",
     "RegularityCertificate",
     "certify_regular",
+    "kalman_label",
     "Minor",
     "KalmanMinors",
     "kalman_gram_det",

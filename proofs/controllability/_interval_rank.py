@@ -83,6 +83,20 @@ MIN_RELATIVE_WIDTH = 2.0**-30
 def kalman_label(index: int, m: int) -> str:
     """The name of Kalman column ``index`` (``A^k B[:,j]`` with ``index = k m + j``).
 
+    Parameters
+    ----------
+    index : int
+        The column of the Kalman matrix [B, AB, ...], from 0.
+    m : int
+        The number of inputs.
+
+    Returns
+    -------
+    str
+        ``"B[:,j]"``, ``"A B[:,j]"`` or ``"A^k B[:,j]"``.
+
+    Examples
+    --------
     >>> [kalman_label(i, 2) for i in range(5)]
     ['B[:,0]', 'B[:,1]', 'A B[:,0]', 'A B[:,1]', 'A^2 B[:,0]']
     """

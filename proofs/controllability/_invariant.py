@@ -68,6 +68,8 @@ __all__ = [
     "hurwitz_conditions",
     "HurwitzOnBox",
     "certify_hurwitz",
+    "LeftNullSplit",
+    "left_null_split",
 ]
 
 #: Operation count of an entry up to which it is expanded into terms (a larger entry is
@@ -338,3 +340,157 @@ def certify_hurwitz(
         f"its {len(conditions)} Hurwitz determinant(s) are positive on the box "
         "(arb branch and bound)",
     )
+
+
+# ---------------------------------------------------------------- rational left null space
+
+
+@dataclass(frozen=True)
+class LeftNullSplit:
+    r"""The uncontrollable part of a pair whose Kalman matrix has the same rank :math:`r < n`
+    at every state, from a left null basis rational in the state.
+
+    With :math:`K_r` the Kalman columns ``columns`` and :math:`M = K_r[I, :]` the
+    :math:`r \times r` block of rows ``rows`` (:math:`J` the other rows), the rows of
+    :math:`N = [-K_r[J, :]\,M^{-1} \mid I]` (columns ordered as the states) are a basis of
+    the left null space of :math:`K(x)` wherever :math:`\det M \ne 0`, when
+    :math:`N K \equiv 0`.  That space is invariant (:math:`\eta^\top K = 0 \Rightarrow
+    \eta^\top A K = 0`, Cayley-Hamilton), so :math:`N A = \bar A N`, and since
+    :math:`N[:, J] = I`, :math:`\bar A(x) = (N A)[:, J]`: its eigenvalues are the
+    uncontrollable modes at :math:`x`, all of them (the rank is exactly :math:`r`).
+
+    Attributes
+    ----------
+    columns : tuple of int
+        The Kalman column indices of :math:`K_r` (``k m + j`` is :math:`A^k b_j`).
+    rows : tuple of int
+        :math:`I`.
+    det : sympy.Expr
+        :math:`\det M`, to be nonzero on the box.
+    lost : sympy.Matrix
+        :math:`\bar A(x)`, :math:`(n - r) \times (n - r)`.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x1, x2 = sp.symbols("x1 x2", real=True)
+    >>> s = left_null_split(-sp.eye(2), sp.Matrix([1, x1]), (x1, x2), [(1, 2), (-1, 1)])
+    >>> s.columns, s.lost                       # left null vector (x1, -1) up to scale
+    ((0,), Matrix([[-1]]))
+    """
+
+    columns: tuple[int, ...]
+    rows: tuple[int, ...]
+    det: sp.Expr
+    lost: sp.Matrix
+
+
+#: Most states (and most operations of an entry of A or B) for the symbolic Kalman matrix.
+LEFT_NULL_STATES, LEFT_NULL_OPS = 6, 200
+
+
+def _pivots_at(K: sp.Matrix, point: dict, n_cols: int) -> tuple[list[int], list[int]]:
+    """Columns (Kalman order) and rows of a maximal nonsingular block of ``K`` at the
+    point, by Gaussian elimination at 50 digits (mpmath: no BLAS, the same everywhere)."""
+    import mpmath
+
+    with mpmath.workdps(50):
+        values = [
+            [mpmath.mpf(sp.N(K[i, j].xreplace(point), 50)) for j in range(n_cols)]
+            for i in range(K.rows)
+        ]
+        cols: list[int] = []
+        rows: list[int] = []
+        basis: list[list] = []  # reduced columns
+        for j in range(n_cols):
+            v = [values[i][j] for i in range(K.rows)]
+            for piv_row, b in zip(rows, basis, strict=True):
+                factor = v[piv_row] / b[piv_row]
+                v = [a - factor * c for a, c in zip(v, b, strict=True)]
+            scale = max((abs(values[i][j]) for i in range(K.rows)), default=0)
+            best = max(range(K.rows), key=lambda i: abs(v[i]))
+            if scale > 0 and abs(v[best]) > mpmath.mpf(10) ** -30 * scale:
+                cols.append(j)
+                rows.append(best)
+                basis.append(v)
+    return cols, rows
+
+
+def left_null_split(
+    A: sp.MatrixBase,
+    B: sp.MatrixBase,
+    states: Sequence[sp.Symbol],
+    box: Sequence[tuple[float, float]],
+) -> LeftNullSplit | None:
+    r"""The :class:`LeftNullSplit` of a pair whose Kalman rank is generically :math:`r < n`.
+
+    The rank and the block are chosen at a fixed interior state (50-digit elimination);
+    what makes it a split is symbolic: :math:`N K \equiv 0` (every entry proved the zero
+    function).  Whether :math:`\det M \ne 0` and :math:`\bar A` is Hurwitz on the box is
+    for the caller to prove.
+
+    Parameters
+    ----------
+    A, B : sympy.Matrix
+        :math:`A(x)` and :math:`B(x)`.
+    states : sequence of sympy.Symbol
+        The states, in the order of ``box``.
+    box : sequence of (float, float)
+        One interval per state.
+
+    Returns
+    -------
+    LeftNullSplit or None
+        None when the pair is generically controllable, too large for the symbolic
+        Kalman matrix (:data:`LEFT_NULL_STATES`, :data:`LEFT_NULL_OPS`), or the rows of
+        :math:`N` are not proved to annihilate :math:`K`.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x", real=True)
+    >>> left_null_split(sp.Matrix([[0, 1], [x, 0]]), sp.Matrix([0, 1]), (x,), [(1, 2)]) is None
+    True
+    """
+    from vehicle_workbench.proofs.intervals import is_identically_zero
+
+    A, B = sp.Matrix(A), sp.Matrix(B)
+    n, m = B.shape
+    if n > LEFT_NULL_STATES or any(sp.count_ops(e) > LEFT_NULL_OPS for e in list(A) + list(B)):
+        return None
+    blocks, block = [B], B
+    for _ in range(n - 1):
+        block = A * block
+        blocks.append(block)
+    K = sp.Matrix.hstack(*blocks)
+    # an interior state away from the box's symmetric points (where ranks drop by accident)
+    point = {
+        s: sp.Rational(lo + (hi - lo) * w).limit_denominator(10**6)
+        for s, (lo, hi), w in zip(states, box, _WEIGHTS * len(states), strict=False)
+    }
+    cols, rows = _pivots_at(K, point, n * m)
+    r = len(cols)
+    if r == n or r == 0:
+        return None
+    Kr = K[:, cols]
+    M = Kr[rows, :]
+    J = [i for i in range(n) if i not in rows]
+    det = sp.factor(sp.cancel(M.det(method="berkowitz")))
+    if det == 0:
+        return None
+    X = -Kr[J, :] * M.adjugate() / det
+    N = sp.zeros(len(J), n)
+    for a, i in enumerate(rows):
+        for b in range(len(J)):
+            N[b, i] = X[b, a]
+    for b, j in enumerate(J):
+        N[b, j] = 1
+    for e in N * K:
+        if not is_identically_zero(sp.cancel(sp.together(e))):
+            return None
+    lost = (N * A)[:, J].applyfunc(lambda e: sp.factor(sp.cancel(sp.together(e))))
+    return LeftNullSplit(tuple(cols), tuple(rows), det, lost)
+
+
+#: Relative positions of the state where the rank and the block are chosen.
+_WEIGHTS = (0.5 + 0.1234, 0.5 - 0.2718, 0.5 + 0.3141, 0.5 - 0.1414, 0.5 + 0.0577, 0.5 - 0.4142)

@@ -178,5 +178,25 @@ def undefined_conditions(
         ok = cert.sign is not None if kind in ("denominator", "tan") else cert.sign == 1
         if not ok:
             point = cert.zeros[0].point if cert.zeros else None
-            failed.append(Condition(kind, cond, point))
+            failed.append(Condition(kind, cond, _exact_zero(cond, own, point)))
     return tuple(failed)
+
+
+def _exact_zero(cond: sp.Expr, own, point: dict[str, float] | None) -> dict[str, float] | None:
+    """The certified zero moved to a short rational where ``cond`` is exactly 0 there
+    (a bisection's midpoint such as ``z = -4.1e-25`` for the zero ``z = 0``), else as
+    found."""
+    if point is None:
+        return None
+    snapped = {
+        name: sp.nsimplify(v, tolerance=1e-9 * max(1.0, abs(v)), rational=True)
+        if abs(v) > 1e-12
+        else sp.Integer(0)
+        for name, v in point.items()
+    }
+    at = {s: snapped[str(s)] for s in own if str(s) in snapped}
+    try:
+        exact = sp.simplify(cond.xreplace(at)) == 0
+    except (TypeError, ValueError, NotImplementedError):
+        exact = False
+    return {k: float(v) for k, v in snapped.items()} if exact else point

@@ -456,13 +456,19 @@ def _smooth_in(N: sp.Expr, s: sp.Symbol) -> bool:
     vanishes at 0 to order 1 in value but jumps there.  Polynomials, ``sin``, ``cos``,
     ``exp``, ``atan``, ``tanh``, ``sinc`` and powers with non-negative integer
     exponents are analytic; a sub-expression free of ``s`` is a constant in ``s``.
+    A negative integer power :math:`b(s)^{-j}` (the CSTR's Arrhenius factor
+    :math:`\exp(\gamma z/(\gamma + z))`) is analytic wherever :math:`b \ne 0`; where
+    :math:`b` can vanish on the hull the arb enclosure of the Taylor coefficient is not
+    finite (arb's division by a ball containing 0 is NaN, and NaN propagates through
+    every function), so the quotient's rule falls back to the plain quotient, which is
+    not finite either: a pole there never yields a value.
     """
     for node in sp.preorder_traversal(N):
         if not (isinstance(node, sp.Basic) and s in node.free_symbols):
             continue
         if isinstance(node, (sp.Abs, sp.sign, sp.log, sp.tan, sp.Piecewise)):
             return False
-        if node.is_Pow and not (node.exp.is_Integer and node.exp >= 0):
+        if node.is_Pow and not node.exp.is_Integer:
             return False
         if isinstance(node, sp.Function) and not isinstance(
             node, (sp.sin, sp.cos, sp.exp, sp.atan, sp.tanh, sp.sinc, RemovableQuotient)

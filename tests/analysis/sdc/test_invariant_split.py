@@ -11,6 +11,7 @@ that is not Hurwitz.
 
 from __future__ import annotations
 
+import itertools
 import sys
 from pathlib import Path
 
@@ -58,7 +59,51 @@ def judge(model, result) -> None:
     elif result.status == "refuted":
         state = result.exact_counterexample or {k: str(v) for k, v in result.counterexample.items()}
         at = {s: sp.Rational(state[str(s)]) for s in model.states}
-        assert not stabilizable(A.subs(at), B.subs(at)), (A, B, state, result.detail)
+        if stabilizable(A.subs(at), B.subs(at)):
+            # a state polished to 50 digits at an irrational root of the rank condition:
+            # judged at the root itself (exact algebraic number, PBH at 100 digits here)
+            assert "polished" in result.detail, (A, B, state, result.detail)
+            assert _lost_unstable_mode_at_root(A, B, at), (A, B, state, result.detail)
+
+
+def _lost_unstable_mode_at_root(A: sp.Matrix, B: sp.Matrix, at: dict) -> bool:
+    """At the real root of the Kalman minors' gcd in x1 nearest the decimal x1 (the other
+    states as given), a mode with Re >= 0 that PBH loses, at 100 digits (mpmath)."""
+    import mpmath
+
+    others = {s: v for s, v in at.items() if s != x1}
+    Ax, Bx = A.subs(others), B.subs(others)
+    n = A.rows
+    K = sp.Matrix.hstack(*[Ax**k * Bx for k in range(n)]).applyfunc(sp.expand)
+    r = K.rank(simplify=True)  # the generic rank, over Q(x1)
+    g = sp.Integer(0)
+    for rows in itertools.combinations(range(n), r):
+        for cols in itertools.combinations(range(K.cols), r):
+            g = sp.gcd(g, sp.expand(K.extract(list(rows), list(cols)).det(method="berkowitz")))
+    if g == 0 or not g.free_symbols:
+        return False
+    roots = sp.Poly(g, x1).real_roots()
+    root = min(roots, key=lambda r: abs(sp.N(r, 60) - at[x1]))
+    if abs(sp.N(root, 60) - at[x1]) > sp.Rational(1, 10**30):
+        return False
+    with mpmath.workdps(100):
+        value = mpmath.mpf(str(sp.N(root, 110)))
+        a = mpmath.matrix([[mpmath.mpf(str(sp.N(e.subs(x1, value), 110))) for e in Ax.row(i)]
+                           for i in range(n)])
+        b = mpmath.matrix([[mpmath.mpf(str(sp.N(e.subs(x1, value), 110))) for e in Bx.row(i)]
+                           for i in range(n)])
+        for lam in mpmath.eig(a)[0]:
+            if mpmath.re(lam) < -mpmath.mpf(10) ** -40:
+                continue
+            pbh = mpmath.matrix(n, n + b.cols)
+            for i in range(n):
+                for j in range(n):
+                    pbh[i, j] = a[i, j] - (lam if i == j else 0)
+                for j in range(b.cols):
+                    pbh[i, n + j] = b[i, j]
+            if min(mpmath.svd_c(pbh, compute_uv=False)) < mpmath.mpf(10) ** -40:
+                return True
+    return False
 
 
 ENTRY = [0, 0, 1, -1, 2, x1, 1 + x1, x1**2]
@@ -121,6 +166,47 @@ def test_both_answers_by_the_split_and_what_the_detail_says():
     assert mixed.status == "proved" and mixed.extra["path"] == "invariant-split"
     for model, result in ((model_of(A, sp.Matrix([0, 1, 1])), mixed),):
         judge(model, result)
+
+
+@st.composite
+def rationally_hidden_splits(draw):
+    """As :func:`hidden_splits`, behind P(x) = (I + x1 E)(I + c E') (det 1): the left
+    null space of the Kalman matrix then depends on the state."""
+    A, B = draw(hidden_splits())
+    n = A.rows
+    P = sp.eye(n)
+    for coeff in (x1, draw(st.sampled_from([1, -1, sp.Rational(1, 2)]))):
+        i, j = draw(st.sampled_from([(i, j) for i in range(n) for j in range(n) if i != j]))
+        E = sp.eye(n)
+        E[i, j] = coeff
+        P = P * E
+    return (P * A * P.inv()).applyfunc(sp.expand), (P * B).applyfunc(sp.expand)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(rationally_hidden_splits())
+def test_a_split_behind_a_state_dependent_basis_never_gives_a_wrong_stabilizability(pair):
+    A, B = pair
+    model = model_of(A, B)
+    judge(model, stabilizability_of(model))
+
+
+def test_a_left_null_basis_rational_in_the_state_decides_both_ways():
+    A = sp.Matrix([[-1 - x2**2, 0], [0, -1 - x2**2]])
+    B = sp.Matrix([1, 2 + x1])                     # the lost direction (2 + x1, -1)
+    proved = stabilizability_of(model_of(A, B))
+    assert proved.status == "proved" and proved.extra["path"] == "left-null"
+    assert "annihilate every Kalman column" in proved.detail
+    assert "Hurwitz determinant(s) of (N A)[:, J] positive" in (
+        proved.extra["certificate_json"]["rechecked"])
+    refuted = stabilizability_of(model_of(sp.Matrix([[x2, 0], [0, x2]]), B))
+    assert refuted.status == "refuted"
+    judge(model_of(sp.Matrix([[x2, 0], [0, x2]]), B), refuted)
+    # the recheck refuses rows whose block is singular somewhere (det M = x1 on [-1, 1])
+    model = model_of(A, sp.Matrix([x1, 1]))
+    cert = Certificate("stabilizability", "left-null", "", {"columns": ["B[:,0]"], "rows": [0]})
+    with pytest.raises(RecheckFailed, match="not shown nonzero"):
+        cert.recheck(model, {})
 
 
 def _proved_split():

@@ -34,10 +34,7 @@ ANSWERS = {
     "unicycle": (False, False),
 }
 #: name -> why the checker leaves it unknown (a known gap, not a wrong answer)
-GAPS = {
-    "cstr": "the Arrhenius quotient (exp(g z/(g + z)) - 1)/z is removable at z = 0, and "
-    "the regulariser knows only plain exp(z) and sinc patterns",
-}
+GAPS: dict[str, str] = {}
 
 
 def test_every_file_has_an_answer():

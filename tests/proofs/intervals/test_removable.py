@@ -23,6 +23,7 @@ MU = (sp.Rational(12801, 10000) * (1 - sp.exp(-sp.Rational(2399, 100) * x))
       - sp.Rational(13, 25) * x) * sp.exp(-x * y / 50)
 CHORD = (MU.subs(x, sp.Rational(3, 20) + e) - MU.subs(x, sp.Rational(3, 20))) / e
 SECANT = MU.subs(x, sp.Rational(3, 20) + e) / (sp.Rational(3, 20) + e)
+ARRHENIUS = (sp.exp(20 * x / (20 + x)) - 1) / x  # the CSTR's phi, removable at x = 0
 
 
 @functools.cache
@@ -66,7 +67,7 @@ def test_regularize_finds_the_quotient_and_subs_gives_the_limit(expr, singular):
 @given(st.floats(-2, 2), st.floats(1e-9, 1.0), st.floats(0.5, 35))
 def test_enclosures_contain_the_true_values(centre, half, speed):
     for expr, var, root in ((sp.sin(x) / x, x, 0.0), (CHORD, e, 0.0),
-                            (SECANT, e, -0.15)):
+                            (SECANT, e, -0.15), (ARRHENIUS, x, 0.0)):
         _, arb, _ = _compiled(expr, (var, y))
         lo, hi = centre * 0.1 + root - half, centre * 0.1 + root + half
         enc = arb([interval(lo, hi), interval(speed, speed)])
@@ -85,6 +86,27 @@ def test_a_box_containing_the_root_has_a_finite_tight_enclosure():
     assert hi - lo < 1e-3
     plain = ArbFunction(CHORD, (e, y))([interval(-1e-6, 1e-6), interval(30, 30)])
     assert not plain.is_finite() or bounds(plain)[1] - bounds(plain)[0] > 1
+
+
+def test_a_numerator_with_a_quotient_inside_is_regularised_where_its_pole_is_far():
+    reg = regularize(ARRHENIUS)
+    assert reg.has(RemovableQuotient) and reg.subs(x, 0) == 1
+    lo, hi = bounds(ArbFunction(reg, (x,))([interval(-2, 4)]))
+    for t in (-2, -1, -1e-9, 0, 1e-9, 1, 4):
+        value = 1.0 if t == 0 else float(_mp_value(ARRHENIUS, {x: t}))
+        assert lo - 1e-9 <= value <= hi + 1e-9
+    assert math.isfinite(lo) and math.isfinite(hi)
+    near = bounds(ArbFunction(reg, (x,))([interval(-0.01, 0.01)]))
+    assert 0.9 < near[0] <= 1 <= near[1] < 1.1
+
+
+def test_a_pole_of_the_numerator_on_the_hull_never_gives_a_value():
+    """exp(1/(x + 1)) has a pole at x = -1: on [-2, 1] (hull with the root 0) the Taylor
+    form's coefficient is NaN, and so is the plain quotient: no finite enclosure."""
+    reg = regularize((sp.exp(x / (x + 1)) - 1) / x)
+    assert reg.has(RemovableQuotient)
+    assert not ArbFunction(reg, (x,))([interval(-2, 1)]).is_finite()
+    assert ArbFunction(reg, (x,))([interval(-0.5, 1)]).is_finite()
 
 
 def test_true_poles_are_not_rewritten():
