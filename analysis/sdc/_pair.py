@@ -523,6 +523,7 @@ def _by_invariant_split(
             "constant uncontrollable subspace (exact) + Routh-Hurwitz of its part",
             hurwitz.point,
             0.0,
+            exact_counterexample=_as_tested(hurwitz.point),
             extra={"split": split},
         )
     if hurwitz.status != "proved" or budget.out_of_time():
@@ -588,6 +589,7 @@ def _by_left_null(
             "left null space of the Kalman matrix rational in the state + Routh-Hurwitz",
             hurwitz.point,
             0.0,
+            exact_counterexample=_as_tested(hurwitz.point),
             extra={"left_null": split},
         )
     if hurwitz.status != "proved":
@@ -627,6 +629,13 @@ def _reduced_controllability(reduced: ReducedPair, budget: Budget) -> PropertyRe
         return None
     regularity = _regularity(reduced, budget.child(max_boxes=INTERVAL_BOXES))
     return _from_regularity(regularity) if regularity.status == "proved" else None
+
+
+def _as_tested(point: dict[str, float] | None) -> dict[str, str] | None:
+    """The refuting state as the decimal strings of its floats (each float exactly)."""
+    if point is None:
+        return None
+    return {k: str(sp.Rational(v)) for k, v in point.items()}
 
 
 def _hurwitz_seconds(budget: Budget) -> float:

@@ -588,6 +588,15 @@ def certificate_of(result, model) -> Certificate:
         ]
         data["leaves"] = regularity.leaves
         data["_tree"] = regularity.tree
+    if core == "slices":
+        m = model.B.shape[1] if not dual else _output_rows(model.Q).shape[0]
+        data["slice_splits"] = {
+            f"{x} = {r}": {
+                "columns": [_kalman_label(c, m) for c in split.columns],
+                "rows": list(split.rows),
+            }
+            for (x, r), split in extra.get("slice_splits", {}).items()
+        }
     if core == "left-null":
         split = extra.get("left_null")
         if split is None:
@@ -989,8 +998,22 @@ def _recheck_slices(cert, model, earlier) -> str:
             continue
         if not _proved_nonzero(f, model):
             raise RecheckFailed(f"{cert.property}: factor {f} not proved of one sign")
+    split_slices = cert.data.get("slice_splits", {})
     for x, r in slices:
-        ok = exact_stabilizable(A.subs(x, r), B.subs(x, r))
+        A_r, B_r = A.subs(x, r), B.subs(x, r)
+        key = f"{x} = {r}"
+        if (A_r.free_symbols | B_r.free_symbols) and key in split_slices:
+            # the prover's left null columns and rows for this slice, checked again on the
+            # slice (the box with x = r) by the left-null recheck
+            floats = [
+                (float(r), float(r)) if s == x else iv
+                for s, iv in zip(model.states, model.float_domain())
+            ]
+            on_slice = _OwnPair(A_r, B_r, model, floats)
+            part = Certificate(cert.property, "left-null", "", split_slices[key])
+            _recheck_left_null(part, on_slice, earlier)
+            continue
+        ok = exact_stabilizable(A_r, B_r)
         if ok is not True:
             raise RecheckFailed(
                 f"{cert.property}: the slice {x} = {r} is not constant and exactly stabilizable"
@@ -998,6 +1021,11 @@ def _recheck_slices(cert, model, earlier) -> str:
     return (
         f"det K recomputed, not identically 0, zero only on {len(slices)} slice(s), "
         "each constant and exactly stabilizable (left null space, Hurwitz determinants)"
+        + (
+            f", {len(split_slices)} of them by their left null basis checked again"
+            if split_slices
+            else ""
+        )
     )
 
 
@@ -1218,11 +1246,11 @@ class _OwnPair:
     """A pair on the model's states and box, built by the recheck (the reduced pair of a
     split): what the rechecks of the pair's paths read."""
 
-    def __init__(self, A: sp.Matrix, B: sp.Matrix, model):
+    def __init__(self, A: sp.Matrix, B: sp.Matrix, model, floats=None):
         self.A, self.B = A, B
         self.states = tuple(model.states)
         self.names = tuple(str(s) for s in self.states)
-        self._floats = [tuple(iv) for iv in model.float_domain()]
+        self._floats = [tuple(iv) for iv in (floats or model.float_domain())]
         self.domain = tuple((sp.Rational(lo), sp.Rational(hi)) for lo, hi in self._floats)
         self.n = A.shape[0]
 

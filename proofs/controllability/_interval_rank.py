@@ -250,7 +250,7 @@ class _Pair:
             row: list[Any] = []
             for j in range(M.cols):
                 expr = M[i, j]
-                if not expr.free_symbols:
+                if not expr.free_symbols and (expr.is_Rational or expr.is_Float):
                     row.append(exact_ball(expr))
                 else:
                     depends.update(index[s] for s in expr.free_symbols)

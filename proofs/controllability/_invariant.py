@@ -60,7 +60,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from vehicle_workbench.proofs.intervals import certify_sign
+from vehicle_workbench.proofs.intervals import certify_sign, constant_sign
 
 __all__ = [
     "InvariantSplit",
@@ -300,9 +300,10 @@ def certify_hurwitz(
         own = [s for s in states if s in delta.free_symbols]
         if not own:
             value = sp.sympify(delta)
-            if value.is_positive:
+            sign = constant_sign(value)  # exact: arb, and 0 only when proved 0
+            if sign == 1:
                 continue
-            if value.is_nonpositive:
+            if sign in (0, -1):
                 return HurwitzOnBox(
                     "refuted",
                     conditions,
@@ -314,13 +315,16 @@ def certify_hurwitz(
         cert = certify_sign(delta, own, sub, max_boxes=max_boxes, time_limit=time_limit)
         if cert.sign == 1:
             continue
+        # a state where the determinant is <= 0 for certain: inside a box proved
+        # negative, or a zero where its value is the exact ball 0 (a bracketed zero's
+        # midpoint is only near the zero, where the sign may still be positive)
         point = None
-        if cert.zeros:
-            point = dict(cert.zeros[0].point)
-        else:
-            negative = [b for b, sign in cert.proved_boxes if sign == -1]
-            if negative:
-                point = dict(zip(cert.names, negative[0].midpoint(), strict=True))
+        negative = [b for b, sign in cert.proved_boxes if sign == -1]
+        exact_zeros = [z for z in cert.zeros if z.bracket is None]
+        if negative:
+            point = dict(zip(cert.names, negative[0].midpoint(), strict=True))
+        elif exact_zeros:
+            point = dict(exact_zeros[0].point)
         if point is not None:
             state = {**centre, **{k_: float(v) for k_, v in point.items()}}
             return HurwitzOnBox(

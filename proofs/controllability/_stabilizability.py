@@ -40,6 +40,11 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
+from vehicle_workbench.proofs.controllability._invariant import (
+    LeftNullSplit,
+    certify_hurwitz,
+    left_null_split,
+)
 from vehicle_workbench.proofs.controllability._kalman_minors import kalman_gram_det
 from vehicle_workbench.proofs.controllability._local_pbh import LocalPBH, local_pbh
 from vehicle_workbench.proofs.controllability._mode_search import (
@@ -518,10 +523,21 @@ def _root_slices_pbh(pair: PairEvaluator, mode_word: str, budget: Budget) -> PBH
         if sign not in (1, -1):
             return None
     done = []
+    by_left_null: dict[tuple[str, str], LeftNullSplit] = {}
     for x, r in slices:
         A_r, B_r = A.subs(x, r), B.subs(x, r)
         if A_r.free_symbols | B_r.free_symbols:
-            return None
+            # the pair still depends on the other states there: its uncontrollable part
+            # by a left null basis of the slice's Kalman matrix, Hurwitz on the slice
+            split = _stable_left_null_on_slice(pair, A_r, B_r, x, r, budget)
+            if split is None:
+                return None
+            by_left_null[(str(x), str(r))] = split
+            done.append(
+                f"{x} = {r} (the {mode_word} part {readable(split.lost.tolist())} is "
+                "Hurwitz on the slice, by a left null basis of its Kalman matrix)"
+            )
+            continue
         decided = exact_stabilizability(A_r, B_r)
         if decided is None or not decided[0]:
             return None
@@ -532,14 +548,40 @@ def _root_slices_pbh(pair: PairEvaluator, mode_word: str, budget: Budget) -> PBH
     where = ("; singular only on the slices " + "; ".join(done)) if done else ""
     return PBHDecision(
         "proved",
-        "the Kalman matrix is nonsingular off slices of one state, where "
-        f"the pair is constant and exactly stabilizable{where}",
+        "the Kalman matrix is nonsingular off slices of one state, where the pair is "
+        f"{'stabilizable' if by_left_null else 'constant and exactly stabilizable'}{where}",
         "factored Kalman determinant (arb signs of its factors) + exact Kalman "
         "decomposition + Routh-Hurwitz on each slice",
         None,
         1.0,
-        extra={"path": "slices"},
+        extra={"path": "slices", "slice_splits": by_left_null},
     )
+
+
+def _stable_left_null_on_slice(
+    pair: PairEvaluator, A_r, B_r, x: sp.Symbol, r, budget: Budget
+) -> LeftNullSplit | None:
+    """The slice's :class:`LeftNullSplit` when its block is nonsingular and its lost part
+    Hurwitz on the slice (the box with ``x = r``); None otherwise."""
+    j = pair.symbols.index(x)
+    box = [(float(r), float(r)) if k == j else iv for k, iv in enumerate(pair.domain)]
+    split = left_null_split(A_r, B_r, pair.symbols, box)
+    if split is None:
+        return None
+    left = budget.remaining()
+    seconds = _FACTOR_SECONDS if left is None else min(_FACTOR_SECONDS, 0.1 * left)
+    own = [s for s in pair.symbols if s in split.det.free_symbols]
+    if own:
+        sub = [box[pair.symbols.index(s)] for s in own]
+        if certify_sign(split.det, own, sub, max_boxes=2_000, time_limit=seconds).sign not in (
+            1,
+            -1,
+        ):
+            return None
+    elif constant_sign(split.det) not in (1, -1):
+        return None
+    hurwitz = certify_hurwitz(split.lost, pair.symbols, box, time_limit=seconds)
+    return split if hurwitz.status == "proved" else None
 
 
 def _pbh_at_rank_counterexample(

@@ -158,8 +158,8 @@ def test_both_answers_by_the_split_and_what_the_detail_says():
     A[2, 2] = x1 - sp.Rational(1, 2)
     refuted = stabilizability_of(model_of(A, B))
     assert refuted.status == "refuted"
-    state = refuted.exact_counterexample or refuted.counterexample
-    assert sp.Rational(str(state["x1"])) == sp.Rational(1, 2)
+    # the lost mode x1 - 1/2 is >= 0 there (the oracle needs rational entries: sin(x1))
+    assert sp.Rational(refuted.exact_counterexample["x1"]) >= sp.Rational(1, 2)
     # a mixed basis: the lost mode lambda = -1 of [[0, 1], [1, 0]] along (1, -1)
     A = sp.Matrix([[-1 - x2**2, 0, 0], [x1, 0, 1], [x1, 1, 0]])
     mixed = stabilizability_of(model_of(A, sp.Matrix([0, 1, 1])))
@@ -207,6 +207,29 @@ def test_a_left_null_basis_rational_in_the_state_decides_both_ways():
     cert = Certificate("stabilizability", "left-null", "", {"columns": ["B[:,0]"], "rows": [0]})
     with pytest.raises(RecheckFailed, match="not shown nonzero"):
         cert.recheck(model, {})
+
+
+def test_a_slice_whose_pair_still_depends_on_the_state_is_decided_by_its_left_null_basis():
+    """det K = +-x2: controllable off x2 = 0; on the slice the pair depends on x1 and
+    loses the mode -1 - x1^2 (stable), found by the slice's left null basis."""
+    A = sp.Matrix([[0, 1, 0], [sp.sin(x1), 0, 0], [x2, 0, -1 - x1**2]])
+    B = sp.Matrix([0, 1, 0])
+    model = model_of(A, B)
+    proved = stabilizability_of(model)
+    assert proved.status == "proved" and proved.extra["path"] == "slices"
+    assert "by a left null basis of its Kalman matrix" in proved.detail
+    cert = certificate_of(proved, model)
+    assert "by their left null basis checked again" in cert.recheck(model, {}).rechecked
+    forged = {k: {**v, "rows": [2]} for k, v in cert.data["slice_splits"].items()}
+    with pytest.raises(RecheckFailed):
+        Certificate(cert.property, cert.path, cert.theorem,
+                    {**cert.data, "slice_splits": forged}).recheck(model, {})
+    # the lost mode 1 - x1^2 >= 0 on the slice: never proved, refuted at the slice
+    A[2, 2] = 1 - x1**2
+    unstable = model_of(A, B)
+    result = stabilizability_of(unstable)
+    assert result.status == "refuted"
+    judge(unstable, result)
 
 
 def _proved_split():
