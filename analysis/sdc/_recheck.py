@@ -92,6 +92,7 @@ from vehicle_workbench.proofs.controllability import kalman_gram_det
 from vehicle_workbench.proofs.infra.errors import RecheckFailed, WorkbenchError
 from vehicle_workbench.proofs.intervals import (
     ArbFunction,
+    RemovableQuotient,
     certify_sign,
     constant_sign,
     inward_rational,
@@ -1060,7 +1061,7 @@ def _interval_entries(M: sp.Matrix, model) -> list[list]:
                     pass
             e = regularize(e)
             row.append(
-                ArbFunction(e, tuple(model.states))
+                _Centred(e, tuple(model.states))
                 if e.free_symbols
                 else flint.arb(0)
                 if e == 0
@@ -1072,11 +1073,50 @@ def _interval_entries(M: sp.Matrix, model) -> list[list]:
     return out
 
 
+#: Functions through which the recheck's mean-value form is taken (analytic wherever
+#: the entry is defined; ``Abs``, ``sign``, ``Piecewise`` are not differentiable there).
+_SMOOTH = (sp.sin, sp.cos, sp.exp, sp.sinc, sp.tanh, sp.atan, sp.log)
+
+
+class _Centred:
+    r"""An entry's enclosure on a box: the natural interval extension, intersected with
+    the mean-value form :math:`f(c) + \sum_k \partial_k f(X)\,(X_k - c_k)` where ``f``
+    is smooth (built here, apart from the prover's centred forms)."""
+
+    def __init__(self, e: sp.Expr, states: tuple):
+        self.natural = ArbFunction(e, states)
+        self.slopes: list[tuple[int, ArbFunction]] = []
+        smooth = all(
+            isinstance(f, (*_SMOOTH, RemovableQuotient)) for f in e.atoms(sp.Function)
+        ) and all(p.exp.is_Integer for p in e.atoms(sp.Pow))
+        if smooth:
+            try:
+                self.slopes = [
+                    (k, ArbFunction(regularize(sp.diff(e, s)), states))
+                    for k, s in enumerate(states)
+                    if s in e.free_symbols
+                ]
+            except (TypeError, ValueError, NotImplementedError):
+                self.slopes = []
+
+    def __call__(self, balls):
+        value = self.natural(balls)
+        if not self.slopes:
+            return value
+        centre = [flint.arb(b.mid()) for b in balls]
+        form = self.natural(centre)
+        for k, slope in self.slopes:
+            form += slope(balls) * (balls[k] - centre[k])
+        if not form.is_finite():
+            return value
+        return form if not value.is_finite() else value.intersection(form)
+
+
 def _interval_kalman(A, B, labels: Sequence[str], balls) -> list[list]:
     """The named Kalman columns over the box, by the recheck's own interval products."""
 
     def value(e):
-        return e(balls) if isinstance(e, ArbFunction) else e
+        return e(balls) if isinstance(e, (ArbFunction, _Centred)) else e
 
     a = [[value(e) for e in row] for row in A]
     b = [[value(e) for e in row] for row in B]
@@ -1233,7 +1273,7 @@ def _read_pattern(A: sp.Matrix, B: sp.Matrix, model) -> tuple[list[list[str]], l
 
     def read(e):
         e = sp.sympify(e)
-        if e == 0 or (sp.count_ops(e) <= 400 and sp.simplify(e) == 0):
+        if e == 0 or _expands_to_zero(e) or (sp.count_ops(e) <= 400 and sp.simplify(e) == 0):
             return "0"
         return "*" if _proved_nonzero(e, model) else "?"
 
@@ -1256,6 +1296,21 @@ class _OwnPair:
 
     def float_domain(self) -> list[tuple[float, float]]:
         return list(self._floats)
+
+
+#: Operation count up to which an entry is expanded to test it for 0.
+EXPAND_OPS = 20_000
+
+
+def _expands_to_zero(e: sp.Expr) -> bool:
+    """Whether ``e`` expands (or cancels over one denominator) to 0: a polynomial
+    identity written out, ``(a + b)^6 - <its expansion>``."""
+    if sp.count_ops(e) > EXPAND_OPS:
+        return False
+    try:
+        return sp.expand(e) == 0 or sp.cancel(sp.together(e)) == 0
+    except (sp.PolynomialError, TypeError, ValueError, RecursionError):
+        return False
 
 
 def _zero_function(e: sp.Expr) -> bool:
@@ -1461,10 +1516,11 @@ def gate(
 ):
     """The result as it may be reported: rechecked, cross-checked, with its certificate.
 
-    A ``proved`` result gets its :class:`Certificate`, rechecked (a failure raises
-    :class:`RecheckFailed`); for controllability, stabilizability and detectability the
-    exact cross-check then runs, and a contradicting state makes the result ``refuted``
-    there (``extra["defect"]`` says so).  Other statuses pass unchanged.
+    A ``proved`` result gets its :class:`Certificate`, rechecked (a recheck that fails
+    leaves the property ``unknown``, with ``extra["defect"]`` saying why); for
+    controllability, stabilizability and detectability the exact cross-check then runs,
+    and a contradicting state makes the result ``refuted`` there (``extra["defect"]``
+    says so).  Other statuses pass unchanged.
 
     Parameters
     ----------
@@ -1512,6 +1568,17 @@ def gate(
             detail=f"time limit: the proof ({result.detail}) was not rechecked before the "
             "deadline, so it is not reported",
             extra={**result.extra},
+        )
+    except RecheckFailed as failed:
+        # the provers and the recheck disagree (a prover's defect, or a recheck weaker
+        # than the prover on this model): never a proof, never a crash of the whole run
+        return dataclasses.replace(
+            result,
+            status="unknown",
+            certified_fraction=0.0,
+            detail=f"the independent recheck did not confirm the proof ({failed}), so it is "
+            f"not reported (please report this model); the prover said: {result.detail}",
+            extra={**result.extra, "defect": f"recheck failed: {failed}"},
         )
     finally:
         _DEADLINE[0] = None

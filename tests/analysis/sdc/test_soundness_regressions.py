@@ -135,10 +135,11 @@ def test_the_cross_check_refutes_a_false_proof_at_an_exact_state():
     forged = check_sdc(_model([[-1, 0], [0, -1]], [[1], [1]]), samples=4,
                        workers=1)["stabilizability"]       # a constant pair: proved
     fake = dataclasses.replace(forged, extra={"path": "constant-pair"})
-    with pytest.raises(RecheckFailed):                    # the recheck sees the lie first
-        gate(fake, model, {})
-    with pytest.raises(RecheckFailed):                    # slices need det K != 0
-        gate(dataclasses.replace(forged, extra={"path": "slices"}), model, {})
+    for lie in (fake,                                     # the recheck sees the lie first
+                dataclasses.replace(forged, extra={"path": "slices"})):  # needs det K != 0
+        out = gate(lie, model, {})                        # never proved, never a crash
+        assert out.status == "unknown" and out.extra["defect"].startswith("recheck failed")
+        assert "the independent recheck did not confirm the proof" in out.detail
     honest = _model([[-1, 0], [0, 1]], [[0], [1]])        # the lost mode is at -1
     out = gate(dataclasses.replace(forged, extra={"path": "constant-pair"}), honest, {})
     assert out.status == "proved" and "Hurwitz" in out.extra["certificate_json"]["rechecked"]
