@@ -1060,15 +1060,14 @@ def _interval_entries(M: sp.Matrix, model) -> list[list]:
                 except (sp.PolynomialError, NotImplementedError, TypeError, ValueError):
                     pass
             e = regularize(e)
-            row.append(
-                _Centred(e, tuple(model.states))
-                if e.free_symbols
-                else flint.arb(0)
-                if e == 0
-                else None
-            )
-            if row[-1] is None:  # a nonzero constant: its 50-digit ball
-                row[-1] = ArbFunction(e, tuple(model.states))
+            entry: Any
+            if e.free_symbols:
+                entry = _Centred(e, tuple(model.states))
+            elif e == 0:
+                entry = flint.arb(0)
+            else:  # a nonzero constant: its 50-digit ball
+                entry = ArbFunction(e, tuple(model.states))
+            row.append(entry)
         out.append(row)
     return out
 
