@@ -1680,6 +1680,11 @@ def exact_rank_deficient_state(
             Bj = B.subs(others).applyfunc(regularize)
             if (Aj.free_symbols | Bj.free_symbols) - {x}:
                 continue
+            if not all(_rational_in(e, x) for e in (*Aj, *Bj)):
+                # a function of x or a transcendental constant (sin(1/2)): the root
+                # below needs rational coefficients, and each such atom would be one
+                # more variable of the determinant's ring (minutes for 8 states)
+                continue
             g = sp.cancel(sp.together(kalman_gram_det(Aj, Bj)))
             num = sp.fraction(g)[0]
             if not num.is_polynomial(x) or not all(
@@ -1721,6 +1726,17 @@ def exact_rank_deficient_state(
 #: The largest pair (sympy operations in A and B, times n) whose refuting state is
 #: moved to an exact root symbolically.
 CANONICAL_OPS = 400
+
+
+def _rational_in(e: sp.Expr, x: sp.Symbol) -> bool:
+    """Whether ``e`` is a rational function of ``x`` with rational coefficients."""
+    e = sp.sympify(e)
+    return (
+        not e.atoms(sp.Function)
+        and all(p.exp.is_Integer for p in e.atoms(sp.Pow))
+        and all(a.is_Rational for a in e.atoms(sp.Number))
+        and not (e.atoms(sp.NumberSymbol) or e.has(sp.E))
+    )
 
 
 def _symbolic_size(A: sp.Matrix, B: sp.Matrix) -> int:
