@@ -324,3 +324,58 @@ def test_an_in_process_check_of_a_dense_trigonometric_pair_ends_by_its_deadline(
         state = stab.exact_counterexample or {k: repr(v) for k, v in stab.counterexample.items()}
         subs = {s: sp.nsimplify(state[s.name], rational=True) for s in model.states}
         assert exact_stabilizable(model.A.subs(subs), model.B.subs(subs)) is not True
+
+
+#: Eight states, two inputs, sign, abs, sqrt and trigonometric entries (from an
+#: adversarial run): the exact rank-deficient state along one coordinate once built a
+#: determinant over a ring with one variable per transcendental constant (sin(1/2), ...)
+#: and ran past five minutes, beyond any time limit.
+EIGHT_STATES = """name = "s022"
+states = ["x0", "x1", "x2", "x3", "x4", "x5", "x6", "x7"]
+inputs = ["u0", "u1"]
+
+[model]
+f = ["(1)*x1 + (2 + sin(x4))*x3",
+     "(-1)*x2 + (2 + tanh(x3))*x6",
+     "(sqrt(2 + x2))*x5",
+     "(x5*x5)*x0",
+     "(2 + sign(x1))*x3",
+     "(1 + abs(x4))*x7",
+     "(-3/2)*x1 + (-1)*x6",
+     "0"]
+B = [["0", "0"],
+     ["0", "0"],
+     ["0", "0"],
+     ["cos(x5)", "9/10*sin(x5)"],
+     ["0", "0"],
+     ["0", "0"],
+     ["0", "0"],
+     ["sin(x3)", "cos(x3)"]]
+A = [["0", "1", "0", "2 + sin(x4)", "0", "0", "0", "0"],
+     ["0", "0", "-1", "0", "0", "0", "2 + tanh(x3)", "0"],
+     ["0", "0", "0", "0", "0", "sqrt(2 + x2)", "0", "0"],
+     ["x5*x5", "0", "0", "0", "0", "0", "0", "0"],
+     ["0", "0", "0", "2 + sign(x1)", "0", "0", "0", "0"],
+     ["0", "0", "0", "0", "0", "0", "0", "1 + abs(x4)"],
+     ["0", "-3/2", "0", "0", "0", "0", "-1", "0"],
+     ["0", "0", "0", "0", "0", "0", "0", "0"]]
+b = ["0", "0", "0", "0", "0", "0", "0", "0"]
+
+[domain]
+x0 = [-1.5, 1.5]
+x1 = [-1.5, 1.5]
+x2 = [-1.5, 1.5]
+x3 = [-1.5, 1.5]
+x4 = [-1.5, 1.5]
+x5 = [-1.5, 1.5]
+x6 = [-1.5, 1.5]
+x7 = [-1.5, 1.5]
+"""
+
+
+def test_a_refutation_of_an_eight_state_nonsmooth_pair_ends_by_its_deadline():
+    model = loads_sdc(EIGHT_STATES)
+    start = time.monotonic()
+    report = _checker.check_sdc(model, samples=8, max_boxes=2000, time_limit=20, workers=1)
+    assert time.monotonic() - start < 20 + 10
+    assert report["stabilizability"].status in ("refuted", "unknown")
