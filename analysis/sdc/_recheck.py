@@ -1053,7 +1053,7 @@ def _interval_entries(M: sp.Matrix, model) -> list[list]:
     for i in range(M.rows):
         row = []
         for j in range(M.cols):
-            e = sp.sympify(M[i, j])
+            e = written = sp.sympify(M[i, j])
             if e.free_symbols and sp.count_ops(e) <= 4 * REWRITE_OPS:
                 try:
                     e = sp.cancel(sp.together(e))
@@ -1062,7 +1062,9 @@ def _interval_entries(M: sp.Matrix, model) -> list[list]:
             e = regularize(e)
             entry: Any
             if e.free_symbols:
-                entry = _Centred(e, tuple(model.states))
+                # the cancelled fraction, and the entry as written (a square kept whole
+                # encloses tighter than its expansion): their intersection
+                entry = _Centred(e, tuple(model.states), regularize(written))
             elif e == 0:
                 entry = flint.arb(0)
             else:  # a nonzero constant: its 50-digit ball
@@ -1082,8 +1084,9 @@ class _Centred:
     the mean-value form :math:`f(c) + \sum_k \partial_k f(X)\,(X_k - c_k)` where ``f``
     is smooth (built here, apart from the prover's centred forms)."""
 
-    def __init__(self, e: sp.Expr, states: tuple):
+    def __init__(self, e: sp.Expr, states: tuple, other: sp.Expr | None = None):
         self.natural = ArbFunction(e, states)
+        self.other = ArbFunction(other, states) if other is not None and other != e else None
         self.slopes: list[tuple[int, ArbFunction]] = []
         smooth = all(
             isinstance(f, (*_SMOOTH, RemovableQuotient)) for f in e.atoms(sp.Function)
@@ -1100,6 +1103,10 @@ class _Centred:
 
     def __call__(self, balls):
         value = self.natural(balls)
+        if self.other is not None:
+            alt = self.other(balls)
+            if alt.is_finite():
+                value = alt if not value.is_finite() else value.intersection(alt)
         if not self.slopes:
             return value
         centre = [flint.arb(b.mid()) for b in balls]
@@ -1683,7 +1690,11 @@ def exact_rank_deficient_state(
             if not all(_rational_in(e, x) for e in (*Aj, *Bj)):
                 # a function of x or a transcendental constant (sin(1/2)): the root
                 # below needs rational coefficients, and each such atom would be one
-                # more variable of the determinant's ring (minutes for 8 states)
+                # more variable of the determinant's ring (minutes for 8 states); sin
+                # and cos of arguments linear in x alone have closed-form roots
+                root = _trigonometric_root(Aj, Bj, x, model.domain[j], point[names[j]])
+                if root is not None:
+                    candidates.append({**others, x: root})
                 continue
             g = sp.cancel(sp.together(kalman_gram_det(Aj, Bj)))
             num = sp.fraction(g)[0]
@@ -1709,7 +1720,7 @@ def exact_rank_deficient_state(
         )
         if two is not None:
             candidates.append(two)
-    for state in candidates:
+    for k, state in enumerate(candidates):
         A_s = A.subs(state).applyfunc(regularize)
         B_s = B.subs(state).applyfunc(regularize)
         if A_s.free_symbols or B_s.free_symbols:
@@ -1717,6 +1728,16 @@ def exact_rank_deficient_state(
         if all(v.is_Rational for v in (*A_s, *B_s)):
             if exact_controllable(A_s, B_s) is False:
                 return state
+            continue
+        if k == 0:
+            # the snapped state itself is no root by construction: with transcendental
+            # entries there (cos(p1 + p2) at rational p) it counts only where det K (or
+            # det KK^T) is proved exactly 0
+            try:
+                if constant_sign(kalman_gram_det(A_s, B_s)) == 0:
+                    return state
+            except (TypeError, ValueError, NotImplementedError, sp.PolynomialError):
+                pass
             continue
         # an algebraic coordinate: g vanishes there by construction of the root
         return state
@@ -1726,6 +1747,50 @@ def exact_rank_deficient_state(
 #: The largest pair (sympy operations in A and B, times n) whose refuting state is
 #: moved to an exact root symbolically.
 CANONICAL_OPS = 400
+
+
+def _trigonometric_root(Aj, Bj, x: sp.Symbol, interval, near: float) -> sp.Expr | None:
+    """An exact root in ``interval`` of det K (or det KK^T) of the pair along ``x``, near
+    ``near``, where the entries are rational functions of x and of sin/cos of arguments
+    linear in x with rational coefficients (sympy's solveset gives such roots in closed
+    form: pi/2 - 1/2); None otherwise."""
+    atoms = set().union(*(sp.sympify(e).atoms(sp.Function) for e in (*Aj, *Bj)))
+    if not atoms or len(atoms) > 4:
+        return None
+    for fn in atoms:
+        arg = fn.args[0]
+        if not isinstance(fn, (sp.sin, sp.cos)) or not arg.is_polynomial(x):
+            return None
+        poly = sp.Poly(arg, x)  # linear in x, or a rational constant (sin(1/3))
+        if poly.degree() > 1 or not all(c.is_Rational for c in poly.all_coeffs()):
+            return None
+    if any(a.is_Number and not a.is_Rational for e in (*Aj, *Bj) for a in e.atoms(sp.Number)):
+        return None
+    try:
+        num, den = sp.fraction(sp.cancel(sp.together(kalman_gram_det(Aj, Bj))))
+        if sp.count_ops(num) > 200:
+            return None
+        lo, hi = interval
+        found = []
+        for factor, _ in sp.factor_list(num)[1]:
+            if factor.free_symbols != {x} or sp.count_ops(factor) > 40:
+                continue
+            roots = sp.solveset(sp.trigsimp(factor), x, sp.Interval(lo, hi))
+            if not isinstance(roots, sp.FiniteSet) or len(roots) > 16:
+                continue
+            found += [
+                r
+                for r in roots
+                if r.is_real
+                and sp.simplify(factor.subs(x, r)) == 0
+                and sp.simplify(den.subs(x, r)) != 0
+            ]
+    except (sp.PolynomialError, NotImplementedError, TypeError, ValueError, RecursionError):
+        return None
+    if not found:
+        return None
+    best = min(found, key=lambda r: abs(float(r) - float(near)))
+    return best if abs(float(best) - float(near)) < _NEAR else None
 
 
 def _rational_in(e: sp.Expr, x: sp.Symbol) -> bool:
@@ -2010,7 +2075,7 @@ def canonical_refutation(result, model, seconds: float = 5.0):
     how = (
         "exact: the property fails there over the rationals"
         if rational
-        else "exact rank deficiency at an algebraic state, a real root of the rank condition"
+        else "exact rank deficiency at an exact real root of the rank condition"
     )
     # exact_counterexample stays decimal (50 digits: what the replays read); the exact
     # state itself is extra["exact_state"] and the JSON's counterexample_canonical

@@ -218,7 +218,10 @@ def hurwitz_conditions(M: sp.MatrixBase) -> list[sp.Expr]:
     """
     M = sp.Matrix(M)
     k = M.rows
-    coeffs = [sp.sympify(c) for c in M.charpoly().all_coeffs()]
+    # det(sI - M) by Berkowitz: sympy's charpoly sorts factors of symbolic entries
+    # (TypeError on "-cos(x1) < 0")
+    s = sp.Dummy("s")
+    coeffs = sp.Poly(sp.expand((s * sp.eye(k) - M).det(method="berkowitz")), s).all_coeffs()
 
     def c(i: int):
         return coeffs[i] if 0 <= i <= k else 0
@@ -294,7 +297,10 @@ def certify_hurwitz(
     """
     states = tuple(states)
     names = tuple(str(s) for s in states)
-    conditions = tuple(hurwitz_conditions(M))
+    try:
+        conditions = tuple(hurwitz_conditions(M))
+    except (TypeError, ValueError, NotImplementedError, sp.PolynomialError) as error:
+        return HurwitzOnBox("unknown", (), None, f"no Hurwitz determinants ({error})")
     centre = {n: (lo + hi) / 2 for n, (lo, hi) in zip(names, box, strict=True)}
     for k, delta in enumerate(conditions, start=1):
         own = [s for s in states if s in delta.free_symbols]

@@ -61,3 +61,26 @@ def test_a_proof_its_recheck_does_not_confirm_is_unknown_with_the_reason():
                                            if not k.startswith("certificate_")})
     out = gate(raw, other, {})  # the steps of one pair on another: det 1 - 4 p1 p2
     assert out.status == "unknown" and out.extra["defect"].startswith("recheck failed")
+
+
+def test_a_rotation_block_is_refuted_at_an_exact_root_with_pi():
+    """B's block [[cos p1, sin p1], [sin p2, cos p2]] has det cos(p1 + p2): singular on the
+    line p1 + p2 = pi/2.  The refutation names an exact state on it (with pi), never a
+    rational state where the block is merely near singular."""
+    B = sp.Matrix([[0, 0], [0, 0], [sp.cos(p1), sp.sin(p1)], [sp.sin(p2), sp.cos(p2)]])
+    model = _double_integrators(2, B)
+    rank = _controllability(model)
+    assert rank.status == "refuted"
+    state = {s: sp.sympify(v) for s, v in rank.extra["exact_state"].items()}
+    assert sp.simplify(sp.cos(state["p1"] + state["p2"])) == 0
+    assert state["p1"].has(sp.pi) or state["p2"].has(sp.pi)
+
+
+def test_hurwitz_conditions_of_a_trigonometric_part_never_raise():
+    from vehicle_workbench.proofs.controllability import certify_hurwitz
+    from vehicle_workbench.proofs.controllability._invariant import hurwitz_conditions
+
+    M = sp.Matrix([[-sp.cos(p1), 0, 0], [1, -1 - p2**2, 0], [0, sp.sin(p1), -2]])
+    deltas = hurwitz_conditions(M)
+    assert len(deltas) == 3 and sp.simplify(deltas[0] - (sp.cos(p1) + 3 + p2**2)) == 0
+    assert certify_hurwitz(M, (p1, p2), [(-1, 1), (-1, 1)]).status == "proved"
