@@ -133,18 +133,8 @@ def controllability(
         return _from_structure(structural)
     if structural is not None and not budget.expired():
         # the pattern stalled: square blocks of entries proved nonsingular on the box
-        # (a dense M(q)^-1 in B) force where no single entry can.  Its boxes are an
-        # allowance of their own (a count: the same steps on every machine) under the
-        # same deadline, not drawn from the pool of the paths below, so that trying
-        # blocks does not move what the minors prove or where they refute
-        blocks = certify_block_forcing(
-            model.A,
-            model.B,
-            model.states,
-            model.float_domain(),
-            pattern=structural.pattern,
-            budget=Budget(budget.remaining(), max_boxes=BLOCK_FORCING_BOXES),
-        )
+        # (a dense M(q)^-1 in B) force where no single entry can
+        blocks = _blocks(model, structural, budget)
         if blocks.status == "controllable":
             return _from_blocks(blocks)
     # a coupling that vanishes on a face or corner of the box: a few exact ranks there
@@ -214,6 +204,23 @@ def _from_face(face: FaceState) -> PropertyResult:
 #: Box evaluations of all the block regularity proofs of block forcing (an allowance of
 #: their own, beside the rank test's pool).
 BLOCK_FORCING_BOXES = 2000
+
+
+def _blocks(
+    model: SDCModel | ReducedPair, structural: StructuralCertificate, budget: Budget
+) -> BlockForcingCertificate:
+    """Block forcing on the pattern the structural test read.  Its boxes are an allowance
+    of their own (a count: the same steps on every machine) under the budget's deadline,
+    not drawn from the pool of the paths after it, so that trying blocks does not move
+    what the minors prove or where they refute."""
+    return certify_block_forcing(
+        model.A,
+        model.B,
+        model.states,
+        model.float_domain(),
+        pattern=structural.pattern,
+        budget=Budget(budget.remaining(), max_boxes=BLOCK_FORCING_BOXES),
+    )
 
 
 def _from_blocks(cert: BlockForcingCertificate) -> PropertyResult:
@@ -615,14 +622,7 @@ def _reduced_controllability(reduced: ReducedPair, budget: Budget) -> PropertyRe
         return None
     if structural.status == "controllable":
         return _from_structure(structural)
-    blocks = certify_block_forcing(
-        reduced.A,
-        reduced.B,
-        reduced.states,
-        reduced.float_domain(),
-        pattern=structural.pattern,
-        budget=Budget(budget.remaining(), max_boxes=BLOCK_FORCING_BOXES),
-    )
+    blocks = _blocks(reduced, structural, budget)
     if blocks.status == "controllable":
         return _from_blocks(blocks)
     if budget.expired():

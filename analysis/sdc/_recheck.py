@@ -753,9 +753,7 @@ def _recheck_structural(cert, model, earlier) -> str:
     dual = cert.path.startswith("dual-")
     A, B = _pair(model, dual)
     n = A.shape[0]
-    PA, PB = _read_pattern(A, B, model)
-    flip = {"0": "*", "*": "?", "?": "?"}
-    PAx = [[flip[PA[i][j]] if i == j else PA[i][j] for j in range(n)] for i in range(n)]
+    PA, PB, PAx = _read_pattern(A, B, model)
     if not (
         _colour_change([PA[i] + PB[i] for i in range(n)])
         and _colour_change([PAx[i] + PB[i] for i in range(n)])
@@ -1272,9 +1270,9 @@ def _recheck_interval(cert, model, earlier) -> str:
     )
 
 
-def _read_pattern(A: sp.Matrix, B: sp.Matrix, model) -> tuple[list[list[str]], list[list[str]]]:
-    """The zero pattern read again: ``0`` by simplify, ``*`` by the recheck's own arb
-    sign proof, ``?`` otherwise."""
+def _read_pattern(A: sp.Matrix, B: sp.Matrix, model) -> tuple[list, list, list]:
+    """The zero pattern read again, of A, B and of A - lI (l != 0): ``0`` by expand or
+    simplify, ``*`` by the recheck's own arb sign proof, ``?`` otherwise."""
     n = A.shape[0]
 
     def read(e):
@@ -1285,7 +1283,9 @@ def _read_pattern(A: sp.Matrix, B: sp.Matrix, model) -> tuple[list[list[str]], l
 
     PA = [[read(A[i, j]) for j in range(n)] for i in range(n)]
     PB = [[read(B[i, j]) for j in range(B.shape[1])] for i in range(n)]
-    return PA, PB
+    flip = {"0": "*", "*": "?", "?": "?"}  # the diagonal of A - lI, l != 0
+    PAx = [[flip[PA[i][j]] if i == j else PA[i][j] for j in range(n)] for i in range(n)]
+    return PA, PB, PAx
 
 
 class _OwnPair:
@@ -1429,9 +1429,7 @@ def _recheck_blocks(cert, model, earlier) -> str:
     dual = cert.path.startswith("dual-")
     A, B = _pair(model, dual)
     n = A.shape[0]
-    PA, PB = _read_pattern(A, B, model)
-    flip = {"0": "*", "*": "?", "?": "?"}
-    PAx = [[flip[PA[i][j]] if i == j else PA[i][j] for j in range(n)] for i in range(n)]
+    PA, PB, PAx = _read_pattern(A, B, model)
     M = A.row_join(B)
     domain = [tuple(iv) for iv in model.float_domain()]
     blocks = pieces = 0
