@@ -60,6 +60,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from vehicle_workbench.proofs.infra.growth import symbolic_cost
 from vehicle_workbench.proofs.intervals import certify_sign, constant_sign
 
 __all__ = [
@@ -395,8 +396,9 @@ class LeftNullSplit:
     lost: sp.Matrix
 
 
-#: Most states (and most operations of an entry of A or B) for the symbolic Kalman matrix.
-LEFT_NULL_STATES, LEFT_NULL_OPS = 6, 200
+#: Most states (and most operations of an entry of A or B) for the symbolic Kalman matrix,
+#: and most operations of an entry of N K proved 0.
+LEFT_NULL_STATES, LEFT_NULL_OPS, NULL_CHECK_OPS = 6, 200, 4000
 
 
 def _pivots_at(K: sp.Matrix, point: dict, n_cols: int) -> tuple[list[int], list[int]]:
@@ -473,6 +475,8 @@ def left_null_split(
         block = A * block
         blocks.append(block)
     K = sp.Matrix.hstack(*blocks)
+    if symbolic_cost(K) is not None:
+        return None  # sympy's steps below cannot be interrupted: only small Kalman matrices
     # an interior state away from the box's symmetric points (where ranks drop by accident)
     point = {
         s: sp.Rational(lo + (hi - lo) * w).limit_denominator(10**6)
@@ -496,7 +500,7 @@ def left_null_split(
     for b, j in enumerate(J):
         N[b, j] = 1
     for e in N * K:
-        if not is_identically_zero(sp.cancel(sp.together(e))):
+        if sp.count_ops(e) > NULL_CHECK_OPS or not is_identically_zero(sp.cancel(sp.together(e))):
             return None
     lost = (N * A)[:, J].applyfunc(lambda e: sp.factor(sp.cancel(sp.together(e))))
     return LeftNullSplit(tuple(cols), tuple(rows), det, lost)

@@ -321,7 +321,10 @@ def test_an_in_process_check_of_a_dense_trigonometric_pair_ends_by_its_deadline(
     stab = report["stabilizability"]
     if stab.status == "refuted":  # never at a state where the pair is exactly stabilizable
         # (sin and cos of a rational state are not algebraic: the exact test may not decide)
-        state = stab.exact_counterexample or {k: repr(v) for k, v in stab.counterexample.items()}
+        # the exact state where there is one (an algebraic root such as sqrt(2)/2: its
+        # 50-digit decimal is a rational where the pair may be stabilizable)
+        state = (stab.extra.get("exact_state") or stab.exact_counterexample
+                 or {k: repr(v) for k, v in stab.counterexample.items()})
         subs = {s: sp.nsimplify(state[s.name], rational=True) for s in model.states}
         assert exact_stabilizable(model.A.subs(subs), model.B.subs(subs)) is not True
 
