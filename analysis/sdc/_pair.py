@@ -533,8 +533,8 @@ def _by_invariant_split(
             exact_counterexample=_as_tested(hurwitz.point),
             extra={"split": split},
         )
-    if hurwitz.status != "proved" or budget.out_of_time():
-        return None
+    if hurwitz.status != "proved" or budget.out_of_time() or split.rank == 0:
+        return None  # (no input reaches any direction: left to the cascade)
     reduced = ReducedPair(split.A11, split.B1, tuple(pair.symbols), tuple(pair.domain))
     sub = _reduced_controllability(reduced, budget.share(SPLIT_SHARE))
     if sub is None:

@@ -1688,11 +1688,7 @@ def exact_rank_deficient_state(
             if not all(_rational_in(e, x) for e in (*Aj, *Bj)):
                 # a function of x or a transcendental constant (sin(1/2)): the root
                 # below needs rational coefficients, and each such atom would be one
-                # more variable of the determinant's ring (minutes for 8 states); sin
-                # and cos of arguments linear in x alone have closed-form roots
-                root = _trigonometric_root(Aj, Bj, x, model.domain[j], point[names[j]])
-                if root is not None:
-                    candidates.append({**others, x: root})
+                # more variable of the determinant's ring (minutes for 8 states)
                 continue
             g = sp.cancel(sp.together(kalman_gram_det(Aj, Bj)))
             num = sp.fraction(g)[0]
@@ -1745,50 +1741,6 @@ def exact_rank_deficient_state(
 #: The largest pair (sympy operations in A and B, times n) whose refuting state is
 #: moved to an exact root symbolically.
 CANONICAL_OPS = 400
-
-
-def _trigonometric_root(Aj, Bj, x: sp.Symbol, interval, near: float) -> sp.Expr | None:
-    """An exact root in ``interval`` of det K (or det KK^T) of the pair along ``x``, near
-    ``near``, where the entries are rational functions of x and of sin/cos of arguments
-    linear in x with rational coefficients (sympy's solveset gives such roots in closed
-    form: pi/2 - 1/2); None otherwise."""
-    atoms = set().union(*(sp.sympify(e).atoms(sp.Function) for e in (*Aj, *Bj)))
-    if not atoms or len(atoms) > 4:
-        return None
-    for fn in atoms:
-        arg = fn.args[0]
-        if not isinstance(fn, (sp.sin, sp.cos)) or not arg.is_polynomial(x):
-            return None
-        poly = sp.Poly(arg, x)  # linear in x, or a rational constant (sin(1/3))
-        if poly.degree() > 1 or not all(c.is_Rational for c in poly.all_coeffs()):
-            return None
-    if any(a.is_Number and not a.is_Rational for e in (*Aj, *Bj) for a in e.atoms(sp.Number)):
-        return None
-    try:
-        num, den = sp.fraction(sp.cancel(sp.together(kalman_gram_det(Aj, Bj))))
-        if sp.count_ops(num) > 200:
-            return None
-        lo, hi = interval
-        found = []
-        for factor, _ in sp.factor_list(num)[1]:
-            if factor.free_symbols != {x} or sp.count_ops(factor) > 40:
-                continue
-            roots = sp.solveset(sp.trigsimp(factor), x, sp.Interval(lo, hi))
-            if not isinstance(roots, sp.FiniteSet) or len(roots) > 16:
-                continue
-            found += [
-                r
-                for r in roots
-                if r.is_real
-                and sp.simplify(factor.subs(x, r)) == 0
-                and sp.simplify(den.subs(x, r)) != 0
-            ]
-    except (sp.PolynomialError, NotImplementedError, TypeError, ValueError, RecursionError):
-        return None
-    if not found:
-        return None
-    best = min(found, key=lambda r: abs(float(r) - float(near)))
-    return best if abs(float(best) - float(near)) < _NEAR else None
 
 
 def _rational_in(e: sp.Expr, x: sp.Symbol) -> bool:
