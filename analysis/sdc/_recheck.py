@@ -1924,6 +1924,13 @@ def _exact_constants_state(model, name: str, point: dict[str, float]) -> dict | 
     return None
 
 
+#: Seconds of hard limit (:func:`proofs.infra.alarm.interrupt_after`) on the exact steps
+#: of :func:`canonical_refutation`, beyond its search time: one sympy step (a determinant
+#: over transcendental constants, a characteristic polynomial of algebraic numbers) can
+#: otherwise run for hours in the calling process.
+CANONICAL_GRACE = 1.0
+
+
 def canonical_refutation(result, model, seconds: float = 5.0):
     """A refuted controllability, stabilizability or detectability moved to an exact state.
 
@@ -1931,8 +1938,31 @@ def canonical_refutation(result, model, seconds: float = 5.0):
     :func:`exact_rank_deficient_state` replaces it when the property still fails there:
     exactly (rational entries: the exact tests above), or, at an algebraic coordinate,
     rank-deficient exactly with the lost mode's sign as the prover found it.  The
-    result is unchanged when no such state is found.
+    result is unchanged when no such state is found.  The exact steps stop after
+    ``2 seconds +`` :data:`CANONICAL_GRACE`; a search stopped so has found no exact
+    state, and the result is what it is then (a pair small enough for exact arithmetic
+    is left ``unknown``: its 50-digit point alone is evidence, not a counterexample).
     """
+    from vehicle_workbench.proofs.infra.alarm import OutOfTime, interrupt_after
+
+    try:
+        with interrupt_after(2 * max(0.0, seconds) + CANONICAL_GRACE):
+            return _canonical_refutation(result, model, seconds)
+    except OutOfTime:
+        small = _symbolic_size(*_pair(model, result.name == "detectability")) <= CANONICAL_OPS
+        rank = result.extra.get("certificate")
+        certified = getattr(getattr(rank, "counterexample", None), "certified", False)
+        if small and not (result.name == "controllability" and certified):
+            return _unconfirmed(
+                result,
+                "the exact confirmation of its state ran past its time limit "
+                f"({2 * max(0.0, seconds) + CANONICAL_GRACE:g} s); a 50-digit point "
+                "alone is evidence, not a counterexample",
+            )
+        return result
+
+
+def _canonical_refutation(result, model, seconds: float):
     import dataclasses
 
     if result.status != "refuted" or result.name not in (

@@ -1,0 +1,94 @@
+r"""A hard time limit for one step of exact symbolic algebra, inside the calling process.
+
+The workbench bounds its long computations cooperatively (a :class:`~.budget.Budget`
+asked between steps), but a single sympy step (a determinant over a ring of
+transcendental constants, a characteristic polynomial whose simplification asks for
+minimal polynomials) can run for hours with no step in between.  :func:`interrupt_after`
+stops such a step: it arms ``SIGALRM`` for ``seconds`` and raises :class:`OutOfTime`
+from the signal handler, which Python delivers between two bytecodes of the pure-Python
+sympy code.  :class:`OutOfTime` derives from :class:`BaseException`, so no library's
+``except Exception`` turns it into a wrong value on the way up; the caller catches it
+and treats the step as not done (for a check: ``unknown``, never a verdict).
+
+The alarm exists only on POSIX and only in the main thread; elsewhere
+:func:`interrupt_after` is a no-op and says so (``armed`` is False), and a command-line
+check is bounded by its own process's limit anyway.  Nested uses keep the earliest
+deadline.
+
+Examples
+--------
+>>> import time
+>>> try:
+...     with interrupt_after(0.05):
+...         while True:
+...             time.sleep(0.001)
+... except OutOfTime:
+...     print("stopped")
+stopped
+"""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import threading
+import time
+from collections.abc import Iterator
+
+__all__ = ["OutOfTime", "interrupt_after", "can_interrupt"]
+
+_DEADLINES: list[float] = []
+
+
+class OutOfTime(BaseException):  # noqa: N818 - a BaseException like KeyboardInterrupt
+    """A step stopped by :func:`interrupt_after` (a BaseException: never swallowed)."""
+
+
+def can_interrupt() -> bool:
+    """Whether :func:`interrupt_after` can stop a step here (POSIX, main thread)."""
+    return hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
+
+
+def _handler(signum, frame):
+    # raise only inside an armed block (never in the clean-up after one)
+    if _DEADLINES and _ARMED[0]:
+        raise OutOfTime("a symbolic step ran past its time limit")
+
+
+_ARMED = [False]
+
+
+@contextlib.contextmanager
+def interrupt_after(seconds: float) -> Iterator[bool]:
+    """Raise :class:`OutOfTime` in the block once ``seconds`` have passed.
+
+    Parameters
+    ----------
+    seconds : float
+        The block's limit (at least 1 ms).
+
+    Yields
+    ------
+    bool
+        Whether the alarm is armed (:func:`can_interrupt`).
+    """
+    if not can_interrupt():
+        yield False
+        return
+    deadline = time.monotonic() + max(1e-3, float(seconds))
+    if _DEADLINES:
+        deadline = min(deadline, _DEADLINES[-1])
+    previous = signal.signal(signal.SIGALRM, _handler)
+    _DEADLINES.append(deadline)
+    try:
+        _ARMED[0] = True
+        signal.setitimer(signal.ITIMER_REAL, max(1e-3, deadline - time.monotonic()))
+        yield True
+    finally:
+        _ARMED[0] = False
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        _DEADLINES.pop()
+        signal.signal(signal.SIGALRM, previous)
+        if _DEADLINES:  # an outer block still runs: re-arm it for what is left of it
+            _ARMED[0] = True
+            signal.setitimer(signal.ITIMER_REAL, max(1e-3, _DEADLINES[-1] - time.monotonic()))

@@ -1,0 +1,65 @@
+"""The in-process hard limit on one symbolic step (proofs.infra.alarm)."""
+import signal
+import threading
+import time
+
+import pytest
+import sympy as sp
+
+from vehicle_workbench.proofs.infra.alarm import OutOfTime, can_interrupt, interrupt_after
+
+
+def test_a_pure_python_sympy_step_is_stopped_at_its_limit():
+    x = sp.Symbol("x")
+    start = time.monotonic()
+    with pytest.raises(OutOfTime):
+        with interrupt_after(0.2):
+            sp.factor(sp.expand((x + 1) ** 4000 * (x - 3) ** 4000))
+    assert time.monotonic() - start < 5
+
+
+def test_out_of_time_is_not_an_exception_so_no_library_swallows_it():
+    assert not issubclass(OutOfTime, Exception)
+    caught = []
+    with pytest.raises(OutOfTime):
+        with interrupt_after(0.05):
+            try:
+                while True:
+                    time.sleep(0.001)
+            except Exception as exc:  # noqa: BLE001 - what a library's guard does
+                caught.append(exc)
+    assert caught == []
+
+
+def test_a_block_that_ends_in_time_leaves_no_alarm_and_the_old_handler():
+    before = signal.getsignal(signal.SIGALRM)
+    with interrupt_after(5.0) as armed:
+        assert armed
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+    assert signal.getsignal(signal.SIGALRM) is before
+    time.sleep(0.01)
+
+
+def test_nested_blocks_keep_the_earliest_deadline_and_rearm_the_outer():
+    with pytest.raises(OutOfTime):
+        with interrupt_after(0.3):
+            with interrupt_after(10.0):
+                pass  # the inner block ends: the outer one is armed again
+            assert signal.getitimer(signal.ITIMER_REAL)[0] > 0
+            while True:
+                time.sleep(0.001)
+
+
+def test_outside_the_main_thread_it_is_a_no_op_and_says_so():
+    seen = []
+
+    def work():
+        seen.append(can_interrupt())
+        with interrupt_after(0.01) as armed:
+            time.sleep(0.05)
+            seen.append(armed)
+
+    t = threading.Thread(target=work)
+    t.start()
+    t.join()
+    assert seen == [False, False]
