@@ -48,7 +48,7 @@ soundness: setup
 ## through a tree of links in .venv, since the editable install maps folders to names.
 TYPED := $(VENV)/typed
 GENERIC := proofs/infra proofs/intervals proofs/controllability \
-           sim/solvers analysis/sdc analysis/lmi analysis/ledger
+           sim/solvers analysis/sdc analysis/lmi analysis/ledger analysis/falsify
 lint: setup
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check $(GENERIC)

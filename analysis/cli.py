@@ -11,6 +11,10 @@ outputs are written atomically, so none is left half-written).
 ``workbench check-sdc FILE`` checks an SDC factorisation file
 (:mod:`analysis.sdc`).  Exit codes: 0 pass, 1 fail, 2 bad input, 3 unknown, 4 internal
 error.
+
+``workbench falsify REQUIREMENTS`` runs a falsification campaign, ``workbench falsify
+--replay SCENARIO`` re-runs a counterexample (:mod:`analysis.falsify.command`).  Exit
+codes: 0 not falsified, 1 falsified, 2 bad input, 130 interrupted.
 """
 from __future__ import annotations
 
@@ -60,7 +64,20 @@ def _parser() -> argparse.ArgumentParser:
     from vehicle_workbench.analysis.sdc import add_parser as add_check_sdc
 
     add_check_sdc(sub)
+    from vehicle_workbench.analysis.falsify.command import add_parser as add_falsify
+
+    add_falsify(sub)
     return parser
+
+
+def _falsify_systems():
+    """The loops ``workbench falsify`` knows, by the ``system`` name of a file."""
+    from vehicle_workbench.analysis.yaw.falsify_loop import YawLoop
+
+    def yaw(doc):
+        return YawLoop(scheme=doc.scheme or "RSMC",
+                       t_end=doc.horizon if doc.horizon is not None else 10.0)
+    return {"yaw": yaw}
 
 
 def _list_options() -> str:
@@ -194,6 +211,14 @@ def _main(argv: list[str] | None) -> int:
         from vehicle_workbench.analysis.sdc import run_command
 
         return run_command(args)
+    if args.command == "falsify":
+        from vehicle_workbench.analysis.falsify.command import run as run_falsify
+
+        try:
+            return run_falsify(args, _falsify_systems())
+        except KeyboardInterrupt:
+            print("workbench: interrupted", file=sys.stderr)
+            return EXIT_INTERRUPTED
     raise AssertionError(args.command)  # argparse enforces the choices
 
 

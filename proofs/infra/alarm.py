@@ -35,13 +35,11 @@ import threading
 import time
 from collections.abc import Iterator
 
+from vehicle_workbench.proofs.infra.errors import OutOfTime
+
 __all__ = ["OutOfTime", "interrupt_after", "can_interrupt"]
 
 _DEADLINES: list[float] = []
-
-
-class OutOfTime(BaseException):  # noqa: N818 - a BaseException like KeyboardInterrupt
-    """A step stopped by :func:`interrupt_after` (a BaseException: never swallowed)."""
 
 
 def can_interrupt() -> bool:

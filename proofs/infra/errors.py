@@ -14,9 +14,15 @@ error                         builtin mix-in          raised when
 :class:`InvalidArgument`      :class:`ValueError`     an API argument with a bad value
 :class:`InvalidArgumentType`  :class:`TypeError`      an API argument of a wrong type
 :class:`LedgerError`          :class:`ValueError`     a bad claim id or an empty selection
+:class:`FalsifyInputError`    :class:`ValueError`     a bad requirements or scenario file
+:class:`RobustnessMismatch`   :class:`RuntimeError`   two STL monitors disagree on a run
 :class:`RiccatiFailure`       :class:`RuntimeError`   no verified stabilizing CARE solution
 :class:`IntegrationFailure`   :class:`RuntimeError`   the step size fell below its minimum
 ============================  ======================  =====================================
+
+:class:`OutOfTime` (a :class:`BaseException`, like :class:`KeyboardInterrupt`) stops one
+symbolic step at its hard time limit; it is the one class not under the root (its
+docstring says why).
 
 The usage errors (the :class:`ValueError` ones; :class:`InvalidArgumentType` is
 both) are exit code 2 of the ``workbench`` command line; the two :class:`RuntimeError`
@@ -46,6 +52,9 @@ __all__ = [
     "IntegrationFailure",
     "SDCAssertionError",
     "RecheckFailed",
+    "FalsifyInputError",
+    "RobustnessMismatch",
+    "OutOfTime",
 ]
 
 
@@ -241,4 +250,43 @@ class RecheckFailed(WorkbenchError, RuntimeError):
     --------
     >>> issubclass(RecheckFailed, RuntimeError)
     True
+    """
+
+
+class FalsifyInputError(WorkbenchError, ValueError):
+    """A requirements file, scenario file or campaign setting that cannot be used
+    (``workbench falsify``, exit code 2): bad TOML, an unknown key, an STL formula
+    outside the supported fragment, a parameter out of its range.
+
+    Examples
+    --------
+    >>> issubclass(FalsifyInputError, ValueError)
+    True
+    """
+
+
+class RobustnessMismatch(WorkbenchError, RuntimeError):
+    """rtamt's monitor and the workbench's own evaluator disagree on a run's robustness
+    (``workbench falsify``, exit code 3): a defect of one of them, never a verdict.
+
+    Examples
+    --------
+    >>> issubclass(RobustnessMismatch, RuntimeError)
+    True
+    """
+
+
+class OutOfTime(BaseException):  # noqa: N818 - an interrupt, named like KeyboardInterrupt
+    """A symbolic step stopped by :func:`proofs.infra.alarm.interrupt_after`.
+
+    The one exception of the workbench *not* under :class:`WorkbenchError`, on purpose:
+    it is raised from a signal handler at any bytecode inside sympy, and a library's
+    ``except Exception`` (sympy has such guards around its fast paths) would turn it into
+    a wrong value on the way up.  Like :class:`KeyboardInterrupt` it derives from
+    :class:`BaseException` only, and only the code that armed the alarm catches it.
+
+    Examples
+    --------
+    >>> issubclass(OutOfTime, Exception), issubclass(OutOfTime, BaseException)
+    (False, True)
     """

@@ -109,7 +109,8 @@ class _Loop:
     """The closed loop in one mode (healthy set), as right-hand side and recorder."""
 
     def __init__(self, config: YawConfig, faults: tuple[Fault, ...],
-                 healthy: tuple[int, ...], segment: tuple[float, float]):
+                 healthy: tuple[int, ...], segment: tuple[float, float],
+                 scenario_gain: float = 1.0):
         p, s = yaw_parameters(), yaw_symbols()
         self.loop = loop_functions(config.tyre_units, config.mz_form)
         self.sig = reference_signals()
@@ -120,7 +121,12 @@ class _Loop:
         # segments run between corners: on each, δ is one smooth piece and the fault
         # gains are constant (their values inside the segment also hold at its ends)
         inside = (segment[0] + segment[1]) / 2
-        self.delta, self.delta_dot = self.sig.steering_piece(inside)
+        delta, delta_dot = self.sig.steering_piece(inside)
+        if scenario_gain == 1.0:
+            self.delta, self.delta_dot = delta, delta_dot
+        else:  # a scaled lane change (YawScenario.steering_gain)
+            self.delta = lambda t, f=delta: scenario_gain * f(t)
+            self.delta_dot = lambda t, f=delta_dot: scenario_gain * f(t)
         self.gains = fault_gains(faults, inside)
         gains = seed_gains()
         self.k_2, self.eta, self.epsilon = gains["k_2"], gains["eta"], gains["epsilon"]
@@ -274,7 +280,7 @@ def simulate(scenario: YawScenario | str, config: YawConfig = YawConfig()) -> Ya
             stop = _stop("non_finite", t, z, f"non-finite state at t = {t:.6g}: {z}")
             break
         hi = next(c for c in corners if c > t)
-        loop = _Loop(config, faults, healthy, (t, hi))
+        loop = _Loop(config, faults, healthy, (t, hi), scenario.steering_gain)
         events, names = _events(loop, set(alarms), g_min)
         times = np.concatenate([[t], grid[(grid > t) & (grid < hi)], [hi]])
         try:
@@ -326,8 +332,10 @@ def simulate(scenario: YawScenario | str, config: YawConfig = YawConfig()) -> Ya
 class _Segments:
     """The :class:`_Loop` of each (healthy set, smooth piece between corners), made once."""
 
-    def __init__(self, config: YawConfig, faults: tuple[Fault, ...], corners: list[float]):
+    def __init__(self, config: YawConfig, faults: tuple[Fault, ...], corners: list[float],
+                 gain: float = 1.0):
         self.config, self.faults, self.corners, self.loops = config, faults, corners, {}
+        self.gain = gain
 
     def at(self, t0: float, t1: float, healthy: tuple[int, ...]) -> _Loop:
         """The loop of the piece containing the open interval (t0, t1)."""
@@ -336,7 +344,7 @@ class _Segments:
         hi = min([c for c in self.corners if c > mid], default=self.config.t_end)
         key = (healthy, lo, hi)
         if key not in self.loops:
-            self.loops[key] = _Loop(self.config, self.faults, healthy, (lo, hi))
+            self.loops[key] = _Loop(self.config, self.faults, healthy, (lo, hi), self.gain)
         return self.loops[key]
 
 
@@ -367,7 +375,7 @@ def _simulate_held(scenario: YawScenario, config: YawConfig) -> YawRun:
     corners = sorted(c for c in {*STEERING_CORNERS, *fault_times(faults)} if 0 < c < t_end)
     grid = np.linspace(0.0, t_end, int(round(t_end / config.dt_record)) + 1)
     g_min = singular_threshold(config.tyre_units, config.mz_form)
-    segments, counter = _Segments(config, faults, corners), Counter()
+    segments, counter = _Segments(config, faults, corners, scenario.steering_gain), Counter()
     healthy, alarms, switches = WHEELS, {}, []
     rec, calls, dt, stop, T, loop = _Recorder(), 0, h, None, [0.0] * 4, None
     steps = int(math.ceil(t_end / h - 1e-9))

@@ -23,6 +23,7 @@ Examples
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
@@ -50,12 +51,16 @@ class YawScenario:
     z0 : tuple of float or None
         z(0), 12 values in the order of :data:`sim.yaw.run.STATE_NAMES`; ``None``: the
         seed's initial state.
+    steering_gain : float
+        The lane change's steering scaled by this factor, δ = gain · δ_seed(t) (1: the
+        seed's amplitude 0.05 rad); a falsification campaign varies it.
     """
 
     name: str
     faults: tuple[Fault, ...] = ()
     source: str = ""
     z0: tuple[float, ...] | None = None
+    steering_gain: float = 1.0
 
     def __post_init__(self):
         object.__setattr__(self, "faults", validate_faults(self.faults))
@@ -64,6 +69,10 @@ class YawScenario:
             if len(z0) != _STATES:
                 raise ValueError(f"z0 needs {_STATES} values, got {len(z0)}")
             object.__setattr__(self, "z0", z0)
+        gain = float(self.steering_gain)
+        if not (math.isfinite(gain) and gain >= 0):
+            raise ValueError(f"steering_gain must be finite and >= 0, got {self.steering_gain}")
+        object.__setattr__(self, "steering_gain", gain)
 
     @property
     def last_fault(self) -> float | None:

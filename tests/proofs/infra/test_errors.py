@@ -85,6 +85,9 @@ def test_the_walk_finds_the_errors_and_a_private_one():
 
 @pytest.mark.parametrize("cls", CLASSES, ids=lambda c: f"{c.__module__}.{c.__qualname__}")
 def test_every_exception_derives_from_the_root(cls):
+    if cls is errors.OutOfTime:  # the interrupt of proofs.infra.alarm: see its docstring
+        assert not issubclass(cls, Exception)
+        return
     assert issubclass(cls, WorkbenchError), f"{cls} does not derive from WorkbenchError"
 
 
@@ -92,7 +95,7 @@ def test_every_exception_derives_from_the_root(cls):
                          ids=lambda c: c.__qualname__)
 def test_every_public_exception_lives_in_errors_with_a_builtin_mixin(cls):
     assert cls.__module__ == ERRORS, f"{cls.__qualname__} is defined in {cls.__module__}"
-    if cls is not WorkbenchError:
+    if cls not in (WorkbenchError, errors.OutOfTime):
         assert builtin_mixins(cls), f"{cls.__qualname__} has no builtin mix-in"
     assert inspect.getdoc(cls) and "Examples" in inspect.getdoc(cls)
 

@@ -1,0 +1,131 @@
+r"""The two searches of a campaign: CMA-ES per cell, and uniform random sampling.
+
+Both propose points in batches and learn the robustness of each (from the campaign's
+evaluator, :func:`analysis.falsify.campaign.run_campaign`); neither knows what a run is.
+
+* :class:`RandomSearch`: batches of points of the space's uniform distribution
+  (:meth:`analysis.falsify.space.Space.uniform`), the baseline of ARCH-COMP's tables.
+* :class:`CmaSearch`: one CMA-ES (``cma.CMAEvolutionStrategy``, Hansen's) per cell over
+  its active parameters in unit coordinates [0, 1]^d (bounds handled by cma), σ0 = 0.3,
+  cma's default population 4 + ⌊3 ln d⌋; every cell's generation goes into one batch, so
+  the discrete choices are enumerated and searched side by side.  A cell without
+  continuous parameters is one point.  Minimises robustness.
+
+Each search is seeded (``numpy.random.default_rng(seed)``; cma's own seed from it), so a
+seed gives the same sequence of batches on every run.
+
+Examples
+--------
+>>> from vehicle_workbench.analysis.falsify.space import Cell, Parameter, Space
+>>> space = Space((Cell("a", (Parameter("x", -1.0, 1.0), Parameter("y", -1.0, 1.0))),))
+>>> search = CmaSearch(space, seed=1)
+>>> for _ in range(30):
+...     batch = search.ask()
+...     search.tell([p.values["x"] ** 2 + (p.values["y"] - 0.5) ** 2 - 0.01 for p in batch])
+>>> search.best[0] < 0
+True
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from vehicle_workbench.analysis.falsify.space import Point, Space
+
+__all__ = ["RandomSearch", "CmaSearch", "SEARCHES", "SIGMA0"]
+
+#: CMA-ES's initial step in unit coordinates
+SIGMA0 = 0.3
+#: the search names of a campaign
+SEARCHES = ("cma-es", "random")
+
+
+class _Search:
+    def __init__(self, space: Space, seed: int):
+        self.space, self.seed = space, int(seed)
+        self.rng = np.random.default_rng(self.seed)
+        self.best: tuple[float, Point | None] = (math.inf, None)
+        self._pending: list[Point] = []
+
+    def tell(self, robustness: Sequence[float]) -> None:
+        """The robustness of each point of the last :meth:`ask`, in its order."""
+        for p, r in zip(self._pending, robustness):
+            if r < self.best[0]:
+                self.best = (float(r), p)
+
+
+class RandomSearch(_Search):
+    """Uniform random sampling of the space, ``batch`` points at a time."""
+
+    name = "random"
+
+    def __init__(self, space: Space, seed: int, batch: int = 100):
+        super().__init__(space, seed)
+        self.batch = int(batch)
+
+    def ask(self) -> list[Point]:
+        self._pending = self.space.uniform(self.rng, self.batch)
+        return self._pending
+
+
+class CmaSearch(_Search):
+    """One CMA-ES per cell, every cell's generation in one batch."""
+
+    name = "cma-es"
+
+    def __init__(self, space: Space, seed: int):
+        import cma  # imported when a campaign runs
+
+        super().__init__(space, seed)
+        self._es: list = []
+        self._fixed_done: list[bool] = []
+        for cell in space.cells:
+            if cell.dim == 0:
+                self._es.append(None)
+            else:
+                x0 = self.rng.random(cell.dim) if cell.dim > 1 else np.array([self.rng.random()])
+                opts = {
+                    "bounds": [0.0, 1.0],
+                    "seed": int(self.rng.integers(1, 2**31 - 1)),
+                    "verbose": -9,
+                    "verb_log": 0,
+                    "verb_disp": 0,
+                }
+                if cell.dim == 1:  # cma needs d >= 2: a dummy coordinate, ignored
+                    x0 = np.array([x0[0], 0.5])
+                self._es.append(cma.CMAEvolutionStrategy(x0.tolist(), SIGMA0, opts))
+            self._fixed_done.append(False)
+        self._asked: list[tuple[int, list]] = []
+
+    def ask(self) -> list[Point]:
+        batch, self._asked = [], []
+        for k, (cell, es) in enumerate(zip(self.space.cells, self._es)):
+            if es is None:
+                if not self._fixed_done[k]:
+                    self._fixed_done[k] = True
+                    batch.append(self.space.point(k, []))
+                    self._asked.append((k, []))
+                continue
+            xs = es.ask()
+            self._asked.append((k, xs))
+            batch.extend(self.space.point(k, np.asarray(x)[: cell.dim]) for x in xs)
+        self._pending = batch
+        return batch
+
+    def tell(self, robustness: Sequence[float]) -> None:
+        """The robustness of the points asked, in order; a generation cut short by the
+        budget (the campaign's last batch) is not told to its CMA-ES."""
+        super().tell(robustness)
+        i = 0
+        for k, xs in self._asked:
+            es = self._es[k]
+            if es is None:
+                i += 1
+                continue
+            values = robustness[i : i + len(xs)]
+            i += len(xs)
+            if len(values) == len(xs):
+                es.tell(xs, [float(r) if math.isfinite(r) else 1e300 for r in values])
