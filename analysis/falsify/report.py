@@ -184,6 +184,8 @@ def _best_run(req: Requirement, replay: Replay, period: float, title: str, path:
         ax.plot(np.arange(v.size) * period, v, label=name)
     consts: list[float] = []
     _constants(req._ast, consts)
+    if "abs(" in req.formula:  # |s| <= c: both edges of the band
+        consts += [-c for c in consts]
     for c in sorted(set(consts))[:4]:
         hline(ax, c, f"{c:g} (in the formula)")
     ax.set_xlabel("t (s)")

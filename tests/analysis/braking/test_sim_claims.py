@@ -216,10 +216,14 @@ def test_the_readme_findings_print_only_the_ledgers_numbers(all_rows):
 
     readme = (Path(__file__).resolve().parents[3] / "README.md").read_text()
     findings = readme.split("The findings a designer should know:")[1].split("\n## ")[0]
+    # the falsification campaigns (minutes each) are left out: the findings state none of
+    # their numbers, so no number of theirs can be needed here (tests/analysis/checks/
+    # test_c4_falsify.py runs them)
+    campaigns = {c for c in LEDGER.registered() if ".falsify." in c}
     rest = [c for c in LEDGER.select(["C3.*", "C4.*"])
-            if c.id in LEDGER.registered() and c.id not in all_rows]
+            if c.id in LEDGER.registered() and c.id not in all_rows and c.id not in campaigns]
     rows = [*all_rows.values(), *LEDGER.run(rest, CheckContext(default_interpretation()))]
-    assert {r.claim.id for r in rows} == set(LEDGER.registered())
+    assert {r.claim.id for r in rows} == set(LEDGER.registered()) - campaigns
     texts = [f"{json.dumps(r.value, ensure_ascii=False)} {r.detail} {r.reason}" for r in rows]
     texts += [f"{c.printed} {c.statement}" for c in CLAIMS.values()]
     texts += [str(o.default) for section in OPTIONS.values() for o in section.values()]
