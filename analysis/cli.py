@@ -72,12 +72,17 @@ def _parser() -> argparse.ArgumentParser:
 
 def _falsify_systems():
     """The loops ``workbench falsify`` knows, by the ``system`` name of a file."""
+    from vehicle_workbench.analysis.braking.falsify_loop import BrakingLoop
     from vehicle_workbench.analysis.yaw.falsify_loop import YawLoop
 
     def yaw(doc):
         return YawLoop(scheme=doc.scheme or "RSMC",
                        t_end=doc.horizon if doc.horizon is not None else 10.0)
-    return {"yaw": yaw}
+
+    def braking(doc):
+        return BrakingLoop(case=doc.scheme or "SDRE+ISMC",
+                           t_end=doc.horizon if doc.horizon is not None else 6.0)
+    return {"yaw": yaw, "braking": braking}
 
 
 def _list_options() -> str:

@@ -36,9 +36,9 @@ REQUIREMENTS = {
 
 
 def _evaluate(loop, req, points, executor):
-    from vehicle_workbench.analysis.falsify.campaign import _chunks, evaluate
+    from vehicle_workbench.analysis.falsify.campaign import evaluate, worker_chunks
 
-    jobs = [(loop, req.name, req.formula, c) for c in _chunks(points, executor.workers)]
+    jobs = [(loop, req.name, req.formula, c) for c in worker_chunks(points, executor.workers)]
     return [r for part in executor.map(evaluate, jobs) for r in part[0]]
 
 

@@ -129,7 +129,7 @@ _TABLE = [
     Claim("C4.beta_bound.assumptions", 4, "§4.3.1, eq. (4.26)",
           "along the simulated RSMC run the assumptions of (4.26) hold: small beta, "
           "slip angles inside the tyres' linear range", added=True),
-    # the falsification campaign (issue 26): pending until its checks land
+    # the falsification campaigns (analysis/checks/falsify.py)
     Claim("C4.falsify.beta_bound", 4, "§4.3.1",
           "over the fault envelope (up to three faults, onsets in [1, 8] s, kappa in "
           "[0, 1.2]) no run exceeds max|beta| = 0.3678", added=True),

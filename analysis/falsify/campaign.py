@@ -201,7 +201,8 @@ class CampaignResult:
         }
 
 
-def _chunks(points: list, workers: int) -> list[list]:
+def worker_chunks(points: list, workers: int) -> list[list]:
+    """``points`` cut into one consecutive chunk per worker (order kept)."""
     n = max(1, min(workers, len(points)))
     size = -(-len(points) // n)
     return [points[k : k + size] for k in range(0, len(points), size)]
@@ -290,7 +291,7 @@ def run_campaign(
                     break
                 jobs = [
                     (system, requirement.name, requirement.formula, c)
-                    for c in _chunks(batch, executor.workers)
+                    for c in worker_chunks(batch, executor.workers)
                 ]
                 parts = executor.map(evaluate, jobs)
                 rob = [r for part in parts for r in part[0]]

@@ -53,6 +53,7 @@ from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
+from scipy.integrate import solve_ivp
 
 from vehicle_workbench.proofs.braking.parameters import (
     ENVELOPE,
@@ -62,6 +63,7 @@ from vehicle_workbench.proofs.braking.parameters import (
     seed_weights,
 )
 from vehicle_workbench.sim.braking.config import BrakingConfig
+from vehicle_workbench.sim.braking.functions import PARAMETER_NAMES
 from vehicle_workbench.sim.braking.ismc import disturbance_spec, ismc_law, seed_delta_G
 from vehicle_workbench.sim.braking.loop_functions import loop_functions
 from vehicle_workbench.sim.braking.run import BLOW_UP, STATE_NAMES, BrakingRun
@@ -183,11 +185,13 @@ def _stop(kind: str, t: float, state, message: str) -> Stop:
     return Stop.of(kind, t, state, message, STATE_NAMES)
 
 
-def _plant_rhs(lf, uncertain: bool):
+def _plant_rhs(lf, uncertain: bool, road_adhesion: float = 1.0):
     r"""The right-hand side inside a hold, ``f(t, y, ua, u0)``, of
     :math:`y = [e_1, z, q]`: :math:`\dot e_1 = f_1 + G_1u_a + d`, :math:`\dot z = (f_1 +
     G_1u_0)[3{:}7]`, :math:`\dot q = e_1^TQe_1` (scalar code: the hot path)."""
-    plant, p = lf.plant_list, lf.default
+    plant, p = lf.plant_list, list(lf.default)
+    if road_adhesion != 1.0:  # the road's peak friction c1 (the controller keeps the seed's)
+        p[PARAMETER_NAMES.index("c_1")] *= road_adhesion
     amp, omega, row = disturbance_spec() if uncertain else (0.0, 0.0, 6)
     q0, q1, q2, q3, q4, q5, q6 = np.diag(weights()[0]).tolist()
 
@@ -303,7 +307,7 @@ class _Plant:
 
     def __init__(self, scenario: BrakingScenario, config: BrakingConfig, lf):
         self.config = config
-        self.rhs = _plant_rhs(lf, scenario.uncertain)
+        self.rhs = _plant_rhs(lf, scenario.uncertain, config.road_adhesion)
         self.dt, self.counter = config.max_step, Counter()
         self.atol = np.r_[np.full(11, 1e-10), 1e-6]  # states and z; the cost integral (J ~ 1e6)
 
@@ -316,8 +320,16 @@ class _Plant:
         config, rhs = self.config, self.rhs
         ual, u0l = tick.u_actual.tolist(), tick.u0.tolist()
         try:
-            y, dt = hold(lambda ts, yy: rhs(ts, yy, ual, u0l), t, config.hold, y, self.dt,
-                         config.rtol, self.atol, counter=self.counter)
+            if config.integrator == "radau":
+                sol = solve_ivp(lambda ts, yy: rhs(ts, yy, ual, u0l), (t, t + config.hold), y,
+                                method="Radau", rtol=config.rtol, atol=self.atol,
+                                max_step=config.max_step)
+                if sol.status != 0:
+                    raise IntegrationFailure(f"Radau: {sol.message}")
+                y, dt = sol.y[:, -1], self.dt
+            else:
+                y, dt = hold(lambda ts, yy: rhs(ts, yy, ual, u0l), t, config.hold, y, self.dt,
+                             config.rtol, self.atol, counter=self.counter)
         except IntegrationFailure as exc:
             return y, _stop("integrator", t, x, f"inside the hold: {exc}")
         except ArithmeticError as exc:   # math overflow / division by zero in the plant

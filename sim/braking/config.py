@@ -26,7 +26,13 @@ class BrakingConfig:
     (``nk``: warm-started Newton–Kleinman; ``full``: a full verified solve every tick, the
     benchmark's baseline), an initial state other than the seed's (``e1_0``) and the
     order of the full CARE solver's backends (``care_backends``, None: slycot, then
-    scipy; the ledger's perturbation family tries scipy first).
+    scipy; the ledger's perturbation family tries scipy first); then what a
+    falsification campaign varies: ``road_adhesion``, the road's friction relative to the
+    seed's dry road (the plant's peak coefficient c1 times it; the controller's model
+    keeps the seed's c1, as a controller that does not know the road), and ``integrator``,
+    how a hold is integrated (``dopri5``: Dormand–Prince with the step carried from hold
+    to hold; ``radau``: scipy's Radau, one solve per hold, the replay's second
+    integrator).
 
     Examples
     --------
@@ -55,8 +61,14 @@ class BrakingConfig:
     riccati: str = "nk"
     e1_0: tuple[float, ...] | None = None
     care_backends: tuple[str, ...] | None = None
+    road_adhesion: float = 1.0
+    integrator: str = "dopri5"
 
     def __post_init__(self):
+        if not (isinstance(self.road_adhesion, (int, float)) and 0 < self.road_adhesion <= 2):
+            raise OptionError(f"road_adhesion must be in (0, 2], got {self.road_adhesion!r}")
+        if self.integrator not in ("dopri5", "radau"):
+            raise OptionError(f"integrator must be dopri5 or radau, got {self.integrator!r}")
         for name, option in OPTIONS["braking"].items():
             value = getattr(self, name)
             try:

@@ -88,7 +88,7 @@ def test_a_dask_cluster_gives_the_campaign_of_one_worker(tmp_path):
 
 
 def test_the_ledgers_requirements_files_parse():
-    from vehicle_workbench.analysis.checks.c4_falsify import requirement_file, tracking_limit
+    from vehicle_workbench.analysis.checks.falsify import requirement_file, tracking_limit
 
     assert requirement_file("beta_bound").formula == "always[0,10] (abs(beta) <= 0.3678)"
     assert f"<= {tracking_limit():.4g})" in requirement_file("tracking").formula

@@ -1,4 +1,4 @@
-"""Ledger checks of the falsification campaigns on the chapter-4 loop: C4.falsify.*.
+"""Ledger checks of the falsification campaigns: C4.falsify.* and C3.falsify.slip_tracking.
 
 Each runs :func:`analysis.falsify.campaign.run_campaign` on the RSMC loop
 (:class:`analysis.yaw.falsify_loop.YawLoop`, the held 1 kHz controller) with the
@@ -11,7 +11,10 @@ requirement, space and budget of its requirements file in ``analysis/yaw/require
   ``abs(gamma - gamma_ref) <= L`` over one fault on any wheel, onset in [1, 8] s,
   κ ∈ [0, 1], with L the C4.sim.multi_fault limit, 0.1 max|γd| of the seed's lane change
   (the check computes L from the fault-free run and refuses a file whose constant is
-  not L to 4 digits).
+  not L to 4 digits);
+* ``C3.falsify.slip_tracking`` (``analysis/braking/requirements/slip_tracking.toml``):
+  SDRE+ISMC keeps every slip error within 0.05 from 0.5 s on while V_x >= 5 m/s, over
+  road adhesion scaled by [0.6, 1.0] and initial speed in [20, 35] m/s.
 
 Status: ``contradicted`` when a counterexample holds on replay (its scenario is in the
 value and a test replays it); otherwise ``reproduced`` with evidence ``sampled``: the
@@ -41,16 +44,21 @@ from vehicle_workbench.sim.yaw.scenarios import YawScenario
 
 __all__ = ["REQUIREMENTS", "requirement_file", "campaign", "tracking_limit"]
 
-#: the requirements files of the checks
-REQUIREMENTS = Path(__file__).resolve().parent.parent / "yaw" / "requirements"
+#: the requirements files of the checks, by chapter
+REQUIREMENTS = {4: Path(__file__).resolve().parent.parent / "yaw" / "requirements",
+                3: Path(__file__).resolve().parent.parent / "braking" / "requirements"}
 
 
-def requirement_file(name: str) -> Document:
-    """The requirements file ``analysis/yaw/requirements/NAME.toml``."""
-    return load_document(REQUIREMENTS / f"{name}.toml")
+def requirement_file(name: str, chapter: int = 4) -> Document:
+    """The requirements file ``analysis/{yaw,braking}/requirements/NAME.toml``."""
+    return load_document(REQUIREMENTS[chapter] / f"{name}.toml")
 
 
-def _loop(doc: Document) -> YawLoop:
+def _loop(doc: Document):
+    if doc.system == "braking":
+        from vehicle_workbench.analysis.braking.falsify_loop import BrakingLoop
+
+        return BrakingLoop(t_end=doc.horizon or 6.0, case=doc.scheme or "SDRE+ISMC")
     return YawLoop(scheme=doc.scheme or "RSMC", t_end=doc.horizon or 10.0)
 
 
@@ -62,9 +70,9 @@ def tracking_limit() -> float:
 
 
 @cache
-def campaign(name: str) -> CampaignResult:
+def campaign(name: str, chapter: int = 4) -> CampaignResult:
     """The campaign of a requirements file, as its ``[search]`` says (cached)."""
-    doc = requirement_file(name)
+    doc = requirement_file(name, chapter)
     loop = _loop(doc)
     req = parse_requirement(doc.requirement_name, doc.formula, signals=loop.signals,
                             period=loop.period, horizon=loop.horizon)
@@ -79,8 +87,8 @@ def _rounded(d: dict | None) -> dict | None:
     return {k: float(f"{v:.6g}") if isinstance(v, float) else v for k, v in d.items()}
 
 
-def _shown(result: CampaignResult) -> tuple[str, str]:
-    """(method, detail) shared by both checks."""
+def _shown(result: CampaignResult, runs: str) -> tuple[str, str]:
+    """(method, detail) shared by the checks; ``runs`` says how runs are made."""
     d = result.as_dict()
     parts = [f"{s['search']}: {s['runs']} runs, lowest robustness "
              f"{fmt(s['lowest_robustness'])}"
@@ -88,9 +96,7 @@ def _shown(result: CampaignResult) -> tuple[str, str]:
              for s in d["searches"].values()]
     method = (f"falsification campaign (sampled): CMA-ES per fault cell and uniform random, "
               f"{len(result.space.cells)} cells, budget {result.budget} runs per search, seed "
-              f"{result.seed}; batched held RSMC loop, STL robustness (discrete time, 5 ms) "
-              f"cross-checked by rtamt; counterexamples replayed with Dormand-Prince at "
-              f"rtol 1e-10")
+              f"{result.seed}; {runs}")
     detail = f"Requirement `{result.formula}`. " + "; ".join(parts) + "."
     return method, detail
 
@@ -110,17 +116,24 @@ def _continuous(loop: YawLoop, point, name: str, formula: str) -> float:
     return req.cross_check(sig)
 
 
-def _finding(result: CampaignResult, value: dict, what: str) -> Finding:
-    method, detail = _shown(result)
+_YAW_RUNS = ("batched held RSMC loop, STL robustness (discrete time, 5 ms) cross-checked by "
+             "rtamt; counterexamples replayed with Dormand-Prince at rtol 1e-10")
+
+
+def _finding(result: CampaignResult, value: dict, what: str, runs: str = _YAW_RUNS) -> Finding:
+    method, detail = _shown(result, runs)
     d = result.as_dict()
     ce = result.counterexample
     if ce is not None:
-        loop = YawLoop(t_end=10.0)
-        cont = _continuous(loop, result.counterexample_point, result.requirement, result.formula)
-        detail += (f" Counterexample {_point_text(ce['scenario'])}: batched robustness "
+        detail += (f" Counterexample {_point_text(ce['scenario'])}: robustness "
                    f"{fmt(ce['batch_robustness'])}, replayed {fmt(ce['replayed_robustness'])} "
-                   f"(rtamt {fmt(ce['rtamt_robustness'])}), under the continuous law "
-                   f"{fmt(cont)}.")
+                   f"(rtamt {fmt(ce['rtamt_robustness'])})")
+        if result.system == "yaw":
+            loop = YawLoop(t_end=10.0)
+            cont = _continuous(loop, result.counterexample_point, result.requirement,
+                               result.formula)
+            detail += f", under the continuous law {fmt(cont)}"
+        detail += "."
         reason = (f"A scenario of the envelope breaks {what}: replayed at rtol 1e-10 its "
                   f"robustness is {fmt(ce['replayed_robustness'])} (< -{ce['margin']:g}), "
                   f"found after {d['searches'][_first(result)]['runs_to_falsify']} runs of "
@@ -181,3 +194,20 @@ def tracking(ctx: CheckContext) -> Finding:
              "violation_probability_bound": _r4(d["violation_probability_bound"])}
     return _finding(result, value, f"the tracking limit |gamma - gamma_d| <= {limit:.4g} "
                                    f"after the fault")
+
+
+_BRAKING_RUNS = ("single-run SDRE+ISMC loop (1 kHz held, Dormand-Prince rtol 1e-8), STL "
+                 "robustness (discrete time, 1 ms) cross-checked by rtamt; counterexamples "
+                 "replayed with scipy Radau at rtol 1e-10 on every hold")
+
+
+@check("C3.falsify.slip_tracking")
+def slip_tracking(ctx: CheckContext) -> Finding:
+    result = campaign("slip_tracking", 3)
+    d = result.as_dict()
+    ce = result.counterexample
+    value = {"worst_robustness": _r4(d["lowest_robustness"]),
+             "scenario": _rounded(ce["scenario"]) if ce else None, "runs": d["runs"],
+             "violation_probability_bound": _r4(d["violation_probability_bound"])}
+    return _finding(result, value, "slip tracking within 0.05 while V_x >= 5 m/s",
+                    _BRAKING_RUNS)

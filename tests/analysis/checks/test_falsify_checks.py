@@ -1,26 +1,29 @@
-"""The ledger's falsification claims: C4.falsify.tracking and C4.falsify.beta_bound."""
+"""The ledger's falsification claims: C4.falsify.tracking, C4.falsify.beta_bound and
+C3.falsify.slip_tracking."""
 import dataclasses
 
 import pytest
 
-from vehicle_workbench.analysis.checks import LEDGER, c4_falsify
+from vehicle_workbench.analysis.checks import LEDGER
+from vehicle_workbench.analysis.checks import falsify as checks
 
 
 @pytest.fixture
 def small(monkeypatch):
     """The checks' campaigns with a smaller budget (the files' own in make reproduce)."""
-    real = c4_falsify.requirement_file
+    real = checks.requirement_file
 
     def budget(n):
-        def doc(name):
-            return dataclasses.replace(real(name), search={"budget": n, "seed": 0, "batch": 20})
-        monkeypatch.setattr(c4_falsify, "requirement_file", doc)
-        c4_falsify.campaign.cache_clear()
+        def doc(name, chapter=4):
+            return dataclasses.replace(real(name, chapter),
+                                       search={"budget": n, "seed": 0, "batch": 20})
+        monkeypatch.setattr(checks, "requirement_file", doc)
+        checks.campaign.cache_clear()
     yield budget
-    c4_falsify.campaign.cache_clear()
+    checks.campaign.cache_clear()
 
 
-@pytest.mark.xdist_group("c4_falsify")
+@pytest.mark.xdist_group("falsify")
 def test_tracking_is_contradicted_by_a_replayed_single_fault(small):
     small(30)
     (row,) = LEDGER.run(LEDGER.select(["C4.falsify.tracking"]), LEDGER.context())
@@ -31,7 +34,7 @@ def test_tracking_is_contradicted_by_a_replayed_single_fault(small):
     assert "replayed" in row.detail and "under the continuous law" in row.detail
 
 
-@pytest.mark.xdist_group("c4_falsify")
+@pytest.mark.xdist_group("falsify")
 def test_beta_bound_not_falsified_says_what_was_shown(small):
     small(20)
     (row,) = LEDGER.run(LEDGER.select(["C4.falsify.beta_bound"]), LEDGER.context())
@@ -41,3 +44,13 @@ def test_beta_bound_not_falsified_says_what_was_shown(small):
                                                                      rel=1e-3)
     assert 0.25 < row.value["worst_abs_beta"] < 0.3678
     assert "Clopper-Pearson" in row.detail and "not a proof" in row.reason
+
+
+@pytest.mark.xdist_group("falsify")
+def test_slip_tracking_is_contradicted_on_a_low_adhesion_road(small):
+    small(12)
+    (row,) = LEDGER.run(LEDGER.select(["C3.falsify.slip_tracking"]), LEDGER.context())
+    assert row.status == "contradicted", row.detail
+    sc = row.value["scenario"]
+    assert 0.6 <= sc["road_adhesion"] <= 1.0 and 20 <= sc["initial_speed"] <= 35
+    assert row.value["worst_robustness"] < -1e-3 and "Radau" in row.method
