@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from vehicle_workbench.analysis.falsify.campaign import Replay
+from vehicle_workbench.analysis.falsify.requirements import check_keys
 from vehicle_workbench.analysis.falsify.space import Cell, Parameter, Point, Space
 from vehicle_workbench.proofs.infra.errors import FalsifyInputError
 from vehicle_workbench.sim.braking.closed_loop import simulate, x0
@@ -88,10 +89,7 @@ class BrakingLoop:
 
     def space(self, spec: Mapping[str, Any]) -> Space:
         """The one cell of a ``[space]`` table (see the module docstring)."""
-        unknown = sorted(set(spec) - set(SPACE_KEYS))
-        if unknown:
-            raise FalsifyInputError(f"space: unknown keys {unknown} (known: "
-                                    f"{', '.join(SPACE_KEYS)})")
+        check_keys(spec, SPACE_KEYS, "space")
         params, fixed = [], {}
         for key, default in (("road_adhesion", 1.0), ("initial_speed", _SEED_SPEED)):
             value = spec.get(key, [default, default])

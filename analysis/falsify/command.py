@@ -136,12 +136,12 @@ def _system(doc, systems: Mapping[str, Callable]):
     return systems[doc.system](doc)
 
 
-def _replay(args, systems) -> int:
-    from vehicle_workbench.analysis.falsify.report import fmt
+def _load(path: Path, systems: Mapping[str, Callable], scenario: bool = False):
+    """The file, its system and its requirement parsed over the system's signals."""
     from vehicle_workbench.analysis.falsify.requirements import load_document
     from vehicle_workbench.analysis.falsify.stl import parse_requirement
 
-    doc = load_document(args.replay, scenario=True)
+    doc = load_document(path, scenario=scenario)
     system = _system(doc, systems)
     req = parse_requirement(
         doc.requirement_name,
@@ -150,6 +150,13 @@ def _replay(args, systems) -> int:
         period=system.period,
         horizon=system.horizon,
     )
+    return doc, system, req
+
+
+def _replay(args, systems) -> int:
+    from vehicle_workbench.analysis.falsify.report import fmt
+
+    doc, system, req = _load(args.replay, systems, scenario=True)
     point = system.point(doc.scenario)
     rep = system.replay(point)
     rho = req.cross_check(rep.signals)
@@ -164,20 +171,10 @@ def _replay(args, systems) -> int:
 def _campaign(args, systems) -> int:
     from vehicle_workbench.analysis.falsify.campaign import run_campaign
     from vehicle_workbench.analysis.falsify.report import fmt, write_outputs
-    from vehicle_workbench.analysis.falsify.requirements import load_document
-    from vehicle_workbench.analysis.falsify.stl import parse_requirement
     from vehicle_workbench.proofs.infra.parallel import address_problem
     from vehicle_workbench.proofs.infra.safe_io import output_problem, shown
 
-    doc = load_document(args.file)
-    system = _system(doc, systems)
-    req = parse_requirement(
-        doc.requirement_name,
-        doc.formula,
-        signals=system.signals,
-        period=system.period,
-        horizon=system.horizon,
-    )
+    doc, system, req = _load(args.file, systems)
     space = system.space(doc.space)
     out = args.out or Path("out") / "falsify" / req.name
     problem = output_problem(out, True)

@@ -48,7 +48,14 @@ from typing import Any
 from vehicle_workbench.proofs.infra.errors import FalsifyInputError
 from vehicle_workbench.proofs.infra.safe_io import read_regular, regular_file_problem
 
-__all__ = ["Document", "load_document", "parse_document", "MAX_FILE_BYTES", "scenario_text"]
+__all__ = [
+    "Document",
+    "load_document",
+    "parse_document",
+    "MAX_FILE_BYTES",
+    "scenario_text",
+    "check_keys",
+]
 
 #: the largest requirements or scenario file read
 MAX_FILE_BYTES = 64 * 1024
@@ -69,6 +76,13 @@ class Document:
     space: Mapping[str, Any]
     search: Mapping[str, int]
     scenario: Mapping[str, Any] | None = field(default=None)
+
+
+def check_keys(table: Mapping[str, Any], known, where: str) -> None:
+    """Refuse a key of ``table`` outside ``known`` (one message naming both)."""
+    unknown = sorted(set(table) - set(known))
+    if unknown:
+        raise FalsifyInputError(f"{where}: unknown keys {unknown} (known: {', '.join(known)})")
 
 
 def _number(

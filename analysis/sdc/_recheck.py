@@ -1949,10 +1949,7 @@ def canonical_refutation(result, model, seconds: float = 5.0):
         with interrupt_after(2 * max(0.0, seconds) + CANONICAL_GRACE):
             return _canonical_refutation(result, model, seconds)
     except OutOfTime:
-        small = _symbolic_size(*_pair(model, result.name == "detectability")) <= CANONICAL_OPS
-        rank = result.extra.get("certificate")
-        certified = getattr(getattr(rank, "counterexample", None), "certified", False)
-        if small and not (result.name == "controllability" and certified):
+        if _exact_reaches(result, model):
             return _unconfirmed(
                 result,
                 "the exact confirmation of its state ran past its time limit "
@@ -1960,6 +1957,16 @@ def canonical_refutation(result, model, seconds: float = 5.0):
                 "alone is evidence, not a counterexample",
             )
         return result
+
+
+def _exact_reaches(result, model) -> bool:
+    """Whether exact arithmetic reaches the pair of a refutation (it is small enough), so
+    that a 50-digit point without an exact state is evidence, not a counterexample (a
+    controllability refuted by a certified rank is a counterexample anyway)."""
+    small = _symbolic_size(*_pair(model, result.name == "detectability")) <= CANONICAL_OPS
+    rank = result.extra.get("certificate")
+    certified = getattr(getattr(rank, "counterexample", None), "certified", False)
+    return small and not (result.name == "controllability" and certified)
 
 
 def _canonical_refutation(result, model, seconds: float):
@@ -2010,9 +2017,7 @@ def _canonical_refutation(result, model, seconds: float):
                 f"its lost mode λ = {complex(eigenvalue):.3g} is "
                 "marginal to 50 digits and no exact state confirms it",
             )
-        rank = result.extra.get("certificate")
-        certified = getattr(getattr(rank, "counterexample", None), "certified", False)
-        if small and not (result.name == "controllability" and certified):
+        if _exact_reaches(result, model):
             # exact arithmetic reaches this pair, and found no state where the property
             # fails: a 50-digit search point is evidence, not a counterexample
             return _unconfirmed(

@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from vehicle_workbench.analysis.falsify.campaign import Replay
+from vehicle_workbench.analysis.falsify.requirements import check_keys
 from vehicle_workbench.analysis.falsify.space import Cell, Parameter, Point, Space
 from vehicle_workbench.proofs.infra.errors import FalsifyInputError
 from vehicle_workbench.sim.yaw.batch import simulate_batch
@@ -122,10 +123,7 @@ class YawLoop:
     # -- the space ------------------------------------------------------------------
     def space(self, spec: Mapping[str, Any]) -> Space:
         """The cells of a ``[space]`` table (see the module docstring)."""
-        unknown = sorted(set(spec) - set(SPACE_KEYS))
-        if unknown:
-            raise FalsifyInputError(f"space: unknown keys {unknown} (known: "
-                                    f"{', '.join(SPACE_KEYS)})")
+        check_keys(spec, SPACE_KEYS, "space")
         m_lo, m_hi = _range(spec, "faults", (1, 1), 0, 4)
         if m_lo != int(m_lo) or m_hi != int(m_hi):
             raise FalsifyInputError("space.faults: whole numbers of faults")
