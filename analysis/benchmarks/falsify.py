@@ -9,14 +9,15 @@ runs, scaled to the same count and divided among the same cores.
 ``falsify.cma_vs_random``: runs to the first falsification, CMA-ES (one per wheel cell)
 against uniform random, over 20 seeds (quick: 2) on two requirements of the single-fault
 space (wheel 1-4, onset in [1, 2.5] s, kappa in [0, 1.2], 3 s runs) whose falsifiers are
-rare: ``always[0,3] (abs(beta) <= 0.3098)`` and the tracking error after the fault
-``<= 0.0680``, thresholds at about the 98th and 99th percentiles of 600 uniform runs
-(the benchmark reports each one's measured share of violating runs among its random
-runs).  As in ARCH-COMP's tables: the falsification rate (seeds that falsify within the
-budget) and the mean runs to the first falsification over the seeds that do.  The 20
-campaigns of a search run in lockstep (every seed's batch in one batched simulation), so
-the benchmark costs about one campaign; first falsification here is the first run of
-negative batched robustness (no replay: the benchmark measures the search).
+rare: ``always[0,3] (abs(beta) <= 0.3136)`` and the tracking error after the fault
+``<= 0.0712``, thresholds at about the 99.7th percentile of 2400 uniform runs (a share
+of about 0.3 % violates; the benchmark reports each one's measured share among its
+random runs).  Budget 1000 runs per seed and search.  As in ARCH-COMP's tables: the
+falsification rate (seeds that falsify within the budget) and the mean runs to the first
+falsification over the seeds that do.  The 20 campaigns of a search run in lockstep
+(every seed's batch in one batched simulation), so the benchmark costs about one
+campaign; first falsification here is the first run of negative batched robustness (no
+replay: the benchmark measures the search).
 Target: at least 3x fewer runs than random at an equal or higher rate.
 """
 from __future__ import annotations
@@ -28,10 +29,10 @@ import numpy as np
 
 from vehicle_workbench.analysis.bench import benchmark, pick
 
-BUDGET = 600
+BUDGET = 1000
 REQUIREMENTS = {
-    "beta_rare": "always[0,3] (abs(beta) <= 0.3098)",
-    "tracking_rare": "always[0,3] ((faulted >= 0.5) implies (abs(e) <= 0.068))",
+    "beta_rare": "always[0,3] (abs(beta) <= 0.3136)",
+    "tracking_rare": "always[0,3] ((faulted >= 0.5) implies (abs(e) <= 0.0712))",
 }
 
 

@@ -8,8 +8,10 @@ evaluator, :func:`analysis.falsify.campaign.run_campaign`); neither knows what a
 * :class:`CmaSearch`: one CMA-ES (``cma.CMAEvolutionStrategy``, Hansen's) per cell over
   its active parameters in unit coordinates [0, 1]^d (bounds handled by cma), σ0 = 0.3,
   cma's default population 4 + ⌊3 ln d⌋; every cell's generation goes into one batch, so
-  the discrete choices are enumerated and searched side by side.  A cell without
-  continuous parameters is one point.  Minimises robustness.
+  the discrete choices are enumerated and searched side by side.  A cell's CMA-ES that
+  has converged without a falsification restarts from a new random point (the restart
+  strategy of IPOP-CMA-ES, population kept).  A cell without continuous parameters is
+  one point.  Minimises robustness.
 
 Each search is seeded (``numpy.random.default_rng(seed)``; cma's own seed from it), so a
 seed gives the same sequence of batches on every run.
@@ -35,10 +37,12 @@ import numpy as np
 
 from vehicle_workbench.analysis.falsify.space import Point, Space
 
-__all__ = ["RandomSearch", "CmaSearch", "SEARCHES", "SIGMA0"]
+__all__ = ["RandomSearch", "CmaSearch", "SEARCHES", "SIGMA0", "RESTART_SIGMA"]
 
 #: CMA-ES's initial step in unit coordinates
 SIGMA0 = 0.3
+#: a cell's CMA-ES restarts when its step falls below this (unit coordinates)
+RESTART_SIGMA = 1e-3
 #: the search names of a campaign
 SEARCHES = ("cma-es", "random")
 
@@ -80,27 +84,39 @@ class CmaSearch(_Search):
         import cma  # imported when a campaign runs
 
         super().__init__(space, seed)
+        self._cma = cma
         self._es: list = []
         self._fixed_done: list[bool] = []
+        self.restarts = 0
         for cell in space.cells:
-            if cell.dim == 0:
-                self._es.append(None)
-            else:
-                x0 = self.rng.random(cell.dim) if cell.dim > 1 else np.array([self.rng.random()])
-                opts = {
-                    "bounds": [0.0, 1.0],
-                    "seed": int(self.rng.integers(1, 2**31 - 1)),
-                    "verbose": -9,
-                    "verb_log": 0,
-                    "verb_disp": 0,
-                }
-                if cell.dim == 1:  # cma needs d >= 2: a dummy coordinate, ignored
-                    x0 = np.array([x0[0], 0.5])
-                self._es.append(cma.CMAEvolutionStrategy(x0.tolist(), SIGMA0, opts))
+            self._es.append(None if cell.dim == 0 else self._start(cell.dim))
             self._fixed_done.append(False)
         self._asked: list[tuple[int, list]] = []
 
+    def _start(self, dim: int):
+        """A CMA-ES from a uniform random x0 in the unit box (seeded from the search's rng)."""
+        x0 = self.rng.random(max(dim, 2))  # cma needs d >= 2: a dummy coordinate, ignored
+        opts = {
+            "bounds": [0.0, 1.0],
+            "seed": int(self.rng.integers(1, 2**31 - 1)),
+            "verbose": -9,
+            "verb_log": 0,
+            "verb_disp": 0,
+            # stagnation ends a run sooner than cma's defaults: a flat best (a minimum on
+            # the box's edge, where the step shrinks slowly) restarts the cell
+            "tolfunhist": 1e-4,
+            "tolstagnation": 10,
+        }
+        return self._cma.CMAEvolutionStrategy(x0.tolist(), SIGMA0, opts)
+
     def ask(self) -> list[Point]:
+        """The next generation of every cell; a CMA-ES that has converged (its step below
+        :data:`RESTART_SIGMA`, or a stop condition of cma) restarts from a new random
+        point: a search caught in a cell's local minimum goes on elsewhere."""
+        for k, es in enumerate(self._es):
+            if es is not None and (es.sigma < RESTART_SIGMA or es.stop()):
+                self._es[k] = self._start(self.space.cells[k].dim)
+                self.restarts += 1
         batch, self._asked = [], []
         for k, (cell, es) in enumerate(zip(self.space.cells, self._es)):
             if es is None:

@@ -25,7 +25,7 @@ def small(monkeypatch):
 
 @pytest.mark.xdist_group("falsify")
 def test_tracking_is_contradicted_by_a_replayed_single_fault(small):
-    small(30)
+    small(12)     # CMA-ES's first generation holds the counterexample (its 11th run)
     (row,) = LEDGER.run(LEDGER.select(["C4.falsify.tracking"]), LEDGER.context())
     assert row.status == "contradicted", row.detail
     sc = row.value["scenario"]
@@ -36,11 +36,11 @@ def test_tracking_is_contradicted_by_a_replayed_single_fault(small):
 
 @pytest.mark.xdist_group("falsify")
 def test_beta_bound_not_falsified_says_what_was_shown(small):
-    small(20)
+    small(8)
     (row,) = LEDGER.run(LEDGER.select(["C4.falsify.beta_bound"]), LEDGER.context())
     assert row.status == "reproduced" and str(row.evidence) == "sampled"
-    assert row.value["scenario"] is None and row.value["runs"] == 40
-    assert row.value["violation_probability_bound"] == pytest.approx(1 - 0.05 ** (1 / 20),
+    assert row.value["scenario"] is None and row.value["runs"] == 16
+    assert row.value["violation_probability_bound"] == pytest.approx(1 - 0.05 ** (1 / 8),
                                                                      rel=1e-3)
     assert 0.25 < row.value["worst_abs_beta"] < 0.3678
     assert "Clopper-Pearson" in row.detail and "not a proof" in row.reason

@@ -86,3 +86,20 @@ def test_cma_es_needs_fewer_runs_than_random_on_a_rare_corner():
         cma_runs.append(res.searches["cma-es"].runs_to_falsify or 1500)
         random_runs.append(res.searches["random"].runs_to_falsify or 1500)
     assert np.mean(cma_runs) < np.mean(random_runs)
+
+
+def test_a_converged_cma_es_restarts_elsewhere():
+    from vehicle_workbench.analysis.falsify.search import CmaSearch
+    from vehicle_workbench.analysis.falsify.space import Cell, Parameter, Space
+
+    space = Space((Cell("c", (Parameter("x", 0.0, 1.0), Parameter("y", 0.0, 1.0))),))
+    search = CmaSearch(space, seed=4)
+    starts = []
+    for _ in range(400):
+        batch = search.ask()
+        if search.restarts > len(starts):
+            starts.append((batch[0].values["x"], batch[0].values["y"]))
+        # one basin, nothing below zero: CMA-ES converges to (0.3, 0.6) and must restart
+        search.tell([(p.values["x"] - 0.3) ** 2 + (p.values["y"] - 0.6) ** 2 + 1 for p in batch])
+    assert search.restarts >= 2
+    assert search.best[0] == pytest.approx(1.0, abs=1e-6)
