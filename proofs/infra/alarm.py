@@ -40,6 +40,8 @@ from vehicle_workbench.proofs.infra.errors import OutOfTime
 __all__ = ["OutOfTime", "interrupt_after", "can_interrupt"]
 
 _DEADLINES: list[float] = []
+#: seconds between two alarms once the deadline has passed
+REPEAT = 0.05
 
 
 def can_interrupt() -> bool:
@@ -48,8 +50,9 @@ def can_interrupt() -> bool:
 
 
 def _handler(signum, frame):
-    # raise only inside an armed block (never in the clean-up after one)
-    if _DEADLINES and _ARMED[0]:
+    # raise only inside an armed block (never in the clean-up after one), once its
+    # deadline has passed
+    if _DEADLINES and _ARMED[0] and time.monotonic() >= _DEADLINES[-1]:
         raise OutOfTime("a symbolic step ran past its time limit")
 
 
@@ -80,7 +83,9 @@ def interrupt_after(seconds: float) -> Iterator[bool]:
     _DEADLINES.append(deadline)
     try:
         _ARMED[0] = True
-        signal.setitimer(signal.ITIMER_REAL, max(1e-3, deadline - time.monotonic()))
+        # repeating: should code between the signal and the caller swallow one
+        # OutOfTime, the next tick raises it again
+        signal.setitimer(signal.ITIMER_REAL, max(1e-3, deadline - time.monotonic()), REPEAT)
         yield True
     finally:
         _ARMED[0] = False
@@ -89,4 +94,6 @@ def interrupt_after(seconds: float) -> Iterator[bool]:
         signal.signal(signal.SIGALRM, previous)
         if _DEADLINES:  # an outer block still runs: re-arm it for what is left of it
             _ARMED[0] = True
-            signal.setitimer(signal.ITIMER_REAL, max(1e-3, _DEADLINES[-1] - time.monotonic()))
+            signal.setitimer(
+                signal.ITIMER_REAL, max(1e-3, _DEADLINES[-1] - time.monotonic()), REPEAT
+            )

@@ -9,13 +9,35 @@ import sympy as sp
 from vehicle_workbench.proofs.infra.alarm import OutOfTime, can_interrupt, interrupt_after
 
 
-def test_a_pure_python_sympy_step_is_stopped_at_its_limit():
+def _sympy_for(seconds: float):
+    """Pure-Python sympy work that ends by itself after ``seconds`` (a failing alarm
+    fails the test instead of hanging the suite)."""
     x = sp.Symbol("x")
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        sp.expand((x + 1) ** 60 * (x - 3) ** 60)
+        sp.cache.clear_cache()
+
+
+def test_a_pure_python_sympy_step_is_stopped_at_its_limit():
     start = time.monotonic()
     with pytest.raises(OutOfTime):
         with interrupt_after(0.2):
-            sp.factor(sp.expand((x + 1) ** 4000 * (x - 3) ** 4000))
+            _sympy_for(20.0)
     assert time.monotonic() - start < 5
+
+
+def test_an_interrupt_a_library_swallows_is_raised_again():
+    start = time.monotonic()
+    swallowed = []
+    with pytest.raises(OutOfTime):
+        with interrupt_after(0.1):
+            try:
+                _sympy_for(20.0)
+            except BaseException as exc:  # noqa: BLE001 - a library that swallows it
+                swallowed.append(exc)
+            _sympy_for(20.0)
+    assert swallowed and time.monotonic() - start < 5
 
 
 def test_out_of_time_is_not_an_exception_so_no_library_swallows_it():
@@ -24,7 +46,8 @@ def test_out_of_time_is_not_an_exception_so_no_library_swallows_it():
     with pytest.raises(OutOfTime):
         with interrupt_after(0.05):
             try:
-                while True:
+                end = time.monotonic() + 20
+                while time.monotonic() < end:
                     time.sleep(0.001)
             except Exception as exc:  # noqa: BLE001 - what a library's guard does
                 caught.append(exc)
@@ -46,7 +69,8 @@ def test_nested_blocks_keep_the_earliest_deadline_and_rearm_the_outer():
             with interrupt_after(10.0):
                 pass  # the inner block ends: the outer one is armed again
             assert signal.getitimer(signal.ITIMER_REAL)[0] > 0
-            while True:
+            end = time.monotonic() + 20
+            while time.monotonic() < end:
                 time.sleep(0.001)
 
 
