@@ -15,9 +15,12 @@ rear-left wheels) and the commands ``delta_S``, ``T_f``, ``T_rr``, ``T_rl``.  A 
 when V_x < 0.5 m/s (``v_stop``); its samples after the end repeat the last tick.
 
 **Space** (``[space]``): ``road_adhesion`` (the road's peak friction relative to the
-seed's dry road, the plant's c1 times it; the controller keeps the seed's model) and
-``initial_speed`` (V_x(0), m/s), ranges fixed where lo = hi (defaults 1 and the seed's
-30 m/s).  One cell: the space has no discrete choice.
+seed's dry road, the plant's c1 times it; the controller keeps the seed's model),
+``initial_speed`` (V_x(0), m/s) and the uncertainty the ISMC is to reject:
+``delta_G_scale`` (ΔG as a multiple of the seed's diag(0, 0, 0, −0.4), the degraded
+rear-left brake; 2.5 would be a brake lost entirely) and ``disturbance_scale`` (d's
+amplitude as a multiple of the seed's 0.5); ranges, fixed where lo = hi (defaults: the
+seed's 1, 30 m/s, 1, 1).  One cell: the space has no discrete choice.
 
 Examples
 --------
@@ -46,11 +49,15 @@ from vehicle_workbench.sim.braking.run import INPUT_NAMES, STATE_NAMES
 __all__ = ["BrakingLoop", "SIGNALS", "SPACE_KEYS", "REPLAY_TOLERANCE"]
 
 SIGNALS = STATE_NAMES + INPUT_NAMES
-SPACE_KEYS = ("road_adhesion", "initial_speed")
+SPACE_KEYS = ("road_adhesion", "initial_speed", "delta_G_scale", "disturbance_scale")
 #: rtol of the replay (Radau)
 REPLAY_TOLERANCE = 1e-10
-_LIMITS = {"road_adhesion": (0.1, 2.0), "initial_speed": (1.0, 60.0)}
+_LIMITS = {"road_adhesion": (0.1, 2.0), "initial_speed": (1.0, 60.0),
+           "delta_G_scale": (0.0, 2.4), "disturbance_scale": (0.0, 20.0)}
 _SEED_SPEED = float(x0()[0])
+#: each key's value when the space leaves it out: the seed's
+_DEFAULTS = {"road_adhesion": 1.0, "initial_speed": _SEED_SPEED, "delta_G_scale": 1.0,
+             "disturbance_scale": 1.0}
 
 
 @dataclass(frozen=True)
@@ -91,7 +98,7 @@ class BrakingLoop:
         """The one cell of a ``[space]`` table (see the module docstring)."""
         check_keys(spec, SPACE_KEYS, "space")
         params, fixed = [], {}
-        for key, default in (("road_adhesion", 1.0), ("initial_speed", _SEED_SPEED)):
+        for key, default in _DEFAULTS.items():
             value = spec.get(key, [default, default])
             lo_lim, hi_lim = _LIMITS[key]
             if (not isinstance(value, list) or len(value) != 2 or not all(
@@ -125,13 +132,14 @@ class BrakingLoop:
         return Point("road", {}, nums)
 
     def config(self, point: Point, **setup) -> BrakingConfig:
-        """The run of a point (its road and initial speed)."""
-        v = {**point.fixed, **point.values}
+        """The run of a point (its road, initial speed and uncertainty)."""
+        v = _DEFAULTS | point.fixed | point.values
         e1 = x0().tolist()
-        e1[0] = float(v.get("initial_speed", _SEED_SPEED))
-        return BrakingConfig(t_end=float(self.t_end),
-                             road_adhesion=float(v.get("road_adhesion", 1.0)),
-                             e1_0=tuple(e1), **setup)
+        e1[0] = float(v["initial_speed"])
+        return BrakingConfig(t_end=float(self.t_end), e1_0=tuple(e1),
+                             **{k: float(v[k]) for k in
+                                ("road_adhesion", "delta_G_scale", "disturbance_scale")},
+                             **setup)
 
     def _signals(self, run) -> tuple[dict[str, np.ndarray], str]:
         n = int(round(self.t_end / self.period)) + 1

@@ -25,8 +25,13 @@ import numpy as np
 
 from vehicle_workbench.analysis.ledger import perturbation
 from vehicle_workbench.proofs.options import Interpretation
-from vehicle_workbench.sim.braking.closed_loop import BrakingConfig, simulate, weights
-from vehicle_workbench.sim.braking.ismc import ismc_law, seed_delta_G
+from vehicle_workbench.sim.braking.closed_loop import (
+    BrakingConfig,
+    actuator_gain,
+    simulate,
+    weights,
+)
+from vehicle_workbench.sim.braking.ismc import ismc_law
 from vehicle_workbench.sim.braking.loop_functions import loop_functions
 from vehicle_workbench.sim.braking.run import BrakingRun
 from vehicle_workbench.sim.braking.scenarios import CASES
@@ -128,7 +133,7 @@ def layer_radius(run: BrakingRun) -> np.ndarray:
     means the held layer loop is unstable even though the continuous-time one is not."""
     law = ismc_law(run.config.ds_coupling)
     lf = loop_functions(run.config.friction_velocity, run.config.sdc_force)
-    unc = np.eye(4) + (seed_delta_G() if run.scenario.uncertain else 0.0)
+    unc = actuator_gain(run.scenario, run.config)
     h, eps = run.config.hold, run.config.eps
     out = np.full(len(run.t), np.nan)
     for k, (x, rho) in enumerate(zip(run.x, run.rho)):

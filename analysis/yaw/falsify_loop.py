@@ -16,8 +16,10 @@ the fault" in a formula, e.g. ``always[0,10] ((faulted >= 0.5) implies (abs(e) <
 faults (default [1, 1]) on ``wheels`` (default all four), one cell per set of wheels;
 each faulty wheel has an onset in ``onset`` (s) and a κ in ``factor`` (0 outage, < 1
 degradation, > 1 amplification; κ = 1 exactly is no fault); ``initial_speed`` (m/s;
-z(0) scaled, the wheels at the seed's slip) and ``steering_gain`` (δ scaled) are ranges
-too, fixed where lo = hi (defaults: the seed's 30 m/s and 1).
+z(0) scaled, the wheels at the seed's slip), ``steering_gain`` (δ scaled) and
+``road_adhesion`` (every tyre curve of the plant times it; the law's φ and G keep the
+seed's road, see :class:`sim.yaw.scenarios.YawScenario`) are ranges too, fixed where
+lo = hi (defaults: the seed's 30 m/s, 1 and 1).
 
 Examples
 --------
@@ -52,13 +54,17 @@ _WHEELS = (1, 2, 3, 4)
 SIGNALS = (("beta", "gamma", "gamma_ref", "e", "V", "Vx", "faulted")
            + tuple(f"{n}_{i}" for n in ("r", "T", "T_act", "omega") for i in _WHEELS))
 #: keys of the ``[space]`` table
-SPACE_KEYS = ("faults", "wheels", "onset", "factor", "initial_speed", "steering_gain")
+SPACE_KEYS = ("faults", "wheels", "onset", "factor", "initial_speed", "steering_gain",
+              "road_adhesion")
 #: rtol = atol of the replay
 REPLAY_TOLERANCE = 1e-10
 #: RK4 steps per hold of the batched simulator (tests/sim/yaw/test_batch.py: within 1e-4
 #: of the single-run simulator on β, γ, γd; one step per hold gives 8e-4 on γ)
 SUBSTEPS = 2
 _SEED_SPEED = float(initial_state()[0])
+#: the ranges every cell shares: (default, lowest, highest)
+_COMMON = {"initial_speed": (_SEED_SPEED, 5.0, 60.0), "steering_gain": (1.0, 0.0, 5.0),
+           "road_adhesion": (1.0, 0.1, 2.0)}
 
 
 def _range(spec: Mapping[str, Any], key: str, default: tuple[float, float],
@@ -134,12 +140,9 @@ class YawLoop:
                                     f"got {wheels!r}")
         onset = _range(spec, "onset", (1.0, 8.0), 0.0, self.t_end)
         factor = _range(spec, "factor", (0.0, 0.0), 0.0, 10.0)
-        speed = _range(spec, "initial_speed", (_SEED_SPEED, _SEED_SPEED), 5.0, 60.0)
-        steer = _range(spec, "steering_gain", (1.0, 1.0), 0.0, 5.0)
-        common = [Parameter(n, lo, hi) for n, (lo, hi) in
-                  (("initial_speed", speed), ("steering_gain", steer)) if hi > lo]
-        fixed = {n: lo for n, (lo, hi) in (("initial_speed", speed), ("steering_gain", steer))
-                 if hi == lo}
+        ranges = {n: _range(spec, n, (d, d), lo, hi) for n, (d, lo, hi) in _COMMON.items()}
+        common = [Parameter(n, lo, hi) for n, (lo, hi) in ranges.items() if hi > lo]
+        fixed = {n: lo for n, (lo, hi) in ranges.items() if hi == lo}
         cells = []
         for m in range(int(m_lo), int(m_hi) + 1):
             for combo in itertools.combinations(sorted(wheels), m):
@@ -161,12 +164,12 @@ class YawLoop:
             raise FalsifyInputError(f"scenario.wheels: distinct wheels among {list(_WHEELS)}, "
                                     f"got {wheels!r}")
         needed = {f"{k}_T{w}" for w in wheels for k in ("onset", "factor")}
-        allowed = needed | {"cell", "wheels", "initial_speed", "steering_gain"}
+        allowed = needed | {"cell", "wheels", *_COMMON}
         unknown, missing = sorted(set(values) - allowed), sorted(needed - set(values))
         if unknown or missing:
             raise FalsifyInputError(f"scenario: unknown keys {unknown}, missing {missing}"
                                     if unknown else f"scenario: missing keys {missing}")
-        limits = {"initial_speed": (5.0, 60.0), "steering_gain": (0.0, 5.0)}
+        limits = {n: (lo, hi) for n, (_, lo, hi) in _COMMON.items()}
         limits |= {f"onset_T{w}": (0.0, self.t_end) for w in wheels}
         limits |= {f"factor_T{w}": (0.0, 10.0) for w in wheels}
         nums = {}
@@ -184,7 +187,7 @@ class YawLoop:
         return Point(cell, {"wheels": list(wheels)}, nums)
 
     def scenario(self, point: Point) -> YawScenario:
-        """The run of a point: its faults, z(0) and steering gain."""
+        """The run of a point: its faults, z(0), steering gain and road."""
         v = {**point.fixed, **point.values}
         faults = []
         for w in v["wheels"]:
@@ -200,7 +203,8 @@ class YawLoop:
                 z[i] *= scale
             z0 = tuple(z)
         return YawScenario(point.cell, tuple(faults), "falsification", z0,
-                           float(v.get("steering_gain", 1.0)))
+                           float(v.get("steering_gain", 1.0)),
+                           float(v.get("road_adhesion", 1.0)))
 
     # -- runs -----------------------------------------------------------------------
     def traces(self, points: Sequence[Point]) -> tuple[dict[str, np.ndarray], list[str]]:

@@ -33,6 +33,8 @@ import flint
 import sympy as sp
 from sympy.polys.polyerrors import BasePolynomialError
 
+from vehicle_workbench.proofs.infra.expressions import as_expression
+
 __all__ = ["constant_sign", "inward_rational", "MAX_BITS"]
 
 #: The highest arb precision (bits) tried before a constant is called undecided.
@@ -96,7 +98,7 @@ def constant_sign(expr) -> int | None:
     >>> constant_sign(sp.Integer(-3)), constant_sign(sp.E - sp.exp(1))
     (-1, 0)
     """
-    expr = sp.sympify(expr)
+    expr = as_expression(expr)
     if expr.free_symbols:
         raise ValueError(f"{expr} is not a constant")
     if expr.is_Rational:

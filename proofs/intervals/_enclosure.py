@@ -32,6 +32,8 @@ import flint
 import mpmath
 import sympy as sp
 
+from vehicle_workbench.proofs.infra.expressions import as_expression
+
 __all__ = [
     "ArbFunction",
     "exact_ball",
@@ -308,7 +310,7 @@ class ArbFunction:
 
     def __post_init__(self):
         index = {s: k for k, s in enumerate(self.symbols)}
-        object.__setattr__(self, "_fn", _compile(sp.sympify(self.expr), index))
+        object.__setattr__(self, "_fn", _compile(as_expression(self.expr), index))
 
     def __call__(self, balls: Sequence[Arb]) -> Arb:
         """A ball enclosing ``expr`` over the box ``balls`` (one ball per symbol)."""

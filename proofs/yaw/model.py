@@ -195,22 +195,28 @@ class YawModel:
     def omega(self) -> tuple[sp.Symbol, ...]:
         return self.x[3:]
 
-    def concrete(self, expr, parameters: bool = True):
-        """Substitute the Magic Formula for the abstract forces (and the seed's values).
+    def concrete(self, expr, parameters: bool = True, road=None):
+        r"""Substitute the Magic Formula for the abstract forces (and the seed's values).
 
         With ``parameters`` the seed's values go in first, into the small abstract
         expression and into the tyre curves separately, which is much cheaper than
-        substituting them into the expanded result.
+        substituting them into the expanded result.  ``road`` (a number or a symbol
+        μ) scales every curve, :math:`f \to \mu f` (the peaks :math:`D_x`, :math:`D_y` of
+        (4.4), (4.5) times μ: a road of μ times the seed's adhesion); ``None`` is the
+        seed's road.
         """
         if isinstance(expr, (list, tuple)):
-            return type(expr)(self.concrete(e, parameters) for e in expr)
+            return type(expr)(self.concrete(e, parameters, road) for e in expr)
         f = self.forces
         out = sp.sympify(expr)
         c = self.curves
         if parameters:
             out = out.xreplace(dict(yaw_parameters()))
             c = numeric_tyre_curves(self.tyre_units)
-        for fn, curve in zip((f.dfx, f.dfy, f.fx, f.fy), (c.fx_slope, c.fy_slope, c.fx, c.fy)):
+        curves = (c.fx_slope, c.fy_slope, c.fx, c.fy)
+        if road is not None:
+            curves = tuple(sp.Lambda(k.variables, road * k.expr) for k in curves)
+        for fn, curve in zip((f.dfx, f.dfy, f.fx, f.fy), curves):
             out = out.replace(fn, curve)
         return out
 

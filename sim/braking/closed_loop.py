@@ -79,7 +79,7 @@ from vehicle_workbench.sim.solvers import (
 from vehicle_workbench.sim.stop import Stop
 
 __all__ = ["BrakingConfig", "simulate", "sdc_pair", "sdre_law", "sdre_u0", "x0", "weights",
-           "ACTUATORS", "BRAKE_CAPACITY", "actuator_limits"]
+           "ACTUATORS", "BRAKE_CAPACITY", "actuator_limits", "actuator_gain"]
 
 #: the actuator readings of option ``braking.actuators``
 ACTUATORS = ("ideal", "saturated")
@@ -185,14 +185,23 @@ def _stop(kind: str, t: float, state, message: str) -> Stop:
     return Stop.of(kind, t, state, message, STATE_NAMES)
 
 
-def _plant_rhs(lf, uncertain: bool, road_adhesion: float = 1.0):
+def actuator_gain(scenario: BrakingScenario, config: BrakingConfig) -> np.ndarray:
+    """I + ΔG, what the plant receives of a commanded u: ΔG the seed's times
+    ``config.delta_G_scale`` on the uncertain plant, 0 on the nominal one."""
+    return np.eye(4) + (config.delta_G_scale * seed_delta_G() if scenario.uncertain else 0.0)
+
+
+def _plant_rhs(lf, uncertain: bool, road_adhesion: float = 1.0,
+               disturbance_scale: float = 1.0):
     r"""The right-hand side inside a hold, ``f(t, y, ua, u0)``, of
     :math:`y = [e_1, z, q]`: :math:`\dot e_1 = f_1 + G_1u_a + d`, :math:`\dot z = (f_1 +
-    G_1u_0)[3{:}7]`, :math:`\dot q = e_1^TQe_1` (scalar code: the hot path)."""
+    G_1u_0)[3{:}7]`, :math:`\dot q = e_1^TQe_1` (scalar code: the hot path); d's
+    amplitude times ``disturbance_scale``."""
     plant, p = lf.plant_list, list(lf.default)
     if road_adhesion != 1.0:  # the road's peak friction c1 (the controller keeps the seed's)
         p[PARAMETER_NAMES.index("c_1")] *= road_adhesion
     amp, omega, row = disturbance_spec() if uncertain else (0.0, 0.0, 6)
+    amp *= disturbance_scale
     q0, q1, q2, q3, q4, q5, q6 = np.diag(weights()[0]).tolist()
 
     def rhs(t, yy, ua, u0):
@@ -253,7 +262,7 @@ class _Controller:
         Qc = np.zeros((n, n))
         Qc[:7, :7] = Q
         self.solver = NewtonKleinmanCare(Qc, self.R, backends=config.care_backends)
-        self.gain_actual = np.eye(4) + (seed_delta_G() if scenario.uncertain else 0.0)
+        self.gain_actual = actuator_gain(scenario, config)
         self.Dinv = np.linalg.inv(self.law.D)
         if config.actuators not in ACTUATORS:
             raise ValueError(f"unknown actuators option {config.actuators!r}")
@@ -307,7 +316,8 @@ class _Plant:
 
     def __init__(self, scenario: BrakingScenario, config: BrakingConfig, lf):
         self.config = config
-        self.rhs = _plant_rhs(lf, scenario.uncertain, config.road_adhesion)
+        self.rhs = _plant_rhs(lf, scenario.uncertain, config.road_adhesion,
+                              config.disturbance_scale)
         self.dt, self.counter = config.max_step, Counter()
         self.atol = np.r_[np.full(11, 1e-10), 1e-6]  # states and z; the cost integral (J ~ 1e6)
 

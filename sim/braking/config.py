@@ -29,10 +29,13 @@ class BrakingConfig:
     scipy; the ledger's perturbation family tries scipy first); then what a
     falsification campaign varies: ``road_adhesion``, the road's friction relative to the
     seed's dry road (the plant's peak coefficient c1 times it; the controller's model
-    keeps the seed's c1, as a controller that does not know the road), and ``integrator``,
-    how a hold is integrated (``dopri5``: Dormand–Prince with the step carried from hold
-    to hold; ``radau``: scipy's Radau, one solve per hold, the replay's second
-    integrator).
+    keeps the seed's c1, as a controller that does not know the road), ``delta_G_scale``
+    and ``disturbance_scale``, the uncertain plant's ΔG and disturbance amplitude as
+    multiples of the seed's (ΔG = s·diag(0, 0, 0, −0.4), d = s·0.5 sin 20t; the ISMC keeps
+    its gains ρ_g, ρ_d, so a scale past the premises' bounds is a plant it was not
+    designed for), and ``integrator``, how a hold is integrated (``dopri5``:
+    Dormand–Prince with the step carried from hold to hold; ``radau``: scipy's Radau, one
+    solve per hold, the replay's second integrator).
 
     Examples
     --------
@@ -62,11 +65,18 @@ class BrakingConfig:
     e1_0: tuple[float, ...] | None = None
     care_backends: tuple[str, ...] | None = None
     road_adhesion: float = 1.0
+    delta_G_scale: float = 1.0
+    disturbance_scale: float = 1.0
     integrator: str = "dopri5"
 
     def __post_init__(self):
         if not (isinstance(self.road_adhesion, (int, float)) and 0 < self.road_adhesion <= 2):
             raise OptionError(f"road_adhesion must be in (0, 2], got {self.road_adhesion!r}")
+        for name, top in (("delta_G_scale", 2.4), ("disturbance_scale", 20.0)):
+            value = getattr(self, name)
+            if (isinstance(value, bool) or not isinstance(value, (int, float))
+                    or not 0 <= value <= top):
+                raise OptionError(f"{name} must be in [0, {top:g}], got {value!r}")
         if self.integrator not in ("dopri5", "radau"):
             raise OptionError(f"integrator must be dopri5 or radau, got {self.integrator!r}")
         for name, option in OPTIONS["braking"].items():

@@ -60,6 +60,7 @@ from vehicle_workbench.sim.yaw.closed_loop import (
     singular_threshold,
 )
 from vehicle_workbench.sim.yaw.config import YawConfig
+from vehicle_workbench.sim.yaw.loop_functions import road_expressions
 from vehicle_workbench.sim.yaw.rsmc_control import seed_gains
 from vehicle_workbench.sim.yaw.run import STATE_NAMES
 from vehicle_workbench.sim.yaw.scenarios import YawScenario
@@ -113,6 +114,14 @@ def batch_functions(tyre_units: str, mz_form: str) -> _Functions:
                       gen(V, gss), gen(V, sp.diff(gss, V)), pieces,
                       gen(t, disturbance_integral()), laws,
                       float(p[s["J_w"]]), float(p[s["a_obs"]]), float(p[s["tau"]]))
+
+
+@cache
+def road_function(tyre_units: str, mz_form: str) -> Callable:
+    """:func:`sim.yaw.loop_functions.road_plant` lambdified with numpy: the plant's
+    torque-free ẋ (7,) on a road of μ times the seed's adhesion, ``(x, delta, mu)``."""
+    args, exprs = road_expressions(tyre_units, mz_form)
+    return sp.lambdify(args, exprs, modules=[{"select": _select}, "numpy"], cse=True)
 
 
 @dataclass(frozen=True)
@@ -178,6 +187,9 @@ class _Batch:
                 self.onset[f.wheel - 1, b] = f.time
                 self.kappa[f.wheel - 1, b] = f.factor
         self.steer = np.array([sc.steering_gain for sc in scenarios], dtype=float)
+        self.mu = np.array([sc.road_adhesion for sc in scenarios], dtype=float)
+        self.road = (road_function(config.tyre_units, config.mz_form)
+                     if np.any(self.mu != 1.0) else None)
         self.dist = 1.0 if config.disturbance else 0.0
         g = seed_gains()
         self.k_2, self.eta, self.epsilon = g["k_2"], g["eta"], g["epsilon"]
@@ -196,6 +208,22 @@ class _Batch:
             taken |= here
         return delta * self.steer[cols], delta_dot * self.steer[cols]
 
+    def on_road(self, free: list, z, delta, cols=slice(None)) -> list:
+        """The torque-free ẋ (7 arrays over ``cols``) with the runs on a road of their own
+        (μ ≠ 1) evaluated on it; the others' values untouched, so a run's numbers do not
+        depend on its batch."""
+        if self.road is None:
+            return free
+        mu = self.mu[cols]
+        idx = np.flatnonzero(mu != 1.0)
+        if idx.size == 0:
+            return free
+        road = _as_columns(self.road(list(z[:7, idx]), delta[idx], mu[idx]), idx.size)
+        out = [np.array(f, dtype=float) for f in free]   # a copy (free may be a broadcast view)
+        for k in range(7):
+            out[k][idx] = road[k]
+        return out
+
     def gains(self, t_mid, cols=slice(None)) -> np.ndarray:
         """κ of each wheel (4, b) of the runs ``cols`` on a step whose midpoint is t_mid."""
         return np.where(t_mid >= self.onset[:, cols], self.kappa[:, cols], 1.0)
@@ -205,7 +233,7 @@ class _Batch:
         fns = self.fns
         delta, _ = self.steering(t, t_mid, cols)
         n = z.shape[1]
-        free = _as_columns(fns.free(list(z[:7]), delta), n)
+        free = self.on_road(_as_columns(fns.free(list(z[:7]), delta), n), z, delta, cols)
         gamma_dot = free[2] + self.dist * fns.D(t)
         gss = fns.gss(z[0])
         gd_dot = (gss * delta - z[7]) / fns.tau
@@ -224,7 +252,7 @@ class _Batch:
         fns, cfg = self.fns, self.config
         delta, delta_dot = self.steering(t, t_mid)
         out = _as_columns(fns.fused(list(z[:7]), delta, delta_dot), self.B)
-        free, phi, G = out[:7], out[7], np.array(out[8:12])
+        free, phi, G = self.on_road(out[:7], z, delta), out[7], np.array(out[8:12])
         D = self.dist * fns.D(t)
         gamma_dot = free[2] + D
         gss, gss_dV = fns.gss(z[0]), fns.gss_dV(z[0])

@@ -64,7 +64,7 @@ from vehicle_workbench.sim.stop import Stop
 from vehicle_workbench.sim.yaw.config import CONTROLLERS, YawConfig
 from vehicle_workbench.sim.yaw.faults import Fault, fault_gains, fault_times
 from vehicle_workbench.sim.yaw.functions import yaw_functions
-from vehicle_workbench.sim.yaw.loop_functions import loop_functions
+from vehicle_workbench.sim.yaw.loop_functions import loop_functions, road_plant
 from vehicle_workbench.sim.yaw.reference import reference_signals
 from vehicle_workbench.sim.yaw.rsmc_control import rsmc_control, seed_gains
 from vehicle_workbench.sim.yaw.run import SIGNALS, STATE_NAMES, YawRun
@@ -110,9 +110,13 @@ class _Loop:
 
     def __init__(self, config: YawConfig, faults: tuple[Fault, ...],
                  healthy: tuple[int, ...], segment: tuple[float, float],
-                 scenario_gain: float = 1.0):
+                 scenario_gain: float = 1.0, road_adhesion: float = 1.0):
         p, s = yaw_parameters(), yaw_symbols()
         self.loop = loop_functions(config.tyre_units, config.mz_form)
+        # the plant's torque-free ẋ on a road of μ times the seed's adhesion; the law's
+        # φ, G keep the seed's road (YawScenario.road_adhesion)
+        self.road = (None if road_adhesion == 1.0 else
+                     (road_plant(config.tyre_units, config.mz_form), float(road_adhesion)))
         self.sig = reference_signals()
         self.law = rsmc_control(healthy)
         self.healthy = healthy
@@ -143,6 +147,8 @@ class _Loop:
         delta, delta_dot = self.delta(t), self.delta_dot(t)
         d, D = self.dist * sig.d(t), self.dist * sig.D(t)
         free, phi, G, damping = self.loop.evaluate(x, delta, delta_dot)
+        if self.road is not None:   # the true plant; the law's model stays the seed's
+            free = self.road[0](x, delta, self.road[1])
         free[2] += D  # γ̇ = F_γ + D; V̇, β̇, γ̇ have no u
         gd_dot, gd_ddot = sig.filter_rates(V=x[0], V_dot=free[0], delta=delta,
                                            delta_dot=delta_dot, gamma_d=z[7])
@@ -280,7 +286,8 @@ def simulate(scenario: YawScenario | str, config: YawConfig = YawConfig()) -> Ya
             stop = _stop("non_finite", t, z, f"non-finite state at t = {t:.6g}: {z}")
             break
         hi = next(c for c in corners if c > t)
-        loop = _Loop(config, faults, healthy, (t, hi), scenario.steering_gain)
+        loop = _Loop(config, faults, healthy, (t, hi), scenario.steering_gain,
+                     scenario.road_adhesion)
         events, names = _events(loop, set(alarms), g_min)
         times = np.concatenate([[t], grid[(grid > t) & (grid < hi)], [hi]])
         try:
@@ -333,9 +340,9 @@ class _Segments:
     """The :class:`_Loop` of each (healthy set, smooth piece between corners), made once."""
 
     def __init__(self, config: YawConfig, faults: tuple[Fault, ...], corners: list[float],
-                 gain: float = 1.0):
+                 gain: float = 1.0, road_adhesion: float = 1.0):
         self.config, self.faults, self.corners, self.loops = config, faults, corners, {}
-        self.gain = gain
+        self.gain, self.road_adhesion = gain, road_adhesion
 
     def at(self, t0: float, t1: float, healthy: tuple[int, ...]) -> _Loop:
         """The loop of the piece containing the open interval (t0, t1)."""
@@ -344,7 +351,8 @@ class _Segments:
         hi = min([c for c in self.corners if c > mid], default=self.config.t_end)
         key = (healthy, lo, hi)
         if key not in self.loops:
-            self.loops[key] = _Loop(self.config, self.faults, healthy, (lo, hi), self.gain)
+            self.loops[key] = _Loop(self.config, self.faults, healthy, (lo, hi), self.gain,
+                                    self.road_adhesion)
         return self.loops[key]
 
 
@@ -375,7 +383,9 @@ def _simulate_held(scenario: YawScenario, config: YawConfig) -> YawRun:
     corners = sorted(c for c in {*STEERING_CORNERS, *fault_times(faults)} if 0 < c < t_end)
     grid = np.linspace(0.0, t_end, int(round(t_end / config.dt_record)) + 1)
     g_min = singular_threshold(config.tyre_units, config.mz_form)
-    segments, counter = _Segments(config, faults, corners, scenario.steering_gain), Counter()
+    segments = _Segments(config, faults, corners, scenario.steering_gain,
+                         scenario.road_adhesion)
+    counter = Counter()
     healthy, alarms, switches = WHEELS, {}, []
     rec, calls, dt, stop, T, loop = _Recorder(), 0, h, None, [0.0] * 4, None
     steps = int(math.ceil(t_end / h - 1e-9))

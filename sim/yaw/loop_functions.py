@@ -29,7 +29,8 @@ import sympy as sp
 from vehicle_workbench.proofs.yaw.parameters import yaw_parameters, yaw_symbols
 from vehicle_workbench.proofs.yaw.reldeg import relative_degree
 
-__all__ = ["LoopFunctions", "loop_functions"]
+__all__ = ["LoopFunctions", "loop_functions", "road_plant", "road_symbol",
+           "road_expressions"]
 
 
 @dataclass(frozen=True)
@@ -77,3 +78,31 @@ def loop_functions(tyre_units: str = "percent_degree", mz_form: str = "physical"
     fn = sp.lambdify([x, model.delta, model.delta_dot], exprs, modules="math", cse=True)
     G = sp.lambdify([x, model.delta], exprs[8:12], modules="math", cse=True)
     return LoopFunctions(tyre_units, mz_form, float(yaw_parameters()[J_w]), fn, G)
+
+
+@cache
+def road_symbol() -> sp.Symbol:
+    """μ, the road's adhesion relative to the seed's (every tyre curve times μ)."""
+    return sp.Symbol("mu_road", positive=True)
+
+
+@cache
+def road_expressions(tyre_units: str = "percent_degree", mz_form: str = "physical"
+                     ) -> tuple[list, list]:
+    r"""The plant's torque-free ẋ (7,) on a road of μ times the seed's adhesion, and its
+    arguments ``[x, delta, mu]``: the model's right-hand side at u = 0 with the Magic
+    Formula curves scaled, :math:`f_x \to \mu f_x`, :math:`f_y \to \mu f_y`
+    (:meth:`proofs.yaw.model.YawModel.concrete` with ``road``)."""
+    model = relative_degree(tyre_units, mz_form).model
+    free = list(model.rhs.subs({T: 0 for T in model.u}))
+    mu = road_symbol()
+    return [list(model.x), model.delta, mu], model.concrete(free, road=mu)
+
+
+@cache
+def road_plant(tyre_units: str = "percent_degree", mz_form: str = "physical") -> Callable:
+    """:func:`road_expressions` as floats in, a list out: ``(x, delta, mu) -> ẋ (7,)``.
+    At μ = 1 it is the ``x_dot_free`` of :func:`loop_functions` (to rounding: another
+    expression tree)."""
+    args, exprs = road_expressions(tyre_units, mz_form)
+    return sp.lambdify(args, exprs, modules="math", cse=True)

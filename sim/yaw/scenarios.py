@@ -54,6 +54,10 @@ class YawScenario:
     steering_gain : float
         The lane change's steering scaled by this factor, δ = gain · δ_seed(t) (1: the
         seed's amplitude 0.05 rad); a falsification campaign varies it.
+    road_adhesion : float
+        The road's adhesion relative to the seed's (every tyre force curve times it, the
+        peaks D_x, D_y of (4.4), (4.5)); the plant drives on it, the law's φ and G keep
+        the seed's road, as a controller that does not know the road (1: the seed's).
     """
 
     name: str
@@ -61,6 +65,7 @@ class YawScenario:
     source: str = ""
     z0: tuple[float, ...] | None = None
     steering_gain: float = 1.0
+    road_adhesion: float = 1.0
 
     def __post_init__(self):
         object.__setattr__(self, "faults", validate_faults(self.faults))
@@ -73,6 +78,10 @@ class YawScenario:
         if not (math.isfinite(gain) and gain >= 0):
             raise ValueError(f"steering_gain must be finite and >= 0, got {self.steering_gain}")
         object.__setattr__(self, "steering_gain", gain)
+        mu = float(self.road_adhesion)
+        if not (math.isfinite(mu) and 0 < mu <= 2):
+            raise ValueError(f"road_adhesion must be in (0, 2], got {self.road_adhesion}")
+        object.__setattr__(self, "road_adhesion", mu)
 
     @property
     def last_fault(self) -> float | None:

@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from vehicle_workbench.analysis import cli
+from vehicle_workbench.analysis.yaw.falsify_loop import YawLoop
 
 DATA = Path(__file__).parent / "data"
 REQUIREMENTS = Path(cli.__file__).parent / "yaw" / "requirements"
@@ -43,6 +44,34 @@ def test_the_committed_counterexample_replays_and_is_violated():
     assert proc.returncode == 1, proc.stderr
     assert "tracking: VIOLATED, robustness -0.007" in proc.stdout
     assert "rtamt and the workbench agree" in proc.stdout
+
+
+def test_a_road_below_the_seeds_spins_the_car_without_a_fault():
+    """The committed counterexample of a campaign over road adhesion (no fault at all): the
+    seed's bound max|beta| <= 0.3678 holds on the seed's road only."""
+    proc = _run("--replay", DATA / "road_counterexample.toml")
+    assert proc.returncode == 1, proc.stderr
+    assert "wheels = []" in (DATA / "road_counterexample.toml").read_text()
+    robustness = float(proc.stdout.split("robustness ")[1].split()[0])
+    assert robustness < -0.1            # |beta| well past the bound: the car spins
+    assert "rtamt and the workbench agree" in proc.stdout
+
+
+def test_the_seeds_road_is_the_seeds_model_bit_for_bit():
+    """road_adhesion = 1 takes the fused function the ledger's runs use, not the road's."""
+    from vehicle_workbench.sim.yaw.closed_loop import simulate
+    from vehicle_workbench.sim.yaw.config import YawConfig
+    from vehicle_workbench.sim.yaw.scenarios import SCENARIOS
+
+    config = YawConfig(controller="held", t_end=3.0)
+    seed = simulate(SCENARIOS["one_fault"], config)
+    loop = YawLoop(t_end=3.0)
+    point = loop.point({"wheels": [4], "onset_T4": 2.5, "factor_T4": 0.0,
+                        "road_adhesion": 1.0})
+    assert simulate(loop.scenario(point), config).z.tobytes() == seed.z.tobytes()
+    slippery = loop.point({"wheels": [4], "onset_T4": 2.5, "factor_T4": 0.0,
+                           "road_adhesion": 0.9})
+    assert simulate(loop.scenario(slippery), config).z.tobytes() != seed.z.tobytes()
 
 
 def test_a_campaign_writes_its_outputs_and_a_found_scenario_replays(tmp_path):
@@ -108,6 +137,8 @@ BAD = [
      "onset = [5, 2]\n", "space.onset"),
     ("system = 'yaw'\n[requirement]\nformula = 'always[0,1] (beta <= 1)'\n[space]\n"
      "wheels = [5]\n", "space.wheels"),
+    ("system = 'yaw'\n[requirement]\nformula = 'always[0,1] (beta <= 1)'\n[space]\n"
+     "road_adhesion = [0, 1]\n", "space.road_adhesion"),
     ("system = 'yaw'\n[requirement]\nformula = 'always[0,1] (beta <= 1)'\n[space]\n"
      "kappa = [0, 1]\n", "space: unknown keys ['kappa']"),
     ("system = 'yaw'\n[requirement]\nformula = 'always[0,1] (beta <= 1)'\n[search]\n"

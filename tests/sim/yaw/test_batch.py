@@ -17,6 +17,7 @@ CASES = (
     YawScenario("split", (Fault(2, 1.2345, 0.3), Fault(3, 2.0005, 1.1)), steering_gain=1.3),
     YawScenario("same_hold", (Fault(1, 1.70004, 0.5), Fault(4, 1.70071, 0.0)), z0=FAST),
     YawScenario("fault_free"),
+    YawScenario("road", (Fault(4, 2.5),), road_adhesion=1.1),   # the plant on a road of its own
 )
 
 
