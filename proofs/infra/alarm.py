@@ -10,6 +10,14 @@ sympy code.  :class:`OutOfTime` derives from :class:`BaseException`, so no libra
 ``except Exception`` turns it into a wrong value on the way up; the caller catches it
 and treats the step as not done (for a check: ``unknown``, never a verdict).
 
+A signal can arrive while the interpreter runs a callback whose exceptions it cannot
+pass on (a garbage-collector or weak-reference callback, a ``__del__``): the
+:class:`OutOfTime` raised there is "unraisable", printed and dropped.  The alarm repeats
+every :data:`REPEAT` seconds past the deadline, so the next one stops the step; while a
+block is armed, :data:`sys.unraisablehook` drops an unraisable :class:`OutOfTime`
+(anything else goes to the hook that was there), so the dropped one is not reported as
+an error of its own.
+
 The alarm exists only on POSIX and only in the main thread; elsewhere
 :func:`interrupt_after` is a no-op and says so (``armed`` is False), and a command-line
 check is bounded by its own process's limit anyway.  Nested uses keep the earliest
@@ -31,6 +39,7 @@ from __future__ import annotations
 
 import contextlib
 import signal
+import sys
 import threading
 import time
 from collections.abc import Iterator
@@ -59,6 +68,19 @@ def _handler(signum, frame):
 _ARMED = [False]
 
 
+def _unraisable(previous):
+    """A :data:`sys.unraisablehook` that drops an :class:`OutOfTime` (raised inside a
+    callback that cannot pass it on; the repeating alarm raises it again) and hands
+    anything else to ``previous``."""
+
+    def hook(unraisable):
+        if isinstance(unraisable.exc_value, OutOfTime):
+            return
+        previous(unraisable)
+
+    return hook
+
+
 @contextlib.contextmanager
 def interrupt_after(seconds: float) -> Iterator[bool]:
     """Raise :class:`OutOfTime` in the block once ``seconds`` have passed.
@@ -80,6 +102,8 @@ def interrupt_after(seconds: float) -> Iterator[bool]:
     if _DEADLINES:
         deadline = min(deadline, _DEADLINES[-1])
     previous = signal.signal(signal.SIGALRM, _handler)
+    previous_hook = sys.unraisablehook
+    ours = sys.unraisablehook = _unraisable(previous_hook)
     _DEADLINES.append(deadline)
     try:
         _ARMED[0] = True
@@ -92,6 +116,8 @@ def interrupt_after(seconds: float) -> Iterator[bool]:
         signal.setitimer(signal.ITIMER_REAL, 0)
         _DEADLINES.pop()
         signal.signal(signal.SIGALRM, previous)
+        if sys.unraisablehook is ours:  # unless someone replaced it meanwhile
+            sys.unraisablehook = previous_hook
         if _DEADLINES:  # an outer block still runs: re-arm it for what is left of it
             _ARMED[0] = True
             signal.setitimer(

@@ -27,6 +27,40 @@ def test_a_pure_python_sympy_step_is_stopped_at_its_limit():
     assert time.monotonic() - start < 5
 
 
+def test_an_interrupt_inside_a_callback_that_cannot_raise_is_dropped_quietly():
+    """An OutOfTime the interpreter cannot pass on (here from a ``__del__``, as from a gc
+    or weak-reference callback) reaches neither the previous unraisable hook nor the
+    caller; the repeating alarm still stops the step; other unraisables go through."""
+    import gc
+    import sys
+
+    seen = []
+    previous = sys.unraisablehook
+    mine = sys.unraisablehook = lambda u: seen.append(type(u.exc_value).__name__)
+
+    class Raises:
+        def __init__(self, exc):
+            self.exc = exc
+
+        def __del__(self):
+            raise self.exc
+
+    try:
+        start = time.monotonic()
+        with pytest.raises(OutOfTime):
+            with interrupt_after(0.2):
+                Raises(OutOfTime("in a finaliser"))
+                gc.collect()
+                Raises(ValueError("another"))
+                gc.collect()
+                _sympy_for(20.0)
+        assert time.monotonic() - start < 5
+    finally:
+        hook, sys.unraisablehook = sys.unraisablehook, previous
+    assert seen == ["ValueError"]
+    assert hook is mine          # the hook in place before the block is back
+
+
 def test_an_interrupt_a_library_swallows_is_raised_again():
     start = time.monotonic()
     swallowed = []
