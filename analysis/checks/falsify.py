@@ -42,7 +42,11 @@ from vehicle_workbench.sim.yaw.closed_loop import simulate
 from vehicle_workbench.sim.yaw.config import YawConfig
 from vehicle_workbench.sim.yaw.scenarios import YawScenario
 
-__all__ = ["REQUIREMENTS", "requirement_file", "campaign", "tracking_limit"]
+__all__ = ["REQUIREMENTS", "WORKERS", "requirement_file", "campaign", "tracking_limit"]
+
+#: local worker processes of a campaign (None: one per core); a campaign is the same on
+#: any number of workers (tests/analysis/yaw/test_falsify.py), so this sets only its speed
+WORKERS: int | None = None
 
 #: the requirements files of the checks, by chapter
 REQUIREMENTS = {4: Path(__file__).resolve().parent.parent / "yaw" / "requirements",
@@ -77,7 +81,7 @@ def campaign(name: str, chapter: int = 4) -> CampaignResult:
     req = parse_requirement(doc.requirement_name, doc.formula, signals=loop.signals,
                             period=loop.period, horizon=loop.horizon)
     return run_campaign(loop, req, loop.space(doc.space), budget=doc.search.get("budget", 200),
-                        seed=doc.search.get("seed", 0), workers=None,
+                        seed=doc.search.get("seed", 0), workers=WORKERS,
                         random_batch=doc.search.get("batch", 100))
 
 

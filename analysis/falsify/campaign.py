@@ -9,7 +9,10 @@ the chunks come back in order, and a run's result does not depend on the other r
 its batch (the batched simulators are elementwise; a test holds it bit for bit), so the
 campaign is the same with any number of workers.
 
-A search stops at the first batch with a run of negative robustness that **holds**:
+The searches go in rounds: each round takes every running search's next batch and
+evaluates them together (one batched simulation), then tells each search its own
+results, so a search's sequence of batches is what it would be alone.  A search stops
+at the first batch with a run of negative robustness that **holds**:
 the run is replayed by :meth:`System.replay` (a second integrator at tight
 tolerances) and kept only if the replayed robustness is below ``-margin``
 (:data:`MARGIN`); its robustness is then also computed by rtamt's monitor, which must
@@ -275,27 +278,43 @@ def run_campaign(
     out: dict[str, SearchResult] = {}
     executor = parallel.local(workers, scheduler)
     violations = 0
+    running = []
+    for name in searches:
+        s_seed = seed if name == "cma-es" else seed + 1
+        search = (
+            CmaSearch(space, s_seed)
+            if name == "cma-es"
+            else RandomSearch(space, s_seed, batch=random_batch)
+        )
+        out[name] = SearchResult(name)
+        running.append((name, search, out[name]))
     try:
-        for name in searches:
-            s_seed = seed if name == "cma-es" else seed + 1
-            search = (
-                CmaSearch(space, s_seed)
-                if name == "cma-es"
-                else RandomSearch(space, s_seed, batch=random_batch)
-            )
-            res = SearchResult(name)
+        while running:
+            # one round: every search's next batch, evaluated together (one batched
+            # simulation for all; a run does not depend on its batch), told apart
+            asked = [
+                (name, search, res, search.ask()[: budget - res.runs])
+                for name, search, res in running
+            ]
+            asked = [a for a in asked if a[3]]
+            if not asked:
+                break
+            points = [p for *_, batch in asked for p in batch]
             t0 = time.perf_counter()
-            while res.runs < budget:
-                batch = search.ask()[: budget - res.runs]
-                if not batch:
-                    break
-                jobs = [
-                    (system, requirement.name, requirement.formula, c)
-                    for c in worker_chunks(batch, executor.workers)
-                ]
-                parts = executor.map(evaluate, jobs)
-                rob = [r for part in parts for r in part[0]]
-                stops = [k for part in parts for k in part[1]]
+            jobs = [
+                (system, requirement.name, requirement.formula, c)
+                for c in worker_chunks(points, executor.workers)
+            ]
+            parts = executor.map(evaluate, jobs)
+            rob_all = [r for part in parts for r in part[0]]
+            stops_all = [k for part in parts for k in part[1]]
+            share = (time.perf_counter() - t0) / len(points)
+            first = 0
+            for name, search, res, batch in asked:
+                t1 = time.perf_counter()
+                rob = rob_all[first : first + len(batch)]
+                stops = stops_all[first : first + len(batch)]
+                first += len(batch)
                 search._pending = batch
                 search.tell(rob)
                 res.batches += 1
@@ -322,10 +341,12 @@ def run_campaign(
                     i, info, res.counterexample_point = found
                     res.counterexample = info
                     res.runs_to_falsify = res.runs - len(batch) + i + 1
-                    if stop_at_first:
-                        break
-            res.seconds = time.perf_counter() - t0
-            out[name] = res
+                res.seconds += share * len(batch) + time.perf_counter() - t1
+            running = [
+                (name, search, res)
+                for name, search, res, _ in asked
+                if res.runs < budget and not (stop_at_first and res.counterexample is not None)
+            ]
     finally:
         executor.close()
     bound = None

@@ -10,8 +10,11 @@ from vehicle_workbench.analysis.checks import falsify as checks
 
 @pytest.fixture
 def small(monkeypatch):
-    """The checks' campaigns with a smaller budget (the files' own in make reproduce)."""
+    """The checks' campaigns with a smaller budget (the files' own in make reproduce), in
+    this process (the suite's own workers fill the cores; the campaign does not depend on
+    its workers)."""
     real = checks.requirement_file
+    monkeypatch.setattr(checks, "WORKERS", 1)
 
     def budget(n):
         def doc(name, chapter=4):

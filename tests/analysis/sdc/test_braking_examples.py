@@ -24,6 +24,8 @@ from vehicle_workbench.proofs.controllability._pbh import (
 )
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "analysis" / "sdc" / "examples"
+#: one worker for the module, so each file's report (about 30 s) is computed once
+pytestmark = pytest.mark.xdist_group("braking_examples")
 FACTORISATIONS = ("chord", "secant")
 
 
