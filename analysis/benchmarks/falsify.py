@@ -124,7 +124,7 @@ def cma_vs_random():
     try:
         for name, formula in REQUIREMENTS.items():
             if pick(False, True):   # the quick run: a horizon of 1 s
-                formula = formula.replace("[0,3]", "[0,1]").replace("0.3098", "0.05")
+                formula = formula.replace("[0,3]", "[0,1]")
             req = parse_requirement(name, formula, signals=loop.signals, period=loop.period,
                                     horizon=loop.horizon)
             row = {"formula": formula, "seeds": seeds, "budget": budget}

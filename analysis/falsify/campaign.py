@@ -135,6 +135,8 @@ class SearchResult:
     runs_to_falsify: int | None = None
     unconfirmed: list = field(default_factory=list)
     stops: dict = field(default_factory=dict)
+    #: the counterexample's replay (its signals, for the report's figure; not in the JSON)
+    counterexample_replay: Replay | None = field(default=None, repr=False, compare=False)
 
     def as_dict(self) -> dict:
         return {
@@ -179,6 +181,13 @@ class CampaignResult:
         return None
 
     @property
+    def counterexample_replay(self) -> Replay | None:
+        for s in self.searches.values():
+            if s.counterexample_point is not None:
+                return s.counterexample_replay
+        return None
+
+    @property
     def lowest(self) -> tuple[float, Point | None]:
         best = min(self.searches.values(), key=lambda s: s.best)
         return best.best, best.best_point
@@ -213,20 +222,20 @@ def worker_chunks(points: list, workers: int) -> list[list]:
 
 def _confirm(
     system: System, req: Requirement, point: Point, robustness: float, margin: float
-) -> tuple[bool, dict]:
+) -> tuple[bool, dict, Replay]:
     rep = system.replay(point)
-    replayed = req.cross_check(rep.signals)
+    replayed, by_rtamt = req.both(rep.signals)
     info = {
         "scenario": point.as_dict(),
         "batch_robustness": robustness,
         "replayed_robustness": replayed,
-        "rtamt_robustness": req.rtamt_robustness(rep.signals),
+        "rtamt_robustness": by_rtamt,
         "replay_integrator": rep.integrator,
         "replay_stop": rep.stop,
         "margin": margin,
         **dict(rep.extra),
     }
-    return replayed < -margin, info
+    return replayed < -margin, info, rep
 
 
 def run_campaign(
@@ -329,16 +338,16 @@ def run_campaign(
                 for i in sorted(range(len(batch)), key=lambda i: (rob[i] >= 0, i)):
                     if rob[i] >= 0 or found is not None:
                         break
-                    holds, info = _confirm(system, requirement, batch[i], rob[i], margin)
+                    holds, info, rep = _confirm(system, requirement, batch[i], rob[i], margin)
                     if holds:
-                        found = (i, info, batch[i])
+                        found = (i, info, batch[i], rep)
                     else:
                         res.unconfirmed.append(info)
                 res.runs += len(batch)
                 if progress is not None:
                     progress(f"{name}: {res.runs} runs, lowest robustness {res.best:.4g}")
                 if found is not None and res.counterexample is None:
-                    i, info, res.counterexample_point = found
+                    i, info, res.counterexample_point, res.counterexample_replay = found
                     res.counterexample = info
                     res.runs_to_falsify = res.runs - len(batch) + i + 1
                 res.seconds += share * len(batch) + time.perf_counter() - t1

@@ -219,7 +219,9 @@ def write_outputs(
         ce = result.counterexample
         point = result.counterexample_point or result.lowest[1]
         if point is not None:
-            rep = system.replay(point)
+            # the campaign's replay of its counterexample, else the lowest run's, replayed
+            rep = result.counterexample_replay if ce else None
+            rep = system.replay(point) if rep is None else rep
             rho = req.cross_check(rep.signals)
             kind = "counterexample" if ce else "lowest-robustness run"
             _best_run(

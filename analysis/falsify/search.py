@@ -13,7 +13,9 @@ evaluator, :func:`analysis.falsify.campaign.run_campaign`); neither knows what a
   strategy of IPOP-CMA-ES, population kept).  A cell without continuous parameters is
   one point.  Minimises robustness.
 
-Each search is seeded (``numpy.random.default_rng(seed)``; cma's own seed from it), so a
+Each search is seeded (``numpy.random.default_rng(seed)``; each CMA-ES's seed from it,
+and a generator of its own passed as cma's ``randn``, since cma otherwise draws from
+numpy's global one, shared with every other CMA-ES and any other code), so a
 seed gives the same sequence of batches on every run.
 
 Examples
@@ -96,9 +98,16 @@ class CmaSearch(_Search):
     def _start(self, dim: int):
         """A CMA-ES from a uniform random x0 in the unit box (seeded from the search's rng)."""
         x0 = self.rng.random(max(dim, 2))  # cma needs d >= 2: a dummy coordinate, ignored
+        seed = int(self.rng.integers(1, 2**31 - 1))
+        # cma samples from numpy's global generator unless given ``randn``: each CMA-ES
+        # gets a generator of its own, so no other cell, search or code that draws from
+        # the global one changes its sequence (cma seeds the global one at construction:
+        # it is put back)
+        own = np.random.default_rng(seed)
         opts = {
             "bounds": [0.0, 1.0],
-            "seed": int(self.rng.integers(1, 2**31 - 1)),
+            "seed": seed,
+            "randn": lambda *shape: own.standard_normal(shape),
             "verbose": -9,
             "verb_log": 0,
             "verb_disp": 0,
@@ -107,7 +116,11 @@ class CmaSearch(_Search):
             "tolfunhist": 1e-4,
             "tolstagnation": 10,
         }
-        return self._cma.CMAEvolutionStrategy(x0.tolist(), SIGMA0, opts)
+        outer = np.random.get_state()
+        try:
+            return self._cma.CMAEvolutionStrategy(x0.tolist(), SIGMA0, opts)
+        finally:
+            np.random.set_state(outer)
 
     def ask(self) -> list[Point]:
         """The next generation of every cell; a CMA-ES that has converged (its step below

@@ -231,16 +231,20 @@ class Requirement:
             data.setdefault(k, [0.0] * n)
         return float(spec.evaluate(data)[0][1])
 
-    def cross_check(self, signals: Mapping[str, Any]) -> float:
-        """Both robustness values of one run; raise :class:`RobustnessMismatch` unless
-        they agree within :data:`MATCH_TOLERANCE`; return the workbench's."""
+    def both(self, signals: Mapping[str, Any]) -> tuple[float, float]:
+        """The workbench's and rtamt's robustness of one run; raise
+        :class:`RobustnessMismatch` unless they agree within :data:`MATCH_TOLERANCE`."""
         own = float(self.robustness({k: np.asarray(signals[k])[None, :] for k in self.signals})[0])
         theirs = self.rtamt_robustness(signals)
         if not abs(own - theirs) <= MATCH_TOLERANCE * max(1.0, abs(own)):
             raise RobustnessMismatch(
                 f"{self.name}: rtamt's robustness {theirs!r} and the workbench's {own!r} differ"
             )
-        return own
+        return own, theirs
+
+    def cross_check(self, signals: Mapping[str, Any]) -> float:
+        """The workbench's robustness of one run, checked against rtamt's (:meth:`both`)."""
+        return self.both(signals)[0]
 
 
 def _term(node, s: Mapping[str, np.ndarray]):

@@ -103,3 +103,33 @@ def test_a_converged_cma_es_restarts_elsewhere():
         search.tell([(p.values["x"] - 0.3) ** 2 + (p.values["y"] - 0.6) ** 2 + 1 for p in batch])
     assert search.restarts >= 2
     assert search.best[0] == pytest.approx(1.0, abs=1e-6)
+
+
+def test_a_cells_cma_es_does_not_depend_on_other_draws_from_numpys_global_generator():
+    """cma draws from numpy's global generator unless told otherwise: two searches run
+    side by side, with other code drawing from it in between, ask what each asks alone."""
+    from vehicle_workbench.analysis.falsify.search import CmaSearch
+    from vehicle_workbench.analysis.falsify.space import Cell, Parameter, Space
+
+    space = Space(tuple(Cell(name, (Parameter("x", 0.0, 1.0), Parameter("y", 0.0, 1.0)))
+                        for name in ("a", "b")))
+
+    def f(p):
+        return (p.values["x"] - 0.9) ** 2 + (p.values["y"] - 0.1) ** 2
+
+    def rounds(search, other=None, n=15):
+        seen = []
+        for _ in range(n):
+            batch = search.ask()
+            seen.append([tuple(p.values.values()) for p in batch])
+            search.tell([f(p) for p in batch])
+            if other is not None:
+                batch = other.ask()
+                other.tell([f(p) for p in batch])
+                np.random.standard_normal(7)
+        return seen
+
+    alone = rounds(CmaSearch(space, seed=3))
+    np.random.seed(0)
+    beside = rounds(CmaSearch(space, seed=3), other=CmaSearch(space, seed=4))
+    assert alone == beside
