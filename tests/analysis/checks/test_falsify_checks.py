@@ -28,7 +28,7 @@ def small(monkeypatch):
 
 @pytest.mark.xdist_group("falsify")
 def test_tracking_is_contradicted_by_a_replayed_single_fault(small):
-    small(12)     # CMA-ES's first generation holds the counterexample (its 11th run)
+    small(12)     # CMA-ES's first generation holds the counterexample (its 8th run)
     (row,) = LEDGER.run(LEDGER.select(["C4.falsify.tracking"]), LEDGER.context())
     assert row.status == "contradicted", row.detail
     sc = row.value["scenario"]
