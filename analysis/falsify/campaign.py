@@ -167,25 +167,24 @@ class CampaignResult:
     bound: float | None
 
     @property
+    def falsified_by(self) -> SearchResult | None:
+        """The first search (in the campaign's order) whose counterexample holds."""
+        return next((s for s in self.searches.values() if s.counterexample is not None), None)
+
+    @property
     def counterexample(self) -> dict | None:
-        for s in self.searches.values():
-            if s.counterexample is not None:
-                return s.counterexample
-        return None
+        s = self.falsified_by
+        return None if s is None else s.counterexample
 
     @property
     def counterexample_point(self) -> Point | None:
-        for s in self.searches.values():
-            if s.counterexample_point is not None:
-                return s.counterexample_point
-        return None
+        s = self.falsified_by
+        return None if s is None else s.counterexample_point
 
     @property
     def counterexample_replay(self) -> Replay | None:
-        for s in self.searches.values():
-            if s.counterexample_point is not None:
-                return s.counterexample_replay
-        return None
+        s = self.falsified_by
+        return None if s is None else s.counterexample_replay
 
     @property
     def lowest(self) -> tuple[float, Point | None]:
