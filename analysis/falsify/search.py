@@ -9,7 +9,9 @@ evaluator, :func:`analysis.falsify.campaign.run_campaign`); neither knows what a
   its active parameters in unit coordinates [0, 1]^d (bounds handled by cma), σ0 = 0.3,
   cma's default population 4 + ⌊3 ln d⌋; every cell's generation goes into one batch, so
   the discrete choices are enumerated and searched side by side.  A cell's CMA-ES that
-  has converged without a falsification restarts from a new random point (the restart
+  has converged without a falsification, or whose best robustness has stalled (no
+  improvement by :data:`STALL_SHARE` of its first generation's spread in
+  :data:`STALL_GENERATIONS` generations), restarts from a new random point (the restart
   strategy of IPOP-CMA-ES, population kept).  A cell without continuous parameters is
   one point.  Minimises robustness.
 
@@ -39,12 +41,25 @@ import numpy as np
 
 from vehicle_workbench.analysis.falsify.space import Point, Space
 
-__all__ = ["RandomSearch", "CmaSearch", "SEARCHES", "SIGMA0", "RESTART_SIGMA"]
+__all__ = [
+    "RandomSearch",
+    "CmaSearch",
+    "SEARCHES",
+    "SIGMA0",
+    "RESTART_SIGMA",
+    "STALL_GENERATIONS",
+    "STALL_SHARE",
+]
 
 #: CMA-ES's initial step in unit coordinates
 SIGMA0 = 0.3
 #: a cell's CMA-ES restarts when its step falls below this (unit coordinates)
 RESTART_SIGMA = 1e-3
+#: ... or when its best robustness has not improved by STALL_SHARE of its first
+#: generation's spread for STALL_GENERATIONS generations (cma's own stagnation tests
+#: need the step to shrink; on a minimum at the box's edge it need not)
+STALL_GENERATIONS = 8
+STALL_SHARE = 0.01
 #: the search names of a campaign
 SEARCHES = ("cma-es", "random")
 
@@ -90,9 +105,13 @@ class CmaSearch(_Search):
         self._es: list = []
         self._fixed_done: list[bool] = []
         self.restarts = 0
+        # per cell: (best robustness of its current CMA-ES, the first generation's
+        # spread, generations since the best last improved by STALL_SHARE of it)
+        self._progress: list[list] = []
         for cell in space.cells:
             self._es.append(None if cell.dim == 0 else self._start(cell.dim))
             self._fixed_done.append(False)
+            self._progress.append([math.inf, None, 0])
         self._asked: list[tuple[int, list]] = []
 
     def _start(self, dim: int):
@@ -127,8 +146,10 @@ class CmaSearch(_Search):
         :data:`RESTART_SIGMA`, or a stop condition of cma) restarts from a new random
         point: a search caught in a cell's local minimum goes on elsewhere."""
         for k, es in enumerate(self._es):
-            if es is not None and (es.sigma < RESTART_SIGMA or es.stop()):
+            stalled = self._progress[k][2] >= STALL_GENERATIONS
+            if es is not None and (es.sigma < RESTART_SIGMA or es.stop() or stalled):
                 self._es[k] = self._start(self.space.cells[k].dim)
+                self._progress[k] = [math.inf, None, 0]
                 self.restarts += 1
         batch, self._asked = [], []
         for k, (cell, es) in enumerate(zip(self.space.cells, self._es)):
@@ -157,4 +178,18 @@ class CmaSearch(_Search):
             values = robustness[i : i + len(xs)]
             i += len(xs)
             if len(values) == len(xs):
-                es.tell(xs, [float(r) if math.isfinite(r) else 1e300 for r in values])
+                f = [float(r) if math.isfinite(r) else 1e300 for r in values]
+                es.tell(xs, f)
+                self._note(k, f)
+
+    def _note(self, k: int, f: list[float]) -> None:
+        """Count the generations since cell ``k``'s best last improved markedly."""
+        best, spread, since = self._progress[k]
+        if spread is None:
+            finite = [v for v in f if v < 1e300]
+            spread = (max(finite) - min(finite)) if len(finite) > 1 else 0.0
+        low = min(f)
+        if low < best - STALL_SHARE * spread or best == math.inf:
+            self._progress[k] = [min(low, best), spread, 0]
+        else:
+            self._progress[k] = [min(low, best), spread, since + 1]

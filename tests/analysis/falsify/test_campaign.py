@@ -102,7 +102,8 @@ def test_a_converged_cma_es_restarts_elsewhere():
         # one basin, nothing below zero: CMA-ES converges to (0.3, 0.6) and must restart
         search.tell([(p.values["x"] - 0.3) ** 2 + (p.values["y"] - 0.6) ** 2 + 1 for p in batch])
     assert search.restarts >= 2
-    assert search.best[0] == pytest.approx(1.0, abs=1e-6)
+    # each CMA-ES converges before its best stalls: the basin is found to 1e-4
+    assert search.best[0] == pytest.approx(1.0, abs=1e-4)
 
 
 def test_a_cells_cma_es_does_not_depend_on_other_draws_from_numpys_global_generator():
@@ -133,3 +134,22 @@ def test_a_cells_cma_es_does_not_depend_on_other_draws_from_numpys_global_genera
     np.random.seed(0)
     beside = rounds(CmaSearch(space, seed=3), other=CmaSearch(space, seed=4))
     assert alone == beside
+
+
+def test_a_cell_whose_best_stops_improving_restarts():
+    """A best that creeps down by less than STALL_SHARE of the first generation's spread
+    (as on a minimum at the box's edge, where cma's step need not shrink) restarts the
+    cell after STALL_GENERATIONS generations, not before."""
+    from vehicle_workbench.analysis.falsify import search as searches
+    from vehicle_workbench.analysis.falsify.space import Cell, Parameter, Space
+
+    space = Space((Cell("c", (Parameter("x", 0.0, 1.0), Parameter("y", 0.0, 1.0))),))
+    search = searches.CmaSearch(space, seed=2)
+    batch = search.ask()
+    search.tell([1.0 + j for j in range(len(batch))])          # spread len(batch) - 1
+    for k in range(1, searches.STALL_GENERATIONS + 1):
+        assert search.restarts == 0
+        batch = search.ask()
+        search.tell([1.0 - 1e-6 * k + 1e-9 * j for j in range(len(batch))])
+    search.ask()
+    assert search.restarts == 1
