@@ -178,10 +178,10 @@ def test_the_memory_limit_stops_a_growing_expansion_promptly(tmp_path):
 # -- the shipped examples -----------------------------------------------------------------
 
 
-@pytest.mark.parametrize(("name", "expected"), [("pendulum", 0), ("braking_secant", 0),
-                                                ("braking_chord", 1)])
+@pytest.mark.parametrize(("name", "expected"), [("pendulum", 0), ("braking_secant", 0)])
 def test_the_examples_keep_their_verdicts_under_a_tighter_limit(name, expected, capsys):
-    # under the default limit (600 s) the reports are the golden ones (test_golden)
+    # under the default limit (600 s) the reports are the golden ones (test_golden);
+    # braking_chord (the slowest) is run under 120 s by test_workers, against its golden
     argv = ["check-sdc", str(EXAMPLES / f"{name}.sdc.toml"), "--time-limit", "120"]
     assert main(argv) == expected
     capsys.readouterr()

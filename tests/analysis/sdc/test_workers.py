@@ -39,13 +39,16 @@ def _check(tmp_path, name, *options):
 
 @pytest.mark.parametrize("name, code", [("pendulum", 0), ("braking_chord", 1)])
 def test_one_worker_gives_the_golden_report(tmp_path, name, code):
-    # the golden file is the report with the default workers (one per core: two here),
-    # compared by test_golden; one worker must give it too, field by field
+    # the golden file is the report with the default workers (one per core: two here)
+    # and the default time limit (600 s), compared by test_golden; one worker under a
+    # fifth of that limit must give it too, field by field (for braking_chord this is
+    # also test_time_limit's check that an example keeps its verdict under 120 s)
     from golden_files import GOLDEN, differences, without_timings
 
-    rc, one = _check(tmp_path, name, "--workers", "1")
+    rc, one = _check(tmp_path, name, "--workers", "1", "--time-limit", "120")
     assert rc == code
     golden = json.loads((GOLDEN / f"{name}.sdc.json").read_text())
+    assert (one.pop("time_limit"), golden.pop("time_limit")) == (120.0, 600.0)
     assert not differences(golden, without_timings(one))
 
 
