@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import math
+import os
 import signal
 import sys
 import threading
@@ -414,7 +415,13 @@ def run_command(args) -> int:
             print(
                 f"workbench check-sdc: terminated ({signal.Signals(signum).name})", file=sys.stderr
             )
-            return 128 + signum
+            # end here, children already stopped: CPython's own exit after a handled
+            # KeyboardInterrupt can still end the process by SIGINT (measured under
+            # strace: kill(getpid(), SIGINT) after finalisation, about one SIGTERM in
+            # fifteen at a random moment), which would replace the documented 128 + signum
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(128 + signum)
         print("workbench check-sdc: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except (SDCFileError, InvalidArgument) as exc:
