@@ -143,8 +143,10 @@ class CmaSearch(_Search):
 
     def ask(self) -> list[Point]:
         """The next generation of every cell; a CMA-ES that has converged (its step below
-        :data:`RESTART_SIGMA`, or a stop condition of cma) restarts from a new random
-        point: a search caught in a cell's local minimum goes on elsewhere."""
+        :data:`RESTART_SIGMA`, or a stop condition of cma) or stalled (its best not
+        improved by :data:`STALL_SHARE` of its first generation's spread in
+        :data:`STALL_GENERATIONS` generations) restarts from a new random point: a search
+        caught in a cell's local minimum goes on elsewhere."""
         for k, es in enumerate(self._es):
             stalled = self._progress[k][2] >= STALL_GENERATIONS
             if es is not None and (es.sigma < RESTART_SIGMA or es.stop() or stalled):

@@ -58,6 +58,8 @@ class YawScenario:
         The road's adhesion relative to the seed's (every tyre force curve times it, the
         peaks D_x, D_y of (4.4), (4.5)); the plant drives on it, the law's φ and G keep
         the seed's road, as a controller that does not know the road (1: the seed's).
+        On such a road the recorded γ̈ and σ̇ of :func:`sim.yaw.closed_loop.simulate`
+        are the law's model's (φ + G·T on the seed's road), not the plant's.
     """
 
     name: str
